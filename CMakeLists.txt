@@ -1,0 +1,94 @@
+cmake_minimum_required(VERSION 3.16)
+project(lidar_completion VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(LC_WARNINGS -Wall -Wextra -Wpedantic -Wno-unused-parameter)
+
+option(LC_BUILD_TESTS "Build the gtest suites" ON)
+option(LC_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+# --- dependencies ---------------------------------------------------------------------------
+find_package(catkin REQUIRED COMPONENTS message_generation std_msgs sensor_msgs geometry_msgs)
+find_package(Eigen3 REQUIRED)
+# Debian's VTK (pulled in by PCL io) exports a target that links MPI::MPI_C: define it first.
+find_package(MPI QUIET COMPONENTS C)
+find_package(PCL REQUIRED COMPONENTS common io kdtree)
+find_package(Torch REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(Threads REQUIRED)
+
+add_message_files(FILES SegmentedObject.msg SegmentedObjectArray.msg)
+generate_messages(DEPENDENCIES std_msgs sensor_msgs geometry_msgs)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES lidar_completion_core lidar_completion_losses
+  CATKIN_DEPENDS message_runtime std_msgs sensor_msgs geometry_msgs)
+
+# --- core: geometry, nearest neighbours, metrics, I/O (no ROS, no torch) --------------------
+add_library(lidar_completion_core
+  src/core/io.cpp
+  src/core/metrics.cpp
+  src/core/nearest_neighbor.cpp
+  src/core/parallel.cpp
+  src/core/point_cloud.cpp
+  src/core/sampling.cpp)
+target_include_directories(lidar_completion_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_include_directories(lidar_completion_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIR})
+target_include_directories(lidar_completion_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(lidar_completion_core PRIVATE ${PCL_DEFINITIONS})
+target_link_libraries(lidar_completion_core PRIVATE ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES}
+  PUBLIC Threads::Threads)
+target_compile_options(lidar_completion_core PRIVATE ${LC_WARNINGS})
+
+# --- losses: differentiable Chamfer family, registry, distillation (libtorch) ---------------
+add_library(lidar_completion_losses
+  src/losses/chamfer_torch.cpp
+  src/losses/densities.cpp
+  src/losses/losses.cpp
+  src/losses/registry.cpp
+  src/losses/distillation.cpp)
+target_include_directories(lidar_completion_losses SYSTEM PUBLIC ${TORCH_INCLUDE_DIRS})
+target_link_libraries(lidar_completion_losses PUBLIC lidar_completion_core ${TORCH_LIBRARIES}
+  PRIVATE yaml-cpp)
+target_compile_options(lidar_completion_losses PRIVATE ${LC_WARNINGS})
+
+# --- the lidar_completion command-line tool --------------------------------------------------
+add_executable(lidar_completion_cli
+  src/tools/main.cpp
+  src/tools/json_output.cpp
+  src/tools/cmd_loss.cpp
+  src/tools/cmd_metrics.cpp
+  src/tools/cmd_distill.cpp)
+set_target_properties(lidar_completion_cli PROPERTIES OUTPUT_NAME lidar_completion
+  RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+target_link_libraries(lidar_completion_cli PRIVATE lidar_completion_losses CLI11::CLI11
+  nlohmann_json::nlohmann_json yaml-cpp)
+target_compile_options(lidar_completion_cli PRIVATE ${LC_WARNINGS})
+
+# --- tests -----------------------------------------------------------------------------------
+if(LC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(test)
+endif()
+if(LC_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+
+# --- install ---------------------------------------------------------------------------------
+install(TARGETS lidar_completion_core lidar_completion_losses
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+install(TARGETS lidar_completion_cli RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/lidar_completion/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(DIRECTORY launch config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

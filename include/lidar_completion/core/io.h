@@ -1,0 +1,28 @@
+#pragma once
+/// Point cloud files: PCD (ascii, binary, binary_compressed) and PLY (ascii and binary).
+
+#include <stdexcept>
+#include <string>
+
+#include "lidar_completion/core/point_cloud.h"
+
+namespace lidar_completion {
+
+/// A file that cannot be read or written; the message names the file and the problem.
+class PointCloudIoError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Reads x, y, z (FLOAT32 or FLOAT64 fields) of every point. Points whose coordinates are all
+/// exactly zero are kept (use dropZeroPadding for loaders that pad). Throws PointCloudIoError when
+/// the file is missing, unreadable, malformed, of an unknown extension, or has no x/y/z fields.
+PointCloud loadPointCloud(const std::string& path);
+
+/// Writes a PCD (binary unless `ascii`) or, by extension, a PLY file with float32 x y z.
+void savePointCloud(const std::string& path, const PointCloud& cloud, bool ascii = false);
+
+/// Removes points at exactly (0, 0, 0): the zero padding of PCN-style loaders.
+PointCloud dropZeroPadding(const PointCloud& cloud);
+
+}  // namespace lidar_completion

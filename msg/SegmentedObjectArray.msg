@@ -1,0 +1,3 @@
+# All objects segmented from one sweep.
+std_msgs/Header header
+lidar_completion/SegmentedObject[] objects

@@ -1,0 +1,267 @@
+#include "lidar_completion/core/nearest_neighbor.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <nanoflann.hpp>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#include "lidar_completion/core/parallel.h"
+
+namespace lidar_completion {
+namespace {
+
+template <typename Scalar>
+struct CloudAdaptor {
+  CloudView<Scalar> cloud;
+  std::size_t kdtree_get_point_count() const { return cloud.size; }
+  Scalar kdtree_get_pt(std::size_t i, std::size_t dim) const { return cloud.xyz[3 * i + dim]; }
+  template <class Box>
+  bool kdtree_get_bbox(Box&) const {
+    return false;
+  }
+};
+
+template <typename Scalar>
+using Tree = nanoflann::KDTreeSingleIndexAdaptor<
+    nanoflann::L2_Simple_Adaptor<Scalar, CloudAdaptor<Scalar>, Scalar, std::uint32_t>,
+    CloudAdaptor<Scalar>, 3, std::uint32_t>;
+
+template <typename Scalar>
+inline Scalar squaredDistance(const Scalar* a, const Scalar* b) {
+  const Scalar dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
+  return dx * dx + dy * dy + dz * dz;
+}
+
+template <typename Scalar>
+void bruteForce(CloudView<Scalar> query, std::size_t begin, std::size_t end,
+                CloudView<Scalar> reference, std::int64_t* index, Scalar* squared) {
+  for (std::size_t i = begin; i < end; ++i) {
+    const Scalar* q = query.point(i);
+    Scalar best = std::numeric_limits<Scalar>::max();
+    std::int64_t best_index = 0;
+    for (std::size_t k = 0; k < reference.size; ++k) {
+      const Scalar d = squaredDistance(q, reference.point(k));
+      if (d < best) {
+        best = d;
+        best_index = static_cast<std::int64_t>(k);
+      }
+    }
+    index[i] = best_index;
+    squared[i] = best;
+  }
+}
+
+/// A reference set prepared for searching: a tree, or nothing when brute force is cheaper.
+template <typename Scalar>
+struct SearchTarget {
+  CloudAdaptor<Scalar> adaptor;
+  std::unique_ptr<Tree<Scalar>> tree;
+
+  void build(CloudView<Scalar> reference, const NearestNeighborConfig& config) {
+    adaptor.cloud = reference;
+    if (reference.size > config.brute_force_max_points) {
+      tree = std::make_unique<Tree<Scalar>>(
+          3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(config.leaf_size));
+    }
+  }
+
+  void query(CloudView<Scalar> queries, std::size_t begin, std::size_t end, std::int64_t* index,
+             Scalar* squared) const {
+    if (!tree) {
+      bruteForce(queries, begin, end, adaptor.cloud, index, squared);
+      return;
+    }
+    const nanoflann::SearchParams params;
+    for (std::size_t i = begin; i < end; ++i) {
+      std::uint32_t found = 0;
+      Scalar distance = 0;
+      nanoflann::KNNResultSet<Scalar, std::uint32_t> result(1);
+      result.init(&found, &distance);
+      tree->findNeighbors(result, queries.point(i), params);
+      index[i] = found;
+      squared[i] = distance;
+    }
+  }
+};
+
+}  // namespace
+
+void NearestNeighborConfig::validate() const {
+  if (num_threads < 0) {
+    throw std::invalid_argument("nearest_neighbor.num_threads must be >= 0 (0 = all cores), got " +
+                                std::to_string(num_threads));
+  }
+  if (leaf_size < 1) throw std::invalid_argument("nearest_neighbor.leaf_size must be >= 1");
+  if (query_chunk < 1) throw std::invalid_argument("nearest_neighbor.query_chunk must be >= 1");
+}
+
+int NearestNeighborConfig::resolvedThreads() const {
+  if (num_threads > 0) return num_threads;
+  return std::max(1u, std::thread::hardware_concurrency());
+}
+
+template <typename Scalar>
+void RaggedBatch<Scalar>::validate(const char* what) const {
+  if (offsets.empty() || offsets.front() != 0) {
+    throw InvalidInput(std::string(what) + ": batch offsets must start at 0");
+  }
+  for (std::size_t b = 0; b + 1 < offsets.size(); ++b) {
+    if (offsets[b + 1] < offsets[b]) {
+      throw InvalidInput(std::string(what) + ": batch offsets decrease at element " +
+                         std::to_string(b));
+    }
+    if (offsets[b + 1] == offsets[b]) {
+      throw InvalidInput(std::string(what) + ": batch element " + std::to_string(b) +
+                         " has no points");
+    }
+  }
+  if (totalPoints() > 0 && xyz == nullptr) {
+    throw InvalidInput(std::string(what) + ": null point data");
+  }
+}
+
+template <typename Scalar>
+RaggedBatch<Scalar> uniformBatch(const Scalar* xyz, std::size_t batch, std::size_t points) {
+  RaggedBatch<Scalar> result;
+  result.xyz = xyz;
+  result.offsets.resize(batch + 1);
+  for (std::size_t b = 0; b <= batch; ++b) result.offsets[b] = b * points;
+  return result;
+}
+
+template <typename Scalar>
+void nearestNeighbors(CloudView<Scalar> query, CloudView<Scalar> reference, std::int64_t* index,
+                      Scalar* squared_distance, const NearestNeighborConfig& config) {
+  config.validate();
+  if (reference.size == 0) throw InvalidInput("nearest neighbour search: reference set is empty");
+  if (query.size == 0) return;
+  SearchTarget<Scalar> target;
+  target.build(reference, config);
+  const std::size_t chunks = (query.size + config.query_chunk - 1) / config.query_chunk;
+  parallelFor(chunks, config.resolvedThreads(), [&](std::size_t c) {
+    const std::size_t begin = c * config.query_chunk;
+    const std::size_t end = std::min(query.size, begin + config.query_chunk);
+    target.query(query, begin, end, index, squared_distance);
+  });
+}
+
+template <typename Scalar>
+void bidirectionalNearestNeighbors(const RaggedBatch<Scalar>& x, const RaggedBatch<Scalar>& y,
+                                   const BidirectionalBuffers<Scalar>& out,
+                                   const NearestNeighborConfig& config) {
+  config.validate();
+  x.validate("x");
+  y.validate("y");
+  if (x.batchSize() != y.batchSize()) {
+    throw InvalidInput("batch sizes differ: x has " + std::to_string(x.batchSize()) +
+                       " elements, y has " + std::to_string(y.batchSize()));
+  }
+  const std::size_t batch = x.batchSize();
+  const int threads = config.resolvedThreads();
+  // targets[2b] searches y_b (for x -> y), targets[2b + 1] searches x_b (for y -> x).
+  std::vector<SearchTarget<Scalar>> targets(2 * batch);
+  parallelFor(2 * batch, threads, [&](std::size_t t) {
+    const std::size_t b = t / 2;
+    targets[t].build(t % 2 == 0 ? y.element(b) : x.element(b), config);
+  });
+
+  struct QueryItem {
+    std::size_t target, begin, end;
+  };
+  std::vector<QueryItem> items;
+  for (std::size_t t = 0; t < 2 * batch; ++t) {
+    const std::size_t n = (t % 2 == 0 ? x : y).size(t / 2);
+    for (std::size_t begin = 0; begin < n; begin += config.query_chunk) {
+      items.push_back({t, begin, std::min(n, begin + config.query_chunk)});
+    }
+  }
+  parallelFor(items.size(), threads, [&](std::size_t i) {
+    const QueryItem& item = items[i];
+    const std::size_t b = item.target / 2;
+    if (item.target % 2 == 0) {
+      const std::size_t offset = x.offsets[b];
+      targets[item.target].query(x.element(b), item.begin, item.end, out.x_to_y_index + offset,
+                                 out.x_to_y_squared + offset);
+    } else {
+      const std::size_t offset = y.offsets[b];
+      targets[item.target].query(y.element(b), item.begin, item.end, out.y_to_x_index + offset,
+                                 out.y_to_x_squared + offset);
+    }
+  });
+}
+
+BidirectionalResult<double> bidirectionalNearestNeighbors(const PointCloud& x, const PointCloud& y,
+                                                          const NearestNeighborConfig& config) {
+  if (x.empty()) throw InvalidInput("nearest neighbour search: first cloud is empty");
+  if (y.empty()) throw InvalidInput("nearest neighbour search: second cloud is empty");
+  BidirectionalResult<double> result;
+  result.x_to_y_index.resize(x.size());
+  result.x_to_y_squared.resize(x.size());
+  result.y_to_x_index.resize(y.size());
+  result.y_to_x_squared.resize(y.size());
+  bidirectionalNearestNeighbors<double>(
+      uniformBatch(x.front().data(), 1, x.size()), uniformBatch(y.front().data(), 1, y.size()),
+      {result.x_to_y_index.data(), result.x_to_y_squared.data(), result.y_to_x_index.data(),
+       result.y_to_x_squared.data()},
+      config);
+  return result;
+}
+
+template <typename Scalar>
+struct KdTree<Scalar>::Impl {
+  CloudAdaptor<Scalar> adaptor;
+  Tree<Scalar> tree;
+  Impl(CloudView<Scalar> reference, std::size_t leaf)
+      : adaptor{reference}, tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(leaf)) {}
+};
+
+template <typename Scalar>
+KdTree<Scalar>::KdTree(CloudView<Scalar> reference, std::size_t leaf_size) : impl_(nullptr) {
+  if (reference.size == 0) throw InvalidInput("KD-tree: reference set is empty");
+  impl_ = new Impl(reference, std::max<std::size_t>(1, leaf_size));
+}
+template <typename Scalar>
+KdTree<Scalar>::~KdTree() {
+  delete impl_;
+}
+template <typename Scalar>
+KdTree<Scalar>::KdTree(KdTree&& other) noexcept : impl_(other.impl_) {
+  other.impl_ = nullptr;
+}
+template <typename Scalar>
+KdTree<Scalar>& KdTree<Scalar>::operator=(KdTree&& other) noexcept {
+  std::swap(impl_, other.impl_);
+  return *this;
+}
+template <typename Scalar>
+void KdTree<Scalar>::nearest(const Scalar* query, std::int64_t* index,
+                             Scalar* squared_distance) const {
+  std::uint32_t found = 0;
+  nanoflann::KNNResultSet<Scalar, std::uint32_t> result(1);
+  result.init(&found, squared_distance);
+  impl_->tree.findNeighbors(result, query, nanoflann::SearchParams());
+  *index = found;
+}
+template <typename Scalar>
+std::size_t KdTree<Scalar>::size() const {
+  return impl_->adaptor.cloud.size;
+}
+
+#define LC_INSTANTIATE(S)                                                                       \
+  template struct RaggedBatch<S>;                                                               \
+  template RaggedBatch<S> uniformBatch<S>(const S*, std::size_t, std::size_t);                  \
+  template void nearestNeighbors<S>(CloudView<S>, CloudView<S>, std::int64_t*, S*,              \
+                                    const NearestNeighborConfig&);                              \
+  template void bidirectionalNearestNeighbors<S>(const RaggedBatch<S>&, const RaggedBatch<S>&, \
+                                                 const BidirectionalBuffers<S>&,               \
+                                                 const NearestNeighborConfig&);                \
+  template class KdTree<S>;
+LC_INSTANTIATE(float)
+LC_INSTANTIATE(double)
+#undef LC_INSTANTIATE
+
+}  // namespace lidar_completion

@@ -1,0 +1,32 @@
+#pragma once
+/// Subcommands of the `lidar_completion` tool. Each registers its options on the app and
+/// returns the callback that runs it; callbacks return the process exit code.
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <stdexcept>
+#include <string>
+
+namespace lidar_completion::tools {
+
+/// Exit codes shared by every subcommand.
+enum ExitCode : int {
+  kOk = 0,
+  kFailure = 1,      ///< a computation or an external program failed
+  kInputError = 2,   ///< a missing, unreadable or malformed input, or a bad option value
+};
+
+/// An error in what the user gave (file or value); reported with exit code 2.
+class UserError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+using Command = std::function<int()>;
+
+Command addLossCommand(CLI::App& app);
+Command addMetricsCommand(CLI::App& app);
+Command addDistillCommand(CLI::App& app);
+Command addNormalizeCommand(CLI::App& app);
+
+}  // namespace lidar_completion::tools
