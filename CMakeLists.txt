@@ -16,7 +16,9 @@ option(LC_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 # --- dependencies ---------------------------------------------------------------------------
 find_package(catkin REQUIRED COMPONENTS message_generation std_msgs sensor_msgs geometry_msgs)
 find_package(Eigen3 REQUIRED)
-# Debian's VTK (pulled in by PCL io) exports a target that links MPI::MPI_C: define it first.
+# PCL only for tests (cross-checking our PCD reader on PCL-written files) and benchmarks
+# (KdTreeFLANN baseline). Debian's VTK, pulled in by PCL io, exports a target that links
+# MPI::MPI_C: define it first.
 find_package(MPI QUIET COMPONENTS C)
 find_package(PCL REQUIRED COMPONENTS common io kdtree)
 find_package(Torch REQUIRED)
@@ -44,10 +46,7 @@ add_library(lidar_completion_core
 target_include_directories(lidar_completion_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_include_directories(lidar_completion_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIR})
-target_include_directories(lidar_completion_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
-target_compile_definitions(lidar_completion_core PRIVATE ${PCL_DEFINITIONS})
-target_link_libraries(lidar_completion_core PRIVATE ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES}
-  PUBLIC Threads::Threads)
+target_link_libraries(lidar_completion_core PUBLIC Threads::Threads)
 target_compile_options(lidar_completion_core PRIVATE ${LC_WARNINGS})
 
 # --- losses: differentiable Chamfer family, registry, distillation (libtorch) ---------------

@@ -1,0 +1,157 @@
+// The lidar_completion tool run as a user runs it, on the real scans of ../shared/data/real.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include "lidar_completion/core/io.h"
+#include "lidar_completion/losses/registry.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct ToolRun {
+  int code;
+  std::string out;
+};
+
+ToolRun run(const std::string& args) {
+  const std::string command = std::string(LC_TOOL) + " " + args + " 2>/tmp/lc_cli_stderr";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buffer;
+  while (std::size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) out.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::string stderrText() {
+  std::ifstream in("/tmp/lc_cli_stderr");
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+const std::string kData = std::string(LC_SHARED_DATA_DIR) + "/real/";
+const std::string kPcn = kData + "pcn_demo_car.pcd";
+const std::string kCar6 = kData + "pcl_car6.pcd";
+
+fs::path unitCar6() {
+  const fs::path out = fs::temp_directory_path() / "lc_cli_car6_unit.pcd";
+  const ToolRun r = run("normalize --in " + kCar6 + " --out " + out.string());
+  EXPECT_EQ(r.code, 0) << stderrText();
+  return out;
+}
+
+TEST(Cli, EveryLossOnTheRealScansPrintsFiniteJson) {
+  const fs::path gt = unitCar6();
+  for (const auto& name : lidar_completion::lossNames()) {
+    SCOPED_TRACE(name);
+    const ToolRun r = run("loss --pred " + kPcn + " --gt " + gt.string() + " --loss " + name);
+    ASSERT_EQ(r.code, 0) << stderrText();
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["loss"], name);
+    EXPECT_TRUE(j["params"].is_object());
+    EXPECT_TRUE(std::isfinite(j["value"].get<double>()));
+    EXPECT_GT(j["value"].get<double>(), 0.0);
+    EXPECT_EQ(j["pred_points"], 1511);
+    EXPECT_EQ(j["gt_points"], 10031);
+  }
+}
+
+TEST(Cli, ParametersReductionAndGradientFile) {
+  const fs::path gt = unitCar6();
+  const fs::path grad = fs::temp_directory_path() / "lc_cli_grad.txt";
+  const ToolRun r = run("loss --pred " + kPcn + " --gt " + gt.string() +
+                    " --loss weibull --param k=3 --param lambda=2 --reduction sum --grad-out " +
+                    grad.string());
+  ASSERT_EQ(r.code, 0) << stderrText();
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["params"]["k"], 3.0);
+  EXPECT_EQ(j["params"]["offset"], "mode");
+  EXPECT_EQ(j["reduction"], "sum");
+  std::ifstream in(grad);
+  std::size_t lines = 0;
+  double gx, gy, gz, norm = 0;
+  while (in >> gx >> gy >> gz) {
+    ++lines;
+    EXPECT_TRUE(std::isfinite(gx) && std::isfinite(gy) && std::isfinite(gz));
+    norm += gx * gx + gy * gy + gz * gz;
+  }
+  EXPECT_EQ(lines, 1511u);
+  EXPECT_GT(norm, 0.0);
+}
+
+TEST(Cli, MetricsWithFidelityAndBank) {
+  const fs::path gt = unitCar6();
+  const fs::path bank = fs::temp_directory_path() / "lc_cli_bank";
+  fs::create_directories(bank);
+  fs::copy_file(gt, bank / "a.pcd", fs::copy_options::overwrite_existing);
+  fs::copy_file(kPcn, bank / "b.pcd", fs::copy_options::overwrite_existing);
+  const ToolRun r = run("metrics --pred " + kPcn + " --gt " + gt.string() + " --input " + kPcn +
+                    " --bank " + bank.string());
+  ASSERT_EQ(r.code, 0) << stderrText();
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* key : {"cd_l1", "cd_l2", "f_score", "fidelity", "mmd"}) {
+    ASSERT_TRUE(j.contains(key)) << key;
+    EXPECT_TRUE(std::isfinite(j[key].get<double>())) << key;
+  }
+  EXPECT_EQ(j["fidelity"], 0.0);  // input == prediction
+  EXPECT_EQ(j["mmd"], 0.0);       // the prediction itself is in the bank
+  EXPECT_EQ(j["mmd_closest"], "b.pcd");
+  EXPECT_GT(j["cd_l1"].get<double>(), 0.0);
+  EXPECT_LE(j["f_score"].get<double>(), 1.0);
+}
+
+TEST(Cli, BadFilesAndOptionsExitTwoWithAMessage) {
+  const fs::path dir = fs::temp_directory_path();
+  std::ofstream(dir / "lc_cli_garbage.pcd") << "garbage";
+  struct Case {
+    std::string args, fragment;
+  };
+  const std::vector<Case> cases{
+      {"loss --pred /nonexistent.pcd --gt " + kPcn + " --loss cd_l1", "/nonexistent.pcd: no such file"},
+      {"loss --pred " + (dir / "lc_cli_garbage.pcd").string() + " --gt " + kPcn + " --loss cd_l1",
+       "lc_cli_garbage.pcd"},
+      {"loss --pred " + kPcn + " --gt " + kPcn + " --loss nope", "valid: cd_l1"},
+      {"loss --pred " + kPcn + " --gt " + kPcn + " --loss landau --param sigma=1", "valid: offset"},
+      {"loss --pred " + kPcn + " --gt " + kPcn + " --loss cd_l1 --reduction median", "mean, sum"},
+      {"metrics --pred " + kPcn + " --gt " + kPcn + " --bank /nonexistent_dir", "does not exist"},
+      {"metrics --pred " + kPcn + " --gt " + kPcn + " --tau -1", "--tau"},
+      {"distill --histogram /nonexistent.csv", "cannot open"},
+      {"distill --method guess", "valid: exact"},
+      {"loss --pred " + kPcn, "required"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.args);
+    const ToolRun r = run(c.args);
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(stderrText().find(c.fragment), std::string::npos) << stderrText();
+  }
+}
+
+TEST(Cli, DistillWritesRankingYamlAndPlot) {
+  const fs::path dir = fs::temp_directory_path();
+  const fs::path hist = dir / "lc_cli_hist.csv";
+  std::ofstream(hist) << "d,p\n0,0.1\n0.002,0.5\n0.006,0.3\n0.01,0.1\n";
+  const fs::path yaml = dir / "lc_cli_distill.yaml", png = dir / "lc_cli_distill.png";
+  fs::remove(png);
+  const ToolRun r = run("distill --histogram " + hist.string() + " --out " + yaml.string() +
+                    " --plot " + png.string());
+  ASSERT_EQ(r.code, 0) << stderrText();
+  EXPECT_NE(r.out.find("landau"), std::string::npos);
+  const auto spec = lidar_completion::lossSpecFromYaml(YAML::LoadFile(yaml.string())["loss"]);
+  EXPECT_NO_THROW(lidar_completion::makeLoss(spec));
+  ASSERT_TRUE(fs::exists(png));
+  std::ifstream in(png, std::ios::binary);
+  char magic[4] = {};
+  in.read(magic, 4);
+  EXPECT_EQ(std::string(magic + 1, 3), "PNG");
+}
+
+}  // namespace

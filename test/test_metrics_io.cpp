@@ -1,0 +1,196 @@
+// Metrics on hand-made cases and against brute force; PCD/PLY reading, writing and bad files.
+#include <gtest/gtest.h>
+#include <pcl/io/pcd_io.h>
+#include <pcl/point_types.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "lidar_completion/core/io.h"
+#include "lidar_completion/core/metrics.h"
+#include "test_util.h"
+
+namespace lidar_completion {
+namespace {
+
+namespace fs = std::filesystem;
+using test::randomCloud;
+using test::testSeed;
+
+fs::path tempDir() {
+  const fs::path dir = fs::temp_directory_path() / ("lc_test_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  return dir;
+}
+
+TEST(Metrics, HandComputedChamferAndFScore) {
+  const PointCloud pred{{0, 0, 0}}, gt{{1, 0, 0}, {0, 2, 0}};
+  const ChamferMetrics m = chamferMetrics(pred, gt, 1.5);
+  EXPECT_DOUBLE_EQ(m.cd_l1, 0.5 * (1.0 + 1.5));
+  EXPECT_DOUBLE_EQ(m.cd_l2, 1.0 + 2.5);
+  EXPECT_DOUBLE_EQ(m.precision, 1.0);
+  EXPECT_DOUBLE_EQ(m.recall, 0.5);
+  EXPECT_NEAR(m.f_score, 2.0 / 3.0, 1e-15);
+  const ChamferMetrics none = chamferMetrics(pred, gt, 0.5);
+  EXPECT_EQ(none.f_score, 0.0);
+}
+
+TEST(Metrics, IdenticalCloudsAreZeroAndPerfect) {
+  std::mt19937 rng(testSeed(3));
+  const PointCloud c = randomCloud(rng, 500);
+  const ChamferMetrics m = chamferMetrics(c, c);
+  EXPECT_EQ(m.cd_l1, 0.0);
+  EXPECT_EQ(m.cd_l2, 0.0);
+  EXPECT_EQ(m.f_score, 1.0);
+  EXPECT_EQ(fidelity(c, c), 0.0);
+}
+
+TEST(Metrics, FidelityIsOneSidedMeanSquaredDistance) {
+  const PointCloud input{{0, 0, 0}, {3, 0, 0}}, output{{1, 0, 0}};
+  EXPECT_DOUBLE_EQ(fidelity(input, output), (1.0 + 4.0) / 2.0);
+  // Extra output points far from the input do not change Fidelity.
+  const PointCloud more{{1, 0, 0}, {100, 100, 100}};
+  EXPECT_DOUBLE_EQ(fidelity(input, more), 2.5);
+}
+
+TEST(Metrics, BadInputIsAClearError) {
+  const PointCloud ok{{0, 0, 0}}, empty, nan{{0, std::nan(""), 0}};
+  EXPECT_THROW(chamferMetrics(ok, empty), InvalidInput);
+  EXPECT_THROW(chamferMetrics(nan, ok), InvalidInput);
+  EXPECT_THROW(fidelity(ok, nan), InvalidInput);
+  EXPECT_THROW(chamferMetrics(ok, ok, 0.0), InvalidInput);
+}
+
+TEST(ReferenceBankTest, ClosestIsExactAgainstBruteForce) {
+  const auto seed = testSeed(21);
+  LC_SEED_TRACE(seed);
+  std::mt19937 rng(seed);
+  std::vector<PointCloud> bank_clouds;
+  for (int i = 0; i < 25; ++i) {
+    PointCloud c = randomCloud(rng, 300 + 20 * i, 0.5 + 0.02 * i);
+    bank_clouds.push_back(c);
+  }
+  const ReferenceBank bank(bank_clouds);
+  for (int trial = 0; trial < 5; ++trial) {
+    const PointCloud completion = randomCloud(rng, 256, 0.6 + 0.1 * trial);
+    double best = std::numeric_limits<double>::infinity();
+    std::size_t best_index = 0;
+    for (std::size_t i = 0; i < bank_clouds.size(); ++i) {
+      const double v = chamferMetrics(completion, bank_clouds[i]).cd_l2;
+      if (v < best) {
+        best = v;
+        best_index = i;
+      }
+    }
+    const auto match = bank.closest(completion);
+    EXPECT_EQ(match.index, best_index);
+    EXPECT_NEAR(match.cd_l2, best, 1e-12 * best);
+  }
+  const std::vector<PointCloud> two{bank_clouds[3], bank_clouds[7]};
+  EXPECT_NEAR(minimumMatchingDistance(two, bank), 0.0, 1e-15);
+  EXPECT_THROW(ReferenceBank({}), InvalidInput);
+}
+
+TEST(PointCloudIo, RoundTripEveryFormat) {
+  std::mt19937 rng(testSeed(4));
+  const PointCloud c = randomCloud(rng, 123, 10.0);
+  const fs::path dir = tempDir();
+  pcl::PointCloud<pcl::PointXYZ> pc;
+  for (const auto& p : c) pc.push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
+  ASSERT_EQ(pcl::io::savePCDFileBinaryCompressed((dir / "c.pcd").string(), pc), 0);
+  savePointCloud((dir / "b.pcd").string(), c);
+  savePointCloud((dir / "a.pcd").string(), c, /*ascii=*/true);
+  savePointCloud((dir / "b.ply").string(), c);
+  savePointCloud((dir / "a.ply").string(), c, /*ascii=*/true);
+  for (const char* name : {"c.pcd", "b.pcd", "a.pcd", "b.ply", "a.ply"}) {
+    SCOPED_TRACE(name);
+    const PointCloud back = loadPointCloud((dir / name).string());
+    ASSERT_EQ(back.size(), c.size());
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      EXPECT_NEAR((back[i] - c[i]).norm(), 0.0, 1e-5 * 10);
+    }
+  }
+}
+
+void writeText(const fs::path& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+void expectIoError(const fs::path& path, const std::string& fragment) {
+  try {
+    loadPointCloud(path.string());
+    ADD_FAILURE() << "no error for " << path;
+  } catch (const PointCloudIoError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find(path.string()), std::string::npos) << message;
+    EXPECT_NE(message.find(fragment), std::string::npos) << message;
+  }
+}
+
+TEST(PointCloudIo, BadFilesNameTheFileAndTheProblem) {
+  const fs::path dir = tempDir();
+  expectIoError(dir / "missing.pcd", "no such file");
+  writeText(dir / "empty.pcd", "");
+  expectIoError(dir / "empty.pcd", "empty");
+  writeText(dir / "cloud.xyz", "1 2 3\n");
+  expectIoError(dir / "cloud.xyz", "unknown extension");
+  expectIoError(dir, "directory");
+  writeText(dir / "garbage.pcd", "this is not a point cloud\n\x01\x02\x03");
+  expectIoError(dir / "garbage.pcd", "unknown PCD header key");
+  writeText(dir / "noxyz.pcd",
+            "VERSION .7\nFIELDS a b c\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\n"
+            "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA ascii\n1 2 3\n");
+  expectIoError(dir / "noxyz.pcd", "no 'x' field");
+  writeText(dir / "ints.pcd",
+            "VERSION .7\nFIELDS x y z\nSIZE 1 1 1\nTYPE U U U\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\n"
+            "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA ascii\n1 2 3\n");
+  expectIoError(dir / "ints.pcd", "FLOAT32 or FLOAT64");
+  // A binary PCD cut short in its data section.
+  std::mt19937 rng(1);
+  savePointCloud((dir / "whole.pcd").string(), randomCloud(rng, 100));
+  std::ifstream in(dir / "whole.pcd", std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  writeText(dir / "truncated.pcd", bytes.substr(0, bytes.size() - 600));
+  expectIoError(dir / "truncated.pcd", "truncated binary data");
+  writeText(dir / "bad.ply", "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\n"
+                             "property float y\nproperty float z\nend_header\n1 2 3\n");
+  expectIoError(dir / "bad.ply", "truncated ascii data");
+  writeText(dir / "noply.ply", "solid cube\n");
+  expectIoError(dir / "noply.ply", "not a PLY file");
+  // A binary_compressed PCD whose LZF stream is damaged.
+  pcl::PointCloud<pcl::PointXYZ> pc;
+  for (int i = 0; i < 200; ++i) pc.push_back(pcl::PointXYZ(i * 0.1f, 1.0f, 2.0f));
+  ASSERT_EQ(pcl::io::savePCDFileBinaryCompressed((dir / "comp.pcd").string(), pc), 0);
+  std::ifstream cin(dir / "comp.pcd", std::ios::binary);
+  std::string comp((std::istreambuf_iterator<char>(cin)), std::istreambuf_iterator<char>());
+  writeText(dir / "comp_cut.pcd", comp.substr(0, comp.size() - 10));
+  expectIoError(dir / "comp_cut.pcd", "truncated compressed data");
+  for (std::size_t i = comp.size() - 40; i < comp.size(); ++i) comp[i] = static_cast<char>(0xff);
+  writeText(dir / "comp_bad.pcd", comp);
+  expectIoError(dir / "comp_bad.pcd", "corrupt compressed data");
+}
+
+TEST(PointCloudIo, RealScansLoad) {
+  const std::string data = LC_SHARED_DATA_DIR;
+  const PointCloud car6 = loadPointCloud(data + "/real/pcl_car6.pcd");
+  EXPECT_EQ(car6.size(), 10031u);
+  const PointCloud pcn = loadPointCloud(data + "/real/pcn_demo_car.pcd");
+  EXPECT_EQ(pcn.size(), 1511u);
+  EXPECT_NO_THROW(requireFiniteNonEmpty(view(car6), "car6"));
+  // The PCN car is in the canonical frame: about unit length along x.
+  const AxisAlignedBox box = boundingBox(pcn);
+  EXPECT_GT(box.extent().x(), 0.6);
+  EXPECT_LT(box.extent().x(), 1.2);
+  const PointCloud unit = normalizeToUnitBox(car6);
+  EXPECT_NEAR(boundingBox(unit).extent().maxCoeff(), 1.0, 1e-12);
+}
+
+TEST(PointCloudIo, ZeroPaddingIsDropped) {
+  const PointCloud padded{{1, 2, 3}, {0, 0, 0}, {0, 0, 1}, {0, 0, 0}};
+  const PointCloud kept = dropZeroPadding(padded);
+  ASSERT_EQ(kept.size(), 2u);
+  EXPECT_EQ(kept[1], Eigen::Vector3d(0, 0, 1));
+}
+
+}  // namespace
+}  // namespace lidar_completion
