@@ -2,6 +2,7 @@
 
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <string>
 
 #include "lidar_completion/core/sampling.h"
@@ -88,12 +89,99 @@ void unpack(const std::vector<std::int64_t>& packed_index, const std::vector<std
   }
 }
 
-/// Differentiable squared distances from `from` [B,N,3] to its gathered partners in `to`.
+/// Squared distance from each point of `from` [B,N,3] to its partner to[b, index[b,n]], clamped
+/// at kMinSquaredDistance and zero on padding. The distances are recomputed from the gathered
+/// points in the forward pass, and the backward pass is the analytic gradient of that
+/// recomputation: d/dfrom = 2 g (from - partner), d/dto[partner] = -2 g (from - partner), zero
+/// where the clamp is active. Written as loops over contiguous memory because the equivalent
+/// torch ops (gather with an expanded index, pow, a sum over a dimension of 3) cost ~8x more
+/// here (measured: 16x16384 points, 15 ms vs 2 ms forward).
+class PartnerSquaredDistance : public torch::autograd::Function<PartnerSquaredDistance> {
+ public:
+  static at::Tensor forward(torch::autograd::AutogradContext* ctx, const at::Tensor& from,
+                            const at::Tensor& to, const at::Tensor& index, const at::Tensor& mask) {
+    at::Tensor out = torch::empty({from.size(0), from.size(1)}, from.options());
+    if (from.scalar_type() == at::kFloat) {
+      run<float>(from, to, index, mask, out);
+    } else {
+      run<double>(from, to, index, mask, out);
+    }
+    ctx->save_for_backward({from, to, index, mask, out});
+    return out;
+  }
+
+  static torch::autograd::variable_list backward(torch::autograd::AutogradContext* ctx,
+                                                 torch::autograd::variable_list grad_outputs) {
+    const auto saved = ctx->get_saved_variables();
+    const at::Tensor& from = saved[0];
+    const at::Tensor& to = saved[1];
+    const at::Tensor grad = grad_outputs[0].contiguous();
+    at::Tensor grad_from = torch::zeros_like(from);
+    at::Tensor grad_to = ctx->needs_input_grad(1) ? torch::zeros_like(to) : at::Tensor();
+    if (from.scalar_type() == at::kFloat) {
+      runBackward<float>(from, to, saved[2], saved[3], saved[4], grad, grad_from, grad_to);
+    } else {
+      runBackward<double>(from, to, saved[2], saved[3], saved[4], grad, grad_from, grad_to);
+    }
+    return {grad_from, grad_to, at::Tensor(), at::Tensor()};
+  }
+
+ private:
+  template <typename Scalar>
+  static void run(const at::Tensor& from, const at::Tensor& to, const at::Tensor& index,
+                  const at::Tensor& mask, at::Tensor& out) {
+    const std::int64_t batch = from.size(0), n = from.size(1), m = to.size(1);
+    const Scalar* f = from.data_ptr<Scalar>();
+    const Scalar* t = to.data_ptr<Scalar>();
+    const std::int64_t* idx = index.data_ptr<std::int64_t>();
+    const Scalar* valid = mask.data_ptr<Scalar>();
+    Scalar* o = out.data_ptr<Scalar>();
+    const auto min_squared = static_cast<Scalar>(kMinSquaredDistance);
+    for (std::int64_t b = 0; b < batch; ++b) {
+      for (std::int64_t i = 0; i < n; ++i) {
+        const std::int64_t row = b * n + i;
+        const Scalar* p = f + 3 * row;
+        const Scalar* q = t + 3 * (b * m + idx[row]);
+        const Scalar dx = p[0] - q[0], dy = p[1] - q[1], dz = p[2] - q[2];
+        o[row] = std::max(dx * dx + dy * dy + dz * dz, min_squared) * valid[row];
+      }
+    }
+  }
+
+  template <typename Scalar>
+  static void runBackward(const at::Tensor& from, const at::Tensor& to, const at::Tensor& index,
+                          const at::Tensor& mask, const at::Tensor& out, const at::Tensor& grad,
+                          at::Tensor& grad_from, at::Tensor& grad_to) {
+    const std::int64_t batch = from.size(0), n = from.size(1), m = to.size(1);
+    const Scalar* f = from.data_ptr<Scalar>();
+    const Scalar* t = to.data_ptr<Scalar>();
+    const std::int64_t* idx = index.data_ptr<std::int64_t>();
+    const Scalar* valid = mask.data_ptr<Scalar>();
+    const Scalar* o = out.data_ptr<Scalar>();
+    const Scalar* g = grad.data_ptr<Scalar>();
+    Scalar* gf = grad_from.data_ptr<Scalar>();
+    Scalar* gt = grad_to.defined() ? grad_to.data_ptr<Scalar>() : nullptr;
+    const auto min_squared = static_cast<Scalar>(kMinSquaredDistance);
+    for (std::int64_t b = 0; b < batch; ++b) {
+      for (std::int64_t i = 0; i < n; ++i) {
+        const std::int64_t row = b * n + i;
+        // The clamp passes no gradient below its bound (as torch's clamp_min does).
+        if (valid[row] == 0 || o[row] <= min_squared) continue;
+        const std::int64_t partner = b * m + idx[row];
+        const Scalar scale = 2 * g[row] * valid[row];
+        for (int c = 0; c < 3; ++c) {
+          const Scalar d = scale * (f[3 * row + c] - t[3 * partner + c]);
+          gf[3 * row + c] += d;
+          if (gt) gt[3 * partner + c] -= d;
+        }
+      }
+    }
+  }
+};
+
 at::Tensor gatheredSquared(const at::Tensor& from, const at::Tensor& to, const at::Tensor& index,
                            const at::Tensor& mask) {
-  const at::Tensor partners = to.gather(1, index.unsqueeze(-1).expand({-1, -1, 3}));
-  const at::Tensor squared = (from - partners).pow(2).sum(-1).clamp_min(kMinSquaredDistance);
-  return squared * mask;
+  return PartnerSquaredDistance::apply(from, to, index, mask);
 }
 
 template <typename Scalar>
