@@ -14,6 +14,11 @@ option(LC_BUILD_TESTS "Build the gtest suites" ON)
 option(LC_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 
 # --- dependencies ---------------------------------------------------------------------------
+# Debian's catkin runs its generators with python3 and needs catkin_pkg: a python3 found first on
+# PATH (pyenv, venv) usually lacks it, so default to the system interpreter.
+if(NOT PYTHON_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python used by catkin")
+endif()
 find_package(catkin REQUIRED COMPONENTS message_generation std_msgs sensor_msgs geometry_msgs)
 find_package(Eigen3 REQUIRED)
 # PCL only for tests (cross-checking our PCD reader on PCL-written files) and benchmarks
@@ -90,4 +95,7 @@ install(TARGETS lidar_completion_core lidar_completion_losses
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
 install(TARGETS lidar_completion_cli RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/lidar_completion/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-install(DIRECTORY launch config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+if(EXISTS ${PROJECT_SOURCE_DIR}/launch)
+  install(DIRECTORY launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+endif()

@@ -27,7 +27,8 @@ torch::Tensor cloud(std::int64_t b, std::int64_t n, std::uint64_t seed) {
 }
 
 void BM_Engine(benchmark::State& state, int threads) {
-  const auto x = cloud(state.range(0), state.range(1), 1), y = cloud(state.range(0), state.range(2), 2);
+  const auto x = cloud(state.range(0), state.range(1), 1),
+             y = cloud(state.range(0), state.range(2), 2);
   lc::ChamferOptions options;
   options.nearest_neighbor.num_threads = threads;
   for (auto _ : state) {
@@ -40,7 +41,8 @@ void BM_Engine(benchmark::State& state, int threads) {
 
 // The engine on raw buffers: the search alone, without the libtorch gather and distances.
 void BM_EngineCore(benchmark::State& state, int threads) {
-  const auto x = cloud(state.range(0), state.range(1), 1), y = cloud(state.range(0), state.range(2), 2);
+  const auto x = cloud(state.range(0), state.range(1), 1),
+             y = cloud(state.range(0), state.range(2), 2);
   const auto xb = lc::uniformBatch(x.data_ptr<float>(), state.range(0), state.range(1));
   const auto yb = lc::uniformBatch(y.data_ptr<float>(), state.range(0), state.range(2));
   std::vector<std::int64_t> xi(xb.totalPoints()), yi(yb.totalPoints());
@@ -48,7 +50,8 @@ void BM_EngineCore(benchmark::State& state, int threads) {
   lc::NearestNeighborConfig config;
   config.num_threads = threads;
   for (auto _ : state) {
-    lc::bidirectionalNearestNeighbors<float>(xb, yb, {xi.data(), xd.data(), yi.data(), yd.data()}, config);
+    lc::bidirectionalNearestNeighbors<float>(xb, yb, {xi.data(), xd.data(), yi.data(), yd.data()},
+                                             config);
     benchmark::DoNotOptimize(xd.data());
   }
   state.counters["threads"] = threads;
@@ -56,7 +59,8 @@ void BM_EngineCore(benchmark::State& state, int threads) {
 
 void BM_TorchCdist(benchmark::State& state) {
   at::set_num_threads(2);
-  const auto x = cloud(state.range(0), state.range(1), 1), y = cloud(state.range(0), state.range(2), 2);
+  const auto x = cloud(state.range(0), state.range(1), 1),
+             y = cloud(state.range(0), state.range(2), 2);
   for (auto _ : state) {
     c10::InferenceMode guard;
     const auto d = torch::cdist(x, y);
@@ -71,12 +75,14 @@ void BM_TorchCdist(benchmark::State& state) {
 pcl::PointCloud<pcl::PointXYZ>::Ptr toPcl(const torch::Tensor& t, std::int64_t b) {
   auto out = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
   const float* p = t[b].contiguous().data_ptr<float>();
-  for (std::int64_t i = 0; i < t.size(1); ++i) out->push_back(pcl::PointXYZ(p[3 * i], p[3 * i + 1], p[3 * i + 2]));
+  for (std::int64_t i = 0; i < t.size(1); ++i)
+    out->push_back(pcl::PointXYZ(p[3 * i], p[3 * i + 1], p[3 * i + 2]));
   return out;
 }
 
 void BM_PclKdTreeLoop(benchmark::State& state) {
-  const auto x = cloud(state.range(0), state.range(1), 1), y = cloud(state.range(0), state.range(2), 2);
+  const auto x = cloud(state.range(0), state.range(1), 1),
+             y = cloud(state.range(0), state.range(2), 2);
   std::vector<pcl::PointCloud<pcl::PointXYZ>::Ptr> xs, ys;
   for (std::int64_t b = 0; b < state.range(0); ++b) {
     xs.push_back(toPcl(x, b));
@@ -110,12 +116,16 @@ struct Adaptor {
   std::size_t kdtree_get_point_count() const { return n; }
   float kdtree_get_pt(std::size_t i, std::size_t d) const { return p[3 * i + d]; }
   template <class B>
-  bool kdtree_get_bbox(B&) const { return false; }
+  bool kdtree_get_bbox(B&) const {
+    return false;
+  }
 };
-using PlainTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, Adaptor>, Adaptor, 3>;
+using PlainTree =
+    nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, Adaptor>, Adaptor, 3>;
 
 void BM_PlainNanoflann(benchmark::State& state) {
-  const auto x = cloud(state.range(0), state.range(1), 1), y = cloud(state.range(0), state.range(2), 2);
+  const auto x = cloud(state.range(0), state.range(1), 1),
+             y = cloud(state.range(0), state.range(2), 2);
   const std::int64_t n = state.range(1), m = state.range(2);
   for (auto _ : state) {
     double sum = 0;
@@ -147,7 +157,8 @@ void BM_PlainNanoflann(benchmark::State& state) {
 void BM_LossForwardBackward(benchmark::State& state, const std::string& name) {
   at::set_num_threads(2);
   const auto loss = lc::makeLoss({name, {}, lc::Reduction::mean});
-  const auto x = cloud(state.range(0), state.range(1), 1), y = cloud(state.range(0), state.range(2), 2);
+  const auto x = cloud(state.range(0), state.range(1), 1),
+             y = cloud(state.range(0), state.range(2), 2);
   lc::ChamferOptions options;
   options.nearest_neighbor.num_threads = 2;
   for (auto _ : state) {
@@ -170,9 +181,18 @@ BENCHMARK(BM_PlainNanoflann)->Apply(sizes);
 BENCHMARK(BM_PclKdTreeLoop)->Apply(sizes);
 BENCHMARK(BM_TorchCdist)->Apply(sizes)->Iterations(3);
 BENCHMARK_CAPTURE(BM_LossForwardBackward, cd_l1, std::string("cd_l1"))
-    ->Args({16, 2048, 16384})->ArgNames({"B", "N", "M"})->Unit(benchmark::kMillisecond)->UseRealTime();
+    ->Args({16, 2048, 16384})
+    ->ArgNames({"B", "N", "M"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK_CAPTURE(BM_LossForwardBackward, landau, std::string("landau"))
-    ->Args({16, 2048, 16384})->ArgNames({"B", "N", "M"})->Unit(benchmark::kMillisecond)->UseRealTime();
+    ->Args({16, 2048, 16384})
+    ->ArgNames({"B", "N", "M"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK_CAPTURE(BM_LossForwardBackward, hyper_cd, std::string("hyper_cd"))
-    ->Args({16, 2048, 16384})->ArgNames({"B", "N", "M"})->Unit(benchmark::kMillisecond)->UseRealTime();
+    ->Args({16, 2048, 16384})
+    ->ArgNames({"B", "N", "M"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK_MAIN();

@@ -2,13 +2,13 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <yaml-cpp/yaml.h>
 #include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <yaml-cpp/yaml.h>
 
 #include "lidar_completion/core/io.h"
 #include "lidar_completion/losses/registry.h"
@@ -27,7 +27,8 @@ ToolRun run(const std::string& args) {
   FILE* pipe = popen(command.c_str(), "r");
   std::string out;
   std::array<char, 4096> buffer;
-  while (std::size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) out.append(buffer.data(), n);
+  while (std::size_t n = fread(buffer.data(), 1, buffer.size(), pipe))
+    out.append(buffer.data(), n);
   const int status = pclose(pipe);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
@@ -68,8 +69,8 @@ TEST(Cli, ParametersReductionAndGradientFile) {
   const fs::path gt = unitCar6();
   const fs::path grad = fs::temp_directory_path() / "lc_cli_grad.txt";
   const ToolRun r = run("loss --pred " + kPcn + " --gt " + gt.string() +
-                    " --loss weibull --param k=3 --param lambda=2 --reduction sum --grad-out " +
-                    grad.string());
+                        " --loss weibull --param k=3 --param lambda=2 --reduction sum --grad-out " +
+                        grad.string());
   ASSERT_EQ(r.code, 0) << stderrText();
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["params"]["k"], 3.0);
@@ -94,7 +95,7 @@ TEST(Cli, MetricsWithFidelityAndBank) {
   fs::copy_file(gt, bank / "a.pcd", fs::copy_options::overwrite_existing);
   fs::copy_file(kPcn, bank / "b.pcd", fs::copy_options::overwrite_existing);
   const ToolRun r = run("metrics --pred " + kPcn + " --gt " + gt.string() + " --input " + kPcn +
-                    " --bank " + bank.string());
+                        " --bank " + bank.string());
   ASSERT_EQ(r.code, 0) << stderrText();
   const auto j = nlohmann::json::parse(r.out);
   for (const char* key : {"cd_l1", "cd_l2", "f_score", "fidelity", "mmd"}) {
@@ -115,7 +116,8 @@ TEST(Cli, BadFilesAndOptionsExitTwoWithAMessage) {
     std::string args, fragment;
   };
   const std::vector<Case> cases{
-      {"loss --pred /nonexistent.pcd --gt " + kPcn + " --loss cd_l1", "/nonexistent.pcd: no such file"},
+      {"loss --pred /nonexistent.pcd --gt " + kPcn + " --loss cd_l1",
+       "/nonexistent.pcd: no such file"},
       {"loss --pred " + (dir / "lc_cli_garbage.pcd").string() + " --gt " + kPcn + " --loss cd_l1",
        "lc_cli_garbage.pcd"},
       {"loss --pred " + kPcn + " --gt " + kPcn + " --loss nope", "valid: cd_l1"},
@@ -142,7 +144,7 @@ TEST(Cli, DistillWritesRankingYamlAndPlot) {
   const fs::path yaml = dir / "lc_cli_distill.yaml", png = dir / "lc_cli_distill.png";
   fs::remove(png);
   const ToolRun r = run("distill --histogram " + hist.string() + " --out " + yaml.string() +
-                    " --plot " + png.string());
+                        " --plot " + png.string());
   ASSERT_EQ(r.code, 0) << stderrText();
   EXPECT_NE(r.out.find("landau"), std::string::npos);
   const auto spec = lidar_completion::lossSpecFromYaml(YAML::LoadFile(yaml.string())["loss"]);

@@ -15,13 +15,14 @@ TEST(GradientWeights, HyperCdClosedFormAndLimit) {
   EXPECT_DOUBLE_EQ(hyperCdGradientWeight(0.0, 1.0), std::sqrt(2.0));
   EXPECT_NEAR(hyperCdGradientWeight(1e-9, 2.0), 2.0, 1e-9);
   const double d = 0.3, a = 1.5;
-  EXPECT_NEAR(hyperCdGradientWeight(d, a),
-              2 * a * d / std::sqrt(std::pow(1 + a * d * d, 2) - 1), 1e-12);
+  EXPECT_NEAR(hyperCdGradientWeight(d, a), 2 * a * d / std::sqrt(std::pow(1 + a * d * d, 2) - 1),
+              1e-12);
   // It is d/dd arccosh(1 + a d^2).
   const double h = 1e-6;
-  EXPECT_NEAR(hyperCdGradientWeight(d, a),
-              (std::acosh(1 + a * (d + h) * (d + h)) - std::acosh(1 + a * (d - h) * (d - h))) / (2 * h),
-              1e-7);
+  EXPECT_NEAR(
+      hyperCdGradientWeight(d, a),
+      (std::acosh(1 + a * (d + h) * (d + h)) - std::acosh(1 + a * (d - h) * (d - h))) / (2 * h),
+      1e-7);
 }
 
 TEST(GradientWeights, ExactApproximationsAgreeWhereTheyShould) {
@@ -35,7 +36,8 @@ TEST(GradientWeights, ExactApproximationsAgreeWhereTheyShould) {
     for (std::size_t i = 0; i < d.size(); ++i) {
       // Exact: f'(m + d) d + f(m + d), here checked by a central difference of f(m + d) d.
       const double m = w.mode(), h = 1e-6;
-      const double central = ((w(m + d[i] + h) * (d[i] + h)) - (w(m + d[i] - h) * (d[i] - h))) / (2 * h);
+      const double central =
+          ((w(m + d[i] + h) * (d[i] + h)) - (w(m + d[i] - h) * (d[i] - h))) / (2 * h);
       EXPECT_NEAR(exact[i], central, 1e-7 * std::max(1.0, std::abs(central)));
       EXPECT_NEAR(fd[i], exact[i], 1e-6 * std::max(1.0, std::abs(exact[i])));
       EXPECT_DOUBLE_EQ(only[i], w(m + d[i]));
@@ -48,9 +50,11 @@ TEST(Distillation, RecoversAKnownBestParameter) {
   // the grid search must find exactly those parameters for gamma, with objective ~0.
   const DistanceDistribution dist = DistanceDistribution::uniformGrid(0.0, 2.0, 0.02);
   WeightingFunction truth = WeightingFunction::defaults(Density::gamma);
-  std::vector<double> reference = weightedGradientWeights(truth, dist.d, GradientWeightMethod::exact);
+  std::vector<double> reference =
+      weightedGradientWeights(truth, dist.d, GradientWeightMethod::exact);
   const double max_ref = *std::max_element(reference.begin(), reference.end());
-  for (double& v : reference) v /= max_ref;
+  for (double& v : reference)
+    v /= max_ref;
   DistillationConfig config;
   config.densities = {Density::gamma, Density::normal};
   const auto results = distill(dist, config, reference);
@@ -87,7 +91,8 @@ TEST(Histogram, InterpolatedOntoThePaperGridAndNormalised) {
   const DistanceDistribution dist = DistanceDistribution::fromHistogram(path.string());
   ASSERT_EQ(dist.d.size(), 51u);
   double total = 0;
-  for (double p : dist.p) total += p;
+  for (double p : dist.p)
+    total += p;
   EXPECT_NEAR(total, 1.0, 1e-12);
   EXPECT_NEAR(dist.p[25] / dist.p[12], 1.0 / (12.0 / 25.0), 1e-9);  // triangle peak at 0.005
   EXPECT_EQ(dist.p[0], 0.0);
@@ -95,7 +100,8 @@ TEST(Histogram, InterpolatedOntoThePaperGridAndNormalised) {
 
 TEST(Histogram, BadFilesNameFileAndLine) {
   const auto dir = std::filesystem::temp_directory_path();
-  auto expectError = [&](const std::string& name, const std::string& text, const std::string& where) {
+  auto expectError = [&](const std::string& name, const std::string& text,
+                         const std::string& where) {
     const auto path = dir / name;
     std::ofstream(path) << text;
     try {

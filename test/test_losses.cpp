@@ -47,11 +47,19 @@ const double kPi = 3.14159265358979323846;
 // Table II defaults written out as explicit functions (no code shared with the library).
 std::map<std::string, std::pair<double, std::function<double(double)>>> referenceDensities() {
   return {
-      {"landau", {0.0, [](double x) { return std::exp(-(x + std::exp(-x)) / 2) / std::sqrt(2 * kPi); }}},
+      {"landau",
+       {0.0, [](double x) { return std::exp(-(x + std::exp(-x)) / 2) / std::sqrt(2 * kPi); }}},
       {"chi_squared",
-       {1.0, [](double x) { return std::sqrt(x) * std::exp(-x / 2) / (std::pow(2, 1.5) * std::sqrt(kPi) / 2); }}},
+       {1.0,
+        [](double x) {
+          return std::sqrt(x) * std::exp(-x / 2) / (std::pow(2, 1.5) * std::sqrt(kPi) / 2);
+        }}},
       {"extreme_value",
-       {0.0, [](double x) { const double z = x / 1.4; return std::exp(-(z + std::exp(-z))) / 1.4; }}},
+       {0.0,
+        [](double x) {
+          const double z = x / 1.4;
+          return std::exp(-(z + std::exp(-z))) / 1.4;
+        }}},
       {"weibull",
        {5 * std::sqrt(0.5), [](double x) { return 0.4 * (x / 5) * std::exp(-(x / 5) * (x / 5)); }}},
       {"log_logistic",
@@ -71,18 +79,26 @@ double referenceLoss(const std::string& name, const PointCloud& x, const PointCl
     std::vector<double> g;
     const auto dens = referenceDensities();
     double partition = 0;
-    for (double d2 : s.d2) partition += std::exp(-std::sqrt(d2) / 2) + 1e-7;
+    for (double d2 : s.d2)
+      partition += std::exp(-std::sqrt(d2) / 2) + 1e-7;
     std::vector<double> counts(partners, 0);
-    for (auto k : s.nn) counts[static_cast<std::size_t>(k)] += 1;
+    for (auto k : s.nn)
+      counts[static_cast<std::size_t>(k)] += 1;
     for (std::size_t i = 0; i < s.d2.size(); ++i) {
       const double d2 = s.d2[i], d = std::sqrt(d2);
-      if (name == "cd_l1") g.push_back(d);
-      else if (name == "cd_l2") g.push_back(d2);
-      else if (name == "hyper_cd") g.push_back(std::acosh(1 + d2));
-      else if (name == "hyper_cd_reference") g.push_back(std::acosh(std::max(1 + d2, 1 + 1e-5)));
-      else if (name == "info_cd") g.push_back(d / 2 + 1e-7 * std::log(partition));
+      if (name == "cd_l1")
+        g.push_back(d);
+      else if (name == "cd_l2")
+        g.push_back(d2);
+      else if (name == "hyper_cd")
+        g.push_back(std::acosh(1 + d2));
+      else if (name == "hyper_cd_reference")
+        g.push_back(std::acosh(std::max(1 + d2, 1 + 1e-5)));
+      else if (name == "info_cd")
+        g.push_back(d / 2 + 1e-7 * std::log(partition));
       else if (name == "dcd")
-        g.push_back(1 - std::pow(counts[static_cast<std::size_t>(s.nn[i])], -0.5) * std::exp(-40 * d2));
+        g.push_back(1 -
+                    std::pow(counts[static_cast<std::size_t>(s.nn[i])], -0.5) * std::exp(-40 * d2));
       else if (name == "landau_reference")
         g.push_back(std::exp(-(d + std::exp(-d)) / 2) * (1 - std::exp(-d)));
       else {
@@ -91,15 +107,19 @@ double referenceLoss(const std::string& name, const PointCloud& x, const PointCl
       }
     }
     double sum = 0;
-    for (double v : g) sum += v;
+    for (double v : g)
+      sum += v;
     return reduction == Reduction::mean ? sum / static_cast<double>(g.size()) : sum;
   };
   const double a = term(sx, y.size()), b = term(sy, x.size());
   const bool weighted = referenceDensities().count(name) || name == "landau_reference";
   bool halved;
-  if (name == "cd_l1" || name == "info_cd" || name == "dcd") halved = true;
-  else if (name == "cd_l2" || name == "hyper_cd" || name == "hyper_cd_reference") halved = false;
-  else halved = weighted && reduction == Reduction::sum;
+  if (name == "cd_l1" || name == "info_cd" || name == "dcd")
+    halved = true;
+  else if (name == "cd_l2" || name == "hyper_cd" || name == "hyper_cd_reference")
+    halved = false;
+  else
+    halved = weighted && reduction == Reduction::sum;
   return halved ? (a + b) / 2 : a + b;
 }
 
@@ -107,7 +127,8 @@ double referenceLoss(const std::string& name, const PointCloud& x, const PointCl
 
 torch::Tensor batchOf(const std::vector<PointCloud>& clouds) {
   std::vector<torch::Tensor> ts;
-  for (const auto& c : clouds) ts.push_back(cloudToTensor(c)[0]);
+  for (const auto& c : clouds)
+    ts.push_back(cloudToTensor(c)[0]);
   return torch::stack(ts);
 }
 
@@ -133,8 +154,7 @@ TEST_P(EveryLoss, MatchesBruteForceReferenceBothReductions) {
       const double expected = referenceLoss(name, x, y, r);
       const double got = lossValue(*loss, cloudToTensor(x), cloudToTensor(y));
       EXPECT_NEAR(got, expected, 1e-10 * std::max(1.0, std::abs(expected))) << "scale " << scale;
-      const double got_float =
-          lossValue(*loss, cloudToTensor(x, true), cloudToTensor(y, true));
+      const double got_float = lossValue(*loss, cloudToTensor(x, true), cloudToTensor(y, true));
       // The public code's clamped arccosh(1 + x) near x = 1e-5 loses digits in float32 (its
       // argument 1 + 1e-5 is itself rounded at 1e-7): a property of that formulation, which
       // the default hyper_cd avoids.
@@ -176,8 +196,9 @@ TEST_P(EveryLoss, RaggedBatchIgnoresPadding) {
   options.gt_lengths = torch::tensor({15, 30}, torch::kLong);
   const auto loss = makeLoss({name, {}, Reduction::mean});
   const double ragged = lossValue(*loss, batchOf({x1, x2p}), batchOf({y1p, y2}), options);
-  const double expected =
-      (referenceLoss(name, x1, y1, Reduction::mean) + referenceLoss(name, x2, y2, Reduction::mean)) / 2;
+  const double expected = (referenceLoss(name, x1, y1, Reduction::mean) +
+                           referenceLoss(name, x2, y2, Reduction::mean)) /
+                          2;
   EXPECT_NEAR(ragged, expected, 1e-12 * std::max(1.0, std::abs(expected)));
 }
 
@@ -192,20 +213,24 @@ void checkGradient(const ChamferLoss& loss, const PointCloud& x, const PointClou
     torch::Tensor plus = base.detach().clone(), minus = base.detach().clone();
     plus[0][i][c] += h;
     minus[0][i][c] -= h;
-    const double fp = is_pred ? lossValue(loss, plus, yt.detach()) : lossValue(loss, xt.detach(), plus);
-    const double fm = is_pred ? lossValue(loss, minus, yt.detach()) : lossValue(loss, xt.detach(), minus);
+    const double fp =
+        is_pred ? lossValue(loss, plus, yt.detach()) : lossValue(loss, xt.detach(), plus);
+    const double fm =
+        is_pred ? lossValue(loss, minus, yt.detach()) : lossValue(loss, xt.detach(), minus);
     return (fp - fm) / (2 * h);
   };
   for (std::int64_t i = 0; i < xt.size(1); ++i) {
     for (int c = 0; c < 3; ++c) {
       const double expected = fd(xt, true, i, c), got = gx[0][i][c].item<double>();
-      EXPECT_NEAR(got, expected, 1e-6 + 1e-5 * std::abs(expected)) << "d/dpred[" << i << "][" << c << "]";
+      EXPECT_NEAR(got, expected, 1e-6 + 1e-5 * std::abs(expected))
+          << "d/dpred[" << i << "][" << c << "]";
     }
   }
   for (std::int64_t k = 0; k < yt.size(1); ++k) {
     for (int c = 0; c < 3; ++c) {
       const double expected = fd(yt, false, k, c), got = gy[0][k][c].item<double>();
-      EXPECT_NEAR(got, expected, 1e-6 + 1e-5 * std::abs(expected)) << "d/dgt[" << k << "][" << c << "]";
+      EXPECT_NEAR(got, expected, 1e-6 + 1e-5 * std::abs(expected))
+          << "d/dgt[" << k << "][" << c << "]";
     }
   }
 }
@@ -244,7 +269,8 @@ TEST_P(EveryLoss, IdenticalCloudsAndDuplicatesGiveFiniteGradients) {
 TEST_P(EveryLoss, BadInputIsAClearError) {
   const auto loss = makeLoss({GetParam(), {}, Reduction::mean});
   const torch::Tensor ok = torch::rand({1, 5, 3}, torch::kDouble);
-  auto expectMessage = [&](const torch::Tensor& a, const torch::Tensor& b, const std::string& fragment) {
+  auto expectMessage = [&](const torch::Tensor& a, const torch::Tensor& b,
+                           const std::string& fragment) {
     try {
       (*loss)(a, b);
       ADD_FAILURE() << "no error, expected '" << fragment << "'";
@@ -272,11 +298,14 @@ INSTANTIATE_TEST_SUITE_P(Registry, EveryLoss, ::testing::ValuesIn(lossNames()),
 TEST(LandauReference, DerivedValuesOfTheNotes) {
   // Two single-point clouds at distance d: mean reduction gives f(d) on each side.
   const auto loss = makeLoss({"landau_reference", {}, Reduction::mean});
-  const std::vector<std::tuple<double, double, double>> checks{
-      {0.001, 6.062e-4, NAN}, {0.1, 5.758e-2, 0.5447}, {1.0, 0.3190, 0.0848}, {2.0, 0.2973, -0.0820}};
+  const std::vector<std::tuple<double, double, double>> checks{{0.001, 6.062e-4, NAN},
+                                                               {0.1, 5.758e-2, 0.5447},
+                                                               {1.0, 0.3190, 0.0848},
+                                                               {2.0, 0.2973, -0.0820}};
   for (const auto& [d, f, df] : checks) {
     SCOPED_TRACE("d=" + std::to_string(d));
-    torch::Tensor x = torch::tensor({0.0, 0.0, d}, torch::kDouble).view({1, 1, 3}).requires_grad_(true);
+    torch::Tensor x =
+        torch::tensor({0.0, 0.0, d}, torch::kDouble).view({1, 1, 3}).requires_grad_(true);
     torch::Tensor v = (*loss)(x, torch::zeros({1, 1, 3}, torch::kDouble));
     v.backward();
     EXPECT_NEAR(v.item<double>() / 2, f, 5e-4 * f + 1e-7);
@@ -286,7 +315,8 @@ TEST(LandauReference, DerivedValuesOfTheNotes) {
   }
   // f' = 0 at d = -log(2 - sqrt(3)) = 1.317.
   const double d0 = -std::log(2 - std::sqrt(3.0));
-  torch::Tensor x = torch::tensor({d0, 0.0, 0.0}, torch::kDouble).view({1, 1, 3}).requires_grad_(true);
+  torch::Tensor x =
+      torch::tensor({d0, 0.0, 0.0}, torch::kDouble).view({1, 1, 3}).requires_grad_(true);
   (*loss)(x, torch::zeros({1, 1, 3}, torch::kDouble)).backward();
   EXPECT_NEAR(x.grad()[0][0][0].item<double>(), 0.0, 1e-12);
 }
@@ -326,7 +356,8 @@ TEST(OneSided, IsTheFromSideOnlyAndNotHalved) {
   const PointCloud p = randomCloud(rng, 12), q = randomCloud(rng, 40);
   const auto loss = makeLoss({"cd_l1", {}, Reduction::mean});
   double expected = 0;
-  for (double d2 : side(p, q).d2) expected += std::sqrt(d2);
+  for (double d2 : side(p, q).d2)
+    expected += std::sqrt(d2);
   expected /= 12;
   EXPECT_NEAR(loss->oneSided(cloudToTensor(p), cloudToTensor(q)).item<double>(), expected, 1e-12);
 }
@@ -361,6 +392,20 @@ TEST(Registry, NamesParametersAndErrorsListChoices) {
   EXPECT_EQ(makeLoss(spec)->parameters().at("theta"), "1.5");
   EXPECT_THROW(lossSpecFromYaml(YAML::Load("{params: {k: 3}}")), InvalidLossSpec);
   EXPECT_THROW(lossSpecFromYaml(YAML::Load("{name: gamma, params: {q: 3}}")), InvalidLossSpec);
+}
+
+TEST(Registry, ShippedConfigListsEveryLossWithItsDefaults) {
+  const YAML::Node config = YAML::LoadFile(std::string(LC_SOURCE_DIR) + "/config/losses.yaml");
+  std::vector<std::string> names;
+  for (const auto& entry : config["losses"]) {
+    const LossSpec spec = lossSpecFromYaml(entry);
+    names.push_back(spec.name);
+    const auto loss = makeLoss(spec);
+    // The listed parameters are the defaults: the same values as a spec without params.
+    EXPECT_EQ(loss->parameters(), makeLoss({spec.name, {}, Reduction::mean})->parameters())
+        << spec.name;
+  }
+  EXPECT_EQ(names, lossNames());
 }
 
 TEST(MultiStage, WeightedSumOverFarthestPointSubsetsPlusPartialTerm) {

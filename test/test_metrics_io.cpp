@@ -96,7 +96,8 @@ TEST(PointCloudIo, RoundTripEveryFormat) {
   const PointCloud c = randomCloud(rng, 123, 10.0);
   const fs::path dir = tempDir();
   pcl::PointCloud<pcl::PointXYZ> pc;
-  for (const auto& p : c) pc.push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
+  for (const auto& p : c)
+    pc.push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
   ASSERT_EQ(pcl::io::savePCDFileBinaryCompressed((dir / "c.pcd").string(), pc), 0);
   savePointCloud((dir / "b.pcd").string(), c);
   savePointCloud((dir / "a.pcd").string(), c, /*ascii=*/true);
@@ -152,20 +153,23 @@ TEST(PointCloudIo, BadFilesNameTheFileAndTheProblem) {
   std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   writeText(dir / "truncated.pcd", bytes.substr(0, bytes.size() - 600));
   expectIoError(dir / "truncated.pcd", "truncated binary data");
-  writeText(dir / "bad.ply", "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\n"
-                             "property float y\nproperty float z\nend_header\n1 2 3\n");
+  writeText(dir / "bad.ply",
+            "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\n"
+            "property float y\nproperty float z\nend_header\n1 2 3\n");
   expectIoError(dir / "bad.ply", "truncated ascii data");
   writeText(dir / "noply.ply", "solid cube\n");
   expectIoError(dir / "noply.ply", "not a PLY file");
   // A binary_compressed PCD whose LZF stream is damaged.
   pcl::PointCloud<pcl::PointXYZ> pc;
-  for (int i = 0; i < 200; ++i) pc.push_back(pcl::PointXYZ(i * 0.1f, 1.0f, 2.0f));
+  for (int i = 0; i < 200; ++i)
+    pc.push_back(pcl::PointXYZ(i * 0.1f, 1.0f, 2.0f));
   ASSERT_EQ(pcl::io::savePCDFileBinaryCompressed((dir / "comp.pcd").string(), pc), 0);
   std::ifstream cin(dir / "comp.pcd", std::ios::binary);
   std::string comp((std::istreambuf_iterator<char>(cin)), std::istreambuf_iterator<char>());
   writeText(dir / "comp_cut.pcd", comp.substr(0, comp.size() - 10));
   expectIoError(dir / "comp_cut.pcd", "truncated compressed data");
-  for (std::size_t i = comp.size() - 40; i < comp.size(); ++i) comp[i] = static_cast<char>(0xff);
+  for (std::size_t i = comp.size() - 40; i < comp.size(); ++i)
+    comp[i] = static_cast<char>(0xff);
   writeText(dir / "comp_bad.pcd", comp);
   expectIoError(dir / "comp_bad.pcd", "corrupt compressed data");
 }

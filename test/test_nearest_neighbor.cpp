@@ -88,8 +88,10 @@ TEST_P(NearestNeighborSizes, SinglePrecisionMatchesExhaustiveSearch) {
   // Compare in the float-rounded coordinates the engine sees.
   const auto xf = flatten<float>(x), yf = flatten<float>(y);
   PointCloud xr, yr;
-  for (std::size_t i = 0; i < xf.size(); i += 3) xr.push_back({xf[i], xf[i + 1], xf[i + 2]});
-  for (std::size_t i = 0; i < yf.size(); i += 3) yr.push_back({yf[i], yf[i + 1], yf[i + 2]});
+  for (std::size_t i = 0; i < xf.size(); i += 3)
+    xr.push_back({xf[i], xf[i + 1], xf[i + 2]});
+  for (std::size_t i = 0; i < yf.size(); i += 3)
+    yr.push_back({yf[i], yf[i + 1], yf[i + 2]});
   std::vector<std::int64_t> index(x.size());
   std::vector<float> squared(x.size());
   NearestNeighborConfig config;
@@ -155,7 +157,8 @@ TEST(NearestNeighbor, DuplicatePointsAndIdenticalClouds) {
   PointCloud x = randomCloud(rng, 200);
   x.insert(x.end(), x.begin(), x.begin() + 100);  // 100 exact duplicates
   const auto result = bidirectionalNearestNeighbors(x, x);
-  for (std::size_t i = 0; i < x.size(); ++i) EXPECT_EQ(result.x_to_y_squared[i], 0.0);
+  for (std::size_t i = 0; i < x.size(); ++i)
+    EXPECT_EQ(result.x_to_y_squared[i], 0.0);
 }
 
 TEST(NearestNeighbor, EmptyInputIsAClearError) {
@@ -178,8 +181,9 @@ TEST(NearestNeighbor, MismatchedBatchesAreRejected) {
   RaggedBatch<double> y = uniformBatch(a.front().data(), 1, 2);
   std::vector<std::int64_t> i(2);
   std::vector<double> d(2);
-  EXPECT_THROW(bidirectionalNearestNeighbors<double>(x, y, {i.data(), d.data(), i.data(), d.data()}),
-               InvalidInput);
+  EXPECT_THROW(
+      bidirectionalNearestNeighbors<double>(x, y, {i.data(), d.data(), i.data(), d.data()}),
+      InvalidInput);
 }
 
 TEST(NearestNeighbor, InvalidConfigIsRejected) {
@@ -197,7 +201,8 @@ TEST(KdTree, MatchesExhaustiveSearch) {
   const KdTree<double> tree(view(r));
   std::vector<std::int64_t> index(q.size());
   std::vector<double> squared(q.size());
-  for (std::size_t i = 0; i < q.size(); ++i) tree.nearest(q[i].data(), &index[i], &squared[i]);
+  for (std::size_t i = 0; i < q.size(); ++i)
+    tree.nearest(q[i].data(), &index[i], &squared[i]);
   expectMatches(q, r, index.data(), squared.data(), 1e-12);
   EXPECT_EQ(tree.size(), r.size());
 }

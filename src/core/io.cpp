@@ -24,14 +24,17 @@ std::string lowerExtension(const std::string& path) {
 
 std::string readWholeFile(const std::string& path) {
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw PointCloudIoError(path + ": no such file");
+  if (!std::filesystem::exists(path, ec))
+    throw PointCloudIoError(path + ": no such file");
   if (std::filesystem::is_directory(path, ec)) {
     throw PointCloudIoError(path + ": is a directory, expected a .pcd or .ply file");
   }
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw PointCloudIoError(path + ": cannot open for reading (permissions?)");
+  if (!in)
+    throw PointCloudIoError(path + ": cannot open for reading (permissions?)");
   std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (bytes.empty()) throw PointCloudIoError(path + ": file is empty");
+  if (bytes.empty())
+    throw PointCloudIoError(path + ": file is empty");
   return bytes;
 }
 
@@ -40,11 +43,13 @@ class HeaderReader {
  public:
   HeaderReader(const std::string& bytes, const std::string& path) : bytes_(bytes), path_(path) {}
   bool next(std::string& line) {
-    if (pos_ >= bytes_.size()) return false;
+    if (pos_ >= bytes_.size())
+      return false;
     const std::size_t end = bytes_.find('\n', pos_);
     const std::size_t stop = end == std::string::npos ? bytes_.size() : end;
     line = bytes_.substr(pos_, stop - pos_);
-    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (!line.empty() && line.back() == '\r')
+      line.pop_back();
     pos_ = end == std::string::npos ? bytes_.size() : end + 1;
     ++line_;
     return true;
@@ -65,13 +70,16 @@ class HeaderReader {
 std::vector<std::string> splitWords(const std::string& line) {
   std::istringstream in(line);
   std::vector<std::string> words;
-  for (std::string w; in >> w;) words.push_back(w);
+  for (std::string w; in >> w;)
+    words.push_back(w);
   return words;
 }
 
 bool parseUnsigned(const std::string& text, std::uint64_t& value) {
-  if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos) return false;
-  if (text.size() > 18) return false;
+  if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos)
+    return false;
+  if (text.size() > 18)
+    return false;
   value = std::stoull(text);
   return true;
 }
@@ -98,22 +106,27 @@ bool lzfDecompress(const std::uint8_t* in, std::size_t in_size, std::uint8_t* ou
     std::size_t ctrl = *ip++;
     if (ctrl < 32) {  // a literal run of ctrl + 1 bytes
       ++ctrl;
-      if (op + ctrl > out_end || ip + ctrl > in_end) return false;
+      if (op + ctrl > out_end || ip + ctrl > in_end)
+        return false;
       std::memcpy(op, ip, ctrl);
       op += ctrl;
       ip += ctrl;
     } else {  // a back reference
       std::size_t len = ctrl >> 5;
-      if (ip >= in_end) return false;
+      if (ip >= in_end)
+        return false;
       if (len == 7) {
         len += *ip++;
-        if (ip >= in_end) return false;
+        if (ip >= in_end)
+          return false;
       }
       const std::size_t back = ((ctrl & 0x1f) << 8) + *ip++ + 1;
       len += 2;
-      if (back > static_cast<std::size_t>(op - out) || op + len > out_end) return false;
+      if (back > static_cast<std::size_t>(op - out) || op + len > out_end)
+        return false;
       const std::uint8_t* ref = op - back;
-      for (std::size_t i = 0; i < len; ++i) *op++ = *ref++;  // may overlap: byte by byte
+      for (std::size_t i = 0; i < len; ++i)
+        *op++ = *ref++;  // may overlap: byte by byte
     }
   }
   return op == out_end;
@@ -130,18 +143,21 @@ PointCloud readPcd(const std::string& path) {
   std::string line;
   while (header.next(line)) {
     const auto words = splitWords(line);
-    if (words.empty() || words[0][0] == '#') continue;
+    if (words.empty() || words[0][0] == '#')
+      continue;
     const std::string& key = words[0];
     auto numbers = [&](std::vector<std::uint64_t>& out) {
       out.clear();
       for (std::size_t i = 1; i < words.size(); ++i) {
         std::uint64_t v;
-        if (!parseUnsigned(words[i], v)) header.fail(key + ": '" + words[i] + "' is not a count");
+        if (!parseUnsigned(words[i], v))
+          header.fail(key + ": '" + words[i] + "' is not a count");
         out.push_back(v);
       }
     };
     auto single = [&](std::uint64_t& out) {
-      if (words.size() != 2 || !parseUnsigned(words[1], out)) header.fail(key + " needs one count");
+      if (words.size() != 2 || !parseUnsigned(words[1], out))
+        header.fail(key + " needs one count");
     };
     if (key == "VERSION" || key == "VIEWPOINT") {
       continue;
@@ -162,25 +178,31 @@ PointCloud readPcd(const std::string& path) {
       single(points);
       have_points = true;
     } else if (key == "DATA") {
-      if (words.size() != 2) header.fail("DATA needs one of ascii, binary, binary_compressed");
+      if (words.size() != 2)
+        header.fail("DATA needs one of ascii, binary, binary_compressed");
       data_kind = words[1];
       break;
     } else {
       header.fail("unknown PCD header key '" + key + "' (is this a PCD file?)");
     }
   }
-  if (data_kind.empty()) throw PointCloudIoError(path + ": malformed PCD header: no DATA line");
-  if (fields.empty()) throw PointCloudIoError(path + ": malformed PCD header: no FIELDS line");
-  if (counts.empty()) counts.assign(fields.size(), 1);
+  if (data_kind.empty())
+    throw PointCloudIoError(path + ": malformed PCD header: no DATA line");
+  if (fields.empty())
+    throw PointCloudIoError(path + ": malformed PCD header: no FIELDS line");
+  if (counts.empty())
+    counts.assign(fields.size(), 1);
   if (sizes.size() != fields.size() || types.size() != fields.size() ||
       counts.size() != fields.size()) {
-    throw PointCloudIoError(path + ": malformed PCD header: FIELDS, SIZE, TYPE and COUNT differ "
+    throw PointCloudIoError(path +
+                            ": malformed PCD header: FIELDS, SIZE, TYPE and COUNT differ "
                             "in length");
   }
   if (!have_points && !have_width) {
     throw PointCloudIoError(path + ": malformed PCD header: no POINTS or WIDTH");
   }
-  if (!have_points) points = width * height;
+  if (!have_points)
+    points = width * height;
   if (have_width && width * height != points) {
     throw PointCloudIoError(path + ": malformed PCD header: WIDTH x HEIGHT != POINTS");
   }
@@ -202,9 +224,11 @@ PointCloud readPcd(const std::string& path) {
   const char* axis[3] = {"x", "y", "z"};
   for (int c = 0; c < 3; ++c) {
     for (std::size_t f = 0; f < fields.size(); ++f) {
-      if (fields[f] == axis[c]) xyz[c] = static_cast<int>(f);
+      if (fields[f] == axis[c])
+        xyz[c] = static_cast<int>(f);
     }
-    if (xyz[c] < 0) throw PointCloudIoError(path + ": no '" + axis[c] + "' field (need x, y and z)");
+    if (xyz[c] < 0)
+      throw PointCloudIoError(path + ": no '" + axis[c] + "' field (need x, y and z)");
     const auto f = static_cast<std::size_t>(xyz[c]);
     if (types[f] != "F" || (sizes[f] != 4 && sizes[f] != 8)) {
       throw PointCloudIoError(path + ": field '" + std::string(axis[c]) +
@@ -218,19 +242,23 @@ PointCloud readPcd(const std::string& path) {
     std::size_t column_of[3];
     for (int c = 0; c < 3; ++c) {
       std::size_t column = 0;
-      for (std::size_t f = 0; f < static_cast<std::size_t>(xyz[c]); ++f) column += counts[f];
+      for (std::size_t f = 0; f < static_cast<std::size_t>(xyz[c]); ++f)
+        column += counts[f];
       column_of[c] = column;
     }
     std::size_t read = 0;
     while (read < n && header.next(line)) {
       const auto words = splitWords(line);
-      if (words.empty()) continue;
+      if (words.empty())
+        continue;
       for (int c = 0; c < 3; ++c) {
-        if (column_of[c] >= words.size()) header.fail("too few values on a point line");
+        if (column_of[c] >= words.size())
+          header.fail("too few values on a point line");
         const std::string& w = words[column_of[c]];
         char* end = nullptr;
         const double v = std::strtod(w.c_str(), &end);
-        if (end != w.c_str() + w.size()) header.fail("'" + w + "' is not a number");
+        if (end != w.c_str() + w.size())
+          header.fail("'" + w + "' is not a number");
         cloud[read][c] = v;
       }
       ++read;
@@ -254,7 +282,8 @@ PointCloud readPcd(const std::string& path) {
       }
     }
   } else if (data_kind == "binary_compressed") {
-    if (bytes.size() - data_start < 8) throw PointCloudIoError(path + ": truncated compressed data");
+    if (bytes.size() - data_start < 8)
+      throw PointCloudIoError(path + ": truncated compressed data");
     std::uint32_t compressed = 0, uncompressed = 0;
     std::memcpy(&compressed, bytes.data() + data_start, 4);
     std::memcpy(&uncompressed, bytes.data() + data_start + 4, 4);
@@ -268,8 +297,9 @@ PointCloud readPcd(const std::string& path) {
                               std::to_string(compressed) + " bytes)");
     }
     std::vector<std::uint8_t> plain(uncompressed);
-    if (n > 0 && !lzfDecompress(reinterpret_cast<const std::uint8_t*>(bytes.data() + data_start + 8),
-                                compressed, plain.data(), plain.size())) {
+    if (n > 0 &&
+        !lzfDecompress(reinterpret_cast<const std::uint8_t*>(bytes.data() + data_start + 8),
+                       compressed, plain.data(), plain.size())) {
       throw PointCloudIoError(path + ": corrupt compressed data (LZF)");
     }
     // binary_compressed stores fields one after another (all x, then all y, ...).
@@ -278,8 +308,8 @@ PointCloud readPcd(const std::string& path) {
       const std::size_t field_start = offsets[f] * n;
       const std::size_t stride = sizes[f] * counts[f];
       for (std::size_t i = 0; i < n; ++i) {
-        cloud[i][c] = readFloat(reinterpret_cast<const char*>(plain.data()) + field_start + i * stride,
-                                sizes[f]);
+        cloud[i][c] = readFloat(
+            reinterpret_cast<const char*>(plain.data()) + field_start + i * stride, sizes[f]);
       }
     }
   } else {
@@ -291,12 +321,12 @@ PointCloud readPcd(const std::string& path) {
 
 std::size_t plyTypeSize(const std::string& type) {
   static const std::pair<const char*, std::size_t> table[] = {
-      {"char", 1},   {"uchar", 1},  {"int8", 1},    {"uint8", 1},   {"short", 2},
-      {"ushort", 2}, {"int16", 2},  {"uint16", 2},  {"int", 4},     {"uint", 4},
-      {"int32", 4},  {"uint32", 4}, {"float", 4},   {"float32", 4}, {"double", 8},
-      {"float64", 8}};
+      {"char", 1},  {"uchar", 1},   {"int8", 1},   {"uint8", 1},  {"short", 2}, {"ushort", 2},
+      {"int16", 2}, {"uint16", 2},  {"int", 4},    {"uint", 4},   {"int32", 4}, {"uint32", 4},
+      {"float", 4}, {"float32", 4}, {"double", 8}, {"float64", 8}};
   for (const auto& [name, size] : table) {
-    if (type == name) return size;
+    if (type == name)
+      return size;
   }
   return 0;
 }
@@ -326,21 +356,27 @@ PointCloud readPly(const std::string& path) {
   bool ended = false;
   while (header.next(line)) {
     const auto words = splitWords(line);
-    if (words.empty()) continue;
-    if (words[0] == "comment" || words[0] == "obj_info") continue;
+    if (words.empty())
+      continue;
+    if (words[0] == "comment" || words[0] == "obj_info")
+      continue;
     if (words[0] == "format") {
-      if (words.size() < 2) header.fail("format needs a kind");
+      if (words.size() < 2)
+        header.fail("format needs a kind");
       format = words[1];
     } else if (words[0] == "element") {
       std::uint64_t count;
-      if (words.size() != 3 || !parseUnsigned(words[2], count)) header.fail("bad element line");
+      if (words.size() != 3 || !parseUnsigned(words[2], count))
+        header.fail("bad element line");
       elements.push_back({words[1], count, {}});
     } else if (words[0] == "property") {
-      if (elements.empty()) header.fail("property before any element");
+      if (elements.empty())
+        header.fail("property before any element");
       if (words.size() == 5 && words[1] == "list") {
         elements.back().properties.push_back({words[4], words[3], true});
       } else if (words.size() == 3) {
-        if (plyTypeSize(words[1]) == 0) header.fail("unknown property type '" + words[1] + "'");
+        if (plyTypeSize(words[1]) == 0)
+          header.fail("unknown property type '" + words[1] + "'");
         elements.back().properties.push_back({words[2], words[1], false});
       } else {
         header.fail("bad property line");
@@ -352,7 +388,8 @@ PointCloud readPly(const std::string& path) {
       header.fail("unknown PLY header keyword '" + words[0] + "'");
     }
   }
-  if (!ended) throw PointCloudIoError(path + ": malformed PLY header: no end_header");
+  if (!ended)
+    throw PointCloudIoError(path + ": malformed PLY header: no end_header");
   if (format != "ascii" && format != "binary_little_endian") {
     throw PointCloudIoError(path + ": PLY format '" + format +
                             "' is not supported (ascii or binary_little_endian)");
@@ -364,7 +401,8 @@ PointCloud readPly(const std::string& path) {
       break;
     }
   }
-  if (vertex_element == elements.size()) throw PointCloudIoError(path + ": no 'vertex' element");
+  if (vertex_element == elements.size())
+    throw PointCloudIoError(path + ": no 'vertex' element");
   const Element& vertex = elements[vertex_element];
   int xyz[3] = {-1, -1, -1};
   const char* axis[3] = {"x", "y", "z"};
@@ -373,11 +411,13 @@ PointCloud readPly(const std::string& path) {
       throw PointCloudIoError(path + ": list property in the vertex element is not supported");
     }
     for (int c = 0; c < 3; ++c) {
-      if (vertex.properties[p].name == axis[c]) xyz[c] = static_cast<int>(p);
+      if (vertex.properties[p].name == axis[c])
+        xyz[c] = static_cast<int>(p);
     }
   }
   for (int c = 0; c < 3; ++c) {
-    if (xyz[c] < 0) throw PointCloudIoError(path + ": no '" + axis[c] + "' property (need x, y and z)");
+    if (xyz[c] < 0)
+      throw PointCloudIoError(path + ": no '" + axis[c] + "' property (need x, y and z)");
     if (!plyIsFloat(vertex.properties[static_cast<std::size_t>(xyz[c])].type)) {
       throw PointCloudIoError(path + ": property '" + std::string(axis[c]) +
                               "' must be float or double");
@@ -387,9 +427,11 @@ PointCloud readPly(const std::string& path) {
   PointCloud cloud(n);
   if (format == "ascii") {
     std::uint64_t skip = 0;  // lines of the elements before the vertices
-    for (std::size_t e = 0; e < vertex_element; ++e) skip += elements[e].count;
+    for (std::size_t e = 0; e < vertex_element; ++e)
+      skip += elements[e].count;
     for (std::uint64_t i = 0; i < skip; ++i) {
-      if (!header.next(line)) throw PointCloudIoError(path + ": truncated PLY data");
+      if (!header.next(line))
+        throw PointCloudIoError(path + ": truncated PLY data");
     }
     for (std::size_t i = 0; i < n; ++i) {
       if (!header.next(line)) {
@@ -397,19 +439,22 @@ PointCloud readPly(const std::string& path) {
                                 std::to_string(n) + " vertices)");
       }
       const auto words = splitWords(line);
-      if (words.size() < vertex.properties.size()) header.fail("too few values on a vertex line");
+      if (words.size() < vertex.properties.size())
+        header.fail("too few values on a vertex line");
       for (int c = 0; c < 3; ++c) {
         const std::string& w = words[static_cast<std::size_t>(xyz[c])];
         char* end = nullptr;
         cloud[i][c] = std::strtod(w.c_str(), &end);
-        if (end != w.c_str() + w.size()) header.fail("'" + w + "' is not a number");
+        if (end != w.c_str() + w.size())
+          header.fail("'" + w + "' is not a number");
       }
     }
   } else {
     for (std::size_t e = 0; e < vertex_element; ++e) {
       for (const auto& p : elements[e].properties) {
         if (p.list) {
-          throw PointCloudIoError(path + ": binary PLY with list properties before the vertices "
+          throw PointCloudIoError(path +
+                                  ": binary PLY with list properties before the vertices "
                                   "is not supported");
         }
       }
@@ -417,7 +462,8 @@ PointCloud readPly(const std::string& path) {
     std::size_t skip = 0, step = 0;
     for (std::size_t e = 0; e < vertex_element; ++e) {
       std::size_t s = 0;
-      for (const auto& p : elements[e].properties) s += plyTypeSize(p.type);
+      for (const auto& p : elements[e].properties)
+        s += plyTypeSize(p.type);
       skip += s * elements[e].count;
     }
     std::vector<std::size_t> offsets;
@@ -445,8 +491,10 @@ PointCloud readPly(const std::string& path) {
 
 PointCloud loadPointCloud(const std::string& path) {
   const std::string ext = lowerExtension(path);
-  if (ext == ".pcd") return readPcd(path);
-  if (ext == ".ply") return readPly(path);
+  if (ext == ".pcd")
+    return readPcd(path);
+  if (ext == ".ply")
+    return readPly(path);
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {
     throw PointCloudIoError(path + ": is a directory, expected a .pcd or .ply file");
@@ -455,13 +503,15 @@ PointCloud loadPointCloud(const std::string& path) {
 }
 
 void savePointCloud(const std::string& path, const PointCloud& cloud, bool ascii) {
-  if (cloud.empty()) throw PointCloudIoError(path + ": refusing to write an empty cloud");
+  if (cloud.empty())
+    throw PointCloudIoError(path + ": refusing to write an empty cloud");
   const std::string ext = lowerExtension(path);
   if (ext != ".pcd" && ext != ".ply") {
     throw PointCloudIoError(path + ": unknown extension '" + ext + "' (expected .pcd or .ply)");
   }
   std::ofstream out(path, std::ios::binary);
-  if (!out) throw PointCloudIoError(path + ": cannot open for writing");
+  if (!out)
+    throw PointCloudIoError(path + ": cannot open for writing");
   const std::size_t n = cloud.size();
   if (ext == ".pcd") {
     out << "# .PCD v0.7 - Point Cloud Data file format (lidar_completion)\nVERSION 0.7\n"
@@ -490,14 +540,16 @@ void savePointCloud(const std::string& path, const PointCloud& cloud, bool ascii
     out.write(reinterpret_cast<const char*>(data.data()),
               static_cast<std::streamsize>(data.size() * sizeof(float)));
   }
-  if (!out) throw PointCloudIoError(path + ": write failed (disk full?)");
+  if (!out)
+    throw PointCloudIoError(path + ": write failed (disk full?)");
 }
 
 PointCloud dropZeroPadding(const PointCloud& cloud) {
   PointCloud kept;
   kept.reserve(cloud.size());
   for (const auto& p : cloud) {
-    if (!(p.x() == 0.0 && p.y() == 0.0 && p.z() == 0.0)) kept.push_back(p);
+    if (!(p.x() == 0.0 && p.y() == 0.0 && p.z() == 0.0))
+      kept.push_back(p);
   }
   return kept;
 }

@@ -12,7 +12,8 @@ ChamferMetrics chamferMetrics(const PointCloud& pred, const PointCloud& gt, doub
                               const NearestNeighborConfig& config) {
   requireFiniteNonEmpty(view(pred), "prediction");
   requireFiniteNonEmpty(view(gt), "ground truth");
-  if (!(tau > 0.0)) throw InvalidInput("F-score threshold tau must be > 0");
+  if (!(tau > 0.0))
+    throw InvalidInput("F-score threshold tau must be > 0");
   const auto nn = bidirectionalNearestNeighbors(pred, gt, config);
   double l1_x = 0, l2_x = 0, l1_y = 0, l2_y = 0;
   std::size_t hits_x = 0, hits_y = 0;
@@ -32,9 +33,8 @@ ChamferMetrics chamferMetrics(const PointCloud& pred, const PointCloud& gt, doub
   m.cd_l2 = l2_x / nx + l2_y / ny;
   m.precision = static_cast<double>(hits_x) / nx;
   m.recall = static_cast<double>(hits_y) / ny;
-  m.f_score = m.precision + m.recall > 0
-                  ? 2.0 * m.precision * m.recall / (m.precision + m.recall)
-                  : 0.0;
+  m.f_score =
+      m.precision + m.recall > 0 ? 2.0 * m.precision * m.recall / (m.precision + m.recall) : 0.0;
   return m;
 }
 
@@ -46,17 +46,21 @@ double fidelity(const PointCloud& input, const PointCloud& output,
   std::vector<double> squared(input.size());
   nearestNeighbors(view(input), view(output), index.data(), squared.data(), config);
   double sum = 0;
-  for (double d2 : squared) sum += d2;
+  for (double d2 : squared)
+    sum += d2;
   return sum / static_cast<double>(input.size());
 }
 
 ReferenceBank::ReferenceBank(std::vector<PointCloud> clouds, std::vector<std::string> names)
     : clouds_(std::move(clouds)), names_(std::move(names)) {
-  if (clouds_.empty()) throw InvalidInput("reference bank: no clouds");
+  if (clouds_.empty())
+    throw InvalidInput("reference bank: no clouds");
   if (names_.empty()) {
-    for (std::size_t i = 0; i < clouds_.size(); ++i) names_.push_back(std::to_string(i));
+    for (std::size_t i = 0; i < clouds_.size(); ++i)
+      names_.push_back(std::to_string(i));
   }
-  if (names_.size() != clouds_.size()) throw InvalidInput("reference bank: one name per cloud");
+  if (names_.size() != clouds_.size())
+    throw InvalidInput("reference bank: one name per cloud");
   trees_.reserve(clouds_.size());
   for (std::size_t i = 0; i < clouds_.size(); ++i) {
     requireFiniteNonEmpty(view(clouds_[i]), "reference bank cloud '" + names_[i] + "'");
@@ -73,9 +77,11 @@ ReferenceBank ReferenceBank::loadDirectory(const std::string& directory) {
   std::vector<fs::path> files;
   for (const auto& entry : fs::directory_iterator(directory)) {
     const std::string ext = entry.path().extension().string();
-    if (entry.is_regular_file() && (ext == ".pcd" || ext == ".ply")) files.push_back(entry.path());
+    if (entry.is_regular_file() && (ext == ".pcd" || ext == ".ply"))
+      files.push_back(entry.path());
   }
-  if (files.empty()) throw PointCloudIoError(directory + ": no .pcd or .ply file in the bank");
+  if (files.empty())
+    throw PointCloudIoError(directory + ": no .pcd or .ply file in the bank");
   std::sort(files.begin(), files.end());
   std::vector<PointCloud> clouds;
   std::vector<std::string> names;
@@ -106,16 +112,19 @@ ReferenceBank::Match ReferenceBank::closest(const PointCloud& completion) const 
       completion_tree.nearest(reference[k].data(), &index, &d2);
       value += d2 / m;
     }
-    if (value < best.cd_l2) best = {value, i};
+    if (value < best.cd_l2)
+      best = {value, i};
   }
   return best;
 }
 
 double minimumMatchingDistance(const std::vector<PointCloud>& completions,
                                const ReferenceBank& bank) {
-  if (completions.empty()) throw InvalidInput("MMD: no completions");
+  if (completions.empty())
+    throw InvalidInput("MMD: no completions");
   double sum = 0;
-  for (const auto& completion : completions) sum += bank.closest(completion).cd_l2;
+  for (const auto& completion : completions)
+    sum += bank.closest(completion).cd_l2;
   return sum / static_cast<double>(completions.size());
 }
 

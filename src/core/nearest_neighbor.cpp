@@ -95,12 +95,15 @@ void NearestNeighborConfig::validate() const {
     throw std::invalid_argument("nearest_neighbor.num_threads must be >= 0 (0 = all cores), got " +
                                 std::to_string(num_threads));
   }
-  if (leaf_size < 1) throw std::invalid_argument("nearest_neighbor.leaf_size must be >= 1");
-  if (query_chunk < 1) throw std::invalid_argument("nearest_neighbor.query_chunk must be >= 1");
+  if (leaf_size < 1)
+    throw std::invalid_argument("nearest_neighbor.leaf_size must be >= 1");
+  if (query_chunk < 1)
+    throw std::invalid_argument("nearest_neighbor.query_chunk must be >= 1");
 }
 
 int NearestNeighborConfig::resolvedThreads() const {
-  if (num_threads > 0) return num_threads;
+  if (num_threads > 0)
+    return num_threads;
   return std::max(1u, std::thread::hardware_concurrency());
 }
 
@@ -129,7 +132,8 @@ RaggedBatch<Scalar> uniformBatch(const Scalar* xyz, std::size_t batch, std::size
   RaggedBatch<Scalar> result;
   result.xyz = xyz;
   result.offsets.resize(batch + 1);
-  for (std::size_t b = 0; b <= batch; ++b) result.offsets[b] = b * points;
+  for (std::size_t b = 0; b <= batch; ++b)
+    result.offsets[b] = b * points;
   return result;
 }
 
@@ -137,8 +141,10 @@ template <typename Scalar>
 void nearestNeighbors(CloudView<Scalar> query, CloudView<Scalar> reference, std::int64_t* index,
                       Scalar* squared_distance, const NearestNeighborConfig& config) {
   config.validate();
-  if (reference.size == 0) throw InvalidInput("nearest neighbour search: reference set is empty");
-  if (query.size == 0) return;
+  if (reference.size == 0)
+    throw InvalidInput("nearest neighbour search: reference set is empty");
+  if (query.size == 0)
+    return;
   SearchTarget<Scalar> target;
   target.build(reference, config);
   const std::size_t chunks = (query.size + config.query_chunk - 1) / config.query_chunk;
@@ -196,18 +202,20 @@ void bidirectionalNearestNeighbors(const RaggedBatch<Scalar>& x, const RaggedBat
 
 BidirectionalResult<double> bidirectionalNearestNeighbors(const PointCloud& x, const PointCloud& y,
                                                           const NearestNeighborConfig& config) {
-  if (x.empty()) throw InvalidInput("nearest neighbour search: first cloud is empty");
-  if (y.empty()) throw InvalidInput("nearest neighbour search: second cloud is empty");
+  if (x.empty())
+    throw InvalidInput("nearest neighbour search: first cloud is empty");
+  if (y.empty())
+    throw InvalidInput("nearest neighbour search: second cloud is empty");
   BidirectionalResult<double> result;
   result.x_to_y_index.resize(x.size());
   result.x_to_y_squared.resize(x.size());
   result.y_to_x_index.resize(y.size());
   result.y_to_x_squared.resize(y.size());
-  bidirectionalNearestNeighbors<double>(
-      uniformBatch(x.front().data(), 1, x.size()), uniformBatch(y.front().data(), 1, y.size()),
-      {result.x_to_y_index.data(), result.x_to_y_squared.data(), result.y_to_x_index.data(),
-       result.y_to_x_squared.data()},
-      config);
+  bidirectionalNearestNeighbors<double>(uniformBatch(x.front().data(), 1, x.size()),
+                                        uniformBatch(y.front().data(), 1, y.size()),
+                                        {result.x_to_y_index.data(), result.x_to_y_squared.data(),
+                                         result.y_to_x_index.data(), result.y_to_x_squared.data()},
+                                        config);
   return result;
 }
 
@@ -221,7 +229,8 @@ struct KdTree<Scalar>::Impl {
 
 template <typename Scalar>
 KdTree<Scalar>::KdTree(CloudView<Scalar> reference, std::size_t leaf_size) : impl_(nullptr) {
-  if (reference.size == 0) throw InvalidInput("KD-tree: reference set is empty");
+  if (reference.size == 0)
+    throw InvalidInput("KD-tree: reference set is empty");
   impl_ = new Impl(reference, std::max<std::size_t>(1, leaf_size));
 }
 template <typename Scalar>
@@ -251,11 +260,11 @@ std::size_t KdTree<Scalar>::size() const {
   return impl_->adaptor.cloud.size;
 }
 
-#define LC_INSTANTIATE(S)                                                                       \
-  template struct RaggedBatch<S>;                                                               \
-  template RaggedBatch<S> uniformBatch<S>(const S*, std::size_t, std::size_t);                  \
-  template void nearestNeighbors<S>(CloudView<S>, CloudView<S>, std::int64_t*, S*,              \
-                                    const NearestNeighborConfig&);                              \
+#define LC_INSTANTIATE(S)                                                                      \
+  template struct RaggedBatch<S>;                                                              \
+  template RaggedBatch<S> uniformBatch<S>(const S*, std::size_t, std::size_t);                 \
+  template void nearestNeighbors<S>(CloudView<S>, CloudView<S>, std::int64_t*, S*,             \
+                                    const NearestNeighborConfig&);                             \
   template void bidirectionalNearestNeighbors<S>(const RaggedBatch<S>&, const RaggedBatch<S>&, \
                                                  const BidirectionalBuffers<S>&,               \
                                                  const NearestNeighborConfig&);                \

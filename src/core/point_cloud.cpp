@@ -6,7 +6,8 @@ namespace lidar_completion {
 
 template <typename Scalar>
 void requireFiniteNonEmpty(CloudView<Scalar> cloud, const std::string& what) {
-  if (cloud.size == 0) throw InvalidInput(what + " is empty (0 points)");
+  if (cloud.size == 0)
+    throw InvalidInput(what + " is empty (0 points)");
   for (std::size_t i = 0; i < 3 * cloud.size; ++i) {
     if (!std::isfinite(cloud.xyz[i])) {
       throw InvalidInput(what + " has a non-finite coordinate (NaN or Inf) at point " +
@@ -18,7 +19,8 @@ template void requireFiniteNonEmpty<float>(CloudView<float>, const std::string&)
 template void requireFiniteNonEmpty<double>(CloudView<double>, const std::string&);
 
 AxisAlignedBox boundingBox(const PointCloud& cloud) {
-  if (cloud.empty()) throw InvalidInput("bounding box of an empty cloud");
+  if (cloud.empty())
+    throw InvalidInput("bounding box of an empty cloud");
   AxisAlignedBox box{cloud.front(), cloud.front()};
   for (const auto& p : cloud) {
     box.min = box.min.cwiseMin(p);
@@ -30,11 +32,13 @@ AxisAlignedBox boundingBox(const PointCloud& cloud) {
 PointCloud normalizeToUnitBox(const PointCloud& cloud) {
   const AxisAlignedBox box = boundingBox(cloud);
   const double longest = box.extent().maxCoeff();
-  if (!(longest > 0.0)) throw InvalidInput("cannot normalise a cloud whose points all coincide");
+  if (!(longest > 0.0))
+    throw InvalidInput("cannot normalise a cloud whose points all coincide");
   PointCloud result;
   result.reserve(cloud.size());
   const Eigen::Vector3d center = box.center();
-  for (const auto& p : cloud) result.push_back((p - center) / longest);
+  for (const auto& p : cloud)
+    result.push_back((p - center) / longest);
   return result;
 }
 

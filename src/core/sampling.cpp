@@ -9,10 +9,11 @@ template <typename Scalar>
 std::vector<std::int64_t> farthestPointSample(CloudView<Scalar> cloud, std::size_t count,
                                               std::size_t start) {
   if (count == 0 || count > cloud.size) {
-    throw InvalidInput("farthest point sampling: asked for " + std::to_string(count) +
-                       " of " + std::to_string(cloud.size) + " points");
+    throw InvalidInput("farthest point sampling: asked for " + std::to_string(count) + " of " +
+                       std::to_string(cloud.size) + " points");
   }
-  if (start >= cloud.size) throw InvalidInput("farthest point sampling: start index out of range");
+  if (start >= cloud.size)
+    throw InvalidInput("farthest point sampling: start index out of range");
   std::vector<std::int64_t> chosen;
   chosen.reserve(count);
   std::vector<Scalar> nearest(cloud.size, std::numeric_limits<Scalar>::max());
@@ -26,7 +27,8 @@ std::vector<std::int64_t> farthestPointSample(CloudView<Scalar> cloud, std::size
       const Scalar* p = cloud.point(i);
       const Scalar dx = p[0] - c[0], dy = p[1] - c[1], dz = p[2] - c[2];
       const Scalar d = dx * dx + dy * dy + dz * dz;
-      if (d < nearest[i]) nearest[i] = d;
+      if (d < nearest[i])
+        nearest[i] = d;
       if (nearest[i] > farthest_distance) {
         farthest_distance = nearest[i];
         farthest = i;

@@ -11,7 +11,8 @@ namespace lidar_completion {
 namespace {
 
 void checkPoints(const at::Tensor& t, const char* what) {
-  if (!t.defined()) throw InvalidInput(std::string(what) + ": tensor is undefined");
+  if (!t.defined())
+    throw InvalidInput(std::string(what) + ": tensor is undefined");
   if (t.dim() != 3 || t.size(2) != 3) {
     throw InvalidInput(std::string(what) + ": expected shape [B, N, 3], got " +
                        c10::str(t.sizes()));
@@ -27,10 +28,11 @@ void checkPoints(const at::Tensor& t, const char* what) {
 }
 
 /// Lengths as a vector, defaulting to `full` for every element; validated against [1, full].
-std::vector<std::size_t> lengthsOf(const at::Tensor& lengths, std::int64_t batch,
-                                   std::int64_t full, const char* what) {
+std::vector<std::size_t> lengthsOf(const at::Tensor& lengths, std::int64_t batch, std::int64_t full,
+                                   const char* what) {
   std::vector<std::size_t> result(static_cast<std::size_t>(batch), static_cast<std::size_t>(full));
-  if (!lengths.defined()) return result;
+  if (!lengths.defined())
+    return result;
   if (lengths.dim() != 1 || lengths.size(0) != batch) {
     throw InvalidInput(std::string(what) + "_lengths: expected shape [" + std::to_string(batch) +
                        "], got " + c10::str(lengths.sizes()));
@@ -66,8 +68,8 @@ std::vector<Scalar> pack(const at::Tensor& points, const std::vector<std::size_t
 
 at::Tensor maskFor(const std::vector<std::size_t>& lengths, std::int64_t full,
                    at::ScalarType dtype) {
-  at::Tensor mask = torch::zeros({static_cast<std::int64_t>(lengths.size()), full},
-                                 torch::dtype(dtype));
+  at::Tensor mask =
+      torch::zeros({static_cast<std::int64_t>(lengths.size()), full}, torch::dtype(dtype));
   for (std::size_t b = 0; b < lengths.size(); ++b) {
     mask[static_cast<std::int64_t>(b)].narrow(0, 0, static_cast<std::int64_t>(lengths[b])).fill_(1);
   }
@@ -166,13 +168,15 @@ class PartnerSquaredDistance : public torch::autograd::Function<PartnerSquaredDi
       for (std::int64_t i = 0; i < n; ++i) {
         const std::int64_t row = b * n + i;
         // The clamp passes no gradient below its bound (as torch's clamp_min does).
-        if (valid[row] == 0 || o[row] <= min_squared) continue;
+        if (valid[row] == 0 || o[row] <= min_squared)
+          continue;
         const std::int64_t partner = b * m + idx[row];
         const Scalar scale = 2 * g[row] * valid[row];
         for (int c = 0; c < 3; ++c) {
           const Scalar d = scale * (f[3 * row + c] - t[3 * partner + c]);
           gf[3 * row + c] += d;
-          if (gt) gt[3 * partner + c] -= d;
+          if (gt)
+            gt[3 * partner + c] -= d;
         }
       }
     }
@@ -205,7 +209,8 @@ void search(const at::Tensor& pred, const at::Tensor& gt, const std::vector<std:
     }
   }
   unpack<Scalar>(xi, pl, pred.size(1), p2g);
-  if (options.both_directions) unpack<Scalar>(yi, gl, gt.size(1), g2p);
+  if (options.both_directions)
+    unpack<Scalar>(yi, gl, gt.size(1), g2p);
 }
 
 }  // namespace
@@ -221,7 +226,8 @@ NearestPairs nearestPairs(const at::Tensor& pred_in, const at::Tensor& gt_in,
   if (pred_in.scalar_type() != gt_in.scalar_type()) {
     throw InvalidInput("pred and gt must have the same dtype");
   }
-  if (pred_in.size(0) == 0) throw InvalidInput("empty batch (B = 0)");
+  if (pred_in.size(0) == 0)
+    throw InvalidInput("empty batch (B = 0)");
   if (pred_in.size(1) == 0 || gt_in.size(1) == 0) {
     throw InvalidInput(std::string(pred_in.size(1) == 0 ? "pred" : "gt") + " has no points");
   }
@@ -256,20 +262,23 @@ at::Tensor cloudToTensor(const PointCloud& cloud, bool single_precision) {
   at::Tensor t = torch::empty({1, static_cast<std::int64_t>(cloud.size()), 3}, torch::kDouble);
   double* out = t.data_ptr<double>();
   for (std::size_t i = 0; i < cloud.size(); ++i) {
-    for (int c = 0; c < 3; ++c) out[3 * i + c] = cloud[i][c];
+    for (int c = 0; c < 3; ++c)
+      out[3 * i + c] = cloud[i][c];
   }
   return single_precision ? t.to(torch::kFloat) : t;
 }
 
 PointCloud tensorToCloud(const at::Tensor& points) {
   at::Tensor t = points.detach().to(torch::kDouble).contiguous();
-  if (t.dim() == 3 && t.size(0) == 1) t = t[0];
+  if (t.dim() == 3 && t.size(0) == 1)
+    t = t[0];
   if (t.dim() != 2 || t.size(1) != 3) {
     throw InvalidInput("expected a [N, 3] or [1, N, 3] tensor, got " + c10::str(points.sizes()));
   }
   PointCloud cloud(static_cast<std::size_t>(t.size(0)));
   const double* data = t.data_ptr<double>();
-  for (std::size_t i = 0; i < cloud.size(); ++i) cloud[i] = {data[3 * i], data[3 * i + 1], data[3 * i + 2]};
+  for (std::size_t i = 0; i < cloud.size(); ++i)
+    cloud[i] = {data[3 * i], data[3 * i + 1], data[3 * i + 2]};
   return cloud;
 }
 

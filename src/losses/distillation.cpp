@@ -12,16 +12,20 @@
 namespace lidar_completion {
 
 double hyperCdGradientWeight(double d, double alpha) {
-  if (d <= 0) return std::sqrt(2 * alpha);
+  if (d <= 0)
+    return std::sqrt(2 * alpha);
   // (1 + a d^2)^2 - 1 = a d^2 (2 + a d^2): avoids cancellation for small d.
   return 2 * alpha * d / std::sqrt(alpha * d * d * (2 + alpha * d * d));
 }
 
 std::string methodName(GradientWeightMethod method) {
   switch (method) {
-    case GradientWeightMethod::exact: return "exact";
-    case GradientWeightMethod::density_only: return "density_only";
-    case GradientWeightMethod::forward_difference: return "forward_difference";
+    case GradientWeightMethod::exact:
+      return "exact";
+    case GradientWeightMethod::density_only:
+      return "density_only";
+    case GradientWeightMethod::forward_difference:
+      return "forward_difference";
   }
   return "unknown";
 }
@@ -29,13 +33,15 @@ std::string methodName(GradientWeightMethod method) {
 GradientWeightMethod methodFromName(const std::string& name) {
   for (auto m : {GradientWeightMethod::exact, GradientWeightMethod::density_only,
                  GradientWeightMethod::forward_difference}) {
-    if (methodName(m) == name) return m;
+    if (methodName(m) == name)
+      return m;
   }
   throw std::invalid_argument("unknown gradient-weight method '" + name +
                               "' (valid: exact, density_only, forward_difference)");
 }
 
-std::vector<double> weightedGradientWeights(const WeightingFunction& w, const std::vector<double>& d,
+std::vector<double> weightedGradientWeights(const WeightingFunction& w,
+                                            const std::vector<double>& d,
                                             GradientWeightMethod method, double delta) {
   const double m = w.mode();
   std::vector<double> z(d.size());
@@ -50,7 +56,8 @@ std::vector<double> weightedGradientWeights(const WeightingFunction& w, const st
       break;
     }
     case GradientWeightMethod::density_only:
-      for (std::size_t i = 0; i < d.size(); ++i) z[i] = w(m + d[i]);
+      for (std::size_t i = 0; i < d.size(); ++i)
+        z[i] = w(m + d[i]);
       break;
     case GradientWeightMethod::forward_difference:
       for (std::size_t i = 0; i < d.size(); ++i) {
@@ -68,7 +75,8 @@ DistanceDistribution DistanceDistribution::uniformGrid(double d_min, double d_ma
   }
   DistanceDistribution dist;
   const auto count = static_cast<std::size_t>(std::floor((d_max - d_min) / step + 1e-9)) + 1;
-  for (std::size_t i = 0; i < count; ++i) dist.d.push_back(d_min + step * static_cast<double>(i));
+  for (std::size_t i = 0; i < count; ++i)
+    dist.d.push_back(d_min + step * static_cast<double>(i));
   dist.p.assign(count, 1.0 / static_cast<double>(count));
   return dist;
 }
@@ -76,17 +84,21 @@ DistanceDistribution DistanceDistribution::uniformGrid(double d_min, double d_ma
 DistanceDistribution DistanceDistribution::fromHistogram(const std::string& csv_path, double d_min,
                                                          double d_max, double step) {
   std::ifstream in(csv_path);
-  if (!in) throw std::runtime_error(csv_path + ": cannot open the histogram file");
+  if (!in)
+    throw std::runtime_error(csv_path + ": cannot open the histogram file");
   std::vector<double> hd, hp;
   std::string line;
   for (int line_number = 1; std::getline(in, line); ++line_number) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty() || line[0] == '#') continue;
+    if (!line.empty() && line.back() == '\r')
+      line.pop_back();
+    if (line.empty() || line[0] == '#')
+      continue;
     std::replace(line.begin(), line.end(), ',', ' ');
     std::istringstream fields(line);
     double d, p;
     if (!(fields >> d >> p)) {
-      if (hd.empty() && line_number == 1) continue;  // header line such as "d,p"
+      if (hd.empty() && line_number == 1)
+        continue;  // header line such as "d,p"
       throw std::runtime_error(csv_path + ":" + std::to_string(line_number) +
                                ": expected two numbers 'd,p'");
     }
@@ -101,7 +113,8 @@ DistanceDistribution DistanceDistribution::fromHistogram(const std::string& csv_
     hd.push_back(d);
     hp.push_back(p);
   }
-  if (hd.size() < 2) throw std::runtime_error(csv_path + ": need at least two 'd,p' rows");
+  if (hd.size() < 2)
+    throw std::runtime_error(csv_path + ": need at least two 'd,p' rows");
   DistanceDistribution dist = uniformGrid(d_min, d_max, step);
   double total = 0;
   for (std::size_t i = 0; i < dist.d.size(); ++i) {
@@ -112,15 +125,18 @@ DistanceDistribution DistanceDistribution::fromHistogram(const std::string& csv_
     } else if (x >= hd.back()) {
       p = hp.back();
     } else {
-      const auto hi = static_cast<std::size_t>(std::upper_bound(hd.begin(), hd.end(), x) - hd.begin());
+      const auto hi =
+          static_cast<std::size_t>(std::upper_bound(hd.begin(), hd.end(), x) - hd.begin());
       const double t = (x - hd[hi - 1]) / (hd[hi] - hd[hi - 1]);
       p = (1 - t) * hp[hi - 1] + t * hp[hi];
     }
     dist.p[i] = p;
     total += p;
   }
-  if (!(total > 0)) throw std::runtime_error(csv_path + ": p is zero over the whole grid");
-  for (double& p : dist.p) p /= total;
+  if (!(total > 0))
+    throw std::runtime_error(csv_path + ": p is zero over the whole grid");
+  for (double& p : dist.p)
+    p /= total;
   dist.source = csv_path;
   return dist;
 }
@@ -128,13 +144,16 @@ DistanceDistribution DistanceDistribution::fromHistogram(const std::string& csv_
 std::vector<double> ParameterRange::values() const {
   std::vector<double> v;
   const auto count = static_cast<std::size_t>(std::floor((max - min) / step + 1e-9)) + 1;
-  for (std::size_t i = 0; i < count; ++i) v.push_back(min + step * static_cast<double>(i));
+  for (std::size_t i = 0; i < count; ++i)
+    v.push_back(min + step * static_cast<double>(i));
   return v;
 }
 
 void DistillationConfig::validate() const {
-  if (!(hyper_alpha > 0)) throw std::invalid_argument("distill: alpha must be > 0");
-  if (!(delta > 0)) throw std::invalid_argument("distill: delta must be > 0");
+  if (!(hyper_alpha > 0))
+    throw std::invalid_argument("distill: alpha must be > 0");
+  if (!(delta > 0))
+    throw std::invalid_argument("distill: delta must be > 0");
   for (const auto& [density, rs] : ranges) {
     for (const auto& r : rs) {
       if (!(r.step > 0) || r.max < r.min || !(r.min > 0)) {
@@ -147,14 +166,22 @@ void DistillationConfig::validate() const {
 
 std::vector<ParameterRange> defaultSearchRanges(Density density) {
   switch (density) {
-    case Density::landau: return {};
-    case Density::chi_squared: return {{"k", 1.0, 10.0, 0.1}};
-    case Density::extreme_value: return {{"beta", 0.1, 5.0, 0.05}};
-    case Density::weibull: return {{"k", 1.1, 5.0, 0.1}, {"lambda", 0.5, 10.0, 0.25}};
-    case Density::log_logistic: return {{"alpha", 0.5, 10.0, 0.25}, {"beta", 1.1, 5.0, 0.1}};
-    case Density::gamma: return {{"k", 1.0, 5.0, 0.1}, {"theta", 0.25, 10.0, 0.25}};
-    case Density::logistic: return {{"sigma", 0.1, 5.0, 0.05}};
-    case Density::normal: return {{"sigma", 0.1, 5.0, 0.05}};
+    case Density::landau:
+      return {};
+    case Density::chi_squared:
+      return {{"k", 1.0, 10.0, 0.1}};
+    case Density::extreme_value:
+      return {{"beta", 0.1, 5.0, 0.05}};
+    case Density::weibull:
+      return {{"k", 1.1, 5.0, 0.1}, {"lambda", 0.5, 10.0, 0.25}};
+    case Density::log_logistic:
+      return {{"alpha", 0.5, 10.0, 0.25}, {"beta", 1.1, 5.0, 0.1}};
+    case Density::gamma:
+      return {{"k", 1.0, 5.0, 0.1}, {"theta", 0.25, 10.0, 0.25}};
+    case Density::logistic:
+      return {{"sigma", 0.1, 5.0, 0.05}};
+    case Density::normal:
+      return {{"sigma", 0.1, 5.0, 0.05}};
   }
   return {};
 }
@@ -163,20 +190,25 @@ double matchingObjective(const std::vector<double>& reference, const std::vector
                          const std::vector<double>& p) {
   double max_w = -std::numeric_limits<double>::infinity();
   for (double z : z_w) {
-    if (!std::isfinite(z)) return std::numeric_limits<double>::infinity();
+    if (!std::isfinite(z))
+      return std::numeric_limits<double>::infinity();
     max_w = std::max(max_w, z);
   }
-  if (!(max_w > 0)) return std::numeric_limits<double>::infinity();
+  if (!(max_w > 0))
+    return std::numeric_limits<double>::infinity();
   double objective = 0;
-  for (std::size_t i = 0; i < z_w.size(); ++i) objective += p[i] * std::abs(reference[i] - z_w[i] / max_w);
+  for (std::size_t i = 0; i < z_w.size(); ++i)
+    objective += p[i] * std::abs(reference[i] - z_w[i] / max_w);
   return objective;
 }
 
 std::vector<double> rescaledReference(const DistanceDistribution& distribution, double alpha) {
   std::vector<double> z;
-  for (double d : distribution.d) z.push_back(hyperCdGradientWeight(d, alpha));
+  for (double d : distribution.d)
+    z.push_back(hyperCdGradientWeight(d, alpha));
   const double max_z = *std::max_element(z.begin(), z.end());
-  for (double& v : z) v /= max_z;
+  for (double& v : z)
+    v /= max_z;
   return z;
 }
 
@@ -187,7 +219,8 @@ std::vector<DistillationResult> distill(const DistanceDistribution& distribution
   if (distribution.d.empty() || distribution.d.size() != distribution.p.size()) {
     throw std::invalid_argument("distill: distance grid and probabilities differ in size");
   }
-  if (reference.empty()) reference = rescaledReference(distribution, config.hyper_alpha);
+  if (reference.empty())
+    reference = rescaledReference(distribution, config.hyper_alpha);
   if (reference.size() != distribution.d.size()) {
     throw std::invalid_argument("distill: reference curve and grid differ in size");
   }
@@ -197,17 +230,20 @@ std::vector<DistillationResult> distill(const DistanceDistribution& distribution
   for (Density density : densities) {
     std::vector<ParameterRange> ranges = defaultSearchRanges(density);
     for (const auto& [d, rs] : config.ranges) {
-      if (d == density) ranges = rs;
+      if (d == density)
+        ranges = rs;
     }
     // Enumerate the Cartesian product of the parameter ranges.
     std::vector<std::vector<double>> axes;
-    for (const auto& r : ranges) axes.push_back(r.values());
+    for (const auto& r : ranges)
+      axes.push_back(r.values());
     std::vector<std::size_t> at(axes.size(), 0);
-    DistillationResult best{WeightingFunction::defaults(density),
-                            std::numeric_limits<double>::infinity(), 0, {}};
+    DistillationResult best{
+        WeightingFunction::defaults(density), std::numeric_limits<double>::infinity(), 0, {}};
     for (bool more = true; more;) {
       WeightingFunction w = WeightingFunction::defaults(density);
-      for (std::size_t a = 0; a < axes.size(); ++a) w.setParameter(ranges[a].name, axes[a][at[a]]);
+      for (std::size_t a = 0; a < axes.size(); ++a)
+        w.setParameter(ranges[a].name, axes[a][at[a]]);
       const std::vector<double> z =
           weightedGradientWeights(w, distribution.d, config.method, config.delta);
       const double objective = matchingObjective(reference, z, distribution.p);
@@ -217,7 +253,8 @@ std::vector<DistillationResult> distill(const DistanceDistribution& distribution
         best.objective = objective;
         const double max_z = *std::max_element(z.begin(), z.end());
         best.z_w.clear();
-        for (double v : z) best.z_w.push_back(v / max_z);
+        for (double v : z)
+          best.z_w.push_back(v / max_z);
       }
       more = false;
       for (std::size_t a = 0; a < axes.size(); ++a) {

@@ -22,7 +22,9 @@ void requirePositive(double v, const std::string& what) {
   }
 }
 
-at::Tensor distanceOf(const at::Tensor& squared) { return squared.sqrt(); }
+at::Tensor distanceOf(const at::Tensor& squared) {
+  return squared.sqrt();
+}
 
 class ChamferL1 : public ChamferLoss {
  public:
@@ -47,7 +49,8 @@ class ChamferL2 : public ChamferLoss {
 class HyperCd : public ChamferLoss {
  public:
   HyperCd(double alpha, bool clamped, Reduction r)
-      : ChamferLoss(clamped ? "hyper_cd_reference" : "hyper_cd", r), alpha_(alpha),
+      : ChamferLoss(clamped ? "hyper_cd_reference" : "hyper_cd", r),
+        alpha_(alpha),
         clamped_(clamped) {
     requirePositive(alpha, name() + ": alpha");
   }
@@ -55,7 +58,8 @@ class HyperCd : public ChamferLoss {
 
  protected:
   at::Tensor pointTerm(const Side& s) const override {
-    if (clamped_) return at::acosh((1.0 + alpha_ * s.squared).clamp_min(1.0 + 1e-5));
+    if (clamped_)
+      return at::acosh((1.0 + alpha_ * s.squared).clamp_min(1.0 + 1e-5));
     // arccosh(1 + t) = log(1 + t + sqrt(t (2 + t))) with t = alpha d^2, and
     // sqrt(t (2 + t)) = d sqrt(alpha (2 + t)): smooth in d, derivative sqrt(2 alpha) at d = 0.
     const at::Tensor d = distanceOf(s.squared);
@@ -71,10 +75,12 @@ class HyperCd : public ChamferLoss {
 
 class InfoCd : public ChamferLoss {
  public:
-  InfoCd(double tau, double lambda, Reduction r) : ChamferLoss("info_cd", r), tau_(tau), lambda_(lambda) {
+  InfoCd(double tau, double lambda, Reduction r)
+      : ChamferLoss("info_cd", r), tau_(tau), lambda_(lambda) {
     requirePositive(tau, "info_cd: tau");
     if (!(lambda >= 0) || !std::isfinite(lambda)) {
-      throw std::invalid_argument("info_cd: lambda must be a finite number >= 0, got " + number(lambda));
+      throw std::invalid_argument("info_cd: lambda must be a finite number >= 0, got " +
+                                  number(lambda));
     }
   }
   ParameterMap parameters() const override {
@@ -100,7 +106,8 @@ class DensityAwareCd : public ChamferLoss {
       : ChamferLoss("dcd", r), alpha_(alpha), lambda_(lambda) {
     requirePositive(alpha, "dcd: alpha");
     if (!(lambda >= 0) || !std::isfinite(lambda)) {
-      throw std::invalid_argument("dcd: lambda must be a finite number >= 0, got " + number(lambda));
+      throw std::invalid_argument("dcd: lambda must be a finite number >= 0, got " +
+                                  number(lambda));
     }
   }
   ParameterMap parameters() const override {
@@ -133,7 +140,8 @@ class WeightedCd : public ChamferLoss {
   }
   ParameterMap parameters() const override {
     ParameterMap p;
-    for (const auto& key : weighting_.parameterNames()) p[key] = number(weighting_.parameter(key));
+    for (const auto& key : weighting_.parameterNames())
+      p[key] = number(weighting_.parameter(key));
     p["offset"] = offset_ == DensityOffset::mode ? "mode" : "zero";
     return p;
   }
@@ -172,8 +180,10 @@ std::string reductionName(Reduction reduction) {
 }
 
 Reduction reductionFromName(const std::string& name) {
-  if (name == "mean") return Reduction::mean;
-  if (name == "sum") return Reduction::sum;
+  if (name == "mean")
+    return Reduction::mean;
+  if (name == "sum")
+    return Reduction::sum;
   throw std::invalid_argument("unknown reduction '" + name + "' (valid: mean, sum)");
 }
 
@@ -190,12 +200,13 @@ at::Tensor ChamferLoss::twoSided(const NearestPairs& p) const {
   if (!p.gt_to_pred_squared.defined()) {
     throw std::invalid_argument(name_ + ": two-sided loss needs pairs in both directions");
   }
-  const at::Tensor x = reduceSide({p.pred_to_gt_squared, p.pred_mask, p.pred_counts,
-                                   p.pred_to_gt_index, p.gt_mask.size(1)});
-  const at::Tensor y = reduceSide({p.gt_to_pred_squared, p.gt_mask, p.gt_counts,
-                                   p.gt_to_pred_index, p.pred_mask.size(1)});
+  const at::Tensor x = reduceSide(
+      {p.pred_to_gt_squared, p.pred_mask, p.pred_counts, p.pred_to_gt_index, p.gt_mask.size(1)});
+  const at::Tensor y = reduceSide(
+      {p.gt_to_pred_squared, p.gt_mask, p.gt_counts, p.gt_to_pred_index, p.pred_mask.size(1)});
   at::Tensor per_element = x + y;
-  if (halvesSides(reduction_)) per_element = 0.5 * per_element;
+  if (halvesSides(reduction_))
+    per_element = 0.5 * per_element;
   return reduceBatch(per_element);
 }
 
@@ -215,8 +226,12 @@ at::Tensor ChamferLoss::oneSided(const at::Tensor& from, const at::Tensor& to,
       {p.pred_to_gt_squared, p.pred_mask, p.pred_counts, p.pred_to_gt_index, to.size(1)}));
 }
 
-std::unique_ptr<ChamferLoss> makeChamferL1(Reduction r) { return std::make_unique<ChamferL1>(r); }
-std::unique_ptr<ChamferLoss> makeChamferL2(Reduction r) { return std::make_unique<ChamferL2>(r); }
+std::unique_ptr<ChamferLoss> makeChamferL1(Reduction r) {
+  return std::make_unique<ChamferL1>(r);
+}
+std::unique_ptr<ChamferLoss> makeChamferL2(Reduction r) {
+  return std::make_unique<ChamferL2>(r);
+}
 std::unique_ptr<ChamferLoss> makeHyperCd(double alpha, Reduction r) {
   return std::make_unique<HyperCd>(alpha, false, r);
 }

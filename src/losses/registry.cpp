@@ -12,13 +12,15 @@ namespace {
 
 std::string join(const std::vector<std::string>& items) {
   std::string out;
-  for (const auto& item : items) out += (out.empty() ? "" : ", ") + item;
+  for (const auto& item : items)
+    out += (out.empty() ? "" : ", ") + item;
   return out;
 }
 
 std::vector<std::string> keysOf(const ParameterMap& map) {
   std::vector<std::string> keys;
-  for (const auto& kv : map) keys.push_back(kv.first);
+  for (const auto& kv : map)
+    keys.push_back(kv.first);
   return keys;
 }
 
@@ -33,7 +35,8 @@ double parseNumber(const std::string& loss, const std::string& key, const std::s
 
 bool isDensity(const std::string& name) {
   for (Density d : allDensities()) {
-    if (densityName(d) == name) return true;
+    if (densityName(d) == name)
+      return true;
   }
   return false;
 }
@@ -42,17 +45,22 @@ bool isDensity(const std::string& name) {
 
 const std::vector<std::string>& lossNames() {
   static const std::vector<std::string> names{
-      "cd_l1",   "cd_l2",           "hyper_cd",    "hyper_cd_reference", "info_cd",
-      "dcd",     "landau",          "landau_reference", "chi_squared",   "extreme_value",
-      "weibull", "log_logistic",    "gamma",       "logistic",           "normal"};
+      "cd_l1",       "cd_l2",         "hyper_cd", "hyper_cd_reference",
+      "info_cd",     "dcd",           "landau",   "landau_reference",
+      "chi_squared", "extreme_value", "weibull",  "log_logistic",
+      "gamma",       "logistic",      "normal"};
   return names;
 }
 
 ParameterMap defaultParameters(const std::string& name) {
-  if (name == "cd_l1" || name == "cd_l2" || name == "landau_reference") return {};
-  if (name == "hyper_cd" || name == "hyper_cd_reference") return {{"alpha", "1"}};
-  if (name == "info_cd") return {{"tau", "2"}, {"lambda", "1e-07"}};
-  if (name == "dcd") return {{"alpha", "40"}, {"lambda", "0.5"}};
+  if (name == "cd_l1" || name == "cd_l2" || name == "landau_reference")
+    return {};
+  if (name == "hyper_cd" || name == "hyper_cd_reference")
+    return {{"alpha", "1"}};
+  if (name == "info_cd")
+    return {{"tau", "2"}, {"lambda", "1e-07"}};
+  if (name == "dcd")
+    return {{"alpha", "40"}, {"lambda", "0.5"}};
   if (isDensity(name)) {
     return makeLoss({name, {}, Reduction::mean})->parameters();
   }
@@ -62,7 +70,8 @@ ParameterMap defaultParameters(const std::string& name) {
 std::unique_ptr<ChamferLoss> makeLoss(const LossSpec& spec) {
   const std::string& name = spec.name;
   bool known = false;
-  for (const auto& n : lossNames()) known = known || n == name;
+  for (const auto& n : lossNames())
+    known = known || n == name;
   if (!known) {
     throw InvalidLossSpec("unknown loss '" + name + "' (valid: " + join(lossNames()) + ")");
   }
@@ -75,13 +84,17 @@ std::unique_ptr<ChamferLoss> makeLoss(const LossSpec& spec) {
       DensityOffset offset = DensityOffset::mode;
       for (const auto& [key, value] : spec.params) {
         if (key == "offset") {
-          if (value == "mode") offset = DensityOffset::mode;
-          else if (value == "zero") offset = DensityOffset::zero;
-          else throw InvalidLossSpec(name + ": offset must be 'mode' or 'zero', got '" + value + "'");
+          if (value == "mode")
+            offset = DensityOffset::mode;
+          else if (value == "zero")
+            offset = DensityOffset::zero;
+          else
+            throw InvalidLossSpec(name + ": offset must be 'mode' or 'zero', got '" + value + "'");
         } else if (std::find(valid.begin(), valid.end(), key) != valid.end()) {
           w.setParameter(key, parseNumber(name, key, value));
         } else {
-          throw InvalidLossSpec(name + ": unknown parameter '" + key + "' (valid: " + join(valid) + ")");
+          throw InvalidLossSpec(name + ": unknown parameter '" + key + "' (valid: " + join(valid) +
+                                ")");
         }
       }
       return makeWeightedCd(w, offset, r);
@@ -97,13 +110,20 @@ std::unique_ptr<ChamferLoss> makeLoss(const LossSpec& spec) {
       values[key] = value;
     }
     auto num = [&](const char* key) { return parseNumber(name, key, values.at(key)); };
-    if (name == "cd_l1") return makeChamferL1(r);
-    if (name == "cd_l2") return makeChamferL2(r);
-    if (name == "hyper_cd") return makeHyperCd(num("alpha"), r);
-    if (name == "hyper_cd_reference") return makeHyperCdReference(num("alpha"), r);
-    if (name == "info_cd") return makeInfoCd(num("tau"), num("lambda"), r);
-    if (name == "dcd") return makeDensityAwareCd(num("alpha"), num("lambda"), r);
-    if (name == "landau_reference") return makeLandauReference(r);
+    if (name == "cd_l1")
+      return makeChamferL1(r);
+    if (name == "cd_l2")
+      return makeChamferL2(r);
+    if (name == "hyper_cd")
+      return makeHyperCd(num("alpha"), r);
+    if (name == "hyper_cd_reference")
+      return makeHyperCdReference(num("alpha"), r);
+    if (name == "info_cd")
+      return makeInfoCd(num("tau"), num("lambda"), r);
+    if (name == "dcd")
+      return makeDensityAwareCd(num("alpha"), num("lambda"), r);
+    if (name == "landau_reference")
+      return makeLandauReference(r);
   } catch (const InvalidLossSpec&) {
     throw;
   } catch (const std::invalid_argument& e) {
@@ -134,14 +154,17 @@ LossSpec parseLossSpec(const std::string& name, const std::vector<std::string>& 
 
 LossSpec lossSpecFromYaml(const YAML::Node& node) {
   if (!node || !node.IsMap() || !node["name"]) {
-    throw InvalidLossSpec("loss: expected a map with 'name' (valid names: " + join(lossNames()) + ")");
+    throw InvalidLossSpec("loss: expected a map with 'name' (valid names: " + join(lossNames()) +
+                          ")");
   }
   LossSpec spec;
   try {
     spec.name = node["name"].as<std::string>();
-    if (node["reduction"]) spec.reduction = reductionFromName(node["reduction"].as<std::string>());
+    if (node["reduction"])
+      spec.reduction = reductionFromName(node["reduction"].as<std::string>());
     if (node["params"]) {
-      if (!node["params"].IsMap()) throw InvalidLossSpec("loss: 'params' must be a map");
+      if (!node["params"].IsMap())
+        throw InvalidLossSpec("loss: 'params' must be a map");
       for (const auto& kv : node["params"]) {
         spec.params[kv.first.as<std::string>()] = kv.second.as<std::string>();
       }
@@ -158,21 +181,25 @@ LossSpec lossSpecFromYaml(const YAML::Node& node) {
 }
 
 void StageComposition::validate() const {
-  if (stage_weights.empty()) throw std::invalid_argument("stage_weights: at least one stage");
+  if (stage_weights.empty())
+    throw std::invalid_argument("stage_weights: at least one stage");
   for (double w : stage_weights) {
-    if (!(w >= 0) || !std::isfinite(w)) throw std::invalid_argument("stage_weights must be >= 0");
+    if (!(w >= 0) || !std::isfinite(w))
+      throw std::invalid_argument("stage_weights must be >= 0");
   }
   if (!(partial_weight >= 0) || !std::isfinite(partial_weight)) {
     throw std::invalid_argument("partial_weight must be >= 0");
   }
-  if (!(scale > 0) || !std::isfinite(scale)) throw std::invalid_argument("scale must be > 0");
+  if (!(scale > 0) || !std::isfinite(scale))
+    throw std::invalid_argument("scale must be > 0");
   nearest_neighbor.validate();
 }
 
 MultiStageLoss::MultiStageLoss(std::shared_ptr<const ChamferLoss> loss,
                                StageComposition composition)
     : loss_(std::move(loss)), composition_(std::move(composition)) {
-  if (!loss_) throw std::invalid_argument("MultiStageLoss: no loss");
+  if (!loss_)
+    throw std::invalid_argument("MultiStageLoss: no loss");
   composition_.validate();
 }
 
@@ -195,7 +222,8 @@ MultiStageLoss::Terms MultiStageLoss::operator()(const std::vector<at::Tensor>& 
     total = total + composition_.stage_weights[s] * terms.stages.back();
   }
   if (composition_.partial_weight > 0) {
-    if (!partial.defined()) throw std::invalid_argument("MultiStageLoss: partial input needed");
+    if (!partial.defined())
+      throw std::invalid_argument("MultiStageLoss: partial input needed");
     terms.partial = loss_->oneSided(partial, stages.back(), options);
     total = total + composition_.partial_weight * terms.partial;
   }

@@ -18,7 +18,8 @@ namespace {
 
 std::string paramsText(const WeightingFunction& w) {
   std::ostringstream out;
-  for (const auto& key : w.parameterNames()) out << key << "=" << w.parameter(key) << " ";
+  for (const auto& key : w.parameterNames())
+    out << key << "=" << w.parameter(key) << " ";
   std::string s = out.str();
   return s.empty() ? "-" : s.substr(0, s.size() - 1);
 }
@@ -31,10 +32,10 @@ void writeYaml(const std::string& path, const std::vector<DistillationResult>& r
   y << YAML::Key << "reference" << YAML::Value << YAML::BeginMap << YAML::Key << "name"
     << YAML::Value << "hyper_cd" << YAML::Key << "params" << YAML::Value << YAML::BeginMap
     << YAML::Key << "alpha" << YAML::Value << config.hyper_alpha << YAML::EndMap << YAML::EndMap;
-  y << YAML::Key << "grid" << YAML::Value << YAML::BeginMap << YAML::Key << "d_min"
-    << YAML::Value << dist.d.front() << YAML::Key << "d_max" << YAML::Value << dist.d.back()
-    << YAML::Key << "points" << YAML::Value << dist.d.size() << YAML::Key << "distribution"
-    << YAML::Value << dist.source << YAML::EndMap;
+  y << YAML::Key << "grid" << YAML::Value << YAML::BeginMap << YAML::Key << "d_min" << YAML::Value
+    << dist.d.front() << YAML::Key << "d_max" << YAML::Value << dist.d.back() << YAML::Key
+    << "points" << YAML::Value << dist.d.size() << YAML::Key << "distribution" << YAML::Value
+    << dist.source << YAML::EndMap;
   y << YAML::Key << "method" << YAML::Value << methodName(config.method);
   auto lossMap = [&](const DistillationResult& r) {
     y << YAML::BeginMap << YAML::Key << "name" << YAML::Value << densityName(r.best.density);
@@ -57,7 +58,8 @@ void writeYaml(const std::string& path, const std::vector<DistillationResult>& r
   }
   y << YAML::EndSeq << YAML::EndMap;
   std::ofstream out(path);
-  if (!out) throw UserError(path + ": cannot open for writing");
+  if (!out)
+    throw UserError(path + ": cannot open for writing");
   out << y.c_str() << "\n";
 }
 
@@ -70,13 +72,16 @@ void writePlot(const std::string& png, const std::vector<DistillationResult>& re
   const std::string data = png + ".dat", script = png + ".gp";
   {
     std::ofstream out(data);
-    if (!out) throw UserError(data + ": cannot open for writing");
+    if (!out)
+      throw UserError(data + ": cannot open for writing");
     out << std::setprecision(10) << "# d p z_H";
-    for (const auto& r : results) out << ' ' << densityName(r.best.density);
+    for (const auto& r : results)
+      out << ' ' << densityName(r.best.density);
     out << '\n';
     for (std::size_t i = 0; i < dist.d.size(); ++i) {
       out << dist.d[i] << ' ' << dist.p[i] << ' ' << reference[i];
-      for (const auto& r : results) out << ' ' << r.z_w[i];
+      for (const auto& r : results)
+        out << ' ' << r.z_w[i];
       out << '\n';
     }
   }
@@ -96,7 +101,8 @@ void writePlot(const std::string& png, const std::vector<DistillationResult>& re
   gp << "\n";
   gp.close();
   const std::string command = "gnuplot '" + script + "'";
-  if (std::system(command.c_str()) != 0) throw std::runtime_error("gnuplot failed on " + script);
+  if (std::system(command.c_str()) != 0)
+    throw std::runtime_error("gnuplot failed on " + script);
 }
 
 }  // namespace
@@ -109,8 +115,9 @@ Command addDistillCommand(CLI::App& app) {
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
-      "distill", "Loss distillation by gradient matching: rank the weighting densities against "
-                 "HyperCD");
+      "distill",
+      "Loss distillation by gradient matching: rank the weighting densities against "
+      "HyperCD");
   cmd->add_option("--histogram", opt->histogram,
                   "Reference distance distribution, CSV 'd,p' (default: uniform on the grid)");
   cmd->add_option("--alpha", opt->alpha, "HyperCD alpha of the reference curve (default 1)");
@@ -127,7 +134,8 @@ Command addDistillCommand(CLI::App& app) {
       config.hyper_alpha = opt->alpha;
       config.delta = opt->delta;
       config.method = methodFromName(opt->method);
-      for (const auto& name : opt->densities) config.densities.push_back(densityFromName(name));
+      for (const auto& name : opt->densities)
+        config.densities.push_back(densityFromName(name));
       config.validate();
     } catch (const std::invalid_argument& e) {
       throw UserError(e.what());
@@ -142,11 +150,11 @@ Command addDistillCommand(CLI::App& app) {
       throw UserError(e.what());
     }
     const auto results = distill(dist, config);
-    std::cout << "Loss distillation (" << methodName(config.method) << ", HyperCD alpha="
-              << config.hyper_alpha << ", " << dist.d.size() << " distances in [0, "
-              << dist.d.back() << "], p(d): " << dist.source << ")\n";
-    std::cout << std::left << std::setw(6) << "rank" << std::setw(16) << "density"
-              << std::setw(24) << "best parameters" << std::setw(14) << "objective"
+    std::cout << "Loss distillation (" << methodName(config.method)
+              << ", HyperCD alpha=" << config.hyper_alpha << ", " << dist.d.size()
+              << " distances in [0, " << dist.d.back() << "], p(d): " << dist.source << ")\n";
+    std::cout << std::left << std::setw(6) << "rank" << std::setw(16) << "density" << std::setw(24)
+              << "best parameters" << std::setw(14) << "objective"
               << "candidates\n";
     for (std::size_t i = 0; i < results.size(); ++i) {
       std::cout << std::left << std::setw(6) << i + 1 << std::setw(16)

@@ -17,9 +17,11 @@ Command addLossCommand(CLI::App& app) {
   };
   auto opt = std::make_shared<Options>();
   std::string names;
-  for (const auto& n : lossNames()) names += (names.empty() ? "" : " ") + n;
-  CLI::App* cmd = app.add_subcommand("loss", "Compute one loss between a prediction and a ground "
-                                              "truth; prints one JSON object");
+  for (const auto& n : lossNames())
+    names += (names.empty() ? "" : " ") + n;
+  CLI::App* cmd = app.add_subcommand("loss",
+                                     "Compute one loss between a prediction and a ground "
+                                     "truth; prints one JSON object");
   cmd->add_option("--pred", opt->pred, "Predicted cloud (.pcd or .ply)")->required();
   cmd->add_option("--gt", opt->gt, "Ground-truth cloud (.pcd or .ply)")->required();
   cmd->add_option("--loss", opt->loss, "Loss name: " + names)->required();
@@ -44,10 +46,13 @@ Command addLossCommand(CLI::App& app) {
       value.backward();
       const PointCloud grad = tensorToCloud(pred_t.grad());
       std::ofstream out(opt->grad_out);
-      if (!out) throw UserError(opt->grad_out + ": cannot open for writing");
+      if (!out)
+        throw UserError(opt->grad_out + ": cannot open for writing");
       out << std::setprecision(17);
-      for (const auto& g : grad) out << g.x() << ' ' << g.y() << ' ' << g.z() << '\n';
-      if (!out) throw UserError(opt->grad_out + ": write failed");
+      for (const auto& g : grad)
+        out << g.x() << ' ' << g.y() << ' ' << g.z() << '\n';
+      if (!out)
+        throw UserError(opt->grad_out + ": write failed");
     }
     printJson({{"loss", loss->name()},
                {"params", parametersToJson(loss->parameters())},

@@ -13,8 +13,9 @@ Command addMetricsCommand(CLI::App& app) {
     int threads = 1;
   };
   auto opt = std::make_shared<Options>();
-  CLI::App* cmd = app.add_subcommand("metrics", "Completion metrics of a prediction; prints JSON "
-                                                "(raw values, not x1e3)");
+  CLI::App* cmd = app.add_subcommand("metrics",
+                                     "Completion metrics of a prediction; prints JSON "
+                                     "(raw values, not x1e3)");
   cmd->add_option("--pred", opt->pred, "Completed / predicted cloud (.pcd or .ply)")->required();
   cmd->add_option("--gt", opt->gt, "Ground-truth cloud (.pcd or .ply)")->required();
   cmd->add_option("--input", opt->input, "Partial input cloud: adds Fidelity (input -> pred)");
@@ -22,16 +23,17 @@ Command addMetricsCommand(CLI::App& app) {
   cmd->add_option("--tau", opt->tau, "F-score distance threshold (default 0.01)");
   cmd->add_option("--threads", opt->threads, "Nearest-neighbour threads (0 = all cores)");
   return [opt]() {
-    if (!(opt->tau > 0)) throw UserError("--tau must be > 0");
+    if (!(opt->tau > 0))
+      throw UserError("--tau must be > 0");
     NearestNeighborConfig nn;
     nn.num_threads = opt->threads;
     nn.validate();
     const PointCloud pred = loadPointCloud(opt->pred);
     const PointCloud gt = loadPointCloud(opt->gt);
     const ChamferMetrics m = chamferMetrics(pred, gt, opt->tau, nn);
-    nlohmann::json out{{"cd_l1", m.cd_l1},         {"cd_l2", m.cd_l2},
-                       {"f_score", m.f_score},     {"precision", m.precision},
-                       {"recall", m.recall},       {"tau", opt->tau},
+    nlohmann::json out{{"cd_l1", m.cd_l1},           {"cd_l2", m.cd_l2},
+                       {"f_score", m.f_score},       {"precision", m.precision},
+                       {"recall", m.recall},         {"tau", opt->tau},
                        {"pred_points", pred.size()}, {"gt_points", gt.size()}};
     if (!opt->input.empty()) {
       const PointCloud input = loadPointCloud(opt->input);

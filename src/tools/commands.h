@@ -12,8 +12,8 @@ namespace lidar_completion::tools {
 /// Exit codes shared by every subcommand.
 enum ExitCode : int {
   kOk = 0,
-  kFailure = 1,      ///< a computation or an external program failed
-  kInputError = 2,   ///< a missing, unreadable or malformed input, or a bad option value
+  kFailure = 1,     ///< a computation or an external program failed
+  kInputError = 2,  ///< a missing, unreadable or malformed input, or a bad option value
 };
 
 /// An error in what the user gave (file or value); reported with exit code 2.

@@ -19,6 +19,8 @@ nlohmann::json parametersToJson(const ParameterMap& params) {
   return out;
 }
 
-void printJson(const nlohmann::json& value) { std::cout << value.dump() << std::endl; }
+void printJson(const nlohmann::json& value) {
+  std::cout << value.dump() << std::endl;
+}
 
 }  // namespace lidar_completion::tools

@@ -9,8 +9,9 @@
 using namespace lidar_completion;
 
 int main(int argc, char** argv) {
-  CLI::App app{"lidar_completion: Chamfer losses, metrics and loss distillation for LiDAR object "
-               "completion"};
+  CLI::App app{
+      "lidar_completion: Chamfer losses, metrics and loss distillation for LiDAR object "
+      "completion"};
   app.require_subcommand(1);
   std::map<std::string, tools::Command> commands;
   commands["loss"] = tools::addLossCommand(app);

@@ -58,10 +58,10 @@ RaggedBatch<Scalar> uniformBatch(const Scalar* xyz, std::size_t batch, std::size
 /// Indices are local to the batch element (0 .. size(b) - 1 of the other set).
 template <typename Scalar>
 struct BidirectionalBuffers {
-  std::int64_t* x_to_y_index;      ///< [x.totalPoints()]
-  Scalar* x_to_y_squared;          ///< [x.totalPoints()]
-  std::int64_t* y_to_x_index;      ///< [y.totalPoints()]
-  Scalar* y_to_x_squared;          ///< [y.totalPoints()]
+  std::int64_t* x_to_y_index;  ///< [x.totalPoints()]
+  Scalar* x_to_y_squared;      ///< [x.totalPoints()]
+  std::int64_t* y_to_x_index;  ///< [y.totalPoints()]
+  Scalar* y_to_x_squared;      ///< [y.totalPoints()]
 };
 
 /// Nearest neighbours in both directions for every batch element: x -> y and y -> x. Tree builds

@@ -18,13 +18,15 @@ double hyperCdGradientWeight(double d, double alpha);
 enum class GradientWeightMethod {
   exact,               ///< f' by autograd
   density_only,        ///< the paper's approximation (1): z_W ~ f(m + d)
-  forward_difference,  ///< the paper's approximation (2): f' ~ (f(m + d + delta) - f(m + d)) / delta
+  forward_difference,  ///< the paper's approximation (2): f' ~ (f(m + d + delta) - f(m + d)) /
+                       ///< delta
 };
 std::string methodName(GradientWeightMethod method);
 GradientWeightMethod methodFromName(const std::string& name);
 
 /// z_W on a grid of distances (offset = the density's mode, as in the paper).
-std::vector<double> weightedGradientWeights(const WeightingFunction& w, const std::vector<double>& d,
+std::vector<double> weightedGradientWeights(const WeightingFunction& w,
+                                            const std::vector<double>& d,
                                             GradientWeightMethod method, double delta = 1e-4);
 
 /// A reference distance distribution sampled on a grid: p[i] is the weight of d[i] (sums to 1).

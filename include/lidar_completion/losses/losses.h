@@ -52,10 +52,10 @@ class ChamferLoss {
 
   /// Everything a per-point term may need about one side of the pairs.
   struct Side {
-    const at::Tensor& squared;  ///< [B, N] clamped squared distances, 0 on padding
-    const at::Tensor& mask;     ///< [B, N] 1 real, 0 padding
-    const at::Tensor& counts;   ///< [B] real points per element
-    const at::Tensor& index;    ///< [B, N] nearest partner in the other set
+    const at::Tensor& squared;    ///< [B, N] clamped squared distances, 0 on padding
+    const at::Tensor& mask;       ///< [B, N] 1 real, 0 padding
+    const at::Tensor& counts;     ///< [B] real points per element
+    const at::Tensor& index;      ///< [B, N] nearest partner in the other set
     std::int64_t partner_points;  ///< size of the other set's point dimension
   };
   /// The per-point term g of one side, [B, N]; values on padding are masked out afterwards.

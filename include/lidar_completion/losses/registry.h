@@ -63,9 +63,9 @@ class MultiStageLoss {
   MultiStageLoss(std::shared_ptr<const ChamferLoss> loss, StageComposition composition);
 
   struct Terms {
-    at::Tensor total;                 ///< scalar, differentiable
-    std::vector<at::Tensor> stages;   ///< per-stage loss (unweighted, unscaled)
-    at::Tensor partial;               ///< one-sided term (undefined when disabled)
+    at::Tensor total;                ///< scalar, differentiable
+    std::vector<at::Tensor> stages;  ///< per-stage loss (unweighted, unscaled)
+    at::Tensor partial;              ///< one-sided term (undefined when disabled)
   };
   /// stages: one [B, N_s, 3] tensor per stage (coarse to fine); gt [B, M, 3];
   /// partial [B, P, 3] (may be undefined when partial_weight is 0).
