@@ -37,11 +37,12 @@ generate_messages(DEPENDENCIES std_msgs sensor_msgs geometry_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES lidar_completion_core lidar_completion_losses
+  LIBRARIES lidar_completion_core lidar_completion_losses lidar_completion_sim
   CATKIN_DEPENDS message_runtime std_msgs sensor_msgs geometry_msgs)
 
 # --- core: geometry, nearest neighbours, metrics, I/O (no ROS, no torch) --------------------
 add_library(lidar_completion_core
+  src/core/canonical_frame.cpp
   src/core/io.cpp
   src/core/metrics.cpp
   src/core/nearest_neighbor.cpp
@@ -66,16 +67,31 @@ target_link_libraries(lidar_completion_losses PUBLIC lidar_completion_core ${TOR
   PRIVATE yaml-cpp)
 target_compile_options(lidar_completion_losses PRIVATE ${LC_WARNINGS})
 
+# --- sim: car meshes, LiDAR simulator, scenes, data sets (Embree, assimp) -----------------
+find_package(embree 3 REQUIRED)
+find_package(assimp REQUIRED)
+add_library(lidar_completion_sim
+  src/sim/dataset.cpp
+  src/sim/lidar.cpp
+  src/sim/mesh.cpp
+  src/sim/mesh_library.cpp
+  src/sim/scene.cpp)
+target_link_libraries(lidar_completion_sim PUBLIC lidar_completion_core
+  PRIVATE embree assimp yaml-cpp nlohmann_json::nlohmann_json)
+target_compile_options(lidar_completion_sim PRIVATE ${LC_WARNINGS})
+
 # --- the lidar_completion command-line tool --------------------------------------------------
 add_executable(lidar_completion_cli
   src/tools/main.cpp
   src/tools/json_output.cpp
   src/tools/cmd_loss.cpp
   src/tools/cmd_metrics.cpp
-  src/tools/cmd_distill.cpp)
+  src/tools/cmd_distill.cpp
+  src/tools/cmd_dataset.cpp)
+target_compile_definitions(lidar_completion_cli PRIVATE LC_PACKAGE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(lidar_completion_cli PROPERTIES OUTPUT_NAME lidar_completion
   RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
-target_link_libraries(lidar_completion_cli PRIVATE lidar_completion_losses CLI11::CLI11
+target_link_libraries(lidar_completion_cli PRIVATE lidar_completion_losses lidar_completion_sim CLI11::CLI11
   nlohmann_json::nlohmann_json yaml-cpp)
 target_compile_options(lidar_completion_cli PRIVATE ${LC_WARNINGS})
 
@@ -89,7 +105,7 @@ if(LC_BUILD_BENCHMARKS)
 endif()
 
 # --- install ---------------------------------------------------------------------------------
-install(TARGETS lidar_completion_core lidar_completion_losses
+install(TARGETS lidar_completion_core lidar_completion_losses lidar_completion_sim
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})

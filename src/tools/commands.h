@@ -28,5 +28,7 @@ Command addLossCommand(CLI::App& app);
 Command addMetricsCommand(CLI::App& app);
 Command addDistillCommand(CLI::App& app);
 Command addNormalizeCommand(CLI::App& app);
+Command addMeshesCommand(CLI::App& app);
+Command addDatasetCommand(CLI::App& app);
 
 }  // namespace lidar_completion::tools

@@ -18,6 +18,8 @@ int main(int argc, char** argv) {
   commands["metrics"] = tools::addMetricsCommand(app);
   commands["distill"] = tools::addDistillCommand(app);
   commands["normalize"] = tools::addNormalizeCommand(app);
+  commands["meshes"] = tools::addMeshesCommand(app);
+  commands["dataset"] = tools::addDatasetCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

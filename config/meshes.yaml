@@ -1,0 +1,98 @@
+# The reviewed list of car meshes (issue: data). Only cars, vans, pickups and SUVs; colour
+# variants of one geometry are listed once (the loader also drops exact geometry duplicates).
+# Every mesh keeps its source package and licence in the data set's manifest: point clouds made
+# from these meshes carry the mesh's licence.
+#
+# sources: where a mesh family comes from.
+#   package: Debian package; the set-up step downloads it with `apt-get download` into the cache
+#            (~/.cache/lidar_completion) and extracts only the listed files, unless the package is
+#            installed (then its files are read in place).
+#   root:    folder inside the package that `file` paths are relative to.
+#   up:      the mesh's up axis (+x|-x|+y|-y|+z|-z); the longer horizontal extent becomes the
+#            length (+x of the object frame).
+#   scale:   metres per mesh unit.
+#   front:   +length | -length: where the vehicle's front is along its length axis in the file
+#            (checked on side views against PCN's demo car, whose front is at +x).
+sources:
+  flightgear:
+    package: flightgear-data-base
+    licence: GPL-2+
+    root: usr/share/games/flightgear/Scenery/Models
+    up: +y
+    scale: 1.0
+    front: -length
+  torcs:
+    package: torcs-data
+    licence: GPL-2+ or Free Art License 1.3
+    root: usr/share/games/torcs/cars
+    up: +y
+    scale: 1.0
+    front: +length
+  opencity:
+    package: opencity-data
+    licence: GPL-2+
+    root: usr/share/games/opencity/graphism/vehicle
+    up: +y
+    scale: 8.0   # toy-scale models: a Buick of 0.59 units is 4.7 m long
+    front: +length   # low-poly boxes: front and back are hard to tell apart
+
+# Excluded after review: flightgear buses, trucks, fire engines, ambulances and airport vehicles
+# longer than 6.6 m (not cars); torcs car1-ow1 (open-wheel racer) and buggy (dune buggy);
+# trigger-rally-data (three rally bodies stored without wheels, in inconsistent units: a scan of
+# them would not look like a car); opencity fire and truck (not cars).
+#
+# split: fixed by mesh, never by view, so test figures are on cars the network never saw
+# (train 70%, val 10%, test 20%, each class represented in train and test).
+meshes:
+  # flightgear: saloons and hatchbacks
+  - {id: fg_vw_jetta, source: flightgear, file: Transport/VWJetta_S1.ac, class: car, split: train}
+  - {id: fg_vw_passat, source: flightgear, file: Transport/VWPassat_S1.ac, class: car, split: train}
+  - {id: fg_bmw3, source: flightgear, file: Transport/bmw3silver.ac, class: car, split: test}
+  - {id: fg_camaro, source: flightgear, file: Transport/camaroblack.ac, class: car, split: train}
+  - {id: fg_policecar_gr, source: flightgear, file: Transport/gr_policar1.ac, class: car, split: train}
+  - {id: fg_hatchback, source: flightgear, file: Transport/hatchback_black.ac, class: car, split: train}
+  - {id: fg_hatchback_followme, source: flightgear, file: Airport/Vehicle/hatchback_red_follow_me.ac, class: car, split: val}
+  - {id: fg_honda, source: flightgear, file: Transport/honda1.ac, class: car, split: train}
+  - {id: fg_policecar_it, source: flightgear, file: Transport/it_policecar1.ac, class: car, split: train}
+  - {id: fg_mazda_wagon, source: flightgear, file: Transport/mazda_wagontaxi.ac, class: car, split: test}
+  - {id: fg_camry, source: flightgear, file: Transport/tcamryblack.ac, class: car, split: train}
+  - {id: fg_golf, source: flightgear, file: Transport/vwgolfsilver.ac, class: car, split: test}
+  # flightgear: SUVs
+  - {id: fg_honda_crv, source: flightgear, file: Transport/hondacrvblack.ac, class: suv, split: train}
+  - {id: fg_hummer_h2, source: flightgear, file: Transport/hummerh2-ba.ac, class: suv, split: train}
+  - {id: fg_volvo_xc90, source: flightgear, file: Transport/volvoxc90s1.ac, class: suv, split: test}
+  - {id: fg_followme_suv, source: flightgear, file: Airport/Vehicle/EDDI-FollowMe.ac, class: suv, split: train}
+  # flightgear: pickups
+  - {id: fg_dodge_ram, source: flightgear, file: Transport/dodgeramblue.ac, class: pickup, split: train}
+  - {id: fg_pickup_long, source: flightgear, file: Transport/pickupblue.ac, class: pickup, split: test}
+  - {id: fg_pickup, source: flightgear, file: Transport/pickupred1.ac, class: pickup, split: train}
+  # flightgear: vans
+  - {id: fg_minibus, source: flightgear, file: Transport/minibusblue1.ac, class: van, split: train}
+  - {id: fg_minibus_b, source: flightgear, file: Transport/minibusgreen1.ac, class: van, split: val}
+  - {id: fg_van_muc, source: flightgear, file: Transport/van-blue-muc.ac, class: van, split: train}
+  - {id: fg_transit, source: flightgear, file: Transport/vantransitwhite1.ac, class: van, split: train}
+  - {id: fg_van_white, source: flightgear, file: Transport/vanwhite.ac, class: van, split: test}
+  - {id: fg_van_white_b, source: flightgear, file: Transport/vanwhite1.ac, class: van, split: train}
+  - {id: fg_voyager, source: flightgear, file: Transport/voyager1.ac, class: van, split: train}
+  - {id: fg_sprinter, source: flightgear, file: Airport/Vehicle/BFD_Sprinter_308.ac, class: van, split: train}
+  # torcs: saloons, stock cars and GT cars
+  - {id: torcs_alfa155_dtm, source: torcs, file: 155-DTM/155-DTM.acc, class: car, split: train}
+  - {id: torcs_acura_nsx, source: torcs, file: acura-nsx-sz/acura-nsx-sz.acc, class: car, split: train}
+  - {id: torcs_baja_bug, source: torcs, file: baja-bug/baja-bug.acc, class: car, split: test}
+  - {id: torcs_stock1, source: torcs, file: car1-stock1/car1-stock1.acc, class: car, split: train}
+  - {id: torcs_stock2, source: torcs, file: car1-stock2/car1-stock2.acc, class: car, split: val}
+  - {id: torcs_trb1, source: torcs, file: car1-trb1/car1-trb1.acc, class: car, split: train}
+  - {id: torcs_trb3, source: torcs, file: car1-trb3/car1-trb3.acc, class: car, split: train}
+  - {id: torcs_car2_trb1, source: torcs, file: car2-trb1/car2-trb1.acc, class: car, split: train}
+  - {id: torcs_car3_trb1, source: torcs, file: car3-trb1/car3-trb1.acc, class: car, split: train}
+  - {id: torcs_car4_trb1, source: torcs, file: car4-trb1/car4-trb1.acc, class: car, split: test}
+  - {id: torcs_car5_trb1, source: torcs, file: car5-trb1/car5-trb1.acc, class: car, split: train}
+  - {id: torcs_car6_trb1, source: torcs, file: car6-trb1/car6-trb1.acc, class: car, split: train}
+  - {id: torcs_car7_trb1, source: torcs, file: car7-trb1/car7-trb1.acc, class: car, split: train}
+  - {id: torcs_car8_trb1, source: torcs, file: car8-trb1/car8-trb1.acc, class: car, split: train}
+  - {id: torcs_p406, source: torcs, file: p406/p406.acc, class: car, split: train}
+  # opencity: small toy-scale cars (7.7 MB package; what the tests use)
+  - {id: oc_buick, source: opencity, file: buickS/buickS.ac, class: car, split: train}
+  - {id: oc_clio, source: opencity, file: clior/clior.ac, class: car, split: train}
+  - {id: oc_police, source: opencity, file: police/police.ac, class: car, split: val}
+  - {id: oc_renault8, source: opencity, file: renault8-sport/renault8-sport.ac, class: car, split: test}

@@ -1,0 +1,57 @@
+#pragma once
+/// Oriented object boxes and PCN's canonical car frame (as PoinTr's KITTI_metric.py computes it):
+/// the network sees every car centred on its box, length along +x, up along +y, length = 1.
+
+#include <Eigen/Core>
+#include <array>
+
+#include "lidar_completion/core/point_cloud.h"
+
+namespace lidar_completion {
+
+/// The 8 corners of a box as KITTI / PCN write them (rows of bboxes/*.txt): corners 0-3 are the
+/// bottom face, 4-7 the top face above them; corner 3 - corner 0 runs along the length and
+/// corner 1 - corner 0 across the width (from +w/2 to -w/2).
+using BoxCorners = std::array<Eigen::Vector3d, 8>;
+
+/// A box upright in its frame (z up), rotated by `yaw` about z. Metres in sensor frames.
+struct OrientedBox {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();  ///< centre of the box volume
+  double length = 1, width = 1, height = 1;          ///< extents along box x, y, z
+  double yaw = 0;                                    ///< rotation about z, radians
+
+  BoxCorners corners() const;
+  /// Whether p lies inside the box grown by `margin` on every side.
+  bool contains(const Eigen::Vector3d& p, double margin = 0.0) const;
+  /// p in the box's own axes (origin at the centre).
+  Eigen::Vector3d toBox(const Eigen::Vector3d& p) const;
+  /// Recovers an upright box from its corners (throws InvalidInput on a degenerate box).
+  static OrientedBox fromCorners(const BoxCorners& corners);
+};
+
+/// Points inside `box` (grown by `margin`), in input order.
+PointCloud cropToBox(const PointCloud& cloud, const OrientedBox& box, double margin = 0.0);
+
+/// The canonical frame of one box: P' = swap_yz(R(-yaw) (P - c) / s), with c the corners' centre,
+/// yaw from corner 0 to corner 3, s the box length.
+class CanonicalFrame {
+ public:
+  /// Throws InvalidInput when the box has zero length or non-finite corners.
+  static CanonicalFrame fromCorners(const BoxCorners& corners);
+  static CanonicalFrame fromBox(const OrientedBox& box) { return fromCorners(box.corners()); }
+
+  Eigen::Vector3d toCanonical(const Eigen::Vector3d& p) const;
+  Eigen::Vector3d fromCanonical(const Eigen::Vector3d& q) const;
+  PointCloud toCanonical(const PointCloud& cloud) const;
+  PointCloud fromCanonical(const PointCloud& cloud) const;
+
+  const Eigen::Vector3d& center() const { return center_; }
+  double yaw() const { return yaw_; }
+  double scale() const { return scale_; }
+
+ private:
+  Eigen::Vector3d center_ = Eigen::Vector3d::Zero();
+  double yaw_ = 0, scale_ = 1, cos_ = 1, sin_ = 0;
+};
+
+}  // namespace lidar_completion

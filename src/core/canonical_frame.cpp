@@ -1,0 +1,105 @@
+#include "lidar_completion/core/canonical_frame.h"
+
+#include <cmath>
+
+namespace lidar_completion {
+
+BoxCorners OrientedBox::corners() const {
+  const double hl = length / 2, hw = width / 2, hh = height / 2;
+  const double xs[4] = {-hl, -hl, hl, hl}, ys[4] = {hw, -hw, -hw, hw};
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  BoxCorners out;
+  for (int i = 0; i < 8; ++i) {
+    const double x = xs[i % 4], y = ys[i % 4], z = i < 4 ? -hh : hh;
+    out[static_cast<std::size_t>(i)] = center + Eigen::Vector3d(c * x - s * y, s * x + c * y, z);
+  }
+  return out;
+}
+
+Eigen::Vector3d OrientedBox::toBox(const Eigen::Vector3d& p) const {
+  const Eigen::Vector3d d = p - center;
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  return {c * d.x() + s * d.y(), -s * d.x() + c * d.y(), d.z()};
+}
+
+bool OrientedBox::contains(const Eigen::Vector3d& p, double margin) const {
+  const Eigen::Vector3d q = toBox(p);
+  return std::abs(q.x()) <= length / 2 + margin && std::abs(q.y()) <= width / 2 + margin &&
+         std::abs(q.z()) <= height / 2 + margin;
+}
+
+OrientedBox OrientedBox::fromCorners(const BoxCorners& b) {
+  for (const auto& p : b) {
+    if (!p.allFinite()) throw InvalidInput("box corners: non-finite coordinate");
+  }
+  OrientedBox box;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const auto& p : b) sum += p;
+  box.center = sum / 8.0;
+  box.length = (b[3] - b[0]).norm();
+  box.width = (b[1] - b[0]).norm();
+  box.height = (b[4] - b[0]).norm();
+  if (!(box.length > 0) || !(box.width > 0) || !(box.height > 0)) {
+    throw InvalidInput("box corners: degenerate box (zero length, width or height)");
+  }
+  box.yaw = std::atan2(b[3].y() - b[0].y(), b[3].x() - b[0].x());
+  return box;
+}
+
+PointCloud cropToBox(const PointCloud& cloud, const OrientedBox& box, double margin) {
+  PointCloud inside;
+  for (const auto& p : cloud) {
+    if (box.contains(p, margin)) inside.push_back(p);
+  }
+  return inside;
+}
+
+CanonicalFrame CanonicalFrame::fromCorners(const BoxCorners& b) {
+  Eigen::Vector3d lo = b[0], hi = b[0];
+  for (const auto& p : b) {
+    if (!p.allFinite()) throw InvalidInput("box corners: non-finite coordinate");
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  CanonicalFrame f;
+  f.center_ = (lo + hi) / 2;
+  f.yaw_ = std::atan2(b[3].y() - b[0].y(), b[3].x() - b[0].x());
+  f.cos_ = std::cos(f.yaw_);
+  f.sin_ = std::sin(f.yaw_);
+  // s = ((B - c) R)[3].x - ((B - c) R)[0].x: the length measured along the rotated x axis.
+  auto along = [&](const Eigen::Vector3d& p) {
+    const Eigen::Vector3d d = p - f.center_;
+    return f.cos_ * d.x() + f.sin_ * d.y();
+  };
+  f.scale_ = along(b[3]) - along(b[0]);
+  if (!(f.scale_ > 0)) throw InvalidInput("box corners: zero length, no canonical frame");
+  return f;
+}
+
+Eigen::Vector3d CanonicalFrame::toCanonical(const Eigen::Vector3d& p) const {
+  const Eigen::Vector3d d = p - center_;
+  const double x = cos_ * d.x() + sin_ * d.y();
+  const double y = -sin_ * d.x() + cos_ * d.y();
+  return Eigen::Vector3d(x, d.z(), y) / scale_;  // y and z swapped: up becomes +y
+}
+
+Eigen::Vector3d CanonicalFrame::fromCanonical(const Eigen::Vector3d& q) const {
+  const double x = q.x() * scale_, y = q.z() * scale_, z = q.y() * scale_;
+  return center_ + Eigen::Vector3d(cos_ * x - sin_ * y, sin_ * x + cos_ * y, z);
+}
+
+PointCloud CanonicalFrame::toCanonical(const PointCloud& cloud) const {
+  PointCloud out;
+  out.reserve(cloud.size());
+  for (const auto& p : cloud) out.push_back(toCanonical(p));
+  return out;
+}
+
+PointCloud CanonicalFrame::fromCanonical(const PointCloud& cloud) const {
+  PointCloud out;
+  out.reserve(cloud.size());
+  for (const auto& q : cloud) out.push_back(fromCanonical(q));
+  return out;
+}
+
+}  // namespace lidar_completion

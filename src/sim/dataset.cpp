@@ -1,0 +1,270 @@
+#include "lidar_completion/sim/dataset.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "lidar_completion/core/io.h"
+#include "lidar_completion/core/parallel.h"
+
+namespace lidar_completion {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::uint64_t mix(std::uint64_t a, std::uint64_t b) {
+  std::uint64_t z = a * 0x9E3779B97F4A7C15ull ^ (b + 0x7F4A7C159E3779B9ull + (a << 6) + (a >> 2));
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+std::uint64_t hashString(const std::string& s) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
+  return h;
+}
+
+std::string viewName(std::size_t view) {
+  std::ostringstream out;
+  out << std::setw(3) << std::setfill('0') << view;
+  return out.str();
+}
+
+void writeBox(const std::string& path, const BoxCorners& corners) {
+  std::ofstream out(path);
+  out << std::setprecision(9);
+  for (const auto& c : corners) out << c.x() << ' ' << c.y() << ' ' << c.z() << '\n';
+  if (!out) throw std::runtime_error(path + ": write failed");
+}
+
+/// The azimuth interval covering a box seen from the origin, widened by `margin` radians.
+std::pair<double, double> azimuthSpan(const OrientedBox& box, double margin) {
+  const double center = std::atan2(box.center.y(), box.center.x());
+  double lo = 0, hi = 0;
+  for (const auto& c : box.corners()) {
+    double d = std::atan2(c.y(), c.x()) - center;
+    d = std::remainder(d, 2 * M_PI);
+    lo = std::min(lo, d);
+    hi = std::max(hi, d);
+  }
+  return {center + lo - margin, center + hi + margin};
+}
+
+}  // namespace
+
+void DatasetConfig::validate() const {
+  if (out_dir.empty()) throw std::invalid_argument("dataset: --out is required");
+  if (views_per_mesh < 1) throw std::invalid_argument("dataset: views_per_mesh must be >= 1");
+  if (complete_points < 1) throw std::invalid_argument("dataset: complete_points must be >= 1");
+  if (min_partial_points < 1) throw std::invalid_argument("dataset: min_partial_points must be >= 1");
+  if (max_attempts < 1) throw std::invalid_argument("dataset: max_attempts must be >= 1");
+  if (!(min_distance > 0) || !(max_distance > min_distance)) {
+    throw std::invalid_argument("dataset: need 0 < min_distance < max_distance");
+  }
+  if (num_threads < 1) throw std::invalid_argument("dataset: num_threads must be >= 1");
+  lidar.validate();
+}
+
+DatasetSummary buildDataset(const MeshLibrary& library, const std::vector<LaserCalibration>& lasers,
+                            const DatasetConfig& config, const ProgressCallback& progress) {
+  config.validate();
+  const auto start = std::chrono::steady_clock::now();
+  const fs::path root(config.out_dir);
+  fs::create_directories(root);
+  // Settings that change the content: a resumed run must have the same ones.
+  const nlohmann::json settings{{"seed", config.seed},
+                                {"views_per_mesh", config.views_per_mesh},
+                                {"complete_points", config.complete_points},
+                                {"min_partial_points", config.min_partial_points},
+                                {"min_distance", config.min_distance},
+                                {"max_distance", config.max_distance},
+                                {"max_other_cars", config.max_other_cars},
+                                {"poles", config.poles},
+                                {"lidar",
+                                 {{"azimuth_steps", config.lidar.azimuth_steps},
+                                  {"range_noise_sigma", config.lidar.range_noise_sigma},
+                                  {"dropout", config.lidar.dropout},
+                                  {"mount_height", config.lidar.mount_height},
+                                  {"max_range", config.lidar.max_range}}}};
+  const fs::path settings_path = root / "settings.json";
+  if (fs::exists(settings_path)) {
+    std::ifstream in(settings_path);
+    const nlohmann::json previous = nlohmann::json::parse(in, nullptr, false);
+    if (previous != settings) {
+      throw std::runtime_error(config.out_dir + " holds a data set made with other settings (" +
+                               settings_path.string() + "); choose another --out or remove it");
+    }
+  } else {
+    std::ofstream(settings_path) << settings.dump(2) << "\n";
+  }
+  // The resume log: views already written.
+  std::set<std::pair<std::string, std::size_t>> done;
+  std::vector<nlohmann::json> records;
+  const fs::path log_path = root / "views.jsonl";
+  if (std::ifstream in{log_path}) {
+    std::string line;
+    while (std::getline(in, line)) {
+      const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
+      if (j.is_discarded() || !j.contains("mesh")) continue;  // a line cut by an interrupted run
+      if (fs::exists(root / j["partial"].get<std::string>())) {
+        done.insert({j["mesh"].get<std::string>(), j["view"].get<std::size_t>()});
+        records.push_back(j);
+      }
+    }
+  }
+  std::ofstream log(log_path, std::ios::app);
+  std::mutex mutex;
+
+  const LidarSimulator simulator(lasers, config.lidar);
+  const auto& meshes = library.meshes();
+  struct Job {
+    std::size_t mesh, view;
+  };
+  std::vector<Job> jobs;
+  for (std::size_t m = 0; m < meshes.size(); ++m) {
+    for (std::size_t v = 0; v < config.views_per_mesh; ++v) jobs.push_back({m, v});
+  }
+  DatasetSummary summary;
+  std::size_t finished = 0;
+  // Complete clouds first (one per mesh), then the views.
+  parallelFor(meshes.size(), config.num_threads, [&](std::size_t m) {
+    const LibraryMesh& mesh = meshes[m];
+    const fs::path dir = root / mesh.entry.split / "complete";
+    fs::create_directories(dir);
+    const fs::path path = dir / (mesh.entry.id + ".pcd");
+    if (!fs::exists(path)) {
+      savePointCloud(path.string(),
+                     completeCanonical(mesh, config.complete_points, mix(config.seed, hashString(mesh.entry.id))));
+    }
+  });
+  parallelFor(jobs.size(), config.num_threads, [&](std::size_t j) {
+    const LibraryMesh& mesh = meshes[jobs[j].mesh];
+    const std::size_t view = jobs[j].view;
+    const std::string rel_partial =
+        mesh.entry.split + "/partial/" + mesh.entry.id + "/" + viewName(view) + ".pcd";
+    if (done.count({mesh.entry.id, view})) {
+      std::lock_guard<std::mutex> lock(mutex);
+      ++summary.resumed;
+      ++summary.views_per_split[mesh.entry.split];
+      if (progress) progress(++finished, jobs.size());
+      return;
+    }
+    const std::vector<const LibraryMesh*> others = library.split(mesh.entry.split);
+    for (std::size_t attempt = 0; attempt < config.max_attempts; ++attempt) {
+      const std::uint64_t seed = mix(mix(mix(config.seed, hashString(mesh.entry.id)), view), attempt);
+      std::mt19937_64 rng(seed);
+      std::uniform_real_distribution<double> unit(0.0, 1.0);
+      StreetScene scene(config.lidar.mount_height);
+      const double distance = config.min_distance + unit(rng) * (config.max_distance - config.min_distance);
+      const double azimuth = 2 * M_PI * unit(rng) - M_PI;
+      const SceneObject& target = scene.addCar(mesh, distance * std::cos(azimuth), distance * std::sin(azimuth),
+                                               2 * M_PI * unit(rng) - M_PI, 0);
+      const OrientedBox target_box = target.box;
+      const std::size_t other_cars = static_cast<std::size_t>(unit(rng) * static_cast<double>(config.max_other_cars + 1));
+      for (std::size_t c = 0; c < other_cars; ++c) {
+        const LibraryMesh& other = *others[static_cast<std::size_t>(unit(rng) * static_cast<double>(others.size())) % others.size()];
+        const double r = 3 + unit(rng) * (config.max_distance + 5), a = azimuth + (unit(rng) - 0.5) * 1.2;
+        const double x = r * std::cos(a), y = r * std::sin(a);
+        if (!scene.collides(other, x, y, 0.5)) scene.addCar(other, x, y, 2 * M_PI * unit(rng) - M_PI, static_cast<int>(c + 1));
+      }
+      for (std::size_t p = 0; p < config.poles; ++p) {
+        const double r = 3 + unit(rng) * config.max_distance, a = azimuth + (unit(rng) - 0.5) * 1.5;
+        const double x = r * std::cos(a), y = r * std::sin(a);
+        if (!target_box.contains({x, y, target_box.center.z()}, 0.5)) scene.addPole(x, y);
+      }
+      const auto span = azimuthSpan(target_box, 0.02);
+      const Sweep sweep = simulator.sector(scene.rays(), span.first, span.second, seed);
+      const auto observations = observe(sweep, {scene.objects().front()});
+      const ObjectObservation& o = observations.front();
+      if (o.partial_canonical.size() < config.min_partial_points) continue;
+      const fs::path partial = root / rel_partial;
+      fs::create_directories(partial.parent_path());
+      const std::string rel_box = mesh.entry.split + "/boxes/" + mesh.entry.id + "/" + viewName(view) + ".txt";
+      fs::create_directories((root / rel_box).parent_path());
+      writeBox((root / rel_box).string(), o.corners);
+      savePointCloud(partial.string(), o.partial_canonical);
+      nlohmann::json record{{"mesh", mesh.entry.id},     {"split", mesh.entry.split},
+                            {"class", mesh.entry.object_class}, {"view", view},
+                            {"partial", rel_partial},    {"box", rel_box},
+                            {"complete", mesh.entry.split + "/complete/" + mesh.entry.id + ".pcd"},
+                            {"points", o.partial_canonical.size()}, {"points_on_car", o.hits_on_object},
+                            {"distance_m", o.distance},  {"attempt", attempt}};
+      std::lock_guard<std::mutex> lock(mutex);
+      log << record.dump() << "\n" << std::flush;
+      records.push_back(record);
+      ++summary.written;
+      ++summary.views_per_split[mesh.entry.split];
+      if (progress) progress(++finished, jobs.size());
+      return;
+    }
+    std::lock_guard<std::mutex> lock(mutex);
+    ++summary.failed;
+    if (progress) progress(++finished, jobs.size());
+  });
+  std::sort(records.begin(), records.end(), [](const auto& a, const auto& b) {
+    return std::make_pair(a["mesh"].template get<std::string>(), a["view"].template get<std::size_t>()) <
+           std::make_pair(b["mesh"].template get<std::string>(), b["view"].template get<std::size_t>());
+  });
+  nlohmann::json index{{"settings", settings},
+                       {"meshes", nlohmann::json::parse(library.manifestJson())},
+                       {"frame", "PCN canonical: box centre at 0, length along +x (= 1), up +y"},
+                       {"views", records}};
+  std::ofstream(root / "index.json") << index.dump(1) << "\n";
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
+DatasetReader DatasetReader::open(const std::string& directory, const std::string& split) {
+  const fs::path index_path = fs::path(directory) / "index.json";
+  std::ifstream in(index_path);
+  if (!in) throw std::runtime_error(index_path.string() + ": no data set index (run `lidar_completion dataset`)");
+  const nlohmann::json index = nlohmann::json::parse(in, nullptr, false);
+  if (index.is_discarded() || !index.contains("views") || !index["views"].is_array()) {
+    throw std::runtime_error(index_path.string() + ": malformed data set index");
+  }
+  DatasetReader reader;
+  reader.directory_ = directory;
+  for (const auto& v : index["views"]) {
+    if (v.value("split", "") != split) continue;
+    DatasetSample s;
+    s.mesh_id = v.value("mesh", "");
+    s.split = split;
+    s.object_class = v.value("class", "");
+    s.view = v.value("view", 0);
+    s.partial_path = (fs::path(directory) / v.value("partial", "")).string();
+    s.complete_path = (fs::path(directory) / v.value("complete", "")).string();
+    s.box_path = (fs::path(directory) / v.value("box", "")).string();
+    s.points = v.value("points", std::size_t{0});
+    s.distance = v.value("distance_m", 0.0);
+    reader.samples_.push_back(s);
+  }
+  return reader;
+}
+
+PointCloud DatasetReader::partial(std::size_t i) const { return loadPointCloud(samples_.at(i).partial_path); }
+PointCloud DatasetReader::complete(std::size_t i) const { return loadPointCloud(samples_.at(i).complete_path); }
+
+PointCloud sampleInput(const PointCloud& partial, std::size_t max_points, std::mt19937_64& rng) {
+  if (partial.size() <= max_points) return partial;
+  std::vector<std::size_t> order(partial.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  // A partial Fisher-Yates shuffle: the first max_points entries are a uniform sample.
+  for (std::size_t i = 0; i < max_points; ++i) {
+    std::uniform_int_distribution<std::size_t> pick(i, order.size() - 1);
+    std::swap(order[i], order[pick(rng)]);
+  }
+  PointCloud out;
+  out.reserve(max_points);
+  for (std::size_t i = 0; i < max_points; ++i) out.push_back(partial[order[i]]);
+  return out;
+}
+
+}  // namespace lidar_completion

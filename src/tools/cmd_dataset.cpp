@@ -1,0 +1,102 @@
+// lidar_completion meshes / dataset: the car mesh library and simulated training pairs.
+#include <iostream>
+
+#include "commands.h"
+#include "json_output.h"
+#include "lidar_completion/sim/dataset.h"
+#include "progress.h"
+
+namespace lidar_completion::tools {
+namespace {
+
+struct LibraryOptions {
+  std::string catalogue = std::string(LC_PACKAGE_DIR) + "/config/meshes.yaml";
+  std::string cache;
+  std::vector<std::string> sources, splits;
+  bool no_download = false;
+};
+
+void addLibraryOptions(CLI::App* cmd, LibraryOptions& o) {
+  cmd->add_option("--catalogue", o.catalogue, "Reviewed mesh list (default: config/meshes.yaml)");
+  cmd->add_option("--cache", o.cache, "Cache for packages and meshes (default ~/.cache/lidar_completion)");
+  cmd->add_option("--source", o.sources, "Only these mesh sources (flightgear, torcs, opencity; repeatable)");
+  cmd->add_option("--split", o.splits, "Only these splits (train, val, test; repeatable)");
+  cmd->add_flag("--no-download", o.no_download, "Fail instead of downloading missing packages");
+}
+
+MeshLibrary loadLibrary(const LibraryOptions& o) {
+  MeshLibraryConfig config;
+  config.catalogue = o.catalogue;
+  config.cache_dir = o.cache;
+  config.sources = o.sources;
+  config.splits = o.splits;
+  config.allow_download = !o.no_download;
+  try {
+    return MeshLibrary::load(config, &std::cerr);
+  } catch (const MeshError& e) {
+    throw UserError(e.what());
+  }
+}
+
+}  // namespace
+
+Command addMeshesCommand(CLI::App& app) {
+  auto opt = std::make_shared<LibraryOptions>();
+  CLI::App* cmd = app.add_subcommand("meshes", "Fetch and list the car mesh library (prints its manifest as JSON)");
+  addLibraryOptions(cmd, *opt);
+  return [opt]() {
+    const MeshLibrary library = loadLibrary(*opt);
+    std::cout << library.manifestJson() << "\n";
+    for (const auto& d : library.duplicates()) std::cerr << "[meshes] dropped " << d << "\n";
+    return kOk;
+  };
+}
+
+Command addDatasetCommand(CLI::App& app) {
+  struct Options : LibraryOptions {
+    DatasetConfig dataset;
+    std::string calibration = std::string(LC_PACKAGE_DIR) + "/config/sensors/hdl64e_s2.1_calibration.json";
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand("dataset", "Simulate HDL-64E scans of the library's cars into a PCN-like "
+                                                "training set (resumable, deterministic for a seed)");
+  addLibraryOptions(cmd, *opt);
+  auto& d = opt->dataset;
+  cmd->add_option("--out", d.out_dir, "Output folder")->required();
+  cmd->add_option("--views-per-mesh", d.views_per_mesh, "Partial views per mesh (default 8)");
+  cmd->add_option("--seed", d.seed, "Seed (default 1)");
+  cmd->add_option("--complete-points", d.complete_points, "Points of each complete cloud (default 16384)");
+  cmd->add_option("--min-points", d.min_partial_points, "Fewest points a view may have (default 10)");
+  cmd->add_option("--min-distance", d.min_distance, "Nearest target distance, m (default 4)");
+  cmd->add_option("--max-distance", d.max_distance, "Farthest target distance, m (default 40)");
+  cmd->add_option("--threads", d.num_threads, "Worker threads (default 1)");
+  cmd->add_option("--calibration", opt->calibration, "LiDAR calibration JSON (default: HDL-64E S2.1)");
+  cmd->add_option("--dropout", d.lidar.dropout, "Probability that a return is lost (default 0.05)");
+  cmd->add_option("--range-noise", d.lidar.range_noise_sigma, "Range noise sigma, m (default 0.02)");
+  return [opt]() {
+    try {
+      opt->dataset.validate();
+    } catch (const std::invalid_argument& e) {
+      throw UserError(e.what());
+    }
+    std::vector<LaserCalibration> lasers;
+    try {
+      lasers = loadLaserCalibration(opt->calibration);
+    } catch (const std::runtime_error& e) {
+      throw UserError(e.what());
+    }
+    const MeshLibrary library = loadLibrary(*opt);
+    ProgressBar bar("dataset");
+    const DatasetSummary s = buildDataset(library, lasers, opt->dataset,
+                                          [&](std::size_t done, std::size_t total) { bar.update(done, total); });
+    nlohmann::json out{{"out", opt->dataset.out_dir}, {"meshes", library.meshes().size()},
+                       {"written", s.written},         {"resumed", s.resumed},
+                       {"failed", s.failed},           {"seconds", s.seconds},
+                       {"views_per_split", s.views_per_split},
+                       {"views_per_second", s.seconds > 0 ? static_cast<double>(s.written) / s.seconds : 0.0}};
+    printJson(out);
+    return s.failed > 0 && s.written + s.resumed == 0 ? kFailure : kOk;
+  };
+}
+
+}  // namespace lidar_completion::tools
