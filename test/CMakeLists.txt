@@ -26,3 +26,6 @@ lc_add_gtest(test_distillation test_distillation.cpp)
 set(LC_TEST_LIBS nlohmann_json::nlohmann_json lidar_completion_losses yaml-cpp)
 lc_add_gtest(test_cli test_cli.cpp)
 add_dependencies(test_cli lidar_completion_cli)
+
+set(LC_TEST_LIBS lidar_completion_sim nlohmann_json::nlohmann_json)
+lc_add_gtest(test_sim test_sim.cpp)

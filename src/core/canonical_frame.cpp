@@ -1,5 +1,6 @@
 #include "lidar_completion/core/canonical_frame.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace lidar_completion {
@@ -43,6 +44,63 @@ OrientedBox OrientedBox::fromCorners(const BoxCorners& b) {
     throw InvalidInput("box corners: degenerate box (zero length, width or height)");
   }
   box.yaw = std::atan2(b[3].y() - b[0].y(), b[3].x() - b[0].x());
+  return box;
+}
+
+namespace {
+
+struct Rectangle {
+  double area, yaw, x_min, x_max, y_min, y_max;
+};
+
+Rectangle rectangleAt(const PointCloud& cloud, double yaw) {
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  Rectangle r{0, yaw, 1e300, -1e300, 1e300, -1e300};
+  for (const auto& p : cloud) {
+    const double x = c * p.x() + s * p.y(), y = -s * p.x() + c * p.y();
+    r.x_min = std::min(r.x_min, x);
+    r.x_max = std::max(r.x_max, x);
+    r.y_min = std::min(r.y_min, y);
+    r.y_max = std::max(r.y_max, y);
+  }
+  r.area = (r.x_max - r.x_min) * (r.y_max - r.y_min);
+  return r;
+}
+
+}  // namespace
+
+OrientedBox fitOrientedBox(const PointCloud& cloud) {
+  requireFiniteNonEmpty(view(cloud), "box fit input");
+  const double degree = M_PI / 180;
+  Rectangle best = rectangleAt(cloud, 0);
+  for (int i = 1; i < 90; ++i) {
+    const Rectangle r = rectangleAt(cloud, i * degree);
+    if (r.area < best.area) best = r;
+  }
+  const double coarse = best.yaw;
+  for (double d = -1.0; d <= 1.0; d += 0.05) {
+    const Rectangle r = rectangleAt(cloud, coarse + d * degree);
+    if (r.area < best.area) best = r;
+  }
+  double z_min = cloud.front().z(), z_max = z_min;
+  for (const auto& p : cloud) {
+    z_min = std::min(z_min, p.z());
+    z_max = std::max(z_max, p.z());
+  }
+  OrientedBox box;
+  double length = best.x_max - best.x_min, width = best.y_max - best.y_min, yaw = best.yaw;
+  const double cx = (best.x_min + best.x_max) / 2, cy = (best.y_min + best.y_max) / 2;
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  box.center = Eigen::Vector3d(c * cx - s * cy, s * cx + c * cy, (z_min + z_max) / 2);
+  if (width > length) {  // keep x along the longer side
+    std::swap(length, width);
+    yaw += M_PI / 2;
+  }
+  box.yaw = std::remainder(yaw, 2 * M_PI);
+  // A cluster of one point, or of collinear points, still gets a box a network can use.
+  box.length = std::max(length, 1e-3);
+  box.width = std::max(width, 1e-3);
+  box.height = std::max(z_max - z_min, 1e-3);
   return box;
 }
 

@@ -29,6 +29,12 @@ struct OrientedBox {
   static OrientedBox fromCorners(const BoxCorners& corners);
 };
 
+/// An upright box around a cluster: the yaw of the smallest-area rectangle enclosing the points
+/// in the xy plane (searched over [0, 90) degrees in 1 degree steps, then refined to 0.05
+/// degrees), z from the lowest to the highest point. The box's x axis is its longer side; the
+/// heading is ambiguous by 180 degrees. Throws InvalidInput on an empty or non-finite cloud.
+OrientedBox fitOrientedBox(const PointCloud& cloud);
+
 /// Points inside `box` (grown by `margin`), in input order.
 PointCloud cropToBox(const PointCloud& cloud, const OrientedBox& box, double margin = 0.0);
 

@@ -99,11 +99,20 @@ class KdTree {
 
   /// Nearest reference point of `query` (3 values): its index and squared distance.
   void nearest(const Scalar* query, std::int64_t* index, Scalar* squared_distance) const;
+  /// Indices of all reference points within `radius` of `query` (unsorted).
+  void withinRadius(const Scalar* query, Scalar radius, std::vector<std::int64_t>& indices) const;
   std::size_t size() const;
 
  private:
   struct Impl;
   Impl* impl_;
 };
+
+/// Euclidean clustering (as PCL's EuclideanClusterExtraction): connected components of the graph
+/// linking points closer than `tolerance`; clusters outside [min_size, max_size] are dropped.
+/// Clusters are sorted by size, largest first; each lists point indices in increasing order.
+std::vector<std::vector<std::int64_t>> euclideanClusters(const PointCloud& cloud, double tolerance,
+                                                         std::size_t min_size = 1,
+                                                         std::size_t max_size = static_cast<std::size_t>(-1));
 
 }  // namespace lidar_completion

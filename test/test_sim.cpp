@@ -1,0 +1,370 @@
+// The data layer: canonical frame and box fit, the ray caster on analytic scenes, the HDL-64E
+// calibration, meshes from the small opencity-data package, scenes and data sets.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "lidar_completion/core/io.h"
+#include "lidar_completion/core/nearest_neighbor.h"
+#include "lidar_completion/sim/dataset.h"
+#include "test_util.h"
+
+namespace lidar_completion {
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kSource = LC_SOURCE_DIR;
+const std::string kData = LC_SHARED_DATA_DIR;
+
+// ---- canonical frame ----------------------------------------------------------------------
+
+TEST(CanonicalFrame, RoundTripAndPcnConventions) {
+  OrientedBox box;
+  box.center = {12.0, -3.0, -0.9};
+  box.length = 4.5;
+  box.width = 1.8;
+  box.height = 1.5;
+  box.yaw = 0.7;
+  const CanonicalFrame frame = CanonicalFrame::fromBox(box);
+  EXPECT_NEAR(frame.scale(), 4.5, 1e-12);
+  EXPECT_NEAR(frame.yaw(), 0.7, 1e-12);
+  std::mt19937 rng(test::testSeed(3));
+  const PointCloud cloud = test::randomCloud(rng, 100, 5.0);
+  const PointCloud back = frame.fromCanonical(frame.toCanonical(cloud));
+  for (std::size_t i = 0; i < cloud.size(); ++i) EXPECT_NEAR((back[i] - cloud[i]).norm(), 0.0, 1e-12);
+  // Corners map to +-0.5 along x (length 1), up becomes +y.
+  const BoxCorners corners = box.corners();
+  EXPECT_NEAR(frame.toCanonical(corners[0]).x(), -0.5, 1e-12);
+  EXPECT_NEAR(frame.toCanonical(corners[3]).x(), 0.5, 1e-12);
+  EXPECT_NEAR(frame.toCanonical(corners[4]).y(), 1.5 / 4.5 / 2, 1e-12);
+  EXPECT_NEAR(frame.toCanonical(corners[0]).y(), -1.5 / 4.5 / 2, 1e-12);
+  const OrientedBox recovered = OrientedBox::fromCorners(corners);
+  EXPECT_NEAR(recovered.yaw, 0.7, 1e-12);
+  EXPECT_NEAR(recovered.width, 1.8, 1e-12);
+  EXPECT_NEAR((recovered.center - box.center).norm(), 0.0, 1e-12);
+  BoxCorners flat = corners;
+  for (auto& c : flat) c = corners[0];
+  EXPECT_THROW(CanonicalFrame::fromCorners(flat), InvalidInput);
+}
+
+TEST(CanonicalFrame, BoxContainmentAndCrop) {
+  OrientedBox box;
+  box.length = 4;
+  box.width = 2;
+  box.height = 1;
+  box.yaw = M_PI / 2;  // length along world y
+  EXPECT_TRUE(box.contains({0, 1.9, 0}));
+  EXPECT_FALSE(box.contains({1.9, 0, 0}));
+  EXPECT_TRUE(box.contains({1.05, 0, 0}, 0.1));
+  EXPECT_EQ(cropToBox({{0, 0, 0}, {0, 3, 0}, {0, 1, 0.4}}, box).size(), 2u);
+}
+
+TEST(BoxFit, RecoversARotatedBoxUpTo180Degrees) {
+  std::mt19937 rng(test::testSeed(5));
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  OrientedBox truth;
+  truth.center = {8, 4, -1};
+  truth.length = 4.4;
+  truth.width = 1.9;
+  truth.height = 1.4;
+  truth.yaw = 0.4;
+  PointCloud cloud;
+  for (int i = 0; i < 3000; ++i) {
+    const Eigen::Vector3d local(u(rng) * truth.length, u(rng) * truth.width, u(rng) * truth.height);
+    const double c = std::cos(truth.yaw), s = std::sin(truth.yaw);
+    cloud.push_back(truth.center + Eigen::Vector3d(c * local.x() - s * local.y(), s * local.x() + c * local.y(), local.z()));
+  }
+  const OrientedBox fit = fitOrientedBox(cloud);
+  EXPECT_NEAR(std::abs(std::remainder(fit.yaw - truth.yaw, M_PI)), 0.0, 0.01);
+  EXPECT_NEAR(fit.length, truth.length, 0.05);
+  EXPECT_NEAR(fit.width, truth.width, 0.05);
+  EXPECT_NEAR(fit.height, truth.height, 0.05);
+  EXPECT_NEAR((fit.center - truth.center).norm(), 0.0, 0.05);
+  EXPECT_NO_THROW(fitOrientedBox({{1, 2, 3}}));  // one point: a tiny box, not a crash
+  EXPECT_THROW(fitOrientedBox({}), InvalidInput);
+}
+
+TEST(RealScans, CanonicalisedTheyHaveACarsProportions) {
+  // The PCN demo car is already canonical: unit length along x, a car's height and width.
+  const PointCloud pcn = loadPointCloud(kData + "/real/pcn_demo_car.pcd");
+  const AxisAlignedBox a = boundingBox(pcn);
+  EXPECT_NEAR(a.extent().x(), 1.0, 0.15);
+  EXPECT_GT(a.extent().y(), 0.15);
+  EXPECT_LT(a.extent().y(), 0.45);
+  // pcl_car6 is a raw sensor-frame segment that holds two cars parked side by side (seen on a
+  // top view), joined by a thin line of points, so Euclidean clustering does not part them (it
+  // gives one cluster from 0.15 m up). Split the pair at the emptiest strip across its box, fit
+  // each car's box and canonicalise it.
+  const PointCloud car6 = loadPointCloud(kData + "/real/pcl_car6.pcd");
+  const OrientedBox pair = fitOrientedBox(car6);
+  const double bin = 0.05;
+  const int bins = static_cast<int>(pair.width / bin) + 1;
+  std::vector<int> histogram(static_cast<std::size_t>(bins), 0);
+  for (const auto& p : car6) {
+    ++histogram[static_cast<std::size_t>(std::min(bins - 1, static_cast<int>((pair.toBox(p).y() + pair.width / 2) / bin)))];
+  }
+  int gap = bins / 3;
+  for (int b = bins / 3; b < 2 * bins / 3; ++b) {
+    if (histogram[static_cast<std::size_t>(b)] < histogram[static_cast<std::size_t>(gap)]) gap = b;
+  }
+  const double cut = -pair.width / 2 + (gap + 0.5) * bin;
+  for (int side = 0; side < 2; ++side) {
+    PointCloud car;
+    for (const auto& p : car6) {
+      if ((pair.toBox(p).y() > cut) == (side == 1)) car.push_back(p);
+    }
+    ASSERT_GT(car.size(), 2000u);
+    const OrientedBox box = fitOrientedBox(car);
+    SCOPED_TRACE(std::to_string(box.length) + " x " + std::to_string(box.width) + " x " + std::to_string(box.height));
+    const AxisAlignedBox c = boundingBox(CanonicalFrame::fromBox(box).toCanonical(car));
+    EXPECT_NEAR(c.extent().x(), 1.0, 1e-9);
+    // A car: 3.5-5.8 m long, 1.8-3 times as long as wide, 0.22-0.45 of its length high.
+    EXPECT_GT(box.length, 3.5);
+    EXPECT_LT(box.length, 5.8);
+    EXPECT_GT(box.length / box.width, 1.8);
+    EXPECT_LT(box.length / box.width, 3.0);
+    EXPECT_GT(c.extent().y(), 0.22);
+    EXPECT_LT(c.extent().y(), 0.45);
+  }
+}
+
+TEST(Clustering, SeparatesAndDropsBySize) {
+  PointCloud cloud;
+  for (int i = 0; i < 50; ++i) cloud.push_back({0.05 * i, 0, 0});      // a 2.45 m line
+  for (int i = 0; i < 30; ++i) cloud.push_back({10 + 0.05 * i, 0, 0});  // another, 7.5 m away
+  cloud.push_back({-20, 0, 0});                                         // a lone point
+  const auto clusters = euclideanClusters(cloud, 0.1, 2);
+  ASSERT_EQ(clusters.size(), 2u);
+  EXPECT_EQ(clusters[0].size(), 50u);
+  EXPECT_EQ(clusters[1].size(), 30u);
+  EXPECT_EQ(euclideanClusters(cloud, 0.1, 1).size(), 3u);
+  EXPECT_EQ(euclideanClusters(cloud, 0.1, 2, 40).size(), 1u);
+  EXPECT_TRUE(euclideanClusters({}, 0.1).empty());
+  EXPECT_THROW(euclideanClusters(cloud, 0.0), InvalidInput);
+}
+
+// ---- ray casting --------------------------------------------------------------------------
+
+TEST(RayScene, AnalyticPlaneAndBoxHits) {
+  RayScene scene;
+  const auto ground = scene.addGround(-1.73);
+  const auto box = scene.add(boxMesh({5, -1, -1.73}, {7, 1, 0.27}), 0.6f);
+  scene.commit();
+  // Straight down onto the plane.
+  auto hit = scene.cast({0, 0, 0}, {0, 0, -1}, 100);
+  ASSERT_TRUE(hit.hit);
+  EXPECT_NEAR(hit.distance, 1.73, 1e-5);
+  EXPECT_EQ(hit.label, ground);
+  // 10 degrees down: 1.73 / sin(10 deg).
+  const double e = 10 * M_PI / 180;
+  hit = scene.cast({0, 0, 0}, {-std::cos(e), 0, -std::sin(e)}, 100);
+  ASSERT_TRUE(hit.hit);
+  EXPECT_NEAR(hit.distance, 1.73 / std::sin(e), 1e-4);
+  // Forward onto the box face at x = 5, normal along -x.
+  hit = scene.cast({0, 0, 0}, {1, 0, 0}, 100);
+  ASSERT_TRUE(hit.hit);
+  EXPECT_NEAR(hit.distance, 5.0, 1e-5);
+  EXPECT_EQ(hit.label, box);
+  EXPECT_NEAR(std::abs(hit.normal.x()), 1.0, 1e-6);
+  // Over the box top (z = 0.27 at x = 5..7): a ray rising 5 degrees misses everything.
+  hit = scene.cast({0, 0, 0}, {std::cos(0.087), 0, std::sin(0.087)}, 100);
+  EXPECT_FALSE(hit.hit);
+  // Beyond max range: no hit.
+  EXPECT_FALSE(scene.cast({0, 0, 0}, {1, 0, 0}, 4.0).hit);
+}
+
+TEST(Lidar, CalibrationOfTheHdl64e) {
+  const auto lasers = loadLaserCalibration(kSource + "/config/sensors/hdl64e_s2.1_calibration.json");
+  ASSERT_EQ(lasers.size(), 64u);
+  double lo = 1, hi = -1;
+  for (const auto& l : lasers) {
+    lo = std::min(lo, l.elevation);
+    hi = std::max(hi, l.elevation);
+  }
+  EXPECT_NEAR(lo * 180 / M_PI, -24.85, 0.05);
+  EXPECT_NEAR(hi * 180 / M_PI, 4.97, 0.05);
+  const fs::path bad = fs::temp_directory_path() / "lc_bad_calibration.json";
+  std::ofstream(bad) << "{\"lasers\": [{\"rot_correction\": 0.1}]}";
+  EXPECT_THROW(loadLaserCalibration(bad.string()), std::runtime_error);
+  std::ofstream(bad) << "not json";
+  EXPECT_THROW(loadLaserCalibration(bad.string()), std::runtime_error);
+  EXPECT_THROW(loadLaserCalibration("/nonexistent.json"), std::runtime_error);
+}
+
+TEST(Lidar, SweepOfAFlatGroundMatchesGeometry) {
+  const auto lasers = loadLaserCalibration(kSource + "/config/sensors/hdl64e_s2.1_calibration.json");
+  LidarConfig config;
+  config.range_noise_sigma = 0;
+  config.dropout = 0;
+  config.azimuth_steps = 360;
+  config.num_threads = 2;
+  const LidarSimulator sim(lasers, config);
+  RayScene scene;
+  scene.addGround(-1.73);
+  scene.commit();
+  const Sweep sweep = sim.sweep(scene, 1);
+  // Every downward laser hits the ground within range; upward ones see nothing.
+  std::size_t downward = 0;
+  for (const auto& l : lasers) downward += std::sin(l.elevation) < -1.73 / 120.0;
+  EXPECT_EQ(sweep.points.size(), downward * 360);
+  for (const auto& p : sweep.points) ASSERT_NEAR(p.z(), -1.73, 1e-4);
+  // Noise and dropout are a function of the seed only: threads do not matter, sectors agree.
+  config.range_noise_sigma = 0.02;
+  config.dropout = 0.1;
+  config.num_threads = 1;
+  const LidarSimulator noisy1(lasers, config);
+  config.num_threads = 2;
+  const LidarSimulator noisy2(lasers, config);
+  const Sweep a = noisy1.sweep(scene, 7), b = noisy2.sweep(scene, 7);
+  ASSERT_EQ(a.points.size(), b.points.size());
+  for (std::size_t i = 0; i < a.points.size(); ++i) ASSERT_EQ(a.points[i], b.points[i]);
+  const double kept = static_cast<double>(a.points.size()) / (downward * 360.0);
+  EXPECT_NEAR(kept, 0.9, 0.02);
+  const Sweep sector = noisy1.sector(scene, -0.3, 0.3, 7);
+  std::set<std::pair<double, double>> full;
+  for (const auto& p : a.points) full.insert({p.x(), p.y()});
+  ASSERT_GT(sector.points.size(), 0u);
+  for (const auto& p : sector.points) EXPECT_TRUE(full.count({p.x(), p.y()}));
+}
+
+// ---- meshes, scenes, data sets (opencity-data: 7.7 MB, in the package list) ------------------
+
+MeshLibrary opencity() {
+  MeshLibraryConfig config;
+  config.catalogue = kSource + "/config/meshes.yaml";
+  config.sources = {"opencity"};
+  return MeshLibrary::load(config);
+}
+
+TEST(MeshLibraryTest, CatalogueIsReviewedAndSplitByMesh) {
+  std::vector<MeshSource> sources;
+  std::vector<MeshEntry> entries;
+  MeshLibrary::readCatalogue(kSource + "/config/meshes.yaml", sources, entries);
+  EXPECT_GE(entries.size(), 40u);
+  std::set<std::string> files;
+  std::map<std::string, std::set<std::string>> classes_per_split;
+  for (const auto& e : entries) {
+    EXPECT_TRUE(files.insert(e.source + "/" + e.file).second) << e.file << " listed twice";
+    classes_per_split[e.split].insert(e.object_class);
+  }
+  // Each id appears once (readCatalogue rejects duplicates), so no mesh is in two splits; every
+  // class is in train and in test.
+  for (const auto& c : objectClassNames()) {
+    EXPECT_TRUE(classes_per_split["train"].count(c)) << c;
+    EXPECT_TRUE(classes_per_split["test"].count(c)) << c;
+  }
+  const fs::path bad = fs::temp_directory_path() / "lc_bad_catalogue.yaml";
+  std::ofstream(bad) << "sources: {a: {package: p, licence: l, root: r}}\nmeshes:\n"
+                        "  - {id: x, source: a, file: f, class: car, split: train}\n"
+                        "  - {id: x, source: a, file: g, class: car, split: test}\n";
+  try {
+    MeshLibrary::readCatalogue(bad.string(), sources, entries);
+    ADD_FAILURE();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("duplicate id"), std::string::npos) << e.what();
+  }
+}
+
+TEST(MeshLibraryTest, OpencityCarsLoadIntoTheObjectFrame) {
+  const MeshLibrary library = opencity();
+  ASSERT_EQ(library.meshes().size(), 4u);
+  for (const auto& m : library.meshes()) {
+    SCOPED_TRACE(m.entry.id);
+    const AxisAlignedBox b = m.mesh.bounds();
+    EXPECT_NEAR(b.center().norm(), 0.0, 1e-5);
+    EXPECT_GT(m.box.length, m.box.width);
+    EXPECT_GT(m.box.length, 3.0);
+    EXPECT_LT(m.box.length, 5.5);
+    EXPECT_GT(m.box.height, 1.0);
+    EXPECT_LT(m.box.height, 2.5);
+  }
+  const auto manifest = nlohmann::json::parse(library.manifestJson());
+  EXPECT_EQ(manifest[0]["package"], "opencity-data");
+  EXPECT_EQ(manifest[0]["licence"], "GPL-2+");
+  // Surface sampling stays on the mesh bounds and is reproducible.
+  const PointCloud a = sampleSurface(library.meshes()[0].mesh, 500, 3), b = sampleSurface(library.meshes()[0].mesh, 500, 3);
+  EXPECT_EQ(a, b);
+  const PointCloud complete = completeCanonical(library.meshes()[0], 2048, 1);
+  const AxisAlignedBox cb = boundingBox(complete);
+  EXPECT_NEAR(cb.extent().x(), 1.0, 0.02);
+  EXPECT_THROW(loadMesh("/nonexistent.ac"), MeshError);
+}
+
+TEST(Scene, PointsPerCarFallWithDistanceLikeKitti) {
+  const MeshLibrary library = opencity();
+  const auto lasers = loadLaserCalibration(kSource + "/config/sensors/hdl64e_s2.1_calibration.json");
+  const LidarSimulator sim(lasers, LidarConfig{});
+  std::vector<std::size_t> counts;
+  for (double distance : {6.0, 15.0, 30.0}) {
+    StreetScene scene;
+    scene.addCar(library.meshes()[0], distance, 0, 0.3, 0);
+    const Sweep sweep = sim.sweep(scene.rays(), 5);
+    const auto observations = observe(sweep, scene.objects());
+    counts.push_back(observations[0].partial_sensor.size());
+    EXPECT_GT(observations[0].hits_on_object, 0.8 * observations[0].partial_sensor.size());
+  }
+  // KITTI: thousands of points close by, tens to hundreds at 30 m.
+  EXPECT_GT(counts[0], 1500u);
+  EXPECT_GT(counts[0], counts[1]);
+  EXPECT_GT(counts[1], counts[2]);
+  EXPECT_GT(counts[2], 20u);
+  EXPECT_LT(counts[2], 600u);
+}
+
+TEST(Dataset, DeterministicResumableAndReadable) {
+  const MeshLibrary library = opencity();
+  const auto lasers = loadLaserCalibration(kSource + "/config/sensors/hdl64e_s2.1_calibration.json");
+  const fs::path a = fs::temp_directory_path() / ("lc_ds_a_" + std::to_string(::getpid()));
+  const fs::path b = fs::temp_directory_path() / ("lc_ds_b_" + std::to_string(::getpid()));
+  fs::remove_all(a);
+  fs::remove_all(b);
+  DatasetConfig config;
+  config.out_dir = a.string();
+  config.views_per_mesh = 3;
+  config.complete_points = 1024;
+  config.num_threads = 2;
+  const DatasetSummary first = buildDataset(library, lasers, config);
+  EXPECT_EQ(first.written + first.failed, 12u);
+  EXPECT_GE(first.written, 10u);
+  // Run again: everything is resumed, nothing rewritten.
+  const DatasetSummary again = buildDataset(library, lasers, config);
+  EXPECT_EQ(again.written, 0u);
+  EXPECT_EQ(again.resumed, first.written);
+  // Same seed elsewhere, one thread: identical files.
+  config.out_dir = b.string();
+  config.num_threads = 1;
+  buildDataset(library, lasers, config);
+  const DatasetReader ra = DatasetReader::open(a.string(), "train"), rb = DatasetReader::open(b.string(), "train");
+  ASSERT_EQ(ra.samples().size(), rb.samples().size());
+  ASSERT_GT(ra.samples().size(), 0u);
+  for (std::size_t i = 0; i < ra.samples().size(); ++i) {
+    EXPECT_EQ(ra.partial(i), rb.partial(i));
+    EXPECT_EQ(ra.samples()[i].split, "train");
+    const PointCloud complete = ra.complete(i);
+    EXPECT_EQ(complete.size(), 1024u);
+    EXPECT_EQ(ra.partial(i).size(), ra.samples()[i].points);
+  }
+  // Other settings in the same folder are refused.
+  config.out_dir = a.string();
+  config.seed = 99;
+  EXPECT_THROW(buildDataset(library, lasers, config), std::runtime_error);
+  // Input sampling: never more than asked, never padded, all points when fewer.
+  std::mt19937_64 rng(1);
+  const PointCloud partial = ra.partial(0);
+  EXPECT_EQ(sampleInput(partial, 1 << 20, rng), partial);
+  if (partial.size() > 5) {
+    const PointCloud five = sampleInput(partial, 5, rng);
+    EXPECT_EQ(five.size(), 5u);
+    for (const auto& p : five) EXPECT_NE(std::find(partial.begin(), partial.end(), p), partial.end());
+  }
+  EXPECT_THROW(DatasetReader::open("/nonexistent_dataset", "train"), std::runtime_error);
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+}  // namespace
+}  // namespace lidar_completion
