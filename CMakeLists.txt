@@ -19,7 +19,8 @@ option(LC_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 if(NOT PYTHON_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python used by catkin")
 endif()
-find_package(catkin REQUIRED COMPONENTS message_generation std_msgs sensor_msgs geometry_msgs)
+find_package(catkin REQUIRED COMPONENTS message_generation std_msgs sensor_msgs geometry_msgs
+  roscpp rosbag tf2_msgs)
 find_package(Eigen3 REQUIRED)
 # PCL only for tests (cross-checking our PCD reader on PCL-written files) and benchmarks
 # (KdTreeFLANN baseline). Debian's VTK, pulled in by PCL io, exports a target that links
@@ -32,13 +33,14 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
 
-add_message_files(FILES SegmentedObject.msg SegmentedObjectArray.msg)
+add_message_files(FILES SegmentedObject.msg SegmentedObjectArray.msg TrackedObject.msg
+  TrackedObjectArray.msg)
 generate_messages(DEPENDENCIES std_msgs sensor_msgs geometry_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES lidar_completion_core lidar_completion_losses lidar_completion_sim
-  CATKIN_DEPENDS message_runtime std_msgs sensor_msgs geometry_msgs)
+  LIBRARIES lidar_completion_core lidar_completion_losses lidar_completion_sim lidar_completion_rosbag
+  CATKIN_DEPENDS message_runtime std_msgs sensor_msgs geometry_msgs roscpp rosbag tf2_msgs)
 
 # --- core: geometry, nearest neighbours, metrics, I/O (no ROS, no torch) --------------------
 add_library(lidar_completion_core
@@ -72,6 +74,7 @@ find_package(embree 3 REQUIRED)
 find_package(assimp REQUIRED)
 add_library(lidar_completion_sim
   src/sim/dataset.cpp
+  src/sim/drive.cpp
   src/sim/lidar.cpp
   src/sim/mesh.cpp
   src/sim/mesh_library.cpp
@@ -80,6 +83,14 @@ target_link_libraries(lidar_completion_sim PUBLIC lidar_completion_core
   PRIVATE embree assimp yaml-cpp nlohmann_json::nlohmann_json)
 target_compile_options(lidar_completion_sim PRIVATE ${LC_WARNINGS})
 
+# --- rosbag writing for the data tools (the only ROS code the CLI links) ----------------------
+add_library(lidar_completion_rosbag src/ros/drive_bag.cpp)
+target_include_directories(lidar_completion_rosbag SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
+target_include_directories(lidar_completion_rosbag PUBLIC ${CATKIN_DEVEL_PREFIX}/include)
+target_link_libraries(lidar_completion_rosbag PUBLIC lidar_completion_sim ${catkin_LIBRARIES})
+add_dependencies(lidar_completion_rosbag ${PROJECT_NAME}_generate_messages_cpp)
+target_compile_options(lidar_completion_rosbag PRIVATE ${LC_WARNINGS})
+
 # --- the lidar_completion command-line tool --------------------------------------------------
 add_executable(lidar_completion_cli
   src/tools/main.cpp
@@ -87,11 +98,12 @@ add_executable(lidar_completion_cli
   src/tools/cmd_loss.cpp
   src/tools/cmd_metrics.cpp
   src/tools/cmd_distill.cpp
-  src/tools/cmd_dataset.cpp)
+  src/tools/cmd_dataset.cpp
+  src/tools/cmd_drive.cpp)
 target_compile_definitions(lidar_completion_cli PRIVATE LC_PACKAGE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(lidar_completion_cli PROPERTIES OUTPUT_NAME lidar_completion
   RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
-target_link_libraries(lidar_completion_cli PRIVATE lidar_completion_losses lidar_completion_sim CLI11::CLI11
+target_link_libraries(lidar_completion_cli PRIVATE lidar_completion_losses lidar_completion_rosbag CLI11::CLI11
   nlohmann_json::nlohmann_json yaml-cpp)
 target_compile_options(lidar_completion_cli PRIVATE ${LC_WARNINGS})
 
@@ -105,7 +117,7 @@ if(LC_BUILD_BENCHMARKS)
 endif()
 
 # --- install ---------------------------------------------------------------------------------
-install(TARGETS lidar_completion_core lidar_completion_losses lidar_completion_sim
+install(TARGETS lidar_completion_core lidar_completion_losses lidar_completion_sim lidar_completion_rosbag
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})

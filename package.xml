@@ -17,6 +17,9 @@
   <depend>std_msgs</depend>
   <depend>sensor_msgs</depend>
   <depend>geometry_msgs</depend>
+  <depend>roscpp</depend>
+  <depend>rosbag</depend>
+  <depend>tf2_msgs</depend>
 
   <!-- System libraries (Debian package names in scripts/debian-packages.txt). -->
   <build_depend>eigen</build_depend>

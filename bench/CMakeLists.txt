@@ -5,3 +5,8 @@ target_compile_definitions(bench_chamfer PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(bench_chamfer PRIVATE lidar_completion_losses benchmark::benchmark
   ${PCL_COMMON_LIBRARIES} ${PCL_KDTREE_LIBRARIES})
 target_compile_options(bench_chamfer PRIVATE ${LC_WARNINGS})
+
+add_executable(bench_sim bench_sim.cpp)
+target_link_libraries(bench_sim PRIVATE lidar_completion_sim benchmark::benchmark)
+target_compile_definitions(bench_sim PRIVATE LC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_options(bench_sim PRIVATE ${LC_WARNINGS})

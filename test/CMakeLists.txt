@@ -29,3 +29,6 @@ add_dependencies(test_cli lidar_completion_cli)
 
 set(LC_TEST_LIBS lidar_completion_sim nlohmann_json::nlohmann_json)
 lc_add_gtest(test_sim test_sim.cpp)
+
+set(LC_TEST_LIBS lidar_completion_rosbag)
+lc_add_gtest(test_drive_bag test_drive_bag.cpp)

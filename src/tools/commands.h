@@ -30,5 +30,6 @@ Command addDistillCommand(CLI::App& app);
 Command addNormalizeCommand(CLI::App& app);
 Command addMeshesCommand(CLI::App& app);
 Command addDatasetCommand(CLI::App& app);
+Command addSimulateDriveCommand(CLI::App& app);
 
 }  // namespace lidar_completion::tools

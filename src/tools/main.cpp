@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   commands["normalize"] = tools::addNormalizeCommand(app);
   commands["meshes"] = tools::addMeshesCommand(app);
   commands["dataset"] = tools::addDatasetCommand(app);
+  commands["simulate-drive"] = tools::addSimulateDriveCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,0 +1,67 @@
+#pragma once
+/// A simulated KITTI-like drive: the ego car drives along a straight street past parked cars
+/// (both kerbs) and oncoming traffic, with poles; one HDL-64E sweep per frame at 10 Hz.
+///
+/// Frames (as in KITTI raw / kitti2bag): world (fixed, z = 0 on the ground), base_link = imu_link
+/// (on the ego car, 0.93 m above the ground, x forward, z up), velo_link (the sensor, 1.73 m above
+/// the ground). Boxes of the frame are given in velo_link.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "lidar_completion/sim/scene.h"
+
+namespace lidar_completion {
+
+struct DriveConfig {
+  std::size_t frames = 50;
+  std::uint64_t seed = 1;
+  double ego_speed = 8.0;          ///< m/s along world +x
+  double parked_spacing = 7.0;     ///< metres between parked cars along a kerb (mean)
+  double street_half_width = 5.5;  ///< kerb distance from the ego lane centre
+  std::size_t oncoming_cars = 4;
+  double oncoming_speed = 10.0;    ///< m/s along world -x
+  double imu_height = 0.93;        ///< base_link/imu_link above the ground
+  /// velo_link in imu_link (the inverse of KITTI 2011_09_26's calib_imu_to_velo translation).
+  Eigen::Vector3d velo_in_imu{0.81, -0.32, 0.80};
+  double start_time = 1317021000.0;  ///< first stamp (s since epoch): KITTI's 2011 wall clock
+  LidarConfig lidar;
+  void validate() const;
+};
+
+struct DriveObject {
+  int track_id;
+  std::string object_class;
+  OrientedBox box_world;
+  const LibraryMesh* mesh;
+  double speed;  ///< m/s along the box heading
+};
+
+struct DriveFrame {
+  std::size_t index = 0;
+  double stamp = 0;                      ///< seconds
+  Eigen::Vector3d ego_position;          ///< base_link in world
+  double ego_yaw = 0;
+  Sweep sweep;                           ///< velo_link frame
+  std::vector<SceneObject> objects;      ///< boxes in velo_link, within max_range of the sensor
+};
+
+class DriveSimulator {
+ public:
+  DriveSimulator(const std::vector<const LibraryMesh*>& meshes, std::vector<LaserCalibration> lasers,
+                 DriveConfig config);
+  std::size_t frameCount() const { return config_.frames; }
+  /// Frame k (any order; deterministic for the seed).
+  DriveFrame frame(std::size_t k) const;
+  const DriveConfig& config() const { return config_; }
+  const std::vector<DriveObject>& objects() const { return objects_; }
+
+ private:
+  DriveConfig config_;
+  LidarSimulator lidar_;
+  std::vector<DriveObject> objects_;
+  std::vector<Eigen::Vector2d> poles_;
+};
+
+}  // namespace lidar_completion

@@ -1,0 +1,3 @@
+# All tracked objects of one sweep, boxes in header.frame_id.
+std_msgs/Header header
+lidar_completion/TrackedObject[] objects

@@ -1,0 +1,82 @@
+#include "lidar_completion/sim/drive.h"
+
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+namespace lidar_completion {
+
+void DriveConfig::validate() const {
+  if (frames < 1) throw std::invalid_argument("drive: frames must be >= 1");
+  if (!(ego_speed >= 0)) throw std::invalid_argument("drive: ego_speed must be >= 0");
+  if (!(parked_spacing > 2)) throw std::invalid_argument("drive: parked_spacing must be > 2 m");
+  if (!(street_half_width > 2)) throw std::invalid_argument("drive: street_half_width must be > 2 m");
+  if (!(imu_height > 0)) throw std::invalid_argument("drive: imu_height must be > 0");
+  lidar.validate();
+}
+
+DriveSimulator::DriveSimulator(const std::vector<const LibraryMesh*>& meshes, std::vector<LaserCalibration> lasers,
+                               DriveConfig config)
+    : config_(config), lidar_(std::move(lasers), config.lidar) {
+  config_.validate();
+  if (meshes.empty()) throw std::invalid_argument("drive: no meshes");
+  std::mt19937_64 rng(config_.seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  auto pick = [&]() { return meshes[static_cast<std::size_t>(unit(rng) * static_cast<double>(meshes.size())) % meshes.size()]; };
+  const double duration = static_cast<double>(config_.frames) / config_.lidar.rotation_hz;
+  const double x_begin = -40, x_end = config_.ego_speed * duration + 60;
+  int track = 0;
+  // Parked cars along both kerbs, mostly nose to tail, some gaps.
+  for (int side : {-1, 1}) {
+    double x = x_begin + unit(rng) * config_.parked_spacing;
+    while (x < x_end) {
+      const LibraryMesh* mesh = pick();
+      DriveObject o{track++, mesh->entry.object_class, mesh->box, mesh, 0.0};
+      o.box_world.center = Eigen::Vector3d(x, side * (config_.street_half_width + (unit(rng) - 0.5) * 0.4),
+                                           mesh->box.height / 2);
+      o.box_world.yaw = (unit(rng) < 0.7 ? 0.0 : M_PI) + (unit(rng) - 0.5) * 0.1;
+      objects_.push_back(o);
+      x += mesh->box.length + config_.parked_spacing * (0.3 + unit(rng)) - 2.0;
+    }
+  }
+  // Oncoming traffic in the other lane.
+  for (std::size_t c = 0; c < config_.oncoming_cars; ++c) {
+    const LibraryMesh* mesh = pick();
+    DriveObject o{track++, mesh->entry.object_class, mesh->box, mesh, config_.oncoming_speed};
+    o.box_world.center = Eigen::Vector3d(15 + 25.0 * static_cast<double>(c) + unit(rng) * 10, 2.8, mesh->box.height / 2);
+    o.box_world.yaw = M_PI;
+    objects_.push_back(o);
+  }
+  for (double x = x_begin; x < x_end; x += 12 + unit(rng) * 8) {
+    poles_.emplace_back(x, (unit(rng) < 0.5 ? -1 : 1) * (config_.street_half_width + 1.6));
+  }
+}
+
+DriveFrame DriveSimulator::frame(std::size_t k) const {
+  DriveFrame f;
+  f.index = k;
+  const double t = static_cast<double>(k) / config_.lidar.rotation_hz;
+  f.stamp = config_.start_time + t;
+  f.ego_position = Eigen::Vector3d(config_.ego_speed * t, 0, config_.imu_height);
+  f.ego_yaw = 0;
+  const Eigen::Vector3d sensor = f.ego_position + config_.velo_in_imu;  // yaw 0: no rotation
+  const double mount_height = sensor.z();
+  StreetScene scene(mount_height);
+  const double reach = config_.lidar.max_range;
+  for (const auto& o : objects_) {
+    Eigen::Vector3d center = o.box_world.center;
+    center.x() += std::cos(o.box_world.yaw) * o.speed * t;
+    center.y() += std::sin(o.box_world.yaw) * o.speed * t;
+    const Eigen::Vector3d local = center - sensor;
+    if (std::hypot(local.x(), local.y()) > reach) continue;
+    scene.addCar(*o.mesh, local.x(), local.y(), o.box_world.yaw - f.ego_yaw, o.track_id);
+  }
+  for (const auto& p : poles_) {
+    if (std::hypot(p.x() - sensor.x(), p.y() - sensor.y()) < reach) scene.addPole(p.x() - sensor.x(), p.y() - sensor.y());
+  }
+  f.sweep = lidar_.sweep(scene.rays(), config_.seed * 1000003ull + k);
+  f.objects = scene.objects();
+  return f;
+}
+
+}  // namespace lidar_completion

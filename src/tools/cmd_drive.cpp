@@ -1,0 +1,59 @@
+// lidar_completion simulate-drive: a KITTI-like rosbag of a simulated drive.
+#include <iostream>
+
+#include "commands.h"
+#include "json_output.h"
+#include "lidar_completion/ros/drive_bag.h"
+#include "library_options.h"
+#include "progress.h"
+
+namespace lidar_completion::tools {
+
+Command addSimulateDriveCommand(CLI::App& app) {
+  struct Options : LibraryOptions {
+    std::string out;
+    DriveConfig drive;
+    std::string calibration = std::string(LC_PACKAGE_DIR) + "/config/sensors/hdl64e_s2.1_calibration.json";
+  };
+  auto opt = std::make_shared<Options>();
+  opt->splits = {"test"};
+  CLI::App* cmd = app.add_subcommand("simulate-drive", "Simulate a drive past parked and moving cars into a "
+                                                       "rosbag in kitti2bag's layout, with ground-truth tracks");
+  addLibraryOptions(cmd, *opt);
+  cmd->add_option("--out", opt->out, "Output bag")->required();
+  cmd->add_option("--frames", opt->drive.frames, "Sweeps at 10 Hz (default 50)");
+  cmd->add_option("--seed", opt->drive.seed, "Seed (default 1)");
+  cmd->add_option("--speed", opt->drive.ego_speed, "Ego speed, m/s (default 8)");
+  cmd->add_option("--oncoming", opt->drive.oncoming_cars, "Oncoming cars (default 4)");
+  cmd->add_option("--threads", opt->drive.lidar.num_threads, "Ray-casting threads (default 1)");
+  cmd->add_option("--calibration", opt->calibration, "LiDAR calibration JSON (default: HDL-64E S2.1)");
+  return [opt]() {
+    try {
+      opt->drive.validate();
+    } catch (const std::invalid_argument& e) {
+      throw UserError(e.what());
+    }
+    std::vector<LaserCalibration> lasers;
+    try {
+      lasers = loadLaserCalibration(opt->calibration);
+    } catch (const std::runtime_error& e) {
+      throw UserError(e.what());
+    }
+    const MeshLibrary library = loadLibrary(*opt);
+    std::vector<const LibraryMesh*> meshes;
+    for (const auto& m : library.meshes()) meshes.push_back(&m);
+    const DriveSimulator drive(meshes, lasers, opt->drive);
+    ProgressBar bar("simulate-drive");
+    const DriveBagSummary s =
+        writeDriveBag(drive, opt->out, [&](std::size_t done, std::size_t total) { bar.update(done, total); });
+    printJson({{"out", opt->out},
+               {"frames", s.frames},
+               {"points_per_sweep", s.frames ? s.points / s.frames : 0},
+               {"tracked_objects", s.tracked_objects},
+               {"meshes", meshes.size()},
+               {"seconds", s.seconds}});
+    return kOk;
+  };
+}
+
+}  // namespace lidar_completion::tools
