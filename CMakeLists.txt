@@ -75,12 +75,13 @@ find_package(assimp REQUIRED)
 add_library(lidar_completion_sim
   src/sim/dataset.cpp
   src/sim/drive.cpp
+  src/sim/kitti.cpp
   src/sim/lidar.cpp
   src/sim/mesh.cpp
   src/sim/mesh_library.cpp
   src/sim/scene.cpp)
 target_link_libraries(lidar_completion_sim PUBLIC lidar_completion_core
-  PRIVATE embree assimp yaml-cpp nlohmann_json::nlohmann_json)
+  PRIVATE embree assimp yaml-cpp nlohmann_json::nlohmann_json tinyxml2)
 target_compile_options(lidar_completion_sim PRIVATE ${LC_WARNINGS})
 
 # --- rosbag writing for the data tools (the only ROS code the CLI links) ----------------------
@@ -99,7 +100,8 @@ add_executable(lidar_completion_cli
   src/tools/cmd_metrics.cpp
   src/tools/cmd_distill.cpp
   src/tools/cmd_dataset.cpp
-  src/tools/cmd_drive.cpp)
+  src/tools/cmd_drive.cpp
+  src/tools/cmd_kitti.cpp)
 target_compile_definitions(lidar_completion_cli PRIVATE LC_PACKAGE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(lidar_completion_cli PROPERTIES OUTPUT_NAME lidar_completion
   RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})

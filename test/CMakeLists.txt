@@ -32,3 +32,4 @@ lc_add_gtest(test_sim test_sim.cpp)
 
 set(LC_TEST_LIBS lidar_completion_rosbag)
 lc_add_gtest(test_drive_bag test_drive_bag.cpp)
+lc_add_gtest(test_kitti test_kitti.cpp)

@@ -1,11 +1,13 @@
 #include "lidar_completion/ros/drive_bag.h"
 
 #include <geometry_msgs/TransformStamped.h>
+#include <lidar_completion/SegmentedObjectArray.h>
 #include <lidar_completion/TrackedObjectArray.h>
 #include <rosbag/bag.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <tf2_msgs/TFMessage.h>
 
+#include <Eigen/Geometry>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -27,12 +29,13 @@ geometry_msgs::TransformStamped transform(const ros::Time& stamp, const std::str
   return tf;
 }
 
-sensor_msgs::PointCloud2 toCloud(const Sweep& sweep, const ros::Time& stamp) {
+/// kitti2bag's cloud layout: x y z intensity, FLOAT32 at 0/4/8/12.
+sensor_msgs::PointCloud2 toCloud(const PointCloud& points, const std::vector<float>& intensity, const ros::Time& stamp) {
   sensor_msgs::PointCloud2 cloud;
   cloud.header.stamp = stamp;
   cloud.header.frame_id = "velo_link";
   cloud.height = 1;
-  cloud.width = static_cast<std::uint32_t>(sweep.points.size());
+  cloud.width = static_cast<std::uint32_t>(points.size());
   const char* names[4] = {"x", "y", "z", "intensity"};
   for (std::uint32_t i = 0; i < 4; ++i) {
     sensor_msgs::PointField field;
@@ -47,12 +50,48 @@ sensor_msgs::PointCloud2 toCloud(const Sweep& sweep, const ros::Time& stamp) {
   cloud.row_step = cloud.point_step * cloud.width;
   cloud.is_dense = false;
   cloud.data.resize(cloud.row_step);
-  for (std::size_t i = 0; i < sweep.points.size(); ++i) {
-    const float v[4] = {static_cast<float>(sweep.points[i].x()), static_cast<float>(sweep.points[i].y()),
-                        static_cast<float>(sweep.points[i].z()), sweep.intensity[i]};
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const float v[4] = {static_cast<float>(points[i].x()), static_cast<float>(points[i].y()),
+                        static_cast<float>(points[i].z()), intensity[i]};
     std::memcpy(cloud.data.data() + 16 * i, v, sizeof v);
   }
   return cloud;
+}
+
+geometry_msgs::Pose boxPose(const OrientedBox& box) {
+  geometry_msgs::Pose pose;
+  pose.position.x = box.center.x();
+  pose.position.y = box.center.y();
+  pose.position.z = box.center.z();
+  pose.orientation.z = std::sin(box.yaw / 2);
+  pose.orientation.w = std::cos(box.yaw / 2);
+  return pose;
+}
+
+geometry_msgs::Vector3 boxSize(const OrientedBox& box) {
+  geometry_msgs::Vector3 size;
+  size.x = box.length;
+  size.y = box.width;
+  size.z = box.height;
+  return size;
+}
+
+lidar_completion::TrackedObject tracked(const OrientedBox& box, const std::string& object_class, std::int64_t track_id) {
+  lidar_completion::TrackedObject t;
+  t.box_pose = boxPose(box);
+  t.box_size = boxSize(box);
+  t.object_class = object_class;
+  t.track_id = track_id;
+  return t;
+}
+
+void openForWriting(rosbag::Bag& bag, const std::string& path) {
+  try {
+    bag.open(path, rosbag::bagmode::Write);
+  } catch (const rosbag::BagException& e) {
+    throw std::runtime_error(path + ": cannot write the bag (" + e.what() + ")");
+  }
+  bag.setCompression(rosbag::compression::LZ4);
 }
 
 }  // namespace
@@ -61,12 +100,7 @@ DriveBagSummary writeDriveBag(const DriveSimulator& drive, const std::string& pa
                               const std::function<void(std::size_t, std::size_t)>& progress) {
   const auto start = std::chrono::steady_clock::now();
   rosbag::Bag bag;
-  try {
-    bag.open(path, rosbag::bagmode::Write);
-  } catch (const rosbag::BagException& e) {
-    throw std::runtime_error(path + ": cannot write the bag (" + e.what() + ")");
-  }
-  bag.setCompression(rosbag::compression::LZ4);
+  openForWriting(bag, path);
   const DriveConfig& config = drive.config();
   DriveBagSummary summary;
   for (std::size_t k = 0; k < drive.frameCount(); ++k) {
@@ -81,29 +115,80 @@ DriveBagSummary writeDriveBag(const DriveSimulator& drive, const std::string& pa
     tf2_msgs::TFMessage tf;
     tf.transforms.push_back(transform(stamp, "world", "base_link", frame.ego_position, frame.ego_yaw));
     bag.write("/tf", stamp, tf);
-    bag.write("/kitti/velo/pointcloud", stamp, toCloud(frame.sweep, stamp));
+    bag.write("/kitti/velo/pointcloud", stamp, toCloud(frame.sweep.points, frame.sweep.intensity, stamp));
     lidar_completion::TrackedObjectArray tracks;
     tracks.header.stamp = stamp;
     tracks.header.frame_id = "velo_link";
-    for (const auto& o : frame.objects) {
-      lidar_completion::TrackedObject t;
-      t.box_pose.position.x = o.box.center.x();
-      t.box_pose.position.y = o.box.center.y();
-      t.box_pose.position.z = o.box.center.z();
-      t.box_pose.orientation.z = std::sin(o.box.yaw / 2);
-      t.box_pose.orientation.w = std::cos(o.box.yaw / 2);
-      t.box_size.x = o.box.length;
-      t.box_size.y = o.box.width;
-      t.box_size.z = o.box.height;
-      t.object_class = o.object_class;
-      t.track_id = o.track_id;
-      tracks.objects.push_back(t);
-    }
+    for (const auto& o : frame.objects) tracks.objects.push_back(tracked(o.box, o.object_class, o.track_id));
     bag.write("/kitti/tracks", stamp, tracks);
     ++summary.frames;
     summary.points += frame.sweep.points.size();
     summary.tracked_objects += tracks.objects.size();
     if (progress) progress(k + 1, drive.frameCount());
+  }
+  bag.close();
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
+DriveBagSummary writeKittiBag(const KittiDrive& drive, const std::string& path,
+                              const std::function<void(std::size_t, std::size_t)>& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  rosbag::Bag bag;
+  openForWriting(bag, path);
+  DriveBagSummary summary;
+  const std::size_t frames = drive.velodyne_files.size();
+  for (std::size_t f = 0; f < frames; ++f) {
+    const ros::Time stamp(drive.timestamps[f]);
+    if (f == 0) {
+      tf2_msgs::TFMessage statics;
+      statics.transforms.push_back(transform(stamp, "base_link", "imu_link", Eigen::Vector3d::Zero(), 0));
+      // The pose of velo_link in imu_link is the inverse of calib_imu_to_velo (p_velo = R p_imu + T).
+      const RigidTransform velo_in_imu = drive.imu_to_velo.inverse();
+      geometry_msgs::TransformStamped velo = transform(stamp, "imu_link", "velo_link", velo_in_imu.translation, 0);
+      const Eigen::Quaterniond q(velo_in_imu.rotation);
+      velo.transform.rotation.x = q.x();
+      velo.transform.rotation.y = q.y();
+      velo.transform.rotation.z = q.z();
+      velo.transform.rotation.w = q.w();
+      statics.transforms.push_back(velo);
+      bag.write("/tf_static", stamp, statics);
+    }
+    const KittiSweep sweep = readKittiVelodyne(drive.velodyne_files[f]);
+    sensor_msgs::PointCloud2 cloud = toCloud(sweep.points, sweep.reflectance, stamp);
+    bag.write("/kitti/velo/pointcloud", stamp, cloud);
+    lidar_completion::TrackedObjectArray tracks;
+    lidar_completion::SegmentedObjectArray objects;
+    tracks.header = objects.header = cloud.header;
+    for (std::size_t k = 0; k < drive.tracklets.size(); ++k) {
+      const Tracklet& t = drive.tracklets[k];
+      if (!t.covers(static_cast<int>(f))) continue;
+      const OrientedBox box = t.box(static_cast<int>(f));
+      tracks.objects.push_back(tracked(box, t.object_type, static_cast<std::int64_t>(k)));
+      PointCloud inside;
+      std::vector<float> intensity;
+      for (std::size_t i = 0; i < sweep.points.size(); ++i) {
+        if (box.contains(sweep.points[i])) {
+          inside.push_back(sweep.points[i]);
+          intensity.push_back(sweep.reflectance[i]);
+        }
+      }
+      if (inside.empty()) continue;
+      lidar_completion::SegmentedObject object;
+      object.header = cloud.header;
+      object.cloud = toCloud(inside, intensity, stamp);
+      object.box_pose = boxPose(box);
+      object.box_size = boxSize(box);
+      object.object_class = t.object_type;
+      object.track_id = static_cast<std::int64_t>(k);
+      objects.objects.push_back(object);
+    }
+    bag.write("/kitti/tracks", stamp, tracks);
+    bag.write("/kitti/objects", stamp, objects);
+    ++summary.frames;
+    summary.points += sweep.points.size();
+    summary.tracked_objects += tracks.objects.size();
+    if (progress) progress(f + 1, frames);
   }
   bag.close();
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -13,6 +13,7 @@
 
 #include "lidar_completion/core/io.h"
 #include "lidar_completion/core/parallel.h"
+#include "lidar_completion/sim/kitti.h"
 
 namespace lidar_completion {
 namespace {
@@ -36,13 +37,6 @@ std::string viewName(std::size_t view) {
   std::ostringstream out;
   out << std::setw(3) << std::setfill('0') << view;
   return out.str();
-}
-
-void writeBox(const std::string& path, const BoxCorners& corners) {
-  std::ofstream out(path);
-  out << std::setprecision(9);
-  for (const auto& c : corners) out << c.x() << ' ' << c.y() << ' ' << c.z() << '\n';
-  if (!out) throw std::runtime_error(path + ": write failed");
 }
 
 /// The azimuth interval covering a box seen from the origin, widened by `margin` radians.
@@ -189,7 +183,7 @@ DatasetSummary buildDataset(const MeshLibrary& library, const std::vector<LaserC
       fs::create_directories(partial.parent_path());
       const std::string rel_box = mesh.entry.split + "/boxes/" + mesh.entry.id + "/" + viewName(view) + ".txt";
       fs::create_directories((root / rel_box).parent_path());
-      writeBox((root / rel_box).string(), o.corners);
+      writeBoxCorners((root / rel_box).string(), o.corners);
       savePointCloud(partial.string(), o.partial_canonical);
       nlohmann::json record{{"mesh", mesh.entry.id},     {"split", mesh.entry.split},
                             {"class", mesh.entry.object_class}, {"view", view},

@@ -31,5 +31,7 @@ Command addNormalizeCommand(CLI::App& app);
 Command addMeshesCommand(CLI::App& app);
 Command addDatasetCommand(CLI::App& app);
 Command addSimulateDriveCommand(CLI::App& app);
+Command addKitti2BagCommand(CLI::App& app);
+Command addKittiCarsCommand(CLI::App& app);
 
 }  // namespace lidar_completion::tools

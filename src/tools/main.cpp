@@ -5,6 +5,7 @@
 #include "lidar_completion/core/io.h"
 #include "lidar_completion/core/point_cloud.h"
 #include "lidar_completion/losses/registry.h"
+#include "lidar_completion/sim/kitti.h"
 
 using namespace lidar_completion;
 
@@ -21,6 +22,8 @@ int main(int argc, char** argv) {
   commands["meshes"] = tools::addMeshesCommand(app);
   commands["dataset"] = tools::addDatasetCommand(app);
   commands["simulate-drive"] = tools::addSimulateDriveCommand(app);
+  commands["kitti2bag"] = tools::addKitti2BagCommand(app);
+  commands["kitti-cars"] = tools::addKittiCarsCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -41,6 +44,9 @@ int main(int argc, char** argv) {
     std::cerr << "lidar_completion " << name << ": error: " << e.what() << "\n";
     return tools::kInputError;
   } catch (const InvalidInput& e) {
+    std::cerr << "lidar_completion " << name << ": error: " << e.what() << "\n";
+    return tools::kInputError;
+  } catch (const KittiFormatError& e) {
     std::cerr << "lidar_completion " << name << ": error: " << e.what() << "\n";
     return tools::kInputError;
   } catch (const tools::UserError& e) {

@@ -1,5 +1,5 @@
 #pragma once
-/// Writing simulated drives as real rosbag files in kitti2bag's layout (the ROS side of the
+/// Writing simulated drives and KITTI raw drives as real rosbag files in kitti2bag's layout (the ROS side of the
 /// data tools; kept in its own target so the rest of the CLI stays ROS-free).
 ///
 /// Topics:
@@ -13,6 +13,7 @@
 #include <string>
 
 #include "lidar_completion/sim/drive.h"
+#include "lidar_completion/sim/kitti.h"
 
 namespace lidar_completion {
 
@@ -24,6 +25,13 @@ struct DriveBagSummary {
 /// Simulates every frame and writes the bag (overwriting `path`). Throws std::runtime_error when
 /// the bag cannot be written.
 DriveBagSummary writeDriveBag(const DriveSimulator& drive, const std::string& path,
+                              const std::function<void(std::size_t, std::size_t)>& progress = {});
+
+/// A KITTI raw drive as a bag in the same layout (kitti2bag's, with reflectance as intensity),
+/// plus /kitti/objects (lidar_completion/SegmentedObjectArray): per tracklet covering the frame,
+/// the points inside its box. Without calib_imu_to_velo.txt, imu_link -> velo_link is identity.
+/// No /tf world -> base_link: OXTS poses are not read.
+DriveBagSummary writeKittiBag(const KittiDrive& drive, const std::string& path,
                               const std::function<void(std::size_t, std::size_t)>& progress = {});
 
 }  // namespace lidar_completion

@@ -1,0 +1,70 @@
+// lidar_completion kitti2bag / kitti-cars: real KITTI raw drives to a bag, and to PCN's car layout.
+#include "commands.h"
+#include "json_output.h"
+#include "lidar_completion/ros/drive_bag.h"
+#include "progress.h"
+
+namespace lidar_completion::tools {
+namespace {
+
+KittiDrive openDrive(const std::string& dir) {
+  try {
+    return KittiDrive::open(dir);
+  } catch (const KittiFormatError& e) {
+    throw UserError(e.what());
+  }
+}
+
+}  // namespace
+
+Command addKitti2BagCommand(CLI::App& app) {
+  struct Options {
+    std::string drive, out;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand("kitti2bag", "A KITTI raw drive (velodyne, timestamps, tracklets, calibration) "
+                                                  "to a rosbag with tracks and segmented objects");
+  cmd->add_option("--drive", opt->drive, "The <date>_drive_<n>_sync folder")->required();
+  cmd->add_option("--out", opt->out, "Output bag")->required();
+  return [opt]() {
+    const KittiDrive drive = openDrive(opt->drive);
+    ProgressBar bar("kitti2bag");
+    DriveBagSummary s;
+    try {
+      s = writeKittiBag(drive, opt->out, [&](std::size_t d, std::size_t t) { bar.update(d, t); });
+    } catch (const KittiFormatError& e) {
+      throw UserError(e.what());
+    }
+    printJson({{"out", opt->out},
+               {"frames", s.frames},
+               {"tracklets", drive.tracklets.size()},
+               {"imu_to_velo", drive.has_imu_to_velo ? "calib_imu_to_velo.txt" : "identity (no calibration file)"},
+               {"seconds", s.seconds}});
+    return kOk;
+  };
+}
+
+Command addKittiCarsCommand(CLI::App& app) {
+  struct Options {
+    std::string drive, out;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand("kitti-cars", "Export PCN's KITTI car layout (cars/, bboxes/, tracklets/) "
+                                                   "from a raw drive");
+  cmd->add_option("--drive", opt->drive, "The <date>_drive_<n>_sync folder")->required();
+  cmd->add_option("--out", opt->out, "Output folder")->required();
+  return [opt]() {
+    const KittiDrive drive = openDrive(opt->drive);
+    if (drive.tracklets.empty()) throw UserError(opt->drive + ": no tracklet_labels.xml, no cars to export");
+    KittiCarExport s;
+    try {
+      s = exportKittiCars(drive, opt->out);
+    } catch (const KittiFormatError& e) {
+      throw UserError(e.what());
+    }
+    printJson({{"out", opt->out}, {"cars", s.cars}, {"tracklets", s.tracklets}, {"frames_with_cars", s.frames}});
+    return kOk;
+  };
+}
+
+}  // namespace lidar_completion::tools
