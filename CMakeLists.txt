@@ -20,7 +20,7 @@ if(NOT PYTHON_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python used by catkin")
 endif()
 find_package(catkin REQUIRED COMPONENTS message_generation std_msgs sensor_msgs geometry_msgs
-  roscpp rosbag tf2_msgs)
+  roscpp rosbag tf2_msgs nodelet pluginlib message_filters rostest)
 find_package(Eigen3 REQUIRED)
 # PCL only for tests (cross-checking our PCD reader on PCL-written files) and benchmarks
 # (KdTreeFLANN baseline). Debian's VTK, pulled in by PCL io, exports a target that links
@@ -40,7 +40,9 @@ generate_messages(DEPENDENCIES std_msgs sensor_msgs geometry_msgs)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES lidar_completion_core lidar_completion_losses lidar_completion_sim lidar_completion_rosbag
-  CATKIN_DEPENDS message_runtime std_msgs sensor_msgs geometry_msgs roscpp rosbag tf2_msgs)
+    lidar_completion_ros
+  CATKIN_DEPENDS message_runtime std_msgs sensor_msgs geometry_msgs roscpp rosbag tf2_msgs nodelet
+    pluginlib message_filters)
 
 # --- core: geometry, nearest neighbours, metrics, I/O (no ROS, no torch) --------------------
 add_library(lidar_completion_core
@@ -50,7 +52,8 @@ add_library(lidar_completion_core
   src/core/nearest_neighbor.cpp
   src/core/parallel.cpp
   src/core/point_cloud.cpp
-  src/core/sampling.cpp)
+  src/core/sampling.cpp
+  src/core/segmentation.cpp)
 target_include_directories(lidar_completion_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_include_directories(lidar_completion_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIR})
@@ -92,6 +95,21 @@ target_link_libraries(lidar_completion_rosbag PUBLIC lidar_completion_sim ${catk
 add_dependencies(lidar_completion_rosbag ${PROJECT_NAME}_generate_messages_cpp)
 target_compile_options(lidar_completion_rosbag PRIVATE ${LC_WARNINGS})
 
+# --- ROS layer: conversion, segmenter nodelets and nodes ------------------------------------
+add_library(lidar_completion_ros
+  src/ros/cloud_conversion.cpp
+  src/ros/segmenters.cpp
+  src/ros/segmenter_nodelets.cpp)
+target_include_directories(lidar_completion_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
+target_include_directories(lidar_completion_ros PUBLIC ${CATKIN_DEVEL_PREFIX}/include)
+target_link_libraries(lidar_completion_ros PUBLIC lidar_completion_core ${catkin_LIBRARIES})
+add_dependencies(lidar_completion_ros ${PROJECT_NAME}_generate_messages_cpp)
+target_compile_options(lidar_completion_ros PRIVATE ${LC_WARNINGS})
+
+add_executable(segmenter_node src/ros/segmenter_nodes.cpp)
+target_link_libraries(segmenter_node PRIVATE lidar_completion_ros)
+target_compile_options(segmenter_node PRIVATE ${LC_WARNINGS})
+
 # --- the lidar_completion command-line tool --------------------------------------------------
 add_executable(lidar_completion_cli
   src/tools/main.cpp
@@ -120,10 +138,12 @@ endif()
 
 # --- install ---------------------------------------------------------------------------------
 install(TARGETS lidar_completion_core lidar_completion_losses lidar_completion_sim lidar_completion_rosbag
+  lidar_completion_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
-install(TARGETS lidar_completion_cli RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS lidar_completion_cli segmenter_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(DIRECTORY include/lidar_completion/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 if(EXISTS ${PROJECT_SOURCE_DIR}/launch)

@@ -20,6 +20,10 @@
   <depend>roscpp</depend>
   <depend>rosbag</depend>
   <depend>tf2_msgs</depend>
+  <depend>nodelet</depend>
+  <depend>pluginlib</depend>
+  <depend>message_filters</depend>
+  <test_depend>rostest</test_depend>
 
   <!-- System libraries (Debian package names in scripts/debian-packages.txt). -->
   <build_depend>eigen</build_depend>
@@ -29,5 +33,6 @@
   <test_depend>gtest</test_depend>
 
   <export>
+    <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
   </export>
 </package>

@@ -33,3 +33,21 @@ lc_add_gtest(test_sim test_sim.cpp)
 set(LC_TEST_LIBS lidar_completion_rosbag)
 lc_add_gtest(test_drive_bag test_drive_bag.cpp)
 lc_add_gtest(test_kitti test_kitti.cpp)
+
+# --- rostests: real nodelets in a real manager, fed by a bag made at build time ---------------
+set(LC_TEST_BAG ${CMAKE_BINARY_DIR}/test_data/drive_opencity.bag)
+add_custom_command(OUTPUT ${LC_TEST_BAG}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/test_data
+  COMMAND $<TARGET_FILE:lidar_completion_cli> simulate-drive --source opencity --split train --split val
+          --split test --frames 30 --seed 3 --threads 2 --out ${LC_TEST_BAG} > /dev/null
+  DEPENDS lidar_completion_cli ${PROJECT_SOURCE_DIR}/config/meshes.yaml
+  COMMENT "Simulating the test drive bag")
+add_custom_target(lc_test_data ALL DEPENDS ${LC_TEST_BAG})
+
+add_executable(test_segmenters_node test_segmenters_node.cpp)
+target_link_libraries(test_segmenters_node PRIVATE lidar_completion_ros GTest::gtest)
+add_dependencies(test_segmenters_node lc_test_data)
+add_rostest(segmenters.test ARGS bag:=${LC_TEST_BAG} DEPENDENCIES test_segmenters_node segmenter_node
+  lidar_completion_ros)
+find_package(roslaunch REQUIRED)
+roslaunch_add_file_check(${PROJECT_SOURCE_DIR}/launch)

@@ -1,0 +1,18 @@
+# Cluster segmenter (lidar_completion/ClusterSegmenterNodelet, `segmenter_node clusters`).
+# Sensor frame, metres. Defaults suit a roof-mounted HDL-64E (1.73 m above the ground).
+ground_search_height: -1.0   # only points lower than this can belong to the ground plane
+ground_distance: 0.15        # points this close to the RANSAC plane are ground
+max_ground_slope_deg: 10.0   # the plane's normal within this angle of +z
+ground_iterations: 100       # RANSAC iterations
+max_range: 50.0              # ignore points farther than this (xy)
+max_height: 1.5              # (with max_height_box) ignore points higher above the ground
+cluster_tolerance: 0.5       # Euclidean clustering distance
+min_cluster_points: 20
+max_cluster_points: 30000
+min_length: 1.5              # keep clusters whose fitted box looks like a vehicle
+max_length: 8.0
+min_width: 0.5
+max_width: 3.5
+min_height: 0.4
+max_height_box: 3.5
+max_points: 500000           # sweeps with more points are rejected as malformed

@@ -1,0 +1,48 @@
+#pragma once
+/// sensor_msgs/PointCloud2 <-> core point clouds, with the validation a perception node needs:
+/// x/y/z present as FLOAT32 (or FLOAT64) at any offset inside the point, data size consistent
+/// with width x height x point_step, finite coordinates, point counts within limits.
+
+#include <sensor_msgs/PointCloud2.h>
+
+#include <string>
+#include <vector>
+
+#include "lidar_completion/core/point_cloud.h"
+
+namespace lidar_completion {
+
+enum class CloudError {
+  none,
+  empty,           ///< no points
+  missing_field,   ///< no x, y or z
+  wrong_datatype,  ///< x/y/z not FLOAT32/FLOAT64, or a field outside point_step
+  size_mismatch,   ///< data.size() != width * height * point_step
+  non_finite,      ///< a NaN or Inf coordinate
+  too_few_points,
+  too_many_points,
+};
+/// Short stable name for logs and diagnostics ("empty", "missing_field", ...).
+const char* cloudErrorName(CloudError error);
+
+struct CloudLimits {
+  std::size_t min_points = 1;
+  std::size_t max_points = 500000;
+};
+
+struct CloudConversion {
+  CloudError error = CloudError::none;
+  std::string reason;  ///< human-readable, names the field or the sizes
+  bool ok() const { return error == CloudError::none; }
+};
+
+/// Converts `msg` into `points` (and `intensity` when given and the cloud has such a FLOAT32
+/// field; else filled with 0). Never throws on bad input: the result says what is wrong.
+CloudConversion fromMessage(const sensor_msgs::PointCloud2& msg, PointCloud& points, std::vector<float>* intensity,
+                            const CloudLimits& limits = {});
+
+/// An unorganised cloud with x y z (and intensity when given) as FLOAT32, point_step 12 or 16.
+sensor_msgs::PointCloud2 toMessage(const PointCloud& points, const std_msgs::Header& header,
+                                   const std::vector<float>* intensity = nullptr);
+
+}  // namespace lidar_completion

@@ -1,0 +1,65 @@
+#pragma once
+/// ROS wrappers of the segmenters in core/segmentation.h. Each class is the whole node: the
+/// nodelets and the *_node executables only construct it. Both publish
+/// lidar_completion/SegmentedObjectArray on `objects`, with the input cloud's header.
+///
+/// TrackCropSegmenter: subscribes `points` (sensor_msgs/PointCloud2) and `tracks`
+///   (lidar_completion/TrackedObjectArray) with equal stamps and frames; crops the points inside
+///   each track's box (PCN's KITTI protocol). Parameters: ~margin (m, 0), ~min_points (1),
+///   ~classes (list of class names, empty = all), ~queue_size (5).
+/// ClusterSegmenter: subscribes `points`; RANSAC ground removal, Euclidean clustering, oriented
+///   box fit, vehicle-sized boxes kept (track_id -1, class "Unknown"). Parameters: the fields of
+///   ClusterSegmenterConfig under the same names, ~max_points (500000).
+
+#include <lidar_completion/SegmentedObjectArray.h>
+#include <lidar_completion/TrackedObjectArray.h>
+#include <message_filters/subscriber.h>
+#include <message_filters/time_synchronizer.h>
+#include <ros/ros.h>
+#include <sensor_msgs/PointCloud2.h>
+
+#include <memory>
+
+#include "lidar_completion/core/segmentation.h"
+#include "lidar_completion/ros/cloud_conversion.h"
+
+namespace lidar_completion {
+
+/// Yaw of a quaternion about z (the box heading).
+double yawOf(const geometry_msgs::Quaternion& q);
+OrientedBox boxFromMessage(const geometry_msgs::Pose& pose, const geometry_msgs::Vector3& size);
+void boxToMessage(const OrientedBox& box, geometry_msgs::Pose& pose, geometry_msgs::Vector3& size);
+
+class TrackCropSegmenter {
+ public:
+  /// Reads and validates the parameters (throws std::invalid_argument naming a bad one), then
+  /// subscribes and advertises.
+  TrackCropSegmenter(ros::NodeHandle nh, ros::NodeHandle pnh);
+
+ private:
+  void onScan(const sensor_msgs::PointCloud2ConstPtr& cloud, const lidar_completion::TrackedObjectArrayConstPtr& tracks);
+
+  double margin_ = 0;
+  int min_points_ = 1;
+  std::vector<std::string> classes_;
+  CloudLimits limits_;
+  ros::Publisher publisher_;
+  message_filters::Subscriber<sensor_msgs::PointCloud2> cloud_sub_;
+  message_filters::Subscriber<lidar_completion::TrackedObjectArray> tracks_sub_;
+  std::unique_ptr<message_filters::TimeSynchronizer<sensor_msgs::PointCloud2, lidar_completion::TrackedObjectArray>> sync_;
+};
+
+class ClusterSegmenter {
+ public:
+  ClusterSegmenter(ros::NodeHandle nh, ros::NodeHandle pnh);
+
+ private:
+  void onCloud(const sensor_msgs::PointCloud2ConstPtr& cloud);
+
+  ClusterSegmenterConfig config_;
+  CloudLimits limits_;
+  ros::Publisher publisher_;
+  ros::Subscriber subscriber_;
+};
+
+}  // namespace lidar_completion

@@ -1,0 +1,30 @@
+<!-- Segmenting objects out of LiDAR sweeps into lidar_completion/SegmentedObjectArray.
+     mode:=tracks   crop the points inside ground-truth track boxes (PCN's KITTI protocol;
+                    needs a TrackedObjectArray topic, e.g. a bag made by simulate-drive)
+     mode:=clusters ground removal + Euclidean clustering + box fit (no tracks needed)
+     Runs as a nodelet in `manager` (started here unless start_manager:=false). -->
+<launch>
+  <arg name="mode" default="tracks"/>
+  <arg name="points" default="/kitti/velo/pointcloud"/>
+  <arg name="tracks" default="/kitti/tracks"/>
+  <arg name="objects" default="/kitti/objects"/>
+  <arg name="manager" default="lidar_completion_manager"/>
+  <arg name="start_manager" default="true"/>
+
+  <node if="$(arg start_manager)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>
+
+  <node if="$(eval mode == 'tracks')" pkg="nodelet" type="nodelet" name="track_crop"
+        args="load lidar_completion/TrackCropNodelet $(arg manager)" output="screen">
+    <remap from="points" to="$(arg points)"/>
+    <remap from="tracks" to="$(arg tracks)"/>
+    <remap from="objects" to="$(arg objects)"/>
+    <rosparam command="load" file="$(find lidar_completion)/config/segmentation.yaml"/>
+  </node>
+
+  <node if="$(eval mode == 'clusters')" pkg="nodelet" type="nodelet" name="cluster_segmenter"
+        args="load lidar_completion/ClusterSegmenterNodelet $(arg manager)" output="screen">
+    <remap from="points" to="$(arg points)"/>
+    <remap from="objects" to="$(arg objects)"/>
+    <rosparam command="load" file="$(find lidar_completion)/config/clusters.yaml"/>
+  </node>
+</launch>

@@ -1,0 +1,157 @@
+#include "lidar_completion/ros/segmenters.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace lidar_completion {
+namespace {
+
+template <typename T>
+T param(const ros::NodeHandle& pnh, const std::string& name, const T& fallback) {
+  T value;
+  pnh.param<T>(name, value, fallback);
+  return value;
+}
+
+lidar_completion::SegmentedObject makeObject(const sensor_msgs::PointCloud2& cloud, const PointCloud& points,
+                                             const std::vector<float>& intensity, const Segment& segment,
+                                             const std::string& object_class, std::int64_t track_id) {
+  PointCloud inside;
+  std::vector<float> inside_intensity;
+  for (auto i : segment.indices) {
+    inside.push_back(points[static_cast<std::size_t>(i)]);
+    inside_intensity.push_back(intensity[static_cast<std::size_t>(i)]);
+  }
+  lidar_completion::SegmentedObject object;
+  object.header = cloud.header;
+  object.cloud = toMessage(inside, cloud.header, &inside_intensity);
+  boxToMessage(segment.box, object.box_pose, object.box_size);
+  object.object_class = object_class;
+  object.track_id = track_id;
+  return object;
+}
+
+}  // namespace
+
+double yawOf(const geometry_msgs::Quaternion& q) {
+  return std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
+}
+
+OrientedBox boxFromMessage(const geometry_msgs::Pose& pose, const geometry_msgs::Vector3& size) {
+  OrientedBox box;
+  box.center = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
+  box.yaw = yawOf(pose.orientation);
+  box.length = size.x;
+  box.width = size.y;
+  box.height = size.z;
+  return box;
+}
+
+void boxToMessage(const OrientedBox& box, geometry_msgs::Pose& pose, geometry_msgs::Vector3& size) {
+  pose.position.x = box.center.x();
+  pose.position.y = box.center.y();
+  pose.position.z = box.center.z();
+  pose.orientation.x = pose.orientation.y = 0;
+  pose.orientation.z = std::sin(box.yaw / 2);
+  pose.orientation.w = std::cos(box.yaw / 2);
+  size.x = box.length;
+  size.y = box.width;
+  size.z = box.height;
+}
+
+TrackCropSegmenter::TrackCropSegmenter(ros::NodeHandle nh, ros::NodeHandle pnh) {
+  margin_ = param(pnh, "margin", 0.0);
+  min_points_ = param(pnh, "min_points", 1);
+  classes_ = param(pnh, "classes", std::vector<std::string>{});
+  const int queue = param(pnh, "queue_size", 5);
+  limits_.max_points = static_cast<std::size_t>(param(pnh, "max_points", 500000));
+  if (!(margin_ >= 0)) throw std::invalid_argument("~margin must be >= 0");
+  if (min_points_ < 1) throw std::invalid_argument("~min_points must be >= 1");
+  if (queue < 1) throw std::invalid_argument("~queue_size must be >= 1");
+  publisher_ = nh.advertise<lidar_completion::SegmentedObjectArray>("objects", 5);
+  cloud_sub_.subscribe(nh, "points", static_cast<std::uint32_t>(queue));
+  tracks_sub_.subscribe(nh, "tracks", static_cast<std::uint32_t>(queue));
+  sync_ = std::make_unique<message_filters::TimeSynchronizer<sensor_msgs::PointCloud2, lidar_completion::TrackedObjectArray>>(
+      cloud_sub_, tracks_sub_, static_cast<std::uint32_t>(queue));
+  sync_->registerCallback(boost::bind(&TrackCropSegmenter::onScan, this, boost::placeholders::_1, boost::placeholders::_2));
+}
+
+void TrackCropSegmenter::onScan(const sensor_msgs::PointCloud2ConstPtr& cloud,
+                                const lidar_completion::TrackedObjectArrayConstPtr& tracks) {
+  try {
+    if (tracks->header.frame_id != cloud->header.frame_id) {
+      ROS_WARN_THROTTLE(5, "track crop: tracks in frame '%s', cloud in '%s': skipping the sweep",
+                        tracks->header.frame_id.c_str(), cloud->header.frame_id.c_str());
+      return;
+    }
+    PointCloud points;
+    std::vector<float> intensity;
+    const CloudConversion conversion = fromMessage(*cloud, points, &intensity, limits_);
+    if (!conversion.ok()) {
+      ROS_WARN_THROTTLE(5, "track crop: bad sweep (%s): %s", cloudErrorName(conversion.error), conversion.reason.c_str());
+      return;
+    }
+    std::vector<OrientedBox> boxes;
+    std::vector<const lidar_completion::TrackedObject*> kept;
+    for (const auto& t : tracks->objects) {
+      if (!classes_.empty() && std::find(classes_.begin(), classes_.end(), t.object_class) == classes_.end()) continue;
+      boxes.push_back(boxFromMessage(t.box_pose, t.box_size));
+      kept.push_back(&t);
+    }
+    const auto segments = segmentByBoxes(points, boxes, margin_);
+    auto out = boost::make_shared<lidar_completion::SegmentedObjectArray>();
+    out->header = cloud->header;
+    for (std::size_t k = 0; k < segments.size(); ++k) {
+      if (static_cast<int>(segments[k].indices.size()) < min_points_) continue;
+      out->objects.push_back(makeObject(*cloud, points, intensity, segments[k], kept[k]->object_class, kept[k]->track_id));
+    }
+    publisher_.publish(out);
+  } catch (const std::exception& e) {
+    ROS_ERROR_THROTTLE(5, "track crop: %s", e.what());
+  }
+}
+
+ClusterSegmenter::ClusterSegmenter(ros::NodeHandle nh, ros::NodeHandle pnh) {
+  ClusterSegmenterConfig& c = config_;
+  c.ground_search_height = param(pnh, "ground_search_height", c.ground_search_height);
+  c.ground_distance = param(pnh, "ground_distance", c.ground_distance);
+  c.max_ground_slope_deg = param(pnh, "max_ground_slope_deg", c.max_ground_slope_deg);
+  c.ground_iterations = param(pnh, "ground_iterations", c.ground_iterations);
+  c.max_range = param(pnh, "max_range", c.max_range);
+  c.max_height = param(pnh, "max_height", c.max_height);
+  c.cluster_tolerance = param(pnh, "cluster_tolerance", c.cluster_tolerance);
+  c.min_cluster_points = static_cast<std::size_t>(param(pnh, "min_cluster_points", static_cast<int>(c.min_cluster_points)));
+  c.max_cluster_points = static_cast<std::size_t>(param(pnh, "max_cluster_points", static_cast<int>(c.max_cluster_points)));
+  c.min_length = param(pnh, "min_length", c.min_length);
+  c.max_length = param(pnh, "max_length", c.max_length);
+  c.min_width = param(pnh, "min_width", c.min_width);
+  c.max_width = param(pnh, "max_width", c.max_width);
+  c.min_height = param(pnh, "min_height", c.min_height);
+  c.max_height_box = param(pnh, "max_height_box", c.max_height_box);
+  limits_.max_points = static_cast<std::size_t>(param(pnh, "max_points", 500000));
+  c.validate();
+  publisher_ = nh.advertise<lidar_completion::SegmentedObjectArray>("objects", 5);
+  subscriber_ = nh.subscribe("points", 1, &ClusterSegmenter::onCloud, this);
+}
+
+void ClusterSegmenter::onCloud(const sensor_msgs::PointCloud2ConstPtr& cloud) {
+  try {
+    PointCloud points;
+    std::vector<float> intensity;
+    const CloudConversion conversion = fromMessage(*cloud, points, &intensity, limits_);
+    if (!conversion.ok()) {
+      ROS_WARN_THROTTLE(5, "cluster segmenter: bad sweep (%s): %s", cloudErrorName(conversion.error),
+                        conversion.reason.c_str());
+      return;
+    }
+    const ClusterSegmentation result = segmentByClusters(points, config_);
+    auto out = boost::make_shared<lidar_completion::SegmentedObjectArray>();
+    out->header = cloud->header;
+    for (const auto& s : result.segments) out->objects.push_back(makeObject(*cloud, points, intensity, s, "Unknown", -1));
+    publisher_.publish(out);
+  } catch (const std::exception& e) {
+    ROS_ERROR_THROTTLE(5, "cluster segmenter: %s", e.what());
+  }
+}
+
+}  // namespace lidar_completion

@@ -1,0 +1,104 @@
+// rostest node: checks the track-crop nodelet and the cluster segmenter node on a replayed drive.
+#include <gtest/gtest.h>
+#include <lidar_completion/SegmentedObjectArray.h>
+#include <lidar_completion/TrackedObjectArray.h>
+#include <ros/ros.h>
+#include <sensor_msgs/PointCloud2.h>
+
+#include <map>
+#include <mutex>
+
+#include "lidar_completion/ros/cloud_conversion.h"
+#include "lidar_completion/ros/segmenters.h"
+
+namespace lidar_completion {
+namespace {
+
+struct Recorder {
+  std::mutex mutex;
+  std::map<double, lidar_completion::TrackedObjectArrayConstPtr> tracks;
+  std::map<double, lidar_completion::SegmentedObjectArrayConstPtr> cropped, clusters;
+  std::map<double, std::string> cloud_frames;
+};
+
+TEST(Segmenters, TrackCropAndClustersOnAReplayedDrive) {
+  ros::NodeHandle nh, pnh("~");
+  int frames = 20;
+  pnh.param("frames", frames, frames);
+  Recorder r;
+  auto stamp = [](const std_msgs::Header& h) { return h.stamp.toSec(); };
+  ros::Subscriber s1 = nh.subscribe<lidar_completion::TrackedObjectArray>(
+      "/kitti/tracks", 50, [&](const auto& m) { std::lock_guard<std::mutex> l(r.mutex); r.tracks[stamp(m->header)] = m; });
+  ros::Subscriber s2 = nh.subscribe<lidar_completion::SegmentedObjectArray>(
+      "/kitti/objects", 50, [&](const auto& m) { std::lock_guard<std::mutex> l(r.mutex); r.cropped[stamp(m->header)] = m; });
+  ros::Subscriber s3 = nh.subscribe<lidar_completion::SegmentedObjectArray>(
+      "/clusters/objects", 50, [&](const auto& m) { std::lock_guard<std::mutex> l(r.mutex); r.clusters[stamp(m->header)] = m; });
+  ros::Subscriber s4 = nh.subscribe<sensor_msgs::PointCloud2>("/kitti/velo/pointcloud", 50, [&](const auto& m) {
+    std::lock_guard<std::mutex> l(r.mutex);
+    r.cloud_frames[stamp(m->header)] = m->header.frame_id;
+  });
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(90);
+  while (ros::WallTime::now() < deadline) {
+    {
+      std::lock_guard<std::mutex> l(r.mutex);
+      if (static_cast<int>(r.cropped.size()) >= frames) break;
+    }
+    ros::WallDuration(0.1).sleep();
+  }
+  ros::WallDuration(2.0).sleep();  // the cluster node keeps only the newest sweep: let it finish
+  spinner.stop();
+  std::lock_guard<std::mutex> l(r.mutex);
+  ASSERT_GE(static_cast<int>(r.cropped.size()), frames) << "track-crop output missing";
+  // The cluster node subscribes with queue 1 (newest wins) and drops sweeps while busy.
+  ASSERT_GE(static_cast<int>(r.clusters.size()), 5) << "cluster output missing";
+
+  std::size_t near_tracks = 0, near_found = 0, cropped_objects = 0;
+  for (const auto& [t, cropped] : r.cropped) {
+    ASSERT_TRUE(r.tracks.count(t)) << "a cropped array without tracks of the same stamp";
+    EXPECT_EQ(cropped->header.frame_id, "velo_link");
+    std::map<std::int64_t, const lidar_completion::TrackedObject*> by_id;
+    for (const auto& track : r.tracks[t]->objects) by_id[track.track_id] = &track;
+    for (const auto& object : cropped->objects) {
+      ++cropped_objects;
+      ASSERT_TRUE(by_id.count(object.track_id)) << "object of unknown track " << object.track_id;
+      const OrientedBox box = boxFromMessage(by_id[object.track_id]->box_pose, by_id[object.track_id]->box_size);
+      PointCloud points;
+      ASSERT_TRUE(fromMessage(object.cloud, points, nullptr).ok());
+      for (const auto& p : points) ASSERT_TRUE(box.contains(p, 1e-3));
+      EXPECT_EQ(object.object_class, by_id[object.track_id]->object_class);
+      // Near, well-seen cars must be found by the clusters too (box centre within 1 m).
+      if (std::hypot(box.center.x(), box.center.y()) < 20 && points.size() > 200 && r.clusters.count(t)) {
+        ++near_tracks;
+        for (const auto& c : r.clusters[t]->objects) {
+          const OrientedBox cb = boxFromMessage(c.box_pose, c.box_size);
+          if (std::hypot(cb.center.x() - box.center.x(), cb.center.y() - box.center.y()) < 1.0) {
+            ++near_found;
+            break;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(cropped_objects, static_cast<std::size_t>(frames));
+  ASSERT_GT(near_tracks, 10u);
+  const double recall = static_cast<double>(near_found) / static_cast<double>(near_tracks);
+  std::printf("cluster segmenter: %zu of %zu near cars found (recall %.2f)\n", near_found, near_tracks, recall);
+  EXPECT_GT(recall, 0.7);
+  for (const auto& [t, clusters] : r.clusters) {
+    for (const auto& c : clusters->objects) {
+      EXPECT_EQ(c.track_id, -1);
+      EXPECT_GT(c.cloud.width, 0u);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace lidar_completion
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "test_segmenters");
+  return RUN_ALL_TESTS();
+}
