@@ -128,6 +128,11 @@ TEST(Cli, BadFilesAndOptionsExitTwoWithAMessage) {
       {"distill --histogram /nonexistent.csv", "cannot open"},
       {"distill --method guess", "valid: exact"},
       {"loss --pred " + kPcn, "required"},
+      {"meshes --source nowhere", "valid: flightgear, torcs, opencity"},
+      {"dataset --out /tmp/lc_cli_ds --views-per-mesh 0 --source opencity", "views_per_mesh"},
+      {"simulate-drive --out /tmp/lc_cli.bag --source opencity --frames 0", "frames"},
+      {"kitti2bag --drive /nonexistent_drive --out /tmp/lc_cli.bag", "no such drive folder"},
+      {"kitti-cars --drive /tmp --out /tmp/lc_cli_cars", "velodyne_points"},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.args);
@@ -135,6 +140,24 @@ TEST(Cli, BadFilesAndOptionsExitTwoWithAMessage) {
     EXPECT_EQ(r.code, 2);
     EXPECT_NE(stderrText().find(c.fragment), std::string::npos) << stderrText();
   }
+}
+
+TEST(Cli, DatasetAndSimulateDriveOnTheSmallMeshPackage) {
+  const fs::path ds = fs::temp_directory_path() / "lc_cli_dataset";
+  fs::remove_all(ds);
+  const ToolRun r = run("dataset --out " + ds.string() + " --source opencity --views-per-mesh 2 --complete-points 512");
+  ASSERT_EQ(r.code, 0) << stderrText();
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["meshes"], 4);
+  EXPECT_EQ(j["written"].get<int>() + j["failed"].get<int>(), 8);
+  EXPECT_TRUE(fs::exists(ds / "index.json"));
+  fs::remove_all(ds);
+  const fs::path bag = fs::temp_directory_path() / "lc_cli_drive.bag";
+  const ToolRun d = run("simulate-drive --out " + bag.string() + " --source opencity --split train --frames 3");
+  ASSERT_EQ(d.code, 0) << stderrText();
+  EXPECT_EQ(nlohmann::json::parse(d.out)["frames"], 3);
+  EXPECT_GT(fs::file_size(bag), 100000u);
+  fs::remove(bag);
 }
 
 TEST(Cli, DistillWritesRankingYamlAndPlot) {

@@ -9,6 +9,7 @@
 #include <set>
 
 #include "lidar_completion/core/io.h"
+#include "lidar_completion/core/metrics.h"
 #include "lidar_completion/core/nearest_neighbor.h"
 #include "lidar_completion/sim/dataset.h"
 #include "test_util.h"
@@ -306,6 +307,12 @@ TEST(Scene, PointsPerCarFallWithDistanceLikeKitti) {
     const auto observations = observe(sweep, scene.objects());
     counts.push_back(observations[0].partial_sensor.size());
     EXPECT_GT(observations[0].hits_on_object, 0.8 * observations[0].partial_sensor.size());
+    // The complete cloud in the sensor frame covers the object's box, and the partial lies on it.
+    const PointCloud complete = completeInSensorFrame(scene.objects()[0], 4096, 1);
+    for (const auto& p : complete) ASSERT_TRUE(scene.objects()[0].box.contains(p, 1e-6));
+    if (!observations[0].partial_sensor.empty()) {
+      EXPECT_LT(fidelity(observations[0].partial_sensor, complete), 0.05);
+    }
   }
   // KITTI: thousands of points close by, tens to hundreds at 30 m.
   EXPECT_GT(counts[0], 1500u);

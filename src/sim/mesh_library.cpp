@@ -131,7 +131,7 @@ void MeshLibrary::readCatalogue(const std::string& path, std::vector<MeshSource>
   try {
     root = YAML::LoadFile(path);
   } catch (const YAML::Exception& e) {
-    throw std::runtime_error(path + ": cannot read the mesh catalogue (" + e.what() + ")");
+    throw MeshError(path + ": cannot read the mesh catalogue (" + e.what() + ")");
   }
   if (!root["sources"] || !root["sources"].IsMap()) throw std::runtime_error(path + ": no 'sources' map");
   if (!root["meshes"] || !root["meshes"].IsSequence()) throw std::runtime_error(path + ": no 'meshes' list");
@@ -184,7 +184,9 @@ MeshLibrary MeshLibrary::load(const MeshLibraryConfig& config, std::ostream* log
   };
   for (const auto& name : config.sources) {
     if (std::none_of(sources.begin(), sources.end(), [&](const auto& s) { return s.name == name; })) {
-      throw std::runtime_error("unknown mesh source '" + name + "' (see " + config.catalogue + ")");
+      std::string valid;
+      for (const auto& s : sources) valid += (valid.empty() ? "" : ", ") + s.name;
+      throw MeshError("unknown mesh source '" + name + "' (valid: " + valid + ")");
     }
   }
   const std::string cache = config.cache_dir.empty() ? MeshLibraryConfig::defaultCacheDir() : config.cache_dir;
@@ -221,7 +223,7 @@ MeshLibrary MeshLibrary::load(const MeshLibraryConfig& config, std::ostream* log
       library.meshes_.push_back(std::move(m));
     }
   }
-  if (library.meshes_.empty()) throw std::runtime_error("the mesh library is empty for this selection");
+  if (library.meshes_.empty()) throw MeshError("the mesh library is empty for this selection (check --source/--split)");
   if (log) *log << "[meshes] " << library.meshes_.size() << " meshes loaded\n";
   return library;
 }

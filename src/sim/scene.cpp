@@ -126,4 +126,8 @@ PointCloud completeCanonical(const LibraryMesh& mesh, std::size_t count, std::ui
   return frame.toCanonical(object_frame);
 }
 
+PointCloud completeInSensorFrame(const SceneObject& object, std::size_t count, std::uint64_t seed) {
+  return CanonicalFrame::fromBox(object.box).fromCanonical(completeCanonical(*object.mesh, count, seed));
+}
+
 }  // namespace lidar_completion

@@ -75,5 +75,7 @@ std::vector<ObjectObservation> observe(const Sweep& sweep, const std::vector<Sce
 /// The complete cloud of an object: `count` points uniform by area on its mesh, in the object's
 /// canonical frame (length 1 along +x, up +y).
 PointCloud completeCanonical(const LibraryMesh& mesh, std::size_t count, std::uint64_t seed);
+/// The same points placed where the object stands in the sensor frame (metres).
+PointCloud completeInSensorFrame(const SceneObject& object, std::size_t count, std::uint64_t seed);
 
 }  // namespace lidar_completion
