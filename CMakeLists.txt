@@ -39,7 +39,7 @@ generate_messages(DEPENDENCIES std_msgs sensor_msgs geometry_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES lidar_completion_core lidar_completion_losses lidar_completion_sim lidar_completion_rosbag
+  LIBRARIES lidar_completion_core lidar_completion_losses lidar_completion_model lidar_completion_sim lidar_completion_rosbag
     lidar_completion_ros
   CATKIN_DEPENDS message_runtime std_msgs sensor_msgs geometry_msgs roscpp rosbag tf2_msgs nodelet
     pluginlib message_filters)
@@ -53,7 +53,8 @@ add_library(lidar_completion_core
   src/core/parallel.cpp
   src/core/point_cloud.cpp
   src/core/sampling.cpp
-  src/core/segmentation.cpp)
+  src/core/segmentation.cpp
+  src/core/sha256.cpp)
 target_include_directories(lidar_completion_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_include_directories(lidar_completion_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIR})
@@ -71,6 +72,15 @@ target_include_directories(lidar_completion_losses SYSTEM PUBLIC ${TORCH_INCLUDE
 target_link_libraries(lidar_completion_losses PUBLIC lidar_completion_core ${TORCH_LIBRARIES}
   PRIVATE yaml-cpp)
 target_compile_options(lidar_completion_losses PRIVATE ${LC_WARNINGS})
+
+# --- model: networks, manifests, the Completer (native and TorchScript) ---------------------
+add_library(lidar_completion_model
+  src/model/completer.cpp
+  src/model/manifest.cpp
+  src/model/networks.cpp)
+target_include_directories(lidar_completion_model SYSTEM PUBLIC ${TORCH_INCLUDE_DIRS})
+target_link_libraries(lidar_completion_model PUBLIC lidar_completion_core ${TORCH_LIBRARIES} PRIVATE yaml-cpp)
+target_compile_options(lidar_completion_model PRIVATE ${LC_WARNINGS})
 
 # --- sim: car meshes, LiDAR simulator, scenes, data sets (Embree, assimp) -----------------
 find_package(embree 3 REQUIRED)
@@ -137,7 +147,7 @@ if(LC_BUILD_BENCHMARKS)
 endif()
 
 # --- install ---------------------------------------------------------------------------------
-install(TARGETS lidar_completion_core lidar_completion_losses lidar_completion_sim lidar_completion_rosbag
+install(TARGETS lidar_completion_core lidar_completion_losses lidar_completion_model lidar_completion_sim lidar_completion_rosbag
   lidar_completion_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

@@ -51,3 +51,6 @@ add_rostest(segmenters.test ARGS bag:=${LC_TEST_BAG} DEPENDENCIES test_segmenter
   lidar_completion_ros)
 find_package(roslaunch REQUIRED)
 roslaunch_add_file_check(${PROJECT_SOURCE_DIR}/launch)
+
+set(LC_TEST_LIBS lidar_completion_model)
+lc_add_gtest(test_model test_model.cpp)

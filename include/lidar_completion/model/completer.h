@@ -1,0 +1,43 @@
+#pragma once
+/// Completing one object: a canonical-frame partial cloud in, the completed cloud out. Hides the
+/// network (native libtorch or TorchScript) behind one interface; no torch header here.
+
+#include <memory>
+#include <string>
+
+#include "lidar_completion/core/point_cloud.h"
+#include "lidar_completion/model/manifest.h"
+
+namespace lidar_completion {
+
+struct CompleterConfig {
+  std::string model_path;  ///< NAME.pt (native) or NAME.ts (TorchScript), with NAME.yaml beside it
+  int num_threads = 1;     ///< libtorch intra-op threads (process-wide setting)
+  /// glibc malloc tuned for small-batch inference (mmap/trim thresholds, top pad; process-wide):
+  /// without it every activation tensor pays page faults (docs/BENCHMARKS.md).
+  bool tune_allocator = true;
+  void validate() const;
+};
+
+class Completer {
+ public:
+  virtual ~Completer() = default;
+  /// Loads the manifest, checks the weights' checksum, loads the network once. Throws
+  /// ModelError with the reason (missing or corrupt file, wrong architecture, checksum).
+  static std::unique_ptr<Completer> load(const CompleterConfig& config);
+
+  /// input: the object's points in the canonical frame (>= 1 point, finite). Inputs larger than
+  /// the manifest's max_input_points are subsampled uniformly (fixed seed, so the same input
+  /// gives the same output). Returns network().outputPoints() points in the canonical frame.
+  /// Thread-safe for one caller at a time.
+  virtual PointCloud complete(const PointCloud& canonical_input) = 0;
+  const ModelManifest& manifest() const { return manifest_; }
+
+ protected:
+  ModelManifest manifest_;
+};
+
+/// Applies the allocator settings of CompleterConfig::tune_allocator (idempotent).
+void tuneAllocatorForInference();
+
+}  // namespace lidar_completion

@@ -1,0 +1,75 @@
+#pragma once
+/// What a model file is: the manifest beside every weights file (models/NAME.pt + NAME.yaml).
+/// Loading checks it: a wrong architecture, an unreadable format version or a checksum mismatch
+/// is a ModelError with the reason, never a crash.
+
+#include <map>
+#include <stdexcept>
+#include <string>
+
+namespace lidar_completion {
+
+class ModelError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Network shape. Tensor shapes: input [B, N, 3] (canonical frame), coarse [B, coarse_points, 3],
+/// fine [B, output_points, 3].
+struct NetworkConfig {
+  /// online | pcn | foldingnet | torchscript
+  std::string architecture = "online";
+  // Encoder (PointNet, two stages as in PCN): stage 1 widths, stage 2 widths; the last width of
+  // stage 2 is the global feature size.
+  int encoder1_hidden = 32, encoder1_out = 64;
+  int encoder2_hidden = 128, global_features = 256;
+  // Decoder.
+  int coarse_points = 128;   ///< points of the coarse stage (online, pcn)
+  int coarse_hidden = 512;   ///< width of the coarse MLP
+  int grid_size = 4;         ///< folding grid side: each coarse point becomes grid_size^2 points
+  double grid_scale = 0.05;  ///< half extent of the folding grid (canonical units)
+  int fold_hidden = 128;     ///< width of the folding MLP
+  /// Points in; larger inputs are subsampled (uniform without replacement, fixed seed) to this.
+  int max_input_points = 2048;
+
+  /// Points the network outputs: coarse_points * grid_size^2 (online, pcn) or grid_size^2
+  /// (foldingnet).
+  int outputPoints() const;
+  /// Throws ModelError naming the bad field.
+  void validate() const;
+
+  /// The paper's PCN: 2,048 inputs, 1,024 coarse, 16,384 fine by 4x4 folding (6.86 M parameters).
+  static NetworkConfig pcn();
+  /// FoldingNet as a completion backbone: 128 x 128 grid = 16,384 points, two foldings.
+  static NetworkConfig foldingnet();
+  /// The online CPU model: real points in, 2,048 out (128 coarse x 4 x 4).
+  static NetworkConfig online();
+};
+
+struct ModelManifest {
+  int format_version = 1;
+  NetworkConfig network;
+  std::string weights_file;   ///< relative to the manifest
+  std::string weights_sha256;
+  std::string frame = "pcn_canonical";  ///< what the network expects: box centre 0, length 1 along +x, up +y
+  std::string libtorch_version;
+  // How it was trained.
+  std::string loss_name;
+  std::map<std::string, std::string> loss_params;
+  std::string dataset, split = "train";
+  long long steps = 0;
+  long long seed = 0;
+  std::map<std::string, double> metrics;  ///< e.g. val_cd_l1_x1e3
+
+  /// The newest format this build reads.
+  static constexpr int kFormatVersion = 1;
+  /// Reads NAME.yaml; throws ModelError on a missing file, bad YAML, unknown architecture or
+  /// a newer format version.
+  static ModelManifest load(const std::string& path);
+  void save(const std::string& path) const;
+};
+
+/// The manifest path beside a model file (models/x.pt -> models/x.yaml) and back.
+std::string manifestPathFor(const std::string& model_path);
+
+}  // namespace lidar_completion

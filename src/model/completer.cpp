@@ -1,0 +1,165 @@
+#include "lidar_completion/model/completer.h"
+
+#include <malloc.h>
+#include <torch/script.h>
+
+#include <filesystem>
+#include <mutex>
+#include <random>
+
+#include "lidar_completion/core/sha256.h"
+#include "model_io.h"
+
+namespace lidar_completion {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string libtorchVersion() { return std::to_string(TORCH_VERSION_MAJOR) + "." + std::to_string(TORCH_VERSION_MINOR) + "." + std::to_string(TORCH_VERSION_PATCH); }
+
+torch::Tensor toInput(const PointCloud& cloud, int max_points) {
+  requireFiniteNonEmpty(view(cloud), "completion input");
+  std::vector<std::size_t> order(cloud.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  const std::size_t n = std::min<std::size_t>(cloud.size(), static_cast<std::size_t>(max_points));
+  if (n < cloud.size()) {
+    std::mt19937_64 rng(0x5eed);  // fixed: the same input always gives the same output
+    for (std::size_t i = 0; i < n; ++i) std::swap(order[i], order[std::uniform_int_distribution<std::size_t>(i, order.size() - 1)(rng)]);
+  }
+  torch::Tensor t = torch::empty({1, static_cast<std::int64_t>(n), 3}, torch::kFloat);
+  float* out = t.data_ptr<float>();
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int c = 0; c < 3; ++c) out[3 * i + c] = static_cast<float>(cloud[order[i]][c]);
+  }
+  return t;
+}
+
+PointCloud fromOutput(const torch::Tensor& fine) {
+  const torch::Tensor t = fine.to(torch::kDouble).contiguous();
+  TORCH_CHECK(t.dim() == 3 && t.size(0) == 1 && t.size(2) == 3, "the network output must be [1, K, 3], got ", t.sizes());
+  PointCloud cloud(static_cast<std::size_t>(t.size(1)));
+  const double* d = t.data_ptr<double>();
+  for (std::size_t i = 0; i < cloud.size(); ++i) cloud[i] = {d[3 * i], d[3 * i + 1], d[3 * i + 2]};
+  return cloud;
+}
+
+class NativeCompleter : public Completer {
+ public:
+  NativeCompleter(const std::string& path) : net_(nullptr) {
+    net_ = loadNetwork(path, manifest_);
+    net_->eval();
+  }
+  PointCloud complete(const PointCloud& input) override {
+    c10::InferenceMode guard;
+    return fromOutput(net_->forward(toInput(input, manifest_.network.max_input_points)).fine);
+  }
+
+ private:
+  CompletionNet net_;
+};
+
+class TorchScriptCompleter : public Completer {
+ public:
+  explicit TorchScriptCompleter(const std::string& path) {
+    manifest_ = readCheckedManifest(path);
+    if (manifest_.network.architecture != "torchscript") {
+      throw ModelError(path + ": a .ts file needs architecture 'torchscript' in its manifest, found '" +
+                       manifest_.network.architecture + "'");
+    }
+    try {
+      module_ = torch::jit::load(path);
+    } catch (const std::exception& e) {
+      throw ModelError(path + ": not a TorchScript module this libtorch (" + libtorchVersion() + ") can load: " + e.what());
+    }
+    module_.eval();
+  }
+  PointCloud complete(const PointCloud& input) override {
+    c10::InferenceMode guard;
+    const torch::jit::IValue out = module_.forward({toInput(input, manifest_.network.max_input_points)});
+    // forward may return the completion, or a tuple/list whose last entry is the finest stage.
+    if (out.isTensor()) return fromOutput(out.toTensor());
+    if (out.isTuple()) return fromOutput(out.toTuple()->elements().back().toTensor());
+    if (out.isTensorList()) return fromOutput(out.toTensorVector().back());
+    throw ModelError("TorchScript forward returned neither a tensor nor a tuple of tensors");
+  }
+
+ private:
+  torch::jit::Module module_;
+};
+
+}  // namespace
+
+void CompleterConfig::validate() const {
+  if (model_path.empty()) throw ModelError("completer: model_path is empty");
+  if (num_threads < 1) throw ModelError("completer: num_threads must be >= 1");
+}
+
+void tuneAllocatorForInference() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    // Keep freed activation buffers in the heap instead of returning them to the OS each call.
+    mallopt(M_MMAP_THRESHOLD, 1 << 30);
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
+    mallopt(M_TOP_PAD, 256 << 20);
+  });
+}
+
+ModelManifest readCheckedManifest(const std::string& model_path) {
+  if (!fs::exists(model_path)) throw ModelError(model_path + ": no such model file");
+  const std::string manifest_path = manifestPathFor(model_path);
+  ModelManifest m = ModelManifest::load(manifest_path);
+  const fs::path weights = fs::path(manifest_path).parent_path() / m.weights_file;
+  if (fs::weakly_canonical(weights) != fs::weakly_canonical(model_path)) {
+    throw ModelError(manifest_path + ": weights_file '" + m.weights_file + "' is not " + model_path);
+  }
+  const std::string sum = sha256OfFile(model_path);
+  if (m.weights_sha256 != sum) {
+    throw ModelError(model_path + ": checksum mismatch (manifest " + m.weights_sha256 + ", file " + sum +
+                     "): the file is corrupt or not the one the manifest describes");
+  }
+  return m;
+}
+
+void saveNetwork(CompletionNet& net, ModelManifest manifest, const std::string& model_path) {
+  torch::serialize::OutputArchive archive;
+  net->save(archive);
+  archive.save_to(model_path);
+  manifest.network = net->config();
+  manifest.weights_file = fs::path(model_path).filename().string();
+  manifest.weights_sha256 = sha256OfFile(model_path);
+  manifest.libtorch_version = libtorchVersion();
+  manifest.save(manifestPathFor(model_path));
+}
+
+CompletionNet loadNetwork(const std::string& model_path, ModelManifest& manifest) {
+  manifest = readCheckedManifest(model_path);
+  if (manifest.network.architecture == "torchscript") {
+    throw ModelError(model_path + ": a TorchScript model; load it through Completer (a .ts file)");
+  }
+  CompletionNet net(manifest.network);
+  try {
+    torch::serialize::InputArchive archive;
+    archive.load_from(model_path);
+    net->load(archive);
+  } catch (const std::exception& e) {
+    throw ModelError(model_path + ": the weights do not fit the '" + manifest.network.architecture +
+                     "' network of its manifest: " + e.what());
+  }
+  return net;
+}
+
+std::unique_ptr<Completer> Completer::load(const CompleterConfig& config) {
+  config.validate();
+  if (config.tune_allocator) tuneAllocatorForInference();
+  at::set_num_threads(config.num_threads);
+  try {
+    if (fs::path(config.model_path).extension() == ".ts") return std::make_unique<TorchScriptCompleter>(config.model_path);
+    return std::make_unique<NativeCompleter>(config.model_path);
+  } catch (const ModelError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw ModelError(config.model_path + ": cannot load the model: " + e.what());
+  }
+}
+
+}  // namespace lidar_completion

@@ -1,0 +1,195 @@
+// Networks, manifests, save/load and TorchScript import.
+#include <gtest/gtest.h>
+#include <torch/script.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "../src/model/model_io.h"
+#include "lidar_completion/core/sha256.h"
+#include "lidar_completion/model/completer.h"
+#include "test_util.h"
+
+namespace lidar_completion {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path tempDir() {
+  const fs::path d = fs::temp_directory_path() / ("lc_model_" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d;
+}
+
+TEST(Networks, OutputShapesForEveryBackboneAndInputSize) {
+  torch::manual_seed(1);
+  NetworkConfig small_pcn = NetworkConfig::pcn();  // the paper's widths, fewer coarse points to stay quick
+  small_pcn.coarse_points = 64;
+  NetworkConfig small_folding = NetworkConfig::foldingnet();
+  small_folding.grid_size = 32;
+  for (const NetworkConfig& config : {NetworkConfig::online(), small_pcn, small_folding}) {
+    SCOPED_TRACE(config.architecture);
+    CompletionNet net(config);
+    net->eval();
+    torch::NoGradGuard no_grad;
+    for (std::int64_t n : {1, 7, 200, 2048, 6000}) {
+      const NetworkOutput out = net->forward(torch::rand({2, n, 3}) - 0.5);
+      EXPECT_EQ(out.fine.sizes(), (std::vector<std::int64_t>{2, config.outputPoints(), 3})) << n;
+      EXPECT_TRUE(torch::isfinite(out.fine).all().item<bool>());
+    }
+  }
+}
+
+TEST(Networks, PaperConfigurationsHaveThePaperSizes) {
+  CompletionNet pcn(NetworkConfig::pcn());
+  EXPECT_EQ(NetworkConfig::pcn().outputPoints(), 16384);
+  // The paper: about 6.86 M parameters.
+  EXPECT_NEAR(static_cast<double>(pcn->parameterCount()) / 1e6, 6.86, 0.05);
+  EXPECT_EQ(NetworkConfig::foldingnet().outputPoints(), 16384);
+  EXPECT_EQ(NetworkConfig::online().outputPoints(), 2048);
+}
+
+TEST(Networks, RaggedBatchMatchesOneByOne) {
+  torch::manual_seed(2);
+  CompletionNet net(NetworkConfig::online());
+  net->eval();
+  torch::NoGradGuard no_grad;
+  const torch::Tensor a = torch::rand({1, 50, 3}), b = torch::rand({1, 20, 3});
+  torch::Tensor padded = torch::zeros({2, 50, 3});
+  padded[0] = a[0];
+  padded.narrow(1, 0, 20)[1] = b[0];
+  padded.narrow(1, 20, 30)[1].fill_(100.0f);  // garbage in the padding
+  const NetworkOutput both = net->forward(padded, torch::tensor({50, 20}, torch::kLong));
+  EXPECT_TRUE(torch::allclose(both.fine[0], net->forward(a).fine[0], 1e-5, 1e-5));
+  EXPECT_TRUE(torch::allclose(both.fine[1], net->forward(b).fine[0], 1e-5, 1e-5));
+}
+
+TEST(ModelFiles, SaveLoadRoundTripGivesIdenticalOutputs) {
+  torch::manual_seed(3);
+  const fs::path dir = tempDir();
+  CompletionNet net(NetworkConfig::online());
+  ModelManifest manifest;
+  manifest.loss_name = "landau";
+  manifest.loss_params = {{"offset", "mode"}};
+  manifest.metrics = {{"val_cd_l1_x1e3", 12.5}};
+  const std::string path = (dir / "m.pt").string();
+  saveNetwork(net, manifest, path);
+  const auto completer = Completer::load({path, 1, true});
+  EXPECT_EQ(completer->manifest().loss_name, "landau");
+  EXPECT_EQ(completer->manifest().network.outputPoints(), 2048);
+  std::mt19937 rng(test::testSeed(4));
+  const PointCloud input = test::randomCloud(rng, 300, 0.4);
+  const PointCloud a = completer->complete(input);
+  net->eval();
+  torch::NoGradGuard no_grad;
+  torch::Tensor t = torch::empty({1, 300, 3});
+  for (int i = 0; i < 300; ++i) {
+    for (int c = 0; c < 3; ++c) t[0][i][c] = static_cast<float>(input[static_cast<std::size_t>(i)][c]);
+  }
+  const torch::Tensor direct = net->forward(t).fine[0];
+  ASSERT_EQ(a.size(), 2048u);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    for (int c = 0; c < 3; ++c) ASSERT_EQ(static_cast<float>(a[i][c]), direct[static_cast<std::int64_t>(i)][c].item<float>());
+  }
+  // Same input, same output (large inputs are subsampled with a fixed seed).
+  const PointCloud big = test::randomCloud(rng, 5000, 0.4);
+  EXPECT_EQ(completer->complete(big), completer->complete(big));
+  EXPECT_THROW(completer->complete({}), InvalidInput);
+}
+
+void expectModelError(const std::string& path, const std::string& fragment) {
+  try {
+    Completer::load({path, 1, false});
+    ADD_FAILURE() << "no error for " << path;
+  } catch (const ModelError& e) {
+    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+  }
+}
+
+TEST(ModelFiles, BadFilesAndManifestsAreClearErrors) {
+  const fs::path dir = tempDir();
+  CompletionNet net(NetworkConfig::online());
+  const std::string path = (dir / "good.pt").string();
+  const ModelManifest defaults;
+  saveNetwork(net, defaults, path);
+  expectModelError((dir / "missing.pt").string(), "no such model file");
+  // A model without a manifest.
+  fs::copy_file(path, dir / "orphan.pt", fs::copy_options::overwrite_existing);
+  expectModelError((dir / "orphan.pt").string(), "no model manifest");
+  // Corrupt weights: the checksum catches it before libtorch reads a byte.
+  fs::copy_file(path, dir / "corrupt.pt", fs::copy_options::overwrite_existing);
+  std::string manifest_text;
+  {
+    std::ifstream in(manifestPathFor(path));
+    manifest_text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  auto writeManifest = [&](const std::string& name, const std::string& text) {
+    std::string t = text;
+    const auto at = t.find("good.pt");
+    if (at != std::string::npos) t.replace(at, 7, name + ".pt");
+    std::ofstream(dir / (name + ".yaml")) << t;
+  };
+  writeManifest("corrupt", manifest_text);
+  { std::fstream f(dir / "corrupt.pt", std::ios::in | std::ios::out | std::ios::binary); f.seekp(100); f.put('X'); }
+  expectModelError((dir / "corrupt.pt").string(), "checksum mismatch");
+  // A manifest from the future, an unknown architecture, the wrong architecture for the weights.
+  fs::copy_file(path, dir / "future.pt", fs::copy_options::overwrite_existing);
+  std::string future = manifest_text;
+  future.replace(future.find("format_version: 1"), 17, "format_version: 9");
+  writeManifest("future", future);
+  expectModelError((dir / "future.pt").string(), "format_version 9");
+  fs::copy_file(path, dir / "arch.pt", fs::copy_options::overwrite_existing);
+  std::string arch = manifest_text;
+  arch.replace(arch.find("architecture: online"), 20, "architecture: pointr");
+  writeManifest("arch", arch);
+  expectModelError((dir / "arch.pt").string(), "architecture 'pointr' is unknown");
+  fs::copy_file(path, dir / "wrong.pt", fs::copy_options::overwrite_existing);
+  std::string wrong = manifest_text;
+  wrong.replace(wrong.find("architecture: online"), 20, "architecture: foldingnet");
+  writeManifest("wrong", wrong);
+  expectModelError((dir / "wrong.pt").string(), "do not fit the 'foldingnet' network");
+  std::ofstream(dir / "garbage.yaml") << "network: [unclosed";
+  std::ofstream(dir / "garbage.pt") << "x";
+  expectModelError((dir / "garbage.pt").string(), "malformed manifest");
+}
+
+TEST(TorchScript, AModuleMadeHereLoadsBehindTheSameInterface) {
+  // A small scripted module (what a user would trace in Python): forward [B,N,3] -> (coarse, fine).
+  const fs::path dir = tempDir();
+  torch::jit::Module module("Completion");
+  module.register_parameter("scale", torch::ones({1}) * 0.5, false);
+  module.define(R"(
+    def forward(self, points):
+        center = points.mean(1, keepdim=True)
+        fine = (points - center) * self.scale + center
+        return center, fine.repeat(1, 2, 1)
+  )");
+  const std::string path = (dir / "user.ts").string();
+  module.save(path);
+  ModelManifest manifest;
+  manifest.network.architecture = "torchscript";
+  manifest.network.max_input_points = 4096;
+  manifest.weights_file = "user.ts";
+  manifest.weights_sha256 = sha256OfFile(path);
+  manifest.save(manifestPathFor(path));
+  const auto completer = Completer::load({path, 1, false});
+  const PointCloud input{{0, 0, 0}, {1, 0, 0}};
+  const PointCloud out = completer->complete(input);
+  ASSERT_EQ(out.size(), 4u);
+  EXPECT_NEAR(out[0].x(), 0.25, 1e-6);
+  EXPECT_NEAR(out[1].x(), 0.75, 1e-6);
+  // The same file named as a native model is refused by its manifest.
+  fs::copy_file(path, dir / "user_native.pt", fs::copy_options::overwrite_existing);
+  manifest.weights_file = "user_native.pt";
+  manifest.save(manifestPathFor((dir / "user_native.pt").string()));
+  expectModelError((dir / "user_native.pt").string(), "TorchScript model");
+}
+
+TEST(Sha256, KnownVectors) {
+  EXPECT_EQ(sha256Hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  EXPECT_EQ(sha256Hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  EXPECT_EQ(sha256Hex(std::string(1000, 'a')).substr(0, 16), "41edece42d63e8d9");
+}
+
+}  // namespace
+}  // namespace lidar_completion
