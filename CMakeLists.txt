@@ -39,7 +39,8 @@ generate_messages(DEPENDENCIES std_msgs sensor_msgs geometry_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES lidar_completion_core lidar_completion_losses lidar_completion_model lidar_completion_sim lidar_completion_rosbag
+  LIBRARIES lidar_completion_core lidar_completion_losses lidar_completion_model lidar_completion_train
+    lidar_completion_sim lidar_completion_rosbag
     lidar_completion_ros
   CATKIN_DEPENDS message_runtime std_msgs sensor_msgs geometry_msgs roscpp rosbag tf2_msgs nodelet
     pluginlib message_filters)
@@ -97,6 +98,12 @@ target_link_libraries(lidar_completion_sim PUBLIC lidar_completion_core
   PRIVATE embree assimp yaml-cpp nlohmann_json::nlohmann_json tinyxml2)
 target_compile_options(lidar_completion_sim PRIVATE ${LC_WARNINGS})
 
+# --- train: trainer (and, later, the evaluator) ----------------------------------------------
+add_library(lidar_completion_train src/train/trainer.cpp)
+target_link_libraries(lidar_completion_train PUBLIC lidar_completion_losses lidar_completion_model lidar_completion_sim
+  PRIVATE yaml-cpp)
+target_compile_options(lidar_completion_train PRIVATE ${LC_WARNINGS})
+
 # --- rosbag writing for the data tools (the only ROS code the CLI links) ----------------------
 add_library(lidar_completion_rosbag src/ros/drive_bag.cpp)
 target_include_directories(lidar_completion_rosbag SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
@@ -129,11 +136,12 @@ add_executable(lidar_completion_cli
   src/tools/cmd_distill.cpp
   src/tools/cmd_dataset.cpp
   src/tools/cmd_drive.cpp
-  src/tools/cmd_kitti.cpp)
+  src/tools/cmd_kitti.cpp
+  src/tools/cmd_train.cpp)
 target_compile_definitions(lidar_completion_cli PRIVATE LC_PACKAGE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(lidar_completion_cli PROPERTIES OUTPUT_NAME lidar_completion
   RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
-target_link_libraries(lidar_completion_cli PRIVATE lidar_completion_losses lidar_completion_rosbag CLI11::CLI11
+target_link_libraries(lidar_completion_cli PRIVATE lidar_completion_train lidar_completion_rosbag CLI11::CLI11
   nlohmann_json::nlohmann_json yaml-cpp)
 target_compile_options(lidar_completion_cli PRIVATE ${LC_WARNINGS})
 
@@ -147,7 +155,8 @@ if(LC_BUILD_BENCHMARKS)
 endif()
 
 # --- install ---------------------------------------------------------------------------------
-install(TARGETS lidar_completion_core lidar_completion_losses lidar_completion_model lidar_completion_sim lidar_completion_rosbag
+install(TARGETS lidar_completion_core lidar_completion_losses lidar_completion_model lidar_completion_train
+  lidar_completion_sim lidar_completion_rosbag
   lidar_completion_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

@@ -10,3 +10,7 @@ add_executable(bench_sim bench_sim.cpp)
 target_link_libraries(bench_sim PRIVATE lidar_completion_sim benchmark::benchmark)
 target_compile_definitions(bench_sim PRIVATE LC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(bench_sim PRIVATE ${LC_WARNINGS})
+
+add_executable(bench_model bench_model.cpp)
+target_link_libraries(bench_model PRIVATE lidar_completion_model benchmark::benchmark)
+target_compile_options(bench_model PRIVATE ${LC_WARNINGS})

@@ -33,5 +33,6 @@ Command addDatasetCommand(CLI::App& app);
 Command addSimulateDriveCommand(CLI::App& app);
 Command addKitti2BagCommand(CLI::App& app);
 Command addKittiCarsCommand(CLI::App& app);
+Command addTrainCommand(CLI::App& app);
 
 }  // namespace lidar_completion::tools

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   commands["simulate-drive"] = tools::addSimulateDriveCommand(app);
   commands["kitti2bag"] = tools::addKitti2BagCommand(app);
   commands["kitti-cars"] = tools::addKittiCarsCommand(app);
+  commands["train"] = tools::addTrainCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

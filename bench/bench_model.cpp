@@ -1,0 +1,126 @@
+// Per-object latency of the completion networks on a CPU (not a test; see docs/BENCHMARKS.md).
+// Inputs: point counts drawn from the distribution of cars in simulated drives (median ~200,
+// capped at 2,048), 2 threads; a 2048x512x512 GEMM in the same run as the GFLOP/s reference.
+#include <benchmark/benchmark.h>
+#include <torch/torch.h>
+
+#include <algorithm>
+#include <random>
+
+#include "../src/model/networks.h"
+#include "lidar_completion/model/completer.h"
+
+namespace lc = lidar_completion;
+
+namespace {
+
+/// Points per car of simulated drive views (docs/DATA.md): log-uniform between 20 and 2,048,
+/// which puts the median near 200 as in the data set.
+std::vector<std::int64_t> inputSizes(std::size_t count) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(std::log(20.0), std::log(2048.0));
+  std::vector<std::int64_t> sizes;
+  for (std::size_t i = 0; i < count; ++i) sizes.push_back(static_cast<std::int64_t>(std::exp(u(rng))));
+  return sizes;
+}
+
+/// Multiply-adds of one forward pass for n input points (the dominant linear layers).
+double forwardFlops(const lc::NetworkConfig& c, std::int64_t n) {
+  const double s2 = c.grid_size * c.grid_size, m = c.coarse_points, h = c.fold_hidden;
+  const double enc = n * (3.0 * c.encoder1_hidden + c.encoder1_hidden * c.encoder1_out +
+                          2.0 * c.encoder1_out * c.encoder2_hidden + c.encoder2_hidden * c.global_features);
+  const double coarse = c.global_features * c.coarse_hidden + c.coarse_hidden * c.coarse_hidden + c.coarse_hidden * 3.0 * m;
+  const double fold = m * s2 * (h * h + h * 3) + m * 3 * h + c.global_features * h;
+  return 2 * (enc + coarse + fold);
+}
+
+void BM_OnlineModel(benchmark::State& state) {
+  if (state.range(1)) lc::tuneAllocatorForInference();
+  at::set_num_threads(static_cast<int>(state.range(0)));
+  torch::manual_seed(1);
+  lc::CompletionNet net(lc::NetworkConfig::online());
+  net->eval();
+  const auto sizes = inputSizes(512);
+  std::vector<torch::Tensor> inputs;
+  for (auto n : sizes) inputs.push_back(torch::rand({1, n, 3}) - 0.5);
+  std::vector<double> ms;
+  double flops = 0;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    c10::InferenceMode guard;
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto out = net->forward(inputs[i % inputs.size()]);
+    benchmark::DoNotOptimize(out.fine.data_ptr<float>());
+    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    flops += forwardFlops(net->config(), sizes[i % sizes.size()]);
+    ++i;
+  }
+  std::sort(ms.begin(), ms.end());
+  state.counters["p50_ms"] = ms[ms.size() / 2];
+  state.counters["p99_ms"] = ms[std::min(ms.size() - 1, ms.size() * 99 / 100)];
+  state.counters["GFLOPs"] = benchmark::Counter(flops / 1e9, benchmark::Counter::kIsRate);
+  state.counters["params"] = static_cast<double>(net->parameterCount());
+}
+
+void BM_OnlineModelMaxInput(benchmark::State& state) {
+  lc::tuneAllocatorForInference();
+  at::set_num_threads(2);
+  lc::CompletionNet net(lc::NetworkConfig::online());
+  net->eval();
+  const torch::Tensor x = torch::rand({1, 2048, 3});
+  for (auto _ : state) {
+    c10::InferenceMode guard;
+    benchmark::DoNotOptimize(net->forward(x).fine.data_ptr<float>());
+  }
+  state.counters["GFLOPs"] = benchmark::Counter(forwardFlops(net->config(), 2048) * static_cast<double>(state.iterations()) / 1e9, benchmark::Counter::kIsRate);
+}
+
+void BM_TenCarScan(benchmark::State& state) {
+  lc::tuneAllocatorForInference();
+  at::set_num_threads(2);
+  lc::CompletionNet net(lc::NetworkConfig::online());
+  net->eval();
+  const auto sizes = inputSizes(10);
+  std::vector<torch::Tensor> inputs;
+  for (auto n : sizes) inputs.push_back(torch::rand({1, n, 3}));
+  for (auto _ : state) {
+    c10::InferenceMode guard;
+    for (const auto& x : inputs) benchmark::DoNotOptimize(net->forward(x).fine.data_ptr<float>());
+  }
+}
+
+void BM_PcnPaper(benchmark::State& state) {
+  lc::tuneAllocatorForInference();
+  at::set_num_threads(2);
+  lc::CompletionNet net(lc::NetworkConfig::pcn());
+  net->eval();
+  const torch::Tensor x = torch::rand({1, 2048, 3});
+  for (auto _ : state) {
+    c10::InferenceMode guard;
+    benchmark::DoNotOptimize(net->forward(x).fine.data_ptr<float>());
+  }
+  state.counters["params"] = static_cast<double>(net->parameterCount());
+}
+
+void BM_Gemm(benchmark::State& state) {
+  lc::tuneAllocatorForInference();
+  at::set_num_threads(2);
+  const torch::Tensor a = torch::rand({2048, 512}), b = torch::rand({512, 512});
+  torch::Tensor c = torch::empty({2048, 512});
+  for (auto _ : state) {
+    torch::mm_out(c, a, b);
+    benchmark::DoNotOptimize(c.data_ptr<float>());
+  }
+  state.counters["GFLOPs"] = benchmark::Counter(2.0 * 2048 * 512 * 512 * static_cast<double>(state.iterations()) / 1e9, benchmark::Counter::kIsRate);
+}
+
+}  // namespace
+
+BENCHMARK(BM_Gemm)->Unit(benchmark::kMillisecond)->UseRealTime();
+// Args: threads, allocator tuned (0/1). Untuned first: tuning is process-wide and cannot be undone.
+BENCHMARK(BM_OnlineModel)->Args({2, 0})->Args({1, 1})->Args({2, 1})->ArgNames({"threads", "tuned"})
+    ->Iterations(1000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_OnlineModelMaxInput)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_TenCarScan)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PcnPaper)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(20);
+BENCHMARK_MAIN();
