@@ -99,9 +99,9 @@ target_link_libraries(lidar_completion_sim PUBLIC lidar_completion_core
 target_compile_options(lidar_completion_sim PRIVATE ${LC_WARNINGS})
 
 # --- train: trainer (and, later, the evaluator) ----------------------------------------------
-add_library(lidar_completion_train src/train/trainer.cpp)
+add_library(lidar_completion_train src/train/evaluator.cpp src/train/trainer.cpp)
 target_link_libraries(lidar_completion_train PUBLIC lidar_completion_losses lidar_completion_model lidar_completion_sim
-  PRIVATE yaml-cpp)
+  PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
 target_compile_options(lidar_completion_train PRIVATE ${LC_WARNINGS})
 
 # --- rosbag writing for the data tools (the only ROS code the CLI links) ----------------------
@@ -137,7 +137,8 @@ add_executable(lidar_completion_cli
   src/tools/cmd_dataset.cpp
   src/tools/cmd_drive.cpp
   src/tools/cmd_kitti.cpp
-  src/tools/cmd_train.cpp)
+  src/tools/cmd_train.cpp
+  src/tools/cmd_eval.cpp)
 target_compile_definitions(lidar_completion_cli PRIVATE LC_PACKAGE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(lidar_completion_cli PROPERTIES OUTPUT_NAME lidar_completion
   RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -34,5 +34,6 @@ Command addSimulateDriveCommand(CLI::App& app);
 Command addKitti2BagCommand(CLI::App& app);
 Command addKittiCarsCommand(CLI::App& app);
 Command addTrainCommand(CLI::App& app);
+Command addEvalCommand(CLI::App& app);
 
 }  // namespace lidar_completion::tools

@@ -5,6 +5,7 @@
 #include "lidar_completion/core/io.h"
 #include "lidar_completion/core/point_cloud.h"
 #include "lidar_completion/losses/registry.h"
+#include "lidar_completion/model/manifest.h"
 #include "lidar_completion/sim/kitti.h"
 
 using namespace lidar_completion;
@@ -25,6 +26,7 @@ int main(int argc, char** argv) {
   commands["kitti2bag"] = tools::addKitti2BagCommand(app);
   commands["kitti-cars"] = tools::addKittiCarsCommand(app);
   commands["train"] = tools::addTrainCommand(app);
+  commands["eval"] = tools::addEvalCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -45,6 +47,9 @@ int main(int argc, char** argv) {
     std::cerr << "lidar_completion " << name << ": error: " << e.what() << "\n";
     return tools::kInputError;
   } catch (const InvalidInput& e) {
+    std::cerr << "lidar_completion " << name << ": error: " << e.what() << "\n";
+    return tools::kInputError;
+  } catch (const ModelError& e) {
     std::cerr << "lidar_completion " << name << ": error: " << e.what() << "\n";
     return tools::kInputError;
   } catch (const KittiFormatError& e) {
