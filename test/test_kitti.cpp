@@ -50,44 +50,7 @@ struct SyntheticDrive {
     dc.lidar.num_threads = 2;
     const DriveSimulator sim(meshes, loadLaserCalibration(std::string(LC_SOURCE_DIR) +
                                                           "/config/sensors/hdl64e_s2.1_calibration.json"), dc);
-    std::ofstream stamps(drive / "velodyne_points" / "timestamps.txt");
-    std::map<int, Tracklet> tracklets;
-    for (std::size_t f = 0; f < frames; ++f) {
-      const DriveFrame frame = sim.frame(f);
-      char name[32];
-      std::snprintf(name, sizeof name, "%010zu.bin", f);
-      writeKittiVelodyne((drive / "velodyne_points" / "data" / name).string(), {frame.sweep.points, frame.sweep.intensity});
-      char stamp[64];
-      std::snprintf(stamp, sizeof stamp, "2011-09-26 13:02:%02zu.%09zu\n", 25 + f / 10, (f % 10) * 100000000 + 123);
-      stamps << stamp;
-      for (const auto& o : frame.objects) {
-        if (std::hypot(o.box.center.x(), o.box.center.y()) > 30) continue;
-        Tracklet& t = tracklets[o.track_id];
-        if (t.poses.empty()) {
-          t.object_type = "Car";
-          t.l = o.box.length;
-          t.w = o.box.width;
-          t.h = o.box.height;
-          t.first_frame = static_cast<int>(f);
-        }
-        TrackletPose p;
-        p.tx = o.box.center.x();
-        p.ty = o.box.center.y();
-        p.tz = o.box.center.z() - o.box.height / 2;
-        p.rz = o.box.yaw;
-        p.truncation = o.box.center.x() > 0 ? kInImage : kOutOfImage;  // behind the camera
-        t.poses.push_back(p);
-      }
-    }
-    std::vector<Tracklet> list;
-    for (auto& [id, t] : tracklets) {
-      if (static_cast<std::size_t>(t.first_frame) + t.poses.size() <= frames) list.push_back(t);
-    }
-    writeKittiTracklets((drive / "tracklet_labels.xml").string(), list);
-    writeText(root / "calib_imu_to_velo.txt",
-              "calib_time: 25-May-2012 16:47:16\nR: 9.999976e-01 7.553071e-04 -2.035826e-03 -7.854027e-04 "
-              "9.998898e-01 -1.482298e-02 2.024406e-03 1.482454e-02 9.998881e-01\n"
-              "T: -8.086759e-01 3.195559e-01 -7.997231e-01\n");
+    drive = writeKittiRawDrive(sim, root.string(), drive.filename().string(), 30.0);
   }
   ~SyntheticDrive() { fs::remove_all(root.parent_path()); }
 };
@@ -98,9 +61,9 @@ TEST(Kitti, ReadersOnAFileSetInTheRealFormats) {
   ASSERT_EQ(drive.velodyne_files.size(), 4u);
   ASSERT_EQ(drive.timestamps.size(), 4u);
   EXPECT_NEAR(drive.timestamps[1] - drive.timestamps[0], 0.1, 1e-6);
-  EXPECT_NEAR(drive.timestamps[0], 1317042145.000000123, 1e-3);  // 2011-09-26 13:02:25 UTC
+  EXPECT_NEAR(drive.timestamps[0], 1317021000.0, 1e-3);  // 2011-09-26 07:10:00 UTC, the drive's first stamp
   EXPECT_TRUE(drive.has_imu_to_velo);
-  EXPECT_NEAR(drive.imu_to_velo.translation.x(), -0.8086759, 1e-9);
+  EXPECT_NEAR(drive.imu_to_velo.translation.x(), -0.81, 1e-9);
   ASSERT_FALSE(drive.tracklets.empty());
   const KittiSweep sweep = readKittiVelodyne(drive.velodyne_files[0]);
   EXPECT_GT(sweep.points.size(), 10000u);

@@ -1,6 +1,13 @@
 #include "lidar_completion/sim/drive.h"
 
 #include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "lidar_completion/sim/kitti.h"
 #include <random>
 #include <stdexcept>
 
@@ -77,6 +84,55 @@ DriveFrame DriveSimulator::frame(std::size_t k) const {
   f.sweep = lidar_.sweep(scene.rays(), config_.seed * 1000003ull + k);
   f.objects = scene.objects();
   return f;
+}
+
+std::string writeKittiRawDrive(const DriveSimulator& drive, const std::string& root, const std::string& name,
+                               double tracklet_range) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(root) / name;
+  fs::create_directories(dir / "velodyne_points" / "data");
+  std::ofstream stamps(dir / "velodyne_points" / "timestamps.txt");
+  std::map<int, Tracklet> tracklets;
+  for (std::size_t f = 0; f < drive.frameCount(); ++f) {
+    const DriveFrame frame = drive.frame(f);
+    char file[32];
+    std::snprintf(file, sizeof file, "%010zu.bin", f);
+    writeKittiVelodyne((dir / "velodyne_points" / "data" / file).string(), {frame.sweep.points, frame.sweep.intensity});
+    const auto whole = static_cast<std::time_t>(frame.stamp);
+    std::tm utc{};
+    gmtime_r(&whole, &utc);
+    char line[64];
+    std::snprintf(line, sizeof line, "%04d-%02d-%02d %02d:%02d:%02d.%09ld\n", utc.tm_year + 1900, utc.tm_mon + 1,
+                  utc.tm_mday, utc.tm_hour, utc.tm_min, utc.tm_sec,
+                  static_cast<long>(std::llround((frame.stamp - static_cast<double>(whole)) * 1e9)));
+    stamps << line;
+    for (const auto& o : frame.objects) {
+      if (std::hypot(o.box.center.x(), o.box.center.y()) > tracklet_range) continue;
+      Tracklet& t = tracklets[o.track_id];
+      if (!t.poses.empty() && t.first_frame + static_cast<int>(t.poses.size()) != static_cast<int>(f)) continue;  // gaps end a tracklet
+      if (t.poses.empty()) {
+        t.object_type = "Car";
+        t.l = o.box.length;
+        t.w = o.box.width;
+        t.h = o.box.height;
+        t.first_frame = static_cast<int>(f);
+      }
+      TrackletPose p;
+      p.tx = o.box.center.x();
+      p.ty = o.box.center.y();
+      p.tz = o.box.center.z() - o.box.height / 2;
+      p.rz = o.box.yaw;
+      p.truncation = o.box.center.x() > 0 ? kInImage : kOutOfImage;
+      t.poses.push_back(p);
+    }
+  }
+  std::vector<Tracklet> list;
+  for (auto& [id, t] : tracklets) list.push_back(t);
+  writeKittiTracklets((dir / "tracklet_labels.xml").string(), list);
+  const Eigen::Vector3d t = -drive.config().velo_in_imu;  // calib_imu_to_velo: p_velo = p_imu - velo_in_imu
+  std::ofstream calib(fs::path(root) / "calib_imu_to_velo.txt");
+  calib << "calib_time: simulated by lidar_completion\nR: 1 0 0 0 1 0 0 0 1\nT: " << t.x() << ' ' << t.y() << ' ' << t.z() << "\n";
+  return dir.string();
 }
 
 }  // namespace lidar_completion

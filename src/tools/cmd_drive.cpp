@@ -11,7 +11,7 @@ namespace lidar_completion::tools {
 
 Command addSimulateDriveCommand(CLI::App& app) {
   struct Options : LibraryOptions {
-    std::string out;
+    std::string out, kitti_raw;
     DriveConfig drive;
     std::string calibration = std::string(LC_PACKAGE_DIR) + "/config/sensors/hdl64e_s2.1_calibration.json";
   };
@@ -20,7 +20,8 @@ Command addSimulateDriveCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("simulate-drive", "Simulate a drive past parked and moving cars into a "
                                                        "rosbag in kitti2bag's layout, with ground-truth tracks");
   addLibraryOptions(cmd, *opt);
-  cmd->add_option("--out", opt->out, "Output bag")->required();
+  cmd->add_option("--out", opt->out, "Output bag");
+  cmd->add_option("--kitti-raw", opt->kitti_raw, "Also (or only) write the drive in KITTI's raw layout under this date folder");
   cmd->add_option("--frames", opt->drive.frames, "Sweeps at 10 Hz (default 50)");
   cmd->add_option("--seed", opt->drive.seed, "Seed (default 1)");
   cmd->add_option("--speed", opt->drive.ego_speed, "Ego speed, m/s (default 8)");
@@ -42,11 +43,17 @@ Command addSimulateDriveCommand(CLI::App& app) {
     const MeshLibrary library = loadLibrary(*opt);
     std::vector<const LibraryMesh*> meshes;
     for (const auto& m : library.meshes()) meshes.push_back(&m);
+    if (opt->out.empty() && opt->kitti_raw.empty()) throw UserError("give --out X.bag and/or --kitti-raw DIR");
     const DriveSimulator drive(meshes, lasers, opt->drive);
-    ProgressBar bar("simulate-drive");
-    const DriveBagSummary s =
-        writeDriveBag(drive, opt->out, [&](std::size_t done, std::size_t total) { bar.update(done, total); });
+    std::string raw_dir;
+    if (!opt->kitti_raw.empty()) raw_dir = writeKittiRawDrive(drive, opt->kitti_raw);
+    DriveBagSummary s;
+    if (!opt->out.empty()) {
+      ProgressBar bar("simulate-drive");
+      s = writeDriveBag(drive, opt->out, [&](std::size_t done, std::size_t total) { bar.update(done, total); });
+    }
     printJson({{"out", opt->out},
+               {"kitti_raw", raw_dir},
                {"frames", s.frames},
                {"points_per_sweep", s.frames ? s.points / s.frames : 0},
                {"tracked_objects", s.tracked_objects},
