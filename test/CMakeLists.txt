@@ -54,3 +54,6 @@ roslaunch_add_file_check(${PROJECT_SOURCE_DIR}/launch)
 
 set(LC_TEST_LIBS lidar_completion_model)
 lc_add_gtest(test_model test_model.cpp)
+
+set(LC_TEST_LIBS lidar_completion_train)
+lc_add_gtest(test_train test_train.cpp)

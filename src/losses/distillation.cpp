@@ -88,6 +88,7 @@ DistanceDistribution DistanceDistribution::fromHistogram(const std::string& csv_
     throw std::runtime_error(csv_path + ": cannot open the histogram file");
   std::vector<double> hd, hp;
   std::string line;
+  bool header_seen = false;
   for (int line_number = 1; std::getline(in, line); ++line_number) {
     if (!line.empty() && line.back() == '\r')
       line.pop_back();
@@ -97,8 +98,10 @@ DistanceDistribution DistanceDistribution::fromHistogram(const std::string& csv_
     std::istringstream fields(line);
     double d, p;
     if (!(fields >> d >> p)) {
-      if (hd.empty() && line_number == 1)
-        continue;  // header line such as "d,p"
+      if (hd.empty() && !header_seen) {  // a header line such as "d,p" before the first row
+        header_seen = true;
+        continue;
+      }
       throw std::runtime_error(csv_path + ":" + std::to_string(line_number) +
                                ": expected two numbers 'd,p'");
     }

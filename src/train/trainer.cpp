@@ -247,7 +247,8 @@ TrainResult train(const TrainConfig& config, bool resume, const std::function<vo
   };
 
   net->train();
-  for (long long step = start_step; step < config.steps; ++step) {
+  const long long last_step = config.stop_after > 0 ? std::min(config.stop_after, config.steps) : config.steps;
+  for (long long step = start_step; step < last_step; ++step) {
     const auto s0 = std::chrono::steady_clock::now();
     const double lr = learningRateAt(config, step);
     for (auto& group : optimizer.param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
@@ -261,6 +262,11 @@ TrainResult train(const TrainConfig& config, bool resume, const std::function<vo
     }
     const Batch batch = makeBatch(bp, bc, config.network.max_input_points, config.gt_points, rng);
     const NetworkOutput output = net->forward(batch.partial, batch.lengths);
+    if (!torch::isfinite(output.fine).all().item<bool>() || !torch::isfinite(output.coarse).all().item<bool>()) {
+      throw std::runtime_error("training stopped at step " + std::to_string(step) +
+                               ": the network output is not finite (learning rate " + std::to_string(lr) +
+                               "); lower learning_rate or check the data set");
+    }
     const torch::Tensor coarse_gt = output.coarse.size(1) < batch.gt.size(1)
                                         ? batch.gt.narrow(1, 0, output.coarse.size(1))  // a random subset already
                                         : batch.gt;
@@ -308,7 +314,12 @@ TrainResult train(const TrainConfig& config, bool resume, const std::function<vo
     result.final_loss = value;
   }
   log.flush();
-  saveCheckpoint(config.steps);
+  saveCheckpoint(last_step);
+  if (last_step < config.steps) {
+    result.steps = last_step;
+    result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return result;  // interrupted on purpose: resume with the same config
+  }
 
   // The nearest-neighbour distance histogram of the trained model on training views: the
   // reference distribution p(d) for `lidar_completion distill`.
@@ -332,6 +343,12 @@ TrainResult train(const TrainConfig& config, bool resume, const std::function<vo
       }
     }
     std::ofstream hist(out / "histogram.csv");
+    double inside = 0;
+    for (double c : counts) inside += c;
+    // p is the share of all nearest-neighbour distances (both directions) in each bin of width 2e-4;
+    // distances beyond the last bin are counted in the comment line only.
+    hist << "# nearest-neighbour distances of the trained model on training views, both directions; share beyond "
+         << d_max << ": " << (total > 0 ? 1.0 - inside / total : 0.0) << "\n";
     hist << "d,p\n" << std::setprecision(8);
     for (std::size_t k = 0; k < counts.size(); ++k) hist << (static_cast<double>(k) + 0.5) * bin << ',' << counts[k] / std::max(1.0, total) << '\n';
   }

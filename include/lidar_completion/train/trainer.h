@@ -33,6 +33,8 @@ struct TrainConfig {
   long long checkpoint_every = 250;
   std::uint64_t seed = 1;
   int num_threads = 2;
+  /// Stop (with a checkpoint) after this step, as an interrupted run would; 0 = run to `steps`.
+  long long stop_after = 0;
 
   /// Reads config/train/NAME.yaml (keys as the fields; `network:` and `loss:` as maps). Throws
   /// std::invalid_argument naming a bad key or value.

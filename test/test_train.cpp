@@ -1,0 +1,176 @@
+// The trainer on a few pairs of the small mesh package, and the evaluator on hand-made cases.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "lidar_completion/losses/distillation.h"
+#include "lidar_completion/sim/dataset.h"
+#include "lidar_completion/train/evaluator.h"
+#include "lidar_completion/train/trainer.h"
+
+namespace lidar_completion {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path& smallDataset() {
+  static const fs::path dir = [] {
+    const fs::path d = fs::temp_directory_path() / ("lc_train_ds_" + std::to_string(::getpid()));
+    MeshLibraryConfig lc;
+    lc.catalogue = std::string(LC_SOURCE_DIR) + "/config/meshes.yaml";
+    lc.sources = {"opencity"};
+    const MeshLibrary library = MeshLibrary::load(lc);
+    DatasetConfig dc;
+    dc.out_dir = d.string();
+    dc.views_per_mesh = 6;
+    dc.complete_points = 1024;
+    dc.num_threads = 2;
+    buildDataset(library, loadLaserCalibration(std::string(LC_SOURCE_DIR) + "/config/sensors/hdl64e_s2.1_calibration.json"), dc);
+    return d;
+  }();
+  return dir;
+}
+
+TrainConfig smallConfig(const std::string& out) {
+  TrainConfig c;
+  c.dataset = smallDataset().string();
+  c.out_dir = out;
+  c.network.encoder1_hidden = 16;
+  c.network.encoder1_out = 32;
+  c.network.encoder2_hidden = 32;
+  c.network.global_features = 64;
+  c.network.coarse_points = 32;
+  c.network.coarse_hidden = 64;
+  c.network.grid_size = 2;
+  c.network.fold_hidden = 32;
+  c.batch_size = 4;
+  c.steps = 60;
+  c.learning_rate = 3e-3;
+  c.lr_decay_every = 1000;
+  c.gt_points = 512;
+  c.val_every = 30;
+  c.val_samples = 4;
+  c.checkpoint_every = 30;
+  c.loss.name = "landau";
+  return c;
+}
+
+std::vector<double> losses(const fs::path& log) {
+  std::ifstream in(log);
+  std::string line;
+  std::getline(in, line);
+  std::vector<double> out;
+  while (std::getline(in, line)) {
+    std::istringstream fields(line);
+    std::string step, loss;
+    std::getline(fields, step, ',');
+    std::getline(fields, loss, ',');
+    out.push_back(std::stod(loss));
+  }
+  return out;
+}
+
+TEST(Trainer, AShortRunLowersTheLossAndWritesEverything) {
+  const fs::path out = fs::temp_directory_path() / ("lc_train_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  TrainConfig config = smallConfig(out.string());
+  config.composition = "sum";  // exercises the partial -> output term as well
+  config.partial_weight = 0.5;
+  const TrainResult r = train(config, false);
+  EXPECT_EQ(r.steps, 60);
+  const auto l = losses(out / "log.csv");
+  ASSERT_EQ(l.size(), 60u);
+  double first = 0, last = 0;
+  for (int i = 0; i < 10; ++i) {
+    first += l[static_cast<std::size_t>(i)];
+    last += l[l.size() - 1 - static_cast<std::size_t>(i)];
+  }
+  EXPECT_LT(last, 0.8 * first) << "first 10 steps " << first / 10 << ", last 10 " << last / 10;
+  for (const char* f : {"model.pt", "model.yaml", "checkpoint.pt", "histogram.csv"}) EXPECT_TRUE(fs::exists(out / f)) << f;
+  EXPECT_GT(r.best_val_cd_l1, 0.0);
+  // The histogram is a distribution over distances.
+  std::ifstream hist(out / "histogram.csv");
+  std::string line;
+  std::getline(hist, line);
+  ASSERT_EQ(line.rfind("# nearest-neighbour distances", 0), 0u) << line;
+  const double beyond = std::stod(line.substr(line.rfind(':') + 1));
+  std::getline(hist, line);
+  EXPECT_EQ(line, "d,p");
+  double total = 0;
+  while (std::getline(hist, line)) total += std::stod(line.substr(line.find(',') + 1));
+  EXPECT_NEAR(total + beyond, 1.0, 1e-6);
+  EXPECT_GT(total, 0.0);
+  // distill reads it.
+  EXPECT_NO_THROW(DistanceDistribution::fromHistogram((out / "histogram.csv").string()));
+  fs::remove_all(out);
+}
+
+TEST(Trainer, ResumeContinuesWhereTheCheckpointStopped) {
+  const fs::path a = fs::temp_directory_path() / ("lc_train_a_" + std::to_string(::getpid()));
+  const fs::path b = fs::temp_directory_path() / ("lc_train_b_" + std::to_string(::getpid()));
+  fs::remove_all(a);
+  fs::remove_all(b);
+  TrainConfig full = smallConfig(a.string());
+  full.steps = 40;
+  full.checkpoint_every = 20;
+  train(full, false);
+  TrainConfig half = smallConfig(b.string());
+  half.steps = 40;
+  half.checkpoint_every = 20;
+  half.stop_after = 20;  // as if killed after the checkpoint of step 20
+  EXPECT_EQ(train(half, false).steps, 20);
+  half.stop_after = 0;
+  train(half, true);
+  const auto la = losses(a / "log.csv"), lb = losses(b / "log.csv");
+  ASSERT_EQ(la.size(), 40u);
+  ASSERT_EQ(lb.size(), 40u);
+  for (std::size_t i = 0; i < 40; ++i) EXPECT_NEAR(la[i], lb[i], 1e-4 * std::abs(la[i])) << "step " << i + 1;
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+TEST(Trainer, NanStopsWithAClearMessageAndBadConfigsAreRejected) {
+  const fs::path out = fs::temp_directory_path() / ("lc_train_nan_" + std::to_string(::getpid()));
+  TrainConfig config = smallConfig(out.string());
+  config.learning_rate = 1e12;
+  config.steps = 30;
+  try {
+    train(config, false);
+    ADD_FAILURE() << "no error on an exploding run";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("training stopped at step"), std::string::npos) << e.what();
+  }
+  fs::remove_all(out);
+  TrainConfig bad = smallConfig(out.string());
+  bad.composition = "mean";
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
+  bad = smallConfig(out.string());
+  bad.loss.name = "cd_l3";
+  EXPECT_THROW(bad.validate(), std::exception);
+  const fs::path yaml = fs::temp_directory_path() / "lc_train_bad.yaml";
+  std::ofstream(yaml) << "dataset: x\nout_dir: y\nstepz: 3\n";
+  try {
+    TrainConfig::fromYaml(yaml.string());
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown key 'stepz'"), std::string::npos) << e.what();
+  }
+  // The shipped configs parse.
+  for (const char* name : {"online_cd_l1", "online_hyper_cd", "online_landau"}) {
+    EXPECT_NO_THROW(TrainConfig::fromYaml(std::string(LC_SOURCE_DIR) + "/config/train/" + name + ".yaml")) << name;
+  }
+}
+
+TEST(Evaluator, ConsistencyOnHandMadeTracks) {
+  const PointCloud a{{0, 0, 0}, {1, 0, 0}}, b{{0, 0, 0.1}, {1, 0, 0.1}};
+  // Two frames 0.1 apart everywhere: CD-L1 = 0.1; a single-frame track adds nothing.
+  EXPECT_NEAR(consistency({{a, b}, {a}}), 0.1, 1e-12);
+  EXPECT_NEAR(consistency({{a, a, a}}), 0.0, 1e-15);
+  EXPECT_NEAR(consistency({{a, b, a}}), 0.1, 1e-12);
+  EXPECT_EQ(consistency({}), 0.0);
+}
+
+}  // namespace
+}  // namespace lidar_completion
