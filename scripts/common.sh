@@ -6,6 +6,8 @@ LC_BUILD="${LC_BUILD_DIR:-$LC_ROOT/build}"
 LC_JOBS="${LC_JOBS:-2}"
 # Debian's catkin needs the system python (a pyenv python3 first on PATH lacks catkin_pkg).
 export PATH="/usr/bin:/bin:$PATH"
+# libgomp threads that spin stall 2-thread libtorch on a 2-vCPU machine (docs/BENCHMARKS.md).
+export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-PASSIVE}"
 
 lc_step() { printf '\n==> %s\n' "$*"; }
 
