@@ -78,7 +78,8 @@ target_compile_options(lidar_completion_losses PRIVATE ${LC_WARNINGS})
 add_library(lidar_completion_model
   src/model/completer.cpp
   src/model/manifest.cpp
-  src/model/networks.cpp)
+  src/model/networks.cpp
+  src/model/pipeline.cpp)
 target_include_directories(lidar_completion_model SYSTEM PUBLIC ${TORCH_INCLUDE_DIRS})
 target_link_libraries(lidar_completion_model PUBLIC lidar_completion_core ${TORCH_LIBRARIES} PRIVATE yaml-cpp)
 target_compile_options(lidar_completion_model PRIVATE ${LC_WARNINGS})

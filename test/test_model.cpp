@@ -193,3 +193,68 @@ TEST(Sha256, KnownVectors) {
 
 }  // namespace
 }  // namespace lidar_completion
+
+#include "lidar_completion/model/pipeline.h"
+
+namespace lidar_completion {
+namespace {
+
+std::unique_ptr<Completer> randomOnlineModel(const std::string& name) {
+  torch::manual_seed(5);
+  CompletionNet net(NetworkConfig::online());
+  const std::string path = (tempDir() / (name + ".pt")).string();
+  const ModelManifest defaults;
+  saveNetwork(net, defaults, path);
+  return Completer::load({path, 1, true});
+}
+
+TEST(Pipeline, CompletesInTheSensorFrameAndMeasuresQuality) {
+  std::mt19937 rng(test::testSeed(9));
+  std::vector<PointCloud> bank_clouds{test::randomCloud(rng, 500, 0.3)};
+  auto bank = std::make_shared<ReferenceBank>(bank_clouds);
+  CompletionPipeline pipeline(randomOnlineModel("pipe"), bank, PipelineConfig{});
+  OrientedBox box;
+  box.center = {15, -4, -0.9};
+  box.length = 4.5;
+  box.width = 1.8;
+  box.height = 1.5;
+  box.yaw = 0.4;
+  PointCloud points;
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  for (int i = 0; i < 300; ++i) {
+    points.push_back(CanonicalFrame::fromBox(box).fromCanonical({u(rng), 0.15 * u(rng), 0.2 * u(rng)}));
+  }
+  const ObjectResult first = pipeline.process(points, box, 7);
+  ASSERT_TRUE(first.completedOk()) << first.message;
+  EXPECT_EQ(first.points_out, 2048u);
+  EXPECT_GE(first.fidelity, 0.0);
+  EXPECT_GE(first.mmd, 0.0);
+  EXPECT_EQ(first.consistency, -1.0);  // no previous completion of track 7
+  // The completion sits where the object is (a random network's output is centred on its box).
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : first.completed) mean += p;
+  EXPECT_LT((mean / 2048.0 - box.center).norm(), 3.0);
+  const ObjectResult second = pipeline.process(points, box, 7);
+  EXPECT_NEAR(second.consistency, 0.0, 1e-12);  // same input, same output
+  // Without a box, one is fitted.
+  const ObjectResult fitted = pipeline.process(points, std::nullopt, -1);
+  EXPECT_TRUE(fitted.completedOk());
+  EXPECT_NEAR(fitted.box.length, 4.5, 0.3);
+  // Bad inputs come back with a status, never as an exception.
+  EXPECT_EQ(pipeline.process({}, box, 1).status, ObjectStatus::too_few_points);
+  PointCloud nan = points;
+  nan[3].y() = std::nan("");
+  EXPECT_EQ(pipeline.process(nan, box, 1).status, ObjectStatus::non_finite);
+  PointCloud huge(200000, Eigen::Vector3d(1, 1, 1));
+  EXPECT_EQ(pipeline.process(huge, box, 1).status, ObjectStatus::too_many_points);
+  OrientedBox flat = box;
+  flat.length = 0;
+  EXPECT_EQ(pipeline.process(points, flat, 1).status, ObjectStatus::bad_box);
+  // The quality gate flags, it does not drop.
+  pipeline.setQualityGate(1e-12, 1e-12, true);
+  EXPECT_EQ(pipeline.process(points, box, 2).status, ObjectStatus::low_quality);
+  EXPECT_THROW(pipeline.setQualityGate(-1, 1, true), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace lidar_completion
