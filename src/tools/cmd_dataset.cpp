@@ -43,17 +43,7 @@ Command addDatasetCommand(CLI::App& app) {
   cmd->add_option("--dropout", d.lidar.dropout, "Probability that a return is lost (default 0.05)");
   cmd->add_option("--range-noise", d.lidar.range_noise_sigma, "Range noise sigma, m (default 0.02)");
   return [opt]() {
-    try {
-      opt->dataset.validate();
-    } catch (const std::invalid_argument& e) {
-      throw UserError(e.what());
-    }
-    std::vector<LaserCalibration> lasers;
-    try {
-      lasers = loadLaserCalibration(opt->calibration);
-    } catch (const std::runtime_error& e) {
-      throw UserError(e.what());
-    }
+    const std::vector<LaserCalibration> lasers = validateAndLoadLasers(opt->dataset, opt->calibration);
     const MeshLibrary library = loadLibrary(*opt);
     ProgressBar bar("dataset");
     const DatasetSummary s = buildDataset(library, lasers, opt->dataset,

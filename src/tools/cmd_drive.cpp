@@ -29,17 +29,7 @@ Command addSimulateDriveCommand(CLI::App& app) {
   cmd->add_option("--threads", opt->drive.lidar.num_threads, "Ray-casting threads (default 1)");
   cmd->add_option("--calibration", opt->calibration, "LiDAR calibration JSON (default: HDL-64E S2.1)");
   return [opt]() {
-    try {
-      opt->drive.validate();
-    } catch (const std::invalid_argument& e) {
-      throw UserError(e.what());
-    }
-    std::vector<LaserCalibration> lasers;
-    try {
-      lasers = loadLaserCalibration(opt->calibration);
-    } catch (const std::runtime_error& e) {
-      throw UserError(e.what());
-    }
+    const std::vector<LaserCalibration> lasers = validateAndLoadLasers(opt->drive, opt->calibration);
     const MeshLibrary library = loadLibrary(*opt);
     std::vector<const LibraryMesh*> meshes;
     for (const auto& m : library.meshes()) meshes.push_back(&m);

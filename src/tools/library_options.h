@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "lidar_completion/sim/lidar.h"
 #include "lidar_completion/sim/mesh_library.h"
 
 namespace lidar_completion::tools {
@@ -35,6 +36,21 @@ inline MeshLibrary loadLibrary(const LibraryOptions& o) {
   try {
     return MeshLibrary::load(config, &std::cerr);
   } catch (const MeshError& e) {
+    throw UserError(e.what());
+  }
+}
+
+/// Validates a config (std::invalid_argument -> UserError) and reads the LiDAR calibration.
+template <typename Config>
+std::vector<LaserCalibration> validateAndLoadLasers(const Config& config, const std::string& calibration) {
+  try {
+    config.validate();
+  } catch (const std::invalid_argument& e) {
+    throw UserError(e.what());
+  }
+  try {
+    return loadLaserCalibration(calibration);
+  } catch (const std::runtime_error& e) {
     throw UserError(e.what());
   }
 }

@@ -38,28 +38,26 @@ int main(int argc, char** argv) {
     return tools::kInputError;
   }
   const std::string name = app.get_subcommands().front()->get_name();
+  // Errors in what the user gave exit 2 with "error:"; anything else exits 1 with "failed:".
+  auto report = [&](const char* kind, const std::exception& e, int code) {
+    std::cerr << "lidar_completion " << name << ": " << kind << ": " << e.what() << "\n";
+    return code;
+  };
   try {
     return commands.at(name)();
   } catch (const PointCloudIoError& e) {
-    std::cerr << "lidar_completion " << name << ": error: " << e.what() << "\n";
-    return tools::kInputError;
+    return report("error", e, tools::kInputError);
   } catch (const InvalidLossSpec& e) {
-    std::cerr << "lidar_completion " << name << ": error: " << e.what() << "\n";
-    return tools::kInputError;
+    return report("error", e, tools::kInputError);
   } catch (const InvalidInput& e) {
-    std::cerr << "lidar_completion " << name << ": error: " << e.what() << "\n";
-    return tools::kInputError;
+    return report("error", e, tools::kInputError);
   } catch (const ModelError& e) {
-    std::cerr << "lidar_completion " << name << ": error: " << e.what() << "\n";
-    return tools::kInputError;
+    return report("error", e, tools::kInputError);
   } catch (const KittiFormatError& e) {
-    std::cerr << "lidar_completion " << name << ": error: " << e.what() << "\n";
-    return tools::kInputError;
+    return report("error", e, tools::kInputError);
   } catch (const tools::UserError& e) {
-    std::cerr << "lidar_completion " << name << ": error: " << e.what() << "\n";
-    return tools::kInputError;
+    return report("error", e, tools::kInputError);
   } catch (const std::exception& e) {
-    std::cerr << "lidar_completion " << name << ": failed: " << e.what() << "\n";
-    return tools::kFailure;
+    return report("failed", e, tools::kFailure);
   }
 }
