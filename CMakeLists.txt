@@ -20,7 +20,7 @@ if(NOT PYTHON_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python used by catkin")
 endif()
 find_package(catkin REQUIRED COMPONENTS message_generation std_msgs sensor_msgs geometry_msgs
-  roscpp rosbag tf2_msgs nodelet pluginlib message_filters rostest)
+  roscpp rosbag tf2_msgs nodelet pluginlib message_filters rostest tf2_ros diagnostic_updater diagnostic_msgs)
 find_package(Eigen3 REQUIRED)
 # PCL only for tests (cross-checking our PCD reader on PCL-written files) and benchmarks
 # (KdTreeFLANN baseline). Debian's VTK, pulled in by PCL io, exports a target that links
@@ -34,7 +34,7 @@ find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
 
 add_message_files(FILES SegmentedObject.msg SegmentedObjectArray.msg TrackedObject.msg
-  TrackedObjectArray.msg)
+  TrackedObjectArray.msg CompletionQuality.msg CompletedObject.msg CompletedObjectArray.msg CompletionDiagnostics.msg)
 generate_messages(DEPENDENCIES std_msgs sensor_msgs geometry_msgs)
 
 catkin_package(
@@ -43,7 +43,7 @@ catkin_package(
     lidar_completion_sim lidar_completion_rosbag
     lidar_completion_ros
   CATKIN_DEPENDS message_runtime std_msgs sensor_msgs geometry_msgs roscpp rosbag tf2_msgs nodelet
-    pluginlib message_filters)
+    pluginlib message_filters tf2_ros diagnostic_updater diagnostic_msgs)
 
 # --- core: geometry, nearest neighbours, metrics, I/O (no ROS, no torch) --------------------
 add_library(lidar_completion_core
@@ -116,13 +116,19 @@ target_compile_options(lidar_completion_rosbag PRIVATE ${LC_WARNINGS})
 # --- ROS layer: conversion, segmenter nodelets and nodes ------------------------------------
 add_library(lidar_completion_ros
   src/ros/cloud_conversion.cpp
+  src/ros/completion_node.cpp
+  src/ros/completion_nodelet.cpp
   src/ros/segmenters.cpp
   src/ros/segmenter_nodelets.cpp)
 target_include_directories(lidar_completion_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
 target_include_directories(lidar_completion_ros PUBLIC ${CATKIN_DEVEL_PREFIX}/include)
-target_link_libraries(lidar_completion_ros PUBLIC lidar_completion_core ${catkin_LIBRARIES})
+target_link_libraries(lidar_completion_ros PUBLIC lidar_completion_model ${catkin_LIBRARIES})
 add_dependencies(lidar_completion_ros ${PROJECT_NAME}_generate_messages_cpp)
 target_compile_options(lidar_completion_ros PRIVATE ${LC_WARNINGS})
+
+add_executable(completion_node src/ros/completion_main.cpp)
+target_link_libraries(completion_node PRIVATE lidar_completion_ros)
+target_compile_options(completion_node PRIVATE ${LC_WARNINGS})
 
 add_executable(segmenter_node src/ros/segmenter_nodes.cpp)
 target_link_libraries(segmenter_node PRIVATE lidar_completion_ros)
@@ -163,7 +169,7 @@ install(TARGETS lidar_completion_core lidar_completion_losses lidar_completion_m
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
-install(TARGETS lidar_completion_cli segmenter_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS lidar_completion_cli segmenter_node completion_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(DIRECTORY include/lidar_completion/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

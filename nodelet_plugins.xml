@@ -9,4 +9,9 @@
     <description>Segments vehicles from a sweep without tracks: RANSAC ground removal, Euclidean clustering,
       oriented box fit; publishes lidar_completion/SegmentedObjectArray.</description>
   </class>
+  <class name="lidar_completion/CompletionNodelet" type="lidar_completion::CompletionNodelet"
+         base_class_type="nodelet::Nodelet">
+    <description>Completes segmented objects with a network trained with Landau CD and publishes completed
+      clouds with Fidelity/MMD/Consistency diagnostics.</description>
+  </class>
 </library>

@@ -23,6 +23,9 @@
   <depend>nodelet</depend>
   <depend>pluginlib</depend>
   <depend>message_filters</depend>
+  <depend>tf2_ros</depend>
+  <depend>diagnostic_updater</depend>
+  <depend>diagnostic_msgs</depend>
   <test_depend>rostest</test_depend>
 
   <!-- System libraries (Debian package names in scripts/debian-packages.txt). -->

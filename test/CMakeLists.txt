@@ -49,8 +49,17 @@ target_link_libraries(test_segmenters_node PRIVATE lidar_completion_ros GTest::g
 add_dependencies(test_segmenters_node lc_test_data)
 add_rostest(segmenters.test ARGS bag:=${LC_TEST_BAG} DEPENDENCIES test_segmenters_node segmenter_node
   lidar_completion_ros)
+add_executable(test_completion_node test_completion_node.cpp)
+target_link_libraries(test_completion_node PRIVATE lidar_completion_ros GTest::gtest)
+add_dependencies(test_completion_node lc_test_data)
+add_rostest(completion.test ARGS bag:=${LC_TEST_BAG} DEPENDENCIES test_completion_node lidar_completion_ros)
+add_rostest(completion_bad_input.test DEPENDENCIES test_completion_node completion_node)
+
 find_package(roslaunch REQUIRED)
-roslaunch_add_file_check(${PROJECT_SOURCE_DIR}/launch)
+foreach(launch_file segmentation.launch completion.launch robot.launch)
+  roslaunch_add_file_check(${PROJECT_SOURCE_DIR}/launch/${launch_file})
+endforeach()
+roslaunch_add_file_check(${PROJECT_SOURCE_DIR}/launch/kitti_replay.launch bag:=${LC_TEST_BAG})
 
 set(LC_TEST_LIBS lidar_completion_model)
 lc_add_gtest(test_model test_model.cpp)

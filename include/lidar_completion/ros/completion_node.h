@@ -1,0 +1,85 @@
+#pragma once
+/// The completion node: one class for the nodelet (lidar_completion/CompletionNodelet) and the
+/// `completion_node` executable. Subscribes `objects` (lidar_completion/SegmentedObjectArray) and
+/// `points` (sensor_msgs/PointCloud2, one object per message); completes every object on a worker
+/// thread (bounded queue, newest wins, drops counted); publishes `completed` (PointCloud2 per
+/// object), `completed_objects` (CompletedObjectArray), `completion_diagnostics`
+/// (CompletionDiagnostics) and /diagnostics. Parameters: config/completion.yaml.
+
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <lidar_completion/CompletedObjectArray.h>
+#include <lidar_completion/CompletionDiagnostics.h>
+#include <lidar_completion/SegmentedObjectArray.h>
+#include <ros/ros.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+
+#include <atomic>
+#include <condition_variable>
+#include <deque>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "lidar_completion/model/pipeline.h"
+#include "lidar_completion/ros/cloud_conversion.h"
+
+namespace lidar_completion {
+
+struct CompletionNodeConfig {
+  std::string model_path;          ///< required
+  std::string bank_dir;            ///< MMD bank folder; "" = MMD not computed
+  int num_threads = 2;             ///< libtorch threads
+  int queue_size = 2;              ///< input messages waiting for the worker (newest wins)
+  std::string target_frame;        ///< "" = publish in the input frame
+  double tf_timeout = 0.1;         ///< seconds to wait for a transform
+  bool withhold_low_quality = false;  ///< do not publish flagged objects on `completed`
+  PipelineConfig pipeline;
+  CloudLimits cloud_limits;
+  /// Reads ~parameters; throws std::invalid_argument naming the bad one.
+  static CompletionNodeConfig fromParameters(const ros::NodeHandle& pnh);
+  void validate() const;
+};
+
+class CompletionNode {
+ public:
+  /// Loads the model once. Throws std::invalid_argument (bad parameter) or ModelError (model).
+  CompletionNode(ros::NodeHandle nh, ros::NodeHandle pnh);
+  ~CompletionNode();
+
+ private:
+  struct Job {
+    lidar_completion::SegmentedObjectArrayConstPtr objects;
+    sensor_msgs::PointCloud2ConstPtr cloud;
+    ros::WallTime arrival;
+  };
+  void enqueue(Job job);
+  void workerLoop();
+  void processJob(const Job& job);
+  void produceDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status);
+
+  CompletionNodeConfig config_;
+  std::unique_ptr<CompletionPipeline> pipeline_;
+  ros::Publisher completed_pub_, objects_pub_, diagnostics_pub_;
+  ros::Subscriber objects_sub_, points_sub_;
+  std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
+  std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
+  diagnostic_updater::Updater updater_;
+  ros::Timer diagnostics_timer_;
+
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::deque<Job> queue_;
+  bool stopping_ = false;
+  std::thread worker_;
+
+  // Statistics for /diagnostics (under stats_mutex_).
+  std::mutex stats_mutex_;
+  std::size_t messages_ = 0, objects_ok_ = 0, dropped_ = 0;
+  std::map<std::string, std::size_t> errors_;
+  std::vector<double> latencies_ms_;  // the last 200
+};
+
+}  // namespace lidar_completion

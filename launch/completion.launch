@@ -1,0 +1,28 @@
+<!-- The completion nodelet in a nodelet manager.
+     input: lidar_completion/SegmentedObjectArray topic; points: PointCloud2 topic (one object per message). -->
+<launch>
+  <arg name="input" default="/kitti/objects"/>
+  <arg name="points" default="/completion/points_in"/>
+  <arg name="model" default="$(find lidar_completion)/models/online_landau.pt"/>
+  <arg name="bank" default=""/>
+  <arg name="target_frame" default=""/>
+  <arg name="threads" default="2"/>
+  <arg name="queue_size" default="2"/>
+  <arg name="manager" default="lidar_completion_manager"/>
+  <arg name="start_manager" default="true"/>
+
+  <node if="$(arg start_manager)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen">
+    <!-- Spinning OpenMP threads stall 2-thread inference on small machines. -->
+    <env name="OMP_WAIT_POLICY" value="PASSIVE"/>
+  </node>
+  <node pkg="nodelet" type="nodelet" name="completion" args="load lidar_completion/CompletionNodelet $(arg manager)" output="screen">
+    <rosparam command="load" file="$(find lidar_completion)/config/completion.yaml"/>
+    <param name="model_path" value="$(arg model)"/>
+    <param name="bank_dir" value="$(arg bank)"/>
+    <param name="target_frame" value="$(arg target_frame)"/>
+    <param name="num_threads" value="$(arg threads)"/>
+    <param name="queue_size" value="$(arg queue_size)"/>
+    <remap from="objects" to="$(arg input)"/>
+    <remap from="points" to="$(arg points)"/>
+  </node>
+</launch>

@@ -1,0 +1,35 @@
+<!-- A KITTI(-like) bag replayed through segmentation and completion, headless by default.
+     bag: made by `lidar_completion simulate-drive` or `kitti2bag`.
+     segmentation: tracks (crop by /kitti/tracks) or clusters (no tracks needed). -->
+<launch>
+  <arg name="bag"/>
+  <arg name="rate" default="1.0"/>
+  <arg name="segmentation" default="tracks"/>
+  <arg name="model" default="$(find lidar_completion)/models/online_landau.pt"/>
+  <arg name="bank" default=""/>
+  <arg name="target_frame" default=""/>
+  <arg name="record" default=""/>
+  <arg name="rviz" default="false"/>
+  <arg name="queue_size" default="2"/>
+  <!-- true: everything stops when the bag ends (headless replay); rostests set false. -->
+  <arg name="stop_at_end" default="true"/>
+
+  <param name="use_sim_time" value="true"/>
+  <node pkg="rosbag" type="play" name="play" args="--clock -d 2 -r $(arg rate) $(arg bag)" required="$(arg stop_at_end)"/>
+  <include file="$(find lidar_completion)/launch/segmentation.launch">
+    <arg name="mode" value="$(arg segmentation)"/>
+    <arg name="objects" value="/kitti/objects_segmented"/>
+  </include>
+  <include file="$(find lidar_completion)/launch/completion.launch">
+    <arg name="input" value="/kitti/objects_segmented"/>
+    <arg name="model" value="$(arg model)"/>
+    <arg name="bank" value="$(arg bank)"/>
+    <arg name="target_frame" value="$(arg target_frame)"/>
+    <arg name="queue_size" value="$(arg queue_size)"/>
+    <arg name="start_manager" value="false"/>
+  </include>
+  <node if="$(eval record != '')" pkg="rosbag" type="record" name="record"
+        args="-O $(arg record) /completed /completed_objects /completion_diagnostics /kitti/tracks /tf /tf_static"/>
+  <!-- RViz is not in the package list (headless machines); install ros-rviz / rviz to use rviz:=true. -->
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find lidar_completion)/config/kitti_replay.rviz"/>
+</launch>

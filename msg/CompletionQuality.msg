@@ -1,0 +1,19 @@
+# How one completion went, for downstream grasping to decide whether to trust it.
+uint8 STATUS_OK=0
+uint8 STATUS_LOW_QUALITY=1     # completed, but Fidelity or MMD exceeded its threshold
+uint8 STATUS_TOO_FEW_POINTS=2
+uint8 STATUS_TOO_MANY_POINTS=3
+uint8 STATUS_NON_FINITE=4
+uint8 STATUS_BAD_BOX=5
+uint8 STATUS_INFERENCE_ERROR=6
+uint8 STATUS_BAD_CLOUD=7       # malformed PointCloud2 (missing fields, wrong types, size mismatch)
+uint8 STATUS_TF_ERROR=8        # no transform into target_frame within tf_timeout
+uint8 status
+string status_text
+# Canonical-frame values (the paper reports them x1e3); -1 when not computed.
+float64 fidelity      # mean squared distance input -> completion
+float64 mmd           # CD-L2 to the closest reference car
+float64 consistency   # CD-L1 to the previous completion of the same track
+uint32 points_in
+uint32 points_out
+float64 latency_ms    # from message arrival to publication

@@ -1,0 +1,285 @@
+#include "lidar_completion/ros/completion_node.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+
+#include "lidar_completion/ros/segmenters.h"
+
+namespace lidar_completion {
+namespace {
+
+template <typename T>
+T param(const ros::NodeHandle& pnh, const std::string& name, const T& fallback) {
+  T value;
+  pnh.param<T>(name, value, fallback);
+  return value;
+}
+
+std::uint8_t statusCode(ObjectStatus s) {
+  switch (s) {
+    case ObjectStatus::ok: return lidar_completion::CompletionQuality::STATUS_OK;
+    case ObjectStatus::low_quality: return lidar_completion::CompletionQuality::STATUS_LOW_QUALITY;
+    case ObjectStatus::too_few_points: return lidar_completion::CompletionQuality::STATUS_TOO_FEW_POINTS;
+    case ObjectStatus::too_many_points: return lidar_completion::CompletionQuality::STATUS_TOO_MANY_POINTS;
+    case ObjectStatus::non_finite: return lidar_completion::CompletionQuality::STATUS_NON_FINITE;
+    case ObjectStatus::bad_box: return lidar_completion::CompletionQuality::STATUS_BAD_BOX;
+    case ObjectStatus::inference_error: return lidar_completion::CompletionQuality::STATUS_INFERENCE_ERROR;
+  }
+  return lidar_completion::CompletionQuality::STATUS_INFERENCE_ERROR;
+}
+
+lidar_completion::CompletionQuality failure(std::uint8_t code, const std::string& text, std::size_t points_in) {
+  lidar_completion::CompletionQuality q;
+  q.status = code;
+  q.status_text = text;
+  q.fidelity = q.mmd = q.consistency = -1;
+  q.points_in = static_cast<std::uint32_t>(points_in);
+  return q;
+}
+
+}  // namespace
+
+void CompletionNodeConfig::validate() const {
+  if (model_path.empty()) throw std::invalid_argument("~model_path is required");
+  if (num_threads < 1) throw std::invalid_argument("~num_threads must be >= 1");
+  if (queue_size < 1) throw std::invalid_argument("~queue_size must be >= 1");
+  if (!(tf_timeout >= 0)) throw std::invalid_argument("~tf_timeout must be >= 0");
+  try {
+    pipeline.validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("~") + e.what());
+  }
+}
+
+CompletionNodeConfig CompletionNodeConfig::fromParameters(const ros::NodeHandle& pnh) {
+  CompletionNodeConfig c;
+  c.model_path = param<std::string>(pnh, "model_path", "");
+  c.bank_dir = param<std::string>(pnh, "bank_dir", "");
+  c.num_threads = param(pnh, "num_threads", c.num_threads);
+  c.queue_size = param(pnh, "queue_size", c.queue_size);
+  c.target_frame = param<std::string>(pnh, "target_frame", "");
+  c.tf_timeout = param(pnh, "tf_timeout", c.tf_timeout);
+  c.withhold_low_quality = param(pnh, "withhold_low_quality", c.withhold_low_quality);
+  const int min_points = param(pnh, "min_points", static_cast<int>(c.pipeline.min_points));
+  const int max_points = param(pnh, "max_points", static_cast<int>(c.pipeline.max_points));
+  if (min_points < 1) throw std::invalid_argument("~min_points must be >= 1");
+  if (max_points < 1) throw std::invalid_argument("~max_points must be >= 1");
+  c.pipeline.min_points = static_cast<std::size_t>(min_points);
+  c.pipeline.max_points = static_cast<std::size_t>(max_points);
+  c.pipeline.max_fidelity = param(pnh, "max_fidelity", c.pipeline.max_fidelity);
+  c.pipeline.max_mmd = param(pnh, "max_mmd", c.pipeline.max_mmd);
+  c.pipeline.compute_mmd = param(pnh, "compute_mmd", c.pipeline.compute_mmd);
+  // Clouds far larger than an object are rejected before conversion, by the same limit.
+  c.cloud_limits.max_points = c.pipeline.max_points;
+  c.validate();
+  return c;
+}
+
+CompletionNode::CompletionNode(ros::NodeHandle nh, ros::NodeHandle pnh) : config_(CompletionNodeConfig::fromParameters(pnh)) {
+  CompleterConfig cc;
+  cc.model_path = config_.model_path;
+  cc.num_threads = config_.num_threads;
+  std::shared_ptr<const ReferenceBank> bank;
+  if (!config_.bank_dir.empty()) bank = std::make_shared<ReferenceBank>(ReferenceBank::loadDirectory(config_.bank_dir));
+  pipeline_ = std::make_unique<CompletionPipeline>(Completer::load(cc), bank, config_.pipeline);
+  ROS_INFO("completion: model %s (%s, %d points out), bank %s, target frame '%s'", config_.model_path.c_str(),
+           pipeline_->completer().manifest().network.architecture.c_str(),
+           pipeline_->completer().manifest().network.outputPoints(),
+           config_.bank_dir.empty() ? "none (no MMD)" : config_.bank_dir.c_str(), config_.target_frame.c_str());
+  if (!config_.target_frame.empty()) {
+    tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
+    tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh);
+  }
+  completed_pub_ = nh.advertise<sensor_msgs::PointCloud2>("completed", 10);
+  objects_pub_ = nh.advertise<lidar_completion::CompletedObjectArray>("completed_objects", 10);
+  diagnostics_pub_ = nh.advertise<lidar_completion::CompletionDiagnostics>("completion_diagnostics", 10);
+  updater_.setHardwareID("lidar_completion");
+  updater_.add("completion", this, &CompletionNode::produceDiagnostics);
+  diagnostics_timer_ = nh.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) { updater_.force_update(); });
+  worker_ = std::thread(&CompletionNode::workerLoop, this);
+  objects_sub_ = nh.subscribe<lidar_completion::SegmentedObjectArray>(
+      "objects", 1, [this](const lidar_completion::SegmentedObjectArrayConstPtr& m) { enqueue({m, nullptr, ros::WallTime::now()}); });
+  points_sub_ = nh.subscribe<sensor_msgs::PointCloud2>(
+      "points", 1, [this](const sensor_msgs::PointCloud2ConstPtr& m) { enqueue({nullptr, m, ros::WallTime::now()}); });
+}
+
+CompletionNode::~CompletionNode() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stopping_ = true;
+  }
+  wake_.notify_all();
+  if (worker_.joinable()) worker_.join();
+}
+
+void CompletionNode::enqueue(Job job) {
+  std::size_t dropped = 0;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    queue_.push_back(std::move(job));
+    while (static_cast<int>(queue_.size()) > config_.queue_size) {
+      queue_.pop_front();  // newest wins
+      ++dropped;
+    }
+  }
+  if (dropped) {
+    std::lock_guard<std::mutex> lock(stats_mutex_);
+    dropped_ += dropped;
+    ROS_WARN_THROTTLE(5, "completion: the worker is behind, %zu input messages dropped so far", dropped_);
+  }
+  wake_.notify_one();
+}
+
+void CompletionNode::workerLoop() {
+  for (;;) {
+    Job job;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      wake_.wait(lock, [this] { return stopping_ || !queue_.empty(); });
+      if (stopping_) return;
+      job = std::move(queue_.front());
+      queue_.pop_front();
+    }
+    try {
+      processJob(job);
+    } catch (const std::exception& e) {  // nothing may escape the worker
+      std::lock_guard<std::mutex> lock(stats_mutex_);
+      ++errors_["internal"];
+      ROS_ERROR_THROTTLE(5, "completion: %s", e.what());
+    }
+  }
+}
+
+void CompletionNode::processJob(const Job& job) {
+  struct Input {
+    const sensor_msgs::PointCloud2* cloud;
+    std::optional<OrientedBox> box;
+    std::string object_class;
+    std::int64_t track_id;
+  };
+  std::vector<Input> inputs;
+  std_msgs::Header header;
+  if (job.objects) {
+    header = job.objects->header;
+    for (const auto& o : job.objects->objects) {
+      inputs.push_back({&o.cloud, boxFromMessage(o.box_pose, o.box_size), o.object_class, o.track_id});
+    }
+  } else {
+    header = job.cloud->header;
+    inputs.push_back({job.cloud.get(), std::nullopt, "", -1});
+  }
+  // The transform into target_frame, once per message.
+  std::optional<Eigen::Isometry3d> to_target;
+  std::string tf_error;
+  if (!config_.target_frame.empty() && config_.target_frame != header.frame_id) {
+    try {
+      const auto t = tf_buffer_->lookupTransform(config_.target_frame, header.frame_id, header.stamp,
+                                                 ros::Duration(config_.tf_timeout));
+      Eigen::Isometry3d iso = Eigen::Isometry3d::Identity();
+      iso.translation() = Eigen::Vector3d(t.transform.translation.x, t.transform.translation.y, t.transform.translation.z);
+      iso.linear() = Eigen::Quaterniond(t.transform.rotation.w, t.transform.rotation.x, t.transform.rotation.y,
+                                        t.transform.rotation.z).toRotationMatrix();
+      to_target = iso;
+    } catch (const std::exception& e) {
+      tf_error = e.what();
+    }
+  }
+  auto out_objects = boost::make_shared<lidar_completion::CompletedObjectArray>();
+  auto diagnostics = boost::make_shared<lidar_completion::CompletionDiagnostics>();
+  out_objects->header = header;
+  if (!config_.target_frame.empty()) out_objects->header.frame_id = config_.target_frame;
+  diagnostics->header = header;
+  std::size_t ok = 0;
+  std::map<std::string, std::size_t> errors;
+  std::vector<double> latencies;
+  for (const auto& in : inputs) {
+    diagnostics->track_ids.push_back(in.track_id);
+    PointCloud points;
+    const CloudConversion conversion = fromMessage(*in.cloud, points, nullptr, config_.cloud_limits);
+    if (!conversion.ok()) {
+      const std::uint8_t code = conversion.error == CloudError::too_many_points ? lidar_completion::CompletionQuality::STATUS_TOO_MANY_POINTS
+                                : conversion.error == CloudError::non_finite    ? lidar_completion::CompletionQuality::STATUS_NON_FINITE
+                                : conversion.error == CloudError::empty          ? lidar_completion::CompletionQuality::STATUS_TOO_FEW_POINTS
+                                                                                 : lidar_completion::CompletionQuality::STATUS_BAD_CLOUD;
+      diagnostics->objects.push_back(failure(code, std::string(cloudErrorName(conversion.error)) + ": " + conversion.reason,
+                                             static_cast<std::size_t>(in.cloud->width) * in.cloud->height));
+      ++errors[cloudErrorName(conversion.error)];
+      continue;
+    }
+    if (!tf_error.empty()) {
+      diagnostics->objects.push_back(failure(lidar_completion::CompletionQuality::STATUS_TF_ERROR,
+                                             "no transform " + header.frame_id + " -> " + config_.target_frame + ": " + tf_error,
+                                             points.size()));
+      ++errors["tf"];
+      continue;
+    }
+    const ObjectResult r = pipeline_->process(points, in.box, in.track_id);
+    lidar_completion::CompletionQuality q;
+    q.status = statusCode(r.status);
+    q.status_text = r.message;
+    q.fidelity = r.fidelity;
+    q.mmd = r.mmd;
+    q.consistency = r.consistency;
+    q.points_in = static_cast<std::uint32_t>(r.points_in);
+    q.points_out = static_cast<std::uint32_t>(r.points_out);
+    q.latency_ms = (ros::WallTime::now() - job.arrival).toSec() * 1e3;
+    diagnostics->objects.push_back(q);
+    if (!r.completedOk()) {
+      ++errors[statusName(r.status)];
+      continue;
+    }
+    ++ok;
+    latencies.push_back(q.latency_ms);
+    PointCloud completed = r.completed;
+    OrientedBox box = r.box;
+    if (to_target) {
+      for (auto& p : completed) p = *to_target * p;
+      const Eigen::Vector3d heading = to_target->linear() * Eigen::Vector3d(std::cos(box.yaw), std::sin(box.yaw), 0);
+      box.center = *to_target * box.center;
+      box.yaw = std::atan2(heading.y(), heading.x());
+    }
+    lidar_completion::CompletedObject object;
+    object.header = out_objects->header;
+    object.cloud = toMessage(completed, out_objects->header);
+    boxToMessage(box, object.box_pose, object.box_size);
+    object.object_class = in.object_class;
+    object.track_id = in.track_id;
+    object.quality = q;
+    if (!(config_.withhold_low_quality && r.status == ObjectStatus::low_quality)) {
+      completed_pub_.publish(boost::make_shared<sensor_msgs::PointCloud2>(object.cloud));
+    }
+    out_objects->objects.push_back(std::move(object));
+  }
+  objects_pub_.publish(out_objects);
+  diagnostics_pub_.publish(diagnostics);
+  std::lock_guard<std::mutex> lock(stats_mutex_);
+  ++messages_;
+  objects_ok_ += ok;
+  for (const auto& [k, n] : errors) errors_[k] += n;
+  for (double l : latencies) latencies_ms_.push_back(l);
+  if (latencies_ms_.size() > 200) latencies_ms_.erase(latencies_ms_.begin(), latencies_ms_.end() - 200);
+}
+
+void CompletionNode::produceDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status) {
+  std::lock_guard<std::mutex> lock(stats_mutex_);
+  std::vector<double> sorted = latencies_ms_;
+  std::sort(sorted.begin(), sorted.end());
+  auto pct = [&](double q) { return sorted.empty() ? 0.0 : sorted[std::min(sorted.size() - 1, static_cast<std::size_t>(q * sorted.size()))]; };
+  std::size_t error_total = 0;
+  for (const auto& [k, n] : errors_) error_total += n;
+  if (messages_ == 0) {
+    status.summary(diagnostic_msgs::DiagnosticStatus::OK, "waiting for input");
+  } else if (error_total > 0) {
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN, std::to_string(error_total) + " objects failed (see errors)");
+  } else {
+    status.summary(diagnostic_msgs::DiagnosticStatus::OK, "completing");
+  }
+  status.add("messages", messages_);
+  status.add("objects completed", objects_ok_);
+  status.add("dropped inputs", dropped_);
+  status.add("latency p50 ms", pct(0.5));
+  status.add("latency p99 ms", pct(0.99));
+  for (const auto& [k, n] : errors_) status.add("errors: " + k, n);
+}
+
+}  // namespace lidar_completion

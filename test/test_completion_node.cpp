@@ -1,0 +1,212 @@
+// rostest node for the completion nodelet/node: `mode` replay (end to end on a bag) or bad_input.
+#include <diagnostic_msgs/DiagnosticArray.h>
+#include <gtest/gtest.h>
+#include <lidar_completion/CompletedObjectArray.h>
+#include <lidar_completion/CompletionDiagnostics.h>
+#include <lidar_completion/SegmentedObjectArray.h>
+#include <ros/ros.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <tf2_ros/static_transform_broadcaster.h>
+
+#include <cstring>
+#include <map>
+#include <mutex>
+#include <random>
+
+#include "lidar_completion/ros/cloud_conversion.h"
+#include "lidar_completion/ros/segmenters.h"
+
+namespace lidar_completion {
+namespace {
+
+using Quality = lidar_completion::CompletionQuality;
+
+std::string mode() {
+  std::string m;
+  ros::NodeHandle("~").param<std::string>("mode", m, "replay");
+  return m;
+}
+
+TEST(Completion, ReplayEveryObjectInGivesOneCompletionOut) {
+  if (mode() != "replay") GTEST_SKIP();
+  ros::NodeHandle nh, pnh("~");
+  int frames = 20;
+  pnh.param("frames", frames, frames);
+  std::mutex m;
+  std::map<double, lidar_completion::SegmentedObjectArrayConstPtr> inputs;
+  std::map<double, lidar_completion::CompletedObjectArrayConstPtr> outputs;
+  std::map<double, lidar_completion::CompletionDiagnosticsConstPtr> diags;
+  bool saw_diagnostics = false;
+  auto s1 = nh.subscribe<lidar_completion::SegmentedObjectArray>("/kitti/objects_segmented", 100, [&](const auto& x) { std::lock_guard<std::mutex> l(m); inputs[x->header.stamp.toSec()] = x; });
+  auto s2 = nh.subscribe<lidar_completion::CompletedObjectArray>("/completed_objects", 100, [&](const auto& x) { std::lock_guard<std::mutex> l(m); outputs[x->header.stamp.toSec()] = x; });
+  auto s3 = nh.subscribe<lidar_completion::CompletionDiagnostics>("/completion_diagnostics", 100, [&](const auto& x) { std::lock_guard<std::mutex> l(m); diags[x->header.stamp.toSec()] = x; });
+  auto s4 = nh.subscribe<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10, [&](const auto& x) {
+    std::lock_guard<std::mutex> l(m);
+    for (const auto& s : x->status) saw_diagnostics = saw_diagnostics || s.name.find("completion") != std::string::npos;
+  });
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(110);
+  while (ros::WallTime::now() < deadline) {
+    {
+      std::lock_guard<std::mutex> l(m);
+      if (static_cast<int>(outputs.size()) >= frames && saw_diagnostics) break;
+    }
+    ros::WallDuration(0.1).sleep();
+  }
+  ros::WallDuration(1.0).sleep();
+  spinner.stop();
+  std::lock_guard<std::mutex> l(m);
+  ASSERT_GE(static_cast<int>(outputs.size()), frames);
+  EXPECT_TRUE(saw_diagnostics) << "no completion status on /diagnostics";
+  std::size_t completed = 0, with_consistency = 0;
+  for (const auto& [t, out] : outputs) {
+    ASSERT_TRUE(inputs.count(t)) << "an output without an input of its stamp";
+    ASSERT_TRUE(diags.count(t));
+    const auto& in = *inputs[t];
+    const auto& d = *diags[t];
+    EXPECT_EQ(out->header.stamp, in.header.stamp);
+    EXPECT_EQ(out->header.frame_id, "base_link");
+    ASSERT_EQ(d.objects.size(), in.objects.size()) << "one diagnostic per input object";
+    std::size_t ok = 0;
+    for (const auto& q : d.objects) ok += q.status == Quality::STATUS_OK || q.status == Quality::STATUS_LOW_QUALITY;
+    EXPECT_EQ(out->objects.size(), ok);
+    EXPECT_EQ(ok, in.objects.size()) << "every valid object is completed";
+    std::map<std::int64_t, const lidar_completion::SegmentedObject*> by_track;
+    for (const auto& o : in.objects) by_track[o.track_id] = &o;
+    for (std::size_t i = 0; i < d.objects.size(); ++i) {
+      const auto& q = d.objects[i];
+      EXPECT_EQ(q.points_in, in.objects[i].cloud.width);
+      EXPECT_GE(q.fidelity, 0.0);
+      EXPECT_GT(q.latency_ms, 0.0);
+      EXPECT_LT(q.fidelity, 1.0);
+      with_consistency += q.consistency >= 0;
+    }
+    for (const auto& o : out->objects) {
+      ++completed;
+      EXPECT_EQ(o.cloud.width, 2048u);
+      EXPECT_EQ(o.header.frame_id, "base_link");
+      ASSERT_TRUE(by_track.count(o.track_id));
+      // target_frame: base_link = velo_link + (0.81, -0.32, 0.80) (the bag's static TF).
+      const auto& b = by_track[o.track_id]->box_pose.position;
+      EXPECT_NEAR(o.box_pose.position.x, b.x + 0.81, 1e-3);
+      EXPECT_NEAR(o.box_pose.position.y, b.y - 0.32, 1e-3);
+      EXPECT_NEAR(o.box_pose.position.z, b.z + 0.80, 1e-3);
+      // The completion sits on its object.
+      PointCloud points;
+      ASSERT_TRUE(fromMessage(o.cloud, points, nullptr).ok());
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      for (const auto& p : points) mean += p;
+      mean /= static_cast<double>(points.size());
+      EXPECT_LT(std::hypot(mean.x() - (b.x + 0.81), mean.y() - (b.y - 0.32)), 0.5 * by_track[o.track_id]->box_size.x + 0.5);
+    }
+  }
+  EXPECT_GT(completed, static_cast<std::size_t>(frames));
+  EXPECT_GT(with_consistency, completed / 2) << "Consistency is computed for tracks seen before";
+}
+
+sensor_msgs::PointCloud2 validCloud(int n = 300) {
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  PointCloud points;
+  for (int i = 0; i < n; ++i) points.push_back({12 + 4.4 * u(rng), 2 + 1.8 * u(rng), -1.0 + 1.4 * u(rng)});
+  std_msgs::Header h;
+  h.frame_id = "velo_link";
+  h.stamp = ros::Time::now();
+  return toMessage(points, h);
+}
+
+TEST(Completion, BadInputGivesAnErrorDiagnosticAndTheNodeGoesOn) {
+  if (mode() != "bad_input") GTEST_SKIP();
+  ros::NodeHandle nh;
+  tf2_ros::StaticTransformBroadcaster static_tf;
+  geometry_msgs::TransformStamped velo;
+  velo.header.stamp = ros::Time::now();
+  velo.header.frame_id = "base_link";
+  velo.child_frame_id = "velo_link";
+  velo.transform.translation.x = 0.81;
+  velo.transform.translation.y = -0.32;
+  velo.transform.translation.z = 0.80;
+  velo.transform.rotation.w = 1.0;
+  static_tf.sendTransform(velo);
+  ros::Publisher pub = nh.advertise<sensor_msgs::PointCloud2>("/points", 10);
+  std::mutex m;
+  std::vector<Quality> received;
+  auto sub = nh.subscribe<lidar_completion::CompletionDiagnostics>("/completion_diagnostics", 100, [&](const auto& d) {
+    std::lock_guard<std::mutex> l(m);
+    for (const auto& q : d->objects) received.push_back(q);
+  });
+  ros::AsyncSpinner spinner(1);
+  spinner.start();
+  const ros::WallTime wait_for_node = ros::WallTime::now() + ros::WallDuration(30);
+  while (pub.getNumSubscribers() == 0 && ros::WallTime::now() < wait_for_node) ros::WallDuration(0.1).sleep();
+  ASSERT_GT(pub.getNumSubscribers(), 0u) << "completion_node did not subscribe";
+  ros::WallDuration(0.5).sleep();
+
+  std::vector<std::pair<std::string, sensor_msgs::PointCloud2>> bad;
+  sensor_msgs::PointCloud2 c = validCloud();
+  c.width = 0;
+  c.data.clear();
+  c.row_step = 0;
+  bad.push_back({"empty", c});
+  c = validCloud();
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  std::memcpy(c.data.data() + 12 * 5 + 4, &nan, 4);
+  bad.push_back({"nan", c});
+  c = validCloud();
+  c.fields.pop_back();  // no z
+  bad.push_back({"missing_field", c});
+  c = validCloud();
+  c.fields[0].datatype = sensor_msgs::PointField::UINT8;
+  bad.push_back({"wrong_datatype", c});
+  c = validCloud();
+  c.data.resize(c.data.size() - 100);
+  bad.push_back({"truncated", c});
+  bad.push_back({"huge", validCloud(1000000)});
+  c = validCloud();
+  c.header.frame_id = "mars_link";
+  bad.push_back({"unknown_frame", c});
+  const std::map<std::string, std::uint8_t> expected{{"empty", Quality::STATUS_TOO_FEW_POINTS}, {"nan", Quality::STATUS_NON_FINITE},
+                                                      {"missing_field", Quality::STATUS_BAD_CLOUD}, {"wrong_datatype", Quality::STATUS_BAD_CLOUD},
+                                                      {"truncated", Quality::STATUS_BAD_CLOUD}, {"huge", Quality::STATUS_TOO_MANY_POINTS},
+                                                      {"unknown_frame", Quality::STATUS_TF_ERROR}};
+  auto sendAndWait = [&](const sensor_msgs::PointCloud2& cloud) -> Quality {
+    std::size_t before;
+    {
+      std::lock_guard<std::mutex> l(m);
+      before = received.size();
+    }
+    pub.publish(cloud);
+    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(20);
+    while (ros::WallTime::now() < deadline) {
+      {
+        std::lock_guard<std::mutex> l(m);
+        if (received.size() > before) return received[before];
+      }
+      ros::WallDuration(0.02).sleep();
+    }
+    ADD_FAILURE() << "no diagnostic within 20 s: the node is not responding";
+    return Quality{};
+  };
+  Quality q = sendAndWait(validCloud());
+  EXPECT_TRUE(q.status == Quality::STATUS_OK || q.status == Quality::STATUS_LOW_QUALITY) << q.status_text;
+  for (const auto& [name, cloud] : bad) {
+    SCOPED_TRACE(name);
+    q = sendAndWait(cloud);
+    EXPECT_EQ(q.status, expected.at(name)) << q.status_text;
+    EXPECT_FALSE(q.status_text.empty());
+    q = sendAndWait(validCloud());  // the next valid cloud is completed
+    EXPECT_TRUE(q.status == Quality::STATUS_OK || q.status == Quality::STATUS_LOW_QUALITY) << q.status_text;
+    EXPECT_EQ(q.points_out, 2048u);
+  }
+  spinner.stop();
+}
+
+}  // namespace
+}  // namespace lidar_completion
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "test_completion");
+  return RUN_ALL_TESTS();
+}
