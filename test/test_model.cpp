@@ -6,6 +6,8 @@
 #include <fstream>
 
 #include "../src/model/model_io.h"
+#include "lidar_completion/core/io.h"
+#include "lidar_completion/core/metrics.h"
 #include "lidar_completion/core/sha256.h"
 #include "lidar_completion/model/completer.h"
 #include "test_util.h"
@@ -254,6 +256,33 @@ TEST(Pipeline, CompletesInTheSensorFrameAndMeasuresQuality) {
   pipeline.setQualityGate(1e-12, 1e-12, true);
   EXPECT_EQ(pipeline.process(points, box, 2).status, ObjectStatus::low_quality);
   EXPECT_THROW(pipeline.setQualityGate(-1, 1, true), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace lidar_completion
+
+namespace lidar_completion {
+namespace {
+
+TEST(ShippedModel, LoadsAndCompletesTheRealScanIntoACarSizedCloud) {
+  const std::string model = std::string(LC_SOURCE_DIR) + "/models/online_landau.pt";
+  const auto completer = Completer::load({model, 2, true});
+  EXPECT_EQ(completer->manifest().loss_name, "landau");
+  EXPECT_EQ(completer->manifest().network.architecture, "online");
+  // The PCN demo car: a real KITTI car already in the canonical frame.
+  const PointCloud input = loadPointCloud(std::string(LC_SHARED_DATA_DIR) + "/real/pcn_demo_car.pcd");
+  const PointCloud out = completer->complete(input);
+  ASSERT_EQ(out.size(), 2048u);
+  const AxisAlignedBox box = boundingBox(out);
+  // Car-sized in the canonical frame: length ~1 along x, height and width of a car.
+  EXPECT_GT(box.extent().x(), 0.8);
+  EXPECT_LT(box.extent().x(), 1.25);
+  EXPECT_GT(box.extent().y(), 0.15);
+  EXPECT_LT(box.extent().y(), 0.5);
+  EXPECT_GT(box.extent().z(), 0.25);
+  EXPECT_LT(box.extent().z(), 0.6);
+  // Fidelity bound: 2e-3 (x1e3: 2.0; the paper's Landau-CD FoldingNet reaches 1.956 on KITTI).
+  EXPECT_LT(fidelity(input, out), 2e-3);
 }
 
 }  // namespace

@@ -1,0 +1,44 @@
+"""Prints the per-object table and a summary of a replay recorded by kitti_replay.launch.
+Usage: python3 scripts/demo_table.py OUT.bag [MAX_ROWS]"""
+import statistics
+import sys
+
+import rosbag
+
+STATUS = {0: "ok", 1: "low_quality", 2: "too_few_points", 3: "too_many_points", 4: "non_finite",
+          5: "bad_box", 6: "inference_error", 7: "bad_cloud", 8: "tf_error"}
+
+
+def main(path, max_rows=60):
+    rows, stamps = [], []
+    with rosbag.Bag(path) as bag:
+        for _, msg, _ in bag.read_messages(topics=["/completion_diagnostics"]):
+            stamps.append(msg.header.stamp.to_sec())
+            for track, q in zip(msg.track_ids, msg.objects):
+                rows.append((len(stamps) - 1, track, q))
+    if not rows:
+        print("no completion diagnostics in", path)
+        return 1
+    print(f"{'frame':>5} {'track':>6} {'points in':>9} {'Fidelity x1e3':>14} {'MMD x1e3':>9} {'Consist. x1e3':>13} {'latency ms':>10}  status")
+    for frame, track, q in rows[:max_rows]:
+        def f(v):
+            return f"{1e3 * v:.3f}" if v >= 0 else "-"
+        print(f"{frame:>5} {track:>6} {q.points_in:>9} {f(q.fidelity):>14} {f(q.mmd):>9} {f(q.consistency):>13} {q.latency_ms:>10.1f}  {STATUS.get(q.status, q.status)}")
+    if len(rows) > max_rows:
+        print(f"... {len(rows) - max_rows} more objects")
+    ok = [q for _, _, q in rows if q.status in (0, 1)]
+    lat = sorted(q.latency_ms for q in ok)
+    print(f"\nsummary: {len(stamps)} sweeps, {len(rows)} objects, {len(ok)} completed "
+          f"({sum(q.status == 1 for q in ok)} flagged low quality), {len(rows) - len(ok)} not completed")
+    if ok:
+        print(f"  Fidelity x1e3 median {1e3 * statistics.median(q.fidelity for q in ok):.3f}; "
+              f"MMD x1e3 median {1e3 * statistics.median(q.mmd for q in ok):.3f}" if ok[0].mmd >= 0 else "  (no MMD bank)")
+        cons = [q.consistency for q in ok if q.consistency >= 0]
+        if cons:
+            print(f"  Consistency x1e3 median {1e3 * statistics.median(cons):.3f} over {len(cons)} repeated tracks")
+        print(f"  latency (message in -> completion out) p50 {lat[len(lat) // 2]:.1f} ms, p99 {lat[min(len(lat) - 1, len(lat) * 99 // 100)]:.1f} ms")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1], int(sys.argv[2]) if len(sys.argv) > 2 else 60))
