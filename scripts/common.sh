@@ -15,9 +15,10 @@ lc_setup() {
   lc_step "installing missing Debian packages (scripts/debian-packages.txt)"
   "$LC_ROOT/scripts/install-deps"
   lc_step "configuring into $LC_BUILD"
+  mkdir -p "$LC_BUILD"
   cmake -S "$LC_ROOT" -B "$LC_BUILD" -DCMAKE_BUILD_TYPE=Release \
-    -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3 >"$LC_BUILD.cmake.log" 2>&1 \
-    || { cat "$LC_BUILD.cmake.log"; echo "configure failed" >&2; exit 1; }
+    -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3 >"$LC_BUILD/configure.log" 2>&1 \
+    || { cat "$LC_BUILD/configure.log"; echo "configure failed" >&2; exit 1; }
   lc_step "building with -j$LC_JOBS"
   cmake --build "$LC_BUILD" -- -j"$LC_JOBS"
   LC_BIN="$LC_BUILD/devel/lib/lidar_completion"
