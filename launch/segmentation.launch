@@ -11,7 +11,10 @@
   <arg name="manager" default="lidar_completion_manager"/>
   <arg name="start_manager" default="true"/>
 
-  <node if="$(arg start_manager)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>
+  <node if="$(arg start_manager)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen">
+    <!-- Spinning OpenMP threads stall 2-thread libtorch on small machines (the completion nodelet may share this manager). -->
+    <env name="OMP_WAIT_POLICY" value="PASSIVE"/>
+  </node>
 
   <node if="$(eval mode == 'tracks')" pkg="nodelet" type="nodelet" name="track_crop"
         args="load lidar_completion/TrackCropNodelet $(arg manager)" output="screen">
