@@ -3,17 +3,11 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 
+#include "lidar_completion/ros/parameters.h"
 #include "lidar_completion/ros/segmenters.h"
 
 namespace lidar_completion {
 namespace {
-
-template <typename T>
-T param(const ros::NodeHandle& pnh, const std::string& name, const T& fallback) {
-  T value;
-  pnh.param<T>(name, value, fallback);
-  return value;
-}
 
 std::uint8_t statusCode(ObjectStatus s) {
   switch (s) {
@@ -53,22 +47,22 @@ void CompletionNodeConfig::validate() const {
 
 CompletionNodeConfig CompletionNodeConfig::fromParameters(const ros::NodeHandle& pnh) {
   CompletionNodeConfig c;
-  c.model_path = param<std::string>(pnh, "model_path", "");
-  c.bank_dir = param<std::string>(pnh, "bank_dir", "");
-  c.num_threads = param(pnh, "num_threads", c.num_threads);
-  c.queue_size = param(pnh, "queue_size", c.queue_size);
-  c.target_frame = param<std::string>(pnh, "target_frame", "");
-  c.tf_timeout = param(pnh, "tf_timeout", c.tf_timeout);
-  c.withhold_low_quality = param(pnh, "withhold_low_quality", c.withhold_low_quality);
-  const int min_points = param(pnh, "min_points", static_cast<int>(c.pipeline.min_points));
-  const int max_points = param(pnh, "max_points", static_cast<int>(c.pipeline.max_points));
+  c.model_path = readParam<std::string>(pnh, "model_path", "");
+  c.bank_dir = readParam<std::string>(pnh, "bank_dir", "");
+  c.num_threads = readParam(pnh, "num_threads", c.num_threads);
+  c.queue_size = readParam(pnh, "queue_size", c.queue_size);
+  c.target_frame = readParam<std::string>(pnh, "target_frame", "");
+  c.tf_timeout = readParam(pnh, "tf_timeout", c.tf_timeout);
+  c.withhold_low_quality = readParam(pnh, "withhold_low_quality", c.withhold_low_quality);
+  const int min_points = readParam(pnh, "min_points", static_cast<int>(c.pipeline.min_points));
+  const int max_points = readParam(pnh, "max_points", static_cast<int>(c.pipeline.max_points));
   if (min_points < 1) throw std::invalid_argument("~min_points must be >= 1");
   if (max_points < 1) throw std::invalid_argument("~max_points must be >= 1");
   c.pipeline.min_points = static_cast<std::size_t>(min_points);
   c.pipeline.max_points = static_cast<std::size_t>(max_points);
-  c.pipeline.max_fidelity = param(pnh, "max_fidelity", c.pipeline.max_fidelity);
-  c.pipeline.max_mmd = param(pnh, "max_mmd", c.pipeline.max_mmd);
-  c.pipeline.compute_mmd = param(pnh, "compute_mmd", c.pipeline.compute_mmd);
+  c.pipeline.max_fidelity = readParam(pnh, "max_fidelity", c.pipeline.max_fidelity);
+  c.pipeline.max_mmd = readParam(pnh, "max_mmd", c.pipeline.max_mmd);
+  c.pipeline.compute_mmd = readParam(pnh, "compute_mmd", c.pipeline.compute_mmd);
   // Clouds far larger than an object are rejected before conversion, by the same limit.
   c.cloud_limits.max_points = c.pipeline.max_points;
   c.validate();

@@ -1,3 +1,4 @@
+#include "lidar_completion/ros/parameters.h"
 #include "lidar_completion/ros/segmenters.h"
 
 #include <algorithm>
@@ -5,13 +6,6 @@
 
 namespace lidar_completion {
 namespace {
-
-template <typename T>
-T param(const ros::NodeHandle& pnh, const std::string& name, const T& fallback) {
-  T value;
-  pnh.param<T>(name, value, fallback);
-  return value;
-}
 
 lidar_completion::SegmentedObject makeObject(const sensor_msgs::PointCloud2& cloud, const PointCloud& points,
                                              const std::vector<float>& intensity, const Segment& segment,
@@ -60,11 +54,11 @@ void boxToMessage(const OrientedBox& box, geometry_msgs::Pose& pose, geometry_ms
 }
 
 TrackCropSegmenter::TrackCropSegmenter(ros::NodeHandle nh, ros::NodeHandle pnh) {
-  margin_ = param(pnh, "margin", 0.0);
-  min_points_ = param(pnh, "min_points", 1);
-  classes_ = param(pnh, "classes", std::vector<std::string>{});
-  const int queue = param(pnh, "queue_size", 5);
-  limits_.max_points = static_cast<std::size_t>(param(pnh, "max_points", 500000));
+  margin_ = readParam(pnh, "margin", 0.0);
+  min_points_ = readParam(pnh, "min_points", 1);
+  classes_ = readParam(pnh, "classes", std::vector<std::string>{});
+  const int queue = readParam(pnh, "queue_size", 5);
+  limits_.max_points = static_cast<std::size_t>(readParam(pnh, "max_points", 500000));
   if (!(margin_ >= 0)) throw std::invalid_argument("~margin must be >= 0");
   if (min_points_ < 1) throw std::invalid_argument("~min_points must be >= 1");
   if (queue < 1) throw std::invalid_argument("~queue_size must be >= 1");
@@ -113,22 +107,22 @@ void TrackCropSegmenter::onScan(const sensor_msgs::PointCloud2ConstPtr& cloud,
 
 ClusterSegmenter::ClusterSegmenter(ros::NodeHandle nh, ros::NodeHandle pnh) {
   ClusterSegmenterConfig& c = config_;
-  c.ground_search_height = param(pnh, "ground_search_height", c.ground_search_height);
-  c.ground_distance = param(pnh, "ground_distance", c.ground_distance);
-  c.max_ground_slope_deg = param(pnh, "max_ground_slope_deg", c.max_ground_slope_deg);
-  c.ground_iterations = param(pnh, "ground_iterations", c.ground_iterations);
-  c.max_range = param(pnh, "max_range", c.max_range);
-  c.max_height = param(pnh, "max_height", c.max_height);
-  c.cluster_tolerance = param(pnh, "cluster_tolerance", c.cluster_tolerance);
-  c.min_cluster_points = static_cast<std::size_t>(param(pnh, "min_cluster_points", static_cast<int>(c.min_cluster_points)));
-  c.max_cluster_points = static_cast<std::size_t>(param(pnh, "max_cluster_points", static_cast<int>(c.max_cluster_points)));
-  c.min_length = param(pnh, "min_length", c.min_length);
-  c.max_length = param(pnh, "max_length", c.max_length);
-  c.min_width = param(pnh, "min_width", c.min_width);
-  c.max_width = param(pnh, "max_width", c.max_width);
-  c.min_height = param(pnh, "min_height", c.min_height);
-  c.max_height_box = param(pnh, "max_height_box", c.max_height_box);
-  limits_.max_points = static_cast<std::size_t>(param(pnh, "max_points", 500000));
+  c.ground_search_height = readParam(pnh, "ground_search_height", c.ground_search_height);
+  c.ground_distance = readParam(pnh, "ground_distance", c.ground_distance);
+  c.max_ground_slope_deg = readParam(pnh, "max_ground_slope_deg", c.max_ground_slope_deg);
+  c.ground_iterations = readParam(pnh, "ground_iterations", c.ground_iterations);
+  c.max_range = readParam(pnh, "max_range", c.max_range);
+  c.max_height = readParam(pnh, "max_height", c.max_height);
+  c.cluster_tolerance = readParam(pnh, "cluster_tolerance", c.cluster_tolerance);
+  c.min_cluster_points = static_cast<std::size_t>(readParam(pnh, "min_cluster_points", static_cast<int>(c.min_cluster_points)));
+  c.max_cluster_points = static_cast<std::size_t>(readParam(pnh, "max_cluster_points", static_cast<int>(c.max_cluster_points)));
+  c.min_length = readParam(pnh, "min_length", c.min_length);
+  c.max_length = readParam(pnh, "max_length", c.max_length);
+  c.min_width = readParam(pnh, "min_width", c.min_width);
+  c.max_width = readParam(pnh, "max_width", c.max_width);
+  c.min_height = readParam(pnh, "min_height", c.min_height);
+  c.max_height_box = readParam(pnh, "max_height_box", c.max_height_box);
+  limits_.max_points = static_cast<std::size_t>(readParam(pnh, "max_points", 500000));
   c.validate();
   publisher_ = nh.advertise<lidar_completion::SegmentedObjectArray>("objects", 5);
   subscriber_ = nh.subscribe("points", 1, &ClusterSegmenter::onCloud, this);
