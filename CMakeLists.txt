@@ -109,7 +109,7 @@ target_compile_options(lidar_completion_train PRIVATE ${LC_WARNINGS})
 add_library(lidar_completion_rosbag src/ros/drive_bag.cpp)
 target_include_directories(lidar_completion_rosbag SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
 target_include_directories(lidar_completion_rosbag PUBLIC ${CATKIN_DEVEL_PREFIX}/include)
-target_link_libraries(lidar_completion_rosbag PUBLIC lidar_completion_sim ${catkin_LIBRARIES})
+target_link_libraries(lidar_completion_rosbag PUBLIC lidar_completion_sim lidar_completion_ros ${catkin_LIBRARIES})
 add_dependencies(lidar_completion_rosbag ${PROJECT_NAME}_generate_messages_cpp)
 target_compile_options(lidar_completion_rosbag PRIVATE ${LC_WARNINGS})
 

@@ -1,5 +1,7 @@
 #include "lidar_completion/ros/drive_bag.h"
 
+#include "lidar_completion/ros/cloud_conversion.h"
+
 #include <geometry_msgs/TransformStamped.h>
 #include <lidar_completion/SegmentedObjectArray.h>
 #include <lidar_completion/TrackedObjectArray.h>
@@ -29,32 +31,13 @@ geometry_msgs::TransformStamped transform(const ros::Time& stamp, const std::str
   return tf;
 }
 
-/// kitti2bag's cloud layout: x y z intensity, FLOAT32 at 0/4/8/12.
+/// kitti2bag's cloud layout: x y z intensity, FLOAT32 at 0/4/8/12, point_step 16, is_dense false.
 sensor_msgs::PointCloud2 toCloud(const PointCloud& points, const std::vector<float>& intensity, const ros::Time& stamp) {
-  sensor_msgs::PointCloud2 cloud;
-  cloud.header.stamp = stamp;
-  cloud.header.frame_id = "velo_link";
-  cloud.height = 1;
-  cloud.width = static_cast<std::uint32_t>(points.size());
-  const char* names[4] = {"x", "y", "z", "intensity"};
-  for (std::uint32_t i = 0; i < 4; ++i) {
-    sensor_msgs::PointField field;
-    field.name = names[i];
-    field.offset = 4 * i;
-    field.datatype = sensor_msgs::PointField::FLOAT32;
-    field.count = 1;
-    cloud.fields.push_back(field);
-  }
-  cloud.is_bigendian = false;
-  cloud.point_step = 16;
-  cloud.row_step = cloud.point_step * cloud.width;
-  cloud.is_dense = false;
-  cloud.data.resize(cloud.row_step);
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const float v[4] = {static_cast<float>(points[i].x()), static_cast<float>(points[i].y()),
-                        static_cast<float>(points[i].z()), intensity[i]};
-    std::memcpy(cloud.data.data() + 16 * i, v, sizeof v);
-  }
+  std_msgs::Header header;
+  header.stamp = stamp;
+  header.frame_id = "velo_link";
+  sensor_msgs::PointCloud2 cloud = toMessage(points, header, &intensity);
+  cloud.is_dense = false;  // as kitti2bag writes it
   return cloud;
 }
 
