@@ -61,34 +61,94 @@ TEST(Metrics, BadInputIsAClearError) {
   EXPECT_THROW(chamferMetrics(ok, ok, 0.0), InvalidInput);
 }
 
-TEST(ReferenceBankTest, ClosestIsExactAgainstBruteForce) {
+/// n points on the surface of a box of the given size centred at the origin: car-like bank
+/// clouds that differ only a little, the hard case for pruning.
+PointCloud boxSurface(std::mt19937& rng, std::size_t n, const Eigen::Vector3d& size) {
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  std::uniform_int_distribution<int> face(0, 5);
+  PointCloud cloud;
+  for (std::size_t i = 0; i < n; ++i) {
+    Eigen::Vector3d p(u(rng), u(rng), u(rng));
+    const int f = face(rng);
+    p[f / 2] = f % 2 ? 0.5 : -0.5;
+    cloud.push_back(p.cwiseProduct(size));
+  }
+  return cloud;
+}
+
+TEST(ReferenceBankTest, EverySearchFindsTheBruteForceMinimum) {
   const auto seed = testSeed(21);
   LC_SEED_TRACE(seed);
   std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> jitter(-0.08, 0.08);
   std::vector<PointCloud> bank_clouds;
-  for (int i = 0; i < 25; ++i) {
-    PointCloud c = randomCloud(rng, 300 + 20 * i, 0.5 + 0.02 * i);
-    bank_clouds.push_back(c);
+  for (int i = 0; i < 30; ++i) {
+    const Eigen::Vector3d size(1.0, 0.42 + jitter(rng), 0.33 + jitter(rng));
+    bank_clouds.push_back(boxSurface(rng, 1500 + 37 * i, size));
   }
-  const ReferenceBank bank(bank_clouds);
-  for (int trial = 0; trial < 5; ++trial) {
-    const PointCloud completion = randomCloud(rng, 256, 0.6 + 0.1 * trial);
+  bank_clouds.push_back(bank_clouds[4]);  // an exact duplicate: ties go to the lower index
+  ReferenceBankConfig config;
+  config.distance_field_nodes = 20000;
+  config.num_threads = 2;
+  const ReferenceBank bank(bank_clouds, {}, config);
+  std::vector<PointCloud> completions;
+  for (int trial = 0; trial < 6; ++trial) {
+    const Eigen::Vector3d size(1.0, 0.42 + jitter(rng), 0.33 + jitter(rng));
+    completions.push_back(boxSurface(rng, 512, size));
+  }
+  completions.push_back(bank_clouds[4]);  // distance 0 to two bank clouds
+  PointCloud large = bank_clouds[2];      // mostly outside the grid: bounds loosen, stay exact
+  for (auto& p : large)
+    p *= 2.5;
+  completions.push_back(large);
+  completions.push_back({{0.1, 0.0, 0.0}});  // a single point
+  std::size_t pruned_queries = 0, brute_queries = 0;
+  for (std::size_t c = 0; c < completions.size(); ++c) {
+    SCOPED_TRACE("completion " + std::to_string(c));
     double best = std::numeric_limits<double>::infinity();
     std::size_t best_index = 0;
     for (std::size_t i = 0; i < bank_clouds.size(); ++i) {
-      const double v = chamferMetrics(completion, bank_clouds[i]).cd_l2;
+      const double v = chamferMetrics(completions[c], bank_clouds[i]).cd_l2;
       if (v < best) {
         best = v;
         best_index = i;
       }
     }
-    const auto match = bank.closest(completion);
-    EXPECT_EQ(match.index, best_index);
-    EXPECT_NEAR(match.cd_l2, best, 1e-12 * best);
+    ReferenceBank::SearchStats pruned_stats, brute_stats;
+    const auto pruned = bank.closest(completions[c], BankSearch::kPruned, &pruned_stats);
+    const auto early = bank.closest(completions[c], BankSearch::kEarlyExit);
+    const auto brute = bank.closest(completions[c], BankSearch::kBruteForce, &brute_stats);
+    for (const auto& match : {pruned, early, brute}) {
+      EXPECT_EQ(match.index, best_index);
+      EXPECT_NEAR(match.cd_l2, best, 1e-12 * best + 1e-300);
+    }
+    EXPECT_GE(pruned_stats.exact_completed, 1u);
+    pruned_queries += pruned_stats.exact_queries + pruned_stats.field_queries;
+    brute_queries += brute_stats.exact_queries;
   }
+  EXPECT_EQ(bank.closest(completions[6]).index, 4u);
+  // The bounds must do real work: far fewer queries than summing every bank cloud.
+  EXPECT_LT(pruned_queries * 4, brute_queries);
   const std::vector<PointCloud> two{bank_clouds[3], bank_clouds[7]};
   EXPECT_NEAR(minimumMatchingDistance(two, bank), 0.0, 1e-15);
+}
+
+TEST(ReferenceBankTest, BadBanksAndSettingsAreClearErrors) {
   EXPECT_THROW(ReferenceBank({}), InvalidInput);
+  const PointCloud ok{{0, 0, 0}, {1, 0, 0}}, nan{{0, std::nan(""), 0}};
+  EXPECT_THROW(ReferenceBank({ok, PointCloud{}}), InvalidInput);
+  EXPECT_THROW(ReferenceBank({ok, nan}), InvalidInput);
+  EXPECT_THROW(ReferenceBank({ok}, {"a", "b"}), InvalidInput);
+  ReferenceBankConfig config;
+  config.completion_cell_factor = 0;
+  EXPECT_THROW(ReferenceBank({ok}, {}, config), InvalidInput);
+  const ReferenceBank bank({ok});
+  EXPECT_THROW(bank.closest(PointCloud{}), InvalidInput);
+  EXPECT_THROW(bank.closest(nan), InvalidInput);
+  // A flat or single-point bank still gets a valid grid.
+  const ReferenceBank flat({PointCloud{{0, 0, 0}}});
+  EXPECT_EQ(flat.closest(ok).index, 0u);
+  EXPECT_NEAR(flat.closest(ok).cd_l2, (0.0 + 1.0) / 2 + 0.0, 1e-12);
 }
 
 TEST(PointCloudIo, RoundTripEveryFormat) {

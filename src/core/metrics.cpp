@@ -1,10 +1,8 @@
 #include "lidar_completion/core/metrics.h"
 
 #include <algorithm>
-#include <filesystem>
 #include <limits>
 
-#include "lidar_completion/core/io.h"
 
 namespace lidar_completion {
 
@@ -49,73 +47,6 @@ double fidelity(const PointCloud& input, const PointCloud& output,
   for (double d2 : squared)
     sum += d2;
   return sum / static_cast<double>(input.size());
-}
-
-ReferenceBank::ReferenceBank(std::vector<PointCloud> clouds, std::vector<std::string> names)
-    : clouds_(std::move(clouds)), names_(std::move(names)) {
-  if (clouds_.empty())
-    throw InvalidInput("reference bank: no clouds");
-  if (names_.empty()) {
-    for (std::size_t i = 0; i < clouds_.size(); ++i)
-      names_.push_back(std::to_string(i));
-  }
-  if (names_.size() != clouds_.size())
-    throw InvalidInput("reference bank: one name per cloud");
-  trees_.reserve(clouds_.size());
-  for (std::size_t i = 0; i < clouds_.size(); ++i) {
-    requireFiniteNonEmpty(view(clouds_[i]), "reference bank cloud '" + names_[i] + "'");
-    trees_.emplace_back(view(clouds_[i]));
-  }
-}
-
-ReferenceBank ReferenceBank::loadDirectory(const std::string& directory) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (!fs::is_directory(directory, ec)) {
-    throw PointCloudIoError(directory + ": reference bank directory does not exist");
-  }
-  std::vector<fs::path> files;
-  for (const auto& entry : fs::directory_iterator(directory)) {
-    const std::string ext = entry.path().extension().string();
-    if (entry.is_regular_file() && (ext == ".pcd" || ext == ".ply"))
-      files.push_back(entry.path());
-  }
-  if (files.empty())
-    throw PointCloudIoError(directory + ": no .pcd or .ply file in the bank");
-  std::sort(files.begin(), files.end());
-  std::vector<PointCloud> clouds;
-  std::vector<std::string> names;
-  for (const auto& file : files) {
-    clouds.push_back(loadPointCloud(file.string()));
-    names.push_back(file.filename().string());
-  }
-  return ReferenceBank(std::move(clouds), std::move(names));
-}
-
-ReferenceBank::Match ReferenceBank::closest(const PointCloud& completion) const {
-  requireFiniteNonEmpty(view(completion), "completion");
-  const KdTree<double> completion_tree(view(completion));
-  const double n = static_cast<double>(completion.size());
-  Match best{std::numeric_limits<double>::infinity(), 0};
-  for (std::size_t i = 0; i < clouds_.size(); ++i) {
-    const PointCloud& reference = clouds_[i];
-    const double m = static_cast<double>(reference.size());
-    // CD-L2 = sum_x d^2 / n + sum_y d^2 / m: both sums only grow, so stop once over the best.
-    double value = 0;
-    std::int64_t index;
-    double d2;
-    for (std::size_t j = 0; j < completion.size() && value < best.cd_l2; ++j) {
-      trees_[i].nearest(completion[j].data(), &index, &d2);
-      value += d2 / n;
-    }
-    for (std::size_t k = 0; k < reference.size() && value < best.cd_l2; ++k) {
-      completion_tree.nearest(reference[k].data(), &index, &d2);
-      value += d2 / m;
-    }
-    if (value < best.cd_l2)
-      best = {value, i};
-  }
-  return best;
 }
 
 double minimumMatchingDistance(const std::vector<PointCloud>& completions,

@@ -1,0 +1,627 @@
+#include "lidar_completion/core/reference_bank.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <atomic>
+#include <mutex>
+#include <filesystem>
+#include <limits>
+#include <memory>
+#include <numeric>
+
+#include "lidar_completion/core/io.h"
+#include "lidar_completion/core/parallel.h"
+
+namespace lidar_completion {
+
+namespace {
+
+/// A regular grid of nodes over a box; points outside use the nearest border nodes, which keeps
+/// every bound valid (bounds use the true distance to a node), only looser.
+struct Grid {
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  double cell = 1;
+  std::array<int, 3> dims{1, 1, 1};
+
+  std::size_t nodes() const {
+    return static_cast<std::size_t>(dims[0]) * static_cast<std::size_t>(dims[1]) *
+           static_cast<std::size_t>(dims[2]);
+  }
+  std::size_t node(std::size_t ix, std::size_t iy, std::size_t iz) const {
+    return (ix * static_cast<std::size_t>(dims[1]) + iy) * static_cast<std::size_t>(dims[2]) + iz;
+  }
+  Eigen::Vector3d position(std::size_t node) const {
+    const std::size_t yz = static_cast<std::size_t>(dims[1]) * static_cast<std::size_t>(dims[2]);
+    const auto ix = static_cast<double>(node / yz);
+    const auto iy = static_cast<double>((node / static_cast<std::size_t>(dims[2])) %
+                                        static_cast<std::size_t>(dims[1]));
+    const auto iz = static_cast<double>(node % static_cast<std::size_t>(dims[2]));
+    return origin + cell * Eigen::Vector3d(ix, iy, iz);
+  }
+  /// The node nearest to p (clamped to the grid) and the distance from p to it.
+  std::uint32_t nearestNode(const Eigen::Vector3d& p, double* distance) const {
+    std::array<std::size_t, 3> i{};
+    for (int a = 0; a < 3; ++a) {
+      const double t = std::round((p[a] - origin[a]) / cell);
+      i[a] = static_cast<std::size_t>(std::clamp(t, 0.0, static_cast<double>(dims[a] - 1)));
+    }
+    const std::size_t n = node(i[0], i[1], i[2]);
+    *distance = (p - position(n)).norm();
+    return static_cast<std::uint32_t>(n);
+  }
+  /// The 8 corners of the cell that holds p (the border cell when p is outside) and the
+  /// distances from p to them.
+  void cellCorners(const Eigen::Vector3d& p, std::uint32_t* corner, double* distance) const {
+    std::array<std::size_t, 3> i{};
+    for (int a = 0; a < 3; ++a) {
+      const double t = std::floor((p[a] - origin[a]) / cell);
+      i[a] = static_cast<std::size_t>(std::clamp(t, 0.0, static_cast<double>(dims[a] - 2)));
+    }
+    for (int c = 0; c < 8; ++c) {
+      const std::size_t n = node(i[0] + (c >> 2), i[1] + ((c >> 1) & 1), i[2] + (c & 1));
+      corner[c] = static_cast<std::uint32_t>(n);
+      distance[c] = (p - position(n)).norm();
+    }
+  }
+};
+
+Grid makeGrid(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, std::size_t target_nodes) {
+  Eigen::Vector3d extent = (hi - lo).cwiseMax(1e-6);
+  double cell = std::cbrt(extent.prod() / static_cast<double>(target_nodes));
+  Grid grid;
+  for (int attempt = 0; attempt < 64; ++attempt) {
+    // Two cells of margin on each side so that completions slightly larger than the bank cars
+    // still fall inside.
+    grid.cell = cell;
+    grid.origin = lo - Eigen::Vector3d::Constant(2 * cell);
+    for (int a = 0; a < 3; ++a)
+      grid.dims[a] = static_cast<int>(std::ceil(extent[a] / cell)) + 5;
+    if (grid.nodes() <= target_nodes)
+      break;
+    cell *= 1.05;
+  }
+  return grid;
+}
+
+/// Largest float <= x (lower bounds must stay lower bounds when stored as float).
+float floatDown(double x) {
+  float f = static_cast<float>(x);
+  if (static_cast<double>(f) > x)
+    f = std::nextafter(f, -std::numeric_limits<float>::infinity());
+  return f;
+}
+/// Smallest float >= x.
+float floatUp(double x) {
+  float f = static_cast<float>(x);
+  if (static_cast<double>(f) < x)
+    f = std::nextafter(f, std::numeric_limits<float>::infinity());
+  return f;
+}
+
+double squaredPositive(double x) { return x > 0 ? x * x : 0.0; }
+
+}  // namespace
+
+struct ReferenceBank::Index {
+  Grid field_grid;   ///< the bank clouds' distance fields; also the completion's splatted field
+  Grid coarse_grid;  ///< the completion's distance field sampled exactly where needed
+  double splat_radius = 0;  ///< the splatted field is exact below this distance
+  int splat_cells = 2;
+  int search_threads = 1;
+  /// Coarse nodes that hold at least one bank point: where a completion's field is needed.
+  std::vector<std::uint32_t> coarse_nodes_used;
+  /// distance_field[i][node]: distance from the node to bank cloud i, rounded down.
+  std::vector<std::vector<float>> distance_field;
+  /// Per bank cloud and point: its nearest node in each grid and the distance to it, rounded up.
+  std::vector<std::vector<std::uint32_t>> fine_node, coarse_node;
+  std::vector<std::vector<float>> fine_offset, coarse_offset;
+  /// Per bank cloud, its points grouped by coarse node: the node, how many points, and their
+  /// mean distance to it (rounded up), for a cheap bank -> completion bound over every cloud.
+  struct Cluster {
+    std::uint32_t node;
+    float count;
+    float mean_offset;
+  };
+  std::vector<std::vector<Cluster>> clusters;
+};
+
+void ReferenceBankConfig::validate() const {
+  if (distance_field_nodes < 64 || distance_field_nodes > (std::size_t{1} << 26))
+    throw InvalidInput("reference bank: distance_field_nodes must be in [64, 2^26]");
+  if (completion_cell_factor < 1 || completion_cell_factor > 64)
+    throw InvalidInput("reference bank: completion_cell_factor must be in [1, 64]");
+  if (completion_splat_cells < 1 || completion_splat_cells > 8)
+    throw InvalidInput("reference bank: completion_splat_cells must be in [1, 8]");
+  if (num_threads < 1)
+    throw InvalidInput("reference bank: num_threads must be >= 1");
+  if (search_threads < 1)
+    throw InvalidInput("reference bank: search_threads must be >= 1");
+}
+
+ReferenceBank::ReferenceBank(std::vector<PointCloud> clouds, std::vector<std::string> names,
+                             const ReferenceBankConfig& config)
+    : clouds_(std::move(clouds)), names_(std::move(names)) {
+  config.validate();
+  if (clouds_.empty())
+    throw InvalidInput("reference bank: no clouds");
+  if (names_.empty()) {
+    for (std::size_t i = 0; i < clouds_.size(); ++i)
+      names_.push_back(std::to_string(i));
+  }
+  if (names_.size() != clouds_.size())
+    throw InvalidInput("reference bank: one name per cloud");
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d hi = -lo;
+  trees_.reserve(clouds_.size());
+  for (std::size_t i = 0; i < clouds_.size(); ++i) {
+    requireFiniteNonEmpty(view(clouds_[i]), "reference bank cloud '" + names_[i] + "'");
+    trees_.emplace_back(view(clouds_[i]));
+    const AxisAlignedBox box = boundingBox(clouds_[i]);
+    lo = lo.cwiseMin(box.min);
+    hi = hi.cwiseMax(box.max);
+  }
+
+  auto index = std::make_unique<Index>();
+  index->field_grid = makeGrid(lo, hi, config.distance_field_nodes);
+  index->coarse_grid = index->field_grid;
+  index->coarse_grid.cell *= config.completion_cell_factor;
+  for (int a = 0; a < 3; ++a) {
+    index->coarse_grid.dims[a] = (index->field_grid.dims[a] - 1) / config.completion_cell_factor + 2;
+  }
+  index->splat_cells = config.completion_splat_cells;
+  index->splat_radius = (config.completion_splat_cells + 0.5) * index->field_grid.cell;
+  const std::size_t banks = clouds_.size();
+  index->distance_field.resize(banks);
+  index->fine_node.resize(banks);
+  index->coarse_node.resize(banks);
+  index->fine_offset.resize(banks);
+  index->coarse_offset.resize(banks);
+  index->clusters.resize(banks);
+  const Grid& field_grid = index->field_grid;
+  const Grid& coarse_grid = index->coarse_grid;
+  // One work item per (bank cloud, slab of nodes) so that a small bank still uses every thread.
+  const std::size_t slabs = 16, nodes = field_grid.nodes();
+  for (std::size_t i = 0; i < banks; ++i)
+    index->distance_field[i].resize(nodes);
+  parallelFor(banks * slabs, config.num_threads, [&](std::size_t item) {
+    const std::size_t i = item / slabs, slab = item % slabs;
+    const std::size_t begin = nodes * slab / slabs, end = nodes * (slab + 1) / slabs;
+    std::int64_t nearest;
+    double d2;
+    for (std::size_t node = begin; node < end; ++node) {
+      const Eigen::Vector3d p = field_grid.position(node);
+      trees_[i].nearest(p.data(), &nearest, &d2);
+      index->distance_field[i][node] = floatDown(std::sqrt(d2));
+    }
+    if (slab == 0) {
+      const PointCloud& cloud = clouds_[i];
+      index->fine_node[i].resize(cloud.size());
+      index->coarse_node[i].resize(cloud.size());
+      index->fine_offset[i].resize(cloud.size());
+      index->coarse_offset[i].resize(cloud.size());
+      for (std::size_t k = 0; k < cloud.size(); ++k) {
+        double offset;
+        index->fine_node[i][k] = field_grid.nearestNode(cloud[k], &offset);
+        index->fine_offset[i][k] = floatUp(offset);
+        index->coarse_node[i][k] = coarse_grid.nearestNode(cloud[k], &offset);
+        index->coarse_offset[i][k] = floatUp(offset);
+      }
+      std::vector<std::size_t> by_node(cloud.size());
+      std::iota(by_node.begin(), by_node.end(), 0);
+      std::sort(by_node.begin(), by_node.end(), [&](std::size_t a, std::size_t b) {
+        return index->coarse_node[i][a] < index->coarse_node[i][b];
+      });
+      for (std::size_t begin = 0; begin < by_node.size();) {
+        const std::uint32_t node = index->coarse_node[i][by_node[begin]];
+        std::size_t end = begin;
+        double offsets = 0;
+        for (; end < by_node.size() && index->coarse_node[i][by_node[end]] == node; ++end)
+          offsets += static_cast<double>(index->coarse_offset[i][by_node[end]]);
+        const double count = static_cast<double>(end - begin);
+        index->clusters[i].push_back(
+            {node, static_cast<float>(count), floatUp(offsets / count * (1 + 1e-9))});
+        begin = end;
+      }
+    }
+  });
+  std::vector<char> used(coarse_grid.nodes(), 0);
+  for (const auto& clusters : index->clusters) {
+    for (const auto& cluster : clusters)
+      used[cluster.node] = 1;
+  }
+  for (std::size_t node = 0; node < used.size(); ++node) {
+    if (used[node])
+      index->coarse_nodes_used.push_back(static_cast<std::uint32_t>(node));
+  }
+  index->search_threads = config.search_threads;
+  index_ = index.release();
+}
+
+ReferenceBank::~ReferenceBank() { delete index_; }
+
+ReferenceBank::ReferenceBank(ReferenceBank&& other) noexcept
+    : clouds_(std::move(other.clouds_)),
+      names_(std::move(other.names_)),
+      trees_(std::move(other.trees_)),
+      index_(other.index_) {
+  other.index_ = nullptr;
+}
+
+ReferenceBank& ReferenceBank::operator=(ReferenceBank&& other) noexcept {
+  if (this != &other) {
+    delete index_;
+    clouds_ = std::move(other.clouds_);
+    names_ = std::move(other.names_);
+    trees_ = std::move(other.trees_);
+    index_ = other.index_;
+    other.index_ = nullptr;
+  }
+  return *this;
+}
+
+ReferenceBank ReferenceBank::loadDirectory(const std::string& directory,
+                                           const ReferenceBankConfig& config) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::is_directory(directory, ec)) {
+    throw PointCloudIoError(directory + ": reference bank directory does not exist");
+  }
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::directory_iterator(directory)) {
+    const std::string ext = entry.path().extension().string();
+    if (entry.is_regular_file() && (ext == ".pcd" || ext == ".ply"))
+      files.push_back(entry.path());
+  }
+  if (files.empty())
+    throw PointCloudIoError(directory + ": no .pcd or .ply file in the bank");
+  std::sort(files.begin(), files.end());
+  std::vector<PointCloud> clouds;
+  std::vector<std::string> names;
+  for (const auto& file : files) {
+    clouds.push_back(loadPointCloud(file.string()));
+    names.push_back(file.filename().string());
+  }
+  return ReferenceBank(std::move(clouds), std::move(names), config);
+}
+
+std::size_t ReferenceBank::indexBytes() const {
+  std::size_t bytes = 0;
+  for (std::size_t i = 0; i < clouds_.size(); ++i) {
+    bytes += index_->distance_field[i].size() * sizeof(float) +
+             index_->fine_node[i].size() * 2 * (sizeof(std::uint32_t) + sizeof(float));
+  }
+  return bytes;
+}
+
+double ReferenceBank::gridCell() const { return index_->field_grid.cell; }
+
+ReferenceBank::Match ReferenceBank::closest(const PointCloud& completion, BankSearch search,
+                                            SearchStats* stats) const {
+  requireFiniteNonEmpty(view(completion), "completion");
+  SearchStats local;
+  SearchStats& s = stats ? *stats : local;
+  s = SearchStats{};
+  const KdTree<double> completion_tree(view(completion));
+  const std::size_t n = completion.size();
+  const double inv_n = 1.0 / static_cast<double>(n);
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  Match best{kInf, 0};
+  std::int64_t nearest;
+  double d2;
+
+  if (search != BankSearch::kPruned) {
+    for (std::size_t i = 0; i < clouds_.size(); ++i) {
+      const PointCloud& reference = clouds_[i];
+      const double inv_m = 1.0 / static_cast<double>(reference.size());
+      const double stop = search == BankSearch::kEarlyExit ? best.cd_l2 : kInf;
+      // CD-L2 = sum_x d^2 / n + sum_y d^2 / m: both sums only grow.
+      double value = 0;
+      ++s.exact_started;
+      for (std::size_t j = 0; j < n && value < stop; ++j, ++s.exact_queries) {
+        trees_[i].nearest(completion[j].data(), &nearest, &d2);
+        value += d2 * inv_n;
+      }
+      for (std::size_t k = 0; k < reference.size() && value < stop; ++k, ++s.exact_queries) {
+        completion_tree.nearest(reference[k].data(), &nearest, &d2);
+        value += d2 * inv_m;
+      }
+      if (value < best.cd_l2) {
+        best = {value, i};
+        ++s.exact_completed;
+      }
+    }
+    return best;
+  }
+
+  const Index& index = *index_;
+  const Grid& grid = index.field_grid;
+  const std::size_t banks = clouds_.size();
+  const int threads = index.search_threads;
+  std::atomic<std::size_t> field_queries{0}, exact_queries{0}, exact_started{0},
+      exact_completed{0}, second_bounds{0}, certified{0}, bank_points{0};
+
+  // The completion's exact distance field on the coarse grid, at every node that holds bank
+  // points: far from the completion, where the splatted field below does not reach.
+  std::vector<float> coarse_field(index.coarse_grid.nodes(), 0.0f);
+  const auto& used = index.coarse_nodes_used;
+  parallelFor(threads, threads, [&](std::size_t t) {
+    std::int64_t nearest_local;
+    double d2_local;
+    for (std::size_t u = t; u < used.size(); u += static_cast<std::size_t>(threads)) {
+      const Eigen::Vector3d p = index.coarse_grid.position(used[u]);
+      completion_tree.nearest(p.data(), &nearest_local, &d2_local);
+      coarse_field[used[u]] = floatDown(std::sqrt(d2_local));
+    }
+  });
+  field_queries += used.size();
+
+  // Stage 1, for every bank cloud: completion -> bank with one grid node per completion point,
+  // plus bank -> completion on the coarse grid by clusters (for the points of one coarse node,
+  // the mean of max(0, d_Q(node) - delta)^2 is at least its value at their mean delta: Jensen,
+  // the function is convex in delta).
+  std::vector<std::uint32_t> query_node(n);
+  std::vector<double> query_offset(n);
+  for (std::size_t j = 0; j < n; ++j)
+    query_node[j] = grid.nearestNode(completion[j], &query_offset[j]);
+  std::vector<double> first_bound(banks, 0.0), first_bank_side(banks, 0.0);
+  for (std::size_t i = 0; i < banks; ++i) {
+    const float* field = index.distance_field[i].data();
+    double sum = 0;
+    for (std::size_t j = 0; j < n; ++j)
+      sum += squaredPositive(static_cast<double>(field[query_node[j]]) - query_offset[j]);
+    double clustered = 0;
+    for (const auto& cluster : index.clusters[i]) {
+      clustered += static_cast<double>(cluster.count) *
+                   squaredPositive(static_cast<double>(coarse_field[cluster.node]) -
+                                   static_cast<double>(cluster.mean_offset));
+    }
+    first_bank_side[i] = clustered / static_cast<double>(clouds_[i].size());
+    first_bound[i] = sum * inv_n + first_bank_side[i];
+  }
+
+  // Stage 2, completion -> bank: the best of the 8 corners of each completion point's cell.
+  std::vector<std::uint32_t> corner(8 * n);
+  std::vector<double> corner_distance(8 * n);
+  for (std::size_t j = 0; j < n; ++j)
+    grid.cellCorners(completion[j], &corner[8 * j], &corner_distance[8 * j]);
+  auto completionTerm = [&](std::size_t i, std::size_t j) {
+    const float* field = index.distance_field[i].data();
+    double bound = 0;
+    for (std::size_t c = 8 * j; c < 8 * j + 8; ++c)
+      bound = std::max(bound, static_cast<double>(field[corner[c]]) - corner_distance[c]);
+    return bound * bound;
+  };
+
+  // Stage 2, bank -> completion: the completion splatted on the bank grid. Every completion
+  // point writes its squared distance into the nodes within splat_cells of its own node, and
+  // each node keeps its kSplatList nearest completion points. A completion point missing from a
+  // node's list is at least as far from the node as the last entry (or splat_radius when the
+  // list is not full).
+  constexpr std::size_t kSplatList = 4;
+  constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+  const std::size_t nodes = grid.nodes();
+  const float cap_sq = floatDown(index.splat_radius * index.splat_radius);
+  std::vector<float> list_sq(nodes * kSplatList, cap_sq);
+  std::vector<std::uint32_t> list_point(nodes * kSplatList, kNone);
+  const long reach = index.splat_cells;
+  for (std::size_t j = 0; j < n; ++j) {
+    const Eigen::Vector3d& q = completion[j];
+    std::array<long, 3> lo_i{}, hi_i{};
+    for (int a = 0; a < 3; ++a) {
+      const long c = std::lround((q[a] - grid.origin[a]) / grid.cell);
+      lo_i[a] = std::max(0L, c - reach);
+      hi_i[a] = std::min(static_cast<long>(grid.dims[a]) - 1, c + reach);
+    }
+    for (long ix = lo_i[0]; ix <= hi_i[0]; ++ix) {
+      const double dx = grid.origin[0] + grid.cell * static_cast<double>(ix) - q[0];
+      for (long iy = lo_i[1]; iy <= hi_i[1]; ++iy) {
+        const double dy = grid.origin[1] + grid.cell * static_cast<double>(iy) - q[1];
+        const std::size_t row =
+            grid.node(static_cast<std::size_t>(ix), static_cast<std::size_t>(iy), 0);
+        for (long iz = lo_i[2]; iz <= hi_i[2]; ++iz) {
+          const double dz = grid.origin[2] + grid.cell * static_cast<double>(iz) - q[2];
+          const float v = floatDown(dx * dx + dy * dy + dz * dz);
+          const std::size_t slot = (row + static_cast<std::size_t>(iz)) * kSplatList;
+          float* dist = &list_sq[slot];
+          if (!(v < dist[kSplatList - 1]))
+            continue;
+          std::uint32_t* point = &list_point[slot];
+          std::size_t r = kSplatList - 1;
+          for (; r > 0 && v < dist[r - 1]; --r) {
+            dist[r] = dist[r - 1];
+            point[r] = point[r - 1];
+          }
+          dist[r] = v;
+          point[r] = static_cast<std::uint32_t>(j);
+        }
+      }
+    }
+  }
+
+  // For a bank point b at node v (|b - v| = delta), every completion point off v's list is at
+  // least last(v) - delta from b: when the nearest listed point is closer than that, it is b's
+  // exact nearest neighbour and needs no search. The others keep a lower and an upper bound and
+  // are searched only if the candidate is evaluated.
+  struct Open {
+    std::uint32_t point;
+    double lower;  ///< squared-distance bounds
+    double slack;  ///< upper - lower
+  };
+  struct BankSide {
+    double certified = 0;  ///< sum of exact squared distances
+    double bound = 0;      ///< sum of the open points' lower bounds
+    std::vector<Open> open;
+  };
+  auto bankSide = [&](std::size_t i) {
+    BankSide side;
+    const PointCloud& cloud = clouds_[i];
+    const auto& fine_node = index.fine_node[i];
+    const auto& fine_offset = index.fine_offset[i];
+    for (std::size_t k = 0; k < cloud.size(); ++k) {
+      const std::size_t slot = fine_node[k] * kSplatList;
+      const double delta = static_cast<double>(fine_offset[k]);
+      double listed_sq = kInf;
+      for (std::size_t r = 0; r < kSplatList && list_point[slot + r] != kNone; ++r)
+        listed_sq = std::min(listed_sq, (cloud[k] - completion[list_point[slot + r]]).squaredNorm());
+      const double off_list = std::sqrt(static_cast<double>(list_sq[slot + kSplatList - 1])) - delta;
+      if (off_list > 0 && listed_sq <= off_list * off_list) {
+        side.certified += listed_sq;
+        continue;
+      }
+      const double listed = std::sqrt(listed_sq);
+      const double coarse = static_cast<double>(coarse_field[index.coarse_node[i][k]]);
+      const double coarse_offset = static_cast<double>(index.coarse_offset[i][k]);
+      const double lower =
+          squaredPositive(std::max(std::min(listed, off_list), coarse - coarse_offset));
+      const double upper = std::min(listed, coarse + coarse_offset);
+      side.bound += lower;
+      side.open.push_back({static_cast<std::uint32_t>(k), lower, upper * upper - lower});
+    }
+    certified += cloud.size() - side.open.size();
+    bank_points += cloud.size();
+    return side;
+  };
+
+  struct Candidate {
+    double bound = 0;
+    std::size_t index = 0;
+    BankSide side;
+  };
+  // The best so far, shared by the evaluating threads: a candidate is dropped only when its
+  // bound exceeds a value that some bank cloud reaches, so the answer stays exact.
+  std::mutex best_mutex;
+  std::atomic<double> best_value{kInf};
+  auto offer = [&](double value, std::size_t i) {
+    std::lock_guard<std::mutex> lock(best_mutex);
+    if (value < best.cd_l2 || (value == best.cd_l2 && i < best.index)) {
+      best = {value, i};
+      best_value.store(value);
+    }
+  };
+  // The exact CD-L2 of a candidate, abandoned once its bound, with the bound terms replaced one
+  // by one by exact ones, exceeds the best so far (the relative slack keeps exact ties). Open
+  // bank points go first, loosest first: their searches (in the small completion tree) are the
+  // cheapest and tighten the bound most.
+  auto evaluate = [&](const Candidate& c) {
+    const std::size_t i = c.index;
+    const PointCloud& reference = clouds_[i];
+    const double inv_m = 1.0 / static_cast<double>(reference.size());
+    std::vector<Open> open = c.side.open;
+    std::sort(open.begin(), open.end(),
+              [](const Open& a, const Open& b) { return a.slack > b.slack; });
+    double tightened = c.bound, exact = c.side.certified * inv_m;
+    std::int64_t nearest_local;
+    double d2_local;
+    std::size_t queries = 0;
+    bool dropped = false;
+    ++exact_started;
+    for (std::size_t o = 0; o < open.size() && !dropped; ++o) {
+      completion_tree.nearest(reference[open[o].point].data(), &nearest_local, &d2_local);
+      ++queries;
+      exact += d2_local * inv_m;
+      tightened += (d2_local - open[o].lower) * inv_m;
+      dropped = tightened > best_value.load(std::memory_order_relaxed) * (1 + 1e-12);
+    }
+    for (std::size_t j = 0; j < n && !dropped; ++j) {
+      trees_[i].nearest(completion[j].data(), &nearest_local, &d2_local);
+      ++queries;
+      exact += d2_local * inv_n;
+      tightened += (d2_local - completionTerm(i, j)) * inv_n;
+      dropped = tightened > best_value.load(std::memory_order_relaxed) * (1 + 1e-12);
+    }
+    exact_queries += queries;
+    if (!dropped) {
+      ++exact_completed;
+      offer(exact, i);
+    }
+  };
+  // The first candidate is summed in full, its two directions on two threads.
+  auto evaluateInFull = [&](const Candidate& c) {
+    const std::size_t i = c.index;
+    const PointCloud& reference = clouds_[i];
+    std::array<double, 2> part{0.0, 0.0};
+    parallelFor(2, threads, [&](std::size_t half) {
+      std::int64_t nearest_local;
+      double d2_local;
+      if (half == 0) {
+        for (const Open& o : c.side.open) {
+          completion_tree.nearest(reference[o.point].data(), &nearest_local, &d2_local);
+          part[0] += d2_local;
+        }
+        part[0] = (part[0] + c.side.certified) / static_cast<double>(reference.size());
+      } else {
+        for (std::size_t j = 0; j < n; ++j) {
+          trees_[i].nearest(completion[j].data(), &nearest_local, &d2_local);
+          part[1] += d2_local;
+        }
+        part[1] *= inv_n;
+      }
+    });
+    ++exact_started;
+    ++exact_completed;
+    exact_queries += c.side.open.size() + n;
+    offer(part[1] + part[0], i);
+  };
+  // Stage 2 of one candidate, or false once it is ruled out against `limit`.
+  auto secondBound = [&](std::size_t i, double limit, Candidate* out) {
+    double to_bank = 0;
+    for (std::size_t j = 0; j < n; ++j)
+      to_bank += completionTerm(i, j);
+    ++second_bounds;
+    if (to_bank * inv_n + first_bank_side[i] > limit)
+      return false;
+    BankSide side = bankSide(i);
+    const double bound =
+        to_bank * inv_n + (side.certified + side.bound) / static_cast<double>(clouds_[i].size());
+    if (bound > limit)
+      return false;
+    *out = {bound, i, std::move(side)};
+    return true;
+  };
+  auto byBound = [](const Candidate& a, const Candidate& b) { return a.bound < b.bound; };
+
+  std::vector<std::size_t> order(banks);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return first_bound[a] < first_bound[b]; });
+  // Before any exact value is known, the few best by stage 1 get stage 2, and the best of those
+  // is summed in full: the first upper bound on the answer.
+  constexpr std::size_t kSeedCandidates = 3;
+  const std::size_t seeds = std::min(kSeedCandidates, banks);
+  std::vector<Candidate> candidates(seeds);
+  parallelFor(seeds, threads,
+              [&](std::size_t r) { secondBound(order[r], kInf, &candidates[r]); });
+  std::sort(candidates.begin(), candidates.end(), byBound);
+  evaluateInFull(candidates.front());
+  candidates.erase(candidates.begin());
+  // Stage 2 for the rest that stage 1 cannot rule out, then exact values in order of bound.
+  std::size_t rest = seeds;
+  while (rest < banks && first_bound[order[rest]] <= best.cd_l2)
+    ++rest;
+  std::vector<Candidate> more(rest - seeds);
+  std::vector<char> kept(more.size(), 0);
+  const double limit = best.cd_l2;
+  parallelFor(more.size(), threads, [&](std::size_t r) {
+    kept[r] = secondBound(order[seeds + r], limit, &more[r]);
+  });
+  for (std::size_t r = 0; r < more.size(); ++r) {
+    if (kept[r])
+      candidates.push_back(std::move(more[r]));
+  }
+  std::sort(candidates.begin(), candidates.end(), byBound);
+  parallelFor(candidates.size(), threads, [&](std::size_t r) {
+    if (candidates[r].bound <= best_value.load() * (1 + 1e-12))
+      evaluate(candidates[r]);
+  });
+  s.field_queries = field_queries;
+  s.exact_queries = exact_queries;
+  s.exact_started = exact_started;
+  s.exact_completed = exact_completed;
+  s.second_bounds = second_bounds;
+  s.certified = certified;
+  s.bank_points = bank_points;
+  return best;
+}
+
+}  // namespace lidar_completion
