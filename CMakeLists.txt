@@ -20,7 +20,8 @@ if(NOT PYTHON_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python used by catkin")
 endif()
 find_package(catkin REQUIRED COMPONENTS message_generation std_msgs sensor_msgs geometry_msgs
-  roscpp rosbag tf2_msgs nodelet pluginlib message_filters rostest tf2_ros diagnostic_updater diagnostic_msgs)
+  roscpp rosbag tf2_msgs nodelet pluginlib message_filters rostest tf2_ros diagnostic_updater diagnostic_msgs
+  dynamic_reconfigure)
 find_package(Eigen3 REQUIRED)
 # PCL only for tests (cross-checking our PCD reader on PCL-written files) and benchmarks
 # (KdTreeFLANN baseline). Debian's VTK, pulled in by PCL io, exports a target that links
@@ -36,6 +37,8 @@ find_package(Threads REQUIRED)
 add_message_files(FILES SegmentedObject.msg SegmentedObjectArray.msg TrackedObject.msg
   TrackedObjectArray.msg CompletionQuality.msg CompletedObject.msg CompletedObjectArray.msg CompletionDiagnostics.msg)
 generate_messages(DEPENDENCIES std_msgs sensor_msgs geometry_msgs)
+# The quality gate at run time: lidar_completion/CompletionConfig.h
+generate_dynamic_reconfigure_options(cfg/Completion.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
@@ -43,7 +46,7 @@ catkin_package(
     lidar_completion_sim lidar_completion_rosbag
     lidar_completion_ros
   CATKIN_DEPENDS message_runtime std_msgs sensor_msgs geometry_msgs roscpp rosbag tf2_msgs nodelet
-    pluginlib message_filters tf2_ros diagnostic_updater diagnostic_msgs)
+    pluginlib message_filters tf2_ros diagnostic_updater diagnostic_msgs dynamic_reconfigure)
 
 # --- core: geometry, nearest neighbours, metrics, I/O (no ROS, no torch) --------------------
 add_library(lidar_completion_core
@@ -53,6 +56,7 @@ add_library(lidar_completion_core
   src/core/nearest_neighbor.cpp
   src/core/parallel.cpp
   src/core/point_cloud.cpp
+  src/core/reference_bank.cpp
   src/core/sampling.cpp
   src/core/segmentation.cpp
   src/core/sha256.cpp)
@@ -123,7 +127,7 @@ add_library(lidar_completion_ros
 target_include_directories(lidar_completion_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
 target_include_directories(lidar_completion_ros PUBLIC ${CATKIN_DEVEL_PREFIX}/include)
 target_link_libraries(lidar_completion_ros PUBLIC lidar_completion_model ${catkin_LIBRARIES})
-add_dependencies(lidar_completion_ros ${PROJECT_NAME}_generate_messages_cpp)
+add_dependencies(lidar_completion_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 target_compile_options(lidar_completion_ros PRIVATE ${LC_WARNINGS})
 
 add_executable(completion_node src/ros/completion_main.cpp)

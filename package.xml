@@ -26,6 +26,7 @@
   <depend>tf2_ros</depend>
   <depend>diagnostic_updater</depend>
   <depend>diagnostic_msgs</depend>
+  <depend>dynamic_reconfigure</depend>
   <test_depend>rostest</test_depend>
 
   <!-- System libraries (Debian package names in scripts/debian-packages.txt). -->

@@ -16,4 +16,6 @@ float64 mmd           # CD-L2 to the closest reference car
 float64 consistency   # CD-L1 to the previous completion of the same track
 uint32 points_in
 uint32 points_out
-float64 latency_ms    # from message arrival to publication
+float64 latency_ms    # wall time from message arrival to publication (queue wait included)
+float64 inference_ms  # of which the network
+float64 metrics_ms    # of which Fidelity, MMD and Consistency

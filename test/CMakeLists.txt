@@ -42,7 +42,14 @@ add_custom_command(OUTPUT ${LC_TEST_BAG}
           --split test --frames 30 --seed 3 --threads 2 --out ${LC_TEST_BAG} > /dev/null
   DEPENDS lidar_completion_cli ${PROJECT_SOURCE_DIR}/config/meshes.yaml
   COMMENT "Simulating the test drive bag")
-add_custom_target(lc_test_data ALL DEPENDS ${LC_TEST_BAG})
+# A small MMD bank (the opencity cars, 2,048 points each) for the node's MMD and reconfigure checks.
+set(LC_TEST_BANK ${CMAKE_BINARY_DIR}/test_data/bank)
+add_custom_command(OUTPUT ${LC_TEST_BANK}/index.json
+  COMMAND $<TARGET_FILE:lidar_completion_cli> dataset --source opencity --views-per-mesh 1
+          --complete-points 2048 --seed 2 --threads 2 --out ${LC_TEST_BANK} > /dev/null
+  DEPENDS lidar_completion_cli ${PROJECT_SOURCE_DIR}/config/meshes.yaml
+  COMMENT "Simulating the test MMD bank")
+add_custom_target(lc_test_data ALL DEPENDS ${LC_TEST_BAG} ${LC_TEST_BANK}/index.json)
 
 add_executable(test_segmenters_node test_segmenters_node.cpp)
 target_link_libraries(test_segmenters_node PRIVATE lidar_completion_ros GTest::gtest)
@@ -53,7 +60,8 @@ add_executable(test_completion_node test_completion_node.cpp)
 target_link_libraries(test_completion_node PRIVATE lidar_completion_ros GTest::gtest)
 add_dependencies(test_completion_node lc_test_data)
 add_rostest(completion.test ARGS bag:=${LC_TEST_BAG} DEPENDENCIES test_completion_node lidar_completion_ros)
-add_rostest(completion_bad_input.test DEPENDENCIES test_completion_node completion_node)
+add_rostest(completion_bad_input.test ARGS bank:=${LC_TEST_BANK}/train/complete
+  DEPENDENCIES test_completion_node completion_node)
 
 find_package(roslaunch REQUIRED)
 foreach(launch_file segmentation.launch completion.launch robot.launch)

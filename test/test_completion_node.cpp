@@ -1,5 +1,6 @@
 // rostest node for the completion nodelet/node: `mode` replay (end to end on a bag) or bad_input.
 #include <diagnostic_msgs/DiagnosticArray.h>
+#include <dynamic_reconfigure/Reconfigure.h>
 #include <gtest/gtest.h>
 #include <lidar_completion/CompletedObjectArray.h>
 #include <lidar_completion/CompletionDiagnostics.h>
@@ -201,6 +202,64 @@ TEST(Completion, BadInputGivesAnErrorDiagnosticAndTheNodeGoesOn) {
     q = sendAndWait(validCloud());  // the next valid cloud is completed
     EXPECT_TRUE(q.status == Quality::STATUS_OK || q.status == Quality::STATUS_LOW_QUALITY) << q.status_text;
     EXPECT_EQ(q.points_out, 2048u);
+  }
+
+  // dynamic_reconfigure: the gate and compute_mmd follow from the next message on.
+  std::size_t completed_clouds = 0;
+  auto completed_sub = nh.subscribe<sensor_msgs::PointCloud2>("/completed", 100, [&](const auto&) {
+    std::lock_guard<std::mutex> l(m);
+    ++completed_clouds;
+  });
+  auto reconfigure = [&](const std::map<std::string, double>& doubles, const std::map<std::string, bool>& bools) {
+    dynamic_reconfigure::Reconfigure srv;
+    for (const auto& [name, value] : doubles) {
+      dynamic_reconfigure::DoubleParameter p;
+      p.name = name;
+      p.value = value;
+      srv.request.config.doubles.push_back(p);
+    }
+    for (const auto& [name, value] : bools) {
+      dynamic_reconfigure::BoolParameter p;
+      p.name = name;
+      p.value = value;
+      srv.request.config.bools.push_back(p);
+    }
+    ASSERT_TRUE(ros::service::call("/completion/set_parameters", srv)) << "no dynamic_reconfigure service";
+  };
+  const ros::WallTime wait_for_completed = ros::WallTime::now() + ros::WallDuration(10);
+  while (completed_sub.getNumPublishers() == 0 && ros::WallTime::now() < wait_for_completed) ros::WallDuration(0.05).sleep();
+  reconfigure({{"max_fidelity", 1.0}, {"max_mmd", 1.0}}, {});  // the gate open: every object ok
+  q = sendAndWait(validCloud());
+  EXPECT_EQ(q.status, Quality::STATUS_OK) << q.status_text;
+  EXPECT_GE(q.mmd, 0.0) << "the bank is set: MMD is computed by default";
+  EXPECT_GT(q.inference_ms, 0.0);
+  EXPECT_GT(q.metrics_ms, 0.0);
+  EXPECT_LE(q.inference_ms + q.metrics_ms, q.latency_ms);
+  reconfigure({}, {{"compute_mmd", false}});
+  q = sendAndWait(validCloud());
+  EXPECT_EQ(q.mmd, -1.0) << "compute_mmd false: no MMD";
+  reconfigure({{"max_fidelity", 1e-6}}, {{"withhold_low_quality", true}});
+  ros::WallDuration(0.5).sleep();
+  std::size_t completed_before;
+  {
+    std::lock_guard<std::mutex> l(m);
+    completed_before = completed_clouds;
+  }
+  q = sendAndWait(validCloud());
+  EXPECT_EQ(q.status, Quality::STATUS_LOW_QUALITY) << "max_fidelity 1e-6 flags every object";
+  ros::WallDuration(1.0).sleep();
+  {
+    std::lock_guard<std::mutex> l(m);
+    EXPECT_EQ(completed_clouds, completed_before) << "a withheld object was published on `completed`";
+  }
+  reconfigure({{"max_fidelity", 1.0}}, {{"withhold_low_quality", false}, {"compute_mmd", true}});
+  q = sendAndWait(validCloud());
+  EXPECT_EQ(q.status, Quality::STATUS_OK) << q.status_text;
+  EXPECT_GE(q.mmd, 0.0);
+  ros::WallDuration(0.5).sleep();
+  {
+    std::lock_guard<std::mutex> l(m);
+    EXPECT_EQ(completed_clouds, completed_before + 1) << "before " << completed_before;
   }
   spinner.stop();
 }

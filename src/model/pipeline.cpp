@@ -74,10 +74,13 @@ ObjectResult CompletionPipeline::process(const PointCloud& points, const std::op
   try {
     frame = CanonicalFrame::fromBox(r.box);
     canonical = frame.toCanonical(points);
+    const auto inference_start = std::chrono::steady_clock::now();
     completion = completer_->complete(canonical);
+    r.inference_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - inference_start).count();
   } catch (const std::exception& e) {
     return fail(ObjectStatus::inference_error, e.what());
   }
+  const auto metrics_start = std::chrono::steady_clock::now();
   r.fidelity = fidelity(canonical, completion);
   if (config_.compute_mmd && bank_) r.mmd = bank_->closest(completion).cd_l2;
   if (track_id >= 0) {
@@ -92,6 +95,7 @@ ObjectResult CompletionPipeline::process(const PointCloud& points, const std::op
       previous_.erase(oldest);
     }
   }
+  r.metrics_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - metrics_start).count();
   r.completed = frame.fromCanonical(completion);
   r.points_out = r.completed.size();
   const bool low = r.fidelity > config_.max_fidelity || (r.mmd >= 0 && r.mmd > config_.max_mmd);

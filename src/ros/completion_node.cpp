@@ -74,8 +74,18 @@ CompletionNode::CompletionNode(ros::NodeHandle nh, ros::NodeHandle pnh) : config
   cc.model_path = config_.model_path;
   cc.num_threads = config_.num_threads;
   std::shared_ptr<const ReferenceBank> bank;
-  if (!config_.bank_dir.empty()) bank = std::make_shared<ReferenceBank>(ReferenceBank::loadDirectory(config_.bank_dir));
+  if (!config_.bank_dir.empty()) {
+    ReferenceBankConfig bank_config;
+    bank_config.num_threads = config_.num_threads;
+    bank_config.search_threads = config_.num_threads;
+    const auto t0 = ros::WallTime::now();
+    bank = std::make_shared<ReferenceBank>(ReferenceBank::loadDirectory(config_.bank_dir, bank_config));
+    ROS_INFO("completion: MMD bank of %zu clouds indexed in %.1f s (%.0f MB)", bank->size(),
+             (ros::WallTime::now() - t0).toSec(), static_cast<double>(bank->indexBytes()) / 1e6);
+  }
   pipeline_ = std::make_unique<CompletionPipeline>(Completer::load(cc), bank, config_.pipeline);
+  gate_ = config_.pipeline;
+  withhold_low_quality_ = config_.withhold_low_quality;
   ROS_INFO("completion: model %s (%s, %d points out), bank %s, target frame '%s'", config_.model_path.c_str(),
            pipeline_->completer().manifest().network.architecture.c_str(),
            pipeline_->completer().manifest().network.outputPoints(),
@@ -90,6 +100,9 @@ CompletionNode::CompletionNode(ros::NodeHandle nh, ros::NodeHandle pnh) : config
   updater_.setHardwareID("lidar_completion");
   updater_.add("completion", this, &CompletionNode::produceDiagnostics);
   diagnostics_timer_ = nh.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) { updater_.force_update(); });
+  // Starts from the validated parameters (the server reads the same ~names).
+  reconfigure_server_ = std::make_unique<dynamic_reconfigure::Server<lidar_completion::CompletionConfig>>(pnh);
+  reconfigure_server_->setCallback([this](lidar_completion::CompletionConfig& c, uint32_t level) { reconfigure(c, level); });
   worker_ = std::thread(&CompletionNode::workerLoop, this);
   objects_sub_ = nh.subscribe<lidar_completion::SegmentedObjectArray>(
       "objects", 1, [this](const lidar_completion::SegmentedObjectArrayConstPtr& m) { enqueue({m, nullptr, ros::WallTime::now()}); });
@@ -104,6 +117,38 @@ CompletionNode::~CompletionNode() {
   }
   wake_.notify_all();
   if (worker_.joinable()) worker_.join();
+}
+
+void CompletionNode::reconfigure(lidar_completion::CompletionConfig& update, uint32_t /*level*/) {
+  if (update.compute_mmd && config_.bank_dir.empty()) {
+    ROS_WARN("completion: compute_mmd needs ~bank_dir (none was given at start); MMD stays off");
+    update.compute_mmd = false;
+  }
+  PipelineConfig next;
+  {
+    std::lock_guard<std::mutex> lock(gate_mutex_);
+    next = gate_;
+  }
+  next.max_fidelity = update.max_fidelity;
+  next.max_mmd = update.max_mmd;
+  next.compute_mmd = update.compute_mmd;
+  try {
+    next.validate();
+  } catch (const std::invalid_argument& e) {  // the server's ranges should prevent this
+    ROS_ERROR("completion: reconfigure refused: %s", e.what());
+    std::lock_guard<std::mutex> lock(gate_mutex_);
+    update.max_fidelity = gate_.max_fidelity;  // report what stays in force
+    update.max_mmd = gate_.max_mmd;
+    update.compute_mmd = gate_.compute_mmd;
+    update.withhold_low_quality = withhold_low_quality_;
+    return;
+  }
+  std::lock_guard<std::mutex> lock(gate_mutex_);
+  gate_ = next;
+  withhold_low_quality_ = update.withhold_low_quality;
+  ROS_INFO("completion: quality gate max_fidelity %g, max_mmd %g, compute_mmd %s, withhold_low_quality %s",
+           next.max_fidelity, next.max_mmd, next.compute_mmd ? "true" : "false",
+           update.withhold_low_quality ? "true" : "false");
 }
 
 void CompletionNode::enqueue(Job job) {
@@ -145,6 +190,12 @@ void CompletionNode::workerLoop() {
 }
 
 void CompletionNode::processJob(const Job& job) {
+  bool withhold_low_quality;
+  {
+    std::lock_guard<std::mutex> lock(gate_mutex_);
+    pipeline_->setQualityGate(gate_.max_fidelity, gate_.max_mmd, gate_.compute_mmd);
+    withhold_low_quality = withhold_low_quality_;
+  }
   struct Input {
     const sensor_msgs::PointCloud2* cloud;
     std::optional<OrientedBox> box;
@@ -217,6 +268,8 @@ void CompletionNode::processJob(const Job& job) {
     q.points_in = static_cast<std::uint32_t>(r.points_in);
     q.points_out = static_cast<std::uint32_t>(r.points_out);
     q.latency_ms = (ros::WallTime::now() - job.arrival).toSec() * 1e3;
+    q.inference_ms = r.inference_ms;
+    q.metrics_ms = r.metrics_ms;
     diagnostics->objects.push_back(q);
     if (!r.completedOk()) {
       ++errors[statusName(r.status)];
@@ -239,7 +292,7 @@ void CompletionNode::processJob(const Job& job) {
     object.object_class = in.object_class;
     object.track_id = in.track_id;
     object.quality = q;
-    if (!(config_.withhold_low_quality && r.status == ObjectStatus::low_quality)) {
+    if (!(withhold_low_quality && r.status == ObjectStatus::low_quality)) {
       completed_pub_.publish(boost::make_shared<sensor_msgs::PointCloud2>(object.cloud));
     }
     out_objects->objects.push_back(std::move(object));

@@ -41,7 +41,9 @@ struct ObjectResult {
   double mmd = -1;
   double consistency = -1;     ///< CD-L1 to the previous completion of the track; -1 without one
   std::size_t points_in = 0, points_out = 0;
-  double latency_ms = 0;       ///< inference and metrics
+  double latency_ms = 0;       ///< all of process()
+  double inference_ms = 0;     ///< the network alone
+  double metrics_ms = 0;       ///< Fidelity, MMD and Consistency
   bool completedOk() const { return status == ObjectStatus::ok || status == ObjectStatus::low_quality; }
 };
 

@@ -4,9 +4,13 @@
 /// `points` (sensor_msgs/PointCloud2, one object per message); completes every object on a worker
 /// thread (bounded queue, newest wins, drops counted); publishes `completed` (PointCloud2 per
 /// object), `completed_objects` (CompletedObjectArray), `completion_diagnostics`
-/// (CompletionDiagnostics) and /diagnostics. Parameters: config/completion.yaml.
+/// (CompletionDiagnostics) and /diagnostics. Parameters: config/completion.yaml; the quality gate
+/// and compute_mmd also through dynamic_reconfigure (cfg/Completion.cfg), applied from the next
+/// input message on.
 
 #include <diagnostic_updater/diagnostic_updater.h>
+#include <dynamic_reconfigure/server.h>
+#include <lidar_completion/CompletionConfig.h>
 #include <lidar_completion/CompletedObjectArray.h>
 #include <lidar_completion/CompletionDiagnostics.h>
 #include <lidar_completion/SegmentedObjectArray.h>
@@ -59,6 +63,7 @@ class CompletionNode {
   void workerLoop();
   void processJob(const Job& job);
   void produceDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status);
+  void reconfigure(lidar_completion::CompletionConfig& update, uint32_t level);
 
   CompletionNodeConfig config_;
   std::unique_ptr<CompletionPipeline> pipeline_;
@@ -68,6 +73,12 @@ class CompletionNode {
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   diagnostic_updater::Updater updater_;
   ros::Timer diagnostics_timer_;
+  std::unique_ptr<dynamic_reconfigure::Server<lidar_completion::CompletionConfig>> reconfigure_server_;
+
+  // The quality gate as last reconfigured; the worker takes it at the start of each message.
+  std::mutex gate_mutex_;
+  PipelineConfig gate_;
+  bool withhold_low_quality_ = false;
 
   std::mutex mutex_;
   std::condition_variable wake_;
