@@ -1,9 +1,11 @@
 // MMD online: the pruned exact bank search against the early-exit and brute-force searches in the
 // same run, on completions of unseen cars by the shipped model (not a test; docs/BENCHMARKS.md).
 // Usage: bench_mmd --data data/cars --model models/online_landau.pt [--objects 200]
-//        [--brute-objects 20] [--nodes 131072] [--factor 3] [--threads 1]
-// The bank: the complete clouds of every split of the data set (51 cars x 16,384 points for the
-// data set of scripts/experiment). Prints one JSON object.
+//        [--brute-objects 20] [--nodes 131072] [--factor 3] [--splat 2] [--threads 2]
+//        [--search-threads 1] [--mirror]
+// The bank: the complete clouds of every split of the data set (46 cars x 16,384 points for the
+// data set of scripts/experiment), and with --mirror their mirror images too (92 cars: near
+// duplicates, the hard case for pruning). Prints one JSON object; exits 1 if any search differs.
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
@@ -60,6 +62,8 @@ int main(int argc, char** argv) {
   app.add_option("--nodes", bank_config.distance_field_nodes, "distance-field grid nodes");
   app.add_option("--factor", bank_config.completion_cell_factor, "completion grid cell factor");
   app.add_option("--splat", bank_config.completion_splat_cells, "completion splat radius in cells");
+  bool mirror = false;
+  app.add_flag("--mirror", mirror, "add every bank car's mirror image (left-right): twice the bank");
   app.add_option("--threads", bank_config.num_threads, "threads for the bank build");
   app.add_option("--search-threads", bank_config.search_threads, "threads per search");
   CLI11_PARSE(app, argc, argv);
@@ -77,6 +81,16 @@ int main(int argc, char** argv) {
       for (const auto& f : files) {
         clouds.push_back(lc::loadPointCloud(f.string()));
         names.push_back(std::string(split) + "/" + f.filename().string());
+      }
+    }
+    if (mirror) {
+      const std::size_t originals = clouds.size();
+      for (std::size_t i = 0; i < originals; ++i) {
+        lc::PointCloud flipped = clouds[i];
+        for (auto& p : flipped)
+          p.y() = -p.y();
+        clouds.push_back(std::move(flipped));
+        names.push_back(names[i] + " (mirrored)");
       }
     }
     const std::size_t bank_points = clouds.front().size();

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <atomic>
+#include <cstring>
 #include <mutex>
 #include <filesystem>
 #include <limits>
@@ -84,11 +85,17 @@ Grid makeGrid(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, std::size_t 
   return grid;
 }
 
-/// Largest float <= x (lower bounds must stay lower bounds when stored as float).
-float floatDown(double x) {
+/// Largest float <= x for x >= 0 (lower bounds must stay lower bounds when stored as float).
+/// The next float down of a positive float is its bit pattern minus one: no libm call in the
+/// splatting loop.
+inline float floatDown(double x) {
   float f = static_cast<float>(x);
-  if (static_cast<double>(f) > x)
-    f = std::nextafter(f, -std::numeric_limits<float>::infinity());
+  if (static_cast<double>(f) > x) {
+    std::uint32_t bits;
+    std::memcpy(&bits, &f, sizeof bits);
+    --bits;
+    std::memcpy(&f, &bits, sizeof f);
+  }
   return f;
 }
 /// Smallest float >= x.
@@ -400,44 +407,65 @@ ReferenceBank::Match ReferenceBank::closest(const PointCloud& completion, BankSe
   // list is not full).
   constexpr std::size_t kSplatList = 4;
   constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
-  const std::size_t nodes = grid.nodes();
+  struct SplatNode {  // half a cache line: one miss per node visited
+    std::array<float, kSplatList> squared;
+    std::array<std::uint32_t, kSplatList> point;
+  };
   const float cap_sq = floatDown(index.splat_radius * index.splat_radius);
-  std::vector<float> list_sq(nodes * kSplatList, cap_sq);
-  std::vector<std::uint32_t> list_point(nodes * kSplatList, kNone);
+  SplatNode empty_node;
+  empty_node.squared.fill(cap_sq);
+  empty_node.point.fill(kNone);
+  const std::size_t plane = static_cast<std::size_t>(grid.dims[1]) * static_cast<std::size_t>(grid.dims[2]);
+  std::unique_ptr<SplatNode[]> splat(new SplatNode[grid.nodes()]);
   const long reach = index.splat_cells;
-  for (std::size_t j = 0; j < n; ++j) {
-    const Eigen::Vector3d& q = completion[j];
-    std::array<long, 3> lo_i{}, hi_i{};
-    for (int a = 0; a < 3; ++a) {
-      const long c = std::lround((q[a] - grid.origin[a]) / grid.cell);
-      lo_i[a] = std::max(0L, c - reach);
-      hi_i[a] = std::min(static_cast<long>(grid.dims[a]) - 1, c + reach);
-    }
-    for (long ix = lo_i[0]; ix <= hi_i[0]; ++ix) {
-      const double dx = grid.origin[0] + grid.cell * static_cast<double>(ix) - q[0];
-      for (long iy = lo_i[1]; iy <= hi_i[1]; ++iy) {
-        const double dy = grid.origin[1] + grid.cell * static_cast<double>(iy) - q[1];
-        const std::size_t row =
-            grid.node(static_cast<std::size_t>(ix), static_cast<std::size_t>(iy), 0);
-        for (long iz = lo_i[2]; iz <= hi_i[2]; ++iz) {
-          const double dz = grid.origin[2] + grid.cell * static_cast<double>(iz) - q[2];
-          const float v = floatDown(dx * dx + dy * dy + dz * dz);
-          const std::size_t slot = (row + static_cast<std::size_t>(iz)) * kSplatList;
-          float* dist = &list_sq[slot];
-          if (!(v < dist[kSplatList - 1]))
-            continue;
-          std::uint32_t* point = &list_point[slot];
-          std::size_t r = kSplatList - 1;
-          for (; r > 0 && v < dist[r - 1]; --r) {
-            dist[r] = dist[r - 1];
-            point[r] = point[r - 1];
+  // Threads own disjoint x-slabs of the grid (filled by the same thread), so they never write
+  // the same node.
+  const long slab = (grid.dims[0] + threads - 1) / threads;
+  parallelFor(threads, threads, [&](std::size_t t) {
+    const long slab_begin = static_cast<long>(t) * slab;
+    const long slab_end = std::min(static_cast<long>(grid.dims[0]), slab_begin + slab) - 1;
+    if (slab_end < slab_begin)
+      return;
+    std::fill(splat.get() + static_cast<std::size_t>(slab_begin) * plane,
+              splat.get() + static_cast<std::size_t>(slab_end + 1) * plane, empty_node);
+    for (std::size_t j = 0; j < n; ++j) {
+      const Eigen::Vector3d& q = completion[j];
+      std::array<long, 3> lo_i{}, hi_i{};
+      for (int a = 0; a < 3; ++a) {
+        const long c = std::lround((q[a] - grid.origin[a]) / grid.cell);
+        lo_i[a] = std::max(0L, c - reach);
+        hi_i[a] = std::min(static_cast<long>(grid.dims[a]) - 1, c + reach);
+      }
+      lo_i[0] = std::max(lo_i[0], slab_begin);
+      hi_i[0] = std::min(hi_i[0], slab_end);
+      for (long ix = lo_i[0]; ix <= hi_i[0]; ++ix) {
+        const double dx = grid.origin[0] + grid.cell * static_cast<double>(ix) - q[0];
+        for (long iy = lo_i[1]; iy <= hi_i[1]; ++iy) {
+          const double dy = grid.origin[1] + grid.cell * static_cast<double>(iy) - q[1];
+          const double dxy = dx * dx + dy * dy;
+          if (!(dxy < static_cast<double>(cap_sq)))
+            continue;  // the whole row is beyond the cap: nothing would change
+          SplatNode* row =
+              &splat[grid.node(static_cast<std::size_t>(ix), static_cast<std::size_t>(iy), 0)];
+          for (long iz = lo_i[2]; iz <= hi_i[2]; ++iz) {
+            const double dz = grid.origin[2] + grid.cell * static_cast<double>(iz) - q[2];
+            const double d2_node = dxy + dz * dz;
+            SplatNode& node = row[iz];
+            if (!(d2_node < static_cast<double>(node.squared[kSplatList - 1])))
+              continue;
+            const float v = floatDown(d2_node);
+            std::size_t r = kSplatList - 1;
+            for (; r > 0 && v < node.squared[r - 1]; --r) {
+              node.squared[r] = node.squared[r - 1];
+              node.point[r] = node.point[r - 1];
+            }
+            node.squared[r] = v;
+            node.point[r] = static_cast<std::uint32_t>(j);
           }
-          dist[r] = v;
-          point[r] = static_cast<std::uint32_t>(j);
         }
       }
     }
-  }
+  });
 
   // For a bank point b at node v (|b - v| = delta), every completion point off v's list is at
   // least last(v) - delta from b: when the nearest listed point is closer than that, it is b's
@@ -459,12 +487,12 @@ ReferenceBank::Match ReferenceBank::closest(const PointCloud& completion, BankSe
     const auto& fine_node = index.fine_node[i];
     const auto& fine_offset = index.fine_offset[i];
     for (std::size_t k = 0; k < cloud.size(); ++k) {
-      const std::size_t slot = fine_node[k] * kSplatList;
+      const SplatNode& node = splat[fine_node[k]];
       const double delta = static_cast<double>(fine_offset[k]);
       double listed_sq = kInf;
-      for (std::size_t r = 0; r < kSplatList && list_point[slot + r] != kNone; ++r)
-        listed_sq = std::min(listed_sq, (cloud[k] - completion[list_point[slot + r]]).squaredNorm());
-      const double off_list = std::sqrt(static_cast<double>(list_sq[slot + kSplatList - 1])) - delta;
+      for (std::size_t r = 0; r < kSplatList && node.point[r] != kNone; ++r)
+        listed_sq = std::min(listed_sq, (cloud[k] - completion[node.point[r]]).squaredNorm());
+      const double off_list = std::sqrt(static_cast<double>(node.squared[kSplatList - 1])) - delta;
       if (off_list > 0 && listed_sq <= off_list * off_list) {
         side.certified += listed_sq;
         continue;
