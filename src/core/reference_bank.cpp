@@ -7,6 +7,7 @@
 #include <cstring>
 #include <mutex>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <numeric>
@@ -118,9 +119,17 @@ struct ReferenceBank::Index {
   int search_threads = 1;
   /// Coarse nodes that hold at least one bank point: where a completion's field is needed.
   std::vector<std::uint32_t> coarse_nodes_used;
-  /// distance_field[i][node]: distance from the node to bank cloud i, rounded down.
-  std::vector<std::vector<float>> distance_field;
-  /// Per bank cloud and point: its nearest node in each grid and the distance to it, rounded up.
+  /// Per fine node, its slot among the fine nodes that hold bank points (-1: none): the
+  /// completion is splatted only where a bank point will read it.
+  std::vector<std::int32_t> fine_slot;
+  std::size_t fine_slots = 0;
+  /// distance_field[node * banks + i]: distance from the node to bank cloud i, rounded down.
+  /// Node-major, so that stage 1 reads one contiguous row per completion point.
+  std::vector<float> distance_field;
+  std::size_t banks = 0;
+  float field(std::size_t node, std::size_t i) const { return distance_field[node * banks + i]; }
+  /// Per bank cloud and point: its nearest node in each grid (for the fine grid: that node's
+  /// slot, see fine_slot) and the distance to it, rounded up.
   std::vector<std::vector<std::uint32_t>> fine_node, coarse_node;
   std::vector<std::vector<float>> fine_offset, coarse_offset;
   /// Per bank cloud, its points grouped by coarse node: the node, how many points, and their
@@ -179,7 +188,7 @@ ReferenceBank::ReferenceBank(std::vector<PointCloud> clouds, std::vector<std::st
   index->splat_cells = config.completion_splat_cells;
   index->splat_radius = (config.completion_splat_cells + 0.5) * index->field_grid.cell;
   const std::size_t banks = clouds_.size();
-  index->distance_field.resize(banks);
+  index->banks = banks;
   index->fine_node.resize(banks);
   index->coarse_node.resize(banks);
   index->fine_offset.resize(banks);
@@ -187,21 +196,25 @@ ReferenceBank::ReferenceBank(std::vector<PointCloud> clouds, std::vector<std::st
   index->clusters.resize(banks);
   const Grid& field_grid = index->field_grid;
   const Grid& coarse_grid = index->coarse_grid;
-  // One work item per (bank cloud, slab of nodes) so that a small bank still uses every thread.
-  const std::size_t slabs = 16, nodes = field_grid.nodes();
-  for (std::size_t i = 0; i < banks; ++i)
-    index->distance_field[i].resize(nodes);
-  parallelFor(banks * slabs, config.num_threads, [&](std::size_t item) {
-    const std::size_t i = item / slabs, slab = item % slabs;
-    const std::size_t begin = nodes * slab / slabs, end = nodes * (slab + 1) / slabs;
-    std::int64_t nearest;
-    double d2;
-    for (std::size_t node = begin; node < end; ++node) {
-      const Eigen::Vector3d p = field_grid.position(node);
-      trees_[i].nearest(p.data(), &nearest, &d2);
-      index->distance_field[i][node] = floatDown(std::sqrt(d2));
+  // One work item per slab of nodes (all bank clouds) plus one per bank cloud for its points.
+  const std::size_t slabs = 64, nodes = field_grid.nodes();
+  index->distance_field.resize(nodes * banks);
+  parallelFor(slabs + banks, config.num_threads, [&](std::size_t item) {
+    if (item < slabs) {
+      const std::size_t begin = nodes * item / slabs, end = nodes * (item + 1) / slabs;
+      std::int64_t nearest;
+      double d2;
+      for (std::size_t node = begin; node < end; ++node) {
+        const Eigen::Vector3d p = field_grid.position(node);
+        for (std::size_t i = 0; i < banks; ++i) {
+          trees_[i].nearest(p.data(), &nearest, &d2);
+          index->distance_field[node * banks + i] = floatDown(std::sqrt(d2));
+        }
+      }
+      return;
     }
-    if (slab == 0) {
+    const std::size_t i = item - slabs;
+    {
       const PointCloud& cloud = clouds_[i];
       index->fine_node[i].resize(cloud.size());
       index->coarse_node[i].resize(cloud.size());
@@ -240,6 +253,18 @@ ReferenceBank::ReferenceBank(std::vector<PointCloud> clouds, std::vector<std::st
   for (std::size_t node = 0; node < used.size(); ++node) {
     if (used[node])
       index->coarse_nodes_used.push_back(static_cast<std::uint32_t>(node));
+  }
+  index->fine_slot.assign(field_grid.nodes(), -1);
+  for (const auto& nodes_of_cloud : index->fine_node) {
+    for (const std::uint32_t node : nodes_of_cloud) {
+      if (index->fine_slot[node] < 0)
+        index->fine_slot[node] = static_cast<std::int32_t>(index->fine_slots++);
+    }
+  }
+  // Bank points refer to their slot directly.
+  for (auto& nodes_of_cloud : index->fine_node) {
+    for (std::uint32_t& node : nodes_of_cloud)
+      node = static_cast<std::uint32_t>(index->fine_slot[node]);
   }
   index->search_threads = config.search_threads;
   index_ = index.release();
@@ -294,10 +319,9 @@ ReferenceBank ReferenceBank::loadDirectory(const std::string& directory,
 
 std::size_t ReferenceBank::indexBytes() const {
   std::size_t bytes = 0;
-  for (std::size_t i = 0; i < clouds_.size(); ++i) {
-    bytes += index_->distance_field[i].size() * sizeof(float) +
-             index_->fine_node[i].size() * 2 * (sizeof(std::uint32_t) + sizeof(float));
-  }
+  bytes += index_->distance_field.size() * sizeof(float);
+  for (std::size_t i = 0; i < clouds_.size(); ++i)
+    bytes += index_->fine_node[i].size() * 2 * (sizeof(std::uint32_t) + sizeof(float));
   return bytes;
 }
 
@@ -372,11 +396,13 @@ ReferenceBank::Match ReferenceBank::closest(const PointCloud& completion, BankSe
   for (std::size_t j = 0; j < n; ++j)
     query_node[j] = grid.nearestNode(completion[j], &query_offset[j]);
   std::vector<double> first_bound(banks, 0.0), first_bank_side(banks, 0.0);
+  for (std::size_t j = 0; j < n; ++j) {
+    const float* row = &index.distance_field[query_node[j] * banks];
+    for (std::size_t i = 0; i < banks; ++i)
+      first_bound[i] += squaredPositive(static_cast<double>(row[i]) - query_offset[j]);
+  }
   for (std::size_t i = 0; i < banks; ++i) {
-    const float* field = index.distance_field[i].data();
-    double sum = 0;
-    for (std::size_t j = 0; j < n; ++j)
-      sum += squaredPositive(static_cast<double>(field[query_node[j]]) - query_offset[j]);
+    const double sum = first_bound[i];
     double clustered = 0;
     for (const auto& cluster : index.clusters[i]) {
       clustered += static_cast<double>(cluster.count) *
@@ -393,10 +419,9 @@ ReferenceBank::Match ReferenceBank::closest(const PointCloud& completion, BankSe
   for (std::size_t j = 0; j < n; ++j)
     grid.cellCorners(completion[j], &corner[8 * j], &corner_distance[8 * j]);
   auto completionTerm = [&](std::size_t i, std::size_t j) {
-    const float* field = index.distance_field[i].data();
     double bound = 0;
     for (std::size_t c = 8 * j; c < 8 * j + 8; ++c)
-      bound = std::max(bound, static_cast<double>(field[corner[c]]) - corner_distance[c]);
+      bound = std::max(bound, static_cast<double>(index.field(corner[c], i)) - corner_distance[c]);
     return bound * bound;
   };
 
@@ -415,19 +440,23 @@ ReferenceBank::Match ReferenceBank::closest(const PointCloud& completion, BankSe
   SplatNode empty_node;
   empty_node.squared.fill(cap_sq);
   empty_node.point.fill(kNone);
-  const std::size_t plane = static_cast<std::size_t>(grid.dims[1]) * static_cast<std::size_t>(grid.dims[2]);
-  std::unique_ptr<SplatNode[]> splat(new SplatNode[grid.nodes()]);
+  std::unique_ptr<SplatNode[]> splat(new SplatNode[index.fine_slots]);
+  const std::int32_t* slot_of = index.fine_slot.data();
   const long reach = index.splat_cells;
-  // Threads own disjoint x-slabs of the grid (filled by the same thread), so they never write
+  // Threads own disjoint x-slabs of the grid (and fill their slots first), so they never write
   // the same node.
   const long slab = (grid.dims[0] + threads - 1) / threads;
+  const std::size_t plane = static_cast<std::size_t>(grid.dims[1]) * static_cast<std::size_t>(grid.dims[2]);
   parallelFor(threads, threads, [&](std::size_t t) {
     const long slab_begin = static_cast<long>(t) * slab;
     const long slab_end = std::min(static_cast<long>(grid.dims[0]), slab_begin + slab) - 1;
     if (slab_end < slab_begin)
       return;
-    std::fill(splat.get() + static_cast<std::size_t>(slab_begin) * plane,
-              splat.get() + static_cast<std::size_t>(slab_end + 1) * plane, empty_node);
+    for (std::size_t node = static_cast<std::size_t>(slab_begin) * plane;
+         node < static_cast<std::size_t>(slab_end + 1) * plane; ++node) {
+      if (slot_of[node] >= 0)
+        splat[static_cast<std::size_t>(slot_of[node])] = empty_node;
+    }
     for (std::size_t j = 0; j < n; ++j) {
       const Eigen::Vector3d& q = completion[j];
       std::array<long, 3> lo_i{}, hi_i{};
@@ -445,12 +474,14 @@ ReferenceBank::Match ReferenceBank::closest(const PointCloud& completion, BankSe
           const double dxy = dx * dx + dy * dy;
           if (!(dxy < static_cast<double>(cap_sq)))
             continue;  // the whole row is beyond the cap: nothing would change
-          SplatNode* row =
-              &splat[grid.node(static_cast<std::size_t>(ix), static_cast<std::size_t>(iy), 0)];
+          const std::int32_t* row_slots =
+              slot_of + grid.node(static_cast<std::size_t>(ix), static_cast<std::size_t>(iy), 0);
           for (long iz = lo_i[2]; iz <= hi_i[2]; ++iz) {
+            if (row_slots[iz] < 0)
+              continue;  // no bank point reads this node
             const double dz = grid.origin[2] + grid.cell * static_cast<double>(iz) - q[2];
             const double d2_node = dxy + dz * dz;
-            SplatNode& node = row[iz];
+            SplatNode& node = splat[static_cast<std::size_t>(row_slots[iz])];
             if (!(d2_node < static_cast<double>(node.squared[kSplatList - 1])))
               continue;
             const float v = floatDown(d2_node);
@@ -487,7 +518,7 @@ ReferenceBank::Match ReferenceBank::closest(const PointCloud& completion, BankSe
     const auto& fine_node = index.fine_node[i];
     const auto& fine_offset = index.fine_offset[i];
     for (std::size_t k = 0; k < cloud.size(); ++k) {
-      const SplatNode& node = splat[fine_node[k]];
+      const SplatNode& node = splat[fine_node[k]];  // fine_node holds slots
       const double delta = static_cast<double>(fine_offset[k]);
       double listed_sq = kInf;
       for (std::size_t r = 0; r < kSplatList && node.point[r] != kNone; ++r)
@@ -528,34 +559,53 @@ ReferenceBank::Match ReferenceBank::closest(const PointCloud& completion, BankSe
     }
   };
   // The exact CD-L2 of a candidate, abandoned once its bound, with the bound terms replaced one
-  // by one by exact ones, exceeds the best so far (the relative slack keeps exact ties). Open
-  // bank points go first, loosest first: their searches (in the small completion tree) are the
-  // cheapest and tighten the bound most.
+  // by one by exact ones, exceeds the best so far (the relative slack keeps exact ties). Terms
+  // go loosest first (upper minus lower bound, times the direction's 1/size), both directions
+  // mixed, so that a loser is dropped after as few searches as possible.
   auto evaluate = [&](const Candidate& c) {
     const std::size_t i = c.index;
     const PointCloud& reference = clouds_[i];
     const double inv_m = 1.0 / static_cast<double>(reference.size());
-    std::vector<Open> open = c.side.open;
-    std::sort(open.begin(), open.end(),
-              [](const Open& a, const Open& b) { return a.slack > b.slack; });
+    struct Term {
+      double weighted_slack;
+      double lower;  ///< lower bound of the squared distance
+      std::uint32_t point;
+      bool from_completion;
+    };
+    std::vector<Term> terms;
+    terms.reserve(c.side.open.size() + n);
+    for (const Open& o : c.side.open)
+      terms.push_back({o.slack * inv_m, o.lower, o.point, false});
+    for (std::size_t j = 0; j < n; ++j) {
+      double upper = kInf;
+      for (std::size_t k = 8 * j; k < 8 * j + 8; ++k)
+        upper = std::min(upper, static_cast<double>(index.field(corner[k], i)) + corner_distance[k]);
+      const double lower = completionTerm(i, j);
+      terms.push_back({(upper * upper - lower) * inv_n, lower, static_cast<std::uint32_t>(j), true});
+    }
+    // A heap, not a sort: a loser is usually dropped after a small share of its terms.
+    auto looser = [](const Term& a, const Term& b) { return a.weighted_slack < b.weighted_slack; };
+    std::make_heap(terms.begin(), terms.end(), looser);
     double tightened = c.bound, exact = c.side.certified * inv_m;
     std::int64_t nearest_local;
     double d2_local;
     std::size_t queries = 0;
     bool dropped = false;
     ++exact_started;
-    for (std::size_t o = 0; o < open.size() && !dropped; ++o) {
-      completion_tree.nearest(reference[open[o].point].data(), &nearest_local, &d2_local);
+    for (auto end = terms.end(); end != terms.begin() && !dropped; --end) {
+      std::pop_heap(terms.begin(), end, looser);
+      const Term& term = *(end - 1);
+      double weight;
+      if (term.from_completion) {
+        trees_[i].nearest(completion[term.point].data(), &nearest_local, &d2_local);
+        weight = inv_n;
+      } else {
+        completion_tree.nearest(reference[term.point].data(), &nearest_local, &d2_local);
+        weight = inv_m;
+      }
       ++queries;
-      exact += d2_local * inv_m;
-      tightened += (d2_local - open[o].lower) * inv_m;
-      dropped = tightened > best_value.load(std::memory_order_relaxed) * (1 + 1e-12);
-    }
-    for (std::size_t j = 0; j < n && !dropped; ++j) {
-      trees_[i].nearest(completion[j].data(), &nearest_local, &d2_local);
-      ++queries;
-      exact += d2_local * inv_n;
-      tightened += (d2_local - completionTerm(i, j)) * inv_n;
+      exact += d2_local * weight;
+      tightened += (d2_local - term.lower) * weight;
       dropped = tightened > best_value.load(std::memory_order_relaxed) * (1 + 1e-12);
     }
     exact_queries += queries;

@@ -25,7 +25,7 @@ namespace lidar_completion {
 struct ReferenceBankConfig {
   /// Nodes of the grid on which each bank cloud's distance field is stored (4 bytes per node and
   /// bank cloud). More nodes: tighter bounds, more memory, a longer build.
-  std::size_t distance_field_nodes = std::size_t{1} << 17;
+  std::size_t distance_field_nodes = std::size_t{1} << 16;
   /// Cell of the grid for the completion's distance field, as a multiple of the bank grid's cell.
   /// Coarser: fewer nearest-neighbour queries per object, looser bank -> completion bounds.
   int completion_cell_factor = 3;
