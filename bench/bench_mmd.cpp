@@ -63,6 +63,8 @@ int main(int argc, char** argv) {
   app.add_option("--factor", bank_config.completion_cell_factor, "completion grid cell factor");
   app.add_option("--splat", bank_config.completion_splat_cells, "completion splat radius in cells");
   bool mirror = false;
+  std::size_t keep_points = 0;
+  app.add_option("--bank-points", keep_points, "use only the first N points of every bank cloud (uniform samples)");
   app.add_flag("--mirror", mirror, "add every bank car's mirror image (left-right): twice the bank");
   app.add_option("--threads", bank_config.num_threads, "threads for the bank build");
   app.add_option("--search-threads", bank_config.search_threads, "threads per search");
@@ -82,6 +84,10 @@ int main(int argc, char** argv) {
         clouds.push_back(lc::loadPointCloud(f.string()));
         names.push_back(std::string(split) + "/" + f.filename().string());
       }
+    }
+    if (keep_points > 0) {
+      for (auto& c : clouds)
+        c.resize(std::min(c.size(), keep_points));
     }
     if (mirror) {
       const std::size_t originals = clouds.size();

@@ -5,6 +5,8 @@
   <arg name="bag"/>
   <arg name="rate" default="1.0"/>
   <arg name="segmentation" default="tracks"/>
+  <!-- tracks mode: objects with fewer points are not completed (1 = all, PCN's protocol) -->
+  <arg name="min_points" default="1"/>
   <arg name="model" default="$(find lidar_completion)/models/online_landau.pt"/>
   <arg name="bank" default=""/>
   <arg name="target_frame" default=""/>
@@ -13,11 +15,18 @@
   <arg name="queue_size" default="2"/>
   <!-- true: everything stops when the bag ends (headless replay); rostests set false. -->
   <arg name="stop_at_end" default="true"/>
+  <!-- true: the bag plays in a loop (soak tests); the clock jumps back at each restart. -->
+  <arg name="loop" default="false"/>
+  <!-- seconds rosbag play waits before publishing (the nodelets load meanwhile) -->
+  <arg name="delay" default="2"/>
+  <arg name="loop_flag" value="$(eval '--loop' if arg('loop') else '')"/>
 
   <param name="use_sim_time" value="true"/>
-  <node pkg="rosbag" type="play" name="play" args="--clock -d 2 -r $(arg rate) $(arg bag)" required="$(arg stop_at_end)"/>
+  <node pkg="rosbag" type="play" name="play" args="--clock -d $(arg delay) -r $(arg rate) $(arg loop_flag) $(arg bag)"
+        required="$(arg stop_at_end)"/>
   <include file="$(find lidar_completion)/launch/segmentation.launch">
     <arg name="mode" value="$(arg segmentation)"/>
+    <arg name="min_points" value="$(arg min_points)"/>
     <arg name="objects" value="/kitti/objects_segmented"/>
   </include>
   <include file="$(find lidar_completion)/launch/completion.launch">

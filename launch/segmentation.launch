@@ -10,6 +10,8 @@
   <arg name="objects" default="/kitti/objects"/>
   <arg name="manager" default="lidar_completion_manager"/>
   <arg name="start_manager" default="true"/>
+  <!-- objects with fewer points are not published (tracks mode; overrides config/segmentation.yaml) -->
+  <arg name="min_points" default="1"/>
 
   <node if="$(arg start_manager)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen">
     <!-- Spinning OpenMP threads stall 2-thread libtorch on small machines (the completion nodelet may share this manager). -->
@@ -22,6 +24,7 @@
     <remap from="tracks" to="$(arg tracks)"/>
     <remap from="objects" to="$(arg objects)"/>
     <rosparam command="load" file="$(find lidar_completion)/config/segmentation.yaml"/>
+    <param name="min_points" value="$(arg min_points)"/>
   </node>
 
   <node if="$(eval mode == 'clusters')" pkg="nodelet" type="nodelet" name="cluster_segmenter"

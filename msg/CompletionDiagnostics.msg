@@ -2,3 +2,6 @@
 std_msgs/Header header
 int64[] track_ids
 lidar_completion/CompletionQuality[] objects
+# Input messages the node has dropped since it started (bounded queue, newest wins), so that a
+# consumer can count losses without /diagnostics.
+uint64 dropped_inputs

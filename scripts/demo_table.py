@@ -36,7 +36,10 @@ def main(path, max_rows=60):
         cons = [q.consistency for q in ok if q.consistency >= 0]
         if cons:
             print(f"  Consistency x1e3 median {1e3 * statistics.median(cons):.3f} over {len(cons)} repeated tracks")
-        print(f"  latency (message in -> completion out) p50 {lat[len(lat) // 2]:.1f} ms, p99 {lat[min(len(lat) - 1, len(lat) * 99 // 100)]:.1f} ms")
+        print(f"  latency (message in -> completion out, queue wait included) p50 {lat[len(lat) // 2]:.1f} ms, "
+              f"p99 {lat[min(len(lat) - 1, len(lat) * 99 // 100)]:.1f} ms")
+        print(f"  per object: inference p50 {statistics.median(q.inference_ms for q in ok):.1f} ms, "
+              f"metrics (Fidelity, MMD, Consistency) p50 {statistics.median(q.metrics_ms for q in ok):.1f} ms")
     return 0
 
 

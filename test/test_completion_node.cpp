@@ -9,7 +9,9 @@
 #include <sensor_msgs/PointCloud2.h>
 #include <tf2_ros/static_transform_broadcaster.h>
 
+#include <algorithm>
 #include <cstring>
+#include <iostream>
 #include <map>
 #include <mutex>
 #include <random>
@@ -39,7 +41,12 @@ TEST(Completion, ReplayEveryObjectInGivesOneCompletionOut) {
   std::map<double, lidar_completion::CompletionDiagnosticsConstPtr> diags;
   bool saw_diagnostics = false;
   auto s1 = nh.subscribe<lidar_completion::SegmentedObjectArray>("/kitti/objects_segmented", 100, [&](const auto& x) { std::lock_guard<std::mutex> l(m); inputs[x->header.stamp.toSec()] = x; });
-  auto s2 = nh.subscribe<lidar_completion::CompletedObjectArray>("/completed_objects", 100, [&](const auto& x) { std::lock_guard<std::mutex> l(m); outputs[x->header.stamp.toSec()] = x; });
+  std::vector<double> output_wall_times;  // for the rate check (hztest measures in sim time)
+  auto s2 = nh.subscribe<lidar_completion::CompletedObjectArray>("/completed_objects", 100, [&](const auto& x) {
+    std::lock_guard<std::mutex> l(m);
+    outputs[x->header.stamp.toSec()] = x;
+    output_wall_times.push_back(ros::WallTime::now().toSec());
+  });
   auto s3 = nh.subscribe<lidar_completion::CompletionDiagnostics>("/completion_diagnostics", 100, [&](const auto& x) { std::lock_guard<std::mutex> l(m); diags[x->header.stamp.toSec()] = x; });
   auto s4 = nh.subscribe<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10, [&](const auto& x) {
     std::lock_guard<std::mutex> l(m);
@@ -60,6 +67,19 @@ TEST(Completion, ReplayEveryObjectInGivesOneCompletionOut) {
   std::lock_guard<std::mutex> l(m);
   ASSERT_GE(static_cast<int>(outputs.size()), frames);
   EXPECT_TRUE(saw_diagnostics) << "no completion status on /diagnostics";
+  // Wall-clock rate of the outputs during the 10 Hz replay: the median gap between consecutive
+  // completed_objects (robust to the start and to a queue drained after the bag ends).
+  double min_rate_hz = 7.0;
+  pnh.param("min_rate_hz", min_rate_hz, min_rate_hz);
+  std::vector<double> gaps;
+  for (std::size_t k = 1; k < output_wall_times.size(); ++k) gaps.push_back(output_wall_times[k] - output_wall_times[k - 1]);
+  std::sort(gaps.begin(), gaps.end());
+  ASSERT_FALSE(gaps.empty());
+  const double rate_hz = 1.0 / std::max(1e-6, gaps[gaps.size() / 2]);
+  RecordProperty("output_rate_hz", std::to_string(rate_hz));
+  std::cout << "completed_objects at " << rate_hz << " Hz (wall clock, median gap)" << std::endl;
+  EXPECT_GE(rate_hz, min_rate_hz) << "the completion node does not keep up with the 10 Hz replay";
+  EXPECT_LE(rate_hz, 10.0 * 1.5) << "more outputs than sweeps";
   std::size_t completed = 0, with_consistency = 0, checked = 0;
   for (const auto& [t, out] : outputs) {
     // This node's three subscriptions connect at slightly different times: a stamp whose input or
@@ -71,6 +91,7 @@ TEST(Completion, ReplayEveryObjectInGivesOneCompletionOut) {
     EXPECT_EQ(out->header.stamp, in.header.stamp);
     EXPECT_EQ(out->header.frame_id, "base_link");
     ASSERT_EQ(d.objects.size(), in.objects.size()) << "one diagnostic per input object";
+    EXPECT_EQ(d.dropped_inputs, 0u) << "queue_size 100: nothing may be dropped";
     std::size_t ok = 0;
     for (const auto& q : d.objects) ok += q.status == Quality::STATUS_OK || q.status == Quality::STATUS_LOW_QUALITY;
     EXPECT_EQ(out->objects.size(), ok);

@@ -99,7 +99,8 @@ CompletionNode::CompletionNode(ros::NodeHandle nh, ros::NodeHandle pnh) : config
   diagnostics_pub_ = nh.advertise<lidar_completion::CompletionDiagnostics>("completion_diagnostics", 10);
   updater_.setHardwareID("lidar_completion");
   updater_.add("completion", this, &CompletionNode::produceDiagnostics);
-  diagnostics_timer_ = nh.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) { updater_.force_update(); });
+  // Wall time: /diagnostics keeps reporting while a bag is paused or over (sim time stops).
+  diagnostics_timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { updater_.force_update(); });
   // Starts from the validated parameters (the server reads the same ~names).
   reconfigure_server_ = std::make_unique<dynamic_reconfigure::Server<lidar_completion::CompletionConfig>>(pnh);
   reconfigure_server_->setCallback([this](lidar_completion::CompletionConfig& c, uint32_t level) { reconfigure(c, level); });
@@ -296,6 +297,10 @@ void CompletionNode::processJob(const Job& job) {
       completed_pub_.publish(boost::make_shared<sensor_msgs::PointCloud2>(object.cloud));
     }
     out_objects->objects.push_back(std::move(object));
+  }
+  {
+    std::lock_guard<std::mutex> lock(stats_mutex_);
+    diagnostics->dropped_inputs = dropped_;
   }
   objects_pub_.publish(out_objects);
   diagnostics_pub_.publish(diagnostics);

@@ -41,7 +41,9 @@ Command addMetricsCommand(CLI::App& app) {
       out["input_points"] = input.size();
     }
     if (!opt->bank.empty()) {
-      const ReferenceBank bank = ReferenceBank::loadDirectory(opt->bank);
+      ReferenceBankConfig bank_config;
+      bank_config.num_threads = bank_config.search_threads = nn.resolvedThreads();
+      const ReferenceBank bank = ReferenceBank::loadDirectory(opt->bank, bank_config);
       const ReferenceBank::Match match = bank.closest(pred);
       out["mmd"] = match.cd_l2;
       out["mmd_closest"] = bank.name(match.index);

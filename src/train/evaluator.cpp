@@ -1,5 +1,6 @@
 #include "lidar_completion/train/evaluator.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -105,7 +106,10 @@ EvalResult evaluate(const EvalConfig& config) {
   if (bank_dir.empty() && !config.dataset.empty()) bank_dir = (fs::path(config.dataset) / "train" / "complete").string();
   std::unique_ptr<ReferenceBank> bank;
   if (!bank_dir.empty() && (!config.kitti_sets.empty() || !config.real_scans.empty())) {
-    bank = std::make_unique<ReferenceBank>(ReferenceBank::loadDirectory(bank_dir));
+    ReferenceBankConfig bank_config;
+    bank_config.num_threads = std::max(1, config.num_threads);
+    bank_config.search_threads = bank_config.num_threads;
+    bank = std::make_unique<ReferenceBank>(ReferenceBank::loadDirectory(bank_dir, bank_config));
   }
   for (const auto& dir : config.kitti_sets) {
     const KittiCarSet set = KittiCarSet::open(dir);

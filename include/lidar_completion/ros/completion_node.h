@@ -72,7 +72,7 @@ class CompletionNode {
   std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   diagnostic_updater::Updater updater_;
-  ros::Timer diagnostics_timer_;
+  ros::WallTimer diagnostics_timer_;
   std::unique_ptr<dynamic_reconfigure::Server<lidar_completion::CompletionConfig>> reconfigure_server_;
 
   // The quality gate as last reconfigured; the worker takes it at the start of each message.
