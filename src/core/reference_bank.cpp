@@ -387,22 +387,36 @@ ReferenceBank::Match ReferenceBank::closest(const PointCloud& completion, BankSe
   });
   field_queries += used.size();
 
-  // Stage 1, for every bank cloud: completion -> bank with one grid node per completion point,
+  // Stage 1, for every bank cloud: completion -> bank with the best of the 8 corners of each
+  // completion point's cell (rows of the node-major fields are contiguous across the bank),
   // plus bank -> completion on the coarse grid by clusters (for the points of one coarse node,
   // the mean of max(0, d_Q(node) - delta)^2 is at least its value at their mean delta: Jensen,
   // the function is convex in delta).
-  std::vector<std::uint32_t> query_node(n);
-  std::vector<double> query_offset(n);
+  std::vector<std::uint32_t> corner(8 * n);
+  std::vector<double> corner_distance(8 * n);
   for (std::size_t j = 0; j < n; ++j)
-    query_node[j] = grid.nearestNode(completion[j], &query_offset[j]);
-  std::vector<double> first_bound(banks, 0.0), first_bank_side(banks, 0.0);
-  for (std::size_t j = 0; j < n; ++j) {
-    const float* row = &index.distance_field[query_node[j] * banks];
-    for (std::size_t i = 0; i < banks; ++i)
-      first_bound[i] += squaredPositive(static_cast<double>(row[i]) - query_offset[j]);
+    grid.cellCorners(completion[j], &corner[8 * j], &corner_distance[8 * j]);
+  std::vector<double> to_bank(banks, 0.0), first_bound(banks, 0.0), first_bank_side(banks, 0.0);
+  {
+    std::vector<float> best_corner(banks);
+    for (std::size_t j = 0; j < n; ++j) {
+      std::fill(best_corner.begin(), best_corner.end(), 0.0f);
+      for (std::size_t c = 8 * j; c < 8 * j + 8; ++c) {
+        const float* row = &index.distance_field[static_cast<std::size_t>(corner[c]) * banks];
+        // In float for speed: the field is rounded down, the offset up, and kShrink absorbs the
+        // rounding of the subtraction, so the bound stays a bound.
+        constexpr float kShrink = 1.0f - 1.0f / (1 << 20);
+        const float offset = floatUp(corner_distance[c]);
+        for (std::size_t i = 0; i < banks; ++i)
+          best_corner[i] = std::max(best_corner[i], (row[i] - offset) * kShrink);
+      }
+      for (std::size_t i = 0; i < banks; ++i) {
+        const double b = static_cast<double>(best_corner[i]);
+        to_bank[i] += b * b;
+      }
+    }
   }
   for (std::size_t i = 0; i < banks; ++i) {
-    const double sum = first_bound[i];
     double clustered = 0;
     for (const auto& cluster : index.clusters[i]) {
       clustered += static_cast<double>(cluster.count) *
@@ -410,14 +424,9 @@ ReferenceBank::Match ReferenceBank::closest(const PointCloud& completion, BankSe
                                    static_cast<double>(cluster.mean_offset));
     }
     first_bank_side[i] = clustered / static_cast<double>(clouds_[i].size());
-    first_bound[i] = sum * inv_n + first_bank_side[i];
+    to_bank[i] *= inv_n;
+    first_bound[i] = to_bank[i] + first_bank_side[i];
   }
-
-  // Stage 2, completion -> bank: the best of the 8 corners of each completion point's cell.
-  std::vector<std::uint32_t> corner(8 * n);
-  std::vector<double> corner_distance(8 * n);
-  for (std::size_t j = 0; j < n; ++j)
-    grid.cellCorners(completion[j], &corner[8 * j], &corner_distance[8 * j]);
   auto completionTerm = [&](std::size_t i, std::size_t j) {
     double bound = 0;
     for (std::size_t c = 8 * j; c < 8 * j + 8; ++c)
@@ -643,15 +652,12 @@ ReferenceBank::Match ReferenceBank::closest(const PointCloud& completion, BankSe
   };
   // Stage 2 of one candidate, or false once it is ruled out against `limit`.
   auto secondBound = [&](std::size_t i, double limit, Candidate* out) {
-    double to_bank = 0;
-    for (std::size_t j = 0; j < n; ++j)
-      to_bank += completionTerm(i, j);
     ++second_bounds;
-    if (to_bank * inv_n + first_bank_side[i] > limit)
+    if (first_bound[i] > limit)
       return false;
     BankSide side = bankSide(i);
     const double bound =
-        to_bank * inv_n + (side.certified + side.bound) / static_cast<double>(clouds_[i].size());
+        to_bank[i] + (side.certified + side.bound) / static_cast<double>(clouds_[i].size());
     if (bound > limit)
       return false;
     *out = {bound, i, std::move(side)};
