@@ -12,5 +12,5 @@ min_points: 1               # objects with fewer points are reported (too_few_po
 max_points: 100000          # larger clouds are rejected (too_many_points): a segmentation error, not a car
 max_fidelity: 0.005         # quality gate, canonical units: Fidelity above this flags low_quality
 max_mmd: 0.01               # quality gate: MMD above this flags low_quality
-compute_mmd: true           # exact MMD against bank_dir: ~12 ms per object against 50-90 cars of 16,384 points, ~6.5 ms against 2,048-point cars (2 threads)
+compute_mmd: true           # exact MMD against bank_dir: 11-14 ms per object against 46-92 cars of 16,384 points, ~6.5 ms against 2,048-point cars (2 threads)
 withhold_low_quality: false # true: flagged objects are not published on `completed` (still on completed_objects)
