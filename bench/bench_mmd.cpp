@@ -64,8 +64,10 @@ int main(int argc, char** argv) {
   app.add_option("--splat", bank_config.completion_splat_cells, "completion splat radius in cells");
   bool mirror = false;
   std::size_t keep_points = 0;
-  app.add_option("--bank-points", keep_points, "use only the first N points of every bank cloud (uniform samples)");
-  app.add_flag("--mirror", mirror, "add every bank car's mirror image (left-right): twice the bank");
+  app.add_option("--bank-points", keep_points,
+                 "use only the first N points of every bank cloud (uniform samples)");
+  app.add_flag("--mirror", mirror,
+               "add every bank car's mirror image (left-right): twice the bank");
   app.add_option("--threads", bank_config.num_threads, "threads for the bank build");
   app.add_option("--search-threads", bank_config.search_threads, "threads per search");
   CLI11_PARSE(app, argc, argv);
@@ -75,7 +77,8 @@ int main(int argc, char** argv) {
     for (const char* split : {"train", "val", "test"}) {
       const fs::path dir = fs::path(data) / split / "complete";
       if (!fs::is_directory(dir))
-        throw std::runtime_error(dir.string() + " missing: make the data set first (scripts/experiment)");
+        throw std::runtime_error(dir.string() +
+                                 " missing: make the data set first (scripts/experiment)");
       std::vector<fs::path> files;
       for (const auto& e : fs::directory_iterator(dir))
         files.push_back(e.path());
@@ -159,11 +162,12 @@ int main(int argc, char** argv) {
               << ", \"grid_cell\": " << bank.gridCell()
               << ", \"completion_cell_factor\": " << bank_config.completion_cell_factor
               << ", \"index_mb\": " << static_cast<double>(bank.indexBytes()) / 1e6
-              << ", \"build_ms\": " << build_ms << ", \"build_threads\": " << bank_config.num_threads
+              << ", \"build_ms\": " << build_ms
+              << ", \"build_threads\": " << bank_config.num_threads
               << ", \"search_threads\": " << bank_config.search_threads
-              << ",\n  \"pruned\": " << json(pruned) << ",\n  \"pruned_on_brute_objects\": "
-              << json(pruned_sub) << ",\n  \"early_exit\": " << json(early)
-              << ",\n  \"brute_force\": " << json(brute)
+              << ",\n  \"pruned\": " << json(pruned)
+              << ",\n  \"pruned_on_brute_objects\": " << json(pruned_sub)
+              << ",\n  \"early_exit\": " << json(early) << ",\n  \"brute_force\": " << json(brute)
               << ",\n  \"speedup_vs_brute_force\": " << brute.mean / pruned_sub.mean
               << ", \"speedup_vs_early_exit\": " << early.mean / pruned_sub.mean
               << ",\n  \"per_object\": {\"exact_started\": " << exact_started / n

@@ -2,14 +2,14 @@
 
 #include <algorithm>
 #include <array>
-#include <cmath>
 #include <atomic>
+#include <cmath>
 #include <cstring>
-#include <mutex>
 #include <filesystem>
 #include <functional>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <numeric>
 
 #include "lidar_completion/core/io.h"
@@ -107,7 +107,9 @@ float floatUp(double x) {
   return f;
 }
 
-double squaredPositive(double x) { return x > 0 ? x * x : 0.0; }
+double squaredPositive(double x) {
+  return x > 0 ? x * x : 0.0;
+}
 
 }  // namespace
 
@@ -183,7 +185,8 @@ ReferenceBank::ReferenceBank(std::vector<PointCloud> clouds, std::vector<std::st
   index->coarse_grid = index->field_grid;
   index->coarse_grid.cell *= config.completion_cell_factor;
   for (int a = 0; a < 3; ++a) {
-    index->coarse_grid.dims[a] = (index->field_grid.dims[a] - 1) / config.completion_cell_factor + 2;
+    index->coarse_grid.dims[a] =
+        (index->field_grid.dims[a] - 1) / config.completion_cell_factor + 2;
   }
   index->splat_cells = config.completion_splat_cells;
   index->splat_radius = (config.completion_splat_cells + 0.5) * index->field_grid.cell;
@@ -270,7 +273,9 @@ ReferenceBank::ReferenceBank(std::vector<PointCloud> clouds, std::vector<std::st
   index_ = index.release();
 }
 
-ReferenceBank::~ReferenceBank() { delete index_; }
+ReferenceBank::~ReferenceBank() {
+  delete index_;
+}
 
 ReferenceBank::ReferenceBank(ReferenceBank&& other) noexcept
     : clouds_(std::move(other.clouds_)),
@@ -325,7 +330,9 @@ std::size_t ReferenceBank::indexBytes() const {
   return bytes;
 }
 
-double ReferenceBank::gridCell() const { return index_->field_grid.cell; }
+double ReferenceBank::gridCell() const {
+  return index_->field_grid.cell;
+}
 
 ReferenceBank::Match ReferenceBank::closest(const PointCloud& completion, BankSearch search,
                                             SearchStats* stats) const {
@@ -369,8 +376,8 @@ ReferenceBank::Match ReferenceBank::closest(const PointCloud& completion, BankSe
   const Grid& grid = index.field_grid;
   const std::size_t banks = clouds_.size();
   const int threads = index.search_threads;
-  std::atomic<std::size_t> field_queries{0}, exact_queries{0}, exact_started{0},
-      exact_completed{0}, second_bounds{0}, certified{0}, bank_points{0};
+  std::atomic<std::size_t> field_queries{0}, exact_queries{0}, exact_started{0}, exact_completed{0},
+      second_bounds{0}, certified{0}, bank_points{0};
 
   // The completion's exact distance field on the coarse grid, at every node that holds bank
   // points: far from the completion, where the splatted field below does not reach.
@@ -455,7 +462,8 @@ ReferenceBank::Match ReferenceBank::closest(const PointCloud& completion, BankSe
   // Threads own disjoint x-slabs of the grid (and fill their slots first), so they never write
   // the same node.
   const long slab = (grid.dims[0] + threads - 1) / threads;
-  const std::size_t plane = static_cast<std::size_t>(grid.dims[1]) * static_cast<std::size_t>(grid.dims[2]);
+  const std::size_t plane =
+      static_cast<std::size_t>(grid.dims[1]) * static_cast<std::size_t>(grid.dims[2]);
   parallelFor(threads, threads, [&](std::size_t t) {
     const long slab_begin = static_cast<long>(t) * slab;
     const long slab_end = std::min(static_cast<long>(grid.dims[0]), slab_begin + slab) - 1;
@@ -588,9 +596,11 @@ ReferenceBank::Match ReferenceBank::closest(const PointCloud& completion, BankSe
     for (std::size_t j = 0; j < n; ++j) {
       double upper = kInf;
       for (std::size_t k = 8 * j; k < 8 * j + 8; ++k)
-        upper = std::min(upper, static_cast<double>(index.field(corner[k], i)) + corner_distance[k]);
+        upper =
+            std::min(upper, static_cast<double>(index.field(corner[k], i)) + corner_distance[k]);
       const double lower = completionTerm(i, j);
-      terms.push_back({(upper * upper - lower) * inv_n, lower, static_cast<std::uint32_t>(j), true});
+      terms.push_back(
+          {(upper * upper - lower) * inv_n, lower, static_cast<std::uint32_t>(j), true});
     }
     // A heap, not a sort: a loser is usually dropped after a small share of its terms.
     auto looser = [](const Term& a, const Term& b) { return a.weighted_slack < b.weighted_slack; };
@@ -674,8 +684,7 @@ ReferenceBank::Match ReferenceBank::closest(const PointCloud& completion, BankSe
   constexpr std::size_t kSeedCandidates = 3;
   const std::size_t seeds = std::min(kSeedCandidates, banks);
   std::vector<Candidate> candidates(seeds);
-  parallelFor(seeds, threads,
-              [&](std::size_t r) { secondBound(order[r], kInf, &candidates[r]); });
+  parallelFor(seeds, threads, [&](std::size_t r) { secondBound(order[r], kInf, &candidates[r]); });
   std::sort(candidates.begin(), candidates.end(), byBound);
   evaluateInFull(candidates.front());
   candidates.erase(candidates.begin());
@@ -686,9 +695,8 @@ ReferenceBank::Match ReferenceBank::closest(const PointCloud& completion, BankSe
   std::vector<Candidate> more(rest - seeds);
   std::vector<char> kept(more.size(), 0);
   const double limit = best.cd_l2;
-  parallelFor(more.size(), threads, [&](std::size_t r) {
-    kept[r] = secondBound(order[seeds + r], limit, &more[r]);
-  });
+  parallelFor(more.size(), threads,
+              [&](std::size_t r) { kept[r] = secondBound(order[seeds + r], limit, &more[r]); });
   for (std::size_t r = 0; r < more.size(); ++r) {
     if (kept[r])
       candidates.push_back(std::move(more[r]));
