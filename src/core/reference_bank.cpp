@@ -11,6 +11,7 @@
 #include <memory>
 #include <mutex>
 #include <numeric>
+#include <optional>
 
 #include "lidar_completion/core/io.h"
 #include "lidar_completion/core/parallel.h"
@@ -529,12 +530,19 @@ ReferenceBank::Match ReferenceBank::closest(const PointCloud& completion, BankSe
     double bound = 0;      ///< sum of the open points' lower bounds
     std::vector<Open> open;
   };
-  auto bankSide = [&](std::size_t i) {
+  // `limit`: the candidate is ruled out (nullopt) as soon as to_bank plus the partial sum passes
+  // it (every term is >= 0), checked every 256 points.
+  auto bankSide = [&](std::size_t i, double limit) -> std::optional<BankSide> {
     BankSide side;
     const PointCloud& cloud = clouds_[i];
     const auto& fine_node = index.fine_node[i];
     const auto& fine_offset = index.fine_offset[i];
+    const double inv_m = 1.0 / static_cast<double>(cloud.size());
     for (std::size_t k = 0; k < cloud.size(); ++k) {
+      if ((k & 255) == 255 && to_bank[i] + (side.certified + side.bound) * inv_m > limit) {
+        bank_points += k;
+        return std::nullopt;
+      }
       const SplatNode& node = splat[fine_node[k]];  // fine_node holds slots
       const double delta = static_cast<double>(fine_offset[k]);
       double listed_sq = kInf;
@@ -665,12 +673,14 @@ ReferenceBank::Match ReferenceBank::closest(const PointCloud& completion, BankSe
     ++second_bounds;
     if (first_bound[i] > limit)
       return false;
-    BankSide side = bankSide(i);
+    std::optional<BankSide> side = bankSide(i, limit);
+    if (!side)
+      return false;
     const double bound =
-        to_bank[i] + (side.certified + side.bound) / static_cast<double>(clouds_[i].size());
+        to_bank[i] + (side->certified + side->bound) / static_cast<double>(clouds_[i].size());
     if (bound > limit)
       return false;
-    *out = {bound, i, std::move(side)};
+    *out = {bound, i, std::move(*side)};
     return true;
   };
   auto byBound = [](const Candidate& a, const Candidate& b) { return a.bound < b.bound; };
