@@ -242,6 +242,15 @@ def run_probe(args):
     }
 
 
+def emit(report, out):
+    """The report as JSON on stdout, and in `out` when given."""
+    text = json.dumps(report, indent=2)
+    print(text)
+    if out:
+        with open(out, "w") as f:
+            f.write(text + "\n")
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--input", default="/kitti/objects_segmented")
@@ -257,11 +266,7 @@ def main():
     args = parser.parse_args(rospy.myargv()[1:])
     rospy.init_node("replay_monitor", disable_signals=True)
     if args.probe:
-        text = json.dumps(run_probe(args), indent=2)
-        print(text)
-        if args.out:
-            with open(args.out, "w") as f:
-                f.write(text + "\n")
+        emit(run_probe(args), args.out)
         rospy.signal_shutdown("done")
         return
     monitor = Monitor(args)
@@ -282,12 +287,7 @@ def main():
         time.sleep(0.2)
     time.sleep(2.5)  # the last outputs, and a /diagnostics update (1 Hz) with the final drops
     monitor.sample_rss()
-    report = monitor.report()
-    text = json.dumps(report, indent=2)
-    print(text)
-    if args.out:
-        with open(args.out, "w") as f:
-            f.write(text + "\n")
+    emit(monitor.report(), args.out)
     rospy.signal_shutdown("done")
 
 

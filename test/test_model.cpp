@@ -134,22 +134,21 @@ TEST(ModelFiles, BadFilesAndManifestsAreClearErrors) {
   writeManifest("corrupt", manifest_text);
   { std::fstream f(dir / "corrupt.pt", std::ios::in | std::ios::out | std::ios::binary); f.seekp(100); f.put('X'); }
   expectModelError((dir / "corrupt.pt").string(), "checksum mismatch");
-  // A manifest from the future, an unknown architecture, the wrong architecture for the weights.
-  fs::copy_file(path, dir / "future.pt", fs::copy_options::overwrite_existing);
-  std::string future = manifest_text;
-  future.replace(future.find("format_version: 1"), 17, "format_version: 9");
-  writeManifest("future", future);
-  expectModelError((dir / "future.pt").string(), "format_version 9");
-  fs::copy_file(path, dir / "arch.pt", fs::copy_options::overwrite_existing);
-  std::string arch = manifest_text;
-  arch.replace(arch.find("architecture: online"), 20, "architecture: pointr");
-  writeManifest("arch", arch);
-  expectModelError((dir / "arch.pt").string(), "architecture 'pointr' is unknown");
-  fs::copy_file(path, dir / "wrong.pt", fs::copy_options::overwrite_existing);
-  std::string wrong = manifest_text;
-  wrong.replace(wrong.find("architecture: online"), 20, "architecture: foldingnet");
-  writeManifest("wrong", wrong);
-  expectModelError((dir / "wrong.pt").string(), "do not fit the 'foldingnet' network");
+  // A manifest from the future, an unknown architecture, the wrong architecture for the weights:
+  // the good weights under NAME.pt with one manifest line replaced.
+  auto expectEditedManifestRejected = [&](const std::string& name, const std::string& line,
+                                          const std::string& replacement, const std::string& reason) {
+    fs::copy_file(path, dir / (name + ".pt"), fs::copy_options::overwrite_existing);
+    std::string text = manifest_text;
+    text.replace(text.find(line), line.size(), replacement);
+    writeManifest(name, text);
+    expectModelError((dir / (name + ".pt")).string(), reason);
+  };
+  expectEditedManifestRejected("future", "format_version: 1", "format_version: 9", "format_version 9");
+  expectEditedManifestRejected("arch", "architecture: online", "architecture: pointr",
+                               "architecture 'pointr' is unknown");
+  expectEditedManifestRejected("wrong", "architecture: online", "architecture: foldingnet",
+                               "do not fit the 'foldingnet' network");
   std::ofstream(dir / "garbage.yaml") << "network: [unclosed";
   std::ofstream(dir / "garbage.pt") << "x";
   expectModelError((dir / "garbage.pt").string(), "malformed manifest");

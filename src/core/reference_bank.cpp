@@ -404,7 +404,7 @@ ReferenceBank::Match ReferenceBank::closest(const PointCloud& completion, BankSe
   std::vector<double> corner_distance(8 * n);
   for (std::size_t j = 0; j < n; ++j)
     grid.cellCorners(completion[j], &corner[8 * j], &corner_distance[8 * j]);
-  std::vector<double> to_bank(banks, 0.0), first_bound(banks, 0.0), first_bank_side(banks, 0.0);
+  std::vector<double> to_bank(banks, 0.0), first_bound(banks, 0.0);
   {
     std::vector<float> best_corner(banks);
     for (std::size_t j = 0; j < n; ++j) {
@@ -431,9 +431,8 @@ ReferenceBank::Match ReferenceBank::closest(const PointCloud& completion, BankSe
                    squaredPositive(static_cast<double>(coarse_field[cluster.node]) -
                                    static_cast<double>(cluster.mean_offset));
     }
-    first_bank_side[i] = clustered / static_cast<double>(clouds_[i].size());
     to_bank[i] *= inv_n;
-    first_bound[i] = to_bank[i] + first_bank_side[i];
+    first_bound[i] = to_bank[i] + clustered / static_cast<double>(clouds_[i].size());
   }
   auto completionTerm = [&](std::size_t i, std::size_t j) {
     double bound = 0;
