@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <thread>
 
 #include "lidar_completion/core/io.h"
 #include "lidar_completion/core/metrics.h"
@@ -91,6 +92,8 @@ TEST(ReferenceBankTest, EverySearchFindsTheBruteForceMinimum) {
   config.distance_field_nodes = 20000;
   config.num_threads = 2;
   const ReferenceBank bank(bank_clouds, {}, config);
+  config.search_threads = 3;  // the worker pool's path: more threads than this machine's cores
+  const ReferenceBank threaded_bank(bank_clouds, {}, config);
   std::vector<PointCloud> completions;
   for (int trial = 0; trial < 6; ++trial) {
     const Eigen::Vector3d size(1.0, 0.42 + jitter(rng), 0.33 + jitter(rng));
@@ -118,7 +121,8 @@ TEST(ReferenceBankTest, EverySearchFindsTheBruteForceMinimum) {
     const auto pruned = bank.closest(completions[c], BankSearch::kPruned, &pruned_stats);
     const auto early = bank.closest(completions[c], BankSearch::kEarlyExit);
     const auto brute = bank.closest(completions[c], BankSearch::kBruteForce, &brute_stats);
-    for (const auto& match : {pruned, early, brute}) {
+    const auto threaded = threaded_bank.closest(completions[c]);
+    for (const auto& match : {pruned, early, brute, threaded}) {
       EXPECT_EQ(match.index, best_index);
       EXPECT_NEAR(match.cd_l2, best, 1e-12 * best + 1e-300);
     }
@@ -127,6 +131,21 @@ TEST(ReferenceBankTest, EverySearchFindsTheBruteForceMinimum) {
     brute_queries += brute_stats.exact_queries;
   }
   EXPECT_EQ(bank.closest(completions[6]).index, 4u);
+  // Two callers at once on one bank (the second gets its own scratch buffers): same answers.
+  std::vector<ReferenceBank::Match> alone, together(completions.size());
+  for (const auto& completion : completions)
+    alone.push_back(threaded_bank.closest(completion));
+  std::thread other([&] {
+    for (std::size_t c = 0; c < completions.size(); c += 2)
+      together[c] = threaded_bank.closest(completions[c]);
+  });
+  for (std::size_t c = 1; c < completions.size(); c += 2)
+    together[c] = threaded_bank.closest(completions[c]);
+  other.join();
+  for (std::size_t c = 0; c < completions.size(); ++c) {
+    EXPECT_EQ(together[c].index, alone[c].index);
+    EXPECT_EQ(together[c].cd_l2, alone[c].cd_l2);
+  }
   // The bounds must do real work: far fewer queries than summing every bank cloud.
   EXPECT_LT(pruned_queries * 4, brute_queries);
   const std::vector<PointCloud> two{bank_clouds[3], bank_clouds[7]};

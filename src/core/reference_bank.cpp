@@ -4,7 +4,6 @@
 #include <array>
 #include <atomic>
 #include <cmath>
-#include <cstring>
 #include <filesystem>
 #include <functional>
 #include <limits>
@@ -87,26 +86,52 @@ Grid makeGrid(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, std::size_t 
   return grid;
 }
 
-/// Largest float <= x for x >= 0 (lower bounds must stay lower bounds when stored as float).
-/// The next float down of a positive float is its bit pattern minus one: no libm call in the
-/// splatting loop.
+/// Rounding a double to float moves it by less than 2^-24 of its value, so shrinking (growing)
+/// it by 2^-22 first gives a float below (above) it: lower bounds stay lower bounds when stored
+/// as float, with no branch or libm call in the inner loops. For x >= 0.
+constexpr double kFloatSafety = 1.0 / (1 << 22);
 inline float floatDown(double x) {
-  float f = static_cast<float>(x);
-  if (static_cast<double>(f) > x) {
-    std::uint32_t bits;
-    std::memcpy(&bits, &f, sizeof bits);
-    --bits;
-    std::memcpy(&f, &bits, sizeof f);
+  return static_cast<float>(x * (1.0 - kFloatSafety));
+}
+inline float floatUp(double x) {
+  return static_cast<float>(x * (1.0 + kFloatSafety));
+}
+
+/// Sorts points by their nearest grid node (x-major, z fastest).
+void sortByNode(const Grid& grid, PointCloud* cloud) {
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> keyed(cloud->size());
+  double offset;
+  for (std::size_t k = 0; k < cloud->size(); ++k)
+    keyed[k] = {grid.nearestNode((*cloud)[k], &offset), static_cast<std::uint32_t>(k)};
+  std::sort(keyed.begin(), keyed.end());
+  PointCloud sorted(cloud->size());
+  for (std::size_t k = 0; k < keyed.size(); ++k)
+    sorted[k] = (*cloud)[keyed[k].second];
+  *cloud = std::move(sorted);
+}
+
+/// The completion's splatted distance field at one node of the bank grid: its kSplatList nearest
+/// completion points (squared distances rounded down, ascending).
+constexpr std::size_t kSplatList = 4;
+constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+struct SplatNode {  // half a cache line: one miss per node visited
+  std::array<float, kSplatList> squared;
+  std::array<std::uint32_t, kSplatList> point;
+};
+
+/// Per-search buffers; every element the search reads it writes first.
+struct SearchScratch {
+  std::vector<float> coarse_field;
+  std::vector<SplatNode> splat;
+  std::vector<std::uint32_t> corner;
+  std::vector<double> corner_distance;
+  void prepare(std::size_t coarse_nodes, std::size_t fine_slots, std::size_t completion_points) {
+    coarse_field.resize(coarse_nodes);
+    splat.resize(fine_slots);
+    corner.resize(8 * completion_points);
+    corner_distance.resize(8 * completion_points);
   }
-  return f;
-}
-/// Smallest float >= x.
-float floatUp(double x) {
-  float f = static_cast<float>(x);
-  if (static_cast<double>(f) < x)
-    f = std::nextafter(f, std::numeric_limits<float>::infinity());
-  return f;
-}
+};
 
 double squaredPositive(double x) {
   return x > 0 ? x * x : 0.0;
@@ -120,6 +145,9 @@ struct ReferenceBank::Index {
   double splat_radius = 0;  ///< the splatted field is exact below this distance
   int splat_cells = 2;
   int search_threads = 1;
+  std::unique_ptr<WorkerPool> pool;  ///< search_threads threads, the caller's included
+  mutable std::mutex scratch_mutex;
+  mutable SearchScratch scratch;  ///< under scratch_mutex
   /// Coarse nodes that hold at least one bank point: where a completion's field is needed.
   std::vector<std::uint32_t> coarse_nodes_used;
   /// Per fine node, its slot among the fine nodes that hold bank points (-1: none): the
@@ -172,10 +200,8 @@ ReferenceBank::ReferenceBank(std::vector<PointCloud> clouds, std::vector<std::st
     throw InvalidInput("reference bank: one name per cloud");
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
   Eigen::Vector3d hi = -lo;
-  trees_.reserve(clouds_.size());
   for (std::size_t i = 0; i < clouds_.size(); ++i) {
     requireFiniteNonEmpty(view(clouds_[i]), "reference bank cloud '" + names_[i] + "'");
-    trees_.emplace_back(view(clouds_[i]));
     const AxisAlignedBox box = boundingBox(clouds_[i]);
     lo = lo.cwiseMin(box.min);
     hi = hi.cwiseMax(box.max);
@@ -183,6 +209,13 @@ ReferenceBank::ReferenceBank(std::vector<PointCloud> clouds, std::vector<std::st
 
   auto index = std::make_unique<Index>();
   index->field_grid = makeGrid(lo, hi, config.distance_field_nodes);
+  // Points in grid order (a cloud is a set): the search then reads the per-node data and the
+  // trees' leaves nearly in memory order, which halves its cache misses.
+  trees_.reserve(clouds_.size());
+  for (auto& cloud : clouds_) {
+    sortByNode(index->field_grid, &cloud);
+    trees_.emplace_back(view(cloud));
+  }
   index->coarse_grid = index->field_grid;
   index->coarse_grid.cell *= config.completion_cell_factor;
   for (int a = 0; a < 3; ++a) {
@@ -258,12 +291,15 @@ ReferenceBank::ReferenceBank(std::vector<PointCloud> clouds, std::vector<std::st
     if (used[node])
       index->coarse_nodes_used.push_back(static_cast<std::uint32_t>(node));
   }
+  // Slots in node order, so that a row of the splat is contiguous in memory.
   index->fine_slot.assign(field_grid.nodes(), -1);
   for (const auto& nodes_of_cloud : index->fine_node) {
-    for (const std::uint32_t node : nodes_of_cloud) {
-      if (index->fine_slot[node] < 0)
-        index->fine_slot[node] = static_cast<std::int32_t>(index->fine_slots++);
-    }
+    for (const std::uint32_t node : nodes_of_cloud)
+      index->fine_slot[node] = 0;
+  }
+  for (auto& slot : index->fine_slot) {
+    if (slot == 0)
+      slot = static_cast<std::int32_t>(index->fine_slots++);
   }
   // Bank points refer to their slot directly.
   for (auto& nodes_of_cloud : index->fine_node) {
@@ -271,6 +307,7 @@ ReferenceBank::ReferenceBank(std::vector<PointCloud> clouds, std::vector<std::st
       node = static_cast<std::uint32_t>(index->fine_slot[node]);
   }
   index->search_threads = config.search_threads;
+  index->pool = std::make_unique<WorkerPool>(config.search_threads);
   index_ = index.release();
 }
 
@@ -335,12 +372,19 @@ double ReferenceBank::gridCell() const {
   return index_->field_grid.cell;
 }
 
-ReferenceBank::Match ReferenceBank::closest(const PointCloud& completion, BankSearch search,
+ReferenceBank::Match ReferenceBank::closest(const PointCloud& input, BankSearch search,
                                             SearchStats* stats) const {
-  requireFiniteNonEmpty(view(completion), "completion");
+  requireFiniteNonEmpty(view(input), "completion");
   SearchStats local;
   SearchStats& s = stats ? *stats : local;
   s = SearchStats{};
+  // The pruned search reads the completion in grid order (for memory locality, as the bank).
+  PointCloud sorted;
+  if (search == BankSearch::kPruned) {
+    sorted = input;
+    sortByNode(index_->field_grid, &sorted);
+  }
+  const PointCloud& completion = search == BankSearch::kPruned ? sorted : input;
   const KdTree<double> completion_tree(view(completion));
   const std::size_t n = completion.size();
   const double inv_n = 1.0 / static_cast<double>(n);
@@ -377,14 +421,21 @@ ReferenceBank::Match ReferenceBank::closest(const PointCloud& completion, BankSe
   const Grid& grid = index.field_grid;
   const std::size_t banks = clouds_.size();
   const int threads = index.search_threads;
+  WorkerPool& pool = *index.pool;
   std::atomic<std::size_t> field_queries{0}, exact_queries{0}, exact_started{0}, exact_completed{0},
       second_bounds{0}, certified{0}, bank_points{0};
 
   // The completion's exact distance field on the coarse grid, at every node that holds bank
   // points: far from the completion, where the splatted field below does not reach.
-  std::vector<float> coarse_field(index.coarse_grid.nodes(), 0.0f);
+  // Buffers of the size of the grids, kept between searches: allocating them anew costs page
+  // faults. A second search running at the same time gets its own.
+  std::unique_lock<std::mutex> scratch_lock(index.scratch_mutex, std::try_to_lock);
+  SearchScratch own;
+  SearchScratch& scratch = scratch_lock.owns_lock() ? index.scratch : own;
+  scratch.prepare(index.coarse_grid.nodes(), index.fine_slots, n);
+  std::vector<float>& coarse_field = scratch.coarse_field;
   const auto& used = index.coarse_nodes_used;
-  parallelFor(threads, threads, [&](std::size_t t) {
+  pool.run(static_cast<std::size_t>(threads), [&](std::size_t t) {
     std::int64_t nearest_local;
     double d2_local;
     for (std::size_t u = t; u < used.size(); u += static_cast<std::size_t>(threads)) {
@@ -400,31 +451,40 @@ ReferenceBank::Match ReferenceBank::closest(const PointCloud& completion, BankSe
   // plus bank -> completion on the coarse grid by clusters (for the points of one coarse node,
   // the mean of max(0, d_Q(node) - delta)^2 is at least its value at their mean delta: Jensen,
   // the function is convex in delta).
-  std::vector<std::uint32_t> corner(8 * n);
-  std::vector<double> corner_distance(8 * n);
-  for (std::size_t j = 0; j < n; ++j)
-    grid.cellCorners(completion[j], &corner[8 * j], &corner_distance[8 * j]);
+  std::vector<std::uint32_t>& corner = scratch.corner;
+  std::vector<double>& corner_distance = scratch.corner_distance;
   std::vector<double> to_bank(banks, 0.0), first_bound(banks, 0.0);
   {
-    std::vector<float> best_corner(banks);
-    for (std::size_t j = 0; j < n; ++j) {
-      std::fill(best_corner.begin(), best_corner.end(), 0.0f);
-      for (std::size_t c = 8 * j; c < 8 * j + 8; ++c) {
-        const float* row = &index.distance_field[static_cast<std::size_t>(corner[c]) * banks];
-        // In float for speed: the field is rounded down, the offset up, and kShrink absorbs the
-        // rounding of the subtraction, so the bound stays a bound.
-        constexpr float kShrink = 1.0f - 1.0f / (1 << 20);
-        const float offset = floatUp(corner_distance[c]);
-        for (std::size_t i = 0; i < banks; ++i)
-          best_corner[i] = std::max(best_corner[i], (row[i] - offset) * kShrink);
+    // Completion points in one chunk per thread, each with its own sums.
+    const auto chunks = static_cast<std::size_t>(threads);
+    std::vector<std::vector<double>> partial(chunks, std::vector<double>(banks, 0.0));
+    pool.run(chunks, [&](std::size_t chunk) {
+      std::vector<float> best_corner(banks);
+      std::vector<double>& sum = partial[chunk];
+      for (std::size_t j = n * chunk / chunks; j < n * (chunk + 1) / chunks; ++j) {
+        grid.cellCorners(completion[j], &corner[8 * j], &corner_distance[8 * j]);
+        std::fill(best_corner.begin(), best_corner.end(), 0.0f);
+        for (std::size_t c = 8 * j; c < 8 * j + 8; ++c) {
+          const float* row = &index.distance_field[static_cast<std::size_t>(corner[c]) * banks];
+          // In float for speed: the field is rounded down, the offset up, and kShrink absorbs
+          // the rounding of the subtraction, so the bound stays a bound.
+          constexpr float kShrink = 1.0f - 1.0f / (1 << 20);
+          const float offset = floatUp(corner_distance[c]);
+          for (std::size_t i = 0; i < banks; ++i)
+            best_corner[i] = std::max(best_corner[i], (row[i] - offset) * kShrink);
+        }
+        for (std::size_t i = 0; i < banks; ++i) {
+          const double b = static_cast<double>(best_corner[i]);
+          sum[i] += b * b;
+        }
       }
-      for (std::size_t i = 0; i < banks; ++i) {
-        const double b = static_cast<double>(best_corner[i]);
-        to_bank[i] += b * b;
-      }
+    });
+    for (const auto& sum : partial) {
+      for (std::size_t i = 0; i < banks; ++i)
+        to_bank[i] += sum[i];
     }
   }
-  for (std::size_t i = 0; i < banks; ++i) {
+  pool.run(banks, [&](std::size_t i) {
     double clustered = 0;
     for (const auto& cluster : index.clusters[i]) {
       clustered += static_cast<double>(cluster.count) *
@@ -433,7 +493,7 @@ ReferenceBank::Match ReferenceBank::closest(const PointCloud& completion, BankSe
     }
     to_bank[i] *= inv_n;
     first_bound[i] = to_bank[i] + clustered / static_cast<double>(clouds_[i].size());
-  }
+  });
   auto completionTerm = [&](std::size_t i, std::size_t j) {
     double bound = 0;
     for (std::size_t c = 8 * j; c < 8 * j + 8; ++c)
@@ -446,17 +506,11 @@ ReferenceBank::Match ReferenceBank::closest(const PointCloud& completion, BankSe
   // each node keeps its kSplatList nearest completion points. A completion point missing from a
   // node's list is at least as far from the node as the last entry (or splat_radius when the
   // list is not full).
-  constexpr std::size_t kSplatList = 4;
-  constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
-  struct SplatNode {  // half a cache line: one miss per node visited
-    std::array<float, kSplatList> squared;
-    std::array<std::uint32_t, kSplatList> point;
-  };
   const float cap_sq = floatDown(index.splat_radius * index.splat_radius);
   SplatNode empty_node;
   empty_node.squared.fill(cap_sq);
   empty_node.point.fill(kNone);
-  std::unique_ptr<SplatNode[]> splat(new SplatNode[index.fine_slots]);
+  SplatNode* splat = scratch.splat.data();
   const std::int32_t* slot_of = index.fine_slot.data();
   const long reach = index.splat_cells;
   // Threads own disjoint x-slabs of the grid (and fill their slots first), so they never write
@@ -464,7 +518,7 @@ ReferenceBank::Match ReferenceBank::closest(const PointCloud& completion, BankSe
   const long slab = (grid.dims[0] + threads - 1) / threads;
   const std::size_t plane =
       static_cast<std::size_t>(grid.dims[1]) * static_cast<std::size_t>(grid.dims[2]);
-  parallelFor(threads, threads, [&](std::size_t t) {
+  pool.run(static_cast<std::size_t>(threads), [&](std::size_t t) {
     const long slab_begin = static_cast<long>(t) * slab;
     const long slab_end = std::min(static_cast<long>(grid.dims[0]), slab_begin + slab) - 1;
     if (slab_end < slab_begin)
@@ -491,17 +545,23 @@ ReferenceBank::Match ReferenceBank::closest(const PointCloud& completion, BankSe
           const double dxy = dx * dx + dy * dy;
           if (!(dxy < static_cast<double>(cap_sq)))
             continue;  // the whole row is beyond the cap: nothing would change
+          // Only the nodes of the row inside the cap's sphere can change (a third of the cube's
+          // nodes are outside it); one node of margin on each side for rounding.
+          const double half_chord = std::sqrt(static_cast<double>(cap_sq) - dxy) / grid.cell;
+          const double z_center = (q[2] - grid.origin[2]) / grid.cell;
+          const long z_begin =
+              std::max(lo_i[2], static_cast<long>(std::floor(z_center - half_chord)));
+          const long z_end = std::min(hi_i[2], static_cast<long>(std::ceil(z_center + half_chord)));
           const std::int32_t* row_slots =
               slot_of + grid.node(static_cast<std::size_t>(ix), static_cast<std::size_t>(iy), 0);
-          for (long iz = lo_i[2]; iz <= hi_i[2]; ++iz) {
+          for (long iz = z_begin; iz <= z_end; ++iz) {
             if (row_slots[iz] < 0)
               continue;  // no bank point reads this node
             const double dz = grid.origin[2] + grid.cell * static_cast<double>(iz) - q[2];
-            const double d2_node = dxy + dz * dz;
+            const float v = floatDown(dxy + dz * dz);
             SplatNode& node = splat[static_cast<std::size_t>(row_slots[iz])];
-            if (!(d2_node < static_cast<double>(node.squared[kSplatList - 1])))
+            if (!(v < node.squared[kSplatList - 1]))
               continue;
-            const float v = floatDown(d2_node);
             std::size_t r = kSplatList - 1;
             for (; r > 0 && v < node.squared[r - 1]; --r) {
               node.squared[r] = node.squared[r - 1];
@@ -609,18 +669,35 @@ ReferenceBank::Match ReferenceBank::closest(const PointCloud& completion, BankSe
       terms.push_back(
           {(upper * upper - lower) * inv_n, lower, static_cast<std::uint32_t>(j), true});
     }
-    // A heap, not a sort: a loser is usually dropped after a small share of its terms.
-    auto looser = [](const Term& a, const Term& b) { return a.weighted_slack < b.weighted_slack; };
-    std::make_heap(terms.begin(), terms.end(), looser);
+    // Loosest first, by octave of weighted slack (a counting sort, not a heap: a loser is
+    // usually dropped after a small share of its terms, and within an octave the grid order of
+    // the points keeps the trees' leaves in cache).
+    constexpr int kOctaves = 24;
+    double max_slack = 0;
+    for (const Term& term : terms)
+      max_slack = std::max(max_slack, term.weighted_slack);
+    const int top = max_slack > 0 ? std::ilogb(max_slack) : 0;
+    auto octave = [&](const Term& term) {
+      if (!(term.weighted_slack > 0))
+        return kOctaves - 1;
+      return std::min(kOctaves - 1, top - std::ilogb(term.weighted_slack));
+    };
+    std::array<std::uint32_t, kOctaves + 1> start{};
+    for (const Term& term : terms)
+      ++start[static_cast<std::size_t>(octave(term)) + 1];
+    for (std::size_t o = 1; o <= kOctaves; ++o)
+      start[o] += start[o - 1];
+    std::vector<std::uint32_t> order(terms.size());
+    for (std::size_t t = 0; t < terms.size(); ++t)
+      order[start[static_cast<std::size_t>(octave(terms[t]))]++] = static_cast<std::uint32_t>(t);
     double tightened = c.bound, exact = c.side.certified * inv_m;
     std::int64_t nearest_local;
     double d2_local;
     std::size_t queries = 0;
     bool dropped = false;
     ++exact_started;
-    for (auto end = terms.end(); end != terms.begin() && !dropped; --end) {
-      std::pop_heap(terms.begin(), end, looser);
-      const Term& term = *(end - 1);
+    for (std::size_t t = 0; t < order.size() && !dropped; ++t) {
+      const Term& term = terms[order[t]];
       double weight;
       if (term.from_completion) {
         trees_[i].nearest(completion[term.point].data(), &nearest_local, &d2_local);
@@ -640,32 +717,40 @@ ReferenceBank::Match ReferenceBank::closest(const PointCloud& completion, BankSe
       offer(exact, i);
     }
   };
-  // The first candidate is summed in full, its two directions on two threads.
+  // The first candidate is summed in full, both directions in chunks shared by the threads.
   auto evaluateInFull = [&](const Candidate& c) {
     const std::size_t i = c.index;
     const PointCloud& reference = clouds_[i];
-    std::array<double, 2> part{0.0, 0.0};
-    parallelFor(2, threads, [&](std::size_t half) {
+    const std::size_t open = c.side.open.size();
+    constexpr std::size_t kChunks = 16;  // per direction
+    std::array<double, 2 * kChunks> part{};
+    pool.run(2 * kChunks, [&](std::size_t item) {
       std::int64_t nearest_local;
-      double d2_local;
-      if (half == 0) {
-        for (const Open& o : c.side.open) {
-          completion_tree.nearest(reference[o.point].data(), &nearest_local, &d2_local);
-          part[0] += d2_local;
+      double d2_local, sum = 0;
+      const std::size_t chunk = item % kChunks;
+      if (item < kChunks) {
+        for (std::size_t o = open * chunk / kChunks; o < open * (chunk + 1) / kChunks; ++o) {
+          completion_tree.nearest(reference[c.side.open[o].point].data(), &nearest_local,
+                                  &d2_local);
+          sum += d2_local;
         }
-        part[0] = (part[0] + c.side.certified) / static_cast<double>(reference.size());
       } else {
-        for (std::size_t j = 0; j < n; ++j) {
+        for (std::size_t j = n * chunk / kChunks; j < n * (chunk + 1) / kChunks; ++j) {
           trees_[i].nearest(completion[j].data(), &nearest_local, &d2_local);
-          part[1] += d2_local;
+          sum += d2_local;
         }
-        part[1] *= inv_n;
       }
+      part[item] = sum;
     });
+    double bank_side = c.side.certified, completion_side = 0;
+    for (std::size_t chunk = 0; chunk < kChunks; ++chunk) {
+      bank_side += part[chunk];
+      completion_side += part[kChunks + chunk];
+    }
     ++exact_started;
     ++exact_completed;
-    exact_queries += c.side.open.size() + n;
-    offer(part[1] + part[0], i);
+    exact_queries += open + n;
+    offer(completion_side * inv_n + bank_side / static_cast<double>(reference.size()), i);
   };
   // Stage 2 of one candidate, or false once it is ruled out against `limit`.
   auto secondBound = [&](std::size_t i, double limit, Candidate* out) {
@@ -693,7 +778,7 @@ ReferenceBank::Match ReferenceBank::closest(const PointCloud& completion, BankSe
   constexpr std::size_t kSeedCandidates = 3;
   const std::size_t seeds = std::min(kSeedCandidates, banks);
   std::vector<Candidate> candidates(seeds);
-  parallelFor(seeds, threads, [&](std::size_t r) { secondBound(order[r], kInf, &candidates[r]); });
+  pool.run(seeds, [&](std::size_t r) { secondBound(order[r], kInf, &candidates[r]); });
   std::sort(candidates.begin(), candidates.end(), byBound);
   evaluateInFull(candidates.front());
   candidates.erase(candidates.begin());
@@ -704,14 +789,14 @@ ReferenceBank::Match ReferenceBank::closest(const PointCloud& completion, BankSe
   std::vector<Candidate> more(rest - seeds);
   std::vector<char> kept(more.size(), 0);
   const double limit = best.cd_l2;
-  parallelFor(more.size(), threads,
-              [&](std::size_t r) { kept[r] = secondBound(order[seeds + r], limit, &more[r]); });
+  pool.run(more.size(),
+           [&](std::size_t r) { kept[r] = secondBound(order[seeds + r], limit, &more[r]); });
   for (std::size_t r = 0; r < more.size(); ++r) {
     if (kept[r])
       candidates.push_back(std::move(more[r]));
   }
   std::sort(candidates.begin(), candidates.end(), byBound);
-  parallelFor(candidates.size(), threads, [&](std::size_t r) {
+  pool.run(candidates.size(), [&](std::size_t r) {
     if (candidates[r].bound <= best_value.load() * (1 + 1e-12))
       evaluate(candidates[r]);
   });

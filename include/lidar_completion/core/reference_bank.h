@@ -34,7 +34,8 @@ struct ReferenceBankConfig {
   int completion_splat_cells = 2;
   /// Threads that build the bank's distance fields.
   int num_threads = 1;
-  /// Threads of one search (bounds and exact values of different candidates in parallel).
+  /// Threads of one search (bounds and exact values of different candidates in parallel); they
+  /// are started with the bank and wait between searches.
   int search_threads = 1;
 
   /// Throws InvalidInput naming the bad field.
@@ -83,6 +84,7 @@ class ReferenceBank {
                 SearchStats* stats = nullptr) const;
 
   std::size_t size() const { return clouds_.size(); }
+  /// Bank cloud i: the same points as given, reordered along the bank grid (for locality).
   const PointCloud& cloud(std::size_t i) const { return clouds_[i]; }
   const std::string& name(std::size_t i) const { return names_[i]; }
   /// Bytes held by the distance fields and per-point bound data (not the clouds and trees).
