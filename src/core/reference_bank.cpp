@@ -52,19 +52,29 @@ struct Grid {
     *distance = (p - position(n)).norm();
     return static_cast<std::uint32_t>(n);
   }
-  /// The 8 corners of the cell that holds p (the border cell when p is outside) and the
-  /// distances from p to them.
-  void cellCorners(const Eigen::Vector3d& p, std::uint32_t* corner, double* distance) const {
+  /// The 8 corners of the cell that holds p (the border cell when p is outside), the distances
+  /// from p to them and p's trilinear weights in the cell (corner c: x bit 2, y bit 1, z bit 0).
+  /// Returns false when p is outside the grid: the weights are then not convex.
+  bool cellCorners(const Eigen::Vector3d& p, std::uint32_t* corner, double* distance,
+                   double* weight) const {
     std::array<std::size_t, 3> i{};
+    std::array<double, 3> t{};
+    bool inside = true;
     for (int a = 0; a < 3; ++a) {
-      const double t = std::floor((p[a] - origin[a]) / cell);
-      i[a] = static_cast<std::size_t>(std::clamp(t, 0.0, static_cast<double>(dims[a] - 2)));
+      const double u = (p[a] - origin[a]) / cell;
+      i[a] = static_cast<std::size_t>(
+          std::clamp(std::floor(u), 0.0, static_cast<double>(dims[a] - 2)));
+      t[a] = u - static_cast<double>(i[a]);
+      inside = inside && t[a] >= 0 && t[a] <= 1;
     }
     for (int c = 0; c < 8; ++c) {
       const std::size_t n = node(i[0] + (c >> 2), i[1] + ((c >> 1) & 1), i[2] + (c & 1));
       corner[c] = static_cast<std::uint32_t>(n);
       distance[c] = (p - position(n)).norm();
+      weight[c] = ((c >> 2) ? t[0] : 1 - t[0]) * (((c >> 1) & 1) ? t[1] : 1 - t[1]) *
+                  ((c & 1) ? t[2] : 1 - t[2]);
     }
+    return inside;
   }
 };
 
@@ -96,6 +106,10 @@ inline float floatDown(double x) {
 inline float floatUp(double x) {
   return static_cast<float>(x * (1.0 + kFloatSafety));
 }
+/// Shrink factors for float arithmetic on rounded-down values: one operation, and a sum of up to
+/// 8 products (relative error under 2^-20).
+constexpr float kFloatShrink = 1.0f - 1.0f / (1 << 20);
+constexpr float kFloatSumShrink = 1.0f - 1.0f / (1 << 18);
 
 /// Sorts points by their nearest grid node (x-major, z fastest).
 void sortByNode(const Grid& grid, PointCloud* cloud) {
@@ -112,9 +126,9 @@ void sortByNode(const Grid& grid, PointCloud* cloud) {
 
 /// The completion's splatted distance field at one node of the bank grid: its kSplatList nearest
 /// completion points (squared distances rounded down, ascending).
-constexpr std::size_t kSplatList = 4;
+constexpr std::size_t kSplatList = 8;
 constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
-struct SplatNode {  // half a cache line: one miss per node visited
+struct alignas(64) SplatNode {  // one cache line: one miss per node visited
   std::array<float, kSplatList> squared;
   std::array<std::uint32_t, kSplatList> point;
 };
@@ -125,11 +139,16 @@ struct SearchScratch {
   std::vector<SplatNode> splat;
   std::vector<std::uint32_t> corner;
   std::vector<double> corner_distance;
+  std::vector<float> corner_weight;  ///< trilinear weights of the completion points
+  std::vector<float> spread;         ///< per completion point: sum_c w_c |c - q|^2, rounded up
+  std::vector<float> to_bank_terms;  ///< [point * banks + bank]: stage 1's squared lower bounds
   void prepare(std::size_t coarse_nodes, std::size_t fine_slots, std::size_t completion_points) {
     coarse_field.resize(coarse_nodes);
     splat.resize(fine_slots);
     corner.resize(8 * completion_points);
     corner_distance.resize(8 * completion_points);
+    corner_weight.resize(8 * completion_points);
+    spread.resize(completion_points);
   }
 };
 
@@ -446,36 +465,62 @@ ReferenceBank::Match ReferenceBank::closest(const PointCloud& input, BankSearch 
   });
   field_queries += used.size();
 
-  // Stage 1, for every bank cloud: completion -> bank with the best of the 8 corners of each
-  // completion point's cell (rows of the node-major fields are contiguous across the bank),
+  // Stage 1, for every bank cloud: completion -> bank from the 8 corners of each completion
+  // point's cell (rows of the node-major fields are contiguous across the bank), the better of
+  //  - Lipschitz: d_B(q) >= d_B(c) - |q - c| for every corner c;
+  //  - concavity: d_B(x)^2 - |x|^2 = min_b (|b|^2 - 2 x.b) is concave, so with q's trilinear
+  //    weights w_c (convex, sum_c w_c c = q): d_B(q)^2 >= sum_c w_c d_B(c)^2 - sum_c w_c |c - q|^2,
+  //    tighter than Lipschitz a cell or more away from the cloud;
   // plus bank -> completion on the coarse grid by clusters (for the points of one coarse node,
   // the mean of max(0, d_Q(node) - delta)^2 is at least its value at their mean delta: Jensen,
   // the function is convex in delta).
   std::vector<std::uint32_t>& corner = scratch.corner;
   std::vector<double>& corner_distance = scratch.corner_distance;
+  scratch.to_bank_terms.resize(n * banks);
+  const float* to_bank_terms = scratch.to_bank_terms.data();
   std::vector<double> to_bank(banks, 0.0), first_bound(banks, 0.0);
   {
     // Completion points in one chunk per thread, each with its own sums.
     const auto chunks = static_cast<std::size_t>(threads);
     std::vector<std::vector<double>> partial(chunks, std::vector<double>(banks, 0.0));
     pool.run(chunks, [&](std::size_t chunk) {
-      std::vector<float> best_corner(banks);
+      std::vector<float> lipschitz(banks), weighted(banks);
       std::vector<double>& sum = partial[chunk];
+      const double cell_sq = grid.cell * grid.cell;
       for (std::size_t j = n * chunk / chunks; j < n * (chunk + 1) / chunks; ++j) {
-        grid.cellCorners(completion[j], &corner[8 * j], &corner_distance[8 * j]);
-        std::fill(best_corner.begin(), best_corner.end(), 0.0f);
+        std::array<double, 8> weight{};
+        const bool inside =
+            grid.cellCorners(completion[j], &corner[8 * j], &corner_distance[8 * j], weight.data());
+        double spread = 0;
+        for (std::size_t c = 0; c < 8; ++c) {
+          spread += weight[c] * corner_distance[8 * j + c] * corner_distance[8 * j + c];
+          scratch.corner_weight[8 * j + c] = static_cast<float>(weight[c]);
+        }
+        // Rounded up, with an absolute margin for the rounding of the weights themselves.
+        const float spread_up =
+            inside ? floatUp(spread + 1e-9 * cell_sq) : std::numeric_limits<float>::infinity();
+        scratch.spread[j] = spread_up;
+        std::fill(lipschitz.begin(), lipschitz.end(), 0.0f);
+        std::fill(weighted.begin(), weighted.end(), 0.0f);
         for (std::size_t c = 8 * j; c < 8 * j + 8; ++c) {
           const float* row = &index.distance_field[static_cast<std::size_t>(corner[c]) * banks];
-          // In float for speed: the field is rounded down, the offset up, and kShrink absorbs
-          // the rounding of the subtraction, so the bound stays a bound.
-          constexpr float kShrink = 1.0f - 1.0f / (1 << 20);
           const float offset = floatUp(corner_distance[c]);
-          for (std::size_t i = 0; i < banks; ++i)
-            best_corner[i] = std::max(best_corner[i], (row[i] - offset) * kShrink);
+          const float w = scratch.corner_weight[c];
+          for (std::size_t i = 0; i < banks; ++i) {
+            lipschitz[i] = std::max(lipschitz[i], (row[i] - offset) * kFloatShrink);
+            weighted[i] += w * row[i] * row[i];
+          }
         }
+        float* terms = &scratch.to_bank_terms[j * banks];
         for (std::size_t i = 0; i < banks; ++i) {
-          const double b = static_cast<double>(best_corner[i]);
-          sum[i] += b * b;
+          // In float for speed: fields are rounded down, offsets and spread up, and the shrink
+          // factors cover the rounding of the float arithmetic (weighted sums of 8 products:
+          // under 2^-20 relative), so both stay lower bounds.
+          const float concave = (weighted[i] * kFloatSumShrink - spread_up) * kFloatShrink;
+          const float term =
+              std::max(lipschitz[i] * lipschitz[i] * kFloatShrink, std::max(concave, 0.0f));
+          terms[i] = term;
+          sum[i] += static_cast<double>(term);
         }
       }
     });
@@ -494,12 +539,6 @@ ReferenceBank::Match ReferenceBank::closest(const PointCloud& input, BankSearch 
     to_bank[i] *= inv_n;
     first_bound[i] = to_bank[i] + clustered / static_cast<double>(clouds_[i].size());
   });
-  auto completionTerm = [&](std::size_t i, std::size_t j) {
-    double bound = 0;
-    for (std::size_t c = 8 * j; c < 8 * j + 8; ++c)
-      bound = std::max(bound, static_cast<double>(index.field(corner[c], i)) - corner_distance[c]);
-    return bound * bound;
-  };
 
   // Stage 2, bank -> completion: the completion splatted on the bank grid. Every completion
   // point writes its squared distance into the nodes within splat_cells of its own node, and
@@ -665,7 +704,9 @@ ReferenceBank::Match ReferenceBank::closest(const PointCloud& input, BankSearch 
       for (std::size_t k = 8 * j; k < 8 * j + 8; ++k)
         upper =
             std::min(upper, static_cast<double>(index.field(corner[k], i)) + corner_distance[k]);
-      const double lower = completionTerm(i, j);
+      // The very value stage 1 summed into the candidate's bound, so that replacing it by the
+      // exact value keeps the running sum a bound.
+      const auto lower = static_cast<double>(to_bank_terms[j * banks + i]);
       terms.push_back(
           {(upper * upper - lower) * inv_n, lower, static_cast<std::uint32_t>(j), true});
     }
