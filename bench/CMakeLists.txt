@@ -18,3 +18,7 @@ target_compile_options(bench_model PRIVATE ${LC_WARNINGS})
 add_executable(bench_mmd bench_mmd.cpp)
 target_link_libraries(bench_mmd PRIVATE lidar_completion_sim lidar_completion_model CLI11::CLI11)
 target_compile_options(bench_mmd PRIVATE ${LC_WARNINGS})
+
+add_executable(ros_overhead_probe ros_overhead_probe.cpp)
+target_link_libraries(ros_overhead_probe PRIVATE lidar_completion_ros CLI11::CLI11)
+target_compile_options(ros_overhead_probe PRIVATE ${LC_WARNINGS})

@@ -105,10 +105,15 @@ CompletionNode::CompletionNode(ros::NodeHandle nh, ros::NodeHandle pnh) : config
   reconfigure_server_ = std::make_unique<dynamic_reconfigure::Server<lidar_completion::CompletionConfig>>(pnh);
   reconfigure_server_->setCallback([this](lidar_completion::CompletionConfig& c, uint32_t level) { reconfigure(c, level); });
   worker_ = std::thread(&CompletionNode::workerLoop, this);
+  // TCP_NODELAY: a cloud is one large write, and Nagle's algorithm would hold its last segment
+  // back until the previous one is acknowledged (delayed ACKs: up to tens of ms).
+  const auto no_delay = ros::TransportHints().tcpNoDelay();
   objects_sub_ = nh.subscribe<lidar_completion::SegmentedObjectArray>(
-      "objects", 1, [this](const lidar_completion::SegmentedObjectArrayConstPtr& m) { enqueue({m, nullptr, ros::WallTime::now()}); });
+      "objects", 1, [this](const lidar_completion::SegmentedObjectArrayConstPtr& m) { enqueue({m, nullptr, ros::WallTime::now()}); },
+      ros::VoidConstPtr(), no_delay);
   points_sub_ = nh.subscribe<sensor_msgs::PointCloud2>(
-      "points", 1, [this](const sensor_msgs::PointCloud2ConstPtr& m) { enqueue({nullptr, m, ros::WallTime::now()}); });
+      "points", 1, [this](const sensor_msgs::PointCloud2ConstPtr& m) { enqueue({nullptr, m, ros::WallTime::now()}); },
+      ros::VoidConstPtr(), no_delay);
 }
 
 CompletionNode::~CompletionNode() {
