@@ -89,6 +89,24 @@ void BM_TenCarScan(benchmark::State& state) {
   }
 }
 
+/// The same ten cars in one batched forward pass (padded to the largest, with lengths): what a
+/// sweep-at-once inference would cost.
+void BM_TenCarScanBatched(benchmark::State& state) {
+  lc::tuneAllocatorForInference();
+  at::set_num_threads(2);
+  lc::CompletionNet net(lc::NetworkConfig::online());
+  net->eval();
+  const auto sizes = inputSizes(10);
+  const std::int64_t longest = *std::max_element(sizes.begin(), sizes.end());
+  torch::Tensor points = torch::zeros({static_cast<std::int64_t>(sizes.size()), longest, 3});
+  for (std::size_t b = 0; b < sizes.size(); ++b)
+    points[static_cast<std::int64_t>(b)].narrow(0, 0, sizes[b]).copy_(torch::rand({sizes[b], 3}));
+  const torch::Tensor lengths = torch::tensor(sizes, torch::kLong);
+  for (auto _ : state) {
+    c10::InferenceMode guard;
+    benchmark::DoNotOptimize(net->forward(points, lengths).fine.data_ptr<float>());
+  }
+}
 void BM_PcnPaper(benchmark::State& state) {
   lc::tuneAllocatorForInference();
   at::set_num_threads(2);
@@ -122,5 +140,6 @@ BENCHMARK(BM_OnlineModel)->Args({2, 0})->Args({1, 1})->Args({2, 1})->ArgNames({"
     ->Iterations(1000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_OnlineModelMaxInput)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_TenCarScan)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_TenCarScanBatched)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_PcnPaper)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(20);
 BENCHMARK_MAIN();

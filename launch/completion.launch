@@ -8,6 +8,7 @@
   <arg name="target_frame" default=""/>
   <arg name="threads" default="2"/>
   <arg name="queue_size" default="2"/>
+  <arg name="parallel_objects" default="2"/>
   <arg name="manager" default="lidar_completion_manager"/>
   <arg name="start_manager" default="true"/>
 
@@ -22,6 +23,7 @@
     <param name="target_frame" value="$(arg target_frame)"/>
     <param name="num_threads" value="$(arg threads)"/>
     <param name="queue_size" value="$(arg queue_size)"/>
+    <param name="parallel_objects" value="$(arg parallel_objects)"/>
     <remap from="objects" to="$(arg input)"/>
     <remap from="points" to="$(arg points)"/>
   </node>

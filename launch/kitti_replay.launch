@@ -13,6 +13,7 @@
   <arg name="record" default=""/>
   <arg name="rviz" default="false"/>
   <arg name="queue_size" default="2"/>
+  <arg name="parallel_objects" default="2"/>
   <!-- true: everything stops when the bag ends (headless replay); rostests set false. -->
   <arg name="stop_at_end" default="true"/>
   <!-- true: the bag plays in a loop (soak tests); the clock jumps back at each restart. -->
@@ -35,6 +36,7 @@
     <arg name="bank" value="$(arg bank)"/>
     <arg name="target_frame" value="$(arg target_frame)"/>
     <arg name="queue_size" value="$(arg queue_size)"/>
+    <arg name="parallel_objects" value="$(arg parallel_objects)"/>
     <arg name="start_manager" value="false"/>
   </include>
   <node if="$(eval record != '')" pkg="rosbag" type="record" name="record"

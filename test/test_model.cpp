@@ -195,6 +195,7 @@ TEST(Sha256, KnownVectors) {
 }  // namespace
 }  // namespace lidar_completion
 
+#include "lidar_completion/core/parallel.h"
 #include "lidar_completion/model/pipeline.h"
 
 namespace lidar_completion {
@@ -255,6 +256,56 @@ TEST(Pipeline, CompletesInTheSensorFrameAndMeasuresQuality) {
   pipeline.setQualityGate(1e-12, 1e-12, true);
   EXPECT_EQ(pipeline.process(points, box, 2).status, ObjectStatus::low_quality);
   EXPECT_THROW(pipeline.setQualityGate(-1, 1, true), std::invalid_argument);
+}
+
+TEST(Pipeline, ObjectsOfDifferentTracksAtOnceGiveTheSequentialResults) {
+  std::mt19937 rng(test::testSeed(10));
+  std::vector<PointCloud> bank_clouds;
+  for (int i = 0; i < 4; ++i) bank_clouds.push_back(test::randomCloud(rng, 400, 0.3));
+  ReferenceBankConfig bank_config;
+  bank_config.search_threads = 2;  // concurrent searches share one bank and its worker pool
+  auto bank = std::make_shared<ReferenceBank>(bank_clouds, std::vector<std::string>{}, bank_config);
+  CompletionPipeline sequential(randomOnlineModel("seq"), bank, PipelineConfig{});
+  CompletionPipeline concurrent(randomOnlineModel("conc"), bank, PipelineConfig{});
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  std::vector<PointCloud> objects;
+  OrientedBox box;
+  box.center = {10, 2, -1};
+  box.length = 4.2;
+  box.width = 1.7;
+  box.height = 1.4;
+  for (int k = 0; k < 8; ++k) {
+    PointCloud points;
+    for (int i = 0; i < 100 + 40 * k; ++i) {
+      points.push_back(CanonicalFrame::fromBox(box).fromCanonical({u(rng), 0.2 * u(rng), 0.2 * u(rng)}));
+    }
+    objects.push_back(points);
+  }
+  // Two sweeps of eight tracks: the second has Consistency with the first.
+  for (int sweep = 0; sweep < 2; ++sweep) {
+    SCOPED_TRACE("sweep " + std::to_string(sweep));
+    std::vector<ObjectResult> expected, got(objects.size());
+    for (std::size_t k = 0; k < objects.size(); ++k) {
+      expected.push_back(sequential.process(objects[k], box, static_cast<std::int64_t>(k)));
+    }
+    WorkerPool pool(3);
+    pool.run(objects.size(), [&](std::size_t k) { got[k] = concurrent.process(objects[k], box, static_cast<std::int64_t>(k)); });
+    for (std::size_t k = 0; k < objects.size(); ++k) {
+      ASSERT_TRUE(got[k].completedOk()) << got[k].message;
+      ASSERT_EQ(got[k].completed.size(), expected[k].completed.size());
+      for (std::size_t i = 0; i < got[k].completed.size(); ++i) {
+        ASSERT_LT((got[k].completed[i] - expected[k].completed[i]).norm(), 1e-5) << "object " << k << " point " << i;
+      }
+      EXPECT_NEAR(got[k].fidelity, expected[k].fidelity, 1e-6 * expected[k].fidelity + 1e-12);
+      EXPECT_NEAR(got[k].mmd, expected[k].mmd, 1e-6 * expected[k].mmd + 1e-12);
+      if (sweep == 0) {
+        EXPECT_EQ(got[k].consistency, -1.0);
+      } else {
+        EXPECT_GE(got[k].consistency, 0.0);
+        EXPECT_NEAR(got[k].consistency, expected[k].consistency, 1e-6 * expected[k].consistency + 1e-12);
+      }
+    }
+  }
 }
 
 }  // namespace

@@ -139,16 +139,12 @@ struct SearchScratch {
   std::vector<SplatNode> splat;
   std::vector<std::uint32_t> corner;
   std::vector<double> corner_distance;
-  std::vector<float> corner_weight;  ///< trilinear weights of the completion points
-  std::vector<float> spread;         ///< per completion point: sum_c w_c |c - q|^2, rounded up
   std::vector<float> to_bank_terms;  ///< [point * banks + bank]: stage 1's squared lower bounds
   void prepare(std::size_t coarse_nodes, std::size_t fine_slots, std::size_t completion_points) {
     coarse_field.resize(coarse_nodes);
     splat.resize(fine_slots);
     corner.resize(8 * completion_points);
     corner_distance.resize(8 * completion_points);
-    corner_weight.resize(8 * completion_points);
-    spread.resize(completion_points);
   }
 };
 
@@ -229,7 +225,7 @@ ReferenceBank::ReferenceBank(std::vector<PointCloud> clouds, std::vector<std::st
   auto index = std::make_unique<Index>();
   index->field_grid = makeGrid(lo, hi, config.distance_field_nodes);
   // Points in grid order (a cloud is a set): the search then reads the per-node data and the
-  // trees' leaves nearly in memory order, which halves its cache misses.
+  // trees' leaves nearly in memory order.
   trees_.reserve(clouds_.size());
   for (auto& cloud : clouds_) {
     sortByNode(index->field_grid, &cloud);
@@ -491,21 +487,22 @@ ReferenceBank::Match ReferenceBank::closest(const PointCloud& input, BankSearch 
         std::array<double, 8> weight{};
         const bool inside =
             grid.cellCorners(completion[j], &corner[8 * j], &corner_distance[8 * j], weight.data());
+        // spread = sum_c w_c |c - q|^2, rounded up, with an absolute margin for the rounding of
+        // the weights themselves; outside the grid the weights are not convex: no such bound.
         double spread = 0;
+        std::array<float, 8> weight_f{};
         for (std::size_t c = 0; c < 8; ++c) {
           spread += weight[c] * corner_distance[8 * j + c] * corner_distance[8 * j + c];
-          scratch.corner_weight[8 * j + c] = static_cast<float>(weight[c]);
+          weight_f[c] = static_cast<float>(weight[c]);
         }
-        // Rounded up, with an absolute margin for the rounding of the weights themselves.
         const float spread_up =
             inside ? floatUp(spread + 1e-9 * cell_sq) : std::numeric_limits<float>::infinity();
-        scratch.spread[j] = spread_up;
         std::fill(lipschitz.begin(), lipschitz.end(), 0.0f);
         std::fill(weighted.begin(), weighted.end(), 0.0f);
         for (std::size_t c = 8 * j; c < 8 * j + 8; ++c) {
           const float* row = &index.distance_field[static_cast<std::size_t>(corner[c]) * banks];
           const float offset = floatUp(corner_distance[c]);
-          const float w = scratch.corner_weight[c];
+          const float w = weight_f[c - 8 * j];
           for (std::size_t i = 0; i < banks; ++i) {
             lipschitz[i] = std::max(lipschitz[i], (row[i] - offset) * kFloatShrink);
             weighted[i] += w * row[i] * row[i];

@@ -84,9 +84,15 @@ ObjectResult CompletionPipeline::process(const PointCloud& points, const std::op
   r.fidelity = fidelity(canonical, completion);
   if (config_.compute_mmd && bank_) r.mmd = bank_->closest(completion).cd_l2;
   if (track_id >= 0) {
-    auto it = previous_.find(track_id);
-    if (it != previous_.end()) r.consistency = chamferMetrics(it->second.second, completion).cd_l1;
-    previous_[track_id] = {++counter_, completion};
+    std::shared_ptr<const PointCloud> previous;
+    {
+      std::lock_guard<std::mutex> lock(previous_mutex_);
+      const auto it = previous_.find(track_id);
+      if (it != previous_.end()) previous = it->second.second;
+    }
+    if (previous) r.consistency = chamferMetrics(*previous, completion).cd_l1;
+    std::lock_guard<std::mutex> lock(previous_mutex_);
+    previous_[track_id] = {++counter_, std::make_shared<const PointCloud>(completion)};
     if (previous_.size() > config_.track_memory) {
       auto oldest = previous_.begin();
       for (auto p = previous_.begin(); p != previous_.end(); ++p) {

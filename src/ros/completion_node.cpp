@@ -2,6 +2,8 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <optional>
+#include <set>
 
 #include "lidar_completion/ros/parameters.h"
 #include "lidar_completion/ros/segmenters.h"
@@ -37,6 +39,7 @@ void CompletionNodeConfig::validate() const {
   if (model_path.empty()) throw std::invalid_argument("~model_path is required");
   if (num_threads < 1) throw std::invalid_argument("~num_threads must be >= 1");
   if (queue_size < 1) throw std::invalid_argument("~queue_size must be >= 1");
+  if (parallel_objects < 1 || parallel_objects > 64) throw std::invalid_argument("~parallel_objects must be in [1, 64]");
   if (!(tf_timeout >= 0)) throw std::invalid_argument("~tf_timeout must be >= 0");
   try {
     pipeline.validate();
@@ -51,6 +54,7 @@ CompletionNodeConfig CompletionNodeConfig::fromParameters(const ros::NodeHandle&
   c.bank_dir = readParam<std::string>(pnh, "bank_dir", "");
   c.num_threads = readParam(pnh, "num_threads", c.num_threads);
   c.queue_size = readParam(pnh, "queue_size", c.queue_size);
+  c.parallel_objects = readParam(pnh, "parallel_objects", c.parallel_objects);
   c.target_frame = readParam<std::string>(pnh, "target_frame", "");
   c.tf_timeout = readParam(pnh, "tf_timeout", c.tf_timeout);
   c.withhold_low_quality = readParam(pnh, "withhold_low_quality", c.withhold_low_quality);
@@ -72,7 +76,8 @@ CompletionNodeConfig CompletionNodeConfig::fromParameters(const ros::NodeHandle&
 CompletionNode::CompletionNode(ros::NodeHandle nh, ros::NodeHandle pnh) : config_(CompletionNodeConfig::fromParameters(pnh)) {
   CompleterConfig cc;
   cc.model_path = config_.model_path;
-  cc.num_threads = config_.num_threads;
+  // Objects run side by side, each inference on its share of the threads.
+  cc.num_threads = std::max(1, config_.num_threads / config_.parallel_objects);
   std::shared_ptr<const ReferenceBank> bank;
   if (!config_.bank_dir.empty()) {
     ReferenceBankConfig bank_config;
@@ -84,6 +89,7 @@ CompletionNode::CompletionNode(ros::NodeHandle nh, ros::NodeHandle pnh) : config
              (ros::WallTime::now() - t0).toSec(), static_cast<double>(bank->indexBytes()) / 1e6);
   }
   pipeline_ = std::make_unique<CompletionPipeline>(Completer::load(cc), bank, config_.pipeline);
+  object_pool_ = std::make_unique<WorkerPool>(config_.parallel_objects);
   gate_ = config_.pipeline;
   withhold_low_quality_ = config_.withhold_low_quality;
   ROS_INFO("completion: model %s (%s, %d points out), bank %s, target frame '%s'", config_.model_path.c_str(),
@@ -243,28 +249,59 @@ void CompletionNode::processJob(const Job& job) {
   std::size_t ok = 0;
   std::map<std::string, std::size_t> errors;
   std::vector<double> latencies;
-  for (const auto& in : inputs) {
-    diagnostics->track_ids.push_back(in.track_id);
+  // 1. Convert and validate every object (cheap; failures are reported in input order below).
+  struct Slot {
+    std::optional<lidar_completion::CompletionQuality> failure;
     PointCloud points;
-    const CloudConversion conversion = fromMessage(*in.cloud, points, nullptr, config_.cloud_limits);
+    ObjectResult result;
+  };
+  std::vector<Slot> slots(inputs.size());
+  std::vector<std::size_t> runnable;
+  std::set<std::int64_t> tracks;
+  bool repeated_track = false;
+  for (std::size_t k = 0; k < inputs.size(); ++k) {
+    const auto& in = inputs[k];
+    Slot& slot = slots[k];
+    const CloudConversion conversion = fromMessage(*in.cloud, slot.points, nullptr, config_.cloud_limits);
     if (!conversion.ok()) {
       const std::uint8_t code = conversion.error == CloudError::too_many_points ? lidar_completion::CompletionQuality::STATUS_TOO_MANY_POINTS
                                 : conversion.error == CloudError::non_finite    ? lidar_completion::CompletionQuality::STATUS_NON_FINITE
                                 : conversion.error == CloudError::empty          ? lidar_completion::CompletionQuality::STATUS_TOO_FEW_POINTS
                                                                                  : lidar_completion::CompletionQuality::STATUS_BAD_CLOUD;
-      diagnostics->objects.push_back(failure(code, std::string(cloudErrorName(conversion.error)) + ": " + conversion.reason,
-                                             static_cast<std::size_t>(in.cloud->width) * in.cloud->height));
+      slot.failure = failure(code, std::string(cloudErrorName(conversion.error)) + ": " + conversion.reason,
+                             static_cast<std::size_t>(in.cloud->width) * in.cloud->height);
       ++errors[cloudErrorName(conversion.error)];
       continue;
     }
     if (!tf_error.empty()) {
-      diagnostics->objects.push_back(failure(lidar_completion::CompletionQuality::STATUS_TF_ERROR,
-                                             "no transform " + header.frame_id + " -> " + config_.target_frame + ": " + tf_error,
-                                             points.size()));
+      slot.failure = failure(lidar_completion::CompletionQuality::STATUS_TF_ERROR,
+                             "no transform " + header.frame_id + " -> " + config_.target_frame + ": " + tf_error, slot.points.size());
       ++errors["tf"];
       continue;
     }
-    const ObjectResult r = pipeline_->process(points, in.box, in.track_id);
+    if (in.track_id >= 0 && !tracks.insert(in.track_id).second) repeated_track = true;
+    runnable.push_back(k);
+  }
+  // 2. Complete them, parallel_objects at a time. A track seen twice in one message is done in
+  // order, so that its Consistency does not depend on thread timing.
+  auto complete = [&](std::size_t r) {
+    const std::size_t k = runnable[r];
+    slots[k].result = pipeline_->process(slots[k].points, inputs[k].box, inputs[k].track_id);
+  };
+  if (repeated_track) {
+    for (std::size_t r = 0; r < runnable.size(); ++r) complete(r);
+  } else {
+    object_pool_->run(runnable.size(), complete);
+  }
+  // 3. Messages in input order.
+  for (std::size_t k = 0; k < inputs.size(); ++k) {
+    const auto& in = inputs[k];
+    diagnostics->track_ids.push_back(in.track_id);
+    if (slots[k].failure) {
+      diagnostics->objects.push_back(*slots[k].failure);
+      continue;
+    }
+    const ObjectResult& r = slots[k].result;
     lidar_completion::CompletionQuality q;
     q.status = statusCode(r.status);
     q.status_text = r.message;

@@ -4,7 +4,8 @@
 ///
 /// Exactness comes from lower bounds that prune, never from approximation (docs/LOSSES.md, MMD):
 ///  - completion -> bank: every bank cloud keeps its distance field d_B sampled on a grid shared
-///    by the bank; d_B is 1-Lipschitz, so d(q, B) >= d_B(node) - |q - node| for any grid node.
+///    by the bank; d_B is 1-Lipschitz, so d(q, B) >= d_B(node) - |q - node| for any grid node,
+///    and d_B^2 - |x|^2 is concave, so trilinear weights of q's cell bound d(q, B)^2 from below.
 ///  - bank -> completion: the completion's own distance field d_Q, per object, splatted exactly
 ///    near the completion on the bank grid and sampled lazily on a coarser grid where the bank's
 ///    points fall; d(b, Q) >= d_Q(node) - |b - node|.

@@ -29,7 +29,8 @@ class Completer {
   /// input: the object's points in the canonical frame (>= 1 point, finite). Inputs larger than
   /// the manifest's max_input_points are subsampled uniformly (fixed seed, so the same input
   /// gives the same output). Returns network().outputPoints() points in the canonical frame.
-  /// Thread-safe for one caller at a time.
+  /// Thread-safe: concurrent calls run concurrently (the network is read-only in inference
+  /// mode; each call uses the process-wide libtorch thread count).
   virtual PointCloud complete(const PointCloud& canonical_input) = 0;
   const ModelManifest& manifest() const { return manifest_; }
 

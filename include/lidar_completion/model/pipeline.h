@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 
@@ -53,18 +54,23 @@ class CompletionPipeline {
   CompletionPipeline(std::unique_ptr<Completer> completer, std::shared_ptr<const ReferenceBank> bank, PipelineConfig config);
 
   /// One object: its points in the sensor frame, its box when known, its track (-1 = none).
-  /// Never throws on bad input: the result's status says what was wrong.
+  /// Never throws on bad input: the result's status says what was wrong. Thread-safe: objects of
+  /// different tracks may be processed at the same time (the completer and the bank allow
+  /// concurrent calls); two calls for one track at once would race for its previous completion.
   ObjectResult process(const PointCloud& points, const std::optional<OrientedBox>& box, std::int64_t track_id);
 
   const Completer& completer() const { return *completer_; }
   const PipelineConfig& config() const { return config_; }
+  /// Not while a process() call runs (the node applies it between messages).
   void setQualityGate(double max_fidelity, double max_mmd, bool compute_mmd);
 
  private:
   std::unique_ptr<Completer> completer_;
   std::shared_ptr<const ReferenceBank> bank_;
   PipelineConfig config_;
-  std::map<std::int64_t, std::pair<std::uint64_t, PointCloud>> previous_;  // track -> (use counter, canonical completion)
+  std::mutex previous_mutex_;  ///< guards previous_ and counter_
+  /// track -> (use counter, canonical completion); shared so that a reader needs no copy.
+  std::map<std::int64_t, std::pair<std::uint64_t, std::shared_ptr<const PointCloud>>> previous_;
   std::uint64_t counter_ = 0;
 };
 

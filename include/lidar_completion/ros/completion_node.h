@@ -27,6 +27,7 @@
 #include <mutex>
 #include <thread>
 
+#include "lidar_completion/core/parallel.h"
 #include "lidar_completion/model/pipeline.h"
 #include "lidar_completion/ros/cloud_conversion.h"
 
@@ -35,7 +36,8 @@ namespace lidar_completion {
 struct CompletionNodeConfig {
   std::string model_path;          ///< required
   std::string bank_dir;            ///< MMD bank folder; "" = MMD not computed
-  int num_threads = 2;             ///< libtorch threads
+  int num_threads = 2;             ///< threads for one message (libtorch: num_threads / parallel_objects each)
+  int parallel_objects = 2;        ///< objects of one message completed at the same time
   int queue_size = 2;              ///< input messages waiting for the worker (newest wins)
   std::string target_frame;        ///< "" = publish in the input frame
   double tf_timeout = 0.1;         ///< seconds to wait for a transform
@@ -67,6 +69,7 @@ class CompletionNode {
 
   CompletionNodeConfig config_;
   std::unique_ptr<CompletionPipeline> pipeline_;
+  std::unique_ptr<WorkerPool> object_pool_;  ///< parallel_objects threads, the worker's included
   ros::Publisher completed_pub_, objects_pub_, diagnostics_pub_;
   ros::Subscriber objects_sub_, points_sub_;
   std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
