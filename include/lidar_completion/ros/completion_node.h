@@ -2,7 +2,8 @@
 /// The completion node: one class for the nodelet (lidar_completion/CompletionNodelet) and the
 /// `completion_node` executable. Subscribes `objects` (lidar_completion/SegmentedObjectArray) and
 /// `points` (sensor_msgs/PointCloud2, one object per message); completes every object on a worker
-/// thread (bounded queue, newest wins, drops counted); publishes `completed` (PointCloud2 per
+/// thread (bounded queue, newest wins, drops counted; the objects of one message parallel_objects
+/// at a time, published together in input order); publishes `completed` (PointCloud2 per
 /// object), `completed_objects` (CompletedObjectArray), `completion_diagnostics`
 /// (CompletionDiagnostics) and /diagnostics. Parameters: config/completion.yaml; the quality gate
 /// and compute_mmd also through dynamic_reconfigure (cfg/Completion.cfg), applied from the next
