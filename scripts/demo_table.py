@@ -40,6 +40,13 @@ def main(path, max_rows=60):
               f"p99 {lat[min(len(lat) - 1, len(lat) * 99 // 100)]:.1f} ms")
         print(f"  per object: inference p50 {statistics.median(q.inference_ms for q in ok):.1f} ms, "
               f"metrics (Fidelity, MMD, Consistency) p50 {statistics.median(q.metrics_ms for q in ok):.1f} ms")
+    # Most objects should complete; a run where most fail (a missing transform, say) is a
+    # broken demo, not a result.
+    if len(ok) < len(rows) / 2:
+        reasons = sorted({STATUS.get(q.status, q.status) for _, _, q in rows if q.status not in (0, 1)}, key=str)
+        print(f"error: only {len(ok)} of {len(rows)} objects were completed ({', '.join(map(str, reasons))}); "
+              f"see {path}'s /completion_diagnostics for the reasons", file=sys.stderr)
+        return 1
     return 0
 
 

@@ -75,6 +75,9 @@ TEST(DriveBag, KittiLayoutTfAndStableTracks) {
   for (std::size_t i = 1; i < cloud_stamps.size(); ++i) EXPECT_NEAR(cloud_stamps[i] - cloud_stamps[i - 1], 0.1, 1e-6);
 
   for (const auto& m : rosbag::View(bag, rosbag::TopicQuery("/tf_static"))) {
+    // Written once, so latched: rosbag play re-sends it to nodes that subscribe late.
+    ASSERT_TRUE(m.getConnectionHeader());
+    EXPECT_EQ((*m.getConnectionHeader())["latching"], "1");
     const auto tf = m.instantiate<tf2_msgs::TFMessage>();
     ASSERT_EQ(tf->transforms.size(), 2u);
     EXPECT_EQ(tf->transforms[0].header.frame_id, "base_link");

@@ -151,6 +151,8 @@ TEST(Kitti, Kitti2BagWritesTheLayoutTracksAndObjects) {
       ++clouds;
     } else if (auto tf = m.instantiate<tf2_msgs::TFMessage>()) {
       ASSERT_EQ(m.getTopic(), "/tf_static");
+      ASSERT_TRUE(m.getConnectionHeader());
+      EXPECT_EQ((*m.getConnectionHeader())["latching"], "1");  // written once: latched
       EXPECT_NEAR(tf->transforms[1].transform.translation.x, 0.81, 0.01);  // inverse of T = (-0.809, ...)
       EXPECT_NEAR(tf->transforms[1].transform.translation.z, 0.80, 0.02);
     } else if (auto array = m.instantiate<lidar_completion::SegmentedObjectArray>()) {

@@ -45,10 +45,6 @@ void parallelFor(std::size_t count, int num_threads, const std::function<void(st
     std::rethrow_exception(first_error);
 }
 
-}  // namespace lidar_completion
-
-namespace lidar_completion {
-
 WorkerPool::WorkerPool(int threads) {
   for (int t = 1; t < threads; ++t)
     workers_.emplace_back([this] { work(); });

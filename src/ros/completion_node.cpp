@@ -74,6 +74,12 @@ CompletionNodeConfig CompletionNodeConfig::fromParameters(const ros::NodeHandle&
 }
 
 CompletionNode::CompletionNode(ros::NodeHandle nh, ros::NodeHandle pnh) : config_(CompletionNodeConfig::fromParameters(pnh)) {
+  // TF first: the static transforms arrive while the bank and the model load (a bag's /tf_static
+  // or a static broadcaster's message is sent once; latched, but only to connected listeners).
+  if (!config_.target_frame.empty()) {
+    tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
+    tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh);
+  }
   CompleterConfig cc;
   cc.model_path = config_.model_path;
   // Objects run side by side, each inference on its share of the threads.
@@ -96,10 +102,6 @@ CompletionNode::CompletionNode(ros::NodeHandle nh, ros::NodeHandle pnh) : config
            pipeline_->completer().manifest().network.architecture.c_str(),
            pipeline_->completer().manifest().network.outputPoints(),
            config_.bank_dir.empty() ? "none (no MMD)" : config_.bank_dir.c_str(), config_.target_frame.c_str());
-  if (!config_.target_frame.empty()) {
-    tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
-    tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh);
-  }
   completed_pub_ = nh.advertise<sensor_msgs::PointCloud2>("completed", 10);
   objects_pub_ = nh.advertise<lidar_completion::CompletedObjectArray>("completed_objects", 10);
   diagnostics_pub_ = nh.advertise<lidar_completion::CompletionDiagnostics>("completion_diagnostics", 10);

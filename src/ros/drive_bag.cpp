@@ -5,6 +5,7 @@
 #include <geometry_msgs/TransformStamped.h>
 #include <lidar_completion/SegmentedObjectArray.h>
 #include <lidar_completion/TrackedObjectArray.h>
+#include <boost/make_shared.hpp>
 #include <rosbag/bag.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <tf2_msgs/TFMessage.h>
@@ -68,6 +69,22 @@ lidar_completion::TrackedObject tracked(const OrientedBox& box, const std::strin
   return t;
 }
 
+/// /tf_static is written once, so it must be latched, as `rosbag record` keeps it from a live
+/// static broadcaster: `rosbag play` then re-sends it to subscribers that connect late (a node
+/// still loading its model when the bag starts would otherwise never get velo_link).
+boost::shared_ptr<ros::M_string> latchedConnection() {
+  // A connection header given to Bag::write replaces the one it would make: type, md5sum and
+  // definition must be in it too.
+  using Message = tf2_msgs::TFMessage;
+  auto header = boost::make_shared<ros::M_string>();
+  (*header)["type"] = ros::message_traits::datatype<Message>();
+  (*header)["md5sum"] = ros::message_traits::md5sum<Message>();
+  (*header)["message_definition"] = ros::message_traits::definition<Message>();
+  (*header)["latching"] = "1";
+  (*header)["callerid"] = "/lidar_completion_bag_writer";
+  return header;
+}
+
 void openForWriting(rosbag::Bag& bag, const std::string& path) {
   try {
     bag.open(path, rosbag::bagmode::Write);
@@ -93,7 +110,7 @@ DriveBagSummary writeDriveBag(const DriveSimulator& drive, const std::string& pa
       tf2_msgs::TFMessage statics;
       statics.transforms.push_back(transform(stamp, "base_link", "imu_link", Eigen::Vector3d::Zero(), 0));
       statics.transforms.push_back(transform(stamp, "imu_link", "velo_link", config.velo_in_imu, 0));
-      bag.write("/tf_static", stamp, statics);
+      bag.write("/tf_static", stamp, statics, latchedConnection());
     }
     tf2_msgs::TFMessage tf;
     tf.transforms.push_back(transform(stamp, "world", "base_link", frame.ego_position, frame.ego_yaw));
@@ -135,7 +152,7 @@ DriveBagSummary writeKittiBag(const KittiDrive& drive, const std::string& path,
       velo.transform.rotation.z = q.z();
       velo.transform.rotation.w = q.w();
       statics.transforms.push_back(velo);
-      bag.write("/tf_static", stamp, statics);
+      bag.write("/tf_static", stamp, statics, latchedConnection());
     }
     const KittiSweep sweep = readKittiVelodyne(drive.velodyne_files[f]);
     sensor_msgs::PointCloud2 cloud = toCloud(sweep.points, sweep.reflectance, stamp);
