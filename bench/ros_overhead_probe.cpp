@@ -8,6 +8,9 @@
 //   rosrun lidar_completion ros_overhead_probe [--count 200] [--points 2048] [--rate 10]
 //       [--input /completion/points_in] [--out probe.json]
 // Prints one JSON object; exits 1 when fewer than 95% of the clouds came back.
+// The floor of any ROS node that takes a PointCloud2 in and publishes one, on this machine:
+//   ros_overhead_probe --relay &     (republishes each cloud from --input on /completed)
+//   ros_overhead_probe --baseline    (times the round trip through it; no diagnostics needed)
 #include <ros/ros.h>
 #include <sensor_msgs/PointCloud2.h>
 
@@ -83,6 +86,9 @@ int main(int argc, char** argv) {
   app.add_option("--rate", rate, "clouds per second")->check(CLI::PositiveNumber);
   app.add_option("--input", input, "the node's PointCloud2 input topic");
   app.add_option("--out", out, "also write the JSON here");
+  bool relay = false, baseline = false;
+  app.add_flag("--relay", relay, "run as the trivial relay: --input -> /completed, until stopped");
+  app.add_flag("--baseline", baseline, "time the round trip through --relay instead of the node");
   std::vector<std::string> args;
   ros::removeROSArgs(argc, argv, args);    // __name:= and the like are roscpp's
   std::reverse(args.begin(), args.end());  // CLI11 parses a reversed vector
@@ -97,6 +103,16 @@ int main(int argc, char** argv) {
   if (ros::Time::isSimTime()) {
     std::cerr << "ros_overhead_probe: use_sim_time is set; the probe needs wall-clock stamps\n";
     return 2;
+  }
+
+  if (relay) {
+    // Deserialises and serialises each cloud as the node does; nothing else.
+    ros::Publisher out_pub = nh.advertise<sensor_msgs::PointCloud2>("/completed", 10);
+    ros::Subscriber in_sub = nh.subscribe<sensor_msgs::PointCloud2>(
+        input, 10, [&](const sensor_msgs::PointCloud2::ConstPtr& msg) { out_pub.publish(msg); },
+        ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
+    ros::spin();
+    return 0;
   }
 
   std::mutex mutex;
@@ -128,7 +144,7 @@ int main(int argc, char** argv) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   if (pub.getNumSubscribers() == 0 || completed_sub.getNumPublishers() == 0) {
     std::cerr << "ros_overhead_probe: no completion node on " << input
-              << " and /completed after 30 s: start completion.launch first\n";
+              << " and /completed after 30 s: start completion.launch (or --relay) first\n";
     return 2;
   }
   std::this_thread::sleep_for(std::chrono::seconds(1));
@@ -159,10 +175,16 @@ int main(int argc, char** argv) {
     std::lock_guard<std::mutex> lock(mutex);
     for (const auto& [stamp, t0] : sent) {
       const auto r = received.find(stamp);
-      const auto q = quality.find(stamp);
-      if (r == received.end() || q == quality.end())
+      if (r == received.end())
         continue;
       const double total = std::chrono::duration<double, std::milli>(r->second - t0).count();
+      if (baseline) {
+        end_to_end.push_back(total);
+        continue;
+      }
+      const auto q = quality.find(stamp);
+      if (q == quality.end())
+        continue;
       end_to_end.push_back(total);
       in_node.push_back(q->second.latency_ms);
       inference.push_back(q->second.inference_ms);
@@ -172,7 +194,8 @@ int main(int argc, char** argv) {
     }
   }
   std::ostringstream report;
-  report << "{\n  \"client\": \"C++ (roscpp, TCP_NODELAY)\", \"clouds\": " << count
+  report << "{\n  \"client\": \"C++ (roscpp, TCP_NODELAY)\", \"through\": \""
+         << (baseline ? "the trivial relay" : "the completion node") << "\", \"clouds\": " << count
          << ", \"points_per_cloud\": " << points << ", \"rate_hz\": " << rate
          << ", \"completed\": " << end_to_end.size()
          << ",\n  \"end_to_end_ms\": " << json(percentiles(end_to_end))
