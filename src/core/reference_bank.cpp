@@ -140,11 +140,13 @@ struct SearchScratch {
   std::vector<std::uint32_t> corner;
   std::vector<double> corner_distance;
   std::vector<float> to_bank_terms;  ///< [point * banks + bank]: stage 1's squared lower bounds
-  void prepare(std::size_t coarse_nodes, std::size_t fine_slots, std::size_t completion_points) {
+  void prepare(std::size_t coarse_nodes, std::size_t fine_slots, std::size_t completion_points,
+               std::size_t banks) {
     coarse_field.resize(coarse_nodes);
     splat.resize(fine_slots);
     corner.resize(8 * completion_points);
     corner_distance.resize(8 * completion_points);
+    to_bank_terms.resize(completion_points * banks);
   }
 };
 
@@ -159,7 +161,6 @@ struct ReferenceBank::Index {
   Grid coarse_grid;  ///< the completion's distance field sampled exactly where needed
   double splat_radius = 0;  ///< the splatted field is exact below this distance
   int splat_cells = 2;
-  int search_threads = 1;
   std::unique_ptr<WorkerPool> pool;  ///< search_threads threads, the caller's included
   mutable std::mutex scratch_mutex;
   mutable SearchScratch scratch;  ///< under scratch_mutex
@@ -321,7 +322,6 @@ ReferenceBank::ReferenceBank(std::vector<PointCloud> clouds, std::vector<std::st
     for (std::uint32_t& node : nodes_of_cloud)
       node = static_cast<std::uint32_t>(index->fine_slot[node]);
   }
-  index->search_threads = config.search_threads;
   index->pool = std::make_unique<WorkerPool>(config.search_threads);
   index_ = index.release();
 }
@@ -435,7 +435,7 @@ ReferenceBank::Match ReferenceBank::closest(const PointCloud& input, BankSearch 
   const Index& index = *index_;
   const Grid& grid = index.field_grid;
   const std::size_t banks = clouds_.size();
-  const int threads = index.search_threads;
+  const int threads = index.pool->threads();
   WorkerPool& pool = *index.pool;
   std::atomic<std::size_t> field_queries{0}, exact_queries{0}, exact_started{0}, exact_completed{0},
       second_bounds{0}, certified{0}, bank_points{0};
@@ -447,7 +447,7 @@ ReferenceBank::Match ReferenceBank::closest(const PointCloud& input, BankSearch 
   std::unique_lock<std::mutex> scratch_lock(index.scratch_mutex, std::try_to_lock);
   SearchScratch own;
   SearchScratch& scratch = scratch_lock.owns_lock() ? index.scratch : own;
-  scratch.prepare(index.coarse_grid.nodes(), index.fine_slots, n);
+  scratch.prepare(index.coarse_grid.nodes(), index.fine_slots, n, banks);
   std::vector<float>& coarse_field = scratch.coarse_field;
   const auto& used = index.coarse_nodes_used;
   pool.run(static_cast<std::size_t>(threads), [&](std::size_t t) {
@@ -472,7 +472,6 @@ ReferenceBank::Match ReferenceBank::closest(const PointCloud& input, BankSearch 
   // the function is convex in delta).
   std::vector<std::uint32_t>& corner = scratch.corner;
   std::vector<double>& corner_distance = scratch.corner_distance;
-  scratch.to_bank_terms.resize(n * banks);
   const float* to_bank_terms = scratch.to_bank_terms.data();
   std::vector<double> to_bank(banks, 0.0), first_bound(banks, 0.0);
   {
