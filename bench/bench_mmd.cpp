@@ -13,6 +13,7 @@
 #include <iostream>
 #include <random>
 
+#include "latency_summary.h"
 #include "lidar_completion/core/io.h"
 #include "lidar_completion/core/reference_bank.h"
 #include "lidar_completion/model/completer.h"
@@ -27,21 +28,8 @@ double msSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-struct Summary {
-  double mean = 0, p50 = 0, p99 = 0, max = 0;
-};
-Summary summarize(std::vector<double> ms) {
-  Summary s;
-  if (ms.empty())
-    return s;
-  std::sort(ms.begin(), ms.end());
-  for (double v : ms)
-    s.mean += v / static_cast<double>(ms.size());
-  s.p50 = ms[ms.size() / 2];
-  s.p99 = ms[std::min(ms.size() - 1, ms.size() * 99 / 100)];
-  s.max = ms.back();
-  return s;
-}
+using Summary = lc::bench::LatencySummary;
+using lc::bench::summarize;
 std::string json(const Summary& s) {
   return "{\"mean_ms\": " + std::to_string(s.mean) + ", \"p50_ms\": " + std::to_string(s.p50) +
          ", \"p99_ms\": " + std::to_string(s.p99) + ", \"max_ms\": " + std::to_string(s.max) + "}";

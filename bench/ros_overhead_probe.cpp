@@ -25,6 +25,7 @@
 #include <sstream>
 #include <thread>
 
+#include "latency_summary.h"
 #include "lidar_completion/CompletionDiagnostics.h"
 #include "lidar_completion/ros/cloud_conversion.h"
 
@@ -48,26 +49,7 @@ lc::PointCloud boxSurface(std::size_t n, unsigned seed) {
   return cloud;
 }
 
-struct Percentiles {
-  double mean = 0, p50 = 0, p90 = 0, p99 = 0, max = 0;
-};
-Percentiles percentiles(std::vector<double> v) {
-  Percentiles p;
-  if (v.empty())
-    return p;
-  std::sort(v.begin(), v.end());
-  for (double x : v)
-    p.mean += x / static_cast<double>(v.size());
-  auto at = [&](double q) {
-    return v[std::min(v.size() - 1, static_cast<std::size_t>(q * v.size()))];
-  };
-  p.p50 = at(0.5);
-  p.p90 = at(0.9);
-  p.p99 = at(0.99);
-  p.max = v.back();
-  return p;
-}
-std::string json(const Percentiles& p) {
+std::string json(const lc::bench::LatencySummary& p) {
   std::ostringstream s;
   s << "{\"mean\": " << p.mean << ", \"p50\": " << p.p50 << ", \"p90\": " << p.p90
     << ", \"p99\": " << p.p99 << ", \"max\": " << p.max << "}";
@@ -198,12 +180,12 @@ int main(int argc, char** argv) {
          << (baseline ? "the trivial relay" : "the completion node") << "\", \"clouds\": " << count
          << ", \"points_per_cloud\": " << points << ", \"rate_hz\": " << rate
          << ", \"completed\": " << end_to_end.size()
-         << ",\n  \"end_to_end_ms\": " << json(percentiles(end_to_end))
-         << ",\n  \"in_node_ms\": " << json(percentiles(in_node))
-         << ",\n  \"inference_ms\": " << json(percentiles(inference))
-         << ",\n  \"metrics_ms\": " << json(percentiles(metrics))
-         << ",\n  \"transport_and_publication_ms\": " << json(percentiles(transport))
-         << ",\n  \"ros_overhead_ms\": " << json(percentiles(overhead)) << "\n}\n";
+         << ",\n  \"end_to_end_ms\": " << json(lc::bench::summarize(end_to_end))
+         << ",\n  \"in_node_ms\": " << json(lc::bench::summarize(in_node))
+         << ",\n  \"inference_ms\": " << json(lc::bench::summarize(inference))
+         << ",\n  \"metrics_ms\": " << json(lc::bench::summarize(metrics))
+         << ",\n  \"transport_and_publication_ms\": " << json(lc::bench::summarize(transport))
+         << ",\n  \"ros_overhead_ms\": " << json(lc::bench::summarize(overhead)) << "\n}\n";
   std::cout << report.str();
   if (!out.empty())
     std::ofstream(out) << report.str();
