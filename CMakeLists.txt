@@ -92,6 +92,7 @@ target_compile_options(lidar_completion_model PRIVATE ${LC_WARNINGS})
 find_package(embree 3 REQUIRED)
 find_package(assimp REQUIRED)
 add_library(lidar_completion_sim
+  src/sim/augmentation.cpp
   src/sim/dataset.cpp
   src/sim/drive.cpp
   src/sim/kitti.cpp

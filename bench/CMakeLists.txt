@@ -22,3 +22,7 @@ target_compile_options(bench_mmd PRIVATE ${LC_WARNINGS})
 add_executable(ros_overhead_probe ros_overhead_probe.cpp)
 target_link_libraries(ros_overhead_probe PRIVATE lidar_completion_ros CLI11::CLI11)
 target_compile_options(ros_overhead_probe PRIVATE ${LC_WARNINGS})
+
+add_executable(bench_train bench_train.cpp)
+target_link_libraries(bench_train PRIVATE lidar_completion_train CLI11::CLI11)
+target_compile_options(bench_train PRIVATE ${LC_WARNINGS})

@@ -14,6 +14,11 @@ namespace lc = lidar_completion;
 
 namespace {
 
+/// Benchmark argument -> network: 0 online, 1 seeded (the shipped architecture).
+lc::NetworkConfig networkFor(std::int64_t architecture) {
+  return architecture == 1 ? lc::NetworkConfig::seeded() : lc::NetworkConfig::online();
+}
+
 /// Points per car of simulated drive views (docs/DATA.md): log-uniform between 20 and 2,048,
 /// which puts the median near 200 as in the data set.
 std::vector<std::int64_t> inputSizes(std::size_t count) {
@@ -26,19 +31,20 @@ std::vector<std::int64_t> inputSizes(std::size_t count) {
 
 /// Multiply-adds of one forward pass for n input points (the dominant linear layers).
 double forwardFlops(const lc::NetworkConfig& c, std::int64_t n) {
-  const double s2 = c.grid_size * c.grid_size, m = c.coarse_points, h = c.fold_hidden;
+  const double s2 = c.grid_size * c.grid_size, m = c.seedCount(), h = c.fold_hidden;
   const double enc = n * (3.0 * c.encoder1_hidden + c.encoder1_hidden * c.encoder1_out +
                           2.0 * c.encoder1_out * c.encoder2_hidden + c.encoder2_hidden * c.global_features);
-  const double coarse = c.global_features * c.coarse_hidden + c.coarse_hidden * c.coarse_hidden + c.coarse_hidden * 3.0 * m;
+  const double coarse = c.global_features * c.coarse_hidden + c.coarse_hidden * c.coarse_hidden +
+                        c.coarse_hidden * 3.0 * c.coarse_points;
   const double fold = m * s2 * (h * h + h * 3) + m * 3 * h + c.global_features * h;
   return 2 * (enc + coarse + fold);
 }
 
 void BM_OnlineModel(benchmark::State& state) {
-  if (state.range(1)) lc::tuneAllocatorForInference();
+  if (state.range(1)) lc::tuneAllocatorForTorch();
   at::set_num_threads(static_cast<int>(state.range(0)));
   torch::manual_seed(1);
-  lc::CompletionNet net(lc::NetworkConfig::online());
+  lc::CompletionNet net(networkFor(state.range(2)));
   net->eval();
   const auto sizes = inputSizes(512);
   std::vector<torch::Tensor> inputs;
@@ -63,7 +69,7 @@ void BM_OnlineModel(benchmark::State& state) {
 }
 
 void BM_OnlineModelMaxInput(benchmark::State& state) {
-  lc::tuneAllocatorForInference();
+  lc::tuneAllocatorForTorch();
   at::set_num_threads(2);
   lc::CompletionNet net(lc::NetworkConfig::online());
   net->eval();
@@ -76,9 +82,9 @@ void BM_OnlineModelMaxInput(benchmark::State& state) {
 }
 
 void BM_TenCarScan(benchmark::State& state) {
-  lc::tuneAllocatorForInference();
+  lc::tuneAllocatorForTorch();
   at::set_num_threads(2);
-  lc::CompletionNet net(lc::NetworkConfig::online());
+  lc::CompletionNet net(networkFor(state.range(0)));
   net->eval();
   const auto sizes = inputSizes(10);
   std::vector<torch::Tensor> inputs;
@@ -92,7 +98,7 @@ void BM_TenCarScan(benchmark::State& state) {
 /// The same ten cars in one batched forward pass (padded to the largest, with lengths): what a
 /// sweep-at-once inference would cost.
 void BM_TenCarScanBatched(benchmark::State& state) {
-  lc::tuneAllocatorForInference();
+  lc::tuneAllocatorForTorch();
   at::set_num_threads(2);
   lc::CompletionNet net(lc::NetworkConfig::online());
   net->eval();
@@ -108,7 +114,7 @@ void BM_TenCarScanBatched(benchmark::State& state) {
   }
 }
 void BM_PcnPaper(benchmark::State& state) {
-  lc::tuneAllocatorForInference();
+  lc::tuneAllocatorForTorch();
   at::set_num_threads(2);
   lc::CompletionNet net(lc::NetworkConfig::pcn());
   net->eval();
@@ -121,7 +127,7 @@ void BM_PcnPaper(benchmark::State& state) {
 }
 
 void BM_Gemm(benchmark::State& state) {
-  lc::tuneAllocatorForInference();
+  lc::tuneAllocatorForTorch();
   at::set_num_threads(2);
   const torch::Tensor a = torch::rand({2048, 512}), b = torch::rand({512, 512});
   torch::Tensor c = torch::empty({2048, 512});
@@ -135,11 +141,13 @@ void BM_Gemm(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_Gemm)->Unit(benchmark::kMillisecond)->UseRealTime();
-// Args: threads, allocator tuned (0/1). Untuned first: tuning is process-wide and cannot be undone.
-BENCHMARK(BM_OnlineModel)->Args({2, 0})->Args({1, 1})->Args({2, 1})->ArgNames({"threads", "tuned"})
+// Untuned first: tuning is process-wide and cannot be undone.
+// Args: threads, allocator tuned (0/1), architecture (0 online, 1 seeded).
+BENCHMARK(BM_OnlineModel)->Args({2, 0, 0})->Args({1, 1, 0})->Args({2, 1, 0})->Args({1, 1, 1})->Args({2, 1, 1})
+    ->ArgNames({"threads", "tuned", "arch"})
     ->Iterations(1000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_OnlineModelMaxInput)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_TenCarScan)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_TenCarScan)->Arg(0)->Arg(1)->ArgName("arch")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_TenCarScanBatched)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_PcnPaper)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(20);
 BENCHMARK_MAIN();

@@ -69,7 +69,7 @@ foreach(launch_file segmentation.launch completion.launch robot.launch)
 endforeach()
 roslaunch_add_file_check(${PROJECT_SOURCE_DIR}/launch/kitti_replay.launch bag:=${LC_TEST_BAG})
 
-set(LC_TEST_LIBS lidar_completion_model)
+set(LC_TEST_LIBS lidar_completion_model yaml-cpp)
 lc_add_gtest(test_model test_model.cpp)
 
 set(LC_TEST_LIBS lidar_completion_train)

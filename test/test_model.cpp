@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 #include <torch/script.h>
 
+#include <yaml-cpp/yaml.h>
+
 #include <filesystem>
 #include <fstream>
 
@@ -29,7 +31,7 @@ TEST(Networks, OutputShapesForEveryBackboneAndInputSize) {
   small_pcn.coarse_points = 64;
   NetworkConfig small_folding = NetworkConfig::foldingnet();
   small_folding.grid_size = 32;
-  for (const NetworkConfig& config : {NetworkConfig::online(), small_pcn, small_folding}) {
+  for (const NetworkConfig& config : {NetworkConfig::online(), NetworkConfig::seeded(), small_pcn, small_folding}) {
     SCOPED_TRACE(config.architecture);
     CompletionNet net(config);
     net->eval();
@@ -49,6 +51,91 @@ TEST(Networks, PaperConfigurationsHaveThePaperSizes) {
   EXPECT_NEAR(static_cast<double>(pcn->parameterCount()) / 1e6, 6.86, 0.05);
   EXPECT_EQ(NetworkConfig::foldingnet().outputPoints(), 16384);
   EXPECT_EQ(NetworkConfig::online().outputPoints(), 2048);
+  EXPECT_EQ(NetworkConfig::seeded().outputPoints(), 2048);
+}
+
+// The packed path (segment max-pool over concatenated points) against the padded path with a
+// masked max-pool, which spends its work on padding: equal within float tolerance, forward and
+// gradients.
+TEST(Networks, PackedEncoderEqualsThePaddedOne) {
+  torch::manual_seed(4);
+  for (const NetworkConfig& config : {NetworkConfig::online(), NetworkConfig::seeded()}) {
+    SCOPED_TRACE(config.architecture);
+    CompletionNet net(config);
+    const std::vector<std::int64_t> n{300, 1, 37, 2048};
+    torch::Tensor padded = torch::full({4, 2048, 3}, 7.0f);  // garbage in the padding
+    std::vector<torch::Tensor> parts;
+    for (std::size_t b = 0; b < n.size(); ++b) {
+      const torch::Tensor x = torch::rand({n[b], 3}) - 0.5;
+      padded[static_cast<std::int64_t>(b)].narrow(0, 0, n[b]).copy_(x);
+      parts.push_back(x);
+    }
+    const torch::Tensor lengths = torch::tensor(n, torch::kLong);
+    const torch::Tensor packed = torch::cat(parts, 0);
+    EXPECT_TRUE(torch::equal(packPoints(padded, lengths), packed));
+    const torch::Tensor g_pad = net->encodePadded(padded, lengths);
+    const torch::Tensor g_pack = net->encodePacked(packed, lengths).global;
+    EXPECT_TRUE(torch::allclose(g_pad, g_pack, 1e-5, 1e-5));
+    // Gradients of the whole network agree too.
+    auto gradients = [&](bool use_packed) {
+      net->zero_grad();
+      const NetworkOutput out = use_packed ? net->forwardPacked(packed, lengths) : net->forward(padded, lengths);
+      (out.fine.square().sum() + out.coarse.sum()).backward();
+      std::vector<torch::Tensor> g;
+      for (const auto& p : net->parameters()) g.push_back(p.grad().clone());
+      return g;
+    };
+    const auto a = gradients(true), b = gradients(false);
+    for (std::size_t i = 0; i < a.size(); ++i) EXPECT_TRUE(torch::allclose(a[i], b[i], 1e-4, 1e-5)) << i;
+  }
+}
+
+// Seeded: the observed seeds are input points, the mirrored ones their images across the
+// length-up plane, so what is seen is reproduced.
+TEST(Networks, SeededCoarseHoldsTheInputAndItsMirror) {
+  torch::manual_seed(5);
+  const NetworkConfig config = NetworkConfig::seeded();
+  CompletionNet net(config);
+  net->eval();
+  torch::NoGradGuard no_grad;
+  const torch::Tensor x = torch::rand({1, 500, 3}) - 0.5;
+  const torch::Tensor coarse = net->forward(x).coarse[0];  // [64 + 32 + 32, 3]
+  ASSERT_EQ(coarse.size(0), config.seedCount());
+  const torch::Tensor observed = coarse.narrow(0, config.coarse_points, config.input_seeds);
+  const torch::Tensor mirrored = coarse.narrow(0, config.coarse_points + config.input_seeds, config.input_seeds);
+  for (std::int64_t s = 0; s < config.input_seeds; ++s) {
+    EXPECT_LT((x[0] - observed[s]).norm(2, 1).min().item<float>(), 1e-7) << s;
+  }
+  EXPECT_TRUE(torch::allclose(mirrored, observed * torch::tensor({1.0f, 1.0f, -1.0f})));
+  // Fewer real points than seeds: they are repeated, nothing is invented.
+  const torch::Tensor few = torch::rand({1, 5, 3});
+  const torch::Tensor seeds = net->forward(few).coarse[0].narrow(0, config.coarse_points, config.input_seeds);
+  for (std::int64_t s = 0; s < config.input_seeds; ++s) {
+    EXPECT_LT((few[0] - seeds[s]).norm(2, 1).min().item<float>(), 1e-7) << s;
+  }
+}
+
+TEST(Networks, ConfigKeysAreReadOnceAndCheckedByName) {
+  const YAML::Node node = YAML::Load("{architecture: seeded, input_seeds: 16, mirror_seeds: false}");
+  const NetworkConfig c = NetworkConfig::fromYaml(node);
+  EXPECT_EQ(c.seedCount(), 64 + 16);
+  EXPECT_EQ(c.outputPoints(), (64 + 16) * 16);
+  YAML::Emitter out;
+  out << YAML::BeginMap;
+  c.toYaml(out);
+  out << YAML::EndMap;
+  const NetworkConfig back = NetworkConfig::fromYaml(YAML::Load(out.c_str()));
+  EXPECT_EQ(back.input_seeds, 16);
+  EXPECT_FALSE(back.mirror_seeds);
+  try {
+    NetworkConfig::fromYaml(YAML::Load("{architecture: seeded, seeds: 3}"));
+    ADD_FAILURE() << "an unknown key must be refused";
+  } catch (const ModelError& e) {
+    EXPECT_NE(std::string(e.what()).find("seeds"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(NetworkConfig::fromYaml(YAML::Load("{architecture: seeded, input_seeds: two}")), ModelError);
+  EXPECT_THROW(NetworkConfig::fromYaml(YAML::Load("{architecture: online, input_seeds: 8}")).validate(), ModelError);
+  EXPECT_THROW(NetworkConfig::fromYaml(YAML::Load("{architecture: seeded, input_seeds: 0}")).validate(), ModelError);
 }
 
 TEST(Networks, RaggedBatchMatchesOneByOne) {

@@ -373,5 +373,149 @@ TEST(Dataset, DeterministicResumableAndReadable) {
   fs::remove_all(b);
 }
 
+TEST(ShapeAugmentation, VariantsAreDeterministicInRangeAndKeepTheSourceUnchanged) {
+  const MeshLibrary library = opencity();
+  const LibraryMesh& source = library.meshes().front();
+  ShapeAugmentationConfig config;
+  config.variants_per_mesh = 20;
+  const TriangleMesh before = source.mesh;
+  for (std::size_t v = 1; v <= config.variants_per_mesh; ++v) {
+    const LibraryMesh a = makeVariant(source, config, v, 1), b = makeVariant(source, config, v, 1);
+    EXPECT_EQ(a.mesh.vertices, b.mesh.vertices) << "deterministic for a seed";
+    EXPECT_EQ(a.entry.split, source.entry.split);
+    EXPECT_EQ(sourceMeshId(a.entry.id), source.entry.id);
+    const Eigen::Vector3d e = a.mesh.bounds().extent(), src = source.mesh.bounds().extent();
+    auto inRange = [](double value, double source_value, double lo, double hi) {
+      return value >= std::min(lo, source_value) - 1e-4 && value <= std::max(hi, source_value) + 1e-4;
+    };
+    EXPECT_TRUE(inRange(e.x(), src.x(), config.min_length, config.max_length)) << e.transpose();
+    EXPECT_TRUE(inRange(e.y(), src.y(), config.min_width, config.max_width)) << e.transpose();
+    EXPECT_TRUE(inRange(e.z(), src.z(), config.min_height, config.max_height)) << e.transpose();
+    EXPECT_NEAR(a.box.length, e.x(), 1e-9);
+    EXPECT_LT(a.mesh.bounds().center().norm(), 1e-3) << "re-centred on its box";
+    EXPECT_NE(a.geometry_hash, source.geometry_hash);
+  }
+  EXPECT_NE(makeVariant(source, config, 1, 1).mesh.vertices, makeVariant(source, config, 1, 2).mesh.vertices);
+  EXPECT_EQ(source.mesh.vertices, before.vertices);
+  EXPECT_THROW(makeVariant(source, config, 0, 1), std::invalid_argument);
+  EXPECT_EQ(sourceMeshId("car_1~a07"), "car_1");
+  EXPECT_EQ(sourceMeshId("car_1"), "car_1");
+}
+
+TEST(ShapeAugmentation, TheWarpsAreMonotoneAndTheExtentsExact) {
+  // A unit-density box of sample vertices: every member of the family keeps their order along
+  // each axis (no surface folds over) and lands on the drawn extents.
+  TriangleMesh box = boxMesh({-2, -0.9, -0.7}, {2, 0.9, 0.7});
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> unit(-1, 1);
+  for (int i = 0; i < 400; ++i) box.vertices.push_back({2 * unit(rng), 0.9f * unit(rng), 0.7f * unit(rng)});
+  ShapeAugmentationConfig config;
+  config.max_overhang = 0.25;
+  config.max_cabin_shift = 0.15;
+  config.max_roof_change = 0.15;
+  for (const double sign : {-1.0, 1.0}) {
+    ShapeDeformation d;
+    d.overhang = sign * config.max_overhang;
+    d.cabin_shift = sign * config.max_cabin_shift;
+    d.roof = sign * config.max_roof_change;
+    d.taper = sign * config.max_taper;
+    d.length = 4.2, d.width = 1.8, d.height = 1.5;
+    const TriangleMesh out = deformMesh(box, d);
+    const Eigen::Vector3d e = out.bounds().extent();
+    EXPECT_NEAR(e.x(), 4.2, 1e-5);
+    EXPECT_NEAR(e.y(), 1.8, 1e-5);
+    EXPECT_NEAR(e.z(), 1.5, 1e-5);
+    for (std::size_t i = 8; i + 1 < box.vertices.size(); ++i) {
+      const auto &p = box.vertices[i], &q = box.vertices[i + 1];
+      const auto &pp = out.vertices[i], &qq = out.vertices[i + 1];
+      EXPECT_EQ(p.x() < q.x(), pp.x() < qq.x()) << "length warp must stay monotone";
+    }
+  }
+}
+
+TEST(ShapeAugmentation, BadRangesNameTheKeyAndValue) {
+  auto message = [](ShapeAugmentationConfig c) {
+    try {
+      c.validate();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  ShapeAugmentationConfig c;
+  c.max_overhang = 0.4;
+  EXPECT_NE(message(c).find("max_overhang"), std::string::npos) << message(c);
+  c = {};
+  c.min_length = 6, c.max_length = 5;
+  EXPECT_NE(message(c).find("min_length"), std::string::npos) << message(c);
+  c = {};
+  c.max_taper = std::nan("");
+  EXPECT_NE(message(c).find("max_taper"), std::string::npos) << message(c);
+  c = {};
+  c.max_height = std::numeric_limits<double>::infinity();
+  EXPECT_NE(message(c).find("max_height"), std::string::npos) << message(c);
+  EXPECT_EQ(message(ShapeAugmentationConfig{}), "");
+}
+
+// Augmented data set: variants only of training meshes, each with its own complete cloud and
+// views; validation and test untouched; resumable; settings recorded.
+TEST(Dataset, AugmentedSetKeepsSplitsBySourceMeshAndResumes) {
+  const MeshLibrary library = opencity();
+  const auto lasers = loadLaserCalibration(kSource + "/config/sensors/hdl64e_s2.1_calibration.json");
+  const fs::path dir = fs::temp_directory_path() / ("lc_ds_aug_" + std::to_string(::getpid()));
+  const fs::path plain = fs::temp_directory_path() / ("lc_ds_plain_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::remove_all(plain);
+  DatasetConfig config;
+  config.out_dir = dir.string();
+  config.views_per_mesh = 2;
+  config.views_per_variant = 1;
+  config.complete_points = 512;
+  config.num_threads = 2;
+  config.augmentation.variants_per_mesh = 3;
+  const DatasetSummary first = buildDataset(library, lasers, config);
+  const std::size_t train_meshes = library.split("train").size();
+  EXPECT_EQ(first.written + first.failed, 4 * 2 + train_meshes * 3 * 1);
+  const DatasetReader train = DatasetReader::open(dir.string(), "train");
+  std::set<std::string> variants;
+  for (const auto& s : train.samples()) {
+    if (s.mesh_id != s.source_mesh) variants.insert(s.mesh_id);
+    EXPECT_EQ(s.source_mesh, sourceMeshId(s.mesh_id));
+  }
+  EXPECT_GE(variants.size(), train_meshes * 3 - 1);
+  // train/complete (the MMD bank) holds the unmodified meshes only.
+  std::size_t bank_files = 0;
+  for (const auto& e : fs::directory_iterator(dir / "train" / "complete")) {
+    EXPECT_EQ(e.path().stem().string().find('~'), std::string::npos) << e.path();
+    ++bank_files;
+  }
+  EXPECT_EQ(bank_files, train_meshes);
+  for (const char* split : {"val", "test"}) {
+    const DatasetReader reader = DatasetReader::open(dir.string(), split);
+    for (const auto& s : reader.samples()) {
+      EXPECT_EQ(s.mesh_id, s.source_mesh) << "no variant of a " << split << " mesh";
+    }
+  }
+  // The originals' views are the ones a plain set with the same seed has.
+  DatasetConfig plain_config = config;
+  plain_config.out_dir = plain.string();
+  plain_config.augmentation.variants_per_mesh = 0;
+  buildDataset(library, lasers, plain_config);
+  const DatasetReader p = DatasetReader::open(plain.string(), "test"), q = DatasetReader::open(dir.string(), "test");
+  ASSERT_EQ(p.samples().size(), q.samples().size());
+  for (std::size_t i = 0; i < p.samples().size(); ++i) EXPECT_EQ(p.partial(i), q.partial(i));
+  // Interrupted: remove one variant view and its log line survives only as a missing file.
+  const DatasetSummary again = buildDataset(library, lasers, config);
+  EXPECT_EQ(again.written, 0u);
+  EXPECT_EQ(again.resumed, first.written);
+  fs::remove(train.samples().back().partial_path);
+  EXPECT_EQ(buildDataset(library, lasers, config).written, 1u);
+  // Other augmentation settings in the same folder are refused.
+  config.augmentation.max_taper = 0.05;
+  EXPECT_THROW(buildDataset(library, lasers, config), std::runtime_error);
+  fs::remove_all(dir);
+  fs::remove_all(plain);
+}
+
 }  // namespace
 }  // namespace lidar_completion

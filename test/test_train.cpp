@@ -131,6 +131,60 @@ TEST(Trainer, ResumeContinuesWhereTheCheckpointStopped) {
   fs::remove_all(b);
 }
 
+// Packed inputs (the default) train as the padded path does: the same losses step by step
+// within float tolerance, for the online and the seeded network.
+TEST(Trainer, PackedAndPaddedInputsGiveTheSameRun) {
+  for (const std::string arch : {"online", "seeded"}) {
+    SCOPED_TRACE(arch);
+    const fs::path a = fs::temp_directory_path() / ("lc_train_pk_" + std::to_string(::getpid()));
+    const fs::path b = fs::temp_directory_path() / ("lc_train_pd_" + std::to_string(::getpid()));
+    fs::remove_all(a);
+    fs::remove_all(b);
+    TrainConfig packed = smallConfig(a.string());
+    if (arch == "seeded") {
+      packed.network.architecture = "seeded";
+      packed.network.input_seeds = 8;
+    }
+    packed.steps = 15;
+    TrainConfig padded = packed;
+    padded.out_dir = b.string();
+    padded.packed_inputs = false;
+    train(packed, false);
+    train(padded, false);
+    const auto la = losses(a / "log.csv"), lb = losses(b / "log.csv");
+    ASSERT_EQ(la.size(), 15u);
+    ASSERT_EQ(lb.size(), 15u);
+    for (std::size_t i = 0; i < la.size(); ++i) EXPECT_NEAR(la[i], lb[i], 1e-3 * std::abs(la[i])) << "step " << i + 1;
+    fs::remove_all(a);
+    fs::remove_all(b);
+  }
+}
+
+// An augmented data set trains: variants' complete clouds are found through the index.
+TEST(Trainer, TrainsOnAnAugmentedSet) {
+  const fs::path data = fs::temp_directory_path() / ("lc_train_aug_ds_" + std::to_string(::getpid()));
+  const fs::path out = fs::temp_directory_path() / ("lc_train_aug_" + std::to_string(::getpid()));
+  fs::remove_all(data);
+  fs::remove_all(out);
+  MeshLibraryConfig lc;
+  lc.catalogue = std::string(LC_SOURCE_DIR) + "/config/meshes.yaml";
+  lc.sources = {"opencity"};
+  DatasetConfig dc;
+  dc.out_dir = data.string();
+  dc.views_per_mesh = 2;
+  dc.complete_points = 512;
+  dc.num_threads = 2;
+  dc.augmentation.variants_per_mesh = 2;
+  buildDataset(MeshLibrary::load(lc), loadLaserCalibration(std::string(LC_SOURCE_DIR) + "/config/sensors/hdl64e_s2.1_calibration.json"), dc);
+  TrainConfig config = smallConfig(out.string());
+  config.dataset = data.string();
+  config.steps = 10;
+  EXPECT_EQ(train(config, false).steps, 10);
+  EXPECT_TRUE(fs::exists(out / "model.pt"));
+  fs::remove_all(data);
+  fs::remove_all(out);
+}
+
 TEST(Trainer, NanStopsWithAClearMessageAndBadConfigsAreRejected) {
   const fs::path out = fs::temp_directory_path() / ("lc_train_nan_" + std::to_string(::getpid()));
   TrainConfig config = smallConfig(out.string());
@@ -157,8 +211,16 @@ TEST(Trainer, NanStopsWithAClearMessageAndBadConfigsAreRejected) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("unknown key 'stepz'"), std::string::npos) << e.what();
   }
+  // A network key of the wrong type names the key.
+  std::ofstream(yaml) << "dataset: x\nout_dir: y\nnetwork: {architecture: seeded, input_seeds: many}\n";
+  try {
+    TrainConfig::fromYaml(yaml.string());
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("input_seeds"), std::string::npos) << e.what();
+  }
   // The shipped configs parse.
-  for (const char* name : {"online_cd_l1", "online_hyper_cd", "online_landau"}) {
+  for (const char* name : {"online_cd_l1", "online_hyper_cd", "online_landau", "seeded_landau", "online_aug_landau"}) {
     EXPECT_NO_THROW(TrainConfig::fromYaml(std::string(LC_SOURCE_DIR) + "/config/train/" + name + ".yaml")) << name;
   }
 }

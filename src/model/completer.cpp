@@ -94,7 +94,7 @@ void CompleterConfig::validate() const {
   if (num_threads < 1) throw ModelError("completer: num_threads must be >= 1");
 }
 
-void tuneAllocatorForInference() {
+void tuneAllocatorForTorch() {
   static std::once_flag once;
   std::call_once(once, [] {
     // Keep freed activation buffers in the heap instead of returning them to the OS each call.
@@ -150,7 +150,7 @@ CompletionNet loadNetwork(const std::string& model_path, ModelManifest& manifest
 
 std::unique_ptr<Completer> Completer::load(const CompleterConfig& config) {
   config.validate();
-  if (config.tune_allocator) tuneAllocatorForInference();
+  if (config.tune_allocator) tuneAllocatorForTorch();
   at::set_num_threads(config.num_threads);
   try {
     if (fs::path(config.model_path).extension() == ".ts") return std::make_unique<TorchScriptCompleter>(config.model_path);

@@ -4,20 +4,28 @@
 
 #include <filesystem>
 #include <fstream>
+#include <vector>
 
 namespace lidar_completion {
 
+int NetworkConfig::seedCount() const {
+  if (architecture != "seeded") return coarse_points;
+  return coarse_points + input_seeds * (mirror_seeds ? 2 : 1);
+}
+
 int NetworkConfig::outputPoints() const {
   if (architecture == "foldingnet") return grid_size * grid_size;
-  return coarse_points * grid_size * grid_size;
+  return seedCount() * grid_size * grid_size;
 }
 
 void NetworkConfig::validate() const {
   auto positive = [](int v, const char* name) {
     if (v < 1) throw ModelError(std::string("network.") + name + " must be >= 1, got " + std::to_string(v));
   };
-  if (architecture != "online" && architecture != "pcn" && architecture != "foldingnet" && architecture != "torchscript") {
-    throw ModelError("network.architecture '" + architecture + "' is unknown (valid: online, pcn, foldingnet, torchscript)");
+  if (architecture != "online" && architecture != "seeded" && architecture != "pcn" &&
+      architecture != "foldingnet" && architecture != "torchscript") {
+    throw ModelError("network.architecture '" + architecture +
+                     "' is unknown (valid: online, seeded, pcn, foldingnet, torchscript)");
   }
   positive(encoder1_hidden, "encoder1_hidden");
   positive(encoder1_out, "encoder1_out");
@@ -28,7 +36,17 @@ void NetworkConfig::validate() const {
   positive(grid_size, "grid_size");
   positive(fold_hidden, "fold_hidden");
   positive(max_input_points, "max_input_points");
-  if (!(grid_scale > 0)) throw ModelError("network.grid_scale must be > 0");
+  if (!(grid_scale > 0) || !(grid_scale < 10)) {
+    throw ModelError("network.grid_scale must be in (0, 10), got " + std::to_string(grid_scale));
+  }
+  if (architecture == "seeded") positive(input_seeds, "input_seeds");
+  if (architecture != "seeded" && input_seeds != 0) {
+    throw ModelError("network.input_seeds is for the seeded architecture only, got " +
+                     std::to_string(input_seeds) + " with " + architecture);
+  }
+  if (outputPoints() > (1 << 20)) {
+    throw ModelError("network: " + std::to_string(outputPoints()) + " output points is over 2^20");
+  }
 }
 
 NetworkConfig NetworkConfig::pcn() {
@@ -58,32 +76,90 @@ NetworkConfig NetworkConfig::foldingnet() {
 
 NetworkConfig NetworkConfig::online() { return NetworkConfig{}; }
 
+NetworkConfig NetworkConfig::seeded() {
+  NetworkConfig c;
+  c.architecture = "seeded";
+  c.coarse_points = 64;
+  c.input_seeds = 32;
+  c.mirror_seeds = true;
+  return c;
+}
+
+NetworkConfig NetworkConfig::forArchitecture(const std::string& architecture) {
+  if (architecture == "pcn") return pcn();
+  if (architecture == "foldingnet") return foldingnet();
+  if (architecture == "seeded") return seeded();
+  NetworkConfig c = online();
+  c.architecture = architecture;
+  c.validate();  // names an unknown architecture
+  return c;
+}
+
+namespace {
+
+/// The integer keys of a network config: the one list that reading and writing share.
+const std::vector<std::pair<const char*, int NetworkConfig::*>>& intKeys() {
+  static const std::vector<std::pair<const char*, int NetworkConfig::*>> keys{
+      {"encoder1_hidden", &NetworkConfig::encoder1_hidden},
+      {"encoder1_out", &NetworkConfig::encoder1_out},
+      {"encoder2_hidden", &NetworkConfig::encoder2_hidden},
+      {"global_features", &NetworkConfig::global_features},
+      {"coarse_points", &NetworkConfig::coarse_points},
+      {"coarse_hidden", &NetworkConfig::coarse_hidden},
+      {"grid_size", &NetworkConfig::grid_size},
+      {"fold_hidden", &NetworkConfig::fold_hidden},
+      {"max_input_points", &NetworkConfig::max_input_points},
+      {"input_seeds", &NetworkConfig::input_seeds}};
+  return keys;
+}
+
+}  // namespace
+
+NetworkConfig NetworkConfig::fromYaml(const YAML::Node& node) {
+  if (!node.IsMap()) throw ModelError("network: expected a map of keys");
+  const std::string arch = node["architecture"] ? node["architecture"].as<std::string>() : "online";
+  NetworkConfig c = forArchitecture(arch);
+  for (const auto& kv : node) {
+    const std::string key = kv.first.as<std::string>();
+    try {
+      if (key == "architecture" || key == "output_points") continue;  // output_points is derived
+      if (key == "grid_scale") {
+        c.grid_scale = kv.second.as<double>();
+        continue;
+      }
+      if (key == "mirror_seeds") {
+        c.mirror_seeds = kv.second.as<bool>();
+        continue;
+      }
+      bool known = false;
+      for (const auto& [name, field] : intKeys()) {
+        if (key == name) c.*field = kv.second.as<int>(), known = true;
+      }
+      if (!known) throw ModelError("network: unknown key '" + key + "'");
+    } catch (const YAML::Exception& e) {
+      throw ModelError("network." + key + ": bad value (" + e.what() + ")");
+    }
+  }
+  return c;
+}
+
+void NetworkConfig::toYaml(YAML::Emitter& y) const {
+  y << YAML::Key << "architecture" << YAML::Value << architecture;
+  for (const auto& [name, field] : intKeys()) {
+    if (field == &NetworkConfig::input_seeds && architecture != "seeded") continue;
+    y << YAML::Key << name << YAML::Value << this->*field;
+  }
+  y << YAML::Key << "grid_scale" << YAML::Value << grid_scale;
+  if (architecture == "seeded") y << YAML::Key << "mirror_seeds" << YAML::Value << mirror_seeds;
+  y << YAML::Key << "output_points" << YAML::Value << outputPoints();
+}
+
 std::string manifestPathFor(const std::string& model_path) {
   std::filesystem::path p(model_path);
   p.replace_extension(".yaml");
   return p.string();
 }
 
-namespace {
-
-void readNetwork(const YAML::Node& n, NetworkConfig& c) {
-  auto get = [&](const char* key, auto& field) {
-    if (n[key]) field = n[key].as<std::decay_t<decltype(field)>>();
-  };
-  get("architecture", c.architecture);
-  get("encoder1_hidden", c.encoder1_hidden);
-  get("encoder1_out", c.encoder1_out);
-  get("encoder2_hidden", c.encoder2_hidden);
-  get("global_features", c.global_features);
-  get("coarse_points", c.coarse_points);
-  get("coarse_hidden", c.coarse_hidden);
-  get("grid_size", c.grid_size);
-  get("grid_scale", c.grid_scale);
-  get("fold_hidden", c.fold_hidden);
-  get("max_input_points", c.max_input_points);
-}
-
-}  // namespace
 
 ModelManifest ModelManifest::load(const std::string& path) {
   if (!std::filesystem::exists(path)) throw ModelError(path + ": no model manifest (every model file needs one beside it)");
@@ -97,7 +173,11 @@ ModelManifest ModelManifest::load(const std::string& path) {
                        " cannot be read by this build (reads 1.." + std::to_string(kFormatVersion) + ")");
     }
     if (!root["network"] || !root["network"].IsMap()) throw ModelError(path + ": no 'network' section");
-    readNetwork(root["network"], m.network);
+    try {
+      m.network = NetworkConfig::fromYaml(root["network"]);
+    } catch (const ModelError& e) {
+      throw ModelError(path + ": " + e.what());
+    }
     if (!root["weights_file"]) throw ModelError(path + ": no 'weights_file'");
     m.weights_file = root["weights_file"].as<std::string>();
     m.weights_sha256 = root["weights_sha256"] ? root["weights_sha256"].as<std::string>() : "";
@@ -134,18 +214,7 @@ void ModelManifest::save(const std::string& path) const {
   y << YAML::BeginMap;
   y << YAML::Key << "format_version" << YAML::Value << format_version;
   y << YAML::Key << "network" << YAML::Value << YAML::BeginMap;
-  y << YAML::Key << "architecture" << YAML::Value << network.architecture;
-  y << YAML::Key << "encoder1_hidden" << YAML::Value << network.encoder1_hidden;
-  y << YAML::Key << "encoder1_out" << YAML::Value << network.encoder1_out;
-  y << YAML::Key << "encoder2_hidden" << YAML::Value << network.encoder2_hidden;
-  y << YAML::Key << "global_features" << YAML::Value << network.global_features;
-  y << YAML::Key << "coarse_points" << YAML::Value << network.coarse_points;
-  y << YAML::Key << "coarse_hidden" << YAML::Value << network.coarse_hidden;
-  y << YAML::Key << "grid_size" << YAML::Value << network.grid_size;
-  y << YAML::Key << "grid_scale" << YAML::Value << network.grid_scale;
-  y << YAML::Key << "fold_hidden" << YAML::Value << network.fold_hidden;
-  y << YAML::Key << "max_input_points" << YAML::Value << network.max_input_points;
-  y << YAML::Key << "output_points" << YAML::Value << network.outputPoints();
+  network.toYaml(y);
   y << YAML::EndMap;
   y << YAML::Key << "frame" << YAML::Value << frame;
   y << YAML::Key << "weights_file" << YAML::Value << weights_file;

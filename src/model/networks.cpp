@@ -1,31 +1,79 @@
 #include "networks.h"
 
+#include <limits>
+
+#include "lidar_completion/core/sampling.h"
+
 namespace lidar_completion {
+namespace {
+
+torch::nn::Linear linear(int in, int out, bool bias = true) {
+  return torch::nn::Linear(torch::nn::LinearOptions(in, out).bias(bias));
+}
+
+/// Per element, `count` rows of the packed points chosen by farthest point sampling (all rows,
+/// repeated cyclically, when the element has fewer): int64 [B * count] indices into packed.
+torch::Tensor farthestSeedRows(const torch::Tensor& packed, const torch::Tensor& lengths,
+                               int count) {
+  const torch::Tensor points = packed.detach().to(torch::kFloat).contiguous();
+  const torch::Tensor n = lengths.to(torch::kLong).contiguous();
+  const std::int64_t batch = n.size(0);
+  torch::Tensor rows = torch::empty({batch * count}, torch::kLong);
+  std::int64_t* out = rows.data_ptr<std::int64_t>();
+  const std::int64_t* len = n.data_ptr<std::int64_t>();
+  std::int64_t offset = 0;
+  for (std::int64_t b = 0; b < batch; ++b) {
+    const CloudView<float> cloud{points.data_ptr<float>() + 3 * offset,
+                                 static_cast<std::size_t>(len[b])};
+    const std::size_t take = std::min<std::size_t>(cloud.size, static_cast<std::size_t>(count));
+    const std::vector<std::int64_t> chosen = farthestPointSample(cloud, take, 0);
+    for (int s = 0; s < count; ++s)
+      out[b * count + s] = offset + chosen[static_cast<std::size_t>(s) % take];
+    offset += len[b];
+  }
+  return rows;
+}
+
+}  // namespace
+
+torch::Tensor packPoints(const torch::Tensor& points, const torch::Tensor& lengths) {
+  if (!lengths.defined())
+    return points.reshape({-1, 3});
+  const torch::Tensor mask =
+      torch::arange(points.size(1), lengths.options()).unsqueeze(0) < lengths.unsqueeze(1);
+  return points.index({mask});  // [P, 3], element by element, in point order
+}
 
 CompletionNetImpl::CompletionNetImpl(const NetworkConfig& config) : config_(config) {
   config_.validate();
-  if (config_.architecture == "torchscript") throw ModelError("a TorchScript model has no native network");
+  if (config_.architecture == "torchscript")
+    throw ModelError("a TorchScript model has no native network");
   const auto& c = config_;
-  e1a = register_module("e1a", torch::nn::Linear(3, c.encoder1_hidden));
-  e1b = register_module("e1b", torch::nn::Linear(c.encoder1_hidden, c.encoder1_out));
-  e2a = register_module("e2a", torch::nn::Linear(2 * c.encoder1_out, c.encoder2_hidden));
-  e2b = register_module("e2b", torch::nn::Linear(c.encoder2_hidden, c.global_features));
+  e1a = register_module("e1a", linear(3, c.encoder1_hidden));
+  e1b = register_module("e1b", linear(c.encoder1_hidden, c.encoder1_out));
+  e2a = register_module("e2a", linear(2 * c.encoder1_out, c.encoder2_hidden));
+  e2b = register_module("e2b", linear(c.encoder2_hidden, c.global_features));
   const bool folding_only = c.architecture == "foldingnet";
   if (!folding_only) {
-    c1 = register_module("c1", torch::nn::Linear(c.global_features, c.coarse_hidden));
-    c2 = register_module("c2", torch::nn::Linear(c.coarse_hidden, c.coarse_hidden));
-    c3 = register_module("c3", torch::nn::Linear(c.coarse_hidden, 3 * c.coarse_points));
+    c1 = register_module("c1", linear(c.global_features, c.coarse_hidden));
+    c2 = register_module("c2", linear(c.coarse_hidden, c.coarse_hidden));
+    c3 = register_module("c3", linear(c.coarse_hidden, 3 * c.coarse_points));
   }
-  f1_grid = register_module("f1_grid", torch::nn::Linear(2, c.fold_hidden));
-  if (!folding_only) f1_point = register_module("f1_point", torch::nn::Linear(torch::nn::LinearOptions(3, c.fold_hidden).bias(false)));
-  f1_global = register_module("f1_global", torch::nn::Linear(torch::nn::LinearOptions(c.global_features, c.fold_hidden).bias(false)));
-  f2 = register_module("f2", torch::nn::Linear(c.fold_hidden, c.fold_hidden));
-  f3 = register_module("f3", torch::nn::Linear(c.fold_hidden, 3));
+  f1_grid = register_module("f1_grid", linear(2, c.fold_hidden));
+  if (!folding_only)
+    f1_point = register_module("f1_point", linear(3, c.fold_hidden, false));
+  f1_global = register_module("f1_global", linear(c.global_features, c.fold_hidden, false));
+  f2 = register_module("f2", linear(c.fold_hidden, c.fold_hidden));
+  f3 = register_module("f3", linear(c.fold_hidden, 3));
   if (folding_only) {
-    g1_point = register_module("g1_point", torch::nn::Linear(3, c.fold_hidden));
-    g1_global = register_module("g1_global", torch::nn::Linear(torch::nn::LinearOptions(c.global_features, c.fold_hidden).bias(false)));
-    g2 = register_module("g2", torch::nn::Linear(c.fold_hidden, c.fold_hidden));
-    g3 = register_module("g3", torch::nn::Linear(c.fold_hidden, 3));
+    g1_point = register_module("g1_point", linear(3, c.fold_hidden));
+    g1_global = register_module("g1_global", linear(c.global_features, c.fold_hidden, false));
+    g2 = register_module("g2", linear(c.fold_hidden, c.fold_hidden));
+    g3 = register_module("g3", linear(c.fold_hidden, 3));
+  }
+  if (c.architecture == "seeded") {
+    f1_local = register_module("f1_local", linear(c.global_features, c.fold_hidden, false));
+    seed_kind_ = register_parameter("seed_kind", torch::zeros({3, c.fold_hidden}));
   }
   const auto side = torch::linspace(-c.grid_scale, c.grid_scale, c.grid_size);
   const auto mesh = torch::meshgrid({side, side}, "ij");
@@ -34,51 +82,123 @@ CompletionNetImpl::CompletionNetImpl(const NetworkConfig& config) : config_(conf
 
 std::int64_t CompletionNetImpl::parameterCount() const {
   std::int64_t n = 0;
-  for (const auto& p : parameters()) n += p.numel();
+  for (const auto& p : parameters())
+    n += p.numel();
   return n;
 }
 
-torch::Tensor CompletionNetImpl::encode(const torch::Tensor& points, const torch::Tensor& lengths) {
-  // Points as rows of large matrix products: [B*N, C] x [C, D].
-  torch::Tensor mask;  // [B, N, 1] true on real points; undefined when every point is real
-  if (lengths.defined()) {
-    mask = (torch::arange(points.size(1), lengths.options()).unsqueeze(0) < lengths.unsqueeze(1)).unsqueeze(-1);
-  }
-  auto maxPool = [&](const torch::Tensor& f) {
-    return std::get<0>((mask.defined() ? f.masked_fill(~mask, -std::numeric_limits<float>::infinity()) : f).max(1));
+Encoding CompletionNetImpl::encodePacked(const torch::Tensor& packed,
+                                         const torch::Tensor& lengths) {
+  // Every real point is a row of a large matrix product [P, C] x [C, D]; no padding.
+  const torch::Tensor segment =
+      torch::repeat_interleave(torch::arange(lengths.size(0), lengths.options()), lengths);
+  auto segmentMax = [&](const torch::Tensor& f) {
+    return torch::segment_reduce(f, "max", lengths);
   };
-  const torch::Tensor f1 = e1b(torch::relu(e1a(points)));             // [B, N, C1]
-  const torch::Tensor g1 = maxPool(f1);                               // [B, C1]
-  const torch::Tensor f2 = e2b(torch::relu(e2a(torch::cat({f1, g1.unsqueeze(1).expand_as(f1)}, -1))));
-  return maxPool(f2);                                                 // [B, G]
+  const torch::Tensor f1 = e1b(torch::relu(e1a(packed)));  // [P, C1]
+  const torch::Tensor g1 = segmentMax(f1);                 // [B, C1]
+  const torch::Tensor f2 = e2b(torch::relu(e2a(torch::cat({f1, g1.index_select(0, segment)}, -1))));
+  return {segmentMax(f2), f2};  // [B, G], [P, G]
 }
 
-torch::Tensor CompletionNetImpl::foldTail(const torch::Tensor& hidden, torch::nn::Linear& second, torch::nn::Linear& third) {
+torch::Tensor CompletionNetImpl::encodePadded(const torch::Tensor& points,
+                                              const torch::Tensor& lengths) {
+  torch::Tensor mask;  // [B, N, 1] true on real points; undefined when every point is real
+  if (lengths.defined()) {
+    mask = (torch::arange(points.size(1), lengths.options()).unsqueeze(0) < lengths.unsqueeze(1))
+               .unsqueeze(-1);
+  }
+  auto maxPool = [&](const torch::Tensor& f) {
+    return std::get<0>(
+        (mask.defined() ? f.masked_fill(~mask, -std::numeric_limits<float>::infinity()) : f)
+            .max(1));
+  };
+  const torch::Tensor f1 = e1b(torch::relu(e1a(points)));  // [B, N, C1]
+  const torch::Tensor g1 = maxPool(f1);                    // [B, C1]
+  const torch::Tensor f2 =
+      e2b(torch::relu(e2a(torch::cat({f1, g1.unsqueeze(1).expand_as(f1)}, -1))));
+  return maxPool(f2);  // [B, G]
+}
+
+torch::Tensor CompletionNetImpl::foldTail(const torch::Tensor& hidden, torch::nn::Linear& second,
+                                          torch::nn::Linear& third) {
   return third(torch::relu(second(torch::relu(hidden))));
 }
 
-NetworkOutput CompletionNetImpl::forward(const torch::Tensor& points, const torch::Tensor& lengths) {
-  TORCH_CHECK(points.dim() == 3 && points.size(2) == 3, "points must be [B, N, 3], got ", points.sizes());
+NetworkOutput CompletionNetImpl::forward(const torch::Tensor& points,
+                                         const torch::Tensor& lengths) {
+  TORCH_CHECK(points.dim() == 3 && points.size(2) == 3, "points must be [B, N, 3], got ",
+              points.sizes());
   TORCH_CHECK(points.size(1) >= 1, "points: need at least one point");
-  const auto& c = config_;
-  const std::int64_t batch = points.size(0), s2 = grid_.size(0);
-  const torch::Tensor global = encode(points, lengths);                // [B, G]
-  const torch::Tensor grid_part = f1_grid(grid_);                      // [S2, H], input-independent
-  const torch::Tensor global_part = f1_global(global);                 // [B, H], once per object
+  const torch::Tensor n = lengths.defined()
+                              ? lengths.to(torch::kLong)
+                              : torch::full({points.size(0)}, points.size(1), torch::kLong);
+  return forwardPacked(packPoints(points, lengths.defined() ? n : torch::Tensor()), n);
+}
+
+NetworkOutput CompletionNetImpl::forwardPacked(const torch::Tensor& packed,
+                                               const torch::Tensor& lengths) {
+  TORCH_CHECK(packed.dim() == 2 && packed.size(1) == 3, "packed points must be [P, 3], got ",
+              packed.sizes());
+  TORCH_CHECK(lengths.dim() == 1 && lengths.size(0) >= 1, "lengths must be [B] with B >= 1");
+  TORCH_CHECK(lengths.min().item<std::int64_t>() >= 1, "every element needs at least one point");
+  TORCH_CHECK(lengths.sum().item<std::int64_t>() == packed.size(0),
+              "lengths must sum to the packed rows");
+  const Encoding encoding = encodePacked(packed, lengths);
+  if (config_.architecture == "foldingnet")
+    return decodeFolding(encoding);
+  const std::int64_t batch = lengths.size(0), s2 = grid_.size(0);
+  const auto [seed_points, seed_part] = seeds(encoding, packed, lengths);  // [B, M, 3], [B, M, H]
+  const torch::Tensor grid_part = f1_grid(grid_);                // [S2, H], input-independent
+  const torch::Tensor global_part = f1_global(encoding.global);  // [B, H], once per object
+  torch::Tensor per_seed = f1_point(seed_points) + global_part.unsqueeze(1);  // [B, M, H]
+  if (seed_part.defined())
+    per_seed = per_seed + seed_part;
+  const std::int64_t m = seed_points.size(1);
+  const torch::Tensor hidden =
+      per_seed.unsqueeze(2) + grid_part.view({1, 1, s2, -1});  // [B, M, S2, H]
+  const torch::Tensor offsets = foldTail(hidden, f2, f3);      // [B, M, S2, 3]
   NetworkOutput out;
-  if (c.architecture == "foldingnet") {
-    const torch::Tensor h1 = grid_part.unsqueeze(0) + global_part.unsqueeze(1);      // [B, S2, H]
-    out.coarse = foldTail(h1, f2, f3);                                                // [B, S2, 3]
-    const torch::Tensor h2 = g1_point(out.coarse) + g1_global(global).unsqueeze(1);
-    out.fine = foldTail(h2, g2, g3);
-    return out;
+  out.coarse = seed_points;
+  out.fine = (offsets + seed_points.unsqueeze(2)).reshape({batch, m * s2, 3});
+  return out;
+}
+
+std::pair<torch::Tensor, torch::Tensor> CompletionNetImpl::seeds(const Encoding& encoding,
+                                                                 const torch::Tensor& packed,
+                                                                 const torch::Tensor& lengths) {
+  const auto& c = config_;
+  const std::int64_t batch = lengths.size(0);
+  const torch::Tensor predicted =
+      c3(torch::relu(c2(torch::relu(c1(encoding.global))))).view({batch, c.coarse_points, 3});
+  if (c.architecture != "seeded")
+    return {predicted, torch::Tensor()};
+  // Observed seeds: farthest-point sampled input points with their encoder features.
+  const torch::Tensor rows = farthestSeedRows(packed, lengths, c.input_seeds);
+  const torch::Tensor observed =
+      packed.index_select(0, rows).view({batch, c.input_seeds, 3}).detach();
+  const torch::Tensor local =
+      f1_local(encoding.point_features.index_select(0, rows)).view({batch, c.input_seeds, -1});
+  std::vector<torch::Tensor> points{predicted, observed};
+  std::vector<torch::Tensor> parts{seed_kind_[0].expand({batch, c.coarse_points, -1}),
+                                   local + seed_kind_[1]};
+  if (c.mirror_seeds) {
+    const torch::Tensor flip =
+        torch::tensor({1.0f, 1.0f, -1.0f}, observed.options());  // canonical z is lateral
+    points.push_back(observed * flip);
+    parts.push_back(local + seed_kind_[2]);
   }
-  out.coarse = c3(torch::relu(c2(torch::relu(c1(global))))).view({batch, c.coarse_points, 3});
-  const torch::Tensor point_part = f1_point(out.coarse);                             // [B, M, H]
-  const torch::Tensor hidden = point_part.unsqueeze(2) + grid_part.view({1, 1, s2, -1}) +
-                               global_part.view({batch, 1, 1, -1});                  // [B, M, S2, H]
-  const torch::Tensor offsets = foldTail(hidden, f2, f3);                             // [B, M, S2, 3]
-  out.fine = (offsets + out.coarse.unsqueeze(2)).reshape({batch, c.coarse_points * s2, 3});
+  return {torch::cat(points, 1), torch::cat(parts, 1)};
+}
+
+NetworkOutput CompletionNetImpl::decodeFolding(const Encoding& encoding) {
+  const torch::Tensor grid_part = f1_grid(grid_);                // [S2, H]
+  const torch::Tensor global_part = f1_global(encoding.global);  // [B, H]
+  NetworkOutput out;
+  const torch::Tensor h1 = grid_part.unsqueeze(0) + global_part.unsqueeze(1);  // [B, S2, H]
+  out.coarse = foldTail(h1, f2, f3);                                           // [B, S2, 3]
+  const torch::Tensor h2 = g1_point(out.coarse) + g1_global(encoding.global).unsqueeze(1);
+  out.fine = foldTail(h2, g2, g3);
   return out;
 }
 

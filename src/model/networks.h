@@ -1,7 +1,9 @@
 #pragma once
 // Completion networks in libtorch (private to the model and train layers: includes torch.h).
 // Shapes: points [B, N, 3] float32 in the canonical frame, lengths int64 [B] (optional: real
-// points per element of a padded batch); coarse [B, M, 3]; fine [B, K, 3].
+// points per element of a padded batch); packed points [P, 3] with lengths [B] summing to P
+// (element b's points are rows offset_b .. offset_b + lengths[b]); coarse [B, M, 3];
+// fine [B, K, 3].
 #include <torch/torch.h>
 
 #include "lidar_completion/model/manifest.h"
@@ -9,32 +11,58 @@
 namespace lidar_completion {
 
 struct NetworkOutput {
-  torch::Tensor coarse;  ///< [B, M, 3] (foldingnet: the first folding, [B, K, 3])
-  torch::Tensor fine;    ///< [B, K, 3]
+  torch::Tensor
+      coarse;          ///< [B, M, 3] (foldingnet: the first folding, [B, K, 3]; seeded: all seeds)
+  torch::Tensor fine;  ///< [B, K, 3]
 };
+
+struct Encoding {
+  torch::Tensor global;          ///< [B, G]
+  torch::Tensor point_features;  ///< [P, G], stage-2 features of the packed points
+};
+
+/// The real points of a padded batch, packed: [P, 3] in element order.
+torch::Tensor packPoints(const torch::Tensor& points, const torch::Tensor& lengths);
 
 class CompletionNetImpl : public torch::nn::Module {
  public:
   explicit CompletionNetImpl(const NetworkConfig& config);
+  /// Padded input (lengths optional: all points real); packs it and runs forwardPacked.
   NetworkOutput forward(const torch::Tensor& points, const torch::Tensor& lengths = {});
+  /// Ragged input without padding: packed [P, 3], lengths [B] (every length >= 1).
+  NetworkOutput forwardPacked(const torch::Tensor& packed, const torch::Tensor& lengths);
+  /// The PointNet encoder on packed points, max-pooled per element (segment max).
+  Encoding encodePacked(const torch::Tensor& packed, const torch::Tensor& lengths);
+  /// The same encoder on a padded batch with masked max-pooling: the reference the packed path
+  /// is tested against (it spends its work on padding, so training does not use it).
+  torch::Tensor encodePadded(const torch::Tensor& points, const torch::Tensor& lengths);
   const NetworkConfig& config() const { return config_; }
   std::int64_t parameterCount() const;
 
  private:
-  torch::Tensor encode(const torch::Tensor& points, const torch::Tensor& lengths);
   /// One folding MLP: hidden = relu(part_a + part_b + ...) computed by the caller, then
   /// relu(F2) and F3.
   torch::Tensor foldTail(const torch::Tensor& hidden, torch::nn::Linear& f2, torch::nn::Linear& f3);
+  NetworkOutput decodeFolding(const Encoding& encoding);
+  /// Seeds [B, M, 3] and their per-seed hidden part [B, M, H] (undefined for online/pcn).
+  std::pair<torch::Tensor, torch::Tensor> seeds(const Encoding& encoding,
+                                                const torch::Tensor& packed,
+                                                const torch::Tensor& lengths);
 
   NetworkConfig config_;
   torch::nn::Linear e1a{nullptr}, e1b{nullptr}, e2a{nullptr}, e2b{nullptr};
   torch::nn::Linear c1{nullptr}, c2{nullptr}, c3{nullptr};
   // Folding 1: its first layer is split by input part (grid, coarse point, global feature), so
   // the global-feature product is computed once per object, not per output point.
-  torch::nn::Linear f1_grid{nullptr}, f1_point{nullptr}, f1_global{nullptr}, f2{nullptr}, f3{nullptr};
+  torch::nn::Linear f1_grid{nullptr}, f1_point{nullptr}, f1_global{nullptr}, f2{nullptr},
+      f3{nullptr};
   // Folding 2 (foldingnet only).
   torch::nn::Linear g1_point{nullptr}, g1_global{nullptr}, g2{nullptr}, g3{nullptr};
-  torch::Tensor grid_;  // [S^2, 2], a buffer
+  // Seeded: the encoder feature of an input seed into the folding's hidden layer, and one
+  // learned vector per seed kind (predicted, observed, mirrored).
+  torch::nn::Linear f1_local{nullptr};
+  torch::Tensor seed_kind_;  // [3, H], a parameter
+  torch::Tensor grid_;       // [S^2, 2], a buffer
 };
 TORCH_MODULE(CompletionNet);
 

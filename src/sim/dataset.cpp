@@ -8,6 +8,7 @@
 #include <iomanip>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -65,7 +66,163 @@ void DatasetConfig::validate() const {
   }
   if (num_threads < 1) throw std::invalid_argument("dataset: num_threads must be >= 1");
   lidar.validate();
+  augmentation.validate();
 }
+
+namespace {
+
+/// Settings that change the content: a resumed run must have the same ones. Augmentation keys
+/// appear only when it is on, so sets made before it existed keep their settings.
+nlohmann::json contentSettings(const DatasetConfig& config) {
+  nlohmann::json settings{{"seed", config.seed},
+                          {"views_per_mesh", config.views_per_mesh},
+                          {"complete_points", config.complete_points},
+                          {"min_partial_points", config.min_partial_points},
+                          {"min_distance", config.min_distance},
+                          {"max_distance", config.max_distance},
+                          {"max_other_cars", config.max_other_cars},
+                          {"poles", config.poles},
+                          {"lidar",
+                           {{"azimuth_steps", config.lidar.azimuth_steps},
+                            {"range_noise_sigma", config.lidar.range_noise_sigma},
+                            {"dropout", config.lidar.dropout},
+                            {"mount_height", config.lidar.mount_height},
+                            {"max_range", config.lidar.max_range}}}};
+  const ShapeAugmentationConfig& a = config.augmentation;
+  if (a.variants_per_mesh > 0) {
+    settings["augmentation"] = {
+        {"variants_per_mesh", a.variants_per_mesh},
+        {"views_per_variant", config.views_per_variant},
+        {"length", {a.min_length, a.max_length}},
+        {"width", {a.min_width, a.max_width}},
+        {"height", {a.min_height, a.max_height}},
+        {"max_scale_change", a.max_scale_change},
+        {"max_overhang", a.max_overhang},
+        {"max_cabin_shift", a.max_cabin_shift},
+        {"max_roof_change", a.max_roof_change},
+        {"max_taper", a.max_taper}};
+  }
+  return settings;
+}
+
+void checkOrWriteSettings(const fs::path& root, const nlohmann::json& settings,
+                          const std::string& out_dir) {
+  const fs::path settings_path = root / "settings.json";
+  if (fs::exists(settings_path)) {
+    std::ifstream in(settings_path);
+    const nlohmann::json previous = nlohmann::json::parse(in, nullptr, false);
+    if (previous != settings) {
+      throw std::runtime_error(out_dir + " holds a data set made with other settings (" +
+                               settings_path.string() + "); choose another --out or remove it");
+    }
+  } else {
+    std::ofstream(settings_path) << settings.dump(2) << "\n";
+  }
+}
+
+/// The resume log: records of views already written (a line cut by an interrupted run, or one
+/// whose file is gone, is dropped and its view made again).
+std::vector<nlohmann::json> readResumeLog(const fs::path& root) {
+  std::vector<nlohmann::json> records;
+  std::ifstream in(root / "views.jsonl");
+  std::string line;
+  while (in && std::getline(in, line)) {
+    const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
+    if (j.is_discarded() || !j.contains("mesh") || !j.contains("partial")) continue;
+    if (fs::exists(root / j["partial"].get<std::string>())) records.push_back(j);
+  }
+  return records;
+}
+
+/// Where a mesh's complete cloud goes. Variants' clouds sit apart from the meshes', so that
+/// <split>/complete stays the unmodified meshes (the MMD bank of `eval` and the node).
+std::string completePath(const LibraryMesh& mesh) {
+  const bool variant = sourceMeshId(mesh.entry.id) != mesh.entry.id;
+  return mesh.entry.split + (variant ? "/complete_variants/" : "/complete/") + mesh.entry.id + ".pcd";
+}
+
+/// The meshes to scan: the library's, then the variants of its training meshes.
+std::vector<LibraryMesh> makeVariants(const MeshLibrary& library, const DatasetConfig& config) {
+  std::vector<LibraryMesh> variants;
+  for (const LibraryMesh* mesh : library.split("train")) {
+    for (std::size_t v = 1; v <= config.augmentation.variants_per_mesh; ++v) {
+      variants.push_back(makeVariant(*mesh, config.augmentation, v, config.seed));
+    }
+  }
+  return variants;
+}
+
+/// One view of `mesh`: a street scene around it, a sector of the sweep, the points in its box.
+/// Returns the view's record, or nothing when every attempt gave too few points.
+std::optional<nlohmann::json> simulateView(const LibraryMesh& mesh, std::size_t view,
+                                           const std::vector<const LibraryMesh*>& others,
+                                           const LidarSimulator& simulator,
+                                           const DatasetConfig& config, const fs::path& root) {
+  for (std::size_t attempt = 0; attempt < config.max_attempts; ++attempt) {
+    const std::uint64_t seed = mix(mix(mix(config.seed, hashString(mesh.entry.id)), view), attempt);
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    StreetScene scene(config.lidar.mount_height);
+    const double distance = config.min_distance + unit(rng) * (config.max_distance - config.min_distance);
+    const double azimuth = 2 * M_PI * unit(rng) - M_PI;
+    const SceneObject& target = scene.addCar(mesh, distance * std::cos(azimuth), distance * std::sin(azimuth),
+                                             2 * M_PI * unit(rng) - M_PI, 0);
+    const OrientedBox target_box = target.box;
+    const std::size_t other_cars = static_cast<std::size_t>(unit(rng) * static_cast<double>(config.max_other_cars + 1));
+    for (std::size_t c = 0; c < other_cars; ++c) {
+      const LibraryMesh& other = *others[static_cast<std::size_t>(unit(rng) * static_cast<double>(others.size())) % others.size()];
+      const double r = 3 + unit(rng) * (config.max_distance + 5), a = azimuth + (unit(rng) - 0.5) * 1.2;
+      const double x = r * std::cos(a), y = r * std::sin(a);
+      if (!scene.collides(other, x, y, 0.5)) scene.addCar(other, x, y, 2 * M_PI * unit(rng) - M_PI, static_cast<int>(c + 1));
+    }
+    for (std::size_t p = 0; p < config.poles; ++p) {
+      const double r = 3 + unit(rng) * config.max_distance, a = azimuth + (unit(rng) - 0.5) * 1.5;
+      const double x = r * std::cos(a), y = r * std::sin(a);
+      if (!target_box.contains({x, y, target_box.center.z()}, 0.5)) scene.addPole(x, y);
+    }
+    const auto span = azimuthSpan(target_box, 0.02);
+    const Sweep sweep = simulator.sector(scene.rays(), span.first, span.second, seed);
+    const auto observations = observe(sweep, {scene.objects().front()});
+    const ObjectObservation& o = observations.front();
+    if (o.partial_canonical.size() < config.min_partial_points) continue;
+    const std::string& split = mesh.entry.split;
+    const std::string rel_partial = split + "/partial/" + mesh.entry.id + "/" + viewName(view) + ".pcd";
+    const std::string rel_box = split + "/boxes/" + mesh.entry.id + "/" + viewName(view) + ".txt";
+    fs::create_directories((root / rel_partial).parent_path());
+    fs::create_directories((root / rel_box).parent_path());
+    writeBoxCorners((root / rel_box).string(), o.corners);
+    savePointCloud((root / rel_partial).string(), o.partial_canonical);
+    return nlohmann::json{{"mesh", mesh.entry.id},
+                          {"source_mesh", sourceMeshId(mesh.entry.id)},
+                          {"split", split},
+                          {"class", mesh.entry.object_class},
+                          {"view", view},
+                          {"partial", rel_partial},
+                          {"box", rel_box},
+                          {"complete", completePath(mesh)},
+                          {"points", o.partial_canonical.size()},
+                          {"points_on_car", o.hits_on_object},
+                          {"distance_m", o.distance},
+                          {"attempt", attempt}};
+  }
+  return std::nullopt;
+}
+
+nlohmann::json variantsJson(const std::vector<LibraryMesh>& variants) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& v : variants) {
+    out.push_back({{"id", v.entry.id},
+                   {"source_mesh", sourceMeshId(v.entry.id)},
+                   {"class", v.entry.object_class},
+                   {"split", v.entry.split},
+                   {"length_m", v.box.length},
+                   {"width_m", v.box.width},
+                   {"height_m", v.box.height}});
+  }
+  return out;
+}
+
+}  // namespace
 
 DatasetSummary buildDataset(const MeshLibrary& library, const std::vector<LaserCalibration>& lasers,
                             const DatasetConfig& config, const ProgressCallback& progress) {
@@ -73,134 +230,60 @@ DatasetSummary buildDataset(const MeshLibrary& library, const std::vector<LaserC
   const auto start = std::chrono::steady_clock::now();
   const fs::path root(config.out_dir);
   fs::create_directories(root);
-  // Settings that change the content: a resumed run must have the same ones.
-  const nlohmann::json settings{{"seed", config.seed},
-                                {"views_per_mesh", config.views_per_mesh},
-                                {"complete_points", config.complete_points},
-                                {"min_partial_points", config.min_partial_points},
-                                {"min_distance", config.min_distance},
-                                {"max_distance", config.max_distance},
-                                {"max_other_cars", config.max_other_cars},
-                                {"poles", config.poles},
-                                {"lidar",
-                                 {{"azimuth_steps", config.lidar.azimuth_steps},
-                                  {"range_noise_sigma", config.lidar.range_noise_sigma},
-                                  {"dropout", config.lidar.dropout},
-                                  {"mount_height", config.lidar.mount_height},
-                                  {"max_range", config.lidar.max_range}}}};
-  const fs::path settings_path = root / "settings.json";
-  if (fs::exists(settings_path)) {
-    std::ifstream in(settings_path);
-    const nlohmann::json previous = nlohmann::json::parse(in, nullptr, false);
-    if (previous != settings) {
-      throw std::runtime_error(config.out_dir + " holds a data set made with other settings (" +
-                               settings_path.string() + "); choose another --out or remove it");
-    }
-  } else {
-    std::ofstream(settings_path) << settings.dump(2) << "\n";
-  }
-  // The resume log: views already written.
+  const nlohmann::json settings = contentSettings(config);
+  checkOrWriteSettings(root, settings, config.out_dir);
+  std::vector<nlohmann::json> records = readResumeLog(root);
   std::set<std::pair<std::string, std::size_t>> done;
-  std::vector<nlohmann::json> records;
-  const fs::path log_path = root / "views.jsonl";
-  if (std::ifstream in{log_path}) {
-    std::string line;
-    while (std::getline(in, line)) {
-      const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
-      if (j.is_discarded() || !j.contains("mesh")) continue;  // a line cut by an interrupted run
-      if (fs::exists(root / j["partial"].get<std::string>())) {
-        done.insert({j["mesh"].get<std::string>(), j["view"].get<std::size_t>()});
-        records.push_back(j);
-      }
-    }
-  }
-  std::ofstream log(log_path, std::ios::app);
+  for (const auto& r : records) done.insert({r["mesh"].get<std::string>(), r["view"].get<std::size_t>()});
+  std::ofstream log(root / "views.jsonl", std::ios::app);
   std::mutex mutex;
 
   const LidarSimulator simulator(lasers, config.lidar);
-  const auto& meshes = library.meshes();
+  const std::vector<LibraryMesh> variants = makeVariants(library, config);
+  std::vector<const LibraryMesh*> meshes;
+  for (const auto& m : library.meshes()) meshes.push_back(&m);
+  for (const auto& v : variants) meshes.push_back(&v);
+  const std::size_t variant_views = config.views_per_variant > 0 ? config.views_per_variant : config.views_per_mesh;
   struct Job {
-    std::size_t mesh, view;
+    const LibraryMesh* mesh;
+    std::size_t view;
   };
   std::vector<Job> jobs;
   for (std::size_t m = 0; m < meshes.size(); ++m) {
-    for (std::size_t v = 0; v < config.views_per_mesh; ++v) jobs.push_back({m, v});
+    const std::size_t views = m < library.meshes().size() ? config.views_per_mesh : variant_views;
+    for (std::size_t v = 0; v < views; ++v) jobs.push_back({meshes[m], v});
   }
   DatasetSummary summary;
   std::size_t finished = 0;
-  // Complete clouds first (one per mesh), then the views.
+  // Complete clouds first (one per mesh or variant), then the views.
   parallelFor(meshes.size(), config.num_threads, [&](std::size_t m) {
-    const LibraryMesh& mesh = meshes[m];
-    const fs::path dir = root / mesh.entry.split / "complete";
-    fs::create_directories(dir);
-    const fs::path path = dir / (mesh.entry.id + ".pcd");
+    const LibraryMesh& mesh = *meshes[m];
+    const fs::path path = root / completePath(mesh);
+    fs::create_directories(path.parent_path());
     if (!fs::exists(path)) {
       savePointCloud(path.string(),
                      completeCanonical(mesh, config.complete_points, mix(config.seed, hashString(mesh.entry.id))));
     }
   });
   parallelFor(jobs.size(), config.num_threads, [&](std::size_t j) {
-    const LibraryMesh& mesh = meshes[jobs[j].mesh];
-    const std::size_t view = jobs[j].view;
-    const std::string rel_partial =
-        mesh.entry.split + "/partial/" + mesh.entry.id + "/" + viewName(view) + ".pcd";
-    if (done.count({mesh.entry.id, view})) {
-      std::lock_guard<std::mutex> lock(mutex);
-      ++summary.resumed;
-      ++summary.views_per_split[mesh.entry.split];
-      if (progress) progress(++finished, jobs.size());
-      return;
-    }
-    const std::vector<const LibraryMesh*> others = library.split(mesh.entry.split);
-    for (std::size_t attempt = 0; attempt < config.max_attempts; ++attempt) {
-      const std::uint64_t seed = mix(mix(mix(config.seed, hashString(mesh.entry.id)), view), attempt);
-      std::mt19937_64 rng(seed);
-      std::uniform_real_distribution<double> unit(0.0, 1.0);
-      StreetScene scene(config.lidar.mount_height);
-      const double distance = config.min_distance + unit(rng) * (config.max_distance - config.min_distance);
-      const double azimuth = 2 * M_PI * unit(rng) - M_PI;
-      const SceneObject& target = scene.addCar(mesh, distance * std::cos(azimuth), distance * std::sin(azimuth),
-                                               2 * M_PI * unit(rng) - M_PI, 0);
-      const OrientedBox target_box = target.box;
-      const std::size_t other_cars = static_cast<std::size_t>(unit(rng) * static_cast<double>(config.max_other_cars + 1));
-      for (std::size_t c = 0; c < other_cars; ++c) {
-        const LibraryMesh& other = *others[static_cast<std::size_t>(unit(rng) * static_cast<double>(others.size())) % others.size()];
-        const double r = 3 + unit(rng) * (config.max_distance + 5), a = azimuth + (unit(rng) - 0.5) * 1.2;
-        const double x = r * std::cos(a), y = r * std::sin(a);
-        if (!scene.collides(other, x, y, 0.5)) scene.addCar(other, x, y, 2 * M_PI * unit(rng) - M_PI, static_cast<int>(c + 1));
-      }
-      for (std::size_t p = 0; p < config.poles; ++p) {
-        const double r = 3 + unit(rng) * config.max_distance, a = azimuth + (unit(rng) - 0.5) * 1.5;
-        const double x = r * std::cos(a), y = r * std::sin(a);
-        if (!target_box.contains({x, y, target_box.center.z()}, 0.5)) scene.addPole(x, y);
-      }
-      const auto span = azimuthSpan(target_box, 0.02);
-      const Sweep sweep = simulator.sector(scene.rays(), span.first, span.second, seed);
-      const auto observations = observe(sweep, {scene.objects().front()});
-      const ObjectObservation& o = observations.front();
-      if (o.partial_canonical.size() < config.min_partial_points) continue;
-      const fs::path partial = root / rel_partial;
-      fs::create_directories(partial.parent_path());
-      const std::string rel_box = mesh.entry.split + "/boxes/" + mesh.entry.id + "/" + viewName(view) + ".txt";
-      fs::create_directories((root / rel_box).parent_path());
-      writeBoxCorners((root / rel_box).string(), o.corners);
-      savePointCloud(partial.string(), o.partial_canonical);
-      nlohmann::json record{{"mesh", mesh.entry.id},     {"split", mesh.entry.split},
-                            {"class", mesh.entry.object_class}, {"view", view},
-                            {"partial", rel_partial},    {"box", rel_box},
-                            {"complete", mesh.entry.split + "/complete/" + mesh.entry.id + ".pcd"},
-                            {"points", o.partial_canonical.size()}, {"points_on_car", o.hits_on_object},
-                            {"distance_m", o.distance},  {"attempt", attempt}};
-      std::lock_guard<std::mutex> lock(mutex);
-      log << record.dump() << "\n" << std::flush;
-      records.push_back(record);
-      ++summary.written;
-      ++summary.views_per_split[mesh.entry.split];
-      if (progress) progress(++finished, jobs.size());
-      return;
+    const LibraryMesh& mesh = *jobs[j].mesh;
+    std::optional<nlohmann::json> record;
+    const bool resumed = done.count({mesh.entry.id, jobs[j].view}) > 0;
+    if (!resumed) {
+      record = simulateView(mesh, jobs[j].view, library.split(mesh.entry.split), simulator, config, root);
     }
     std::lock_guard<std::mutex> lock(mutex);
-    ++summary.failed;
+    if (resumed) {
+      ++summary.resumed;
+      ++summary.views_per_split[mesh.entry.split];
+    } else if (record) {
+      log << record->dump() << "\n" << std::flush;
+      records.push_back(*record);
+      ++summary.written;
+      ++summary.views_per_split[mesh.entry.split];
+    } else {
+      ++summary.failed;
+    }
     if (progress) progress(++finished, jobs.size());
   });
   std::sort(records.begin(), records.end(), [](const auto& a, const auto& b) {
@@ -211,6 +294,7 @@ DatasetSummary buildDataset(const MeshLibrary& library, const std::vector<LaserC
                        {"meshes", nlohmann::json::parse(library.manifestJson())},
                        {"frame", "PCN canonical: box centre at 0, length along +x (= 1), up +y"},
                        {"views", records}};
+  if (!variants.empty()) index["variants"] = variantsJson(variants);
   std::ofstream(root / "index.json") << index.dump(1) << "\n";
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;
@@ -230,6 +314,7 @@ DatasetReader DatasetReader::open(const std::string& directory, const std::strin
     if (v.value("split", "") != split) continue;
     DatasetSample s;
     s.mesh_id = v.value("mesh", "");
+    s.source_mesh = v.value("source_mesh", sourceMeshId(s.mesh_id));
     s.split = split;
     s.object_class = v.value("class", "");
     s.view = v.value("view", 0);

@@ -8,6 +8,32 @@
 #include "progress.h"
 
 namespace lidar_completion::tools {
+namespace {
+
+/// Shape augmentation of the training meshes (sim/augmentation.h); off unless
+/// --variants-per-mesh is given.
+void addAugmentationOptions(CLI::App* cmd, DatasetConfig& d) {
+  auto& a = d.augmentation;
+  cmd->add_option("--variants-per-mesh", a.variants_per_mesh,
+                  "Deformed variants of each training mesh (default 0: off)");
+  cmd->add_option("--views-per-variant", d.views_per_variant,
+                  "Views of each variant (default: --views-per-mesh)");
+  auto range = [&](const char* name, double& lo, double& hi, const char* what) {
+    cmd->add_option_function<std::vector<double>>(
+           name, [&lo, &hi](const std::vector<double>& v) { lo = v[0], hi = v[1]; }, what)
+        ->expected(2);
+  };
+  range("--aug-length", a.min_length, a.max_length, "Variant length range MIN MAX, m (3.2 5.5)");
+  range("--aug-width", a.min_width, a.max_width, "Variant width range MIN MAX, m (1.4 2.1)");
+  range("--aug-height", a.min_height, a.max_height, "Variant height range MIN MAX, m (1.2 2.1)");
+  cmd->add_option("--aug-max-scale", a.max_scale_change, "Largest relative size change per axis (0.12)");
+  cmd->add_option("--aug-max-overhang", a.max_overhang, "Largest bonnet/boot warp (0.2)");
+  cmd->add_option("--aug-max-cabin-shift", a.max_cabin_shift, "Largest cabin shift (0.12)");
+  cmd->add_option("--aug-max-roof", a.max_roof_change, "Largest roof height change (0.08)");
+  cmd->add_option("--aug-max-taper", a.max_taper, "Largest tumblehome change (0.1)");
+}
+
+}  // namespace
 
 Command addMeshesCommand(CLI::App& app) {
   auto opt = std::make_shared<LibraryOptions>();
@@ -42,6 +68,7 @@ Command addDatasetCommand(CLI::App& app) {
   cmd->add_option("--calibration", opt->calibration, "LiDAR calibration JSON (default: HDL-64E S2.1)");
   cmd->add_option("--dropout", d.lidar.dropout, "Probability that a return is lost (default 0.05)");
   cmd->add_option("--range-noise", d.lidar.range_noise_sigma, "Range noise sigma, m (default 0.02)");
+  addAugmentationOptions(cmd, d);
   return [opt]() {
     const std::vector<LaserCalibration> lasers = validateAndLoadLasers(opt->dataset, opt->calibration);
     const MeshLibrary library = loadLibrary(*opt);

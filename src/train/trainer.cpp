@@ -11,6 +11,7 @@
 #include <random>
 
 #include "../model/model_io.h"
+#include "lidar_completion/model/completer.h"
 #include "lidar_completion/core/metrics.h"
 #include "lidar_completion/sim/dataset.h"
 
@@ -30,32 +31,42 @@ double learningRateAt(const TrainConfig& c, long long step) {
 }
 
 struct Batch {
-  torch::Tensor partial, lengths, gt;
+  torch::Tensor packed;   ///< [P, 3] real input points of every element, element by element
+  torch::Tensor lengths;  ///< [B] int64, points per element (sum P)
+  torch::Tensor padded;   ///< [B, N, 3] the same points zero-padded (only when asked for)
+  torch::Tensor gt;       ///< [B, gt_points, 3] random subsets of the complete clouds
 };
 
-/// Partial inputs as a padded batch with lengths (no zero padding reaches the network or the
-/// losses), ground truth as random subsets of the complete clouds.
-Batch makeBatch(const std::vector<PointCloud>& partials, const std::vector<PointCloud>& completes, int max_input,
-                int gt_points, std::mt19937_64& rng) {
-  const std::size_t b = partials.size();
+/// Partial inputs packed (no padding reaches the network or the losses), optionally also as a
+/// padded batch with lengths; ground truth as random subsets of the complete clouds.
+Batch makeBatch(const std::vector<const PointCloud*>& partials, const std::vector<const PointCloud*>& completes,
+                int max_input, int gt_points, std::mt19937_64& rng, bool with_padded) {
+  const auto b = static_cast<std::int64_t>(partials.size());
   std::vector<PointCloud> inputs;
-  std::size_t longest = 1;
-  for (const auto& p : partials) {
-    inputs.push_back(sampleInput(p, static_cast<std::size_t>(max_input), rng));
-    longest = std::max(longest, inputs.back().size());
+  std::int64_t total = 0, longest = 1;
+  for (const PointCloud* p : partials) {
+    inputs.push_back(sampleInput(*p, static_cast<std::size_t>(max_input), rng));
+    total += static_cast<std::int64_t>(inputs.back().size());
+    longest = std::max(longest, static_cast<std::int64_t>(inputs.back().size()));
   }
   Batch batch;
-  batch.partial = torch::zeros({static_cast<std::int64_t>(b), static_cast<std::int64_t>(longest), 3});
-  batch.lengths = torch::empty({static_cast<std::int64_t>(b)}, torch::kLong);
-  batch.gt = torch::empty({static_cast<std::int64_t>(b), gt_points, 3});
-  for (std::size_t i = 0; i < b; ++i) {
-    float* p = batch.partial[static_cast<std::int64_t>(i)].data_ptr<float>();
-    for (std::size_t k = 0; k < inputs[i].size(); ++k) {
-      for (int c = 0; c < 3; ++c) p[3 * k + c] = static_cast<float>(inputs[i][k][c]);
+  batch.packed = torch::empty({total, 3});
+  batch.lengths = torch::empty({b}, torch::kLong);
+  batch.gt = torch::empty({b, gt_points, 3});
+  if (with_padded) batch.padded = torch::zeros({b, longest, 3});
+  float* packed = batch.packed.data_ptr<float>();
+  for (std::int64_t i = 0; i < b; ++i) {
+    const PointCloud& input = inputs[static_cast<std::size_t>(i)];
+    float* padded = with_padded ? batch.padded[i].data_ptr<float>() : nullptr;
+    for (std::size_t k = 0; k < input.size(); ++k) {
+      for (int c = 0; c < 3; ++c) {
+        *packed++ = static_cast<float>(input[k][c]);
+        if (padded) padded[3 * k + c] = static_cast<float>(input[k][c]);
+      }
     }
-    batch.lengths[static_cast<std::int64_t>(i)] = static_cast<std::int64_t>(inputs[i].size());
-    const PointCloud gt = sampleInput(completes[i], static_cast<std::size_t>(gt_points), rng);
-    float* g = batch.gt[static_cast<std::int64_t>(i)].data_ptr<float>();
+    batch.lengths[i] = static_cast<std::int64_t>(input.size());
+    const PointCloud gt = sampleInput(*completes[static_cast<std::size_t>(i)], static_cast<std::size_t>(gt_points), rng);
+    float* g = batch.gt[i].data_ptr<float>();
     for (int k = 0; k < gt_points; ++k) {
       const auto& q = gt[static_cast<std::size_t>(k) % gt.size()];
       for (int c = 0; c < 3; ++c) g[3 * k + c] = static_cast<float>(q[c]);
@@ -122,25 +133,8 @@ TrainConfig TrainConfig::fromYaml(const std::string& path) {
       if (key == "dataset") c.dataset = v.as<std::string>();
       else if (key == "out_dir") c.out_dir = v.as<std::string>();
       else if (key == "loss") c.loss = lossSpecFromYaml(v);
-      else if (key == "network") {
-        const std::string arch = v["architecture"] ? v["architecture"].as<std::string>() : "online";
-        c.network = arch == "pcn" ? NetworkConfig::pcn() : arch == "foldingnet" ? NetworkConfig::foldingnet() : NetworkConfig::online();
-        for (const auto& n : v) {
-          const std::string k = n.first.as<std::string>();
-          if (k == "architecture") continue;
-          else if (k == "encoder1_hidden") c.network.encoder1_hidden = n.second.as<int>();
-          else if (k == "encoder1_out") c.network.encoder1_out = n.second.as<int>();
-          else if (k == "encoder2_hidden") c.network.encoder2_hidden = n.second.as<int>();
-          else if (k == "global_features") c.network.global_features = n.second.as<int>();
-          else if (k == "coarse_points") c.network.coarse_points = n.second.as<int>();
-          else if (k == "coarse_hidden") c.network.coarse_hidden = n.second.as<int>();
-          else if (k == "grid_size") c.network.grid_size = n.second.as<int>();
-          else if (k == "grid_scale") c.network.grid_scale = n.second.as<double>();
-          else if (k == "fold_hidden") c.network.fold_hidden = n.second.as<int>();
-          else if (k == "max_input_points") c.network.max_input_points = n.second.as<int>();
-          else throw std::invalid_argument(path + ": unknown network key '" + k + "'");
-        }
-      } else if (key == "composition") c.composition = v.as<std::string>();
+      else if (key == "network") c.network = NetworkConfig::fromYaml(v);
+      else if (key == "composition") c.composition = v.as<std::string>();
       else if (key == "partial_weight") c.partial_weight = v.as<double>();
       else if (key == "loss_scale") c.loss_scale = v.as<double>();
       else if (key == "batch_size") c.batch_size = v.as<int>();
@@ -155,203 +149,300 @@ TrainConfig TrainConfig::fromYaml(const std::string& path) {
       else if (key == "checkpoint_every") c.checkpoint_every = v.as<long long>();
       else if (key == "seed") c.seed = v.as<std::uint64_t>();
       else if (key == "num_threads") c.num_threads = v.as<int>();
+      else if (key == "packed_inputs") c.packed_inputs = v.as<bool>();
+      else if (key == "tune_allocator") c.tune_allocator = v.as<bool>();
       else throw std::invalid_argument(path + ": unknown key '" + key + "'");
     }
   } catch (const YAML::Exception& e) {
     throw std::invalid_argument(path + ": bad value (" + e.what() + ")");
   } catch (const InvalidLossSpec& e) {
     throw std::invalid_argument(path + ": " + e.what());
+  } catch (const ModelError& e) {
+    throw std::invalid_argument(path + ": " + e.what());
   }
   c.validate();
   return c;
 }
 
+namespace {
+
+/// Every cloud of the run in memory, each complete cloud once (per mesh or variant).
+struct TrainingData {
+  std::vector<PointCloud> partials;       ///< per training view
+  std::vector<std::size_t> complete_of;   ///< per training view: its entry of `completes`
+  std::vector<PointCloud> completes;      ///< per training mesh
+  std::vector<PointCloud> val_partials, val_completes;
+};
+
+TrainingData loadTrainingData(const TrainConfig& config) {
+  const DatasetReader train_set = DatasetReader::open(config.dataset, "train");
+  const DatasetReader val_set = DatasetReader::open(config.dataset, "val");
+  if (train_set.samples().empty()) throw std::runtime_error(config.dataset + ": no training views");
+  TrainingData data;
+  std::map<std::string, std::size_t> mesh_index;
+  for (std::size_t i = 0; i < train_set.samples().size(); ++i) {
+    data.partials.push_back(train_set.partial(i));
+    const auto [it, inserted] = mesh_index.emplace(train_set.samples()[i].mesh_id, data.completes.size());
+    if (inserted) data.completes.push_back(train_set.complete(i));
+    data.complete_of.push_back(it->second);
+  }
+  // Validation views spread evenly over the set (it is ordered by mesh), so every validation
+  // mesh is seen.
+  const std::size_t n_val = val_set.samples().size();
+  const std::size_t take = std::min<std::size_t>(n_val, static_cast<std::size_t>(config.val_samples));
+  std::map<std::string, PointCloud> val_complete;
+  for (std::size_t k = 0; k < take; ++k) {
+    const std::size_t i = k * n_val / take;
+    data.val_partials.push_back(val_set.partial(i));
+    auto& c = val_complete[val_set.samples()[i].mesh_id];
+    if (c.empty()) c = val_set.complete(i);
+    data.val_completes.push_back(c);
+  }
+  return data;
+}
+
+double seconds(std::chrono::steady_clock::time_point& since) {
+  const auto now = std::chrono::steady_clock::now();
+  const double s = std::chrono::duration<double>(now - since).count();
+  since = now;
+  return s;
+}
+
+/// Network, optimiser and loss of one run, with the step, validation and checkpoints.
+class TrainingRun {
+ public:
+  TrainingRun(const TrainConfig& config, const TrainingData& data)
+      : config_(config), data_(data), net_(config.network),
+        optimizer_(net_->parameters(), torch::optim::AdamOptions(config.learning_rate)),
+        loss_(makeLoss(config.loss)) {
+    chamfer_.nearest_neighbor.num_threads = config.num_threads;
+  }
+
+  StepTimes step(long long step, TrainProgress& p);
+  double validate();
+  void saveCheckpoint(const fs::path& path, long long step);
+  long long loadCheckpoint(const fs::path& path);
+  void writeHistogram(const fs::path& path);
+  CompletionNet& net() { return net_; }
+
+ private:
+  NetworkOutput forward(const Batch& batch) {
+    if (config_.packed_inputs) return net_->forwardPacked(batch.packed, batch.lengths);
+    return net_->forward(batch.padded, batch.lengths);
+  }
+  Batch batchFor(long long step);
+
+  const TrainConfig& config_;
+  const TrainingData& data_;
+  CompletionNet net_;
+  torch::optim::Adam optimizer_;
+  std::shared_ptr<const ChamferLoss> loss_;
+  ChamferOptions chamfer_;
+};
+
+Batch TrainingRun::batchFor(long long step) {
+  // The batch depends only on (seed, step): a resumed run sees the same batches.
+  std::mt19937_64 rng(config_.seed * 1000003ull + static_cast<std::uint64_t>(step));
+  std::vector<const PointCloud*> bp, bc;
+  for (int b = 0; b < config_.batch_size; ++b) {
+    const std::size_t k = std::uniform_int_distribution<std::size_t>(0, data_.partials.size() - 1)(rng);
+    bp.push_back(&data_.partials[k]);
+    bc.push_back(&data_.completes[data_.complete_of[k]]);
+  }
+  const bool padded = !config_.packed_inputs || config_.composition == "sum";
+  return makeBatch(bp, bc, config_.network.max_input_points, config_.gt_points, rng, padded);
+}
+
+StepTimes TrainingRun::step(long long step, TrainProgress& p) {
+  StepTimes t;
+  auto clock = std::chrono::steady_clock::now();
+  const double lr = learningRateAt(config_, step);
+  for (auto& group : optimizer_.param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+  const Batch batch = batchFor(step);
+  t.data = seconds(clock);
+  const NetworkOutput output = forward(batch);
+  t.forward = seconds(clock);
+  if (!torch::isfinite(output.fine).all().item<bool>() || !torch::isfinite(output.coarse).all().item<bool>()) {
+    throw std::runtime_error("training stopped at step " + std::to_string(step) +
+                             ": the network output is not finite (learning rate " + std::to_string(lr) +
+                             "); lower learning_rate or check the data set");
+  }
+  const torch::Tensor coarse_gt = output.coarse.size(1) < batch.gt.size(1)
+                                      ? batch.gt.narrow(1, 0, output.coarse.size(1))  // a random subset already
+                                      : batch.gt;
+  const torch::Tensor coarse_loss = (*loss_)(output.coarse, coarse_gt, chamfer_);
+  const torch::Tensor fine_loss = (*loss_)(output.fine, batch.gt, chamfer_);
+  torch::Tensor partial_loss = torch::zeros({});
+  torch::Tensor total;
+  if (config_.composition == "pcn") {
+    total = coarse_loss + alphaAt(step, config_.steps) * fine_loss;
+  } else {
+    ChamferOptions one = chamfer_;
+    one.pred_lengths = batch.lengths;
+    // One-sided partial -> fine: the lengths mark the partial's real points.
+    partial_loss = loss_->oneSided(batch.padded, output.fine, one);
+    total = coarse_loss + fine_loss + config_.partial_weight * partial_loss;
+  }
+  total = config_.loss_scale * total;
+  const double value = total.item<double>();
+  if (!std::isfinite(value)) {
+    throw std::runtime_error("training stopped at step " + std::to_string(step) + ": the loss is " +
+                             std::to_string(value) + " (learning rate " + std::to_string(lr) +
+                             "); lower learning_rate or check the data set");
+  }
+  t.loss = seconds(clock);
+  optimizer_.zero_grad();
+  total.backward();
+  t.backward = seconds(clock);
+  optimizer_.step();
+  t.optimizer = seconds(clock);
+  p.loss = value;
+  p.coarse = coarse_loss.item<double>();
+  p.fine = fine_loss.item<double>();
+  p.partial = partial_loss.item<double>();
+  p.learning_rate = lr;
+  return t;
+}
+
+double TrainingRun::validate() {
+  net_->eval();
+  torch::NoGradGuard no_grad;
+  double sum = 0;
+  for (std::size_t i = 0; i < data_.val_partials.size(); ++i) {
+    std::mt19937_64 rng(i);
+    const PointCloud input = sampleInput(data_.val_partials[i], static_cast<std::size_t>(config_.network.max_input_points), rng);
+    torch::Tensor x = torch::empty({1, static_cast<std::int64_t>(input.size()), 3});
+    float* xp = x.data_ptr<float>();
+    for (std::size_t k = 0; k < input.size(); ++k) {
+      for (int c = 0; c < 3; ++c) xp[3 * k + c] = static_cast<float>(input[k][c]);
+    }
+    sum += chamferMetrics(toCloud(net_->forward(x).fine[0]), data_.val_completes[i], 0.01, chamfer_.nearest_neighbor).cd_l1;
+  }
+  net_->train();
+  return data_.val_partials.empty() ? -1.0 : sum / static_cast<double>(data_.val_partials.size());
+}
+
+void TrainingRun::saveCheckpoint(const fs::path& path, long long step) {
+  torch::serialize::OutputArchive archive, model_archive, optimizer_archive;
+  net_->save(model_archive);
+  optimizer_.save(optimizer_archive);
+  archive.write("model", model_archive);
+  archive.write("optimizer", optimizer_archive);
+  archive.write("step", torch::tensor(static_cast<std::int64_t>(step)));
+  const fs::path tmp = path.string() + ".tmp";
+  archive.save_to(tmp.string());
+  fs::rename(tmp, path);  // never a half-written checkpoint
+}
+
+long long TrainingRun::loadCheckpoint(const fs::path& path) {
+  torch::serialize::InputArchive archive;
+  archive.load_from(path.string());
+  torch::serialize::InputArchive model_archive, optimizer_archive;
+  archive.read("model", model_archive);
+  archive.read("optimizer", optimizer_archive);
+  net_->load(model_archive);
+  optimizer_.load(optimizer_archive);
+  torch::Tensor step;
+  archive.read("step", step);
+  return step.item<std::int64_t>();
+}
+
+/// The nearest-neighbour distance histogram of the trained model on training views: the
+/// reference distribution p(d) for `lidar_completion distill`.
+void TrainingRun::writeHistogram(const fs::path& path) {
+  net_->eval();
+  torch::NoGradGuard no_grad;
+  const double bin = 2e-4, d_max = 0.05;
+  std::vector<double> counts(static_cast<std::size_t>(d_max / bin), 0.0);
+  double total = 0;
+  const std::size_t views = std::min<std::size_t>(data_.partials.size(), 64);
+  for (std::size_t v = 0; v < views; ++v) {
+    const std::size_t i = v * data_.partials.size() / views;  // spread over meshes and variants
+    const PointCloud& complete = data_.completes[data_.complete_of[i]];
+    std::mt19937_64 rng(i);
+    const Batch one = makeBatch({&data_.partials[i]}, {&complete}, config_.network.max_input_points, config_.gt_points, rng, false);
+    const PointCloud pred = toCloud(net_->forwardPacked(one.packed, one.lengths).fine[0]);
+    const auto nn = bidirectionalNearestNeighbors(pred, complete, chamfer_.nearest_neighbor);
+    for (const auto* side : {&nn.x_to_y_squared, &nn.y_to_x_squared}) {
+      for (double d2 : *side) {
+        const auto k = static_cast<std::size_t>(std::sqrt(d2) / bin);
+        if (k < counts.size()) counts[k] += 1;
+        total += 1;
+      }
+    }
+  }
+  std::ofstream hist(path);
+  double inside = 0;
+  for (double c : counts) inside += c;
+  // p is the share of all nearest-neighbour distances (both directions) in each bin of width 2e-4;
+  // distances beyond the last bin are counted in the comment line only.
+  hist << "# nearest-neighbour distances of the trained model on training views, both directions; share beyond "
+       << d_max << ": " << (total > 0 ? 1.0 - inside / total : 0.0) << "\n";
+  hist << "d,p\n" << std::setprecision(8);
+  for (std::size_t k = 0; k < counts.size(); ++k) hist << (static_cast<double>(k) + 0.5) * bin << ',' << counts[k] / std::max(1.0, total) << '\n';
+  net_->train();
+}
+
+void writeLogRow(std::ofstream& log, const TrainProgress& p, const StepTimes& t, bool validated) {
+  log << p.step << ',' << p.loss << ',' << p.coarse << ',' << p.fine << ',' << p.partial << ',' << p.learning_rate
+      << ',' << p.seconds_per_step << ',' << (validated ? p.val_cd_l1 : -1.0) << ',' << t.data << ','
+      << t.forward << ',' << t.loss << ',' << t.backward << ',' << t.optimizer << '\n';
+}
+
+}  // namespace
+
 TrainResult train(const TrainConfig& config, bool resume, const std::function<void(const TrainProgress&)>& progress) {
   config.validate();
   const auto t0 = std::chrono::steady_clock::now();
+  if (config.tune_allocator) tuneAllocatorForTorch();
   at::set_num_threads(config.num_threads);
   torch::manual_seed(config.seed);
   const fs::path out(config.out_dir);
   fs::create_directories(out);
-  const DatasetReader train_set = DatasetReader::open(config.dataset, "train");
-  const DatasetReader val_set = DatasetReader::open(config.dataset, "val");
-  if (train_set.samples().empty()) throw std::runtime_error(config.dataset + ": no training views");
-  // All clouds in memory: a data set of this package is small (tens of MB).
-  std::vector<PointCloud> partials, completes;
-  std::map<std::string, PointCloud> complete_by_mesh;
-  for (std::size_t i = 0; i < train_set.samples().size(); ++i) {
-    partials.push_back(train_set.partial(i));
-    auto& c = complete_by_mesh[train_set.samples()[i].mesh_id];
-    if (c.empty()) c = train_set.complete(i);
-    completes.push_back(c);
-  }
-  std::vector<PointCloud> val_partials, val_completes;
-  for (std::size_t i = 0; i < val_set.samples().size() && static_cast<int>(i) < config.val_samples; ++i) {
-    val_partials.push_back(val_set.partial(i));
-    val_completes.push_back(val_set.complete(i));
-  }
-
-  CompletionNet net(config.network);
-  torch::optim::Adam optimizer(net->parameters(), torch::optim::AdamOptions(config.learning_rate));
-  const std::shared_ptr<const ChamferLoss> loss = makeLoss(config.loss);
-  ChamferOptions chamfer;
-  chamfer.nearest_neighbor.num_threads = config.num_threads;
-  long long start_step = 0;
+  const TrainingData data = loadTrainingData(config);
+  TrainingRun run(config, data);
   const fs::path checkpoint = out / "checkpoint.pt";
-  if (resume && fs::exists(checkpoint)) {
-    torch::serialize::InputArchive archive;
-    archive.load_from(checkpoint.string());
-    torch::serialize::InputArchive model_archive, optimizer_archive;
-    archive.read("model", model_archive);
-    archive.read("optimizer", optimizer_archive);
-    net->load(model_archive);
-    optimizer.load(optimizer_archive);
-    torch::Tensor step;
-    archive.read("step", step);
-    start_step = step.item<std::int64_t>();
+  const long long start_step = resume && fs::exists(checkpoint) ? run.loadCheckpoint(checkpoint) : 0;
+  std::ofstream log(out / "log.csv", start_step > 0 ? std::ios::app : std::ios::trunc);
+  if (start_step == 0) {
+    log << "step,loss,coarse,fine,partial,learning_rate,seconds_per_step,val_cd_l1,data_s,forward_s,loss_s,"
+           "backward_s,optimizer_s\n";
   }
-  std::ofstream log(out / "log.csv", resume && start_step > 0 ? std::ios::app : std::ios::trunc);
-  if (start_step == 0) log << "step,loss,coarse,fine,partial,learning_rate,seconds_per_step,val_cd_l1\n";
   log << std::setprecision(8);
 
   TrainResult result;
   TrainProgress p;
   p.steps = config.steps;
-  double step_seconds = 0;
-  auto validate = [&]() {
-    net->eval();
-    torch::NoGradGuard no_grad;
-    double sum = 0;
-    for (std::size_t i = 0; i < val_partials.size(); ++i) {
-      std::mt19937_64 rng(i);
-      const PointCloud input = sampleInput(val_partials[i], static_cast<std::size_t>(config.network.max_input_points), rng);
-      torch::Tensor x = torch::empty({1, static_cast<std::int64_t>(input.size()), 3});
-      for (std::size_t k = 0; k < input.size(); ++k) {
-        for (int c = 0; c < 3; ++c) x[0][static_cast<std::int64_t>(k)][c] = static_cast<float>(input[k][c]);
-      }
-      sum += chamferMetrics(toCloud(net->forward(x).fine[0]), val_completes[i], 0.01, chamfer.nearest_neighbor).cd_l1;
-    }
-    net->train();
-    return val_partials.empty() ? -1.0 : sum / static_cast<double>(val_partials.size());
-  };
-  auto saveCheckpoint = [&](long long step) {
-    torch::serialize::OutputArchive archive, model_archive, optimizer_archive;
-    net->save(model_archive);
-    optimizer.save(optimizer_archive);
-    archive.write("model", model_archive);
-    archive.write("optimizer", optimizer_archive);
-    archive.write("step", torch::tensor(static_cast<std::int64_t>(step)));
-    const fs::path tmp = out / "checkpoint.pt.tmp";
-    archive.save_to(tmp.string());
-    fs::rename(tmp, checkpoint);  // never a half-written checkpoint
-  };
-
-  net->train();
   const long long last_step = config.stop_after > 0 ? std::min(config.stop_after, config.steps) : config.steps;
   for (long long step = start_step; step < last_step; ++step) {
-    const auto s0 = std::chrono::steady_clock::now();
-    const double lr = learningRateAt(config, step);
-    for (auto& group : optimizer.param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
-    // The batch depends only on (seed, step): a resumed run sees the same batches.
-    std::mt19937_64 rng(config.seed * 1000003ull + static_cast<std::uint64_t>(step));
-    std::vector<PointCloud> bp, bc;
-    for (int b = 0; b < config.batch_size; ++b) {
-      const std::size_t k = std::uniform_int_distribution<std::size_t>(0, partials.size() - 1)(rng);
-      bp.push_back(partials[k]);
-      bc.push_back(completes[k]);
-    }
-    const Batch batch = makeBatch(bp, bc, config.network.max_input_points, config.gt_points, rng);
-    const NetworkOutput output = net->forward(batch.partial, batch.lengths);
-    if (!torch::isfinite(output.fine).all().item<bool>() || !torch::isfinite(output.coarse).all().item<bool>()) {
-      throw std::runtime_error("training stopped at step " + std::to_string(step) +
-                               ": the network output is not finite (learning rate " + std::to_string(lr) +
-                               "); lower learning_rate or check the data set");
-    }
-    const torch::Tensor coarse_gt = output.coarse.size(1) < batch.gt.size(1)
-                                        ? batch.gt.narrow(1, 0, output.coarse.size(1))  // a random subset already
-                                        : batch.gt;
-    const torch::Tensor coarse_loss = (*loss)(output.coarse, coarse_gt, chamfer);
-    const torch::Tensor fine_loss = (*loss)(output.fine, batch.gt, chamfer);
-    torch::Tensor partial_loss = torch::zeros({});
-    torch::Tensor total;
-    if (config.composition == "pcn") {
-      total = coarse_loss + alphaAt(step, config.steps) * fine_loss;
-    } else {
-      ChamferOptions one = chamfer;
-      one.pred_lengths = batch.lengths;
-      // One-sided partial -> fine: the lengths mark the partial's real points.
-      partial_loss = loss->oneSided(batch.partial, output.fine, one);
-      total = coarse_loss + fine_loss + config.partial_weight * partial_loss;
-    }
-    total = config.loss_scale * total;
-    const double value = total.item<double>();
-    if (!std::isfinite(value)) {
-      throw std::runtime_error("training stopped at step " + std::to_string(step) + ": the loss is " +
-                               std::to_string(value) + " (learning rate " + std::to_string(lr) +
-                               "); lower learning_rate or check the data set");
-    }
-    optimizer.zero_grad();
-    total.backward();
-    optimizer.step();
-    step_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
+    const StepTimes t = run.step(step, p);
     p.step = step + 1;
-    p.loss = value;
-    p.seconds_per_step = step_seconds;
+    p.seconds_per_step = t.total();
+    p.times = t;
     const bool do_val = (step + 1) % config.val_every == 0 || step + 1 == config.steps;
     if (do_val) {
-      p.val_cd_l1 = validate();
+      p.val_cd_l1 = run.validate();
       if (p.val_cd_l1 >= 0 && (result.best_val_cd_l1 < 0 || p.val_cd_l1 < result.best_val_cd_l1)) {
         result.best_val_cd_l1 = p.val_cd_l1;
       }
     }
-    log << step + 1 << ',' << value << ',' << coarse_loss.item<double>() << ',' << fine_loss.item<double>() << ','
-        << partial_loss.item<double>() << ',' << lr << ',' << step_seconds << ',' << (do_val ? p.val_cd_l1 : -1.0) << '\n';
+    writeLogRow(log, p, t, do_val);
     if ((step + 1) % config.checkpoint_every == 0) {
       log.flush();
-      saveCheckpoint(step + 1);
+      run.saveCheckpoint(checkpoint, step + 1);
     }
     if (progress) progress(p);
-    result.final_loss = value;
+    result.final_loss = p.loss;
   }
   log.flush();
-  saveCheckpoint(last_step);
+  run.saveCheckpoint(checkpoint, last_step);
+  result.steps = last_step;
+  result.seconds_per_step = p.seconds_per_step;
   if (last_step < config.steps) {
-    result.steps = last_step;
     result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return result;  // interrupted on purpose: resume with the same config
   }
-
-  // The nearest-neighbour distance histogram of the trained model on training views: the
-  // reference distribution p(d) for `lidar_completion distill`.
-  {
-    net->eval();
-    torch::NoGradGuard no_grad;
-    const double bin = 2e-4, d_max = 0.05;
-    std::vector<double> counts(static_cast<std::size_t>(d_max / bin), 0.0);
-    double total = 0;
-    for (std::size_t i = 0; i < std::min<std::size_t>(partials.size(), 64); ++i) {
-      std::mt19937_64 rng(i);
-      const Batch one = makeBatch({partials[i]}, {completes[i]}, config.network.max_input_points, config.gt_points, rng);
-      const PointCloud pred = toCloud(net->forward(one.partial).fine[0]);
-      const auto nn = bidirectionalNearestNeighbors(pred, completes[i], chamfer.nearest_neighbor);
-      for (const auto* side : {&nn.x_to_y_squared, &nn.y_to_x_squared}) {
-        for (double d2 : *side) {
-          const auto k = static_cast<std::size_t>(std::sqrt(d2) / bin);
-          if (k < counts.size()) counts[k] += 1;
-          total += 1;
-        }
-      }
-    }
-    std::ofstream hist(out / "histogram.csv");
-    double inside = 0;
-    for (double c : counts) inside += c;
-    // p is the share of all nearest-neighbour distances (both directions) in each bin of width 2e-4;
-    // distances beyond the last bin are counted in the comment line only.
-    hist << "# nearest-neighbour distances of the trained model on training views, both directions; share beyond "
-         << d_max << ": " << (total > 0 ? 1.0 - inside / total : 0.0) << "\n";
-    hist << "d,p\n" << std::setprecision(8);
-    for (std::size_t k = 0; k < counts.size(); ++k) hist << (static_cast<double>(k) + 0.5) * bin << ',' << counts[k] / std::max(1.0, total) << '\n';
-  }
+  run.writeHistogram(out / "histogram.csv");
   ModelManifest manifest;
   manifest.loss_name = config.loss.name;
   manifest.loss_params = makeLoss(config.loss)->parameters();
@@ -360,13 +451,11 @@ TrainResult train(const TrainConfig& config, bool resume, const std::function<vo
   manifest.seed = static_cast<long long>(config.seed);
   if (result.best_val_cd_l1 >= 0) manifest.metrics["val_cd_l1_x1e3_best"] = 1e3 * result.best_val_cd_l1;
   manifest.metrics["val_cd_l1_x1e3_final"] = 1e3 * p.val_cd_l1;
-  manifest.metrics["seconds_per_step"] = step_seconds;
+  manifest.metrics["seconds_per_step"] = p.seconds_per_step;
   result.model_path = (out / "model.pt").string();
-  saveNetwork(net, manifest, result.model_path);
+  saveNetwork(run.net(), manifest, result.model_path);
   writeCurves(out);
-  result.steps = config.steps;
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  result.seconds_per_step = step_seconds;
   return result;
 }
 

@@ -38,7 +38,9 @@ class Completer {
   ModelManifest manifest_;
 };
 
-/// Applies the allocator settings of CompleterConfig::tune_allocator (idempotent).
-void tuneAllocatorForInference();
+/// Keeps freed tensor buffers in glibc's heap instead of returning them to the OS (mmap/munmap
+/// and trimming cost page faults on every new activation): used by inference
+/// (CompleterConfig::tune_allocator) and by training alike. Idempotent, process-wide.
+void tuneAllocatorForTorch();
 
 }  // namespace lidar_completion

@@ -7,6 +7,11 @@
 #include <stdexcept>
 #include <string>
 
+namespace YAML {
+class Node;
+class Emitter;
+}  // namespace YAML
+
 namespace lidar_completion {
 
 class ModelError : public std::runtime_error {
@@ -17,22 +22,30 @@ class ModelError : public std::runtime_error {
 /// Network shape. Tensor shapes: input [B, N, 3] (canonical frame), coarse [B, coarse_points, 3],
 /// fine [B, output_points, 3].
 struct NetworkConfig {
-  /// online | pcn | foldingnet | torchscript
+  /// online | seeded | pcn | foldingnet | torchscript
   std::string architecture = "online";
   // Encoder (PointNet, two stages as in PCN): stage 1 widths, stage 2 widths; the last width of
   // stage 2 is the global feature size.
   int encoder1_hidden = 32, encoder1_out = 64;
   int encoder2_hidden = 128, global_features = 256;
   // Decoder.
-  int coarse_points = 128;   ///< points of the coarse stage (online, pcn)
+  int coarse_points = 128;   ///< predicted points of the coarse stage (online, seeded, pcn)
   int coarse_hidden = 512;   ///< width of the coarse MLP
   int grid_size = 4;         ///< folding grid side: each coarse point becomes grid_size^2 points
   double grid_scale = 0.05;  ///< half extent of the folding grid (canonical units)
   int fold_hidden = 128;     ///< width of the folding MLP
   /// Points in; larger inputs are subsampled (uniform without replacement, fixed seed) to this.
   int max_input_points = 2048;
+  /// seeded only: input points (farthest-point sampled) that join the predicted coarse points as
+  /// seeds of the folding, each with its encoder feature; fewer real points are repeated.
+  int input_seeds = 0;
+  /// seeded only: the input seeds mirrored across the car's length-up plane (canonical z -> -z)
+  /// are seeds too: cars are left-right symmetric in their box frame.
+  bool mirror_seeds = true;
 
-  /// Points the network outputs: coarse_points * grid_size^2 (online, pcn) or grid_size^2
+  /// Seeds of the folding: coarse_points (+ input_seeds, x2 with mirror_seeds, for seeded).
+  int seedCount() const;
+  /// Points the network outputs: seedCount() * grid_size^2 (online, seeded, pcn) or grid_size^2
   /// (foldingnet).
   int outputPoints() const;
   /// Throws ModelError naming the bad field.
@@ -44,6 +57,17 @@ struct NetworkConfig {
   static NetworkConfig foldingnet();
   /// The online CPU model: real points in, 2,048 out (128 coarse x 4 x 4).
   static NetworkConfig online();
+  /// The online model with input seeds: 64 predicted + 32 input + 32 mirrored seeds, x 4 x 4 =
+  /// 2,048 out.
+  static NetworkConfig seeded();
+  /// The defaults of an architecture name (online for torchscript); ModelError when unknown.
+  static NetworkConfig forArchitecture(const std::string& architecture);
+
+  /// Reads the keys of a `network:` YAML map over the defaults of its architecture. An unknown
+  /// key or a value of the wrong type is a ModelError naming it. The one list of network keys.
+  static NetworkConfig fromYaml(const YAML::Node& node);
+  /// Writes every key (and output_points) into an open YAML map.
+  void toYaml(YAML::Emitter& out) const;
 };
 
 struct ModelManifest {

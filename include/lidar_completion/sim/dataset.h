@@ -8,6 +8,10 @@
 ///   <split>/complete/<mesh>.pcd         complete_points points, canonical frame
 ///   <split>/partial/<mesh>/<view>.pcd   the partial view, canonical frame
 ///   <split>/boxes/<mesh>/<view>.txt     the box: 8 rows "x y z", sensor frame (PCN bboxes)
+/// With shape augmentation, each variant "<mesh>~aNN" of a training mesh is one more mesh of the
+/// train split: its views under partial/ and boxes/ as any mesh's, its complete cloud in
+/// train/complete_variants/ (so train/complete, the MMD bank, stays the unmodified meshes);
+/// index.json lists the variants' sizes.
 
 #include <cstdint>
 #include <functional>
@@ -16,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "lidar_completion/sim/augmentation.h"
 #include "lidar_completion/sim/scene.h"
 
 namespace lidar_completion {
@@ -33,6 +38,12 @@ struct DatasetConfig {
   std::size_t poles = 4;
   int num_threads = 1;
   LidarConfig lidar;
+  /// Deformed variants of the training meshes (off by default: the default set, and the MMD
+  /// bank made from it, hold the unmodified meshes). Validation and test meshes are never
+  /// augmented, so no variant of them is trained on.
+  ShapeAugmentationConfig augmentation;
+  /// Views of each variant; 0 = views_per_mesh.
+  std::size_t views_per_variant = 0;
   void validate() const;
 };
 
@@ -51,7 +62,9 @@ DatasetSummary buildDataset(const MeshLibrary& library, const std::vector<LaserC
                             const DatasetConfig& config, const ProgressCallback& progress = {});
 
 struct DatasetSample {
-  std::string mesh_id, split, object_class;
+  std::string mesh_id;      ///< the mesh or variant ("<mesh>~aNN") the view was cast from
+  std::string source_mesh;  ///< the unmodified mesh it derives from
+  std::string split, object_class;
   int view = 0;
   std::string partial_path, complete_path, box_path;
   std::size_t points = 0;

@@ -35,6 +35,11 @@ struct TrainConfig {
   int num_threads = 2;
   /// Stop (with a checkpoint) after this step, as an interrupted run would; 0 = run to `steps`.
   long long stop_after = 0;
+  /// Inputs packed (all elements' points concatenated, segment max-pool) instead of padded to
+  /// the batch's longest; the padded path is kept for the benchmark that compares them.
+  bool packed_inputs = true;
+  /// glibc keeps freed tensor buffers (tuneAllocatorForTorch); off only for the benchmark.
+  bool tune_allocator = true;
 
   /// Reads config/train/NAME.yaml (keys as the fields; `network:` and `loss:` as maps). Throws
   /// std::invalid_argument naming a bad key or value.
@@ -42,10 +47,21 @@ struct TrainConfig {
   void validate() const;
 };
 
+/// Wall seconds of one training step by phase.
+struct StepTimes {
+  double data = 0;       ///< batch sampling and tensors
+  double forward = 0;    ///< the network
+  double loss = 0;       ///< nearest neighbours and the weighted Chamfer terms
+  double backward = 0;   ///< autograd
+  double optimizer = 0;  ///< Adam
+  double total() const { return data + forward + loss + backward + optimizer; }
+};
+
 struct TrainProgress {
   long long step = 0, steps = 0;
-  double loss = 0;
+  double loss = 0, coarse = 0, fine = 0, partial = 0, learning_rate = 0;
   double seconds_per_step = 0;
+  StepTimes times;        ///< of the last step
   double val_cd_l1 = -1;  ///< last validation CD-L1 (raw), -1 before the first
 };
 
