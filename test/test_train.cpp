@@ -225,6 +225,47 @@ TEST(Trainer, NanStopsWithAClearMessageAndBadConfigsAreRejected) {
   }
 }
 
+// eval writes one row per object (metrics not computed stay empty, never 0) and a picture.
+TEST(Evaluator, WritesPerObjectRowsAndAPicture) {
+  const fs::path run = fs::temp_directory_path() / ("lc_eval_run_" + std::to_string(::getpid()));
+  const fs::path out = fs::temp_directory_path() / ("lc_eval_out_" + std::to_string(::getpid()));
+  fs::remove_all(run);
+  fs::remove_all(out);
+  TrainConfig config = smallConfig(run.string());
+  config.steps = 5;
+  const TrainResult trained = train(config, false);
+  EvalConfig ec;
+  ec.model_path = trained.model_path;
+  ec.dataset = smallDataset().string();
+  ec.split = "train";
+  ec.limit = 5;
+  ec.out_dir = out.string();
+  const EvalResult r = evaluate(ec);
+  ASSERT_EQ(r.sets.count("train"), 1u);
+  EXPECT_EQ(r.sets.at("train").samples, 5u);
+  std::ifstream csv(out / "objects.csv");
+  std::string header, line;
+  std::getline(csv, header);
+  EXPECT_EQ(header, "set,name,points_in,distance_m,fidelity_x1e3,mmd_x1e3,cd_l1_x1e3,cd_l2_x1e3,f1");
+  std::size_t rows = 0;
+  while (std::getline(csv, line)) {
+    ++rows;
+    std::vector<std::string> fields;
+    std::stringstream ss(line);
+    for (std::string f; std::getline(ss, f, ',');) fields.push_back(f);
+    fields.resize(9);
+    EXPECT_EQ(fields[0], "train");
+    EXPECT_GT(std::stod(fields[2]), 0.0);
+    EXPECT_GT(std::stod(fields[3]), 0.0) << "the view's distance";
+    EXPECT_TRUE(fields[5].empty()) << "no MMD without KITTI or real sets: empty, not 0";
+    EXPECT_GT(std::stod(fields[6]), 0.0);
+  }
+  EXPECT_EQ(rows, 5u);
+  if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) EXPECT_TRUE(fs::exists(out / "grid.png"));
+  fs::remove_all(run);
+  fs::remove_all(out);
+}
+
 TEST(Evaluator, ConsistencyOnHandMadeTracks) {
   const PointCloud a{{0, 0, 0}, {1, 0, 0}}, b{{0, 0, 0.1}, {1, 0, 0.1}};
   // Two frames 0.1 apart everywhere: CD-L1 = 0.1; a single-frame track adds nothing.

@@ -27,9 +27,11 @@ struct Accumulator {
     SetMetrics m;
     for (const auto& [k, v] : values) {
       double sum = 0, sq = 0;
-      for (double x : v) sum += x;
+      for (double x : v)
+        sum += x;
       const double mean = sum / static_cast<double>(v.size());
-      for (double x : v) sq += (x - mean) * (x - mean);
+      for (double x : v)
+        sq += (x - mean) * (x - mean);
       m.mean[k] = mean;
       m.stddev[k] = v.size() > 1 ? std::sqrt(sq / static_cast<double>(v.size() - 1)) : 0.0;
       m.samples = std::max(m.samples, v.size());
@@ -38,24 +40,102 @@ struct Accumulator {
   }
 };
 
-void writeGrid(const fs::path& dir, const std::vector<std::array<PointCloud, 3>>& examples) {
-  if (examples.empty() || std::system("command -v gnuplot >/dev/null 2>&1") != 0) return;
-  std::ofstream gp(dir / "grid.gp");
-  gp << "set terminal pngcairo size 1200," << 300 * examples.size() << "\nset output '" << (dir / "grid.png").string()
-     << "'\nset multiplot layout " << examples.size() << ",3\nset size ratio -1\nunset key\nset xrange [-0.6:0.6]\nset yrange [-0.35:0.35]\n";
+/// One evaluated object: the row of objects.csv. Metrics that were not computed are absent.
+struct ObjectRow {
+  std::string set, name;
+  std::size_t points_in = 0;
+  double distance_m = std::nan("");
+  std::map<std::string, double> metrics;
+};
+
+const std::vector<std::string>& objectColumns() {
+  static const std::vector<std::string> columns{"fidelity_x1e3", "mmd_x1e3", "cd_l1_x1e3",
+                                                "cd_l2_x1e3", "f1"};
+  return columns;
+}
+
+void writeObjects(const fs::path& path, const std::vector<ObjectRow>& rows) {
+  std::ofstream out(path);
+  out << "set,name,points_in,distance_m";
+  for (const auto& c : objectColumns())
+    out << ',' << c;
+  out << '\n' << std::setprecision(8);
+  for (const auto& r : rows) {
+    out << r.set << ',' << r.name << ',' << r.points_in << ',';
+    if (std::isfinite(r.distance_m))
+      out << r.distance_m;  // unknown: empty, never 0
+    for (const auto& c : objectColumns()) {
+      out << ',';
+      if (r.metrics.count(c))
+        out << r.metrics.at(c);
+    }
+    out << '\n';
+  }
+}
+
+/// An example of the picture: input, completion and (when known) ground truth, canonical frame.
+struct Example {
+  std::string title;
+  PointCloud input, completion, truth;
+};
+
+/// Side (x-y) and top (x-z) views of each example: input, completion and ground truth side by
+/// side, one row per example.
+void writeGrid(const fs::path& dir, const std::vector<Example>& examples, const std::string& name) {
+  if (examples.empty() || std::system("command -v gnuplot >/dev/null 2>&1") != 0)
+    return;
+  std::ofstream gp(dir / (name + ".gp"));
+  gp << "set terminal pngcairo size 2000," << 330 * examples.size() << "\nset output '"
+     << (dir / (name + ".png")).string() << "'\nset multiplot layout " << examples.size()
+     << ",6\nset size ratio -1\nunset key\nset xrange [-0.6:0.6]\n";
   const char* titles[3] = {"input", "completion", "ground truth"};
+  const char* colours[3] = {"red", "blue", "black"};
   for (std::size_t e = 0; e < examples.size(); ++e) {
+    const PointCloud* clouds[3] = {&examples[e].input, &examples[e].completion, &examples[e].truth};
+    const fs::path data = dir / (name + "_" + std::to_string(e) + ".dat");
+    std::ofstream out(data);
     for (int k = 0; k < 3; ++k) {
-      const fs::path data = dir / ("grid_" + std::to_string(e) + "_" + std::to_string(k) + ".dat");
-      std::ofstream out(data);
-      for (const auto& p : examples[e][static_cast<std::size_t>(k)]) out << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
-      gp << "set title '" << titles[k] << " (side view)'\nplot '" << data.string() << "' using 1:2 with dots lc rgb '"
-         << (k == 0 ? "red" : k == 1 ? "blue" : "black") << "'\n";
+      for (const auto& p : *clouds[k])
+        out << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
+      out << "\n\n";  // one gnuplot index per cloud
+    }
+    for (int view = 0; view < 2; ++view) {
+      gp << "set yrange [" << (view == 0 ? "-0.35:0.35" : "-0.45:0.45") << "]\n";
+      for (int k = 0; k < 3; ++k) {
+        gp << "set title \"" << (k == 0 ? examples[e].title + ": " : std::string()) << titles[k]
+           << (view == 0 ? " (side)" : " (top)") << "\"\n";
+        if (clouds[k]->empty()) {
+          gp << "plot NaN\n";
+          continue;
+        }
+        gp << "plot '" << data.string() << "' index " << k << " using 1:" << (view == 0 ? 2 : 3)
+           << " with dots lc rgb '" << colours[k] << "'\n";
+      }
     }
   }
   gp << "unset multiplot\n";
   gp.close();
-  std::system(("gnuplot '" + (dir / "grid.gp").string() + "' 2>/dev/null").c_str());
+  std::system(("gnuplot '" + (dir / (name + ".gp")).string() + "' 2>/dev/null").c_str());
+}
+
+/// Four objects at the 10th, 40th, 70th and 95th percentile of the input point counts.
+std::vector<std::size_t> spreadOfPointCounts(const std::vector<ObjectRow>& rows, std::size_t begin,
+                                             std::size_t end) {
+  std::vector<std::size_t> order;
+  for (std::size_t i = begin; i < end; ++i)
+    order.push_back(i);
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return rows[a].points_in < rows[b].points_in; });
+  std::vector<std::size_t> picked;
+  if (order.empty())
+    return picked;
+  for (double q : {0.95, 0.7, 0.4, 0.1}) {
+    const std::size_t i =
+        order[static_cast<std::size_t>(q * static_cast<double>(order.size() - 1))];
+    if (std::find(picked.begin(), picked.end(), i) == picked.end())
+      picked.push_back(i);
+  }
+  return picked;
 }
 
 }  // namespace
@@ -72,104 +152,181 @@ double consistency(const std::vector<std::vector<PointCloud>>& tracks) {
   return pairs ? sum / static_cast<double>(pairs) : 0.0;
 }
 
+namespace {
+
+/// What the sets of one evaluation share: the model, the bank, the per-object rows, the
+/// picture's examples.
+struct EvalContext {
+  explicit EvalContext(const EvalConfig& c) : config(c) {}
+  const EvalConfig& config;
+  std::unique_ptr<Completer> completer;
+  std::unique_ptr<ReferenceBank> bank;
+  NearestNeighborConfig nn;
+  std::vector<ObjectRow> rows;
+  std::map<std::string, std::vector<Example>> examples;  ///< per set
+
+  std::size_t limit(std::size_t available) const {
+    return config.limit > 0
+               ? std::min<std::size_t>(available, static_cast<std::size_t>(config.limit))
+               : available;
+  }
+  /// Completes `partial`, measures Fidelity (and MMD with `use_bank`), appends the row.
+  PointCloud completeAndMeasure(const PointCloud& partial, ObjectRow row, bool use_bank) {
+    const PointCloud out = completer->complete(partial);
+    row.points_in = partial.size();
+    row.metrics["fidelity_x1e3"] = 1e3 * fidelity(partial, out, nn);
+    if (use_bank && bank)
+      row.metrics["mmd_x1e3"] = 1e3 * bank->closest(out).cd_l2;
+    rows.push_back(std::move(row));
+    return out;
+  }
+  /// Means and spreads of the rows from `first` on.
+  SetMetrics summarize(std::size_t first) const {
+    Accumulator acc;
+    for (std::size_t i = first; i < rows.size(); ++i) {
+      for (const auto& [k, v] : rows[i].metrics)
+        acc.add(k, v);
+      acc.add("input_points", static_cast<double>(rows[i].points_in));
+    }
+    return acc.finish();
+  }
+};
+
+SetMetrics evaluateSplit(EvalContext& ctx) {
+  const EvalConfig& config = ctx.config;
+  const DatasetReader reader = DatasetReader::open(config.dataset, config.split);
+  if (reader.samples().empty())
+    throw std::runtime_error(config.dataset + ": no views in split " + config.split);
+  const std::size_t n = ctx.limit(reader.samples().size()), first = ctx.rows.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const DatasetSample& s = reader.samples()[i];
+    const PointCloud partial = reader.partial(i), gt = reader.complete(i);
+    const PointCloud out = ctx.completeAndMeasure(
+        partial, {config.split, s.mesh_id + "/" + std::to_string(s.view), 0, s.distance, {}},
+        false);
+    const ChamferMetrics m = chamferMetrics(out, gt, config.tau, ctx.nn);
+    auto& metrics = ctx.rows.back().metrics;
+    metrics["cd_l1_x1e3"] = 1e3 * m.cd_l1;
+    metrics["cd_l2_x1e3"] = 1e3 * m.cd_l2;
+    metrics["f1"] = m.f_score;
+  }
+  for (std::size_t r : spreadOfPointCounts(ctx.rows, first, ctx.rows.size())) {
+    const PointCloud partial = reader.partial(r - first);
+    ctx.examples[config.split].push_back({std::to_string(partial.size()) + " pts", partial,
+                                          ctx.completer->complete(partial),
+                                          reader.complete(r - first)});
+  }
+  return ctx.summarize(first);
+}
+
+SetMetrics evaluateKittiSet(EvalContext& ctx, const std::string& dir) {
+  const KittiCarSet set = KittiCarSet::open(dir);
+  const std::string name = "kitti:" + fs::path(dir).filename().string();
+  std::map<std::string, PointCloud> completion_by_id;
+  const std::size_t n = ctx.limit(set.cars.size()), first = ctx.rows.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const KittiCar& car = set.cars[i];
+    const CanonicalFrame frame = CanonicalFrame::fromCorners(car.corners);
+    const PointCloud partial = frame.toCanonical(set.cloud(i));
+    const double distance = std::hypot(frame.center().x(), frame.center().y());
+    completion_by_id[car.id] =
+        ctx.completeAndMeasure(partial, {name, car.id, 0, distance, {}}, true);
+  }
+  std::vector<std::vector<PointCloud>> tracks;
+  std::size_t pairs = 0;
+  for (const auto& ids : set.tracklets) {
+    std::vector<PointCloud> track;
+    for (const auto& id : ids) {
+      if (completion_by_id.count(id))
+        track.push_back(completion_by_id[id]);
+    }
+    pairs += track.size() > 1 ? track.size() - 1 : 0;
+    tracks.push_back(track);
+  }
+  for (std::size_t r : spreadOfPointCounts(ctx.rows, first, ctx.rows.size())) {
+    const std::string& id = ctx.rows[r].name;
+    ctx.examples[name].push_back(
+        {std::to_string(ctx.rows[r].points_in) + " pts", {}, completion_by_id[id], {}});
+    const auto it = std::find_if(set.cars.begin(), set.cars.end(),
+                                 [&](const KittiCar& c) { return c.id == id; });
+    ctx.examples[name].back().input =
+        CanonicalFrame::fromCorners(it->corners)
+            .toCanonical(set.cloud(static_cast<std::size_t>(it - set.cars.begin())));
+  }
+  SetMetrics m = ctx.summarize(first);
+  // Consistency needs a track seen twice: absent otherwise, never 0.
+  if (pairs > 0)
+    m.mean["consistency_x1e3"] = 1e3 * consistency(tracks);
+  return m;
+}
+
+void writeResults(const EvalConfig& config, const EvalResult& result, const EvalContext& ctx) {
+  fs::create_directories(config.out_dir);
+  nlohmann::json j;
+  j["model"] = config.model_path;
+  j["seconds"] = result.seconds;
+  for (const auto& [name, m] : result.sets) {
+    j["sets"][name]["samples"] = m.samples;
+    j["sets"][name]["mean"] = m.mean;
+    j["sets"][name]["std"] = m.stddev;
+  }
+  std::ofstream(fs::path(config.out_dir) / "results.json") << j.dump(2) << "\n";
+  std::ofstream(fs::path(config.out_dir) / "results.md") << result.markdown;
+  writeObjects(fs::path(config.out_dir) / "objects.csv", ctx.rows);
+  // grid.png: the split's views; grid_<set>.png for the KITTI-layout and real sets.
+  for (const auto& [set, examples] : ctx.examples) {
+    std::string file = set == config.split ? "grid" : "grid_" + set;
+    std::replace(file.begin(), file.end(), ':', '_');
+    writeGrid(config.out_dir, examples, file);
+  }
+}
+
+}  // namespace
+
 EvalResult evaluate(const EvalConfig& config) {
   const auto t0 = std::chrono::steady_clock::now();
+  EvalContext ctx(config);
   CompleterConfig cc;
   cc.model_path = config.model_path;
   cc.num_threads = config.num_threads;
-  const auto completer = Completer::load(cc);
-  NearestNeighborConfig nn;
-  nn.num_threads = config.num_threads;
+  ctx.completer = Completer::load(cc);
+  ctx.nn.num_threads = config.num_threads;
   EvalResult result;
-  std::vector<std::array<PointCloud, 3>> examples;
-
-  if (!config.dataset.empty()) {
-    const DatasetReader reader = DatasetReader::open(config.dataset, config.split);
-    if (reader.samples().empty()) throw std::runtime_error(config.dataset + ": no views in split " + config.split);
-    Accumulator acc;
-    const std::size_t n = config.limit > 0 ? std::min<std::size_t>(reader.samples().size(), static_cast<std::size_t>(config.limit))
-                                           : reader.samples().size();
-    for (std::size_t i = 0; i < n; ++i) {
-      const PointCloud partial = reader.partial(i), gt = reader.complete(i);
-      const PointCloud out = completer->complete(partial);
-      const ChamferMetrics m = chamferMetrics(out, gt, config.tau, nn);
-      acc.add("cd_l1_x1e3", 1e3 * m.cd_l1);
-      acc.add("cd_l2_x1e3", 1e3 * m.cd_l2);
-      acc.add("f1", m.f_score);
-      acc.add("fidelity_x1e3", 1e3 * fidelity(partial, out, nn));
-      if (examples.size() < 4 && i % std::max<std::size_t>(1, n / 4) == 0) examples.push_back({partial, out, gt});
-    }
-    result.sets[config.split] = acc.finish();
-  }
-
   std::string bank_dir = config.bank;
-  if (bank_dir.empty() && !config.dataset.empty()) bank_dir = (fs::path(config.dataset) / "train" / "complete").string();
-  std::unique_ptr<ReferenceBank> bank;
+  if (bank_dir.empty() && !config.dataset.empty())
+    bank_dir = (fs::path(config.dataset) / "train" / "complete").string();
   if (!bank_dir.empty() && (!config.kitti_sets.empty() || !config.real_scans.empty())) {
     ReferenceBankConfig bank_config;
     bank_config.num_threads = std::max(1, config.num_threads);
     bank_config.search_threads = bank_config.num_threads;
-    bank = std::make_unique<ReferenceBank>(ReferenceBank::loadDirectory(bank_dir, bank_config));
+    ctx.bank = std::make_unique<ReferenceBank>(ReferenceBank::loadDirectory(bank_dir, bank_config));
   }
-  for (const auto& dir : config.kitti_sets) {
-    const KittiCarSet set = KittiCarSet::open(dir);
-    Accumulator acc;
-    std::map<std::string, PointCloud> completion_by_id;
-    const std::size_t n = config.limit > 0 ? std::min<std::size_t>(set.cars.size(), static_cast<std::size_t>(config.limit)) : set.cars.size();
-    for (std::size_t i = 0; i < n; ++i) {
-      const CanonicalFrame frame = CanonicalFrame::fromCorners(set.cars[i].corners);
-      const PointCloud partial = frame.toCanonical(set.cloud(i));
-      const PointCloud out = completer->complete(partial);
-      acc.add("fidelity_x1e3", 1e3 * fidelity(partial, out, nn));
-      if (bank) acc.add("mmd_x1e3", 1e3 * bank->closest(out).cd_l2);
-      acc.add("input_points", static_cast<double>(partial.size()));
-      completion_by_id[set.cars[i].id] = out;
-    }
-    std::vector<std::vector<PointCloud>> tracks;
-    for (const auto& ids : set.tracklets) {
-      std::vector<PointCloud> track;
-      for (const auto& id : ids) {
-        if (completion_by_id.count(id)) track.push_back(completion_by_id[id]);
-      }
-      tracks.push_back(track);
-    }
-    SetMetrics m = acc.finish();
-    m.mean["consistency_x1e3"] = 1e3 * consistency(tracks);
-    result.sets["kitti:" + fs::path(dir).filename().string()] = m;
-  }
+  if (!config.dataset.empty())
+    result.sets[config.split] = evaluateSplit(ctx);
+  for (const auto& dir : config.kitti_sets)
+    result.sets["kitti:" + fs::path(dir).filename().string()] = evaluateKittiSet(ctx, dir);
   if (!config.real_scans.empty()) {
-    Accumulator acc;
+    const std::size_t first = ctx.rows.size();
     for (const auto& path : config.real_scans) {
       const PointCloud partial = loadPointCloud(path);
-      const PointCloud out = completer->complete(partial);
-      acc.add("fidelity_x1e3", 1e3 * fidelity(partial, out, nn));
-      if (bank) acc.add("mmd_x1e3", 1e3 * bank->closest(out).cd_l2);
+      const PointCloud out = ctx.completeAndMeasure(
+          partial, {"real", fs::path(path).stem().string(), 0, std::nan(""), {}}, true);
+      ctx.examples["real"].push_back({fs::path(path).stem().string(), partial, out, {}});
     }
-    result.sets["real"] = acc.finish();
+    result.sets["real"] = ctx.summarize(first);
   }
-
   std::ostringstream md;
   md << std::fixed << std::setprecision(3);
   md << "| set | samples | metric | mean | std |\n|---|---|---|---|---|\n";
   for (const auto& [name, m] : result.sets) {
-    for (const auto& [k, v] : m.mean) md << "| " << name << " | " << m.samples << " | " << k << " | " << v << " | " << (m.stddev.count(k) ? m.stddev.at(k) : 0.0) << " |\n";
+    for (const auto& [k, v] : m.mean)
+      md << "| " << name << " | " << m.samples << " | " << k << " | " << v << " | "
+         << (m.stddev.count(k) ? m.stddev.at(k) : 0.0) << " |\n";
   }
   result.markdown = md.str();
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (!config.out_dir.empty()) {
-    fs::create_directories(config.out_dir);
-    nlohmann::json j;
-    j["model"] = config.model_path;
-    j["seconds"] = result.seconds;
-    for (const auto& [name, m] : result.sets) {
-      j["sets"][name]["samples"] = m.samples;
-      j["sets"][name]["mean"] = m.mean;
-      j["sets"][name]["std"] = m.stddev;
-    }
-    std::ofstream(fs::path(config.out_dir) / "results.json") << j.dump(2) << "\n";
-    std::ofstream(fs::path(config.out_dir) / "results.md") << result.markdown;
-    writeGrid(config.out_dir, examples);
-  }
+  if (!config.out_dir.empty())
+    writeResults(config, result, ctx);
   return result;
 }
 
