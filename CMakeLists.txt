@@ -150,7 +150,8 @@ add_executable(lidar_completion_cli
   src/tools/cmd_drive.cpp
   src/tools/cmd_kitti.cpp
   src/tools/cmd_train.cpp
-  src/tools/cmd_eval.cpp)
+  src/tools/cmd_eval.cpp
+  src/tools/cmd_complete.cpp)
 target_compile_definitions(lidar_completion_cli PRIVATE LC_PACKAGE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(lidar_completion_cli PROPERTIES OUTPUT_NAME lidar_completion
   RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})

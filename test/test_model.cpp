@@ -339,6 +339,18 @@ TEST(Pipeline, CompletesInTheSensorFrameAndMeasuresQuality) {
   OrientedBox flat = box;
   flat.length = 0;
   EXPECT_EQ(pipeline.process(points, flat, 1).status, ObjectStatus::bad_box);
+  // A box so small that the canonical points overflow the network: never a non-finite "ok".
+  OrientedBox tiny = box;
+  tiny.length = 1e-40;
+  const ObjectResult overflow = pipeline.process(points, tiny, 1);
+  EXPECT_FALSE(overflow.completedOk()) << overflow.message;
+  for (const auto& p : overflow.completed) EXPECT_TRUE(p.allFinite());
+  // Points near the float limit: the completion would overflow in the sensor frame.
+  PointCloud far = points;
+  for (auto& p : far) p += Eigen::Vector3d(3e38, 0, 0);
+  const ObjectResult far_result = pipeline.process(far, std::nullopt, 1);
+  EXPECT_FALSE(far_result.completedOk() && !far_result.completed.empty() && !far_result.completed[0].allFinite());
+  for (const auto& p : far_result.completed) EXPECT_TRUE(p.allFinite());
   // The quality gate flags, it does not drop.
   pipeline.setQualityGate(1e-12, 1e-12, true);
   EXPECT_EQ(pipeline.process(points, box, 2).status, ObjectStatus::low_quality);

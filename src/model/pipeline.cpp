@@ -80,6 +80,10 @@ ObjectResult CompletionPipeline::process(const PointCloud& points, const std::op
   } catch (const std::exception& e) {
     return fail(ObjectStatus::inference_error, e.what());
   }
+  // A non-finite completion (an absurd box scale, say) is never published as ok.
+  for (const auto& p : completion) {
+    if (!p.allFinite()) return fail(ObjectStatus::inference_error, "the network output is not finite (check the box)");
+  }
   const auto metrics_start = std::chrono::steady_clock::now();
   r.fidelity = fidelity(canonical, completion);
   if (config_.compute_mmd && bank_) r.mmd = bank_->closest(completion).cd_l2;
@@ -103,6 +107,12 @@ ObjectResult CompletionPipeline::process(const PointCloud& points, const std::op
   }
   r.metrics_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - metrics_start).count();
   r.completed = frame.fromCanonical(completion);
+  for (const auto& p : r.completed) {
+    if (!p.allFinite()) {
+      r.completed.clear();
+      return fail(ObjectStatus::inference_error, "the completion overflows in the sensor frame (check the box and points)");
+    }
+  }
   r.points_out = r.completed.size();
   const bool low = r.fidelity > config_.max_fidelity || (r.mmd >= 0 && r.mmd > config_.max_mmd);
   r.status = low ? ObjectStatus::low_quality : ObjectStatus::ok;

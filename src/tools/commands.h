@@ -35,5 +35,6 @@ Command addKitti2BagCommand(CLI::App& app);
 Command addKittiCarsCommand(CLI::App& app);
 Command addTrainCommand(CLI::App& app);
 Command addEvalCommand(CLI::App& app);
+Command addCompleteCommand(CLI::App& app);
 
 }  // namespace lidar_completion::tools

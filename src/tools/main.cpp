@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   commands["kitti-cars"] = tools::addKittiCarsCommand(app);
   commands["train"] = tools::addTrainCommand(app);
   commands["eval"] = tools::addEvalCommand(app);
+  commands["complete"] = tools::addCompleteCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
