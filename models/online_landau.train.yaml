@@ -1,18 +1,20 @@
-# The online CPU model trained with landau (the loss comparison of docs/RESULTS.md).
-# Data: lidar_completion dataset --out data/cars --views-per-mesh 64 --seed 1 --threads 2
-dataset: data/cars
-out_dir: runs/online_landau_seed1
-network: {architecture: online}
+# The shipped online model (issue "Completion quality"): the seeded network (input points and
+# their mirror images as folding seeds) trained with Landau CD on the augmented car set.
+# Data: lidar_completion dataset --out data/cars_aug --views-per-mesh 64 --variants-per-mesh 31
+#       --views-per-variant 16 --seed 1 --threads 2
+dataset: data/cars_aug
+out_dir: runs/seeded_landau_seed1
+network: {architecture: seeded}
 loss: {name: landau}
 composition: pcn        # coarse + alpha * fine, PCN's alpha schedule
 batch_size: 16
-steps: 3000
+steps: 20000
 learning_rate: 1.0e-3
 lr_decay: 0.7
-lr_decay_every: 200
+lr_decay_every: 2000
 gt_points: 4096         # random subset of the 16384-point complete cloud per sample and step
-val_every: 250
-val_samples: 64
-checkpoint_every: 250
+val_every: 1000
+val_samples: 128
+checkpoint_every: 500
 seed: 1
 num_threads: 2

@@ -417,7 +417,8 @@ TEST(ShippedModel, LoadsAndCompletesTheRealScanIntoACarSizedCloud) {
   const std::string model = std::string(LC_SOURCE_DIR) + "/models/online_landau.pt";
   const auto completer = Completer::load({model, 2, true});
   EXPECT_EQ(completer->manifest().loss_name, "landau");
-  EXPECT_EQ(completer->manifest().network.architecture, "online");
+  EXPECT_EQ(completer->manifest().network.architecture, "seeded");
+  EXPECT_GE(completer->manifest().steps, 20000);
   // The PCN demo car: a real KITTI car already in the canonical frame.
   const PointCloud input = loadPointCloud(std::string(LC_SHARED_DATA_DIR) + "/real/pcn_demo_car.pcd");
   const PointCloud out = completer->complete(input);
@@ -430,8 +431,9 @@ TEST(ShippedModel, LoadsAndCompletesTheRealScanIntoACarSizedCloud) {
   EXPECT_LT(box.extent().y(), 0.5);
   EXPECT_GT(box.extent().z(), 0.25);
   EXPECT_LT(box.extent().z(), 0.6);
-  // Fidelity bound: 2e-3 (x1e3: 2.0; the paper's Landau-CD FoldingNet reaches 1.956 on KITTI).
-  EXPECT_LT(fidelity(input, out), 2e-3);
+  // Fidelity bound: the goal for this car, 0.35e-3 (the shipped model: 0.19e-3; the
+  // paper's Landau-CD FoldingNet reaches 1.956e-3 on KITTI).
+  EXPECT_LT(fidelity(input, out), 0.35e-3);
 }
 
 }  // namespace

@@ -220,7 +220,7 @@ TEST(Trainer, NanStopsWithAClearMessageAndBadConfigsAreRejected) {
     EXPECT_NE(std::string(e.what()).find("input_seeds"), std::string::npos) << e.what();
   }
   // The shipped configs parse.
-  for (const char* name : {"online_cd_l1", "online_hyper_cd", "online_landau", "seeded_landau", "online_aug_landau"}) {
+  for (const char* name : {"online_cd_l1", "online_hyper_cd", "online_landau", "seeded_landau", "seeded_cd_l1", "online_aug_landau", "candidate_seeded_2k", "candidate_online_2k"}) {
     EXPECT_NO_THROW(TrainConfig::fromYaml(std::string(LC_SOURCE_DIR) + "/config/train/" + name + ".yaml")) << name;
   }
 }
