@@ -31,7 +31,9 @@ TEST(Networks, OutputShapesForEveryBackboneAndInputSize) {
   small_pcn.coarse_points = 64;
   NetworkConfig small_folding = NetworkConfig::foldingnet();
   small_folding.grid_size = 32;
-  for (const NetworkConfig& config : {NetworkConfig::online(), NetworkConfig::seeded(), small_pcn, small_folding}) {
+  NetworkConfig refined = NetworkConfig::seeded();
+  refined.refine_neighbors = 8;
+  for (const NetworkConfig& config : {NetworkConfig::online(), NetworkConfig::seeded(), refined, small_pcn, small_folding}) {
     SCOPED_TRACE(config.architecture);
     CompletionNet net(config);
     net->eval();
@@ -115,6 +117,23 @@ TEST(Networks, SeededCoarseHoldsTheInputAndItsMirror) {
   }
 }
 
+// The local refinement starts as the identity (its last layer is zero) and is differentiable;
+// an input with fewer points than neighbours repeats them.
+TEST(Networks, RefinementStartsAsTheIdentity) {
+  torch::manual_seed(6);
+  NetworkConfig plain = NetworkConfig::seeded();
+  NetworkConfig refined = plain;
+  refined.refine_neighbors = 8;
+  CompletionNet a(plain), b(refined);
+  torch::NoGradGuard no_grad;
+  for (const auto& p : a->named_parameters()) b->named_parameters()[p.key()].copy_(p.value());
+  for (std::int64_t n : {3, 400}) {
+    const torch::Tensor x = torch::rand({1, n, 3}) - 0.5;
+    EXPECT_TRUE(torch::allclose(a->forward(x).fine, b->forward(x).fine)) << n;
+  }
+  EXPECT_GT(b->parameterCount(), a->parameterCount());
+}
+
 TEST(Networks, ConfigKeysAreReadOnceAndCheckedByName) {
   const YAML::Node node = YAML::Load("{architecture: seeded, input_seeds: 16, mirror_seeds: false}");
   const NetworkConfig c = NetworkConfig::fromYaml(node);
@@ -136,6 +155,8 @@ TEST(Networks, ConfigKeysAreReadOnceAndCheckedByName) {
   EXPECT_THROW(NetworkConfig::fromYaml(YAML::Load("{architecture: seeded, input_seeds: two}")), ModelError);
   EXPECT_THROW(NetworkConfig::fromYaml(YAML::Load("{architecture: online, input_seeds: 8}")).validate(), ModelError);
   EXPECT_THROW(NetworkConfig::fromYaml(YAML::Load("{architecture: seeded, input_seeds: 0}")).validate(), ModelError);
+  EXPECT_THROW(NetworkConfig::fromYaml(YAML::Load("{architecture: seeded, refine_neighbors: 100}")).validate(), ModelError);
+  EXPECT_THROW(NetworkConfig::fromYaml(YAML::Load("{architecture: online, refine_neighbors: 8}")).validate(), ModelError);
 }
 
 TEST(Networks, RaggedBatchMatchesOneByOne) {

@@ -29,6 +29,10 @@ std::string readWholeFile(const std::string& path) {
   if (std::filesystem::is_directory(path, ec)) {
     throw PointCloudIoError(path + ": is a directory, expected a .pcd or .ply file");
   }
+  // A FIFO, a device (a link to /dev/zero) or a socket would block or never end.
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw PointCloudIoError(path + ": not a regular file (a device, FIFO or socket is not read)");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in)
     throw PointCloudIoError(path + ": cannot open for reading (permissions?)");
@@ -36,6 +40,26 @@ std::string readWholeFile(const std::string& path) {
   if (bytes.empty())
     throw PointCloudIoError(path + ": file is empty");
   return bytes;
+}
+
+/// a * b, or a PointCloudIoError naming the file when the product of header counts overflows.
+std::uint64_t checkedProduct(std::uint64_t a, std::uint64_t b, const std::string& path, const char* what) {
+  std::uint64_t product = 0;
+  if (__builtin_mul_overflow(a, b, &product)) {
+    throw PointCloudIoError(path + ": malformed header: " + what + " overflows (" + std::to_string(a) + " x " +
+                            std::to_string(b) + ")");
+  }
+  return product;
+}
+
+/// Refuses a header that claims more points than the file can hold, before anything is allocated.
+void requirePointsFit(std::uint64_t points, std::uint64_t bytes_per_point, std::uint64_t available,
+                      const std::string& path, const std::string& kind) {
+  if (bytes_per_point == 0 || points > available / bytes_per_point) {
+    throw PointCloudIoError(path + ": truncated " + kind + " data (the header claims " + std::to_string(points) +
+                            " points; " + std::to_string(available) + " bytes of data hold at most " +
+                            std::to_string(bytes_per_point ? available / bytes_per_point : 0) + ")");
+  }
 }
 
 /// Reads header lines one at a time, keeping the byte offset of the data that follows.
@@ -202,8 +226,8 @@ PointCloud readPcd(const std::string& path) {
     throw PointCloudIoError(path + ": malformed PCD header: no POINTS or WIDTH");
   }
   if (!have_points)
-    points = width * height;
-  if (have_width && width * height != points) {
+    points = checkedProduct(width, height, path, "WIDTH x HEIGHT");
+  if (have_width && checkedProduct(width, height, path, "WIDTH x HEIGHT") != points) {
     throw PointCloudIoError(path + ": malformed PCD header: WIDTH x HEIGHT != POINTS");
   }
   // Field layout within a record.
@@ -219,6 +243,7 @@ PointCloud readPcd(const std::string& path) {
     }
     offsets[f] = point_step;
     point_step += sizes[f] * counts[f];
+    if (point_step > (1u << 30)) throw PointCloudIoError(path + ": malformed PCD header: a point record over 1 GiB");
   }
   int xyz[3] = {-1, -1, -1};
   const char* axis[3] = {"x", "y", "z"};
@@ -235,9 +260,22 @@ PointCloud readPcd(const std::string& path) {
                               "' must be FLOAT32 or FLOAT64 (PCD type F, size 4 or 8)");
     }
   }
+  const std::size_t data_start = header.offset();
+  const std::size_t available = bytes.size() - data_start;
+  // Before the allocation: an ascii point needs at least "0 0 0\n", binary data its records.
+  if (data_kind == "ascii") {
+    requirePointsFit(points, 6, available, path, "ascii");
+  } else if (data_kind == "binary") {
+    requirePointsFit(points, point_step, available, path, "binary");
+  } else if (data_kind == "binary_compressed") {
+    // An LZF back reference of 3 bytes expands to at most 264: no block expands beyond 132x.
+    const std::uint64_t raw = checkedProduct(points, point_step, path, "POINTS x record size");
+    if (raw / 132 > available) {
+      requirePointsFit(points, point_step, 132 * static_cast<std::uint64_t>(available), path, "compressed");
+    }
+  }
   const std::size_t n = static_cast<std::size_t>(points);
   PointCloud cloud(n);
-  const std::size_t data_start = header.offset();
   if (data_kind == "ascii") {
     std::size_t column_of[3];
     for (int c = 0; c < 3; ++c) {
@@ -424,6 +462,11 @@ PointCloud readPly(const std::string& path) {
     }
   }
   const std::size_t n = static_cast<std::size_t>(vertex.count);
+  std::size_t vertex_step = 0;
+  for (const auto& p : vertex.properties) vertex_step += plyTypeSize(p.type);
+  // Before the allocation: an ascii vertex needs at least "0 0 0\n", a binary one its record.
+  requirePointsFit(vertex.count, format == "ascii" ? 6 : std::max<std::size_t>(1, vertex_step),
+                   bytes.size() - std::min(bytes.size(), header.offset()), path, format == "ascii" ? "ascii" : "binary");
   PointCloud cloud(n);
   if (format == "ascii") {
     std::uint64_t skip = 0;  // lines of the elements before the vertices
@@ -464,7 +507,8 @@ PointCloud readPly(const std::string& path) {
       std::size_t s = 0;
       for (const auto& p : elements[e].properties)
         s += plyTypeSize(p.type);
-      skip += s * elements[e].count;
+      skip += checkedProduct(s, elements[e].count, path, "element size x count");
+      if (skip > bytes.size()) throw PointCloudIoError(path + ": truncated PLY data (elements before the vertices)");
     }
     std::vector<std::size_t> offsets;
     for (const auto& p : vertex.properties) {

@@ -40,6 +40,13 @@ void NetworkConfig::validate() const {
     throw ModelError("network.grid_scale must be in (0, 10), got " + std::to_string(grid_scale));
   }
   if (architecture == "seeded") positive(input_seeds, "input_seeds");
+  if (refine_neighbors < 0 || refine_neighbors > 64) {
+    throw ModelError("network.refine_neighbors must be in [0, 64], got " + std::to_string(refine_neighbors));
+  }
+  if (refine_hidden < 2) throw ModelError("network.refine_hidden must be >= 2, got " + std::to_string(refine_hidden));
+  if (architecture != "seeded" && refine_neighbors != 0) {
+    throw ModelError("network.refine_neighbors is for the seeded architecture only");
+  }
   if (architecture != "seeded" && input_seeds != 0) {
     throw ModelError("network.input_seeds is for the seeded architecture only, got " +
                      std::to_string(input_seeds) + " with " + architecture);
@@ -109,7 +116,9 @@ const std::vector<std::pair<const char*, int NetworkConfig::*>>& intKeys() {
       {"grid_size", &NetworkConfig::grid_size},
       {"fold_hidden", &NetworkConfig::fold_hidden},
       {"max_input_points", &NetworkConfig::max_input_points},
-      {"input_seeds", &NetworkConfig::input_seeds}};
+      {"input_seeds", &NetworkConfig::input_seeds},
+      {"refine_neighbors", &NetworkConfig::refine_neighbors},
+      {"refine_hidden", &NetworkConfig::refine_hidden}};
   return keys;
 }
 
@@ -146,7 +155,9 @@ NetworkConfig NetworkConfig::fromYaml(const YAML::Node& node) {
 void NetworkConfig::toYaml(YAML::Emitter& y) const {
   y << YAML::Key << "architecture" << YAML::Value << architecture;
   for (const auto& [name, field] : intKeys()) {
-    if (field == &NetworkConfig::input_seeds && architecture != "seeded") continue;
+    const bool seeded_only = field == &NetworkConfig::input_seeds || field == &NetworkConfig::refine_neighbors ||
+                             field == &NetworkConfig::refine_hidden;
+    if (seeded_only && architecture != "seeded") continue;
     y << YAML::Key << name << YAML::Value << this->*field;
   }
   y << YAML::Key << "grid_scale" << YAML::Value << grid_scale;

@@ -75,6 +75,17 @@ CompletionNetImpl::CompletionNetImpl(const NetworkConfig& config) : config_(conf
     f1_local = register_module("f1_local", linear(c.global_features, c.fold_hidden, false));
     seed_kind_ = register_parameter("seed_kind", torch::zeros({3, c.fold_hidden}));
   }
+  if (c.architecture == "seeded" && c.refine_neighbors > 0) {
+    r1 = register_module("r1", linear(3, c.refine_hidden / 2));
+    r2 = register_module("r2", linear(c.refine_hidden / 2, c.refine_hidden));
+    r3_local = register_module("r3_local", linear(c.refine_hidden, c.refine_hidden));
+    r3_global = register_module("r3_global", linear(c.global_features, c.refine_hidden, false));
+    r4 = register_module("r4", linear(c.refine_hidden, 3));
+    // Start as the identity: the refinement learns offsets from zero.
+    torch::NoGradGuard no_grad;
+    r4->weight.zero_();
+    r4->bias.zero_();
+  }
   const auto side = torch::linspace(-c.grid_scale, c.grid_scale, c.grid_size);
   const auto mesh = torch::meshgrid({side, side}, "ij");
   grid_ = register_buffer("grid", torch::stack({mesh[0].reshape(-1), mesh[1].reshape(-1)}, 1));
@@ -161,7 +172,36 @@ NetworkOutput CompletionNetImpl::forwardPacked(const torch::Tensor& packed,
   NetworkOutput out;
   out.coarse = seed_points;
   out.fine = (offsets + seed_points.unsqueeze(2)).reshape({batch, m * s2, 3});
+  if (!r1.is_empty()) out.fine = refine(out.fine, encoding, packed, lengths);
   return out;
+}
+
+torch::Tensor CompletionNetImpl::refine(const torch::Tensor& fine, const Encoding& encoding, const torch::Tensor& packed,
+                                        const torch::Tensor& lengths) {
+  // Per element: the k nearest input points of every output point (no gradient through the
+  // choice), fewer real points than k repeated; then their positions relative to the point.
+  const std::int64_t batch = fine.size(0), k_max = config_.refine_neighbors;
+  const torch::Tensor n = lengths.to(torch::kLong).contiguous();
+  std::vector<torch::Tensor> rows;
+  std::int64_t offset = 0;
+  {
+    torch::NoGradGuard no_grad;
+    for (std::int64_t b = 0; b < batch; ++b) {
+      const std::int64_t nb = n[b].item<std::int64_t>();
+      const torch::Tensor input = packed.narrow(0, offset, nb);
+      const std::int64_t k = std::min(k_max, nb);
+      torch::Tensor idx = std::get<1>(torch::cdist(fine[b].detach(), input).topk(k, 1, false));  // [K, k]
+      if (k < k_max) idx = idx.repeat({1, (k_max + k - 1) / k}).narrow(1, 0, k_max);
+      rows.push_back(idx + offset);
+      offset += nb;
+    }
+  }
+  const torch::Tensor idx = torch::stack(rows, 0);                                 // [B, K, k]
+  const torch::Tensor neighbours = packed.index_select(0, idx.reshape(-1)).view({batch, fine.size(1), k_max, 3});
+  const torch::Tensor rel = neighbours - fine.unsqueeze(2);                        // [B, K, k, 3]
+  const torch::Tensor local = std::get<0>(r2(torch::relu(r1(rel))).max(2));        // [B, K, R]
+  const torch::Tensor hidden = torch::relu(r3_local(torch::relu(local)) + r3_global(encoding.global).unsqueeze(1));
+  return fine + r4(hidden);
 }
 
 std::pair<torch::Tensor, torch::Tensor> CompletionNetImpl::seeds(const Encoding& encoding,

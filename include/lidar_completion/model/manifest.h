@@ -42,6 +42,11 @@ struct NetworkConfig {
   /// seeded only: the input seeds mirrored across the car's length-up plane (canonical z -> -z)
   /// are seeds too: cars are left-right symmetric in their box frame.
   bool mirror_seeds = true;
+  /// seeded only: a local refinement after the folding when > 0: each output point moves by an
+  /// offset computed from the positions of its refine_neighbors nearest input points relative
+  /// to it (max-pooled), with the global feature. 0 = off.
+  int refine_neighbors = 0;
+  int refine_hidden = 64;  ///< width of the refinement MLPs
 
   /// Seeds of the folding: coarse_points (+ input_seeds, x2 with mirror_seeds, for seeded).
   int seedCount() const;
