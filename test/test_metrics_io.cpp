@@ -1,8 +1,8 @@
 // Metrics on hand-made cases and against brute force; PCD/PLY reading, writing and bad files.
 #include <gtest/gtest.h>
-#include <sys/stat.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>
+#include <sys/stat.h>
 
 #include <filesystem>
 #include <fstream>
@@ -259,22 +259,32 @@ TEST(PointCloudIo, BadFilesNameTheFileAndTheProblem) {
 TEST(PointCloudIo, HostileHeadersAndSpecialFiles) {
   const fs::path dir = tempDir();
   const std::string head = "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n";
-  writeText(dir / "many.pcd", head + "WIDTH 4000000000\nHEIGHT 1\nPOINTS 4000000000\nDATA binary\n" + std::string(24, '\0'));
+  writeText(dir / "many.pcd", head +
+                                  "WIDTH 4000000000\nHEIGHT 1\nPOINTS 4000000000\nDATA binary\n" +
+                                  std::string(24, '\0'));
   expectIoError(dir / "many.pcd", "claims 4000000000 points");
-  writeText(dir / "many_ascii.pcd", head + "WIDTH 100000000000000000\nHEIGHT 1\nPOINTS 100000000000000000\nDATA ascii\n1 2 3\n");
+  writeText(
+      dir / "many_ascii.pcd",
+      head + "WIDTH 100000000000000000\nHEIGHT 1\nPOINTS 100000000000000000\nDATA ascii\n1 2 3\n");
   expectIoError(dir / "many_ascii.pcd", "claims 100000000000000000 points");
-  writeText(dir / "wrap.pcd", head + "WIDTH 4294967296\nHEIGHT 4294967296\nPOINTS 0\nDATA binary\n");
+  writeText(dir / "wrap.pcd",
+            head + "WIDTH 4294967296\nHEIGHT 4294967296\nPOINTS 0\nDATA binary\n");
   expectIoError(dir / "wrap.pcd", "WIDTH x HEIGHT overflows");
   // Many wide fields: POINTS x record size wraps in 64 bits.
   writeText(dir / "wide.pcd",
-            "FIELDS x y z w\nSIZE 4 4 4 8\nTYPE F F F F\nCOUNT 1 1 1 65536\nWIDTH 3000000000000000\nHEIGHT 1\n"
-            "POINTS 3000000000000000\nDATA binary_compressed\n" + std::string(64, '\1'));
+            "FIELDS x y z w\nSIZE 4 4 4 8\nTYPE F F F F\nCOUNT 1 1 1 65536\nWIDTH "
+            "3000000000000000\nHEIGHT 1\n"
+            "POINTS 3000000000000000\nDATA binary_compressed\n" +
+                std::string(64, '\1'));
   expectIoError(dir / "wide.pcd", "overflows");
-  writeText(dir / "huge.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 1000000000000\nproperty float x\n"
-                              "property float y\nproperty float z\nend_header\n" + std::string(36, '\0'));
+  writeText(dir / "huge.ply",
+            "ply\nformat binary_little_endian 1.0\nelement vertex 1000000000000\nproperty float x\n"
+            "property float y\nproperty float z\nend_header\n" +
+                std::string(36, '\0'));
   expectIoError(dir / "huge.ply", "claims 1000000000000 points");
-  writeText(dir / "huge_ascii.ply", "ply\nformat ascii 1.0\nelement vertex 1000000000000\nproperty float x\n"
-                                    "property float y\nproperty float z\nend_header\n1 2 3\n");
+  writeText(dir / "huge_ascii.ply",
+            "ply\nformat ascii 1.0\nelement vertex 1000000000000\nproperty float x\n"
+            "property float y\nproperty float z\nend_header\n1 2 3\n");
   expectIoError(dir / "huge_ascii.ply", "claims 1000000000000 points");
   fs::remove(dir / "zero.pcd");
   fs::create_symlink("/dev/zero", dir / "zero.pcd");
@@ -284,7 +294,8 @@ TEST(PointCloudIo, HostileHeadersAndSpecialFiles) {
   expectIoError(dir / "fifo.pcd", "not a regular file");
   // A very compressible cloud still reads: the LZF bound is not the raw size.
   pcl::PointCloud<pcl::PointXYZ> same;
-  for (int i = 0; i < 50000; ++i) same.push_back(pcl::PointXYZ(1.0f, 2.0f, 3.0f));
+  for (int i = 0; i < 50000; ++i)
+    same.push_back(pcl::PointXYZ(1.0f, 2.0f, 3.0f));
   ASSERT_EQ(pcl::io::savePCDFileBinaryCompressed((dir / "same.pcd").string(), same), 0);
   EXPECT_EQ(loadPointCloud((dir / "same.pcd").string()).size(), 50000u);
 }

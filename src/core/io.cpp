@@ -43,11 +43,12 @@ std::string readWholeFile(const std::string& path) {
 }
 
 /// a * b, or a PointCloudIoError naming the file when the product of header counts overflows.
-std::uint64_t checkedProduct(std::uint64_t a, std::uint64_t b, const std::string& path, const char* what) {
+std::uint64_t checkedProduct(std::uint64_t a, std::uint64_t b, const std::string& path,
+                             const char* what) {
   std::uint64_t product = 0;
   if (__builtin_mul_overflow(a, b, &product)) {
-    throw PointCloudIoError(path + ": malformed header: " + what + " overflows (" + std::to_string(a) + " x " +
-                            std::to_string(b) + ")");
+    throw PointCloudIoError(path + ": malformed header: " + what + " overflows (" +
+                            std::to_string(a) + " x " + std::to_string(b) + ")");
   }
   return product;
 }
@@ -56,9 +57,10 @@ std::uint64_t checkedProduct(std::uint64_t a, std::uint64_t b, const std::string
 void requirePointsFit(std::uint64_t points, std::uint64_t bytes_per_point, std::uint64_t available,
                       const std::string& path, const std::string& kind) {
   if (bytes_per_point == 0 || points > available / bytes_per_point) {
-    throw PointCloudIoError(path + ": truncated " + kind + " data (the header claims " + std::to_string(points) +
-                            " points; " + std::to_string(available) + " bytes of data hold at most " +
-                            std::to_string(bytes_per_point ? available / bytes_per_point : 0) + ")");
+    throw PointCloudIoError(
+        path + ": truncated " + kind + " data (the header claims " + std::to_string(points) +
+        " points; " + std::to_string(available) + " bytes of data hold at most " +
+        std::to_string(bytes_per_point ? available / bytes_per_point : 0) + ")");
   }
 }
 
@@ -243,7 +245,8 @@ PointCloud readPcd(const std::string& path) {
     }
     offsets[f] = point_step;
     point_step += sizes[f] * counts[f];
-    if (point_step > (1u << 30)) throw PointCloudIoError(path + ": malformed PCD header: a point record over 1 GiB");
+    if (point_step > (1u << 30))
+      throw PointCloudIoError(path + ": malformed PCD header: a point record over 1 GiB");
   }
   int xyz[3] = {-1, -1, -1};
   const char* axis[3] = {"x", "y", "z"};
@@ -271,7 +274,8 @@ PointCloud readPcd(const std::string& path) {
     // An LZF back reference of 3 bytes expands to at most 264: no block expands beyond 132x.
     const std::uint64_t raw = checkedProduct(points, point_step, path, "POINTS x record size");
     if (raw / 132 > available) {
-      requirePointsFit(points, point_step, 132 * static_cast<std::uint64_t>(available), path, "compressed");
+      requirePointsFit(points, point_step, 132 * static_cast<std::uint64_t>(available), path,
+                       "compressed");
     }
   }
   const std::size_t n = static_cast<std::size_t>(points);
@@ -463,10 +467,12 @@ PointCloud readPly(const std::string& path) {
   }
   const std::size_t n = static_cast<std::size_t>(vertex.count);
   std::size_t vertex_step = 0;
-  for (const auto& p : vertex.properties) vertex_step += plyTypeSize(p.type);
+  for (const auto& p : vertex.properties)
+    vertex_step += plyTypeSize(p.type);
   // Before the allocation: an ascii vertex needs at least "0 0 0\n", a binary one its record.
   requirePointsFit(vertex.count, format == "ascii" ? 6 : std::max<std::size_t>(1, vertex_step),
-                   bytes.size() - std::min(bytes.size(), header.offset()), path, format == "ascii" ? "ascii" : "binary");
+                   bytes.size() - std::min(bytes.size(), header.offset()), path,
+                   format == "ascii" ? "ascii" : "binary");
   PointCloud cloud(n);
   if (format == "ascii") {
     std::uint64_t skip = 0;  // lines of the elements before the vertices
@@ -508,7 +514,8 @@ PointCloud readPly(const std::string& path) {
       for (const auto& p : elements[e].properties)
         s += plyTypeSize(p.type);
       skip += checkedProduct(s, elements[e].count, path, "element size x count");
-      if (skip > bytes.size()) throw PointCloudIoError(path + ": truncated PLY data (elements before the vertices)");
+      if (skip > bytes.size())
+        throw PointCloudIoError(path + ": truncated PLY data (elements before the vertices)");
     }
     std::vector<std::size_t> offsets;
     for (const auto& p : vertex.properties) {

@@ -9,18 +9,21 @@
 namespace lidar_completion {
 
 int NetworkConfig::seedCount() const {
-  if (architecture != "seeded") return coarse_points;
+  if (architecture != "seeded")
+    return coarse_points;
   return coarse_points + input_seeds * (mirror_seeds ? 2 : 1);
 }
 
 int NetworkConfig::outputPoints() const {
-  if (architecture == "foldingnet") return grid_size * grid_size;
+  if (architecture == "foldingnet")
+    return grid_size * grid_size;
   return seedCount() * grid_size * grid_size;
 }
 
 void NetworkConfig::validate() const {
   auto positive = [](int v, const char* name) {
-    if (v < 1) throw ModelError(std::string("network.") + name + " must be >= 1, got " + std::to_string(v));
+    if (v < 1)
+      throw ModelError(std::string("network.") + name + " must be >= 1, got " + std::to_string(v));
   };
   if (architecture != "online" && architecture != "seeded" && architecture != "pcn" &&
       architecture != "foldingnet" && architecture != "torchscript") {
@@ -39,11 +42,14 @@ void NetworkConfig::validate() const {
   if (!(grid_scale > 0) || !(grid_scale < 10)) {
     throw ModelError("network.grid_scale must be in (0, 10), got " + std::to_string(grid_scale));
   }
-  if (architecture == "seeded") positive(input_seeds, "input_seeds");
+  if (architecture == "seeded")
+    positive(input_seeds, "input_seeds");
   if (refine_neighbors < 0 || refine_neighbors > 64) {
-    throw ModelError("network.refine_neighbors must be in [0, 64], got " + std::to_string(refine_neighbors));
+    throw ModelError("network.refine_neighbors must be in [0, 64], got " +
+                     std::to_string(refine_neighbors));
   }
-  if (refine_hidden < 2) throw ModelError("network.refine_hidden must be >= 2, got " + std::to_string(refine_hidden));
+  if (refine_hidden < 2)
+    throw ModelError("network.refine_hidden must be >= 2, got " + std::to_string(refine_hidden));
   if (architecture != "seeded" && refine_neighbors != 0) {
     throw ModelError("network.refine_neighbors is for the seeded architecture only");
   }
@@ -81,7 +87,9 @@ NetworkConfig NetworkConfig::foldingnet() {
   return c;
 }
 
-NetworkConfig NetworkConfig::online() { return NetworkConfig{}; }
+NetworkConfig NetworkConfig::online() {
+  return NetworkConfig{};
+}
 
 NetworkConfig NetworkConfig::seeded() {
   NetworkConfig c;
@@ -93,9 +101,12 @@ NetworkConfig NetworkConfig::seeded() {
 }
 
 NetworkConfig NetworkConfig::forArchitecture(const std::string& architecture) {
-  if (architecture == "pcn") return pcn();
-  if (architecture == "foldingnet") return foldingnet();
-  if (architecture == "seeded") return seeded();
+  if (architecture == "pcn")
+    return pcn();
+  if (architecture == "foldingnet")
+    return foldingnet();
+  if (architecture == "seeded")
+    return seeded();
   NetworkConfig c = online();
   c.architecture = architecture;
   c.validate();  // names an unknown architecture
@@ -125,13 +136,15 @@ const std::vector<std::pair<const char*, int NetworkConfig::*>>& intKeys() {
 }  // namespace
 
 NetworkConfig NetworkConfig::fromYaml(const YAML::Node& node) {
-  if (!node.IsMap()) throw ModelError("network: expected a map of keys");
+  if (!node.IsMap())
+    throw ModelError("network: expected a map of keys");
   const std::string arch = node["architecture"] ? node["architecture"].as<std::string>() : "online";
   NetworkConfig c = forArchitecture(arch);
   for (const auto& kv : node) {
     const std::string key = kv.first.as<std::string>();
     try {
-      if (key == "architecture" || key == "output_points") continue;  // output_points is derived
+      if (key == "architecture" || key == "output_points")
+        continue;  // output_points is derived
       if (key == "grid_scale") {
         c.grid_scale = kv.second.as<double>();
         continue;
@@ -142,9 +155,11 @@ NetworkConfig NetworkConfig::fromYaml(const YAML::Node& node) {
       }
       bool known = false;
       for (const auto& [name, field] : intKeys()) {
-        if (key == name) c.*field = kv.second.as<int>(), known = true;
+        if (key == name)
+          c.*field = kv.second.as<int>(), known = true;
       }
-      if (!known) throw ModelError("network: unknown key '" + key + "'");
+      if (!known)
+        throw ModelError("network: unknown key '" + key + "'");
     } catch (const YAML::Exception& e) {
       throw ModelError("network." + key + ": bad value (" + e.what() + ")");
     }
@@ -155,13 +170,16 @@ NetworkConfig NetworkConfig::fromYaml(const YAML::Node& node) {
 void NetworkConfig::toYaml(YAML::Emitter& y) const {
   y << YAML::Key << "architecture" << YAML::Value << architecture;
   for (const auto& [name, field] : intKeys()) {
-    const bool seeded_only = field == &NetworkConfig::input_seeds || field == &NetworkConfig::refine_neighbors ||
+    const bool seeded_only = field == &NetworkConfig::input_seeds ||
+                             field == &NetworkConfig::refine_neighbors ||
                              field == &NetworkConfig::refine_hidden;
-    if (seeded_only && architecture != "seeded") continue;
+    if (seeded_only && architecture != "seeded")
+      continue;
     y << YAML::Key << name << YAML::Value << this->*field;
   }
   y << YAML::Key << "grid_scale" << YAML::Value << grid_scale;
-  if (architecture == "seeded") y << YAML::Key << "mirror_seeds" << YAML::Value << mirror_seeds;
+  if (architecture == "seeded")
+    y << YAML::Key << "mirror_seeds" << YAML::Value << mirror_seeds;
   y << YAML::Key << "output_points" << YAML::Value << outputPoints();
 }
 
@@ -171,41 +189,54 @@ std::string manifestPathFor(const std::string& model_path) {
   return p.string();
 }
 
-
 ModelManifest ModelManifest::load(const std::string& path) {
-  if (!std::filesystem::exists(path)) throw ModelError(path + ": no model manifest (every model file needs one beside it)");
+  if (!std::filesystem::exists(path))
+    throw ModelError(path + ": no model manifest (every model file needs one beside it)");
   ModelManifest m;
   try {
     const YAML::Node root = YAML::LoadFile(path);
-    if (!root.IsMap()) throw ModelError(path + ": the manifest is not a YAML map");
+    if (!root.IsMap())
+      throw ModelError(path + ": the manifest is not a YAML map");
     m.format_version = root["format_version"] ? root["format_version"].as<int>() : 0;
     if (m.format_version < 1 || m.format_version > kFormatVersion) {
       throw ModelError(path + ": manifest format_version " + std::to_string(m.format_version) +
-                       " cannot be read by this build (reads 1.." + std::to_string(kFormatVersion) + ")");
+                       " cannot be read by this build (reads 1.." + std::to_string(kFormatVersion) +
+                       ")");
     }
-    if (!root["network"] || !root["network"].IsMap()) throw ModelError(path + ": no 'network' section");
+    if (!root["network"] || !root["network"].IsMap())
+      throw ModelError(path + ": no 'network' section");
     try {
       m.network = NetworkConfig::fromYaml(root["network"]);
     } catch (const ModelError& e) {
       throw ModelError(path + ": " + e.what());
     }
-    if (!root["weights_file"]) throw ModelError(path + ": no 'weights_file'");
+    if (!root["weights_file"])
+      throw ModelError(path + ": no 'weights_file'");
     m.weights_file = root["weights_file"].as<std::string>();
     m.weights_sha256 = root["weights_sha256"] ? root["weights_sha256"].as<std::string>() : "";
-    if (root["frame"]) m.frame = root["frame"].as<std::string>();
-    if (root["libtorch_version"]) m.libtorch_version = root["libtorch_version"].as<std::string>();
+    if (root["frame"])
+      m.frame = root["frame"].as<std::string>();
+    if (root["libtorch_version"])
+      m.libtorch_version = root["libtorch_version"].as<std::string>();
     if (const auto t = root["training"]) {
-      if (t["loss"] && t["loss"]["name"]) m.loss_name = t["loss"]["name"].as<std::string>();
+      if (t["loss"] && t["loss"]["name"])
+        m.loss_name = t["loss"]["name"].as<std::string>();
       if (t["loss"] && t["loss"]["params"]) {
-        for (const auto& kv : t["loss"]["params"]) m.loss_params[kv.first.as<std::string>()] = kv.second.as<std::string>();
+        for (const auto& kv : t["loss"]["params"])
+          m.loss_params[kv.first.as<std::string>()] = kv.second.as<std::string>();
       }
-      if (t["dataset"]) m.dataset = t["dataset"].as<std::string>();
-      if (t["split"]) m.split = t["split"].as<std::string>();
-      if (t["steps"]) m.steps = t["steps"].as<long long>();
-      if (t["seed"]) m.seed = t["seed"].as<long long>();
+      if (t["dataset"])
+        m.dataset = t["dataset"].as<std::string>();
+      if (t["split"])
+        m.split = t["split"].as<std::string>();
+      if (t["steps"])
+        m.steps = t["steps"].as<long long>();
+      if (t["seed"])
+        m.seed = t["seed"].as<long long>();
     }
     if (const auto metrics = root["metrics"]) {
-      for (const auto& kv : metrics) m.metrics[kv.first.as<std::string>()] = kv.second.as<double>();
+      for (const auto& kv : metrics)
+        m.metrics[kv.first.as<std::string>()] = kv.second.as<double>();
     }
   } catch (const YAML::Exception& e) {
     throw ModelError(path + ": malformed manifest (" + e.what() + ")");
@@ -215,7 +246,8 @@ ModelManifest ModelManifest::load(const std::string& path) {
   } catch (const ModelError& e) {
     throw ModelError(path + ": " + e.what());
   }
-  if (m.frame != "pcn_canonical") throw ModelError(path + ": frame '" + m.frame + "' is not supported (pcn_canonical)");
+  if (m.frame != "pcn_canonical")
+    throw ModelError(path + ": frame '" + m.frame + "' is not supported (pcn_canonical)");
   return m;
 }
 
@@ -232,9 +264,11 @@ void ModelManifest::save(const std::string& path) const {
   y << YAML::Key << "weights_sha256" << YAML::Value << weights_sha256;
   y << YAML::Key << "libtorch_version" << YAML::Value << libtorch_version;
   y << YAML::Key << "training" << YAML::Value << YAML::BeginMap;
-  y << YAML::Key << "loss" << YAML::Value << YAML::BeginMap << YAML::Key << "name" << YAML::Value << loss_name;
+  y << YAML::Key << "loss" << YAML::Value << YAML::BeginMap << YAML::Key << "name" << YAML::Value
+    << loss_name;
   y << YAML::Key << "params" << YAML::Value << YAML::BeginMap;
-  for (const auto& [k, v] : loss_params) y << YAML::Key << k << YAML::Value << v;
+  for (const auto& [k, v] : loss_params)
+    y << YAML::Key << k << YAML::Value << v;
   y << YAML::EndMap << YAML::EndMap;
   y << YAML::Key << "dataset" << YAML::Value << dataset;
   y << YAML::Key << "split" << YAML::Value << split;
@@ -242,10 +276,12 @@ void ModelManifest::save(const std::string& path) const {
   y << YAML::Key << "seed" << YAML::Value << seed;
   y << YAML::EndMap;
   y << YAML::Key << "metrics" << YAML::Value << YAML::BeginMap;
-  for (const auto& [k, v] : metrics) y << YAML::Key << k << YAML::Value << v;
+  for (const auto& [k, v] : metrics)
+    y << YAML::Key << k << YAML::Value << v;
   y << YAML::EndMap << YAML::EndMap;
   std::ofstream out(path);
-  if (!out) throw ModelError(path + ": cannot write the manifest");
+  if (!out)
+    throw ModelError(path + ": cannot write the manifest");
   out << y.c_str() << "\n";
 }
 

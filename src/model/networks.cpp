@@ -172,12 +172,13 @@ NetworkOutput CompletionNetImpl::forwardPacked(const torch::Tensor& packed,
   NetworkOutput out;
   out.coarse = seed_points;
   out.fine = (offsets + seed_points.unsqueeze(2)).reshape({batch, m * s2, 3});
-  if (!r1.is_empty()) out.fine = refine(out.fine, encoding, packed, lengths);
+  if (!r1.is_empty())
+    out.fine = refine(out.fine, encoding, packed, lengths);
   return out;
 }
 
-torch::Tensor CompletionNetImpl::refine(const torch::Tensor& fine, const Encoding& encoding, const torch::Tensor& packed,
-                                        const torch::Tensor& lengths) {
+torch::Tensor CompletionNetImpl::refine(const torch::Tensor& fine, const Encoding& encoding,
+                                        const torch::Tensor& packed, const torch::Tensor& lengths) {
   // Per element: the k nearest input points of every output point (no gradient through the
   // choice), fewer real points than k repeated; then their positions relative to the point.
   const std::int64_t batch = fine.size(0), k_max = config_.refine_neighbors;
@@ -190,17 +191,21 @@ torch::Tensor CompletionNetImpl::refine(const torch::Tensor& fine, const Encodin
       const std::int64_t nb = n[b].item<std::int64_t>();
       const torch::Tensor input = packed.narrow(0, offset, nb);
       const std::int64_t k = std::min(k_max, nb);
-      torch::Tensor idx = std::get<1>(torch::cdist(fine[b].detach(), input).topk(k, 1, false));  // [K, k]
-      if (k < k_max) idx = idx.repeat({1, (k_max + k - 1) / k}).narrow(1, 0, k_max);
+      torch::Tensor idx =
+          std::get<1>(torch::cdist(fine[b].detach(), input).topk(k, 1, false));  // [K, k]
+      if (k < k_max)
+        idx = idx.repeat({1, (k_max + k - 1) / k}).narrow(1, 0, k_max);
       rows.push_back(idx + offset);
       offset += nb;
     }
   }
-  const torch::Tensor idx = torch::stack(rows, 0);                                 // [B, K, k]
-  const torch::Tensor neighbours = packed.index_select(0, idx.reshape(-1)).view({batch, fine.size(1), k_max, 3});
-  const torch::Tensor rel = neighbours - fine.unsqueeze(2);                        // [B, K, k, 3]
-  const torch::Tensor local = std::get<0>(r2(torch::relu(r1(rel))).max(2));        // [B, K, R]
-  const torch::Tensor hidden = torch::relu(r3_local(torch::relu(local)) + r3_global(encoding.global).unsqueeze(1));
+  const torch::Tensor idx = torch::stack(rows, 0);  // [B, K, k]
+  const torch::Tensor neighbours =
+      packed.index_select(0, idx.reshape(-1)).view({batch, fine.size(1), k_max, 3});
+  const torch::Tensor rel = neighbours - fine.unsqueeze(2);                  // [B, K, k, 3]
+  const torch::Tensor local = std::get<0>(r2(torch::relu(r1(rel))).max(2));  // [B, K, R]
+  const torch::Tensor hidden =
+      torch::relu(r3_local(torch::relu(local)) + r3_global(encoding.global).unsqueeze(1));
   return fine + r4(hidden);
 }
 

@@ -30,7 +30,8 @@ std::uint64_t mix(std::uint64_t a, std::uint64_t b) {
 
 std::uint64_t hashString(const std::string& s) {
   std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
+  for (unsigned char c : s)
+    h = (h ^ c) * 1099511628211ull;
   return h;
 }
 
@@ -56,15 +57,21 @@ std::pair<double, double> azimuthSpan(const OrientedBox& box, double margin) {
 }  // namespace
 
 void DatasetConfig::validate() const {
-  if (out_dir.empty()) throw std::invalid_argument("dataset: --out is required");
-  if (views_per_mesh < 1) throw std::invalid_argument("dataset: views_per_mesh must be >= 1");
-  if (complete_points < 1) throw std::invalid_argument("dataset: complete_points must be >= 1");
-  if (min_partial_points < 1) throw std::invalid_argument("dataset: min_partial_points must be >= 1");
-  if (max_attempts < 1) throw std::invalid_argument("dataset: max_attempts must be >= 1");
+  if (out_dir.empty())
+    throw std::invalid_argument("dataset: --out is required");
+  if (views_per_mesh < 1)
+    throw std::invalid_argument("dataset: views_per_mesh must be >= 1");
+  if (complete_points < 1)
+    throw std::invalid_argument("dataset: complete_points must be >= 1");
+  if (min_partial_points < 1)
+    throw std::invalid_argument("dataset: min_partial_points must be >= 1");
+  if (max_attempts < 1)
+    throw std::invalid_argument("dataset: max_attempts must be >= 1");
   if (!(min_distance > 0) || !(max_distance > min_distance)) {
     throw std::invalid_argument("dataset: need 0 < min_distance < max_distance");
   }
-  if (num_threads < 1) throw std::invalid_argument("dataset: num_threads must be >= 1");
+  if (num_threads < 1)
+    throw std::invalid_argument("dataset: num_threads must be >= 1");
   lidar.validate();
   augmentation.validate();
 }
@@ -91,16 +98,11 @@ nlohmann::json contentSettings(const DatasetConfig& config) {
   const ShapeAugmentationConfig& a = config.augmentation;
   if (a.variants_per_mesh > 0) {
     settings["augmentation"] = {
-        {"variants_per_mesh", a.variants_per_mesh},
-        {"views_per_variant", config.views_per_variant},
-        {"length", {a.min_length, a.max_length}},
-        {"width", {a.min_width, a.max_width}},
-        {"height", {a.min_height, a.max_height}},
-        {"max_scale_change", a.max_scale_change},
-        {"max_overhang", a.max_overhang},
-        {"max_cabin_shift", a.max_cabin_shift},
-        {"max_roof_change", a.max_roof_change},
-        {"max_taper", a.max_taper}};
+        {"variants_per_mesh", a.variants_per_mesh}, {"views_per_variant", config.views_per_variant},
+        {"length", {a.min_length, a.max_length}},   {"width", {a.min_width, a.max_width}},
+        {"height", {a.min_height, a.max_height}},   {"max_scale_change", a.max_scale_change},
+        {"max_overhang", a.max_overhang},           {"max_cabin_shift", a.max_cabin_shift},
+        {"max_roof_change", a.max_roof_change},     {"max_taper", a.max_taper}};
   }
   return settings;
 }
@@ -128,8 +130,10 @@ std::vector<nlohmann::json> readResumeLog(const fs::path& root) {
   std::string line;
   while (in && std::getline(in, line)) {
     const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
-    if (j.is_discarded() || !j.contains("mesh") || !j.contains("partial")) continue;
-    if (fs::exists(root / j["partial"].get<std::string>())) records.push_back(j);
+    if (j.is_discarded() || !j.contains("mesh") || !j.contains("partial"))
+      continue;
+    if (fs::exists(root / j["partial"].get<std::string>()))
+      records.push_back(j);
   }
   return records;
 }
@@ -138,7 +142,8 @@ std::vector<nlohmann::json> readResumeLog(const fs::path& root) {
 /// <split>/complete stays the unmodified meshes (the MMD bank of `eval` and the node).
 std::string completePath(const LibraryMesh& mesh) {
   const bool variant = sourceMeshId(mesh.entry.id) != mesh.entry.id;
-  return mesh.entry.split + (variant ? "/complete_variants/" : "/complete/") + mesh.entry.id + ".pcd";
+  return mesh.entry.split + (variant ? "/complete_variants/" : "/complete/") + mesh.entry.id +
+         ".pcd";
 }
 
 /// The meshes to scan: the library's, then the variants of its training meshes.
@@ -163,30 +168,40 @@ std::optional<nlohmann::json> simulateView(const LibraryMesh& mesh, std::size_t 
     std::mt19937_64 rng(seed);
     std::uniform_real_distribution<double> unit(0.0, 1.0);
     StreetScene scene(config.lidar.mount_height);
-    const double distance = config.min_distance + unit(rng) * (config.max_distance - config.min_distance);
+    const double distance =
+        config.min_distance + unit(rng) * (config.max_distance - config.min_distance);
     const double azimuth = 2 * M_PI * unit(rng) - M_PI;
-    const SceneObject& target = scene.addCar(mesh, distance * std::cos(azimuth), distance * std::sin(azimuth),
-                                             2 * M_PI * unit(rng) - M_PI, 0);
+    const SceneObject& target =
+        scene.addCar(mesh, distance * std::cos(azimuth), distance * std::sin(azimuth),
+                     2 * M_PI * unit(rng) - M_PI, 0);
     const OrientedBox target_box = target.box;
-    const std::size_t other_cars = static_cast<std::size_t>(unit(rng) * static_cast<double>(config.max_other_cars + 1));
+    const std::size_t other_cars =
+        static_cast<std::size_t>(unit(rng) * static_cast<double>(config.max_other_cars + 1));
     for (std::size_t c = 0; c < other_cars; ++c) {
-      const LibraryMesh& other = *others[static_cast<std::size_t>(unit(rng) * static_cast<double>(others.size())) % others.size()];
-      const double r = 3 + unit(rng) * (config.max_distance + 5), a = azimuth + (unit(rng) - 0.5) * 1.2;
+      const LibraryMesh& other =
+          *others[static_cast<std::size_t>(unit(rng) * static_cast<double>(others.size())) %
+                  others.size()];
+      const double r = 3 + unit(rng) * (config.max_distance + 5),
+                   a = azimuth + (unit(rng) - 0.5) * 1.2;
       const double x = r * std::cos(a), y = r * std::sin(a);
-      if (!scene.collides(other, x, y, 0.5)) scene.addCar(other, x, y, 2 * M_PI * unit(rng) - M_PI, static_cast<int>(c + 1));
+      if (!scene.collides(other, x, y, 0.5))
+        scene.addCar(other, x, y, 2 * M_PI * unit(rng) - M_PI, static_cast<int>(c + 1));
     }
     for (std::size_t p = 0; p < config.poles; ++p) {
       const double r = 3 + unit(rng) * config.max_distance, a = azimuth + (unit(rng) - 0.5) * 1.5;
       const double x = r * std::cos(a), y = r * std::sin(a);
-      if (!target_box.contains({x, y, target_box.center.z()}, 0.5)) scene.addPole(x, y);
+      if (!target_box.contains({x, y, target_box.center.z()}, 0.5))
+        scene.addPole(x, y);
     }
     const auto span = azimuthSpan(target_box, 0.02);
     const Sweep sweep = simulator.sector(scene.rays(), span.first, span.second, seed);
     const auto observations = observe(sweep, {scene.objects().front()});
     const ObjectObservation& o = observations.front();
-    if (o.partial_canonical.size() < config.min_partial_points) continue;
+    if (o.partial_canonical.size() < config.min_partial_points)
+      continue;
     const std::string& split = mesh.entry.split;
-    const std::string rel_partial = split + "/partial/" + mesh.entry.id + "/" + viewName(view) + ".pcd";
+    const std::string rel_partial =
+        split + "/partial/" + mesh.entry.id + "/" + viewName(view) + ".pcd";
     const std::string rel_box = split + "/boxes/" + mesh.entry.id + "/" + viewName(view) + ".txt";
     fs::create_directories((root / rel_partial).parent_path());
     fs::create_directories((root / rel_box).parent_path());
@@ -234,16 +249,20 @@ DatasetSummary buildDataset(const MeshLibrary& library, const std::vector<LaserC
   checkOrWriteSettings(root, settings, config.out_dir);
   std::vector<nlohmann::json> records = readResumeLog(root);
   std::set<std::pair<std::string, std::size_t>> done;
-  for (const auto& r : records) done.insert({r["mesh"].get<std::string>(), r["view"].get<std::size_t>()});
+  for (const auto& r : records)
+    done.insert({r["mesh"].get<std::string>(), r["view"].get<std::size_t>()});
   std::ofstream log(root / "views.jsonl", std::ios::app);
   std::mutex mutex;
 
   const LidarSimulator simulator(lasers, config.lidar);
   const std::vector<LibraryMesh> variants = makeVariants(library, config);
   std::vector<const LibraryMesh*> meshes;
-  for (const auto& m : library.meshes()) meshes.push_back(&m);
-  for (const auto& v : variants) meshes.push_back(&v);
-  const std::size_t variant_views = config.views_per_variant > 0 ? config.views_per_variant : config.views_per_mesh;
+  for (const auto& m : library.meshes())
+    meshes.push_back(&m);
+  for (const auto& v : variants)
+    meshes.push_back(&v);
+  const std::size_t variant_views =
+      config.views_per_variant > 0 ? config.views_per_variant : config.views_per_mesh;
   struct Job {
     const LibraryMesh* mesh;
     std::size_t view;
@@ -251,7 +270,8 @@ DatasetSummary buildDataset(const MeshLibrary& library, const std::vector<LaserC
   std::vector<Job> jobs;
   for (std::size_t m = 0; m < meshes.size(); ++m) {
     const std::size_t views = m < library.meshes().size() ? config.views_per_mesh : variant_views;
-    for (std::size_t v = 0; v < views; ++v) jobs.push_back({meshes[m], v});
+    for (std::size_t v = 0; v < views; ++v)
+      jobs.push_back({meshes[m], v});
   }
   DatasetSummary summary;
   std::size_t finished = 0;
@@ -261,8 +281,8 @@ DatasetSummary buildDataset(const MeshLibrary& library, const std::vector<LaserC
     const fs::path path = root / completePath(mesh);
     fs::create_directories(path.parent_path());
     if (!fs::exists(path)) {
-      savePointCloud(path.string(),
-                     completeCanonical(mesh, config.complete_points, mix(config.seed, hashString(mesh.entry.id))));
+      savePointCloud(path.string(), completeCanonical(mesh, config.complete_points,
+                                                      mix(config.seed, hashString(mesh.entry.id))));
     }
   });
   parallelFor(jobs.size(), config.num_threads, [&](std::size_t j) {
@@ -270,7 +290,8 @@ DatasetSummary buildDataset(const MeshLibrary& library, const std::vector<LaserC
     std::optional<nlohmann::json> record;
     const bool resumed = done.count({mesh.entry.id, jobs[j].view}) > 0;
     if (!resumed) {
-      record = simulateView(mesh, jobs[j].view, library.split(mesh.entry.split), simulator, config, root);
+      record = simulateView(mesh, jobs[j].view, library.split(mesh.entry.split), simulator, config,
+                            root);
     }
     std::lock_guard<std::mutex> lock(mutex);
     if (resumed) {
@@ -284,17 +305,21 @@ DatasetSummary buildDataset(const MeshLibrary& library, const std::vector<LaserC
     } else {
       ++summary.failed;
     }
-    if (progress) progress(++finished, jobs.size());
+    if (progress)
+      progress(++finished, jobs.size());
   });
   std::sort(records.begin(), records.end(), [](const auto& a, const auto& b) {
-    return std::make_pair(a["mesh"].template get<std::string>(), a["view"].template get<std::size_t>()) <
-           std::make_pair(b["mesh"].template get<std::string>(), b["view"].template get<std::size_t>());
+    return std::make_pair(a["mesh"].template get<std::string>(),
+                          a["view"].template get<std::size_t>()) <
+           std::make_pair(b["mesh"].template get<std::string>(),
+                          b["view"].template get<std::size_t>());
   });
   nlohmann::json index{{"settings", settings},
                        {"meshes", nlohmann::json::parse(library.manifestJson())},
                        {"frame", "PCN canonical: box centre at 0, length along +x (= 1), up +y"},
                        {"views", records}};
-  if (!variants.empty()) index["variants"] = variantsJson(variants);
+  if (!variants.empty())
+    index["variants"] = variantsJson(variants);
   std::ofstream(root / "index.json") << index.dump(1) << "\n";
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;
@@ -303,7 +328,9 @@ DatasetSummary buildDataset(const MeshLibrary& library, const std::vector<LaserC
 DatasetReader DatasetReader::open(const std::string& directory, const std::string& split) {
   const fs::path index_path = fs::path(directory) / "index.json";
   std::ifstream in(index_path);
-  if (!in) throw std::runtime_error(index_path.string() + ": no data set index (run `lidar_completion dataset`)");
+  if (!in)
+    throw std::runtime_error(index_path.string() +
+                             ": no data set index (run `lidar_completion dataset`)");
   const nlohmann::json index = nlohmann::json::parse(in, nullptr, false);
   if (index.is_discarded() || !index.contains("views") || !index["views"].is_array()) {
     throw std::runtime_error(index_path.string() + ": malformed data set index");
@@ -311,7 +338,8 @@ DatasetReader DatasetReader::open(const std::string& directory, const std::strin
   DatasetReader reader;
   reader.directory_ = directory;
   for (const auto& v : index["views"]) {
-    if (v.value("split", "") != split) continue;
+    if (v.value("split", "") != split)
+      continue;
     DatasetSample s;
     s.mesh_id = v.value("mesh", "");
     s.source_mesh = v.value("source_mesh", sourceMeshId(s.mesh_id));
@@ -328,13 +356,19 @@ DatasetReader DatasetReader::open(const std::string& directory, const std::strin
   return reader;
 }
 
-PointCloud DatasetReader::partial(std::size_t i) const { return loadPointCloud(samples_.at(i).partial_path); }
-PointCloud DatasetReader::complete(std::size_t i) const { return loadPointCloud(samples_.at(i).complete_path); }
+PointCloud DatasetReader::partial(std::size_t i) const {
+  return loadPointCloud(samples_.at(i).partial_path);
+}
+PointCloud DatasetReader::complete(std::size_t i) const {
+  return loadPointCloud(samples_.at(i).complete_path);
+}
 
 PointCloud sampleInput(const PointCloud& partial, std::size_t max_points, std::mt19937_64& rng) {
-  if (partial.size() <= max_points) return partial;
+  if (partial.size() <= max_points)
+    return partial;
   std::vector<std::size_t> order(partial.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  for (std::size_t i = 0; i < order.size(); ++i)
+    order[i] = i;
   // A partial Fisher-Yates shuffle: the first max_points entries are a uniform sample.
   for (std::size_t i = 0; i < max_points; ++i) {
     std::uniform_int_distribution<std::size_t> pick(i, order.size() - 1);
@@ -342,7 +376,8 @@ PointCloud sampleInput(const PointCloud& partial, std::size_t max_points, std::m
   }
   PointCloud out;
   out.reserve(max_points);
-  for (std::size_t i = 0; i < max_points; ++i) out.push_back(partial[order[i]]);
+  for (std::size_t i = 0; i < max_points; ++i)
+    out.push_back(partial[order[i]]);
   return out;
 }
 

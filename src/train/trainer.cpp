@@ -11,8 +11,8 @@
 #include <random>
 
 #include "../model/model_io.h"
-#include "lidar_completion/model/completer.h"
 #include "lidar_completion/core/metrics.h"
+#include "lidar_completion/model/completer.h"
 #include "lidar_completion/sim/dataset.h"
 
 namespace lidar_completion {
@@ -27,7 +27,9 @@ double alphaAt(long long step, long long steps) {
 }
 
 double learningRateAt(const TrainConfig& c, long long step) {
-  return std::max(c.min_learning_rate, c.learning_rate * std::pow(c.lr_decay, static_cast<double>(step / c.lr_decay_every)));
+  return std::max(
+      c.min_learning_rate,
+      c.learning_rate * std::pow(c.lr_decay, static_cast<double>(step / c.lr_decay_every)));
 }
 
 struct Batch {
@@ -39,8 +41,9 @@ struct Batch {
 
 /// Partial inputs packed (no padding reaches the network or the losses), optionally also as a
 /// padded batch with lengths; ground truth as random subsets of the complete clouds.
-Batch makeBatch(const std::vector<const PointCloud*>& partials, const std::vector<const PointCloud*>& completes,
-                int max_input, int gt_points, std::mt19937_64& rng, bool with_padded) {
+Batch makeBatch(const std::vector<const PointCloud*>& partials,
+                const std::vector<const PointCloud*>& completes, int max_input, int gt_points,
+                std::mt19937_64& rng, bool with_padded) {
   const auto b = static_cast<std::int64_t>(partials.size());
   std::vector<PointCloud> inputs;
   std::int64_t total = 0, longest = 1;
@@ -53,7 +56,8 @@ Batch makeBatch(const std::vector<const PointCloud*>& partials, const std::vecto
   batch.packed = torch::empty({total, 3});
   batch.lengths = torch::empty({b}, torch::kLong);
   batch.gt = torch::empty({b, gt_points, 3});
-  if (with_padded) batch.padded = torch::zeros({b, longest, 3});
+  if (with_padded)
+    batch.padded = torch::zeros({b, longest, 3});
   float* packed = batch.packed.data_ptr<float>();
   for (std::int64_t i = 0; i < b; ++i) {
     const PointCloud& input = inputs[static_cast<std::size_t>(i)];
@@ -61,15 +65,18 @@ Batch makeBatch(const std::vector<const PointCloud*>& partials, const std::vecto
     for (std::size_t k = 0; k < input.size(); ++k) {
       for (int c = 0; c < 3; ++c) {
         *packed++ = static_cast<float>(input[k][c]);
-        if (padded) padded[3 * k + c] = static_cast<float>(input[k][c]);
+        if (padded)
+          padded[3 * k + c] = static_cast<float>(input[k][c]);
       }
     }
     batch.lengths[i] = static_cast<std::int64_t>(input.size());
-    const PointCloud gt = sampleInput(*completes[static_cast<std::size_t>(i)], static_cast<std::size_t>(gt_points), rng);
+    const PointCloud gt = sampleInput(*completes[static_cast<std::size_t>(i)],
+                                      static_cast<std::size_t>(gt_points), rng);
     float* g = batch.gt[i].data_ptr<float>();
     for (int k = 0; k < gt_points; ++k) {
       const auto& q = gt[static_cast<std::size_t>(k) % gt.size()];
-      for (int c = 0; c < 3; ++c) g[3 * k + c] = static_cast<float>(q[c]);
+      for (int c = 0; c < 3; ++c)
+        g[3 * k + c] = static_cast<float>(q[c]);
     }
   }
   return batch;
@@ -79,14 +86,17 @@ PointCloud toCloud(const torch::Tensor& t) {
   const torch::Tensor d = t.detach().to(torch::kDouble).contiguous();
   PointCloud out(static_cast<std::size_t>(d.size(0)));
   const double* p = d.data_ptr<double>();
-  for (std::size_t i = 0; i < out.size(); ++i) out[i] = {p[3 * i], p[3 * i + 1], p[3 * i + 2]};
+  for (std::size_t i = 0; i < out.size(); ++i)
+    out[i] = {p[3 * i], p[3 * i + 1], p[3 * i + 2]};
   return out;
 }
 
 void writeCurves(const fs::path& dir) {
-  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) return;
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0)
+    return;
   std::ofstream gp(dir / "curves.gp");
-  gp << "set terminal pngcairo size 1000,600\nset output '" << (dir / "curves.png").string() << "'\n"
+  gp << "set terminal pngcairo size 1000,600\nset output '" << (dir / "curves.png").string()
+     << "'\n"
      << "set datafile separator ','\nset key autotitle columnhead\nset logscale y\nset grid\n"
      << "set xlabel 'step'\nset ylabel 'loss / CD-L1'\nset title 'training curves'\n"
      << "plot '" << (dir / "log.csv").string() << "' using 1:2 with lines title 'total loss', "
@@ -100,22 +110,36 @@ void writeCurves(const fs::path& dir) {
 
 void TrainConfig::validate() const {
   auto fail = [](const std::string& m) { throw std::invalid_argument("train: " + m); };
-  if (dataset.empty()) fail("dataset is required");
-  if (out_dir.empty()) fail("out_dir is required");
+  if (dataset.empty())
+    fail("dataset is required");
+  if (out_dir.empty())
+    fail("out_dir is required");
   network.validate();
-  if (network.architecture == "torchscript") fail("a TorchScript model cannot be trained here");
+  if (network.architecture == "torchscript")
+    fail("a TorchScript model cannot be trained here");
   makeLoss(loss);
-  if (composition != "pcn" && composition != "sum") fail("composition must be pcn or sum, got " + composition);
-  if (batch_size < 1) fail("batch_size must be >= 1");
-  if (steps < 1) fail("steps must be >= 1");
-  if (!(learning_rate > 0)) fail("learning_rate must be > 0");
-  if (!(lr_decay > 0 && lr_decay <= 1)) fail("lr_decay must be in (0, 1]");
-  if (lr_decay_every < 1) fail("lr_decay_every must be >= 1");
-  if (gt_points < 1) fail("gt_points must be >= 1");
-  if (val_every < 1 || checkpoint_every < 1) fail("val_every and checkpoint_every must be >= 1");
-  if (val_samples < 1) fail("val_samples must be >= 1");
-  if (num_threads < 1) fail("num_threads must be >= 1");
-  if (!(partial_weight >= 0) || !(loss_scale > 0)) fail("partial_weight must be >= 0 and loss_scale > 0");
+  if (composition != "pcn" && composition != "sum")
+    fail("composition must be pcn or sum, got " + composition);
+  if (batch_size < 1)
+    fail("batch_size must be >= 1");
+  if (steps < 1)
+    fail("steps must be >= 1");
+  if (!(learning_rate > 0))
+    fail("learning_rate must be > 0");
+  if (!(lr_decay > 0 && lr_decay <= 1))
+    fail("lr_decay must be in (0, 1]");
+  if (lr_decay_every < 1)
+    fail("lr_decay_every must be >= 1");
+  if (gt_points < 1)
+    fail("gt_points must be >= 1");
+  if (val_every < 1 || checkpoint_every < 1)
+    fail("val_every and checkpoint_every must be >= 1");
+  if (val_samples < 1)
+    fail("val_samples must be >= 1");
+  if (num_threads < 1)
+    fail("num_threads must be >= 1");
+  if (!(partial_weight >= 0) || !(loss_scale > 0))
+    fail("partial_weight must be >= 0 and loss_scale > 0");
 }
 
 TrainConfig TrainConfig::fromYaml(const std::string& path) {
@@ -130,28 +154,50 @@ TrainConfig TrainConfig::fromYaml(const std::string& path) {
     for (const auto& kv : root) {
       const std::string key = kv.first.as<std::string>();
       const YAML::Node& v = kv.second;
-      if (key == "dataset") c.dataset = v.as<std::string>();
-      else if (key == "out_dir") c.out_dir = v.as<std::string>();
-      else if (key == "loss") c.loss = lossSpecFromYaml(v);
-      else if (key == "network") c.network = NetworkConfig::fromYaml(v);
-      else if (key == "composition") c.composition = v.as<std::string>();
-      else if (key == "partial_weight") c.partial_weight = v.as<double>();
-      else if (key == "loss_scale") c.loss_scale = v.as<double>();
-      else if (key == "batch_size") c.batch_size = v.as<int>();
-      else if (key == "steps") c.steps = v.as<long long>();
-      else if (key == "learning_rate") c.learning_rate = v.as<double>();
-      else if (key == "lr_decay") c.lr_decay = v.as<double>();
-      else if (key == "lr_decay_every") c.lr_decay_every = v.as<long long>();
-      else if (key == "min_learning_rate") c.min_learning_rate = v.as<double>();
-      else if (key == "gt_points") c.gt_points = v.as<int>();
-      else if (key == "val_every") c.val_every = v.as<long long>();
-      else if (key == "val_samples") c.val_samples = v.as<int>();
-      else if (key == "checkpoint_every") c.checkpoint_every = v.as<long long>();
-      else if (key == "seed") c.seed = v.as<std::uint64_t>();
-      else if (key == "num_threads") c.num_threads = v.as<int>();
-      else if (key == "packed_inputs") c.packed_inputs = v.as<bool>();
-      else if (key == "tune_allocator") c.tune_allocator = v.as<bool>();
-      else throw std::invalid_argument(path + ": unknown key '" + key + "'");
+      if (key == "dataset")
+        c.dataset = v.as<std::string>();
+      else if (key == "out_dir")
+        c.out_dir = v.as<std::string>();
+      else if (key == "loss")
+        c.loss = lossSpecFromYaml(v);
+      else if (key == "network")
+        c.network = NetworkConfig::fromYaml(v);
+      else if (key == "composition")
+        c.composition = v.as<std::string>();
+      else if (key == "partial_weight")
+        c.partial_weight = v.as<double>();
+      else if (key == "loss_scale")
+        c.loss_scale = v.as<double>();
+      else if (key == "batch_size")
+        c.batch_size = v.as<int>();
+      else if (key == "steps")
+        c.steps = v.as<long long>();
+      else if (key == "learning_rate")
+        c.learning_rate = v.as<double>();
+      else if (key == "lr_decay")
+        c.lr_decay = v.as<double>();
+      else if (key == "lr_decay_every")
+        c.lr_decay_every = v.as<long long>();
+      else if (key == "min_learning_rate")
+        c.min_learning_rate = v.as<double>();
+      else if (key == "gt_points")
+        c.gt_points = v.as<int>();
+      else if (key == "val_every")
+        c.val_every = v.as<long long>();
+      else if (key == "val_samples")
+        c.val_samples = v.as<int>();
+      else if (key == "checkpoint_every")
+        c.checkpoint_every = v.as<long long>();
+      else if (key == "seed")
+        c.seed = v.as<std::uint64_t>();
+      else if (key == "num_threads")
+        c.num_threads = v.as<int>();
+      else if (key == "packed_inputs")
+        c.packed_inputs = v.as<bool>();
+      else if (key == "tune_allocator")
+        c.tune_allocator = v.as<bool>();
+      else
+        throw std::invalid_argument(path + ": unknown key '" + key + "'");
     }
   } catch (const YAML::Exception& e) {
     throw std::invalid_argument(path + ": bad value (" + e.what() + ")");
@@ -168,34 +214,39 @@ namespace {
 
 /// Every cloud of the run in memory, each complete cloud once (per mesh or variant).
 struct TrainingData {
-  std::vector<PointCloud> partials;       ///< per training view
-  std::vector<std::size_t> complete_of;   ///< per training view: its entry of `completes`
-  std::vector<PointCloud> completes;      ///< per training mesh
+  std::vector<PointCloud> partials;      ///< per training view
+  std::vector<std::size_t> complete_of;  ///< per training view: its entry of `completes`
+  std::vector<PointCloud> completes;     ///< per training mesh
   std::vector<PointCloud> val_partials, val_completes;
 };
 
 TrainingData loadTrainingData(const TrainConfig& config) {
   const DatasetReader train_set = DatasetReader::open(config.dataset, "train");
   const DatasetReader val_set = DatasetReader::open(config.dataset, "val");
-  if (train_set.samples().empty()) throw std::runtime_error(config.dataset + ": no training views");
+  if (train_set.samples().empty())
+    throw std::runtime_error(config.dataset + ": no training views");
   TrainingData data;
   std::map<std::string, std::size_t> mesh_index;
   for (std::size_t i = 0; i < train_set.samples().size(); ++i) {
     data.partials.push_back(train_set.partial(i));
-    const auto [it, inserted] = mesh_index.emplace(train_set.samples()[i].mesh_id, data.completes.size());
-    if (inserted) data.completes.push_back(train_set.complete(i));
+    const auto [it, inserted] =
+        mesh_index.emplace(train_set.samples()[i].mesh_id, data.completes.size());
+    if (inserted)
+      data.completes.push_back(train_set.complete(i));
     data.complete_of.push_back(it->second);
   }
   // Validation views spread evenly over the set (it is ordered by mesh), so every validation
   // mesh is seen.
   const std::size_t n_val = val_set.samples().size();
-  const std::size_t take = std::min<std::size_t>(n_val, static_cast<std::size_t>(config.val_samples));
+  const std::size_t take =
+      std::min<std::size_t>(n_val, static_cast<std::size_t>(config.val_samples));
   std::map<std::string, PointCloud> val_complete;
   for (std::size_t k = 0; k < take; ++k) {
     const std::size_t i = k * n_val / take;
     data.val_partials.push_back(val_set.partial(i));
     auto& c = val_complete[val_set.samples()[i].mesh_id];
-    if (c.empty()) c = val_set.complete(i);
+    if (c.empty())
+      c = val_set.complete(i);
     data.val_completes.push_back(c);
   }
   return data;
@@ -212,7 +263,9 @@ double seconds(std::chrono::steady_clock::time_point& since) {
 class TrainingRun {
  public:
   TrainingRun(const TrainConfig& config, const TrainingData& data)
-      : config_(config), data_(data), net_(config.network),
+      : config_(config),
+        data_(data),
+        net_(config.network),
         optimizer_(net_->parameters(), torch::optim::AdamOptions(config.learning_rate)),
         loss_(makeLoss(config.loss)) {
     chamfer_.nearest_neighbor.num_threads = config.num_threads;
@@ -227,7 +280,8 @@ class TrainingRun {
 
  private:
   NetworkOutput forward(const Batch& batch) {
-    if (config_.packed_inputs) return net_->forwardPacked(batch.packed, batch.lengths);
+    if (config_.packed_inputs)
+      return net_->forwardPacked(batch.packed, batch.lengths);
     return net_->forward(batch.padded, batch.lengths);
   }
   Batch batchFor(long long step);
@@ -245,7 +299,8 @@ Batch TrainingRun::batchFor(long long step) {
   std::mt19937_64 rng(config_.seed * 1000003ull + static_cast<std::uint64_t>(step));
   std::vector<const PointCloud*> bp, bc;
   for (int b = 0; b < config_.batch_size; ++b) {
-    const std::size_t k = std::uniform_int_distribution<std::size_t>(0, data_.partials.size() - 1)(rng);
+    const std::size_t k =
+        std::uniform_int_distribution<std::size_t>(0, data_.partials.size() - 1)(rng);
     bp.push_back(&data_.partials[k]);
     bc.push_back(&data_.completes[data_.complete_of[k]]);
   }
@@ -257,19 +312,22 @@ StepTimes TrainingRun::step(long long step, TrainProgress& p) {
   StepTimes t;
   auto clock = std::chrono::steady_clock::now();
   const double lr = learningRateAt(config_, step);
-  for (auto& group : optimizer_.param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+  for (auto& group : optimizer_.param_groups())
+    static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
   const Batch batch = batchFor(step);
   t.data = seconds(clock);
   const NetworkOutput output = forward(batch);
   t.forward = seconds(clock);
-  if (!torch::isfinite(output.fine).all().item<bool>() || !torch::isfinite(output.coarse).all().item<bool>()) {
+  if (!torch::isfinite(output.fine).all().item<bool>() ||
+      !torch::isfinite(output.coarse).all().item<bool>()) {
     throw std::runtime_error("training stopped at step " + std::to_string(step) +
-                             ": the network output is not finite (learning rate " + std::to_string(lr) +
-                             "); lower learning_rate or check the data set");
+                             ": the network output is not finite (learning rate " +
+                             std::to_string(lr) + "); lower learning_rate or check the data set");
   }
-  const torch::Tensor coarse_gt = output.coarse.size(1) < batch.gt.size(1)
-                                      ? batch.gt.narrow(1, 0, output.coarse.size(1))  // a random subset already
-                                      : batch.gt;
+  const torch::Tensor coarse_gt =
+      output.coarse.size(1) < batch.gt.size(1)
+          ? batch.gt.narrow(1, 0, output.coarse.size(1))  // a random subset already
+          : batch.gt;
   const torch::Tensor coarse_loss = (*loss_)(output.coarse, coarse_gt, chamfer_);
   const torch::Tensor fine_loss = (*loss_)(output.fine, batch.gt, chamfer_);
   torch::Tensor partial_loss = torch::zeros({});
@@ -310,13 +368,17 @@ double TrainingRun::validate() {
   double sum = 0;
   for (std::size_t i = 0; i < data_.val_partials.size(); ++i) {
     std::mt19937_64 rng(i);
-    const PointCloud input = sampleInput(data_.val_partials[i], static_cast<std::size_t>(config_.network.max_input_points), rng);
+    const PointCloud input = sampleInput(
+        data_.val_partials[i], static_cast<std::size_t>(config_.network.max_input_points), rng);
     torch::Tensor x = torch::empty({1, static_cast<std::int64_t>(input.size()), 3});
     float* xp = x.data_ptr<float>();
     for (std::size_t k = 0; k < input.size(); ++k) {
-      for (int c = 0; c < 3; ++c) xp[3 * k + c] = static_cast<float>(input[k][c]);
+      for (int c = 0; c < 3; ++c)
+        xp[3 * k + c] = static_cast<float>(input[k][c]);
     }
-    sum += chamferMetrics(toCloud(net_->forward(x).fine[0]), data_.val_completes[i], 0.01, chamfer_.nearest_neighbor).cd_l1;
+    sum += chamferMetrics(toCloud(net_->forward(x).fine[0]), data_.val_completes[i], 0.01,
+                          chamfer_.nearest_neighbor)
+               .cd_l1;
   }
   net_->train();
   return data_.val_partials.empty() ? -1.0 : sum / static_cast<double>(data_.val_partials.size());
@@ -360,41 +422,49 @@ void TrainingRun::writeHistogram(const fs::path& path) {
     const std::size_t i = v * data_.partials.size() / views;  // spread over meshes and variants
     const PointCloud& complete = data_.completes[data_.complete_of[i]];
     std::mt19937_64 rng(i);
-    const Batch one = makeBatch({&data_.partials[i]}, {&complete}, config_.network.max_input_points, config_.gt_points, rng, false);
+    const Batch one = makeBatch({&data_.partials[i]}, {&complete}, config_.network.max_input_points,
+                                config_.gt_points, rng, false);
     const PointCloud pred = toCloud(net_->forwardPacked(one.packed, one.lengths).fine[0]);
     const auto nn = bidirectionalNearestNeighbors(pred, complete, chamfer_.nearest_neighbor);
     for (const auto* side : {&nn.x_to_y_squared, &nn.y_to_x_squared}) {
       for (double d2 : *side) {
         const auto k = static_cast<std::size_t>(std::sqrt(d2) / bin);
-        if (k < counts.size()) counts[k] += 1;
+        if (k < counts.size())
+          counts[k] += 1;
         total += 1;
       }
     }
   }
   std::ofstream hist(path);
   double inside = 0;
-  for (double c : counts) inside += c;
+  for (double c : counts)
+    inside += c;
   // p is the share of all nearest-neighbour distances (both directions) in each bin of width 2e-4;
   // distances beyond the last bin are counted in the comment line only.
-  hist << "# nearest-neighbour distances of the trained model on training views, both directions; share beyond "
+  hist << "# nearest-neighbour distances of the trained model on training views, both directions; "
+          "share beyond "
        << d_max << ": " << (total > 0 ? 1.0 - inside / total : 0.0) << "\n";
   hist << "d,p\n" << std::setprecision(8);
-  for (std::size_t k = 0; k < counts.size(); ++k) hist << (static_cast<double>(k) + 0.5) * bin << ',' << counts[k] / std::max(1.0, total) << '\n';
+  for (std::size_t k = 0; k < counts.size(); ++k)
+    hist << (static_cast<double>(k) + 0.5) * bin << ',' << counts[k] / std::max(1.0, total) << '\n';
   net_->train();
 }
 
 void writeLogRow(std::ofstream& log, const TrainProgress& p, const StepTimes& t, bool validated) {
-  log << p.step << ',' << p.loss << ',' << p.coarse << ',' << p.fine << ',' << p.partial << ',' << p.learning_rate
-      << ',' << p.seconds_per_step << ',' << (validated ? p.val_cd_l1 : -1.0) << ',' << t.data << ','
-      << t.forward << ',' << t.loss << ',' << t.backward << ',' << t.optimizer << '\n';
+  log << p.step << ',' << p.loss << ',' << p.coarse << ',' << p.fine << ',' << p.partial << ','
+      << p.learning_rate << ',' << p.seconds_per_step << ',' << (validated ? p.val_cd_l1 : -1.0)
+      << ',' << t.data << ',' << t.forward << ',' << t.loss << ',' << t.backward << ','
+      << t.optimizer << '\n';
 }
 
 }  // namespace
 
-TrainResult train(const TrainConfig& config, bool resume, const std::function<void(const TrainProgress&)>& progress) {
+TrainResult train(const TrainConfig& config, bool resume,
+                  const std::function<void(const TrainProgress&)>& progress) {
   config.validate();
   const auto t0 = std::chrono::steady_clock::now();
-  if (config.tune_allocator) tuneAllocatorForTorch();
+  if (config.tune_allocator)
+    tuneAllocatorForTorch();
   at::set_num_threads(config.num_threads);
   torch::manual_seed(config.seed);
   const fs::path out(config.out_dir);
@@ -402,10 +472,12 @@ TrainResult train(const TrainConfig& config, bool resume, const std::function<vo
   const TrainingData data = loadTrainingData(config);
   TrainingRun run(config, data);
   const fs::path checkpoint = out / "checkpoint.pt";
-  const long long start_step = resume && fs::exists(checkpoint) ? run.loadCheckpoint(checkpoint) : 0;
+  const long long start_step =
+      resume && fs::exists(checkpoint) ? run.loadCheckpoint(checkpoint) : 0;
   std::ofstream log(out / "log.csv", start_step > 0 ? std::ios::app : std::ios::trunc);
   if (start_step == 0) {
-    log << "step,loss,coarse,fine,partial,learning_rate,seconds_per_step,val_cd_l1,data_s,forward_s,loss_s,"
+    log << "step,loss,coarse,fine,partial,learning_rate,seconds_per_step,val_cd_l1,data_s,forward_"
+           "s,loss_s,"
            "backward_s,optimizer_s\n";
   }
   log << std::setprecision(8);
@@ -413,7 +485,8 @@ TrainResult train(const TrainConfig& config, bool resume, const std::function<vo
   TrainResult result;
   TrainProgress p;
   p.steps = config.steps;
-  const long long last_step = config.stop_after > 0 ? std::min(config.stop_after, config.steps) : config.steps;
+  const long long last_step =
+      config.stop_after > 0 ? std::min(config.stop_after, config.steps) : config.steps;
   for (long long step = start_step; step < last_step; ++step) {
     const StepTimes t = run.step(step, p);
     p.step = step + 1;
@@ -431,7 +504,8 @@ TrainResult train(const TrainConfig& config, bool resume, const std::function<vo
       log.flush();
       run.saveCheckpoint(checkpoint, step + 1);
     }
-    if (progress) progress(p);
+    if (progress)
+      progress(p);
     result.final_loss = p.loss;
   }
   log.flush();
@@ -449,7 +523,8 @@ TrainResult train(const TrainConfig& config, bool resume, const std::function<vo
   manifest.dataset = config.dataset;
   manifest.steps = config.steps;
   manifest.seed = static_cast<long long>(config.seed);
-  if (result.best_val_cd_l1 >= 0) manifest.metrics["val_cd_l1_x1e3_best"] = 1e3 * result.best_val_cd_l1;
+  if (result.best_val_cd_l1 >= 0)
+    manifest.metrics["val_cd_l1_x1e3_best"] = 1e3 * result.best_val_cd_l1;
   manifest.metrics["val_cd_l1_x1e3_final"] = 1e3 * p.val_cd_l1;
   manifest.metrics["seconds_per_step"] = p.seconds_per_step;
   result.model_path = (out / "model.pt").string();

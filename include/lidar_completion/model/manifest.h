@@ -78,9 +78,10 @@ struct NetworkConfig {
 struct ModelManifest {
   int format_version = 1;
   NetworkConfig network;
-  std::string weights_file;   ///< relative to the manifest
+  std::string weights_file;  ///< relative to the manifest
   std::string weights_sha256;
-  std::string frame = "pcn_canonical";  ///< what the network expects: box centre 0, length 1 along +x, up +y
+  std::string frame =
+      "pcn_canonical";  ///< what the network expects: box centre 0, length 1 along +x, up +y
   std::string libtorch_version;
   // How it was trained.
   std::string loss_name;

@@ -11,23 +11,23 @@
 namespace lidar_completion {
 
 struct TrainConfig {
-  std::string dataset;   ///< folder made by `lidar_completion dataset`
-  std::string out_dir;   ///< model.pt/.yaml, checkpoint.pt, log.csv, histogram.csv, curves.png
+  std::string dataset;  ///< folder made by `lidar_completion dataset`
+  std::string out_dir;  ///< model.pt/.yaml, checkpoint.pt, log.csv, histogram.csv, curves.png
   NetworkConfig network = NetworkConfig::online();
-  LossSpec loss;         ///< default: landau, mean
+  LossSpec loss;  ///< default: landau, mean
   /// pcn: coarse + alpha(step) * fine, PCN's alpha schedule scaled to `steps` (0.01, 0.1, 0.5, 1 at
-  /// 0/10/20/50% of training); sum: coarse + fine + partial_weight * one-sided(partial -> fine), the
-  /// public code's form.
+  /// 0/10/20/50% of training); sum: coarse + fine + partial_weight * one-sided(partial -> fine),
+  /// the public code's form.
   std::string composition = "pcn";
   double partial_weight = 1.0;  ///< sum composition only
   double loss_scale = 1.0;      ///< multiplies the total (the public code uses 1e3)
   int batch_size = 16;
   long long steps = 2000;
   double learning_rate = 1e-3;
-  double lr_decay = 0.7;          ///< multiply the rate by this ...
-  long long lr_decay_every = 500; ///< ... every this many steps
+  double lr_decay = 0.7;           ///< multiply the rate by this ...
+  long long lr_decay_every = 500;  ///< ... every this many steps
   double min_learning_rate = 1e-5;
-  int gt_points = 4096;           ///< random subset of the complete cloud per sample and step
+  int gt_points = 4096;  ///< random subset of the complete cloud per sample and step
   long long val_every = 250;
   int val_samples = 64;
   long long checkpoint_every = 250;
@@ -73,6 +73,7 @@ struct TrainResult {
 
 /// Runs (or, with `resume`, continues from out_dir/checkpoint.pt) the training. Throws
 /// std::runtime_error with the step and the reason when the loss becomes NaN or Inf.
-TrainResult train(const TrainConfig& config, bool resume, const std::function<void(const TrainProgress&)>& progress = {});
+TrainResult train(const TrainConfig& config, bool resume,
+                  const std::function<void(const TrainProgress&)>& progress = {});
 
 }  // namespace lidar_completion
