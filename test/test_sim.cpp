@@ -510,6 +510,11 @@ TEST(Dataset, AugmentedSetKeepsSplitsBySourceMeshAndResumes) {
   EXPECT_EQ(again.resumed, first.written);
   fs::remove(train.samples().back().partial_path);
   EXPECT_EQ(buildDataset(library, lasers, config).written, 1u);
+  // The view made again is logged twice; the index lists it once.
+  const DatasetSummary third = buildDataset(library, lasers, config);
+  EXPECT_EQ(third.written, 0u);
+  EXPECT_EQ(third.resumed, first.written);
+  EXPECT_EQ(DatasetReader::open(dir.string(), "train").samples().size(), train.samples().size());
   // Other augmentation settings in the same folder are refused.
   config.augmentation.max_taper = 0.05;
   EXPECT_THROW(buildDataset(library, lasers, config), std::runtime_error);

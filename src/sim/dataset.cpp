@@ -125,16 +125,20 @@ void checkOrWriteSettings(const fs::path& root, const nlohmann::json& settings,
 /// The resume log: records of views already written (a line cut by an interrupted run, or one
 /// whose file is gone, is dropped and its view made again).
 std::vector<nlohmann::json> readResumeLog(const fs::path& root) {
-  std::vector<nlohmann::json> records;
+  // A view made again (its file had gone) is logged twice: the last line wins.
+  std::map<std::pair<std::string, std::size_t>, nlohmann::json> latest;
   std::ifstream in(root / "views.jsonl");
   std::string line;
   while (in && std::getline(in, line)) {
     const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
-    if (j.is_discarded() || !j.contains("mesh") || !j.contains("partial"))
+    if (j.is_discarded() || !j.contains("mesh") || !j.contains("partial") || !j.contains("view"))
       continue;
     if (fs::exists(root / j["partial"].get<std::string>()))
-      records.push_back(j);
+      latest[{j["mesh"].get<std::string>(), j["view"].get<std::size_t>()}] = j;
   }
+  std::vector<nlohmann::json> records;
+  for (auto& [key, j] : latest)
+    records.push_back(std::move(j));
   return records;
 }
 
