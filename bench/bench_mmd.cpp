@@ -58,6 +58,10 @@ int main(int argc, char** argv) {
                "add every bank car's mirror image (left-right): twice the bank");
   app.add_option("--threads", bank_config.num_threads, "threads for the bank build");
   app.add_option("--search-threads", bank_config.search_threads, "threads per search");
+  double gate = 0;
+  app.add_option("--gate", gate,
+                 "also time the gate's question within(T) (CD-L2, canonical units) per object, "
+                 "checked against the exact minimum");
   CLI11_PARSE(app, argc, argv);
   try {
     std::vector<lc::PointCloud> clouds;
@@ -110,7 +114,8 @@ int main(int argc, char** argv) {
     for (std::size_t i : picks)
       completions.push_back(completer->complete(reader.partial(i)));
 
-    std::vector<double> pruned_ms, early_ms, brute_ms, pruned_on_brute_ms;
+    std::vector<double> pruned_ms, early_ms, brute_ms, pruned_on_brute_ms, gate_ms;
+    std::size_t gate_yes = 0;
     double exact_started = 0, exact_completed = 0, second_bounds = 0, field_queries = 0,
            pruned_queries = 0, brute_queries = 0, certified = 0, looked_at = 0;
     std::size_t mismatches = 0;
@@ -126,6 +131,14 @@ int main(int argc, char** argv) {
       certified += static_cast<double>(stats.certified);
       looked_at += static_cast<double>(stats.bank_points);
       pruned_queries += static_cast<double>(stats.exact_queries + stats.field_queries);
+      if (gate > 0) {
+        t0 = std::chrono::steady_clock::now();
+        const bool yes = bank.within(completions[c], gate);
+        gate_ms.push_back(msSince(t0));
+        gate_yes += yes ? 1 : 0;
+        if (yes != (pruned.cd_l2 <= gate))
+          ++mismatches;
+      }
       if (c < brute_objects) {
         pruned_on_brute_ms.push_back(pruned_ms.back());
         t0 = std::chrono::steady_clock::now();
@@ -155,6 +168,9 @@ int main(int argc, char** argv) {
               << ", \"search_threads\": " << bank_config.search_threads
               << ",\n  \"pruned\": " << json(pruned)
               << ",\n  \"pruned_on_brute_objects\": " << json(pruned_sub)
+              << ",\n  \"gate\": {\"threshold\": " << gate
+              << ", \"within_share\": " << static_cast<double>(gate_yes) / n
+              << ", \"ms\": " << (gate > 0 ? json(summarize(gate_ms)) : std::string("null")) << "}"
               << ",\n  \"early_exit\": " << json(early) << ",\n  \"brute_force\": " << json(brute)
               << ",\n  \"speedup_vs_brute_force\": " << brute.mean / pruned_sub.mean
               << ", \"speedup_vs_early_exit\": " << early.mean / pruned_sub.mean

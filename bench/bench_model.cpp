@@ -25,15 +25,17 @@ std::vector<std::int64_t> inputSizes(std::size_t count) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(std::log(20.0), std::log(2048.0));
   std::vector<std::int64_t> sizes;
-  for (std::size_t i = 0; i < count; ++i) sizes.push_back(static_cast<std::int64_t>(std::exp(u(rng))));
+  for (std::size_t i = 0; i < count; ++i)
+    sizes.push_back(static_cast<std::int64_t>(std::exp(u(rng))));
   return sizes;
 }
 
 /// Multiply-adds of one forward pass for n input points (the dominant linear layers).
 double forwardFlops(const lc::NetworkConfig& c, std::int64_t n) {
   const double s2 = c.grid_size * c.grid_size, m = c.seedCount(), h = c.fold_hidden;
-  const double enc = n * (3.0 * c.encoder1_hidden + c.encoder1_hidden * c.encoder1_out +
-                          2.0 * c.encoder1_out * c.encoder2_hidden + c.encoder2_hidden * c.global_features);
+  const double enc =
+      n * (3.0 * c.encoder1_hidden + c.encoder1_hidden * c.encoder1_out +
+           2.0 * c.encoder1_out * c.encoder2_hidden + c.encoder2_hidden * c.global_features);
   const double coarse = c.global_features * c.coarse_hidden + c.coarse_hidden * c.coarse_hidden +
                         c.coarse_hidden * 3.0 * c.coarse_points;
   const double fold = m * s2 * (h * h + h * 3) + m * 3 * h + c.global_features * h;
@@ -41,14 +43,16 @@ double forwardFlops(const lc::NetworkConfig& c, std::int64_t n) {
 }
 
 void BM_OnlineModel(benchmark::State& state) {
-  if (state.range(1)) lc::tuneAllocatorForTorch();
+  if (state.range(1))
+    lc::tuneAllocatorForTorch();
   at::set_num_threads(static_cast<int>(state.range(0)));
   torch::manual_seed(1);
   lc::CompletionNet net(networkFor(state.range(2)));
   net->eval();
   const auto sizes = inputSizes(512);
   std::vector<torch::Tensor> inputs;
-  for (auto n : sizes) inputs.push_back(torch::rand({1, n, 3}) - 0.5);
+  for (auto n : sizes)
+    inputs.push_back(torch::rand({1, n, 3}) - 0.5);
   std::vector<double> ms;
   double flops = 0;
   std::size_t i = 0;
@@ -57,7 +61,8 @@ void BM_OnlineModel(benchmark::State& state) {
     const auto t0 = std::chrono::steady_clock::now();
     const auto out = net->forward(inputs[i % inputs.size()]);
     benchmark::DoNotOptimize(out.fine.data_ptr<float>());
-    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    ms.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     flops += forwardFlops(net->config(), sizes[i % sizes.size()]);
     ++i;
   }
@@ -78,7 +83,9 @@ void BM_OnlineModelMaxInput(benchmark::State& state) {
     c10::InferenceMode guard;
     benchmark::DoNotOptimize(net->forward(x).fine.data_ptr<float>());
   }
-  state.counters["GFLOPs"] = benchmark::Counter(forwardFlops(net->config(), 2048) * static_cast<double>(state.iterations()) / 1e9, benchmark::Counter::kIsRate);
+  state.counters["GFLOPs"] = benchmark::Counter(
+      forwardFlops(net->config(), 2048) * static_cast<double>(state.iterations()) / 1e9,
+      benchmark::Counter::kIsRate);
 }
 
 void BM_TenCarScan(benchmark::State& state) {
@@ -88,10 +95,12 @@ void BM_TenCarScan(benchmark::State& state) {
   net->eval();
   const auto sizes = inputSizes(10);
   std::vector<torch::Tensor> inputs;
-  for (auto n : sizes) inputs.push_back(torch::rand({1, n, 3}));
+  for (auto n : sizes)
+    inputs.push_back(torch::rand({1, n, 3}));
   for (auto _ : state) {
     c10::InferenceMode guard;
-    for (const auto& x : inputs) benchmark::DoNotOptimize(net->forward(x).fine.data_ptr<float>());
+    for (const auto& x : inputs)
+      benchmark::DoNotOptimize(net->forward(x).fine.data_ptr<float>());
   }
 }
 
@@ -135,7 +144,9 @@ void BM_Gemm(benchmark::State& state) {
     torch::mm_out(c, a, b);
     benchmark::DoNotOptimize(c.data_ptr<float>());
   }
-  state.counters["GFLOPs"] = benchmark::Counter(2.0 * 2048 * 512 * 512 * static_cast<double>(state.iterations()) / 1e9, benchmark::Counter::kIsRate);
+  state.counters["GFLOPs"] =
+      benchmark::Counter(2.0 * 2048 * 512 * 512 * static_cast<double>(state.iterations()) / 1e9,
+                         benchmark::Counter::kIsRate);
 }
 
 }  // namespace
@@ -143,11 +154,23 @@ void BM_Gemm(benchmark::State& state) {
 BENCHMARK(BM_Gemm)->Unit(benchmark::kMillisecond)->UseRealTime();
 // Untuned first: tuning is process-wide and cannot be undone.
 // Args: threads, allocator tuned (0/1), architecture (0 online, 1 seeded).
-BENCHMARK(BM_OnlineModel)->Args({2, 0, 0})->Args({1, 1, 0})->Args({2, 1, 0})->Args({1, 1, 1})->Args({2, 1, 1})
+BENCHMARK(BM_OnlineModel)
+    ->Args({2, 0, 0})
+    ->Args({1, 1, 0})
+    ->Args({2, 1, 0})
+    ->Args({1, 1, 1})
+    ->Args({2, 1, 1})
     ->ArgNames({"threads", "tuned", "arch"})
-    ->Iterations(1000)->Unit(benchmark::kMillisecond)->UseRealTime();
+    ->Iterations(1000)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(BM_OnlineModelMaxInput)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_TenCarScan)->Arg(0)->Arg(1)->ArgName("arch")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_TenCarScan)
+    ->Arg(0)
+    ->Arg(1)
+    ->ArgName("arch")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(BM_TenCarScanBatched)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_PcnPaper)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(20);
 BENCHMARK_MAIN();

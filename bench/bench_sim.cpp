@@ -14,19 +14,22 @@ const lc::MeshLibrary& library() {
   static const lc::MeshLibrary lib = [] {
     lc::MeshLibraryConfig config;
     config.catalogue = std::string(LC_SOURCE_DIR) + "/config/meshes.yaml";
-    if (const char* sources = std::getenv("LC_BENCH_SOURCES")) config.sources = {sources};
+    if (const char* sources = std::getenv("LC_BENCH_SOURCES"))
+      config.sources = {sources};
     return lc::MeshLibrary::load(config);
   }();
   return lib;
 }
 
 std::vector<lc::LaserCalibration> lasers() {
-  return lc::loadLaserCalibration(std::string(LC_SOURCE_DIR) + "/config/sensors/hdl64e_s2.1_calibration.json");
+  return lc::loadLaserCalibration(std::string(LC_SOURCE_DIR) +
+                                  "/config/sensors/hdl64e_s2.1_calibration.json");
 }
 
 void BM_SweepTenCars(benchmark::State& state) {
   std::vector<const lc::LibraryMesh*> meshes;
-  for (const auto& m : library().meshes()) meshes.push_back(&m);
+  for (const auto& m : library().meshes())
+    meshes.push_back(&m);
   lc::SceneConfig scene_config;
   scene_config.min_cars = scene_config.max_cars = 10;
   auto scene = lc::StreetScene::random(meshes, scene_config, 1.73, 3);
@@ -42,7 +45,8 @@ void BM_SweepTenCars(benchmark::State& state) {
   }
   state.counters["cars"] = static_cast<double>(scene->objects().size());
   state.counters["points"] = static_cast<double>(points);
-  state.counters["sweeps_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["sweeps_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
 void BM_DatasetViews(benchmark::State& state) {
@@ -60,11 +64,23 @@ void BM_DatasetViews(benchmark::State& state) {
     views += s.written;
   }
   std::filesystem::remove_all(dir);
-  state.counters["pairs_per_s"] = benchmark::Counter(static_cast<double>(views), benchmark::Counter::kIsRate);
+  state.counters["pairs_per_s"] =
+      benchmark::Counter(static_cast<double>(views), benchmark::Counter::kIsRate);
 }
 
 }  // namespace
 
-BENCHMARK(BM_SweepTenCars)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_DatasetViews)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
+BENCHMARK(BM_SweepTenCars)
+    ->Arg(1)
+    ->Arg(2)
+    ->ArgName("threads")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_DatasetViews)
+    ->Arg(1)
+    ->Arg(2)
+    ->ArgName("threads")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(2);
 BENCHMARK_MAIN();

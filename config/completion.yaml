@@ -4,14 +4,17 @@
 # cfg/Completion.cfg; both gate values in [1e-6, 1]).
 model_path: ""              # NAME.pt or NAME.ts with NAME.yaml beside it (launch files set the shipped model)
 bank_dir: ""                # folder of complete reference clouds for MMD; "" = no MMD
-num_threads: 2              # threads for one message (>= 1): each inference gets num_threads / parallel_objects (at least 1), an MMD search running alone all of them
+num_threads: 2              # threads for one message (1-64): each inference gets num_threads / parallel_objects (at least 1), an MMD search running alone all of them
 parallel_objects: 2         # objects of one message completed at the same time (1-64); their outputs are published together, in input order
-queue_size: 2               # input messages waiting for the worker; newest wins, drops are counted
+queue_size: 2               # (1-10000) input messages waiting for the worker; newest wins, drops are counted
 target_frame: ""            # publish completions in this frame (tf2); "" = the input frame
-tf_timeout: 0.1             # seconds to wait for the transform into target_frame (>= 0)
+tf_timeout: 0.1             # seconds to wait for the transform into target_frame (0-10)
 min_points: 1               # objects with fewer points are reported (too_few_points), not completed
 max_points: 100000          # larger clouds are rejected (too_many_points): a segmentation error, not a car
+max_objects_per_message: 256      # objects of one message beyond this are reported (too_many_points, "message limit"), not completed
+max_points_per_message: 2000000   # the same for the message's points (>= max_points): bounds one message's memory and time
 max_fidelity: 0.005         # quality gate, canonical units: Fidelity above this flags low_quality
 max_mmd: 0.01               # quality gate: MMD above this flags low_quality
 compute_mmd: true           # exact MMD against bank_dir: ~7-9 ms per object against 92 cars of 16,384 points on 2 threads (docs/BENCHMARKS.md)
+keep_measured_points: false # true: the published cloud is the completion, then the object's measured points, with a FLOAT32 field `measured` (1 measured, 0 network); Fidelity/MMD stay on the network's points
 withhold_low_quality: false # true: flagged objects are not published on `completed` (still on completed_objects)

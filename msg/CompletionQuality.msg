@@ -15,7 +15,8 @@ float64 fidelity      # mean squared distance input -> completion
 float64 mmd           # CD-L2 to the closest reference car
 float64 consistency   # CD-L1 to the previous completion of the same track
 uint32 points_in
-uint32 points_out
+uint32 points_out       # the network's points
+uint32 points_measured  # measured points appended after them (keep_measured_points), else 0
 float64 latency_ms    # wall time from message arrival to publication (queue wait included)
 float64 inference_ms  # of which the network
 float64 metrics_ms    # of which Fidelity, MMD and Consistency

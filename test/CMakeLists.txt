@@ -77,3 +77,12 @@ lc_add_gtest(test_train test_train.cpp)
 
 # The paired statistics of the experiments (scripts/paired_stats.py), on synthetic numbers.
 add_test(NAME test_paired_stats COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_paired_stats.py)
+
+# Every C++ file follows .clang-format (scripts/check_format --fix formats them).
+add_test(NAME test_format COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_format)
+
+# The fuzz targets' seed corpora and every input a fuzzing run crashed on (test/fuzz/), replayed
+# through the same targets in the normal build; scripts/fuzz runs the targets under libFuzzer.
+add_executable(fuzz_replay fuzz/fuzz_replay.cpp fuzz/fuzz_targets.cpp)
+target_link_libraries(fuzz_replay PRIVATE lidar_completion_sim lidar_completion_model)
+add_test(NAME test_fuzz_regressions COMMAND fuzz_replay ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)

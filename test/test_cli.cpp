@@ -114,7 +114,8 @@ TEST(Cli, MetricsWithFidelityAndBank) {
 // form; the output lies on the object and the JSON says what was done.
 TEST(Cli, CompleteOneObjectAndAFolder) {
   const fs::path out = fs::temp_directory_path() / "lc_cli_complete.pcd";
-  ToolRun r = run("complete --model " + kModel + " --in " + kCar6 + " --out " + out.string() + " --threads 1");
+  ToolRun r = run("complete --model " + kModel + " --in " + kCar6 + " --out " + out.string() +
+                  " --threads 1");
   ASSERT_EQ(r.code, 0) << stderrText();
   nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["points_in"], 10031);
@@ -123,30 +124,58 @@ TEST(Cli, CompleteOneObjectAndAFolder) {
   const lidar_completion::PointCloud input = lidar_completion::loadPointCloud(kCar6);
   const lidar_completion::PointCloud completion = lidar_completion::loadPointCloud(out.string());
   ASSERT_EQ(completion.size(), 2048u);
-  const auto in_box = lidar_completion::boundingBox(input), out_box = lidar_completion::boundingBox(completion);
-  EXPECT_LT((in_box.center() - out_box.center()).norm(), 1.5) << "the completion sits on the object";
+  const auto in_box = lidar_completion::boundingBox(input),
+             out_box = lidar_completion::boundingBox(completion);
+  EXPECT_LT((in_box.center() - out_box.center()).norm(), 1.5)
+      << "the completion sits on the object";
   // A given box and the canonical frame: the box's length is 1 there.
-  r = run("complete --model " + kModel + " --in " + kCar6 + " --out " + out.string() +
-          " --canonical --box-yaw 2.0857 --box-center -37.01,-65.23,-6.21 --box-size 5.66,5.04,1.56");
+  r = run(
+      "complete --model " + kModel + " --in " + kCar6 + " --out " + out.string() +
+      " --canonical --box-yaw 2.0857 --box-center -37.01,-65.23,-6.21 --box-size 5.66,5.04,1.56");
   ASSERT_EQ(r.code, 0) << stderrText();
   EXPECT_EQ(nlohmann::json::parse(r.out)["frame"], "canonical");
-  const auto canonical = lidar_completion::boundingBox(lidar_completion::loadPointCloud(out.string()));
+  const auto canonical =
+      lidar_completion::boundingBox(lidar_completion::loadPointCloud(out.string()));
   EXPECT_GT(canonical.extent().x(), 0.7);
   EXPECT_LT(canonical.extent().x(), 1.3);
   EXPECT_LT(canonical.center().norm(), 0.3);
+  // Kept measured points: the network's 2,048 points, then the input's, marked by `measured`.
+  r = run("complete --model " + kModel + " --in " + kCar6 + " --out " + out.string() +
+          " --threads 1 --keep-measured");
+  ASSERT_EQ(r.code, 0) << stderrText();
+  j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["points_out"], 2048);
+  EXPECT_EQ(j["points_measured"], 10031);
+  EXPECT_EQ(lidar_completion::loadPointCloud(out.string()).size(), 2048u + 10031u);
+  std::ifstream kept(out);
+  std::string line;
+  std::getline(kept, line);
+  std::getline(kept, line);
+  std::getline(kept, line);
+  EXPECT_EQ(line, "FIELDS x y z measured");
   // Folder form on a PCN KITTI layout made from a simulated drive.
   const fs::path raw = fs::temp_directory_path() / "lc_cli_complete_raw";
   const fs::path cars = fs::temp_directory_path() / "lc_cli_complete_cars";
   fs::remove_all(raw);
   fs::remove_all(cars);
-  ASSERT_EQ(run("simulate-drive --kitti-raw " + (raw / "2011_09_26").string() + " --frames 2 --source opencity --split train --split val --split test").code, 0) << stderrText();
-  ASSERT_EQ(run("kitti-cars --drive " + (raw / "2011_09_26" / "2011_09_26_drive_0001_sync").string() + " --out " + cars.string()).code, 0) << stderrText();
+  ASSERT_EQ(run("simulate-drive --kitti-raw " + (raw / "2011_09_26").string() +
+                " --frames 2 --source opencity --split train --split val --split test")
+                .code,
+            0)
+      << stderrText();
+  ASSERT_EQ(
+      run("kitti-cars --drive " + (raw / "2011_09_26" / "2011_09_26_drive_0001_sync").string() +
+          " --out " + cars.string())
+          .code,
+      0)
+      << stderrText();
   r = run("complete --model " + kModel + " --in " + cars.string() + " --threads 1");
   ASSERT_EQ(r.code, 0) << stderrText();
   j = nlohmann::json::parse(r.out);
   EXPECT_GT(j["cars"].get<int>(), 0);
   EXPECT_EQ(j["completed"], j["cars"]);
-  for (const auto& o : j["objects"]) EXPECT_TRUE(fs::exists(o["out"].get<std::string>())) << o.dump();
+  for (const auto& o : j["objects"])
+    EXPECT_TRUE(fs::exists(o["out"].get<std::string>())) << o.dump();
   fs::remove_all(raw);
   fs::remove_all(cars);
 }
@@ -175,13 +204,19 @@ TEST(Cli, BadFilesAndOptionsExitTwoWithAMessage) {
       {"simulate-drive --out /tmp/lc_cli.bag --source opencity --frames 0", "frames"},
       {"kitti2bag --drive /nonexistent_drive --out /tmp/lc_cli.bag", "no such drive folder"},
       {"kitti-cars --drive /tmp --out /tmp/lc_cli_cars", "velodyne_points"},
-      {"dataset --out /tmp/lc_cli_ds --source opencity --variants-per-mesh 2 --aug-max-overhang 0.5", "max_overhang"},
-      {"dataset --out /tmp/lc_cli_ds --source opencity --variants-per-mesh 2 --aug-length 6 5", "min_length"},
+      {"dataset --out /tmp/lc_cli_ds --source opencity --variants-per-mesh 2 --aug-max-overhang "
+       "0.5",
+       "max_overhang"},
+      {"dataset --out /tmp/lc_cli_ds --source opencity --variants-per-mesh 2 --aug-length 6 5",
+       "min_length"},
       {"complete --model " + kModel + " --in /nonexistent.pcd", "/nonexistent.pcd"},
-      {"complete --model " + kModel + " --in " + (dir / "lc_cli_garbage.pcd").string(), "lc_cli_garbage.pcd"},
+      {"complete --model " + kModel + " --in " + (dir / "lc_cli_garbage.pcd").string(),
+       "lc_cli_garbage.pcd"},
       {"complete --model " + kModel + " --in " + kCar6 + " --box-center 1,2,3", "--box-size"},
-      {"complete --model " + kModel + " --in " + kCar6 + " --box-center 1,2,3 --box-size 4,0,1.5", "positive"},
-      {"complete --model " + kModel + " --in " + kCar6 + " --box-center nan,2,3 --box-size 4,2,1.5", "finite"},
+      {"complete --model " + kModel + " --in " + kCar6 + " --box-center 1,2,3 --box-size 4,0,1.5",
+       "positive"},
+      {"complete --model " + kModel + " --in " + kCar6 + " --box-center nan,2,3 --box-size 4,2,1.5",
+       "finite"},
       {"complete --model /nonexistent.pt --in " + kCar6, "no such model file"},
   };
   for (const auto& c : cases) {
@@ -195,7 +230,8 @@ TEST(Cli, BadFilesAndOptionsExitTwoWithAMessage) {
 TEST(Cli, DatasetAndSimulateDriveOnTheSmallMeshPackage) {
   const fs::path ds = fs::temp_directory_path() / "lc_cli_dataset";
   fs::remove_all(ds);
-  const ToolRun r = run("dataset --out " + ds.string() + " --source opencity --views-per-mesh 2 --complete-points 512");
+  const ToolRun r = run("dataset --out " + ds.string() +
+                        " --source opencity --views-per-mesh 2 --complete-points 512");
   ASSERT_EQ(r.code, 0) << stderrText();
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["meshes"], 4);
@@ -203,7 +239,8 @@ TEST(Cli, DatasetAndSimulateDriveOnTheSmallMeshPackage) {
   EXPECT_TRUE(fs::exists(ds / "index.json"));
   fs::remove_all(ds);
   const fs::path bag = fs::temp_directory_path() / "lc_cli_drive.bag";
-  const ToolRun d = run("simulate-drive --out " + bag.string() + " --source opencity --split train --frames 3");
+  const ToolRun d =
+      run("simulate-drive --out " + bag.string() + " --source opencity --split train --frames 3");
   ASSERT_EQ(d.code, 0) << stderrText();
   EXPECT_EQ(nlohmann::json::parse(d.out)["frames"], 3);
   EXPECT_GT(fs::file_size(bag), 100000u);

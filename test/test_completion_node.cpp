@@ -17,6 +17,7 @@
 #include <random>
 
 #include "lidar_completion/ros/cloud_conversion.h"
+#include "lidar_completion/ros/completion_node.h"
 #include "lidar_completion/ros/segmenters.h"
 
 namespace lidar_completion {
@@ -31,7 +32,8 @@ std::string mode() {
 }
 
 TEST(Completion, ReplayEveryObjectInGivesOneCompletionOut) {
-  if (mode() != "replay") GTEST_SKIP();
+  if (mode() != "replay")
+    GTEST_SKIP();
   ros::NodeHandle nh, pnh("~");
   int frames = 20;
   pnh.param("frames", frames, frames);
@@ -40,17 +42,27 @@ TEST(Completion, ReplayEveryObjectInGivesOneCompletionOut) {
   std::map<double, lidar_completion::CompletedObjectArrayConstPtr> outputs;
   std::map<double, lidar_completion::CompletionDiagnosticsConstPtr> diags;
   bool saw_diagnostics = false;
-  auto s1 = nh.subscribe<lidar_completion::SegmentedObjectArray>("/kitti/objects_segmented", 100, [&](const auto& x) { std::lock_guard<std::mutex> l(m); inputs[x->header.stamp.toSec()] = x; });
+  auto s1 = nh.subscribe<lidar_completion::SegmentedObjectArray>(
+      "/kitti/objects_segmented", 100, [&](const auto& x) {
+        std::lock_guard<std::mutex> l(m);
+        inputs[x->header.stamp.toSec()] = x;
+      });
   std::vector<double> output_wall_times;  // for the rate check (hztest measures in sim time)
-  auto s2 = nh.subscribe<lidar_completion::CompletedObjectArray>("/completed_objects", 100, [&](const auto& x) {
-    std::lock_guard<std::mutex> l(m);
-    outputs[x->header.stamp.toSec()] = x;
-    output_wall_times.push_back(ros::WallTime::now().toSec());
-  });
-  auto s3 = nh.subscribe<lidar_completion::CompletionDiagnostics>("/completion_diagnostics", 100, [&](const auto& x) { std::lock_guard<std::mutex> l(m); diags[x->header.stamp.toSec()] = x; });
+  auto s2 = nh.subscribe<lidar_completion::CompletedObjectArray>(
+      "/completed_objects", 100, [&](const auto& x) {
+        std::lock_guard<std::mutex> l(m);
+        outputs[x->header.stamp.toSec()] = x;
+        output_wall_times.push_back(ros::WallTime::now().toSec());
+      });
+  auto s3 = nh.subscribe<lidar_completion::CompletionDiagnostics>(
+      "/completion_diagnostics", 100, [&](const auto& x) {
+        std::lock_guard<std::mutex> l(m);
+        diags[x->header.stamp.toSec()] = x;
+      });
   auto s4 = nh.subscribe<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10, [&](const auto& x) {
     std::lock_guard<std::mutex> l(m);
-    for (const auto& s : x->status) saw_diagnostics = saw_diagnostics || s.name.find("completion") != std::string::npos;
+    for (const auto& s : x->status)
+      saw_diagnostics = saw_diagnostics || s.name.find("completion") != std::string::npos;
   });
   ros::AsyncSpinner spinner(2);
   spinner.start();
@@ -58,7 +70,8 @@ TEST(Completion, ReplayEveryObjectInGivesOneCompletionOut) {
   while (ros::WallTime::now() < deadline) {
     {
       std::lock_guard<std::mutex> l(m);
-      if (static_cast<int>(outputs.size()) >= frames && saw_diagnostics) break;
+      if (static_cast<int>(outputs.size()) >= frames && saw_diagnostics)
+        break;
     }
     ros::WallDuration(0.1).sleep();
   }
@@ -72,7 +85,8 @@ TEST(Completion, ReplayEveryObjectInGivesOneCompletionOut) {
   double min_rate_hz = 7.0;
   pnh.param("min_rate_hz", min_rate_hz, min_rate_hz);
   std::vector<double> gaps;
-  for (std::size_t k = 1; k < output_wall_times.size(); ++k) gaps.push_back(output_wall_times[k] - output_wall_times[k - 1]);
+  for (std::size_t k = 1; k < output_wall_times.size(); ++k)
+    gaps.push_back(output_wall_times[k] - output_wall_times[k - 1]);
   std::sort(gaps.begin(), gaps.end());
   ASSERT_FALSE(gaps.empty());
   const double rate_hz = 1.0 / std::max(1e-6, gaps[gaps.size() / 2]);
@@ -84,7 +98,8 @@ TEST(Completion, ReplayEveryObjectInGivesOneCompletionOut) {
   for (const auto& [t, out] : outputs) {
     // This node's three subscriptions connect at slightly different times: a stamp whose input or
     // diagnostics it did not see is skipped, and most stamps must be complete.
-    if (!inputs.count(t) || !diags.count(t)) continue;
+    if (!inputs.count(t) || !diags.count(t))
+      continue;
     ++checked;
     const auto& in = *inputs[t];
     const auto& d = *diags[t];
@@ -93,11 +108,13 @@ TEST(Completion, ReplayEveryObjectInGivesOneCompletionOut) {
     ASSERT_EQ(d.objects.size(), in.objects.size()) << "one diagnostic per input object";
     EXPECT_EQ(d.dropped_inputs, 0u) << "queue_size 100: nothing may be dropped";
     std::size_t ok = 0;
-    for (const auto& q : d.objects) ok += q.status == Quality::STATUS_OK || q.status == Quality::STATUS_LOW_QUALITY;
+    for (const auto& q : d.objects)
+      ok += q.status == Quality::STATUS_OK || q.status == Quality::STATUS_LOW_QUALITY;
     EXPECT_EQ(out->objects.size(), ok);
     EXPECT_EQ(ok, in.objects.size()) << "every valid object is completed";
     std::map<std::int64_t, const lidar_completion::SegmentedObject*> by_track;
-    for (const auto& o : in.objects) by_track[o.track_id] = &o;
+    for (const auto& o : in.objects)
+      by_track[o.track_id] = &o;
     for (std::size_t i = 0; i < d.objects.size(); ++i) {
       const auto& q = d.objects[i];
       EXPECT_EQ(q.points_in, in.objects[i].cloud.width);
@@ -120,9 +137,11 @@ TEST(Completion, ReplayEveryObjectInGivesOneCompletionOut) {
       PointCloud points;
       ASSERT_TRUE(fromMessage(o.cloud, points, nullptr).ok());
       Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-      for (const auto& p : points) mean += p;
+      for (const auto& p : points)
+        mean += p;
       mean /= static_cast<double>(points.size());
-      EXPECT_LT(std::hypot(mean.x() - (b.x + 0.81), mean.y() - (b.y - 0.32)), 0.5 * by_track[o.track_id]->box_size.x + 0.5);
+      EXPECT_LT(std::hypot(mean.x() - (b.x + 0.81), mean.y() - (b.y - 0.32)),
+                0.5 * by_track[o.track_id]->box_size.x + 0.5);
     }
   }
   EXPECT_GE(checked, static_cast<std::size_t>(frames) * 3 / 4) << "stamps seen on all three topics";
@@ -134,15 +153,80 @@ sensor_msgs::PointCloud2 validCloud(int n = 300) {
   std::mt19937 rng(1);
   std::uniform_real_distribution<double> u(-0.5, 0.5);
   PointCloud points;
-  for (int i = 0; i < n; ++i) points.push_back({12 + 4.4 * u(rng), 2 + 1.8 * u(rng), -1.0 + 1.4 * u(rng)});
+  for (int i = 0; i < n; ++i)
+    points.push_back({12 + 4.4 * u(rng), 2 + 1.8 * u(rng), -1.0 + 1.4 * u(rng)});
   std_msgs::Header h;
   h.frame_id = "velo_link";
   h.stamp = ros::Time::now();
   return toMessage(points, h);
 }
 
+// Parameters of the wrong type or out of range stop the node at start with the parameter's name
+// (roscpp's param() alone would fall back to the default without a word). Read through the
+// node's own config reader from a scratch namespace of the real parameter server.
+TEST(Completion, ParametersOfTheWrongTypeOrOutOfRangeAreRefusedByName) {
+  if (mode() != "bad_input")
+    GTEST_SKIP();
+  struct Case {
+    std::string name;
+    XmlRpc::XmlRpcValue value;
+  };
+  const std::vector<Case> cases{{"num_threads", XmlRpc::XmlRpcValue("two")},
+                                {"num_threads", XmlRpc::XmlRpcValue(4000)},
+                                {"queue_size", XmlRpc::XmlRpcValue(2.5)},
+                                {"max_fidelity", XmlRpc::XmlRpcValue("low")},
+                                {"compute_mmd", XmlRpc::XmlRpcValue(1)},
+                                {"model_path", XmlRpc::XmlRpcValue(3)},
+                                {"tf_timeout", XmlRpc::XmlRpcValue(1e9)},
+                                {"max_objects_per_message", XmlRpc::XmlRpcValue(0)},
+                                {"max_points_per_message", XmlRpc::XmlRpcValue(10)}};
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    const Case& c = cases[k];
+    SCOPED_TRACE(c.name + " = " + XmlRpc::XmlRpcValue(c.value).toXml());
+    const std::string ns = "/lc_bad_params_" + std::to_string(k);
+    ros::NodeHandle pnh(ns);
+    pnh.setParam("model_path", "/some/model.pt");
+    pnh.setParam(c.name, c.value);
+    try {
+      CompletionNodeConfig::fromParameters(pnh);
+      ADD_FAILURE() << "accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("~" + c.name), std::string::npos) << e.what();
+    }
+  }
+}
+
+/// keep_measured_points switched on: the published cloud is the network's 2,048 points, then the
+/// input's, marked 0 / 1 by a `measured` field; Fidelity stays the network's own (not ~0).
+template <typename Reconfigure, typename Send>
+void expectMeasuredPointsKept(Reconfigure& reconfigure, Send& sendAndWait, std::mutex& m,
+                              const sensor_msgs::PointCloud2& last_completed) {
+  reconfigure({}, {{"keep_measured_points", true}});
+  const sensor_msgs::PointCloud2 input = validCloud();
+  const Quality q = sendAndWait(input);
+  ASSERT_EQ(q.status, Quality::STATUS_OK) << q.status_text;
+  EXPECT_EQ(q.points_out, 2048u);
+  EXPECT_EQ(q.points_measured, input.width);
+  EXPECT_GT(q.fidelity, 1e-7) << "Fidelity of the network's points, not of the measured ones";
+  ros::WallDuration(0.5).sleep();
+  std::lock_guard<std::mutex> l(m);
+  ASSERT_EQ(last_completed.width, 2048u + input.width);
+  ASSERT_EQ(last_completed.fields.size(), 4u);
+  EXPECT_EQ(last_completed.fields[3].name, "measured");
+  float first, last;
+  std::memcpy(&first, last_completed.data.data() + 12, 4);
+  std::memcpy(&last, last_completed.data.data() + last_completed.data.size() - 4, 4);
+  EXPECT_EQ(first, 0.0f);
+  EXPECT_EQ(last, 1.0f);
+  float x_last, x_input_last;  // the input's last point closes the cloud (same frame here)
+  std::memcpy(&x_last, last_completed.data.data() + last_completed.data.size() - 16, 4);
+  std::memcpy(&x_input_last, input.data.data() + input.data.size() - 12, 4);
+  EXPECT_NEAR(x_last, x_input_last + 0.81f, 1e-4) << "velo_link -> base_link adds 0.81 m in x";
+}
+
 TEST(Completion, BadInputGivesAnErrorDiagnosticAndTheNodeGoesOn) {
-  if (mode() != "bad_input") GTEST_SKIP();
+  if (mode() != "bad_input")
+    GTEST_SKIP();
   ros::NodeHandle nh;
   tf2_ros::StaticTransformBroadcaster static_tf;
   geometry_msgs::TransformStamped velo;
@@ -157,14 +241,17 @@ TEST(Completion, BadInputGivesAnErrorDiagnosticAndTheNodeGoesOn) {
   ros::Publisher pub = nh.advertise<sensor_msgs::PointCloud2>("/points", 10);
   std::mutex m;
   std::vector<Quality> received;
-  auto sub = nh.subscribe<lidar_completion::CompletionDiagnostics>("/completion_diagnostics", 100, [&](const auto& d) {
-    std::lock_guard<std::mutex> l(m);
-    for (const auto& q : d->objects) received.push_back(q);
-  });
+  auto sub = nh.subscribe<lidar_completion::CompletionDiagnostics>(
+      "/completion_diagnostics", 100, [&](const auto& d) {
+        std::lock_guard<std::mutex> l(m);
+        for (const auto& q : d->objects)
+          received.push_back(q);
+      });
   ros::AsyncSpinner spinner(1);
   spinner.start();
   const ros::WallTime wait_for_node = ros::WallTime::now() + ros::WallDuration(30);
-  while (pub.getNumSubscribers() == 0 && ros::WallTime::now() < wait_for_node) ros::WallDuration(0.1).sleep();
+  while (pub.getNumSubscribers() == 0 && ros::WallTime::now() < wait_for_node)
+    ros::WallDuration(0.1).sleep();
   ASSERT_GT(pub.getNumSubscribers(), 0u) << "completion_node did not subscribe";
   ros::WallDuration(0.5).sleep();
 
@@ -191,10 +278,11 @@ TEST(Completion, BadInputGivesAnErrorDiagnosticAndTheNodeGoesOn) {
   c = validCloud();
   c.header.frame_id = "mars_link";
   bad.push_back({"unknown_frame", c});
-  const std::map<std::string, std::uint8_t> expected{{"empty", Quality::STATUS_TOO_FEW_POINTS}, {"nan", Quality::STATUS_NON_FINITE},
-                                                      {"missing_field", Quality::STATUS_BAD_CLOUD}, {"wrong_datatype", Quality::STATUS_BAD_CLOUD},
-                                                      {"truncated", Quality::STATUS_BAD_CLOUD}, {"huge", Quality::STATUS_TOO_MANY_POINTS},
-                                                      {"unknown_frame", Quality::STATUS_TF_ERROR}};
+  const std::map<std::string, std::uint8_t> expected{
+      {"empty", Quality::STATUS_TOO_FEW_POINTS},    {"nan", Quality::STATUS_NON_FINITE},
+      {"missing_field", Quality::STATUS_BAD_CLOUD}, {"wrong_datatype", Quality::STATUS_BAD_CLOUD},
+      {"truncated", Quality::STATUS_BAD_CLOUD},     {"huge", Quality::STATUS_TOO_MANY_POINTS},
+      {"unknown_frame", Quality::STATUS_TF_ERROR}};
   auto sendAndWait = [&](const sensor_msgs::PointCloud2& cloud) -> Quality {
     std::size_t before;
     {
@@ -206,7 +294,8 @@ TEST(Completion, BadInputGivesAnErrorDiagnosticAndTheNodeGoesOn) {
     while (ros::WallTime::now() < deadline) {
       {
         std::lock_guard<std::mutex> l(m);
-        if (received.size() > before) return received[before];
+        if (received.size() > before)
+          return received[before];
       }
       ros::WallDuration(0.02).sleep();
     }
@@ -214,24 +303,30 @@ TEST(Completion, BadInputGivesAnErrorDiagnosticAndTheNodeGoesOn) {
     return Quality{};
   };
   Quality q = sendAndWait(validCloud());
-  EXPECT_TRUE(q.status == Quality::STATUS_OK || q.status == Quality::STATUS_LOW_QUALITY) << q.status_text;
+  EXPECT_TRUE(q.status == Quality::STATUS_OK || q.status == Quality::STATUS_LOW_QUALITY)
+      << q.status_text;
   for (const auto& [name, cloud] : bad) {
     SCOPED_TRACE(name);
     q = sendAndWait(cloud);
     EXPECT_EQ(q.status, expected.at(name)) << q.status_text;
     EXPECT_FALSE(q.status_text.empty());
     q = sendAndWait(validCloud());  // the next valid cloud is completed
-    EXPECT_TRUE(q.status == Quality::STATUS_OK || q.status == Quality::STATUS_LOW_QUALITY) << q.status_text;
+    EXPECT_TRUE(q.status == Quality::STATUS_OK || q.status == Quality::STATUS_LOW_QUALITY)
+        << q.status_text;
     EXPECT_EQ(q.points_out, 2048u);
   }
 
   // dynamic_reconfigure: the gate and compute_mmd follow from the next message on.
   std::size_t completed_clouds = 0;
-  auto completed_sub = nh.subscribe<sensor_msgs::PointCloud2>("/completed", 100, [&](const auto&) {
-    std::lock_guard<std::mutex> l(m);
-    ++completed_clouds;
-  });
-  auto reconfigure = [&](const std::map<std::string, double>& doubles, const std::map<std::string, bool>& bools) {
+  sensor_msgs::PointCloud2 last_completed;
+  auto completed_sub =
+      nh.subscribe<sensor_msgs::PointCloud2>("/completed", 100, [&](const auto& cloud) {
+        std::lock_guard<std::mutex> l(m);
+        ++completed_clouds;
+        last_completed = *cloud;
+      });
+  auto reconfigure = [&](const std::map<std::string, double>& doubles,
+                         const std::map<std::string, bool>& bools) {
     dynamic_reconfigure::Reconfigure srv;
     for (const auto& [name, value] : doubles) {
       dynamic_reconfigure::DoubleParameter p;
@@ -245,10 +340,12 @@ TEST(Completion, BadInputGivesAnErrorDiagnosticAndTheNodeGoesOn) {
       p.value = value;
       srv.request.config.bools.push_back(p);
     }
-    ASSERT_TRUE(ros::service::call("/completion/set_parameters", srv)) << "no dynamic_reconfigure service";
+    ASSERT_TRUE(ros::service::call("/completion/set_parameters", srv))
+        << "no dynamic_reconfigure service";
   };
   const ros::WallTime wait_for_completed = ros::WallTime::now() + ros::WallDuration(10);
-  while (completed_sub.getNumPublishers() == 0 && ros::WallTime::now() < wait_for_completed) ros::WallDuration(0.05).sleep();
+  while (completed_sub.getNumPublishers() == 0 && ros::WallTime::now() < wait_for_completed)
+    ros::WallDuration(0.05).sleep();
   reconfigure({{"max_fidelity", 1.0}, {"max_mmd", 1.0}}, {});  // the gate open: every object ok
   q = sendAndWait(validCloud());
   EXPECT_EQ(q.status, Quality::STATUS_OK) << q.status_text;
@@ -271,7 +368,8 @@ TEST(Completion, BadInputGivesAnErrorDiagnosticAndTheNodeGoesOn) {
   ros::WallDuration(1.0).sleep();
   {
     std::lock_guard<std::mutex> l(m);
-    EXPECT_EQ(completed_clouds, completed_before) << "a withheld object was published on `completed`";
+    EXPECT_EQ(completed_clouds, completed_before)
+        << "a withheld object was published on `completed`";
   }
   reconfigure({{"max_fidelity", 1.0}}, {{"withhold_low_quality", false}, {"compute_mmd", true}});
   q = sendAndWait(validCloud());
@@ -282,6 +380,7 @@ TEST(Completion, BadInputGivesAnErrorDiagnosticAndTheNodeGoesOn) {
     std::lock_guard<std::mutex> l(m);
     EXPECT_EQ(completed_clouds, completed_before + 1) << "before " << completed_before;
   }
+  expectMeasuredPointsKept(reconfigure, sendAndWait, m, last_completed);
   spinner.stop();
 }
 

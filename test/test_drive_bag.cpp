@@ -25,21 +25,25 @@ TEST(DriveBag, KittiLayoutTfAndStableTracks) {
   library_config.sources = {"opencity"};
   const MeshLibrary library = MeshLibrary::load(library_config);
   std::vector<const LibraryMesh*> meshes;
-  for (const auto& m : library.meshes()) meshes.push_back(&m);
+  for (const auto& m : library.meshes())
+    meshes.push_back(&m);
   DriveConfig config;
   config.frames = 12;
   config.lidar.num_threads = 2;
   config.lidar.azimuth_steps = 1000;  // a coarser sensor keeps the test fast
-  const DriveSimulator drive(meshes, loadLaserCalibration(std::string(LC_SOURCE_DIR) +
-                                                          "/config/sensors/hdl64e_s2.1_calibration.json"),
+  const DriveSimulator drive(meshes,
+                             loadLaserCalibration(std::string(LC_SOURCE_DIR) +
+                                                  "/config/sensors/hdl64e_s2.1_calibration.json"),
                              config);
-  const fs::path path = fs::temp_directory_path() / ("lc_drive_" + std::to_string(::getpid()) + ".bag");
+  const fs::path path =
+      fs::temp_directory_path() / ("lc_drive_" + std::to_string(::getpid()) + ".bag");
   const DriveBagSummary summary = writeDriveBag(drive, path.string());
   EXPECT_EQ(summary.frames, 12u);
 
   rosbag::Bag bag(path.string(), rosbag::bagmode::Read);
   std::map<std::string, std::size_t> counts;
-  for (const auto& m : rosbag::View(bag)) ++counts[m.getTopic()];
+  for (const auto& m : rosbag::View(bag))
+    ++counts[m.getTopic()];
   EXPECT_EQ(counts["/kitti/velo/pointcloud"], 12u);
   EXPECT_EQ(counts["/tf"], 12u);
   EXPECT_EQ(counts["/tf_static"], 1u);
@@ -72,7 +76,8 @@ TEST(DriveBag, KittiLayoutTfAndStableTracks) {
     EXPECT_NEAR(min_z, -1.73, 0.1);
     cloud_stamps.push_back(cloud->header.stamp.toSec());
   }
-  for (std::size_t i = 1; i < cloud_stamps.size(); ++i) EXPECT_NEAR(cloud_stamps[i] - cloud_stamps[i - 1], 0.1, 1e-6);
+  for (std::size_t i = 1; i < cloud_stamps.size(); ++i)
+    EXPECT_NEAR(cloud_stamps[i] - cloud_stamps[i - 1], 0.1, 1e-6);
 
   for (const auto& m : rosbag::View(bag, rosbag::TopicQuery("/tf_static"))) {
     // Written once, so latched: rosbag play re-sends it to nodes that subscribe late.
@@ -121,9 +126,11 @@ TEST(DriveBag, KittiLayoutTfAndStableTracks) {
   std::size_t parked_seen_throughout = 0;
   for (const auto& [id, positions] : world_positions) {
     const auto& object = drive.objects()[static_cast<std::size_t>(id)];
-    if (object.speed != 0 || positions.size() != 12) continue;
+    if (object.speed != 0 || positions.size() != 12)
+      continue;
     ++parked_seen_throughout;
-    for (const auto& p : positions) EXPECT_NEAR((p - positions.front()).norm(), 0.0, 1e-6) << "track " << id;
+    for (const auto& p : positions)
+      EXPECT_NEAR((p - positions.front()).norm(), 0.0, 1e-6) << "track " << id;
   }
   EXPECT_GT(parked_seen_throughout, 5u);
   bag.close();

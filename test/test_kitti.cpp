@@ -18,7 +18,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-void writeText(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
+void writeText(const fs::path& p, const std::string& text) {
+  std::ofstream(p) << text;
+}
 
 void expectKittiError(const std::function<void()>& f, const std::string& fragment) {
   try {
@@ -43,13 +45,16 @@ struct SyntheticDrive {
     config.sources = {"opencity"};
     static const MeshLibrary library = MeshLibrary::load(config);
     std::vector<const LibraryMesh*> meshes;
-    for (const auto& m : library.meshes()) meshes.push_back(&m);
+    for (const auto& m : library.meshes())
+      meshes.push_back(&m);
     DriveConfig dc;
     dc.frames = frames;
     dc.lidar.azimuth_steps = 800;
     dc.lidar.num_threads = 2;
-    const DriveSimulator sim(meshes, loadLaserCalibration(std::string(LC_SOURCE_DIR) +
-                                                          "/config/sensors/hdl64e_s2.1_calibration.json"), dc);
+    const DriveSimulator sim(meshes,
+                             loadLaserCalibration(std::string(LC_SOURCE_DIR) +
+                                                  "/config/sensors/hdl64e_s2.1_calibration.json"),
+                             dc);
     drive = writeKittiRawDrive(sim, root.string(), drive.filename().string(), 30.0);
   }
   ~SyntheticDrive() { fs::remove_all(root.parent_path()); }
@@ -61,7 +66,8 @@ TEST(Kitti, ReadersOnAFileSetInTheRealFormats) {
   ASSERT_EQ(drive.velodyne_files.size(), 4u);
   ASSERT_EQ(drive.timestamps.size(), 4u);
   EXPECT_NEAR(drive.timestamps[1] - drive.timestamps[0], 0.1, 1e-6);
-  EXPECT_NEAR(drive.timestamps[0], 1317021000.0, 1e-3);  // 2011-09-26 07:10:00 UTC, the drive's first stamp
+  EXPECT_NEAR(drive.timestamps[0], 1317021000.0,
+              1e-3);  // 2011-09-26 07:10:00 UTC, the drive's first stamp
   EXPECT_TRUE(drive.has_imu_to_velo);
   EXPECT_NEAR(drive.imu_to_velo.translation.x(), -0.81, 1e-9);
   ASSERT_FALSE(drive.tracklets.empty());
@@ -81,24 +87,33 @@ TEST(Kitti, BadFilesNameTheFileAndTheLine) {
   writeText(dir / "cut.bin", std::string(33, '\0'));
   expectKittiError([&] { readKittiVelodyne((dir / "cut.bin").string()); }, "not a multiple of 16");
   writeText(dir / "timestamps.txt", "2011-09-26 13:02:25.964389445\n2011/09/26 13:02:26\n");
-  expectKittiError([&] { readKittiTimestamps((dir / "timestamps.txt").string()); }, "timestamps.txt:2:");
+  expectKittiError([&] { readKittiTimestamps((dir / "timestamps.txt").string()); },
+                   "timestamps.txt:2:");
   writeText(dir / "calib.txt", "R: 1 0 0 0 1 0 0 0\nT: 0 0 0\n");
-  expectKittiError([&] { readKittiRigidCalibration((dir / "calib.txt").string()); }, "calib.txt:1: R needs 9");
+  expectKittiError([&] { readKittiRigidCalibration((dir / "calib.txt").string()); },
+                   "calib.txt:1: R needs 9");
   writeText(dir / "calib2.txt", "R: 1 0 0 0 1 0 0 0 1\nT: 0 zero 0\n");
-  expectKittiError([&] { readKittiRigidCalibration((dir / "calib2.txt").string()); }, "calib2.txt:2:");
+  expectKittiError([&] { readKittiRigidCalibration((dir / "calib2.txt").string()); },
+                   "calib2.txt:2:");
   writeText(dir / "calib3.txt", "R: 2 0 0 0 1 0 0 0 1\nT: 0 0 0\n");
-  expectKittiError([&] { readKittiRigidCalibration((dir / "calib3.txt").string()); }, "not a rotation");
-  writeText(dir / "t1.xml", "<?xml version=\"1.0\"?>\n<boost_serialization>\n<tracklets>\n<count>1</count>\n"
-                            "<item>\n<objectType>Car</objectType>\n<h>1.5</h>\n<w>abc</w>\n");
+  expectKittiError([&] { readKittiRigidCalibration((dir / "calib3.txt").string()); },
+                   "not a rotation");
+  writeText(dir / "t1.xml",
+            "<?xml version=\"1.0\"?>\n<boost_serialization>\n<tracklets>\n<count>1</count>\n"
+            "<item>\n<objectType>Car</objectType>\n<h>1.5</h>\n<w>abc</w>\n");
   expectKittiError([&] { readKittiTracklets((dir / "t1.xml").string()); }, "t1.xml:");
-  writeText(dir / "t2.xml", "<?xml version=\"1.0\"?>\n<boost_serialization>\n<tracklets>\n<count>1</count>\n"
-                            "<item>\n<objectType>Car</objectType>\n<h>1.5</h>\n<w>abc</w>\n<l>4</l>\n"
-                            "<first_frame>0</first_frame>\n<poses><count>0</count></poses>\n</item>\n"
-                            "</tracklets>\n</boost_serialization>\n");
-  expectKittiError([&] { readKittiTracklets((dir / "t2.xml").string()); }, "t2.xml:8: <w> is not a number");
-  writeText(dir / "t3.xml", "<?xml version=\"1.0\"?>\n<boost_serialization>\n<tracklets>\n<count>2</count>\n"
-                            "</tracklets>\n</boost_serialization>\n");
-  expectKittiError([&] { readKittiTracklets((dir / "t3.xml").string()); }, "t3.xml:3: <count> says 2 items, found 0");
+  writeText(dir / "t2.xml",
+            "<?xml version=\"1.0\"?>\n<boost_serialization>\n<tracklets>\n<count>1</count>\n"
+            "<item>\n<objectType>Car</objectType>\n<h>1.5</h>\n<w>abc</w>\n<l>4</l>\n"
+            "<first_frame>0</first_frame>\n<poses><count>0</count></poses>\n</item>\n"
+            "</tracklets>\n</boost_serialization>\n");
+  expectKittiError([&] { readKittiTracklets((dir / "t2.xml").string()); },
+                   "t2.xml:8: <w> is not a number");
+  writeText(dir / "t3.xml",
+            "<?xml version=\"1.0\"?>\n<boost_serialization>\n<tracklets>\n<count>2</count>\n"
+            "</tracklets>\n</boost_serialization>\n");
+  expectKittiError([&] { readKittiTracklets((dir / "t3.xml").string()); },
+                   "t3.xml:3: <count> says 2 items, found 0");
   writeText(dir / "box.txt", "0 0 0\n1 1 1\n");
   expectKittiError([&] { readBoxCorners((dir / "box.txt").string()); }, "needs 8 corners");
   expectKittiError([&] { KittiDrive::open((dir / "nodrive").string()); }, "no such drive folder");
@@ -130,7 +145,8 @@ TEST(Kitti, KittiCarsExportsPcnLayoutAndReadsItBack) {
     const PointCloud cloud = set.cloud(i);
     ASSERT_FALSE(cloud.empty());
     const OrientedBox box = OrientedBox::fromCorners(set.cars[i].corners);
-    for (const auto& p : cloud) EXPECT_TRUE(box.contains(p, 1e-4));
+    for (const auto& p : cloud)
+      EXPECT_TRUE(box.contains(p, 1e-4));
     // Only cars in front of the camera (IN_IMAGE or TRUNCATED) are exported.
     EXPECT_GT(box.center.x(), 0.0);
   }
@@ -153,7 +169,8 @@ TEST(Kitti, Kitti2BagWritesTheLayoutTracksAndObjects) {
       ASSERT_EQ(m.getTopic(), "/tf_static");
       ASSERT_TRUE(m.getConnectionHeader());
       EXPECT_EQ((*m.getConnectionHeader())["latching"], "1");  // written once: latched
-      EXPECT_NEAR(tf->transforms[1].transform.translation.x, 0.81, 0.01);  // inverse of T = (-0.809, ...)
+      EXPECT_NEAR(tf->transforms[1].transform.translation.x, 0.81,
+                  0.01);  // inverse of T = (-0.809, ...)
       EXPECT_NEAR(tf->transforms[1].transform.translation.z, 0.80, 0.02);
     } else if (auto array = m.instantiate<lidar_completion::SegmentedObjectArray>()) {
       ++object_arrays;

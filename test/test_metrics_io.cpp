@@ -4,6 +4,8 @@
 #include <pcl/point_types.h>
 #include <sys/stat.h>
 
+#include <algorithm>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <thread>
@@ -78,6 +80,30 @@ PointCloud boxSurface(std::mt19937& rng, std::size_t n, const Eigen::Vector3d& s
   return cloud;
 }
 
+/// within(threshold) against the brute-force minimum `best`: below it (no), at it and above (yes,
+/// with a cloud that really is within), on one and on several search threads.
+void expectGateAnswersLikeBruteForce(const ReferenceBank& bank, const ReferenceBank& threaded,
+                                     const PointCloud& completion,
+                                     const std::vector<PointCloud>& clouds, double best) {
+  for (const double t : {best * 0.5, best * (1 - 1e-6), best, best * (1 + 1e-6), best * 2}) {
+    SCOPED_TRACE("threshold " + std::to_string(t / best) + " x the minimum");
+    for (const ReferenceBank* b : {&bank, &threaded}) {
+      ReferenceBank::Match match{-1, clouds.size()};
+      const bool yes = b->within(completion, t, &match);
+      EXPECT_EQ(yes, best <= t);
+      if (!yes) {
+        EXPECT_EQ(match.index, clouds.size()) << "match untouched on a no";
+        continue;
+      }
+      ASSERT_LT(match.index, clouds.size());
+      EXPECT_LE(match.cd_l2, t * (1 + 1e-12));
+      const double exact = chamferMetrics(completion, clouds[match.index]).cd_l2;
+      EXPECT_LE(exact, t * (1 + 1e-12)) << "the cloud given is within the threshold";
+      EXPECT_LE(exact, match.cd_l2 * (1 + 1e-12)) << "match.cd_l2 bounds its CD-L2 from above";
+    }
+  }
+}
+
 TEST(ReferenceBankTest, EverySearchFindsTheBruteForceMinimum) {
   const auto seed = testSeed(21);
   LC_SEED_TRACE(seed);
@@ -129,6 +155,7 @@ TEST(ReferenceBankTest, EverySearchFindsTheBruteForceMinimum) {
     }
     EXPECT_GE(pruned_stats.exact_completed, 1u);
     pruned_queries += pruned_stats.exact_queries + pruned_stats.field_queries;
+    expectGateAnswersLikeBruteForce(bank, threaded_bank, completions[c], bank_clouds, best);
     brute_queries += brute_stats.exact_queries;
   }
   EXPECT_EQ(bank.closest(completions[6]).index, 4u);
@@ -165,6 +192,10 @@ TEST(ReferenceBankTest, BadBanksAndSettingsAreClearErrors) {
   const ReferenceBank bank({ok});
   EXPECT_THROW(bank.closest(PointCloud{}), InvalidInput);
   EXPECT_THROW(bank.closest(nan), InvalidInput);
+  EXPECT_THROW(bank.within(ok, -1.0), InvalidInput);
+  EXPECT_THROW(bank.within(ok, std::nan("")), InvalidInput);
+  EXPECT_THROW(bank.within(ok, std::numeric_limits<double>::infinity()), InvalidInput);
+  EXPECT_THROW(bank.within(nan, 1.0), InvalidInput);
   // A flat or single-point bank still gets a valid grid.
   const ReferenceBank flat({PointCloud{{0, 0, 0}}});
   EXPECT_EQ(flat.closest(ok).index, 0u);
@@ -191,6 +222,43 @@ TEST(PointCloudIo, RoundTripEveryFormat) {
       EXPECT_NEAR((back[i] - c[i]).norm(), 0.0, 1e-5 * 10);
     }
   }
+}
+
+// An extra per-point field (the `measured` label of kept points): PCL reads it by name, our reader
+// still reads x y z, and a bad name or a wrong count is refused.
+TEST(PointCloudIo, ExtraFieldIsWrittenBesideXyz) {
+  std::mt19937 rng(testSeed(5));
+  const PointCloud c = randomCloud(rng, 50, 3.0);
+  ExtraField measured{"measured", std::vector<float>(50, 0.0f)};
+  std::fill(measured.values.begin() + 30, measured.values.end(), 1.0f);
+  const fs::path dir = tempDir();
+  for (const bool ascii : {false, true}) {
+    SCOPED_TRACE(ascii ? "ascii" : "binary");
+    const std::string pcd = (dir / (ascii ? "m_a.pcd" : "m_b.pcd")).string();
+    savePointCloud(pcd, c, ascii, &measured);
+    pcl::PCLPointCloud2 blob;
+    ASSERT_EQ(pcl::io::loadPCDFile(pcd, blob), 0);
+    ASSERT_EQ(blob.fields.size(), 4u);
+    EXPECT_EQ(blob.fields[3].name, "measured");
+    ASSERT_EQ(blob.point_step, 16u);
+    for (std::size_t i = 0; i < 50; ++i) {
+      float v;
+      std::memcpy(&v, blob.data.data() + 16 * i + 12, 4);
+      EXPECT_EQ(v, measured.values[i]) << i;
+    }
+    const std::string ply = (dir / (ascii ? "m_a.ply" : "m_b.ply")).string();
+    savePointCloud(ply, c, ascii, &measured);
+    for (const std::string& path : {pcd, ply}) {
+      const PointCloud back = loadPointCloud(path);
+      ASSERT_EQ(back.size(), c.size()) << path;
+      for (std::size_t i = 0; i < c.size(); ++i)
+        EXPECT_NEAR((back[i] - c[i]).norm(), 0.0, 1e-5) << path << " " << i;
+    }
+  }
+  ExtraField bad_name{"two words", measured.values};
+  EXPECT_THROW(savePointCloud((dir / "m.pcd").string(), c, false, &bad_name), PointCloudIoError);
+  ExtraField short_field{"measured", {1.0f}};
+  EXPECT_THROW(savePointCloud((dir / "m.pcd").string(), c, false, &short_field), PointCloudIoError);
 }
 
 void writeText(const fs::path& path, const std::string& text) {

@@ -4,6 +4,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -27,13 +28,15 @@ fs::path tempDir() {
 
 TEST(Networks, OutputShapesForEveryBackboneAndInputSize) {
   torch::manual_seed(1);
-  NetworkConfig small_pcn = NetworkConfig::pcn();  // the paper's widths, fewer coarse points to stay quick
+  NetworkConfig small_pcn =
+      NetworkConfig::pcn();  // the paper's widths, fewer coarse points to stay quick
   small_pcn.coarse_points = 64;
   NetworkConfig small_folding = NetworkConfig::foldingnet();
   small_folding.grid_size = 32;
   NetworkConfig refined = NetworkConfig::seeded();
   refined.refine_neighbors = 8;
-  for (const NetworkConfig& config : {NetworkConfig::online(), NetworkConfig::seeded(), refined, small_pcn, small_folding}) {
+  for (const NetworkConfig& config :
+       {NetworkConfig::online(), NetworkConfig::seeded(), refined, small_pcn, small_folding}) {
     SCOPED_TRACE(config.architecture);
     CompletionNet net(config);
     net->eval();
@@ -81,14 +84,17 @@ TEST(Networks, PackedEncoderEqualsThePaddedOne) {
     // Gradients of the whole network agree too.
     auto gradients = [&](bool use_packed) {
       net->zero_grad();
-      const NetworkOutput out = use_packed ? net->forwardPacked(packed, lengths) : net->forward(padded, lengths);
+      const NetworkOutput out =
+          use_packed ? net->forwardPacked(packed, lengths) : net->forward(padded, lengths);
       (out.fine.square().sum() + out.coarse.sum()).backward();
       std::vector<torch::Tensor> g;
-      for (const auto& p : net->parameters()) g.push_back(p.grad().clone());
+      for (const auto& p : net->parameters())
+        g.push_back(p.grad().clone());
       return g;
     };
     const auto a = gradients(true), b = gradients(false);
-    for (std::size_t i = 0; i < a.size(); ++i) EXPECT_TRUE(torch::allclose(a[i], b[i], 1e-4, 1e-5)) << i;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      EXPECT_TRUE(torch::allclose(a[i], b[i], 1e-4, 1e-5)) << i;
   }
 }
 
@@ -104,14 +110,16 @@ TEST(Networks, SeededCoarseHoldsTheInputAndItsMirror) {
   const torch::Tensor coarse = net->forward(x).coarse[0];  // [64 + 32 + 32, 3]
   ASSERT_EQ(coarse.size(0), config.seedCount());
   const torch::Tensor observed = coarse.narrow(0, config.coarse_points, config.input_seeds);
-  const torch::Tensor mirrored = coarse.narrow(0, config.coarse_points + config.input_seeds, config.input_seeds);
+  const torch::Tensor mirrored =
+      coarse.narrow(0, config.coarse_points + config.input_seeds, config.input_seeds);
   for (std::int64_t s = 0; s < config.input_seeds; ++s) {
     EXPECT_LT((x[0] - observed[s]).norm(2, 1).min().item<float>(), 1e-7) << s;
   }
   EXPECT_TRUE(torch::allclose(mirrored, observed * torch::tensor({1.0f, 1.0f, -1.0f})));
   // Fewer real points than seeds: they are repeated, nothing is invented.
   const torch::Tensor few = torch::rand({1, 5, 3});
-  const torch::Tensor seeds = net->forward(few).coarse[0].narrow(0, config.coarse_points, config.input_seeds);
+  const torch::Tensor seeds =
+      net->forward(few).coarse[0].narrow(0, config.coarse_points, config.input_seeds);
   for (std::int64_t s = 0; s < config.input_seeds; ++s) {
     EXPECT_LT((few[0] - seeds[s]).norm(2, 1).min().item<float>(), 1e-7) << s;
   }
@@ -126,7 +134,8 @@ TEST(Networks, RefinementStartsAsTheIdentity) {
   refined.refine_neighbors = 8;
   CompletionNet a(plain), b(refined);
   torch::NoGradGuard no_grad;
-  for (const auto& p : a->named_parameters()) b->named_parameters()[p.key()].copy_(p.value());
+  for (const auto& p : a->named_parameters())
+    b->named_parameters()[p.key()].copy_(p.value());
   for (std::int64_t n : {3, 400}) {
     const torch::Tensor x = torch::rand({1, n, 3}) - 0.5;
     EXPECT_TRUE(torch::allclose(a->forward(x).fine, b->forward(x).fine)) << n;
@@ -135,7 +144,8 @@ TEST(Networks, RefinementStartsAsTheIdentity) {
 }
 
 TEST(Networks, ConfigKeysAreReadOnceAndCheckedByName) {
-  const YAML::Node node = YAML::Load("{architecture: seeded, input_seeds: 16, mirror_seeds: false}");
+  const YAML::Node node =
+      YAML::Load("{architecture: seeded, input_seeds: 16, mirror_seeds: false}");
   const NetworkConfig c = NetworkConfig::fromYaml(node);
   EXPECT_EQ(c.seedCount(), 64 + 16);
   EXPECT_EQ(c.outputPoints(), (64 + 16) * 16);
@@ -152,11 +162,20 @@ TEST(Networks, ConfigKeysAreReadOnceAndCheckedByName) {
   } catch (const ModelError& e) {
     EXPECT_NE(std::string(e.what()).find("seeds"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(NetworkConfig::fromYaml(YAML::Load("{architecture: seeded, input_seeds: two}")), ModelError);
-  EXPECT_THROW(NetworkConfig::fromYaml(YAML::Load("{architecture: online, input_seeds: 8}")).validate(), ModelError);
-  EXPECT_THROW(NetworkConfig::fromYaml(YAML::Load("{architecture: seeded, input_seeds: 0}")).validate(), ModelError);
-  EXPECT_THROW(NetworkConfig::fromYaml(YAML::Load("{architecture: seeded, refine_neighbors: 100}")).validate(), ModelError);
-  EXPECT_THROW(NetworkConfig::fromYaml(YAML::Load("{architecture: online, refine_neighbors: 8}")).validate(), ModelError);
+  EXPECT_THROW(NetworkConfig::fromYaml(YAML::Load("{architecture: seeded, input_seeds: two}")),
+               ModelError);
+  EXPECT_THROW(
+      NetworkConfig::fromYaml(YAML::Load("{architecture: online, input_seeds: 8}")).validate(),
+      ModelError);
+  EXPECT_THROW(
+      NetworkConfig::fromYaml(YAML::Load("{architecture: seeded, input_seeds: 0}")).validate(),
+      ModelError);
+  EXPECT_THROW(NetworkConfig::fromYaml(YAML::Load("{architecture: seeded, refine_neighbors: 100}"))
+                   .validate(),
+               ModelError);
+  EXPECT_THROW(
+      NetworkConfig::fromYaml(YAML::Load("{architecture: online, refine_neighbors: 8}")).validate(),
+      ModelError);
 }
 
 TEST(Networks, RaggedBatchMatchesOneByOne) {
@@ -194,12 +213,14 @@ TEST(ModelFiles, SaveLoadRoundTripGivesIdenticalOutputs) {
   torch::NoGradGuard no_grad;
   torch::Tensor t = torch::empty({1, 300, 3});
   for (int i = 0; i < 300; ++i) {
-    for (int c = 0; c < 3; ++c) t[0][i][c] = static_cast<float>(input[static_cast<std::size_t>(i)][c]);
+    for (int c = 0; c < 3; ++c)
+      t[0][i][c] = static_cast<float>(input[static_cast<std::size_t>(i)][c]);
   }
   const torch::Tensor direct = net->forward(t).fine[0];
   ASSERT_EQ(a.size(), 2048u);
   for (std::size_t i = 0; i < a.size(); ++i) {
-    for (int c = 0; c < 3; ++c) ASSERT_EQ(static_cast<float>(a[i][c]), direct[static_cast<std::int64_t>(i)][c].item<float>());
+    for (int c = 0; c < 3; ++c)
+      ASSERT_EQ(static_cast<float>(a[i][c]), direct[static_cast<std::int64_t>(i)][c].item<float>());
   }
   // Same input, same output (large inputs are subsampled with a fixed seed).
   const PointCloud big = test::randomCloud(rng, 5000, 0.4);
@@ -236,23 +257,30 @@ TEST(ModelFiles, BadFilesAndManifestsAreClearErrors) {
   auto writeManifest = [&](const std::string& name, const std::string& text) {
     std::string t = text;
     const auto at = t.find("good.pt");
-    if (at != std::string::npos) t.replace(at, 7, name + ".pt");
+    if (at != std::string::npos)
+      t.replace(at, 7, name + ".pt");
     std::ofstream(dir / (name + ".yaml")) << t;
   };
   writeManifest("corrupt", manifest_text);
-  { std::fstream f(dir / "corrupt.pt", std::ios::in | std::ios::out | std::ios::binary); f.seekp(100); f.put('X'); }
+  {
+    std::fstream f(dir / "corrupt.pt", std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(100);
+    f.put('X');
+  }
   expectModelError((dir / "corrupt.pt").string(), "checksum mismatch");
   // A manifest from the future, an unknown architecture, the wrong architecture for the weights:
   // the good weights under NAME.pt with one manifest line replaced.
   auto expectEditedManifestRejected = [&](const std::string& name, const std::string& line,
-                                          const std::string& replacement, const std::string& reason) {
+                                          const std::string& replacement,
+                                          const std::string& reason) {
     fs::copy_file(path, dir / (name + ".pt"), fs::copy_options::overwrite_existing);
     std::string text = manifest_text;
     text.replace(text.find(line), line.size(), replacement);
     writeManifest(name, text);
     expectModelError((dir / (name + ".pt")).string(), reason);
   };
-  expectEditedManifestRejected("future", "format_version: 1", "format_version: 9", "format_version 9");
+  expectEditedManifestRejected("future", "format_version: 1", "format_version: 9",
+                               "format_version 9");
   expectEditedManifestRejected("arch", "architecture: online", "architecture: pointr",
                                "architecture 'pointr' is unknown");
   expectEditedManifestRejected("wrong", "architecture: online", "architecture: foldingnet",
@@ -332,7 +360,8 @@ TEST(Pipeline, CompletesInTheSensorFrameAndMeasuresQuality) {
   PointCloud points;
   std::uniform_real_distribution<double> u(-0.5, 0.5);
   for (int i = 0; i < 300; ++i) {
-    points.push_back(CanonicalFrame::fromBox(box).fromCanonical({u(rng), 0.15 * u(rng), 0.2 * u(rng)}));
+    points.push_back(
+        CanonicalFrame::fromBox(box).fromCanonical({u(rng), 0.15 * u(rng), 0.2 * u(rng)}));
   }
   const ObjectResult first = pipeline.process(points, box, 7);
   ASSERT_TRUE(first.completedOk()) << first.message;
@@ -342,10 +371,33 @@ TEST(Pipeline, CompletesInTheSensorFrameAndMeasuresQuality) {
   EXPECT_EQ(first.consistency, -1.0);  // no previous completion of track 7
   // The completion sits where the object is (a random network's output is centred on its box).
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const auto& p : first.completed) mean += p;
+  for (const auto& p : first.completed)
+    mean += p;
   EXPECT_LT((mean / 2048.0 - box.center).norm(), 3.0);
   const ObjectResult second = pipeline.process(points, box, 7);
   EXPECT_NEAR(second.consistency, 0.0, 1e-12);  // same input, same output
+  // Kept measured points: appended after the network's points and marked; the diagnostics are
+  // those of the network's points alone.
+  PipelineConfig keep;
+  keep.keep_measured_points = true;
+  CompletionPipeline keeping(randomOnlineModel("pipe"), bank, keep);
+  const ObjectResult kept = keeping.process(points, box, -1);
+  ASSERT_TRUE(kept.completedOk()) << kept.message;
+  EXPECT_EQ(kept.points_out, 2048u);
+  EXPECT_EQ(kept.points_measured, points.size());
+  ASSERT_EQ(kept.completed.size(), 2048u + points.size());
+  EXPECT_DOUBLE_EQ(kept.fidelity, first.fidelity);
+  EXPECT_DOUBLE_EQ(kept.mmd, first.mmd);
+  for (std::size_t i = 0; i < 2048; ++i)
+    ASSERT_TRUE(kept.completed[i].isApprox(first.completed[i], 1e-12)) << i;
+  for (std::size_t i = 0; i < points.size(); ++i)
+    ASSERT_EQ(kept.completed[2048 + i], points[i]) << i;
+  const std::vector<float> mask = kept.measuredMask();
+  EXPECT_EQ(std::count(mask.begin(), mask.end(), 1.0f), static_cast<long>(points.size()));
+  EXPECT_EQ(mask.front(), 0.0f);
+  EXPECT_EQ(mask.back(), 1.0f);
+  const std::vector<float> none = first.measuredMask();
+  EXPECT_EQ(std::count(none.begin(), none.end(), 1.0f), 0) << "kept points are off by default";
   // Without a box, one is fitted.
   const ObjectResult fitted = pipeline.process(points, std::nullopt, -1);
   EXPECT_TRUE(fitted.completedOk());
@@ -365,13 +417,17 @@ TEST(Pipeline, CompletesInTheSensorFrameAndMeasuresQuality) {
   tiny.length = 1e-40;
   const ObjectResult overflow = pipeline.process(points, tiny, 1);
   EXPECT_FALSE(overflow.completedOk()) << overflow.message;
-  for (const auto& p : overflow.completed) EXPECT_TRUE(p.allFinite());
+  for (const auto& p : overflow.completed)
+    EXPECT_TRUE(p.allFinite());
   // Points near the float limit: the completion would overflow in the sensor frame.
   PointCloud far = points;
-  for (auto& p : far) p += Eigen::Vector3d(3e38, 0, 0);
+  for (auto& p : far)
+    p += Eigen::Vector3d(3e38, 0, 0);
   const ObjectResult far_result = pipeline.process(far, std::nullopt, 1);
-  EXPECT_FALSE(far_result.completedOk() && !far_result.completed.empty() && !far_result.completed[0].allFinite());
-  for (const auto& p : far_result.completed) EXPECT_TRUE(p.allFinite());
+  EXPECT_FALSE(far_result.completedOk() && !far_result.completed.empty() &&
+               !far_result.completed[0].allFinite());
+  for (const auto& p : far_result.completed)
+    EXPECT_TRUE(p.allFinite());
   // The quality gate flags, it does not drop.
   pipeline.setQualityGate(1e-12, 1e-12, true);
   EXPECT_EQ(pipeline.process(points, box, 2).status, ObjectStatus::low_quality);
@@ -381,7 +437,8 @@ TEST(Pipeline, CompletesInTheSensorFrameAndMeasuresQuality) {
 TEST(Pipeline, ObjectsOfDifferentTracksAtOnceGiveTheSequentialResults) {
   std::mt19937 rng(test::testSeed(10));
   std::vector<PointCloud> bank_clouds;
-  for (int i = 0; i < 4; ++i) bank_clouds.push_back(test::randomCloud(rng, 400, 0.3));
+  for (int i = 0; i < 4; ++i)
+    bank_clouds.push_back(test::randomCloud(rng, 400, 0.3));
   ReferenceBankConfig bank_config;
   bank_config.search_threads = 2;  // concurrent searches share one bank and its worker pool
   auto bank = std::make_shared<ReferenceBank>(bank_clouds, std::vector<std::string>{}, bank_config);
@@ -397,7 +454,8 @@ TEST(Pipeline, ObjectsOfDifferentTracksAtOnceGiveTheSequentialResults) {
   for (int k = 0; k < 8; ++k) {
     PointCloud points;
     for (int i = 0; i < 100 + 40 * k; ++i) {
-      points.push_back(CanonicalFrame::fromBox(box).fromCanonical({u(rng), 0.2 * u(rng), 0.2 * u(rng)}));
+      points.push_back(
+          CanonicalFrame::fromBox(box).fromCanonical({u(rng), 0.2 * u(rng), 0.2 * u(rng)}));
     }
     objects.push_back(points);
   }
@@ -409,12 +467,15 @@ TEST(Pipeline, ObjectsOfDifferentTracksAtOnceGiveTheSequentialResults) {
       expected.push_back(sequential.process(objects[k], box, static_cast<std::int64_t>(k)));
     }
     WorkerPool pool(3);
-    pool.run(objects.size(), [&](std::size_t k) { got[k] = concurrent.process(objects[k], box, static_cast<std::int64_t>(k)); });
+    pool.run(objects.size(), [&](std::size_t k) {
+      got[k] = concurrent.process(objects[k], box, static_cast<std::int64_t>(k));
+    });
     for (std::size_t k = 0; k < objects.size(); ++k) {
       ASSERT_TRUE(got[k].completedOk()) << got[k].message;
       ASSERT_EQ(got[k].completed.size(), expected[k].completed.size());
       for (std::size_t i = 0; i < got[k].completed.size(); ++i) {
-        ASSERT_LT((got[k].completed[i] - expected[k].completed[i]).norm(), 1e-5) << "object " << k << " point " << i;
+        ASSERT_LT((got[k].completed[i] - expected[k].completed[i]).norm(), 1e-5)
+            << "object " << k << " point " << i;
       }
       EXPECT_NEAR(got[k].fidelity, expected[k].fidelity, 1e-6 * expected[k].fidelity + 1e-12);
       EXPECT_NEAR(got[k].mmd, expected[k].mmd, 1e-6 * expected[k].mmd + 1e-12);
@@ -422,7 +483,8 @@ TEST(Pipeline, ObjectsOfDifferentTracksAtOnceGiveTheSequentialResults) {
         EXPECT_EQ(got[k].consistency, -1.0);
       } else {
         EXPECT_GE(got[k].consistency, 0.0);
-        EXPECT_NEAR(got[k].consistency, expected[k].consistency, 1e-6 * expected[k].consistency + 1e-12);
+        EXPECT_NEAR(got[k].consistency, expected[k].consistency,
+                    1e-6 * expected[k].consistency + 1e-12);
       }
     }
   }
@@ -441,7 +503,8 @@ TEST(ShippedModel, LoadsAndCompletesTheRealScanIntoACarSizedCloud) {
   EXPECT_EQ(completer->manifest().network.architecture, "seeded");
   EXPECT_GE(completer->manifest().steps, 20000);
   // The PCN demo car: a real KITTI car already in the canonical frame.
-  const PointCloud input = loadPointCloud(std::string(LC_SHARED_DATA_DIR) + "/real/pcn_demo_car.pcd");
+  const PointCloud input =
+      loadPointCloud(std::string(LC_SHARED_DATA_DIR) + "/real/pcn_demo_car.pcd");
   const PointCloud out = completer->complete(input);
   ASSERT_EQ(out.size(), 2048u);
   const AxisAlignedBox box = boundingBox(out);

@@ -27,23 +27,34 @@ TEST(Segmenters, TrackCropAndClustersOnAReplayedDrive) {
   pnh.param("frames", frames, frames);
   Recorder r;
   auto stamp = [](const std_msgs::Header& h) { return h.stamp.toSec(); };
-  ros::Subscriber s1 = nh.subscribe<lidar_completion::TrackedObjectArray>(
-      "/kitti/tracks", 50, [&](const auto& m) { std::lock_guard<std::mutex> l(r.mutex); r.tracks[stamp(m->header)] = m; });
+  ros::Subscriber s1 =
+      nh.subscribe<lidar_completion::TrackedObjectArray>("/kitti/tracks", 50, [&](const auto& m) {
+        std::lock_guard<std::mutex> l(r.mutex);
+        r.tracks[stamp(m->header)] = m;
+      });
   ros::Subscriber s2 = nh.subscribe<lidar_completion::SegmentedObjectArray>(
-      "/kitti/objects", 50, [&](const auto& m) { std::lock_guard<std::mutex> l(r.mutex); r.cropped[stamp(m->header)] = m; });
+      "/kitti/objects", 50, [&](const auto& m) {
+        std::lock_guard<std::mutex> l(r.mutex);
+        r.cropped[stamp(m->header)] = m;
+      });
   ros::Subscriber s3 = nh.subscribe<lidar_completion::SegmentedObjectArray>(
-      "/clusters/objects", 50, [&](const auto& m) { std::lock_guard<std::mutex> l(r.mutex); r.clusters[stamp(m->header)] = m; });
-  ros::Subscriber s4 = nh.subscribe<sensor_msgs::PointCloud2>("/kitti/velo/pointcloud", 50, [&](const auto& m) {
-    std::lock_guard<std::mutex> l(r.mutex);
-    r.cloud_frames[stamp(m->header)] = m->header.frame_id;
-  });
+      "/clusters/objects", 50, [&](const auto& m) {
+        std::lock_guard<std::mutex> l(r.mutex);
+        r.clusters[stamp(m->header)] = m;
+      });
+  ros::Subscriber s4 =
+      nh.subscribe<sensor_msgs::PointCloud2>("/kitti/velo/pointcloud", 50, [&](const auto& m) {
+        std::lock_guard<std::mutex> l(r.mutex);
+        r.cloud_frames[stamp(m->header)] = m->header.frame_id;
+      });
   ros::AsyncSpinner spinner(2);
   spinner.start();
   const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(90);
   while (ros::WallTime::now() < deadline) {
     {
       std::lock_guard<std::mutex> l(r.mutex);
-      if (static_cast<int>(r.cropped.size()) >= frames) break;
+      if (static_cast<int>(r.cropped.size()) >= frames)
+        break;
     }
     ros::WallDuration(0.1).sleep();
   }
@@ -58,21 +69,26 @@ TEST(Segmenters, TrackCropAndClustersOnAReplayedDrive) {
   for (const auto& [t, cropped] : r.cropped) {
     // Under load this node may connect after the first sweeps were played: skip the stamps whose
     // tracks it did not receive, and require the rest to match.
-    if (!r.tracks.count(t)) continue;
+    if (!r.tracks.count(t))
+      continue;
     ++matched;
     EXPECT_EQ(cropped->header.frame_id, "velo_link");
     std::map<std::int64_t, const lidar_completion::TrackedObject*> by_id;
-    for (const auto& track : r.tracks[t]->objects) by_id[track.track_id] = &track;
+    for (const auto& track : r.tracks[t]->objects)
+      by_id[track.track_id] = &track;
     for (const auto& object : cropped->objects) {
       ++cropped_objects;
       ASSERT_TRUE(by_id.count(object.track_id)) << "object of unknown track " << object.track_id;
-      const OrientedBox box = boxFromMessage(by_id[object.track_id]->box_pose, by_id[object.track_id]->box_size);
+      const OrientedBox box =
+          boxFromMessage(by_id[object.track_id]->box_pose, by_id[object.track_id]->box_size);
       PointCloud points;
       ASSERT_TRUE(fromMessage(object.cloud, points, nullptr).ok());
-      for (const auto& p : points) ASSERT_TRUE(box.contains(p, 1e-3));
+      for (const auto& p : points)
+        ASSERT_TRUE(box.contains(p, 1e-3));
       EXPECT_EQ(object.object_class, by_id[object.track_id]->object_class);
       // Near, well-seen cars must be found by the clusters too (box centre within 1 m).
-      if (std::hypot(box.center.x(), box.center.y()) < 20 && points.size() > 200 && r.clusters.count(t)) {
+      if (std::hypot(box.center.x(), box.center.y()) < 20 && points.size() > 200 &&
+          r.clusters.count(t)) {
         ++near_tracks;
         for (const auto& c : r.clusters[t]->objects) {
           const OrientedBox cb = boxFromMessage(c.box_pose, c.box_size);
@@ -84,11 +100,13 @@ TEST(Segmenters, TrackCropAndClustersOnAReplayedDrive) {
       }
     }
   }
-  EXPECT_GE(matched, static_cast<std::size_t>(frames) * 3 / 4) << "cropped arrays whose tracks were received";
+  EXPECT_GE(matched, static_cast<std::size_t>(frames) * 3 / 4)
+      << "cropped arrays whose tracks were received";
   EXPECT_GT(cropped_objects, static_cast<std::size_t>(frames));
   ASSERT_GT(near_tracks, 10u);
   const double recall = static_cast<double>(near_found) / static_cast<double>(near_tracks);
-  std::printf("cluster segmenter: %zu of %zu near cars found (recall %.2f)\n", near_found, near_tracks, recall);
+  std::printf("cluster segmenter: %zu of %zu near cars found (recall %.2f)\n", near_found,
+              near_tracks, recall);
   EXPECT_GT(recall, 0.7);
   for (const auto& [t, clusters] : r.clusters) {
     for (const auto& c : clusters->objects) {

@@ -36,7 +36,8 @@ TEST(CanonicalFrame, RoundTripAndPcnConventions) {
   std::mt19937 rng(test::testSeed(3));
   const PointCloud cloud = test::randomCloud(rng, 100, 5.0);
   const PointCloud back = frame.fromCanonical(frame.toCanonical(cloud));
-  for (std::size_t i = 0; i < cloud.size(); ++i) EXPECT_NEAR((back[i] - cloud[i]).norm(), 0.0, 1e-12);
+  for (std::size_t i = 0; i < cloud.size(); ++i)
+    EXPECT_NEAR((back[i] - cloud[i]).norm(), 0.0, 1e-12);
   // Corners map to +-0.5 along x (length 1), up becomes +y.
   const BoxCorners corners = box.corners();
   EXPECT_NEAR(frame.toCanonical(corners[0]).x(), -0.5, 1e-12);
@@ -48,7 +49,8 @@ TEST(CanonicalFrame, RoundTripAndPcnConventions) {
   EXPECT_NEAR(recovered.width, 1.8, 1e-12);
   EXPECT_NEAR((recovered.center - box.center).norm(), 0.0, 1e-12);
   BoxCorners flat = corners;
-  for (auto& c : flat) c = corners[0];
+  for (auto& c : flat)
+    c = corners[0];
   EXPECT_THROW(CanonicalFrame::fromCorners(flat), InvalidInput);
 }
 
@@ -77,7 +79,8 @@ TEST(BoxFit, RecoversARotatedBoxUpTo180Degrees) {
   for (int i = 0; i < 3000; ++i) {
     const Eigen::Vector3d local(u(rng) * truth.length, u(rng) * truth.width, u(rng) * truth.height);
     const double c = std::cos(truth.yaw), s = std::sin(truth.yaw);
-    cloud.push_back(truth.center + Eigen::Vector3d(c * local.x() - s * local.y(), s * local.x() + c * local.y(), local.z()));
+    cloud.push_back(truth.center + Eigen::Vector3d(c * local.x() - s * local.y(),
+                                                   s * local.x() + c * local.y(), local.z()));
   }
   const OrientedBox fit = fitOrientedBox(cloud);
   EXPECT_NEAR(std::abs(std::remainder(fit.yaw - truth.yaw, M_PI)), 0.0, 0.01);
@@ -106,21 +109,25 @@ TEST(RealScans, CanonicalisedTheyHaveACarsProportions) {
   const int bins = static_cast<int>(pair.width / bin) + 1;
   std::vector<int> histogram(static_cast<std::size_t>(bins), 0);
   for (const auto& p : car6) {
-    ++histogram[static_cast<std::size_t>(std::min(bins - 1, static_cast<int>((pair.toBox(p).y() + pair.width / 2) / bin)))];
+    ++histogram[static_cast<std::size_t>(
+        std::min(bins - 1, static_cast<int>((pair.toBox(p).y() + pair.width / 2) / bin)))];
   }
   int gap = bins / 3;
   for (int b = bins / 3; b < 2 * bins / 3; ++b) {
-    if (histogram[static_cast<std::size_t>(b)] < histogram[static_cast<std::size_t>(gap)]) gap = b;
+    if (histogram[static_cast<std::size_t>(b)] < histogram[static_cast<std::size_t>(gap)])
+      gap = b;
   }
   const double cut = -pair.width / 2 + (gap + 0.5) * bin;
   for (int side = 0; side < 2; ++side) {
     PointCloud car;
     for (const auto& p : car6) {
-      if ((pair.toBox(p).y() > cut) == (side == 1)) car.push_back(p);
+      if ((pair.toBox(p).y() > cut) == (side == 1))
+        car.push_back(p);
     }
     ASSERT_GT(car.size(), 2000u);
     const OrientedBox box = fitOrientedBox(car);
-    SCOPED_TRACE(std::to_string(box.length) + " x " + std::to_string(box.width) + " x " + std::to_string(box.height));
+    SCOPED_TRACE(std::to_string(box.length) + " x " + std::to_string(box.width) + " x " +
+                 std::to_string(box.height));
     const AxisAlignedBox c = boundingBox(CanonicalFrame::fromBox(box).toCanonical(car));
     EXPECT_NEAR(c.extent().x(), 1.0, 1e-9);
     // A car: 3.5-5.8 m long, 1.8-3 times as long as wide, 0.22-0.45 of its length high.
@@ -135,9 +142,11 @@ TEST(RealScans, CanonicalisedTheyHaveACarsProportions) {
 
 TEST(Clustering, SeparatesAndDropsBySize) {
   PointCloud cloud;
-  for (int i = 0; i < 50; ++i) cloud.push_back({0.05 * i, 0, 0});      // a 2.45 m line
-  for (int i = 0; i < 30; ++i) cloud.push_back({10 + 0.05 * i, 0, 0});  // another, 7.5 m away
-  cloud.push_back({-20, 0, 0});                                         // a lone point
+  for (int i = 0; i < 50; ++i)
+    cloud.push_back({0.05 * i, 0, 0});  // a 2.45 m line
+  for (int i = 0; i < 30; ++i)
+    cloud.push_back({10 + 0.05 * i, 0, 0});  // another, 7.5 m away
+  cloud.push_back({-20, 0, 0});              // a lone point
   const auto clusters = euclideanClusters(cloud, 0.1, 2);
   ASSERT_EQ(clusters.size(), 2u);
   EXPECT_EQ(clusters[0].size(), 50u);
@@ -179,7 +188,8 @@ TEST(RayScene, AnalyticPlaneAndBoxHits) {
 }
 
 TEST(Lidar, CalibrationOfTheHdl64e) {
-  const auto lasers = loadLaserCalibration(kSource + "/config/sensors/hdl64e_s2.1_calibration.json");
+  const auto lasers =
+      loadLaserCalibration(kSource + "/config/sensors/hdl64e_s2.1_calibration.json");
   ASSERT_EQ(lasers.size(), 64u);
   double lo = 1, hi = -1;
   for (const auto& l : lasers) {
@@ -197,7 +207,8 @@ TEST(Lidar, CalibrationOfTheHdl64e) {
 }
 
 TEST(Lidar, SweepOfAFlatGroundMatchesGeometry) {
-  const auto lasers = loadLaserCalibration(kSource + "/config/sensors/hdl64e_s2.1_calibration.json");
+  const auto lasers =
+      loadLaserCalibration(kSource + "/config/sensors/hdl64e_s2.1_calibration.json");
   LidarConfig config;
   config.range_noise_sigma = 0;
   config.dropout = 0;
@@ -210,9 +221,11 @@ TEST(Lidar, SweepOfAFlatGroundMatchesGeometry) {
   const Sweep sweep = sim.sweep(scene, 1);
   // Every downward laser hits the ground within range; upward ones see nothing.
   std::size_t downward = 0;
-  for (const auto& l : lasers) downward += std::sin(l.elevation) < -1.73 / 120.0;
+  for (const auto& l : lasers)
+    downward += std::sin(l.elevation) < -1.73 / 120.0;
   EXPECT_EQ(sweep.points.size(), downward * 360);
-  for (const auto& p : sweep.points) ASSERT_NEAR(p.z(), -1.73, 1e-4);
+  for (const auto& p : sweep.points)
+    ASSERT_NEAR(p.z(), -1.73, 1e-4);
   // Noise and dropout are a function of the seed only: threads do not matter, sectors agree.
   config.range_noise_sigma = 0.02;
   config.dropout = 0.1;
@@ -222,14 +235,17 @@ TEST(Lidar, SweepOfAFlatGroundMatchesGeometry) {
   const LidarSimulator noisy2(lasers, config);
   const Sweep a = noisy1.sweep(scene, 7), b = noisy2.sweep(scene, 7);
   ASSERT_EQ(a.points.size(), b.points.size());
-  for (std::size_t i = 0; i < a.points.size(); ++i) ASSERT_EQ(a.points[i], b.points[i]);
+  for (std::size_t i = 0; i < a.points.size(); ++i)
+    ASSERT_EQ(a.points[i], b.points[i]);
   const double kept = static_cast<double>(a.points.size()) / (downward * 360.0);
   EXPECT_NEAR(kept, 0.9, 0.02);
   const Sweep sector = noisy1.sector(scene, -0.3, 0.3, 7);
   std::set<std::pair<double, double>> full;
-  for (const auto& p : a.points) full.insert({p.x(), p.y()});
+  for (const auto& p : a.points)
+    full.insert({p.x(), p.y()});
   ASSERT_GT(sector.points.size(), 0u);
-  for (const auto& p : sector.points) EXPECT_TRUE(full.count({p.x(), p.y()}));
+  for (const auto& p : sector.points)
+    EXPECT_TRUE(full.count({p.x(), p.y()}));
 }
 
 // ---- meshes, scenes, data sets (opencity-data: 7.7 MB, in the package list) ------------------
@@ -287,7 +303,8 @@ TEST(MeshLibraryTest, OpencityCarsLoadIntoTheObjectFrame) {
   EXPECT_EQ(manifest[0]["package"], "opencity-data");
   EXPECT_EQ(manifest[0]["licence"], "GPL-2+");
   // Surface sampling stays on the mesh bounds and is reproducible.
-  const PointCloud a = sampleSurface(library.meshes()[0].mesh, 500, 3), b = sampleSurface(library.meshes()[0].mesh, 500, 3);
+  const PointCloud a = sampleSurface(library.meshes()[0].mesh, 500, 3),
+                   b = sampleSurface(library.meshes()[0].mesh, 500, 3);
   EXPECT_EQ(a, b);
   const PointCloud complete = completeCanonical(library.meshes()[0], 2048, 1);
   const AxisAlignedBox cb = boundingBox(complete);
@@ -297,7 +314,8 @@ TEST(MeshLibraryTest, OpencityCarsLoadIntoTheObjectFrame) {
 
 TEST(Scene, PointsPerCarFallWithDistanceLikeKitti) {
   const MeshLibrary library = opencity();
-  const auto lasers = loadLaserCalibration(kSource + "/config/sensors/hdl64e_s2.1_calibration.json");
+  const auto lasers =
+      loadLaserCalibration(kSource + "/config/sensors/hdl64e_s2.1_calibration.json");
   const LidarSimulator sim(lasers, LidarConfig{});
   std::vector<std::size_t> counts;
   for (double distance : {6.0, 15.0, 30.0}) {
@@ -309,7 +327,8 @@ TEST(Scene, PointsPerCarFallWithDistanceLikeKitti) {
     EXPECT_GT(observations[0].hits_on_object, 0.8 * observations[0].partial_sensor.size());
     // The complete cloud in the sensor frame covers the object's box, and the partial lies on it.
     const PointCloud complete = completeInSensorFrame(scene.objects()[0], 4096, 1);
-    for (const auto& p : complete) ASSERT_TRUE(scene.objects()[0].box.contains(p, 1e-6));
+    for (const auto& p : complete)
+      ASSERT_TRUE(scene.objects()[0].box.contains(p, 1e-6));
     if (!observations[0].partial_sensor.empty()) {
       EXPECT_LT(fidelity(observations[0].partial_sensor, complete), 0.05);
     }
@@ -324,7 +343,8 @@ TEST(Scene, PointsPerCarFallWithDistanceLikeKitti) {
 
 TEST(Dataset, DeterministicResumableAndReadable) {
   const MeshLibrary library = opencity();
-  const auto lasers = loadLaserCalibration(kSource + "/config/sensors/hdl64e_s2.1_calibration.json");
+  const auto lasers =
+      loadLaserCalibration(kSource + "/config/sensors/hdl64e_s2.1_calibration.json");
   const fs::path a = fs::temp_directory_path() / ("lc_ds_a_" + std::to_string(::getpid()));
   const fs::path b = fs::temp_directory_path() / ("lc_ds_b_" + std::to_string(::getpid()));
   fs::remove_all(a);
@@ -345,7 +365,8 @@ TEST(Dataset, DeterministicResumableAndReadable) {
   config.out_dir = b.string();
   config.num_threads = 1;
   buildDataset(library, lasers, config);
-  const DatasetReader ra = DatasetReader::open(a.string(), "train"), rb = DatasetReader::open(b.string(), "train");
+  const DatasetReader ra = DatasetReader::open(a.string(), "train"),
+                      rb = DatasetReader::open(b.string(), "train");
   ASSERT_EQ(ra.samples().size(), rb.samples().size());
   ASSERT_GT(ra.samples().size(), 0u);
   for (std::size_t i = 0; i < ra.samples().size(); ++i) {
@@ -366,7 +387,8 @@ TEST(Dataset, DeterministicResumableAndReadable) {
   if (partial.size() > 5) {
     const PointCloud five = sampleInput(partial, 5, rng);
     EXPECT_EQ(five.size(), 5u);
-    for (const auto& p : five) EXPECT_NE(std::find(partial.begin(), partial.end(), p), partial.end());
+    for (const auto& p : five)
+      EXPECT_NE(std::find(partial.begin(), partial.end(), p), partial.end());
   }
   EXPECT_THROW(DatasetReader::open("/nonexistent_dataset", "train"), std::runtime_error);
   fs::remove_all(a);
@@ -386,7 +408,8 @@ TEST(ShapeAugmentation, VariantsAreDeterministicInRangeAndKeepTheSourceUnchanged
     EXPECT_EQ(sourceMeshId(a.entry.id), source.entry.id);
     const Eigen::Vector3d e = a.mesh.bounds().extent(), src = source.mesh.bounds().extent();
     auto inRange = [](double value, double source_value, double lo, double hi) {
-      return value >= std::min(lo, source_value) - 1e-4 && value <= std::max(hi, source_value) + 1e-4;
+      return value >= std::min(lo, source_value) - 1e-4 &&
+             value <= std::max(hi, source_value) + 1e-4;
     };
     EXPECT_TRUE(inRange(e.x(), src.x(), config.min_length, config.max_length)) << e.transpose();
     EXPECT_TRUE(inRange(e.y(), src.y(), config.min_width, config.max_width)) << e.transpose();
@@ -395,7 +418,8 @@ TEST(ShapeAugmentation, VariantsAreDeterministicInRangeAndKeepTheSourceUnchanged
     EXPECT_LT(a.mesh.bounds().center().norm(), 1e-3) << "re-centred on its box";
     EXPECT_NE(a.geometry_hash, source.geometry_hash);
   }
-  EXPECT_NE(makeVariant(source, config, 1, 1).mesh.vertices, makeVariant(source, config, 1, 2).mesh.vertices);
+  EXPECT_NE(makeVariant(source, config, 1, 1).mesh.vertices,
+            makeVariant(source, config, 1, 2).mesh.vertices);
   EXPECT_EQ(source.mesh.vertices, before.vertices);
   EXPECT_THROW(makeVariant(source, config, 0, 1), std::invalid_argument);
   EXPECT_EQ(sourceMeshId("car_1~a07"), "car_1");
@@ -408,7 +432,8 @@ TEST(ShapeAugmentation, TheWarpsAreMonotoneAndTheExtentsExact) {
   TriangleMesh box = boxMesh({-2, -0.9, -0.7}, {2, 0.9, 0.7});
   std::mt19937 rng(3);
   std::uniform_real_distribution<float> unit(-1, 1);
-  for (int i = 0; i < 400; ++i) box.vertices.push_back({2 * unit(rng), 0.9f * unit(rng), 0.7f * unit(rng)});
+  for (int i = 0; i < 400; ++i)
+    box.vertices.push_back({2 * unit(rng), 0.9f * unit(rng), 0.7f * unit(rng)});
   ShapeAugmentationConfig config;
   config.max_overhang = 0.25;
   config.max_cabin_shift = 0.15;
@@ -461,7 +486,8 @@ TEST(ShapeAugmentation, BadRangesNameTheKeyAndValue) {
 // views; validation and test untouched; resumable; settings recorded.
 TEST(Dataset, AugmentedSetKeepsSplitsBySourceMeshAndResumes) {
   const MeshLibrary library = opencity();
-  const auto lasers = loadLaserCalibration(kSource + "/config/sensors/hdl64e_s2.1_calibration.json");
+  const auto lasers =
+      loadLaserCalibration(kSource + "/config/sensors/hdl64e_s2.1_calibration.json");
   const fs::path dir = fs::temp_directory_path() / ("lc_ds_aug_" + std::to_string(::getpid()));
   const fs::path plain = fs::temp_directory_path() / ("lc_ds_plain_" + std::to_string(::getpid()));
   fs::remove_all(dir);
@@ -479,7 +505,8 @@ TEST(Dataset, AugmentedSetKeepsSplitsBySourceMeshAndResumes) {
   const DatasetReader train = DatasetReader::open(dir.string(), "train");
   std::set<std::string> variants;
   for (const auto& s : train.samples()) {
-    if (s.mesh_id != s.source_mesh) variants.insert(s.mesh_id);
+    if (s.mesh_id != s.source_mesh)
+      variants.insert(s.mesh_id);
     EXPECT_EQ(s.source_mesh, sourceMeshId(s.mesh_id));
   }
   EXPECT_GE(variants.size(), train_meshes * 3 - 1);
@@ -501,9 +528,11 @@ TEST(Dataset, AugmentedSetKeepsSplitsBySourceMeshAndResumes) {
   plain_config.out_dir = plain.string();
   plain_config.augmentation.variants_per_mesh = 0;
   buildDataset(library, lasers, plain_config);
-  const DatasetReader p = DatasetReader::open(plain.string(), "test"), q = DatasetReader::open(dir.string(), "test");
+  const DatasetReader p = DatasetReader::open(plain.string(), "test"),
+                      q = DatasetReader::open(dir.string(), "test");
   ASSERT_EQ(p.samples().size(), q.samples().size());
-  for (std::size_t i = 0; i < p.samples().size(); ++i) EXPECT_EQ(p.partial(i), q.partial(i));
+  for (std::size_t i = 0; i < p.samples().size(); ++i)
+    EXPECT_EQ(p.partial(i), q.partial(i));
   // Interrupted: remove one variant view and its log line survives only as a missing file.
   const DatasetSummary again = buildDataset(library, lasers, config);
   EXPECT_EQ(again.written, 0u);

@@ -27,7 +27,10 @@ const fs::path& smallDataset() {
     dc.views_per_mesh = 6;
     dc.complete_points = 1024;
     dc.num_threads = 2;
-    buildDataset(library, loadLaserCalibration(std::string(LC_SOURCE_DIR) + "/config/sensors/hdl64e_s2.1_calibration.json"), dc);
+    buildDataset(library,
+                 loadLaserCalibration(std::string(LC_SOURCE_DIR) +
+                                      "/config/sensors/hdl64e_s2.1_calibration.json"),
+                 dc);
     return d;
   }();
   return dir;
@@ -88,7 +91,8 @@ TEST(Trainer, AShortRunLowersTheLossAndWritesEverything) {
     last += l[l.size() - 1 - static_cast<std::size_t>(i)];
   }
   EXPECT_LT(last, 0.8 * first) << "first 10 steps " << first / 10 << ", last 10 " << last / 10;
-  for (const char* f : {"model.pt", "model.yaml", "checkpoint.pt", "histogram.csv"}) EXPECT_TRUE(fs::exists(out / f)) << f;
+  for (const char* f : {"model.pt", "model.yaml", "checkpoint.pt", "histogram.csv"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
   EXPECT_GT(r.best_val_cd_l1, 0.0);
   // The histogram is a distribution over distances.
   std::ifstream hist(out / "histogram.csv");
@@ -99,7 +103,8 @@ TEST(Trainer, AShortRunLowersTheLossAndWritesEverything) {
   std::getline(hist, line);
   EXPECT_EQ(line, "d,p");
   double total = 0;
-  while (std::getline(hist, line)) total += std::stod(line.substr(line.find(',') + 1));
+  while (std::getline(hist, line))
+    total += std::stod(line.substr(line.find(',') + 1));
   EXPECT_NEAR(total + beyond, 1.0, 1e-6);
   EXPECT_GT(total, 0.0);
   // distill reads it.
@@ -126,7 +131,8 @@ TEST(Trainer, ResumeContinuesWhereTheCheckpointStopped) {
   const auto la = losses(a / "log.csv"), lb = losses(b / "log.csv");
   ASSERT_EQ(la.size(), 40u);
   ASSERT_EQ(lb.size(), 40u);
-  for (std::size_t i = 0; i < 40; ++i) EXPECT_NEAR(la[i], lb[i], 1e-4 * std::abs(la[i])) << "step " << i + 1;
+  for (std::size_t i = 0; i < 40; ++i)
+    EXPECT_NEAR(la[i], lb[i], 1e-4 * std::abs(la[i])) << "step " << i + 1;
   fs::remove_all(a);
   fs::remove_all(b);
 }
@@ -154,7 +160,8 @@ TEST(Trainer, PackedAndPaddedInputsGiveTheSameRun) {
     const auto la = losses(a / "log.csv"), lb = losses(b / "log.csv");
     ASSERT_EQ(la.size(), 15u);
     ASSERT_EQ(lb.size(), 15u);
-    for (std::size_t i = 0; i < la.size(); ++i) EXPECT_NEAR(la[i], lb[i], 1e-3 * std::abs(la[i])) << "step " << i + 1;
+    for (std::size_t i = 0; i < la.size(); ++i)
+      EXPECT_NEAR(la[i], lb[i], 1e-3 * std::abs(la[i])) << "step " << i + 1;
     fs::remove_all(a);
     fs::remove_all(b);
   }
@@ -162,7 +169,8 @@ TEST(Trainer, PackedAndPaddedInputsGiveTheSameRun) {
 
 // An augmented data set trains: variants' complete clouds are found through the index.
 TEST(Trainer, TrainsOnAnAugmentedSet) {
-  const fs::path data = fs::temp_directory_path() / ("lc_train_aug_ds_" + std::to_string(::getpid()));
+  const fs::path data =
+      fs::temp_directory_path() / ("lc_train_aug_ds_" + std::to_string(::getpid()));
   const fs::path out = fs::temp_directory_path() / ("lc_train_aug_" + std::to_string(::getpid()));
   fs::remove_all(data);
   fs::remove_all(out);
@@ -175,7 +183,10 @@ TEST(Trainer, TrainsOnAnAugmentedSet) {
   dc.complete_points = 512;
   dc.num_threads = 2;
   dc.augmentation.variants_per_mesh = 2;
-  buildDataset(MeshLibrary::load(lc), loadLaserCalibration(std::string(LC_SOURCE_DIR) + "/config/sensors/hdl64e_s2.1_calibration.json"), dc);
+  buildDataset(MeshLibrary::load(lc),
+               loadLaserCalibration(std::string(LC_SOURCE_DIR) +
+                                    "/config/sensors/hdl64e_s2.1_calibration.json"),
+               dc);
   TrainConfig config = smallConfig(out.string());
   config.dataset = data.string();
   config.steps = 10;
@@ -194,7 +205,8 @@ TEST(Trainer, NanStopsWithAClearMessageAndBadConfigsAreRejected) {
     train(config, false);
     ADD_FAILURE() << "no error on an exploding run";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("training stopped at step"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("training stopped at step"), std::string::npos)
+        << e.what();
   }
   fs::remove_all(out);
   TrainConfig bad = smallConfig(out.string());
@@ -212,16 +224,34 @@ TEST(Trainer, NanStopsWithAClearMessageAndBadConfigsAreRejected) {
     EXPECT_NE(std::string(e.what()).find("unknown key 'stepz'"), std::string::npos) << e.what();
   }
   // A network key of the wrong type names the key.
-  std::ofstream(yaml) << "dataset: x\nout_dir: y\nnetwork: {architecture: seeded, input_seeds: many}\n";
+  std::ofstream(yaml)
+      << "dataset: x\nout_dir: y\nnetwork: {architecture: seeded, input_seeds: many}\n";
   try {
     TrainConfig::fromYaml(yaml.string());
     ADD_FAILURE();
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("input_seeds"), std::string::npos) << e.what();
   }
-  // The shipped configs parse.
-  for (const char* name : {"online_cd_l1", "online_hyper_cd", "online_landau", "seeded_landau", "seeded_cd_l1", "online_aug_landau", "candidate_seeded_2k", "candidate_online_2k"}) {
-    EXPECT_NO_THROW(TrainConfig::fromYaml(std::string(LC_SOURCE_DIR) + "/config/train/" + name + ".yaml")) << name;
+  // A training key of the wrong type, or out of range, names the key.
+  std::ofstream(yaml) << "dataset: x\nout_dir: y\nbatch_size: sixteen\n";
+  try {
+    TrainConfig::fromYaml(yaml.string());
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("batch_size"), std::string::npos) << e.what();
+  }
+  std::ofstream(yaml) << "dataset: x\nout_dir: y\ngt_points: 1024\ncoarse_gt_points: 2048\n";
+  try {
+    TrainConfig::fromYaml(yaml.string());
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("coarse_gt_points"), std::string::npos) << e.what();
+  }
+  // Every shipped config parses.
+  for (const auto& entry : fs::directory_iterator(std::string(LC_SOURCE_DIR) + "/config/train")) {
+    if (entry.path().extension() == ".yaml") {
+      EXPECT_NO_THROW(TrainConfig::fromYaml(entry.path().string())) << entry.path();
+    }
   }
 }
 
@@ -246,13 +276,15 @@ TEST(Evaluator, WritesPerObjectRowsAndAPicture) {
   std::ifstream csv(out / "objects.csv");
   std::string header, line;
   std::getline(csv, header);
-  EXPECT_EQ(header, "set,name,points_in,distance_m,fidelity_x1e3,mmd_x1e3,cd_l1_x1e3,cd_l2_x1e3,f1");
+  EXPECT_EQ(header,
+            "set,name,points_in,distance_m,fidelity_x1e3,mmd_x1e3,cd_l1_x1e3,cd_l2_x1e3,f1");
   std::size_t rows = 0;
   while (std::getline(csv, line)) {
     ++rows;
     std::vector<std::string> fields;
     std::stringstream ss(line);
-    for (std::string f; std::getline(ss, f, ',');) fields.push_back(f);
+    for (std::string f; std::getline(ss, f, ',');)
+      fields.push_back(f);
     fields.resize(9);
     EXPECT_EQ(fields[0], "train");
     EXPECT_GT(std::stod(fields[2]), 0.0);
@@ -261,7 +293,8 @@ TEST(Evaluator, WritesPerObjectRowsAndAPicture) {
     EXPECT_GT(std::stod(fields[6]), 0.0);
   }
   EXPECT_EQ(rows, 5u);
-  if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) EXPECT_TRUE(fs::exists(out / "grid.png"));
+  if (std::system("command -v gnuplot >/dev/null 2>&1") == 0)
+    EXPECT_TRUE(fs::exists(out / "grid.png"));
   fs::remove_all(run);
   fs::remove_all(out);
 }

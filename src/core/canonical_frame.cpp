@@ -31,11 +31,13 @@ bool OrientedBox::contains(const Eigen::Vector3d& p, double margin) const {
 
 OrientedBox OrientedBox::fromCorners(const BoxCorners& b) {
   for (const auto& p : b) {
-    if (!p.allFinite()) throw InvalidInput("box corners: non-finite coordinate");
+    if (!p.allFinite())
+      throw InvalidInput("box corners: non-finite coordinate");
   }
   OrientedBox box;
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  for (const auto& p : b) sum += p;
+  for (const auto& p : b)
+    sum += p;
   box.center = sum / 8.0;
   box.length = (b[3] - b[0]).norm();
   box.width = (b[1] - b[0]).norm();
@@ -75,12 +77,14 @@ OrientedBox fitOrientedBox(const PointCloud& cloud) {
   Rectangle best = rectangleAt(cloud, 0);
   for (int i = 1; i < 90; ++i) {
     const Rectangle r = rectangleAt(cloud, i * degree);
-    if (r.area < best.area) best = r;
+    if (r.area < best.area)
+      best = r;
   }
   const double coarse = best.yaw;
   for (double d = -1.0; d <= 1.0; d += 0.05) {
     const Rectangle r = rectangleAt(cloud, coarse + d * degree);
-    if (r.area < best.area) best = r;
+    if (r.area < best.area)
+      best = r;
   }
   double z_min = cloud.front().z(), z_max = z_min;
   for (const auto& p : cloud) {
@@ -107,7 +111,8 @@ OrientedBox fitOrientedBox(const PointCloud& cloud) {
 PointCloud cropToBox(const PointCloud& cloud, const OrientedBox& box, double margin) {
   PointCloud inside;
   for (const auto& p : cloud) {
-    if (box.contains(p, margin)) inside.push_back(p);
+    if (box.contains(p, margin))
+      inside.push_back(p);
   }
   return inside;
 }
@@ -115,7 +120,8 @@ PointCloud cropToBox(const PointCloud& cloud, const OrientedBox& box, double mar
 CanonicalFrame CanonicalFrame::fromCorners(const BoxCorners& b) {
   Eigen::Vector3d lo = b[0], hi = b[0];
   for (const auto& p : b) {
-    if (!p.allFinite()) throw InvalidInput("box corners: non-finite coordinate");
+    if (!p.allFinite())
+      throw InvalidInput("box corners: non-finite coordinate");
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   }
@@ -130,7 +136,8 @@ CanonicalFrame CanonicalFrame::fromCorners(const BoxCorners& b) {
     return f.cos_ * d.x() + f.sin_ * d.y();
   };
   f.scale_ = along(b[3]) - along(b[0]);
-  if (!(f.scale_ > 0)) throw InvalidInput("box corners: zero length, no canonical frame");
+  if (!(f.scale_ > 0))
+    throw InvalidInput("box corners: zero length, no canonical frame");
   return f;
 }
 
@@ -149,14 +156,16 @@ Eigen::Vector3d CanonicalFrame::fromCanonical(const Eigen::Vector3d& q) const {
 PointCloud CanonicalFrame::toCanonical(const PointCloud& cloud) const {
   PointCloud out;
   out.reserve(cloud.size());
-  for (const auto& p : cloud) out.push_back(toCanonical(p));
+  for (const auto& p : cloud)
+    out.push_back(toCanonical(p));
   return out;
 }
 
 PointCloud CanonicalFrame::fromCanonical(const PointCloud& cloud) const {
   PointCloud out;
   out.reserve(cloud.size());
-  for (const auto& q : cloud) out.push_back(fromCanonical(q));
+  for (const auto& q : cloud)
+    out.push_back(fromCanonical(q));
   return out;
 }
 

@@ -4,6 +4,7 @@
 #include "lidar_completion/core/io.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -553,41 +554,70 @@ PointCloud loadPointCloud(const std::string& path) {
   throw PointCloudIoError(path + ": unknown extension '" + ext + "' (expected .pcd or .ply)");
 }
 
-void savePointCloud(const std::string& path, const PointCloud& cloud, bool ascii) {
+namespace {
+
+void checkExtraField(const std::string& path, const PointCloud& cloud, const ExtraField* extra) {
+  if (!extra)
+    return;
+  const bool name_ok =
+      !extra->name.empty() && std::all_of(extra->name.begin(), extra->name.end(), [](char c) {
+        return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+      });
+  if (!name_ok)
+    throw PointCloudIoError(path + ": bad field name '" + extra->name + "'");
+  if (extra->values.size() != cloud.size()) {
+    throw PointCloudIoError(path + ": field " + extra->name + " has " +
+                            std::to_string(extra->values.size()) + " values for " +
+                            std::to_string(cloud.size()) + " points");
+  }
+}
+
+void writeHeader(std::ostream& out, const std::string& ext, std::size_t n, bool ascii,
+                 const ExtraField* extra) {
+  if (ext == ".pcd") {
+    out << "# .PCD v0.7 - Point Cloud Data file format (lidar_completion)\nVERSION 0.7\n"
+        << "FIELDS x y z" << (extra ? " " + extra->name : "") << "\nSIZE 4 4 4"
+        << (extra ? " 4" : "") << "\nTYPE F F F" << (extra ? " F" : "") << "\nCOUNT 1 1 1"
+        << (extra ? " 1" : "") << "\nWIDTH " << n << "\nHEIGHT 1\n"
+        << "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << n << "\nDATA " << (ascii ? "ascii" : "binary")
+        << "\n";
+  } else {
+    out << "ply\nformat " << (ascii ? "ascii" : "binary_little_endian") << " 1.0\n"
+        << "comment lidar_completion\nelement vertex " << n << "\n"
+        << "property float x\nproperty float y\nproperty float z\n"
+        << (extra ? "property float " + extra->name + "\n" : "") << "end_header\n";
+  }
+}
+
+}  // namespace
+
+void savePointCloud(const std::string& path, const PointCloud& cloud, bool ascii,
+                    const ExtraField* extra) {
   if (cloud.empty())
     throw PointCloudIoError(path + ": refusing to write an empty cloud");
   const std::string ext = lowerExtension(path);
   if (ext != ".pcd" && ext != ".ply") {
     throw PointCloudIoError(path + ": unknown extension '" + ext + "' (expected .pcd or .ply)");
   }
+  checkExtraField(path, cloud, extra);
   std::ofstream out(path, std::ios::binary);
   if (!out)
     throw PointCloudIoError(path + ": cannot open for writing");
-  const std::size_t n = cloud.size();
-  if (ext == ".pcd") {
-    out << "# .PCD v0.7 - Point Cloud Data file format (lidar_completion)\nVERSION 0.7\n"
-        << "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH " << n << "\nHEIGHT 1\n"
-        << "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << n << "\nDATA " << (ascii ? "ascii" : "binary")
-        << "\n";
-  } else {
-    out << "ply\nformat " << (ascii ? "ascii" : "binary_little_endian") << " 1.0\n"
-        << "comment lidar_completion\nelement vertex " << n << "\n"
-        << "property float x\nproperty float y\nproperty float z\nend_header\n";
+  writeHeader(out, ext, cloud.size(), ascii, extra);
+  const std::size_t stride = extra ? 4 : 3;
+  std::vector<float> data;
+  data.reserve(stride * cloud.size());
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    for (int c = 0; c < 3; ++c)
+      data.push_back(static_cast<float>(cloud[i][c]));
+    if (extra)
+      data.push_back(extra->values[i]);
   }
   if (ascii) {
     out.precision(9);
-    for (const auto& p : cloud) {
-      out << static_cast<float>(p.x()) << ' ' << static_cast<float>(p.y()) << ' '
-          << static_cast<float>(p.z()) << '\n';
-    }
+    for (std::size_t k = 0; k < data.size(); ++k)
+      out << data[k] << ((k + 1) % stride == 0 ? '\n' : ' ');
   } else {
-    std::vector<float> data;
-    data.reserve(3 * n);
-    for (const auto& p : cloud) {
-      data.push_back(static_cast<float>(p.x()));
-      data.push_back(static_cast<float>(p.y()));
-      data.push_back(static_cast<float>(p.z()));
-    }
     out.write(reinterpret_cast<const char*>(data.data()),
               static_cast<std::streamsize>(data.size() * sizeof(float)));
   }

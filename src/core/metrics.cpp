@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <limits>
 
-
 namespace lidar_completion {
 
 ChamferMetrics chamferMetrics(const PointCloud& pred, const PointCloud& gt, double tau,

@@ -256,13 +256,15 @@ void KdTree<Scalar>::nearest(const Scalar* query, std::int64_t* index,
   *index = found;
 }
 template <typename Scalar>
-void KdTree<Scalar>::withinRadius(const Scalar* query, Scalar radius, std::vector<std::int64_t>& indices) const {
+void KdTree<Scalar>::withinRadius(const Scalar* query, Scalar radius,
+                                  std::vector<std::int64_t>& indices) const {
   std::vector<std::pair<std::uint32_t, Scalar>> matches;
   nanoflann::SearchParams params;
   params.sorted = false;
   impl_->tree.radiusSearch(query, radius * radius, matches, params);  // L2_Simple: squared radius
   indices.clear();
-  for (const auto& m : matches) indices.push_back(m.first);
+  for (const auto& m : matches)
+    indices.push_back(m.first);
 }
 
 template <typename Scalar>
@@ -271,20 +273,25 @@ std::size_t KdTree<Scalar>::size() const {
 }
 
 std::vector<std::vector<std::int64_t>> euclideanClusters(const PointCloud& cloud, double tolerance,
-                                                         std::size_t min_size, std::size_t max_size) {
-  if (!(tolerance > 0)) throw InvalidInput("euclidean clustering: tolerance must be > 0");
+                                                         std::size_t min_size,
+                                                         std::size_t max_size) {
+  if (!(tolerance > 0))
+    throw InvalidInput("euclidean clustering: tolerance must be > 0");
   std::vector<std::vector<std::int64_t>> clusters;
-  if (cloud.empty()) return clusters;
+  if (cloud.empty())
+    return clusters;
   requireFiniteNonEmpty(view(cloud), "clustering input");
   const KdTree<double> tree(view(cloud));
   std::vector<char> visited(cloud.size(), 0);
   std::vector<std::int64_t> neighbours;
   for (std::size_t seed = 0; seed < cloud.size(); ++seed) {
-    if (visited[seed]) continue;
+    if (visited[seed])
+      continue;
     std::vector<std::int64_t> cluster{static_cast<std::int64_t>(seed)};
     visited[seed] = 1;
     for (std::size_t head = 0; head < cluster.size(); ++head) {
-      tree.withinRadius(cloud[static_cast<std::size_t>(cluster[head])].data(), tolerance, neighbours);
+      tree.withinRadius(cloud[static_cast<std::size_t>(cluster[head])].data(), tolerance,
+                        neighbours);
       for (auto n : neighbours) {
         if (!visited[static_cast<std::size_t>(n)]) {
           visited[static_cast<std::size_t>(n)] = 1;
@@ -297,7 +304,8 @@ std::vector<std::vector<std::int64_t>> euclideanClusters(const PointCloud& cloud
       clusters.push_back(std::move(cluster));
     }
   }
-  std::stable_sort(clusters.begin(), clusters.end(), [](const auto& a, const auto& b) { return a.size() > b.size(); });
+  std::stable_sort(clusters.begin(), clusters.end(),
+                   [](const auto& a, const auto& b) { return a.size() > b.size(); });
   return clusters;
 }
 

@@ -387,8 +387,25 @@ double ReferenceBank::gridCell() const {
   return index_->field_grid.cell;
 }
 
-ReferenceBank::Match ReferenceBank::closest(const PointCloud& input, BankSearch search,
+ReferenceBank::Match ReferenceBank::closest(const PointCloud& completion, BankSearch search,
                                             SearchStats* stats) const {
+  return this->search(completion, search, stats, std::numeric_limits<double>::infinity());
+}
+
+bool ReferenceBank::within(const PointCloud& completion, double threshold, Match* match,
+                           SearchStats* stats) const {
+  if (!(threshold >= 0) || !std::isfinite(threshold))
+    throw InvalidInput("ReferenceBank::within: the threshold must be finite and >= 0");
+  const Match found = search(completion, BankSearch::kPruned, stats, threshold);
+  if (found.index >= clouds_.size())
+    return false;
+  if (match)
+    *match = found;
+  return true;
+}
+
+ReferenceBank::Match ReferenceBank::search(const PointCloud& input, BankSearch search,
+                                           SearchStats* stats, double threshold) const {
   requireFiniteNonEmpty(view(input), "completion");
   SearchStats local;
   SearchStats& s = stats ? *stats : local;
@@ -404,7 +421,10 @@ ReferenceBank::Match ReferenceBank::closest(const PointCloud& input, BankSearch 
   const std::size_t n = completion.size();
   const double inv_n = 1.0 / static_cast<double>(n);
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  Match best{kInf, 0};
+  // Gate mode (a finite threshold): the first bank cloud proven within it ends the search;
+  // `best` starts at the threshold with no cloud (index = size()).
+  const bool gate = threshold < kInf;
+  Match best = gate ? Match{threshold, clouds_.size()} : Match{kInf, 0};
   std::int64_t nearest;
   double d2;
 
@@ -669,9 +689,16 @@ ReferenceBank::Match ReferenceBank::closest(const PointCloud& input, BankSearch 
   // The best so far, shared by the evaluating threads: a candidate is dropped only when its
   // bound exceeds a value that some bank cloud reaches, so the answer stays exact.
   std::mutex best_mutex;
-  std::atomic<double> best_value{kInf};
+  std::atomic<double> best_value{best.cd_l2};
+  std::atomic<bool> found{false};  // gate mode: some cloud is proven within the threshold
   auto offer = [&](double value, std::size_t i) {
     std::lock_guard<std::mutex> lock(best_mutex);
+    if (gate) {
+      if (!found.load())
+        best = {value, i};
+      found.store(true);
+      return;
+    }
     if (value < best.cd_l2 || (value == best.cd_l2 && i < best.index)) {
       best = {value, i};
       best_value.store(value);
@@ -728,6 +755,17 @@ ReferenceBank::Match ReferenceBank::closest(const PointCloud& input, BankSearch 
     for (std::size_t t = 0; t < terms.size(); ++t)
       order[start[static_cast<std::size_t>(octave(terms[t]))]++] = static_cast<std::uint32_t>(t);
     double tightened = c.bound, exact = c.side.certified * inv_m;
+    // Gate mode: an upper bound of the candidate's CD-L2, tightened like the lower one; the
+    // factor covers the float rounding of the stored fields (relative 2^-23 on a square).
+    double upper = c.bound;
+    for (const Term& term : terms)
+      upper += term.weighted_slack;
+    auto provenWithin = [&] { return gate && upper * (1 + 1e-6) <= threshold; };
+    if (gate && (found.load() || provenWithin())) {
+      if (!found.load())
+        offer(upper * (1 + 1e-6), i);
+      return;
+    }
     std::int64_t nearest_local;
     double d2_local;
     std::size_t queries = 0;
@@ -747,8 +785,20 @@ ReferenceBank::Match ReferenceBank::closest(const PointCloud& input, BankSearch 
       exact += d2_local * weight;
       tightened += (d2_local - term.lower) * weight;
       dropped = tightened > best_value.load(std::memory_order_relaxed) * (1 + 1e-12);
+      if (gate) {
+        upper += (d2_local - term.lower) * weight - term.weighted_slack;
+        if (found.load(std::memory_order_relaxed))
+          break;  // another cloud answered: this one's value is not needed
+        if (provenWithin()) {
+          exact_queries += queries;
+          offer(upper * (1 + 1e-6), i);
+          return;
+        }
+      }
     }
     exact_queries += queries;
+    if (gate && found.load())
+      return;
     if (!dropped) {
       ++exact_completed;
       offer(exact, i);
@@ -812,16 +862,31 @@ ReferenceBank::Match ReferenceBank::closest(const PointCloud& input, BankSearch 
             [&](std::size_t a, std::size_t b) { return first_bound[a] < first_bound[b]; });
   // Before any exact value is known, the few best by stage 1 get stage 2, and the best of those
   // is summed in full: the first upper bound on the answer.
+  // In gate mode the threshold is that bound already, and candidates are taken one at a time in
+  // the order of their first bounds: the answer is usually the first one (a yes by its upper
+  // bound, often without an exact query) or none (every first bound above the threshold).
+  if (gate) {
+    for (std::size_t r = 0; r < banks && !found.load(); ++r) {
+      if (first_bound[order[r]] > threshold)
+        break;  // sorted: every later candidate is ruled out as well
+      Candidate c;
+      if (secondBound(order[r], threshold, &c))
+        evaluate(c);
+    }
+  }
   constexpr std::size_t kSeedCandidates = 3;
-  const std::size_t seeds = std::min(kSeedCandidates, banks);
+  const std::size_t seeds = gate ? 0 : std::min(kSeedCandidates, banks);
   std::vector<Candidate> candidates(seeds);
-  pool.run(seeds, [&](std::size_t r) { secondBound(order[r], kInf, &candidates[r]); });
-  std::sort(candidates.begin(), candidates.end(), byBound);
-  evaluateInFull(candidates.front());
-  candidates.erase(candidates.begin());
-  // Stage 2 for the rest that stage 1 cannot rule out, then exact values in order of bound.
+  if (!gate) {
+    pool.run(seeds, [&](std::size_t r) { secondBound(order[r], kInf, &candidates[r]); });
+    std::sort(candidates.begin(), candidates.end(), byBound);
+    evaluateInFull(candidates.front());
+    candidates.erase(candidates.begin());
+  }
+  // Stage 2 for the rest that stage 1 cannot rule out, then exact values in order of bound
+  // (nothing is left in gate mode).
   std::size_t rest = seeds;
-  while (rest < banks && first_bound[order[rest]] <= best.cd_l2)
+  while (!gate && rest < banks && first_bound[order[rest]] <= best.cd_l2)
     ++rest;
   std::vector<Candidate> more(rest - seeds);
   std::vector<char> kept(more.size(), 0);

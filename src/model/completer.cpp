@@ -15,31 +15,40 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string libtorchVersion() { return std::to_string(TORCH_VERSION_MAJOR) + "." + std::to_string(TORCH_VERSION_MINOR) + "." + std::to_string(TORCH_VERSION_PATCH); }
+std::string libtorchVersion() {
+  return std::to_string(TORCH_VERSION_MAJOR) + "." + std::to_string(TORCH_VERSION_MINOR) + "." +
+         std::to_string(TORCH_VERSION_PATCH);
+}
 
 torch::Tensor toInput(const PointCloud& cloud, int max_points) {
   requireFiniteNonEmpty(view(cloud), "completion input");
   std::vector<std::size_t> order(cloud.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  for (std::size_t i = 0; i < order.size(); ++i)
+    order[i] = i;
   const std::size_t n = std::min<std::size_t>(cloud.size(), static_cast<std::size_t>(max_points));
   if (n < cloud.size()) {
     std::mt19937_64 rng(0x5eed);  // fixed: the same input always gives the same output
-    for (std::size_t i = 0; i < n; ++i) std::swap(order[i], order[std::uniform_int_distribution<std::size_t>(i, order.size() - 1)(rng)]);
+    for (std::size_t i = 0; i < n; ++i)
+      std::swap(order[i],
+                order[std::uniform_int_distribution<std::size_t>(i, order.size() - 1)(rng)]);
   }
   torch::Tensor t = torch::empty({1, static_cast<std::int64_t>(n), 3}, torch::kFloat);
   float* out = t.data_ptr<float>();
   for (std::size_t i = 0; i < n; ++i) {
-    for (int c = 0; c < 3; ++c) out[3 * i + c] = static_cast<float>(cloud[order[i]][c]);
+    for (int c = 0; c < 3; ++c)
+      out[3 * i + c] = static_cast<float>(cloud[order[i]][c]);
   }
   return t;
 }
 
 PointCloud fromOutput(const torch::Tensor& fine) {
   const torch::Tensor t = fine.to(torch::kDouble).contiguous();
-  TORCH_CHECK(t.dim() == 3 && t.size(0) == 1 && t.size(2) == 3, "the network output must be [1, K, 3], got ", t.sizes());
+  TORCH_CHECK(t.dim() == 3 && t.size(0) == 1 && t.size(2) == 3,
+              "the network output must be [1, K, 3], got ", t.sizes());
   PointCloud cloud(static_cast<std::size_t>(t.size(1)));
   const double* d = t.data_ptr<double>();
-  for (std::size_t i = 0; i < cloud.size(); ++i) cloud[i] = {d[3 * i], d[3 * i + 1], d[3 * i + 2]};
+  for (std::size_t i = 0; i < cloud.size(); ++i)
+    cloud[i] = {d[3 * i], d[3 * i + 1], d[3 * i + 2]};
   return cloud;
 }
 
@@ -63,23 +72,29 @@ class TorchScriptCompleter : public Completer {
   explicit TorchScriptCompleter(const std::string& path) {
     manifest_ = readCheckedManifest(path);
     if (manifest_.network.architecture != "torchscript") {
-      throw ModelError(path + ": a .ts file needs architecture 'torchscript' in its manifest, found '" +
+      throw ModelError(path +
+                       ": a .ts file needs architecture 'torchscript' in its manifest, found '" +
                        manifest_.network.architecture + "'");
     }
     try {
       module_ = torch::jit::load(path);
     } catch (const std::exception& e) {
-      throw ModelError(path + ": not a TorchScript module this libtorch (" + libtorchVersion() + ") can load: " + e.what());
+      throw ModelError(path + ": not a TorchScript module this libtorch (" + libtorchVersion() +
+                       ") can load: " + e.what());
     }
     module_.eval();
   }
   PointCloud complete(const PointCloud& input) override {
     c10::InferenceMode guard;
-    const torch::jit::IValue out = module_.forward({toInput(input, manifest_.network.max_input_points)});
+    const torch::jit::IValue out =
+        module_.forward({toInput(input, manifest_.network.max_input_points)});
     // forward may return the completion, or a tuple/list whose last entry is the finest stage.
-    if (out.isTensor()) return fromOutput(out.toTensor());
-    if (out.isTuple()) return fromOutput(out.toTuple()->elements().back().toTensor());
-    if (out.isTensorList()) return fromOutput(out.toTensorVector().back());
+    if (out.isTensor())
+      return fromOutput(out.toTensor());
+    if (out.isTuple())
+      return fromOutput(out.toTuple()->elements().back().toTensor());
+    if (out.isTensorList())
+      return fromOutput(out.toTensorVector().back());
     throw ModelError("TorchScript forward returned neither a tensor nor a tuple of tensors");
   }
 
@@ -90,8 +105,10 @@ class TorchScriptCompleter : public Completer {
 }  // namespace
 
 void CompleterConfig::validate() const {
-  if (model_path.empty()) throw ModelError("completer: model_path is empty");
-  if (num_threads < 1) throw ModelError("completer: num_threads must be >= 1");
+  if (model_path.empty())
+    throw ModelError("completer: model_path is empty");
+  if (num_threads < 1)
+    throw ModelError("completer: num_threads must be >= 1");
 }
 
 void tuneAllocatorForTorch() {
@@ -105,17 +122,19 @@ void tuneAllocatorForTorch() {
 }
 
 ModelManifest readCheckedManifest(const std::string& model_path) {
-  if (!fs::exists(model_path)) throw ModelError(model_path + ": no such model file");
+  if (!fs::exists(model_path))
+    throw ModelError(model_path + ": no such model file");
   const std::string manifest_path = manifestPathFor(model_path);
   ModelManifest m = ModelManifest::load(manifest_path);
   const fs::path weights = fs::path(manifest_path).parent_path() / m.weights_file;
   if (fs::weakly_canonical(weights) != fs::weakly_canonical(model_path)) {
-    throw ModelError(manifest_path + ": weights_file '" + m.weights_file + "' is not " + model_path);
+    throw ModelError(manifest_path + ": weights_file '" + m.weights_file + "' is not " +
+                     model_path);
   }
   const std::string sum = sha256OfFile(model_path);
   if (m.weights_sha256 != sum) {
-    throw ModelError(model_path + ": checksum mismatch (manifest " + m.weights_sha256 + ", file " + sum +
-                     "): the file is corrupt or not the one the manifest describes");
+    throw ModelError(model_path + ": checksum mismatch (manifest " + m.weights_sha256 + ", file " +
+                     sum + "): the file is corrupt or not the one the manifest describes");
   }
   return m;
 }
@@ -150,10 +169,12 @@ CompletionNet loadNetwork(const std::string& model_path, ModelManifest& manifest
 
 std::unique_ptr<Completer> Completer::load(const CompleterConfig& config) {
   config.validate();
-  if (config.tune_allocator) tuneAllocatorForTorch();
+  if (config.tune_allocator)
+    tuneAllocatorForTorch();
   at::set_num_threads(config.num_threads);
   try {
-    if (fs::path(config.model_path).extension() == ".ts") return std::make_unique<TorchScriptCompleter>(config.model_path);
+    if (fs::path(config.model_path).extension() == ".ts")
+      return std::make_unique<TorchScriptCompleter>(config.model_path);
     return std::make_unique<NativeCompleter>(config.model_path);
   } catch (const ModelError&) {
     throw;

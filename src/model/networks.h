@@ -64,8 +64,8 @@ class CompletionNetImpl : public torch::nn::Module {
   // Seeded with refine_neighbors > 0: relative neighbour positions -> feature (r1, r2), then
   // with the global feature -> offset (r3_local, r3_global, r4).
   torch::nn::Linear r1{nullptr}, r2{nullptr}, r3_local{nullptr}, r3_global{nullptr}, r4{nullptr};
-  torch::Tensor refine(const torch::Tensor& fine, const Encoding& encoding, const torch::Tensor& packed,
-                       const torch::Tensor& lengths);
+  torch::Tensor refine(const torch::Tensor& fine, const Encoding& encoding,
+                       const torch::Tensor& packed, const torch::Tensor& lengths);
   torch::Tensor seed_kind_;  // [3, H], a parameter
   torch::Tensor grid_;       // [S^2, 2], a buffer
 };

@@ -7,61 +7,79 @@ namespace lidar_completion {
 
 const char* cloudErrorName(CloudError error) {
   switch (error) {
-    case CloudError::none: return "ok";
-    case CloudError::empty: return "empty";
-    case CloudError::missing_field: return "missing_field";
-    case CloudError::wrong_datatype: return "wrong_datatype";
-    case CloudError::size_mismatch: return "size_mismatch";
-    case CloudError::non_finite: return "non_finite";
-    case CloudError::too_few_points: return "too_few_points";
-    case CloudError::too_many_points: return "too_many_points";
+    case CloudError::none:
+      return "ok";
+    case CloudError::empty:
+      return "empty";
+    case CloudError::missing_field:
+      return "missing_field";
+    case CloudError::wrong_datatype:
+      return "wrong_datatype";
+    case CloudError::size_mismatch:
+      return "size_mismatch";
+    case CloudError::non_finite:
+      return "non_finite";
+    case CloudError::too_few_points:
+      return "too_few_points";
+    case CloudError::too_many_points:
+      return "too_many_points";
   }
   return "unknown";
 }
 
-CloudConversion fromMessage(const sensor_msgs::PointCloud2& msg, PointCloud& points, std::vector<float>* intensity,
-                            const CloudLimits& limits) {
+CloudConversion fromMessage(const sensor_msgs::PointCloud2& msg, PointCloud& points,
+                            std::vector<float>* intensity, const CloudLimits& limits) {
   points.clear();
-  if (intensity) intensity->clear();
+  if (intensity)
+    intensity->clear();
   const sensor_msgs::PointField* xyz[3] = {nullptr, nullptr, nullptr};
   const sensor_msgs::PointField* reflectance = nullptr;
   const char* names[3] = {"x", "y", "z"};
   for (const auto& f : msg.fields) {
     for (int c = 0; c < 3; ++c) {
-      if (f.name == names[c]) xyz[c] = &f;
+      if (f.name == names[c])
+        xyz[c] = &f;
     }
-    if (f.name == "intensity" && f.datatype == sensor_msgs::PointField::FLOAT32) reflectance = &f;
+    if (f.name == "intensity" && f.datatype == sensor_msgs::PointField::FLOAT32)
+      reflectance = &f;
   }
   for (int c = 0; c < 3; ++c) {
-    if (!xyz[c]) return {CloudError::missing_field, std::string("no '") + names[c] + "' field"};
+    if (!xyz[c])
+      return {CloudError::missing_field, std::string("no '") + names[c] + "' field"};
     const auto type = xyz[c]->datatype;
     if (type != sensor_msgs::PointField::FLOAT32 && type != sensor_msgs::PointField::FLOAT64) {
-      return {CloudError::wrong_datatype, std::string("field '") + names[c] + "' has datatype " + std::to_string(type) +
+      return {CloudError::wrong_datatype, std::string("field '") + names[c] + "' has datatype " +
+                                              std::to_string(type) +
                                               ", need FLOAT32 (7) or FLOAT64 (8)"};
     }
     const std::size_t width = type == sensor_msgs::PointField::FLOAT32 ? 4 : 8;
     if (xyz[c]->offset + width > msg.point_step) {
-      return {CloudError::wrong_datatype, std::string("field '") + names[c] + "' at offset " +
-                                              std::to_string(xyz[c]->offset) + " lies outside point_step " +
-                                              std::to_string(msg.point_step)};
+      return {CloudError::wrong_datatype,
+              std::string("field '") + names[c] + "' at offset " + std::to_string(xyz[c]->offset) +
+                  " lies outside point_step " + std::to_string(msg.point_step)};
     }
   }
-  if (msg.is_bigendian) return {CloudError::wrong_datatype, "big-endian clouds are not supported"};
+  if (msg.is_bigendian)
+    return {CloudError::wrong_datatype, "big-endian clouds are not supported"};
   const std::size_t count = static_cast<std::size_t>(msg.width) * msg.height;
   if (count * msg.point_step != msg.data.size()) {
-    return {CloudError::size_mismatch, "width x height x point_step = " + std::to_string(count) + " x " +
-                                           std::to_string(msg.point_step) + " != data size " +
-                                           std::to_string(msg.data.size())};
+    return {CloudError::size_mismatch, "width x height x point_step = " + std::to_string(count) +
+                                           " x " + std::to_string(msg.point_step) +
+                                           " != data size " + std::to_string(msg.data.size())};
   }
-  if (count == 0) return {CloudError::empty, "the cloud has no points"};
+  if (count == 0)
+    return {CloudError::empty, "the cloud has no points"};
   if (count < limits.min_points) {
-    return {CloudError::too_few_points, std::to_string(count) + " points, need at least " + std::to_string(limits.min_points)};
+    return {CloudError::too_few_points,
+            std::to_string(count) + " points, need at least " + std::to_string(limits.min_points)};
   }
   if (count > limits.max_points) {
-    return {CloudError::too_many_points, std::to_string(count) + " points, the limit is " + std::to_string(limits.max_points)};
+    return {CloudError::too_many_points,
+            std::to_string(count) + " points, the limit is " + std::to_string(limits.max_points)};
   }
   points.resize(count);
-  if (intensity) intensity->assign(count, 0.0f);
+  if (intensity)
+    intensity->assign(count, 0.0f);
   for (std::size_t i = 0; i < count; ++i) {
     const std::uint8_t* record = msg.data.data() + i * msg.point_step;
     for (int c = 0; c < 3; ++c) {
@@ -75,8 +93,10 @@ CloudConversion fromMessage(const sensor_msgs::PointCloud2& msg, PointCloud& poi
       }
       if (!std::isfinite(v)) {
         points.clear();
-        if (intensity) intensity->clear();
-        return {CloudError::non_finite, "point " + std::to_string(i) + " has a non-finite '" + names[c] + "'"};
+        if (intensity)
+          intensity->clear();
+        return {CloudError::non_finite,
+                "point " + std::to_string(i) + " has a non-finite '" + names[c] + "'"};
       }
       points[i][c] = v;
     }
@@ -88,13 +108,13 @@ CloudConversion fromMessage(const sensor_msgs::PointCloud2& msg, PointCloud& poi
 }
 
 sensor_msgs::PointCloud2 toMessage(const PointCloud& points, const std_msgs::Header& header,
-                                   const std::vector<float>* intensity) {
+                                   const std::vector<float>* intensity, const char* field) {
   sensor_msgs::PointCloud2 msg;
   msg.header = header;
   msg.height = 1;
   msg.width = static_cast<std::uint32_t>(points.size());
   const bool with_intensity = intensity && intensity->size() == points.size();
-  const char* names[4] = {"x", "y", "z", "intensity"};
+  const char* names[4] = {"x", "y", "z", field};
   for (std::uint32_t i = 0; i < (with_intensity ? 4u : 3u); ++i) {
     sensor_msgs::PointField f;
     f.name = names[i];
@@ -109,8 +129,8 @@ sensor_msgs::PointCloud2 toMessage(const PointCloud& points, const std_msgs::Hea
   msg.is_dense = true;
   msg.data.resize(msg.row_step);
   for (std::size_t i = 0; i < points.size(); ++i) {
-    float v[4] = {static_cast<float>(points[i].x()), static_cast<float>(points[i].y()), static_cast<float>(points[i].z()),
-                  with_intensity ? (*intensity)[i] : 0.0f};
+    float v[4] = {static_cast<float>(points[i].x()), static_cast<float>(points[i].y()),
+                  static_cast<float>(points[i].z()), with_intensity ? (*intensity)[i] : 0.0f};
     std::memcpy(msg.data.data() + i * msg.point_step, v, msg.point_step);
   }
   return msg;

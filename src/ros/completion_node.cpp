@@ -13,18 +13,26 @@ namespace {
 
 std::uint8_t statusCode(ObjectStatus s) {
   switch (s) {
-    case ObjectStatus::ok: return lidar_completion::CompletionQuality::STATUS_OK;
-    case ObjectStatus::low_quality: return lidar_completion::CompletionQuality::STATUS_LOW_QUALITY;
-    case ObjectStatus::too_few_points: return lidar_completion::CompletionQuality::STATUS_TOO_FEW_POINTS;
-    case ObjectStatus::too_many_points: return lidar_completion::CompletionQuality::STATUS_TOO_MANY_POINTS;
-    case ObjectStatus::non_finite: return lidar_completion::CompletionQuality::STATUS_NON_FINITE;
-    case ObjectStatus::bad_box: return lidar_completion::CompletionQuality::STATUS_BAD_BOX;
-    case ObjectStatus::inference_error: return lidar_completion::CompletionQuality::STATUS_INFERENCE_ERROR;
+    case ObjectStatus::ok:
+      return lidar_completion::CompletionQuality::STATUS_OK;
+    case ObjectStatus::low_quality:
+      return lidar_completion::CompletionQuality::STATUS_LOW_QUALITY;
+    case ObjectStatus::too_few_points:
+      return lidar_completion::CompletionQuality::STATUS_TOO_FEW_POINTS;
+    case ObjectStatus::too_many_points:
+      return lidar_completion::CompletionQuality::STATUS_TOO_MANY_POINTS;
+    case ObjectStatus::non_finite:
+      return lidar_completion::CompletionQuality::STATUS_NON_FINITE;
+    case ObjectStatus::bad_box:
+      return lidar_completion::CompletionQuality::STATUS_BAD_BOX;
+    case ObjectStatus::inference_error:
+      return lidar_completion::CompletionQuality::STATUS_INFERENCE_ERROR;
   }
   return lidar_completion::CompletionQuality::STATUS_INFERENCE_ERROR;
 }
 
-lidar_completion::CompletionQuality failure(std::uint8_t code, const std::string& text, std::size_t points_in) {
+lidar_completion::CompletionQuality failure(std::uint8_t code, const std::string& text,
+                                            std::size_t points_in) {
   lidar_completion::CompletionQuality q;
   q.status = code;
   q.status_text = text;
@@ -36,11 +44,24 @@ lidar_completion::CompletionQuality failure(std::uint8_t code, const std::string
 }  // namespace
 
 void CompletionNodeConfig::validate() const {
-  if (model_path.empty()) throw std::invalid_argument("~model_path is required");
-  if (num_threads < 1) throw std::invalid_argument("~num_threads must be >= 1");
-  if (queue_size < 1) throw std::invalid_argument("~queue_size must be >= 1");
-  if (parallel_objects < 1 || parallel_objects > 64) throw std::invalid_argument("~parallel_objects must be in [1, 64]");
-  if (!(tf_timeout >= 0)) throw std::invalid_argument("~tf_timeout must be >= 0");
+  if (model_path.empty())
+    throw std::invalid_argument("~model_path is required");
+  // Upper bounds: a typo (4000 threads, a queue of 10^9 messages) must not take the host down.
+  if (num_threads < 1 || num_threads > 64)
+    throw std::invalid_argument("~num_threads must be in [1, 64], got " +
+                                std::to_string(num_threads));
+  if (queue_size < 1 || queue_size > 10000)
+    throw std::invalid_argument("~queue_size must be in [1, 10000], got " +
+                                std::to_string(queue_size));
+  if (parallel_objects < 1 || parallel_objects > 64)
+    throw std::invalid_argument("~parallel_objects must be in [1, 64]");
+  if (!(tf_timeout >= 0) || tf_timeout > 10)
+    throw std::invalid_argument("~tf_timeout must be in [0, 10] s");
+  if (max_objects_per_message < 1)
+    throw std::invalid_argument("~max_objects_per_message must be >= 1");
+  if (max_points_per_message < pipeline.max_points)
+    throw std::invalid_argument("~max_points_per_message must be >= ~max_points (" +
+                                std::to_string(pipeline.max_points) + ")");
   try {
     pipeline.validate();
   } catch (const std::invalid_argument& e) {
@@ -58,22 +79,33 @@ CompletionNodeConfig CompletionNodeConfig::fromParameters(const ros::NodeHandle&
   c.target_frame = readParam<std::string>(pnh, "target_frame", "");
   c.tf_timeout = readParam(pnh, "tf_timeout", c.tf_timeout);
   c.withhold_low_quality = readParam(pnh, "withhold_low_quality", c.withhold_low_quality);
+  c.max_objects_per_message = readParam(pnh, "max_objects_per_message", c.max_objects_per_message);
+  const int message_points =
+      readParam(pnh, "max_points_per_message", static_cast<int>(c.max_points_per_message));
+  if (message_points < 1)
+    throw std::invalid_argument("~max_points_per_message must be >= 1");
+  c.max_points_per_message = static_cast<std::size_t>(message_points);
   const int min_points = readParam(pnh, "min_points", static_cast<int>(c.pipeline.min_points));
   const int max_points = readParam(pnh, "max_points", static_cast<int>(c.pipeline.max_points));
-  if (min_points < 1) throw std::invalid_argument("~min_points must be >= 1");
-  if (max_points < 1) throw std::invalid_argument("~max_points must be >= 1");
+  if (min_points < 1)
+    throw std::invalid_argument("~min_points must be >= 1");
+  if (max_points < 1)
+    throw std::invalid_argument("~max_points must be >= 1");
   c.pipeline.min_points = static_cast<std::size_t>(min_points);
   c.pipeline.max_points = static_cast<std::size_t>(max_points);
   c.pipeline.max_fidelity = readParam(pnh, "max_fidelity", c.pipeline.max_fidelity);
   c.pipeline.max_mmd = readParam(pnh, "max_mmd", c.pipeline.max_mmd);
   c.pipeline.compute_mmd = readParam(pnh, "compute_mmd", c.pipeline.compute_mmd);
+  c.pipeline.keep_measured_points =
+      readParam(pnh, "keep_measured_points", c.pipeline.keep_measured_points);
   // Clouds far larger than an object are rejected before conversion, by the same limit.
   c.cloud_limits.max_points = c.pipeline.max_points;
   c.validate();
   return c;
 }
 
-CompletionNode::CompletionNode(ros::NodeHandle nh, ros::NodeHandle pnh) : config_(CompletionNodeConfig::fromParameters(pnh)) {
+CompletionNode::CompletionNode(ros::NodeHandle nh, ros::NodeHandle pnh)
+    : config_(CompletionNodeConfig::fromParameters(pnh)) {
   // TF first: the static transforms arrive while the bank and the model load (a bag's /tf_static
   // or a static broadcaster's message is sent once; latched, but only to connected listeners).
   if (!config_.target_frame.empty()) {
@@ -90,7 +122,8 @@ CompletionNode::CompletionNode(ros::NodeHandle nh, ros::NodeHandle pnh) : config
     bank_config.num_threads = config_.num_threads;
     bank_config.search_threads = config_.num_threads;
     const auto t0 = ros::WallTime::now();
-    bank = std::make_shared<ReferenceBank>(ReferenceBank::loadDirectory(config_.bank_dir, bank_config));
+    bank = std::make_shared<ReferenceBank>(
+        ReferenceBank::loadDirectory(config_.bank_dir, bank_config));
     ROS_INFO("completion: MMD bank of %zu clouds indexed in %.1f s (%.0f MB)", bank->size(),
              (ros::WallTime::now() - t0).toSec(), static_cast<double>(bank->indexBytes()) / 1e6);
   }
@@ -98,29 +131,41 @@ CompletionNode::CompletionNode(ros::NodeHandle nh, ros::NodeHandle pnh) : config
   object_pool_ = std::make_unique<WorkerPool>(config_.parallel_objects);
   gate_ = config_.pipeline;
   withhold_low_quality_ = config_.withhold_low_quality;
-  ROS_INFO("completion: model %s (%s, %d points out), bank %s, target frame '%s'", config_.model_path.c_str(),
+  ROS_INFO("completion: model %s (%s, %d points out), bank %s, target frame '%s'",
+           config_.model_path.c_str(),
            pipeline_->completer().manifest().network.architecture.c_str(),
            pipeline_->completer().manifest().network.outputPoints(),
-           config_.bank_dir.empty() ? "none (no MMD)" : config_.bank_dir.c_str(), config_.target_frame.c_str());
+           config_.bank_dir.empty() ? "none (no MMD)" : config_.bank_dir.c_str(),
+           config_.target_frame.c_str());
   completed_pub_ = nh.advertise<sensor_msgs::PointCloud2>("completed", 10);
   objects_pub_ = nh.advertise<lidar_completion::CompletedObjectArray>("completed_objects", 10);
-  diagnostics_pub_ = nh.advertise<lidar_completion::CompletionDiagnostics>("completion_diagnostics", 10);
+  diagnostics_pub_ =
+      nh.advertise<lidar_completion::CompletionDiagnostics>("completion_diagnostics", 10);
   updater_.setHardwareID("lidar_completion");
   updater_.add("completion", this, &CompletionNode::produceDiagnostics);
   // Wall time: /diagnostics keeps reporting while a bag is paused or over (sim time stops).
-  diagnostics_timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { updater_.force_update(); });
+  diagnostics_timer_ = nh.createWallTimer(
+      ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { updater_.force_update(); });
   // Starts from the validated parameters (the server reads the same ~names).
-  reconfigure_server_ = std::make_unique<dynamic_reconfigure::Server<lidar_completion::CompletionConfig>>(pnh);
-  reconfigure_server_->setCallback([this](lidar_completion::CompletionConfig& c, uint32_t level) { reconfigure(c, level); });
+  reconfigure_server_ =
+      std::make_unique<dynamic_reconfigure::Server<lidar_completion::CompletionConfig>>(pnh);
+  reconfigure_server_->setCallback(
+      [this](lidar_completion::CompletionConfig& c, uint32_t level) { reconfigure(c, level); });
   worker_ = std::thread(&CompletionNode::workerLoop, this);
   // TCP_NODELAY: a cloud is one large write, and Nagle's algorithm would hold its last segment
   // back until the previous one is acknowledged (delayed ACKs: up to tens of ms).
   const auto no_delay = ros::TransportHints().tcpNoDelay();
   objects_sub_ = nh.subscribe<lidar_completion::SegmentedObjectArray>(
-      "objects", 1, [this](const lidar_completion::SegmentedObjectArrayConstPtr& m) { enqueue({m, nullptr, ros::WallTime::now()}); },
+      "objects", 1,
+      [this](const lidar_completion::SegmentedObjectArrayConstPtr& m) {
+        enqueue({m, nullptr, ros::WallTime::now()});
+      },
       ros::VoidConstPtr(), no_delay);
   points_sub_ = nh.subscribe<sensor_msgs::PointCloud2>(
-      "points", 1, [this](const sensor_msgs::PointCloud2ConstPtr& m) { enqueue({nullptr, m, ros::WallTime::now()}); },
+      "points", 1,
+      [this](const sensor_msgs::PointCloud2ConstPtr& m) {
+        enqueue({nullptr, m, ros::WallTime::now()});
+      },
       ros::VoidConstPtr(), no_delay);
 }
 
@@ -130,7 +175,8 @@ CompletionNode::~CompletionNode() {
     stopping_ = true;
   }
   wake_.notify_all();
-  if (worker_.joinable()) worker_.join();
+  if (worker_.joinable())
+    worker_.join();
 }
 
 void CompletionNode::reconfigure(lidar_completion::CompletionConfig& update, uint32_t /*level*/) {
@@ -146,6 +192,7 @@ void CompletionNode::reconfigure(lidar_completion::CompletionConfig& update, uin
   next.max_fidelity = update.max_fidelity;
   next.max_mmd = update.max_mmd;
   next.compute_mmd = update.compute_mmd;
+  next.keep_measured_points = update.keep_measured_points;
   try {
     next.validate();
   } catch (const std::invalid_argument& e) {  // the server's ranges should prevent this
@@ -155,14 +202,17 @@ void CompletionNode::reconfigure(lidar_completion::CompletionConfig& update, uin
     update.max_mmd = gate_.max_mmd;
     update.compute_mmd = gate_.compute_mmd;
     update.withhold_low_quality = withhold_low_quality_;
+    update.keep_measured_points = gate_.keep_measured_points;
     return;
   }
   std::lock_guard<std::mutex> lock(gate_mutex_);
   gate_ = next;
   withhold_low_quality_ = update.withhold_low_quality;
-  ROS_INFO("completion: quality gate max_fidelity %g, max_mmd %g, compute_mmd %s, withhold_low_quality %s",
-           next.max_fidelity, next.max_mmd, next.compute_mmd ? "true" : "false",
-           update.withhold_low_quality ? "true" : "false");
+  ROS_INFO(
+      "completion: quality gate max_fidelity %g, max_mmd %g, compute_mmd %s, withhold_low_quality "
+      "%s, keep_measured_points %s",
+      next.max_fidelity, next.max_mmd, next.compute_mmd ? "true" : "false",
+      update.withhold_low_quality ? "true" : "false", next.keep_measured_points ? "true" : "false");
 }
 
 void CompletionNode::enqueue(Job job) {
@@ -178,7 +228,8 @@ void CompletionNode::enqueue(Job job) {
   if (dropped) {
     std::lock_guard<std::mutex> lock(stats_mutex_);
     dropped_ += dropped;
-    ROS_WARN_THROTTLE(5, "completion: the worker is behind, %zu input messages dropped so far", dropped_);
+    ROS_WARN_THROTTLE(5, "completion: the worker is behind, %zu input messages dropped so far",
+                      dropped_);
   }
   wake_.notify_one();
 }
@@ -189,7 +240,8 @@ void CompletionNode::workerLoop() {
     {
       std::unique_lock<std::mutex> lock(mutex_);
       wake_.wait(lock, [this] { return stopping_ || !queue_.empty(); });
-      if (stopping_) return;
+      if (stopping_)
+        return;
       job = std::move(queue_.front());
       queue_.pop_front();
     }
@@ -204,11 +256,13 @@ void CompletionNode::workerLoop() {
 }
 
 void CompletionNode::processJob(const Job& job) {
-  bool withhold_low_quality;
+  bool withhold_low_quality, keep_measured;
   {
     std::lock_guard<std::mutex> lock(gate_mutex_);
     pipeline_->setQualityGate(gate_.max_fidelity, gate_.max_mmd, gate_.compute_mmd);
+    pipeline_->setKeepMeasuredPoints(gate_.keep_measured_points);
     withhold_low_quality = withhold_low_quality_;
+    keep_measured = gate_.keep_measured_points;
   }
   struct Input {
     const sensor_msgs::PointCloud2* cloud;
@@ -221,7 +275,8 @@ void CompletionNode::processJob(const Job& job) {
   if (job.objects) {
     header = job.objects->header;
     for (const auto& o : job.objects->objects) {
-      inputs.push_back({&o.cloud, boxFromMessage(o.box_pose, o.box_size), o.object_class, o.track_id});
+      inputs.push_back(
+          {&o.cloud, boxFromMessage(o.box_pose, o.box_size), o.object_class, o.track_id});
     }
   } else {
     header = job.cloud->header;
@@ -232,12 +287,16 @@ void CompletionNode::processJob(const Job& job) {
   std::string tf_error;
   if (!config_.target_frame.empty() && config_.target_frame != header.frame_id) {
     try {
-      const auto t = tf_buffer_->lookupTransform(config_.target_frame, header.frame_id, header.stamp,
-                                                 ros::Duration(config_.tf_timeout));
+      const auto t = tf_buffer_->lookupTransform(config_.target_frame, header.frame_id,
+                                                 header.stamp, ros::Duration(config_.tf_timeout));
       Eigen::Isometry3d iso = Eigen::Isometry3d::Identity();
-      iso.translation() = Eigen::Vector3d(t.transform.translation.x, t.transform.translation.y, t.transform.translation.z);
-      iso.linear() = Eigen::Quaterniond(t.transform.rotation.w, t.transform.rotation.x, t.transform.rotation.y,
-                                        t.transform.rotation.z).toRotationMatrix();
+      iso.translation() = Eigen::Vector3d(t.transform.translation.x, t.transform.translation.y,
+                                          t.transform.translation.z);
+      iso.linear() = Eigen::Quaterniond(t.transform.rotation.w, t.transform.rotation.x,
+                                        t.transform.rotation.y, t.transform.rotation.z)
+                         .toRotationMatrix();
+      if (!iso.matrix().allFinite())
+        throw std::runtime_error("the transform is not finite");
       to_target = iso;
     } catch (const std::exception& e) {
       tf_error = e.what();
@@ -246,7 +305,8 @@ void CompletionNode::processJob(const Job& job) {
   auto out_objects = boost::make_shared<lidar_completion::CompletedObjectArray>();
   auto diagnostics = boost::make_shared<lidar_completion::CompletionDiagnostics>();
   out_objects->header = header;
-  if (!config_.target_frame.empty()) out_objects->header.frame_id = config_.target_frame;
+  if (!config_.target_frame.empty())
+    out_objects->header.frame_id = config_.target_frame;
   diagnostics->header = header;
   std::size_t ok = 0;
   std::map<std::string, std::size_t> errors;
@@ -261,27 +321,52 @@ void CompletionNode::processJob(const Job& job) {
   std::vector<std::size_t> runnable;
   std::set<std::int64_t> tracks;
   bool repeated_track = false;
+  std::size_t message_points = 0;  // of the objects admitted so far
   for (std::size_t k = 0; k < inputs.size(); ++k) {
     const auto& in = inputs[k];
     Slot& slot = slots[k];
-    const CloudConversion conversion = fromMessage(*in.cloud, slot.points, nullptr, config_.cloud_limits);
+    const std::size_t claimed = static_cast<std::size_t>(in.cloud->width) * in.cloud->height;
+    if (k >= static_cast<std::size_t>(config_.max_objects_per_message) ||
+        message_points + claimed > config_.max_points_per_message) {
+      // The message's budget is spent: this object is reported, not completed (the ones before
+      // it are); the budget bounds the memory and time one message can take.
+      slot.failure = failure(
+          lidar_completion::CompletionQuality::STATUS_TOO_MANY_POINTS,
+          "message limit: object " + std::to_string(k) + " of " + std::to_string(inputs.size()) +
+              " exceeds max_objects_per_message (" +
+              std::to_string(config_.max_objects_per_message) + ") or max_points_per_message (" +
+              std::to_string(config_.max_points_per_message) + ")",
+          claimed);
+      ++errors["message_limit"];
+      continue;
+    }
+    message_points += claimed;
+    const CloudConversion conversion =
+        fromMessage(*in.cloud, slot.points, nullptr, config_.cloud_limits);
     if (!conversion.ok()) {
-      const std::uint8_t code = conversion.error == CloudError::too_many_points ? lidar_completion::CompletionQuality::STATUS_TOO_MANY_POINTS
-                                : conversion.error == CloudError::non_finite    ? lidar_completion::CompletionQuality::STATUS_NON_FINITE
-                                : conversion.error == CloudError::empty          ? lidar_completion::CompletionQuality::STATUS_TOO_FEW_POINTS
-                                                                                 : lidar_completion::CompletionQuality::STATUS_BAD_CLOUD;
-      slot.failure = failure(code, std::string(cloudErrorName(conversion.error)) + ": " + conversion.reason,
-                             static_cast<std::size_t>(in.cloud->width) * in.cloud->height);
+      const std::uint8_t code = conversion.error == CloudError::too_many_points
+                                    ? lidar_completion::CompletionQuality::STATUS_TOO_MANY_POINTS
+                                : conversion.error == CloudError::non_finite
+                                    ? lidar_completion::CompletionQuality::STATUS_NON_FINITE
+                                : conversion.error == CloudError::empty
+                                    ? lidar_completion::CompletionQuality::STATUS_TOO_FEW_POINTS
+                                    : lidar_completion::CompletionQuality::STATUS_BAD_CLOUD;
+      slot.failure =
+          failure(code, std::string(cloudErrorName(conversion.error)) + ": " + conversion.reason,
+                  static_cast<std::size_t>(in.cloud->width) * in.cloud->height);
       ++errors[cloudErrorName(conversion.error)];
       continue;
     }
     if (!tf_error.empty()) {
-      slot.failure = failure(lidar_completion::CompletionQuality::STATUS_TF_ERROR,
-                             "no transform " + header.frame_id + " -> " + config_.target_frame + ": " + tf_error, slot.points.size());
+      slot.failure = failure(
+          lidar_completion::CompletionQuality::STATUS_TF_ERROR,
+          "no transform " + header.frame_id + " -> " + config_.target_frame + ": " + tf_error,
+          slot.points.size());
       ++errors["tf"];
       continue;
     }
-    if (in.track_id >= 0 && !tracks.insert(in.track_id).second) repeated_track = true;
+    if (in.track_id >= 0 && !tracks.insert(in.track_id).second)
+      repeated_track = true;
     runnable.push_back(k);
   }
   // 2. Complete them, parallel_objects at a time. A track seen twice in one message is done in
@@ -291,7 +376,8 @@ void CompletionNode::processJob(const Job& job) {
     slots[k].result = pipeline_->process(slots[k].points, inputs[k].box, inputs[k].track_id);
   };
   if (repeated_track) {
-    for (std::size_t r = 0; r < runnable.size(); ++r) complete(r);
+    for (std::size_t r = 0; r < runnable.size(); ++r)
+      complete(r);
   } else {
     object_pool_->run(runnable.size(), complete);
   }
@@ -312,6 +398,7 @@ void CompletionNode::processJob(const Job& job) {
     q.consistency = r.consistency;
     q.points_in = static_cast<std::uint32_t>(r.points_in);
     q.points_out = static_cast<std::uint32_t>(r.points_out);
+    q.points_measured = static_cast<std::uint32_t>(r.points_measured);
     q.latency_ms = (ros::WallTime::now() - job.arrival).toSec() * 1e3;
     q.inference_ms = r.inference_ms;
     q.metrics_ms = r.metrics_ms;
@@ -325,14 +412,18 @@ void CompletionNode::processJob(const Job& job) {
     PointCloud completed = r.completed;
     OrientedBox box = r.box;
     if (to_target) {
-      for (auto& p : completed) p = *to_target * p;
-      const Eigen::Vector3d heading = to_target->linear() * Eigen::Vector3d(std::cos(box.yaw), std::sin(box.yaw), 0);
+      for (auto& p : completed)
+        p = *to_target * p;
+      const Eigen::Vector3d heading =
+          to_target->linear() * Eigen::Vector3d(std::cos(box.yaw), std::sin(box.yaw), 0);
       box.center = *to_target * box.center;
       box.yaw = std::atan2(heading.y(), heading.x());
     }
     lidar_completion::CompletedObject object;
     object.header = out_objects->header;
-    object.cloud = toMessage(completed, out_objects->header);
+    const std::vector<float> measured = r.measuredMask();
+    object.cloud = keep_measured ? toMessage(completed, out_objects->header, &measured, "measured")
+                                 : toMessage(completed, out_objects->header);
     boxToMessage(box, object.box_pose, object.box_size);
     object.object_class = in.object_class;
     object.track_id = in.track_id;
@@ -351,22 +442,31 @@ void CompletionNode::processJob(const Job& job) {
   std::lock_guard<std::mutex> lock(stats_mutex_);
   ++messages_;
   objects_ok_ += ok;
-  for (const auto& [k, n] : errors) errors_[k] += n;
-  for (double l : latencies) latencies_ms_.push_back(l);
-  if (latencies_ms_.size() > 200) latencies_ms_.erase(latencies_ms_.begin(), latencies_ms_.end() - 200);
+  for (const auto& [k, n] : errors)
+    errors_[k] += n;
+  for (double l : latencies)
+    latencies_ms_.push_back(l);
+  if (latencies_ms_.size() > 200)
+    latencies_ms_.erase(latencies_ms_.begin(), latencies_ms_.end() - 200);
 }
 
 void CompletionNode::produceDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status) {
   std::lock_guard<std::mutex> lock(stats_mutex_);
   std::vector<double> sorted = latencies_ms_;
   std::sort(sorted.begin(), sorted.end());
-  auto pct = [&](double q) { return sorted.empty() ? 0.0 : sorted[std::min(sorted.size() - 1, static_cast<std::size_t>(q * sorted.size()))]; };
+  auto pct = [&](double q) {
+    return sorted.empty()
+               ? 0.0
+               : sorted[std::min(sorted.size() - 1, static_cast<std::size_t>(q * sorted.size()))];
+  };
   std::size_t error_total = 0;
-  for (const auto& [k, n] : errors_) error_total += n;
+  for (const auto& [k, n] : errors_)
+    error_total += n;
   if (messages_ == 0) {
     status.summary(diagnostic_msgs::DiagnosticStatus::OK, "waiting for input");
   } else if (error_total > 0) {
-    status.summary(diagnostic_msgs::DiagnosticStatus::WARN, std::to_string(error_total) + " objects failed (see errors)");
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN,
+                   std::to_string(error_total) + " objects failed (see errors)");
   } else {
     status.summary(diagnostic_msgs::DiagnosticStatus::OK, "completing");
   }
@@ -375,7 +475,8 @@ void CompletionNode::produceDiagnostics(diagnostic_updater::DiagnosticStatusWrap
   status.add("dropped inputs", dropped_);
   status.add("latency p50 ms", pct(0.5));
   status.add("latency p99 ms", pct(0.99));
-  for (const auto& [k, n] : errors_) status.add("errors: " + k, n);
+  for (const auto& [k, n] : errors_)
+    status.add("errors: " + k, n);
 }
 
 }  // namespace lidar_completion

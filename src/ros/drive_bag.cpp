@@ -5,10 +5,10 @@
 #include <geometry_msgs/TransformStamped.h>
 #include <lidar_completion/SegmentedObjectArray.h>
 #include <lidar_completion/TrackedObjectArray.h>
-#include <boost/make_shared.hpp>
 #include <rosbag/bag.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <tf2_msgs/TFMessage.h>
+#include <boost/make_shared.hpp>
 
 #include <Eigen/Geometry>
 #include <chrono>
@@ -18,8 +18,9 @@
 namespace lidar_completion {
 namespace {
 
-geometry_msgs::TransformStamped transform(const ros::Time& stamp, const std::string& parent, const std::string& child,
-                                          const Eigen::Vector3d& t, double yaw) {
+geometry_msgs::TransformStamped transform(const ros::Time& stamp, const std::string& parent,
+                                          const std::string& child, const Eigen::Vector3d& t,
+                                          double yaw) {
   geometry_msgs::TransformStamped tf;
   tf.header.stamp = stamp;
   tf.header.frame_id = parent;
@@ -33,7 +34,8 @@ geometry_msgs::TransformStamped transform(const ros::Time& stamp, const std::str
 }
 
 /// kitti2bag's cloud layout: x y z intensity, FLOAT32 at 0/4/8/12, point_step 16, is_dense false.
-sensor_msgs::PointCloud2 toCloud(const PointCloud& points, const std::vector<float>& intensity, const ros::Time& stamp) {
+sensor_msgs::PointCloud2 toCloud(const PointCloud& points, const std::vector<float>& intensity,
+                                 const ros::Time& stamp) {
   std_msgs::Header header;
   header.stamp = stamp;
   header.frame_id = "velo_link";
@@ -60,7 +62,8 @@ geometry_msgs::Vector3 boxSize(const OrientedBox& box) {
   return size;
 }
 
-lidar_completion::TrackedObject tracked(const OrientedBox& box, const std::string& object_class, std::int64_t track_id) {
+lidar_completion::TrackedObject tracked(const OrientedBox& box, const std::string& object_class,
+                                        std::int64_t track_id) {
   lidar_completion::TrackedObject t;
   t.box_pose = boxPose(box);
   t.box_size = boxSize(box);
@@ -108,23 +111,29 @@ DriveBagSummary writeDriveBag(const DriveSimulator& drive, const std::string& pa
     const ros::Time stamp(frame.stamp);
     if (k == 0) {
       tf2_msgs::TFMessage statics;
-      statics.transforms.push_back(transform(stamp, "base_link", "imu_link", Eigen::Vector3d::Zero(), 0));
-      statics.transforms.push_back(transform(stamp, "imu_link", "velo_link", config.velo_in_imu, 0));
+      statics.transforms.push_back(
+          transform(stamp, "base_link", "imu_link", Eigen::Vector3d::Zero(), 0));
+      statics.transforms.push_back(
+          transform(stamp, "imu_link", "velo_link", config.velo_in_imu, 0));
       bag.write("/tf_static", stamp, statics, latchedConnection());
     }
     tf2_msgs::TFMessage tf;
-    tf.transforms.push_back(transform(stamp, "world", "base_link", frame.ego_position, frame.ego_yaw));
+    tf.transforms.push_back(
+        transform(stamp, "world", "base_link", frame.ego_position, frame.ego_yaw));
     bag.write("/tf", stamp, tf);
-    bag.write("/kitti/velo/pointcloud", stamp, toCloud(frame.sweep.points, frame.sweep.intensity, stamp));
+    bag.write("/kitti/velo/pointcloud", stamp,
+              toCloud(frame.sweep.points, frame.sweep.intensity, stamp));
     lidar_completion::TrackedObjectArray tracks;
     tracks.header.stamp = stamp;
     tracks.header.frame_id = "velo_link";
-    for (const auto& o : frame.objects) tracks.objects.push_back(tracked(o.box, o.object_class, o.track_id));
+    for (const auto& o : frame.objects)
+      tracks.objects.push_back(tracked(o.box, o.object_class, o.track_id));
     bag.write("/kitti/tracks", stamp, tracks);
     ++summary.frames;
     summary.points += frame.sweep.points.size();
     summary.tracked_objects += tracks.objects.size();
-    if (progress) progress(k + 1, drive.frameCount());
+    if (progress)
+      progress(k + 1, drive.frameCount());
   }
   bag.close();
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -142,10 +151,13 @@ DriveBagSummary writeKittiBag(const KittiDrive& drive, const std::string& path,
     const ros::Time stamp(drive.timestamps[f]);
     if (f == 0) {
       tf2_msgs::TFMessage statics;
-      statics.transforms.push_back(transform(stamp, "base_link", "imu_link", Eigen::Vector3d::Zero(), 0));
-      // The pose of velo_link in imu_link is the inverse of calib_imu_to_velo (p_velo = R p_imu + T).
+      statics.transforms.push_back(
+          transform(stamp, "base_link", "imu_link", Eigen::Vector3d::Zero(), 0));
+      // The pose of velo_link in imu_link is the inverse of calib_imu_to_velo (p_velo = R p_imu +
+      // T).
       const RigidTransform velo_in_imu = drive.imu_to_velo.inverse();
-      geometry_msgs::TransformStamped velo = transform(stamp, "imu_link", "velo_link", velo_in_imu.translation, 0);
+      geometry_msgs::TransformStamped velo =
+          transform(stamp, "imu_link", "velo_link", velo_in_imu.translation, 0);
       const Eigen::Quaterniond q(velo_in_imu.rotation);
       velo.transform.rotation.x = q.x();
       velo.transform.rotation.y = q.y();
@@ -162,7 +174,8 @@ DriveBagSummary writeKittiBag(const KittiDrive& drive, const std::string& path,
     tracks.header = objects.header = cloud.header;
     for (std::size_t k = 0; k < drive.tracklets.size(); ++k) {
       const Tracklet& t = drive.tracklets[k];
-      if (!t.covers(static_cast<int>(f))) continue;
+      if (!t.covers(static_cast<int>(f)))
+        continue;
       const OrientedBox box = t.box(static_cast<int>(f));
       tracks.objects.push_back(tracked(box, t.object_type, static_cast<std::int64_t>(k)));
       PointCloud inside;
@@ -173,7 +186,8 @@ DriveBagSummary writeKittiBag(const KittiDrive& drive, const std::string& path,
           intensity.push_back(sweep.reflectance[i]);
         }
       }
-      if (inside.empty()) continue;
+      if (inside.empty())
+        continue;
       lidar_completion::SegmentedObject object;
       object.header = cloud.header;
       object.cloud = toCloud(inside, intensity, stamp);
@@ -188,7 +202,8 @@ DriveBagSummary writeKittiBag(const KittiDrive& drive, const std::string& path,
     ++summary.frames;
     summary.points += sweep.points.size();
     summary.tracked_objects += tracks.objects.size();
-    if (progress) progress(f + 1, frames);
+    if (progress)
+      progress(f + 1, frames);
   }
   bag.close();
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -1,5 +1,5 @@
-#include "lidar_completion/ros/parameters.h"
 #include "lidar_completion/ros/segmenters.h"
+#include "lidar_completion/ros/parameters.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,9 +7,12 @@
 namespace lidar_completion {
 namespace {
 
-lidar_completion::SegmentedObject makeObject(const sensor_msgs::PointCloud2& cloud, const PointCloud& points,
-                                             const std::vector<float>& intensity, const Segment& segment,
-                                             const std::string& object_class, std::int64_t track_id) {
+lidar_completion::SegmentedObject makeObject(const sensor_msgs::PointCloud2& cloud,
+                                             const PointCloud& points,
+                                             const std::vector<float>& intensity,
+                                             const Segment& segment,
+                                             const std::string& object_class,
+                                             std::int64_t track_id) {
   PointCloud inside;
   std::vector<float> inside_intensity;
   for (auto i : segment.indices) {
@@ -58,16 +61,24 @@ TrackCropSegmenter::TrackCropSegmenter(ros::NodeHandle nh, ros::NodeHandle pnh) 
   min_points_ = readParam(pnh, "min_points", 1);
   classes_ = readParam(pnh, "classes", std::vector<std::string>{});
   const int queue = readParam(pnh, "queue_size", 5);
-  limits_.max_points = static_cast<std::size_t>(readParam(pnh, "max_points", 500000));
-  if (!(margin_ >= 0)) throw std::invalid_argument("~margin must be >= 0");
-  if (min_points_ < 1) throw std::invalid_argument("~min_points must be >= 1");
-  if (queue < 1) throw std::invalid_argument("~queue_size must be >= 1");
+  const int max_points = readParam(pnh, "max_points", 500000);
+  if (max_points < 1)
+    throw std::invalid_argument("~max_points must be >= 1");
+  limits_.max_points = static_cast<std::size_t>(max_points);
+  if (!(margin_ >= 0))
+    throw std::invalid_argument("~margin must be >= 0");
+  if (min_points_ < 1)
+    throw std::invalid_argument("~min_points must be >= 1");
+  if (queue < 1 || queue > 1000)
+    throw std::invalid_argument("~queue_size must be in [1, 1000]");
   publisher_ = nh.advertise<lidar_completion::SegmentedObjectArray>("objects", 5);
   cloud_sub_.subscribe(nh, "points", static_cast<std::uint32_t>(queue));
   tracks_sub_.subscribe(nh, "tracks", static_cast<std::uint32_t>(queue));
-  sync_ = std::make_unique<message_filters::TimeSynchronizer<sensor_msgs::PointCloud2, lidar_completion::TrackedObjectArray>>(
+  sync_ = std::make_unique<message_filters::TimeSynchronizer<sensor_msgs::PointCloud2,
+                                                             lidar_completion::TrackedObjectArray>>(
       cloud_sub_, tracks_sub_, static_cast<std::uint32_t>(queue));
-  sync_->registerCallback(boost::bind(&TrackCropSegmenter::onScan, this, boost::placeholders::_1, boost::placeholders::_2));
+  sync_->registerCallback(boost::bind(&TrackCropSegmenter::onScan, this, boost::placeholders::_1,
+                                      boost::placeholders::_2));
 }
 
 void TrackCropSegmenter::onScan(const sensor_msgs::PointCloud2ConstPtr& cloud,
@@ -82,13 +93,16 @@ void TrackCropSegmenter::onScan(const sensor_msgs::PointCloud2ConstPtr& cloud,
     std::vector<float> intensity;
     const CloudConversion conversion = fromMessage(*cloud, points, &intensity, limits_);
     if (!conversion.ok()) {
-      ROS_WARN_THROTTLE(5, "track crop: bad sweep (%s): %s", cloudErrorName(conversion.error), conversion.reason.c_str());
+      ROS_WARN_THROTTLE(5, "track crop: bad sweep (%s): %s", cloudErrorName(conversion.error),
+                        conversion.reason.c_str());
       return;
     }
     std::vector<OrientedBox> boxes;
     std::vector<const lidar_completion::TrackedObject*> kept;
     for (const auto& t : tracks->objects) {
-      if (!classes_.empty() && std::find(classes_.begin(), classes_.end(), t.object_class) == classes_.end()) continue;
+      if (!classes_.empty() &&
+          std::find(classes_.begin(), classes_.end(), t.object_class) == classes_.end())
+        continue;
       boxes.push_back(boxFromMessage(t.box_pose, t.box_size));
       kept.push_back(&t);
     }
@@ -96,8 +110,10 @@ void TrackCropSegmenter::onScan(const sensor_msgs::PointCloud2ConstPtr& cloud,
     auto out = boost::make_shared<lidar_completion::SegmentedObjectArray>();
     out->header = cloud->header;
     for (std::size_t k = 0; k < segments.size(); ++k) {
-      if (static_cast<int>(segments[k].indices.size()) < min_points_) continue;
-      out->objects.push_back(makeObject(*cloud, points, intensity, segments[k], kept[k]->object_class, kept[k]->track_id));
+      if (static_cast<int>(segments[k].indices.size()) < min_points_)
+        continue;
+      out->objects.push_back(makeObject(*cloud, points, intensity, segments[k],
+                                        kept[k]->object_class, kept[k]->track_id));
     }
     publisher_.publish(out);
   } catch (const std::exception& e) {
@@ -114,15 +130,20 @@ ClusterSegmenter::ClusterSegmenter(ros::NodeHandle nh, ros::NodeHandle pnh) {
   c.max_range = readParam(pnh, "max_range", c.max_range);
   c.max_height = readParam(pnh, "max_height", c.max_height);
   c.cluster_tolerance = readParam(pnh, "cluster_tolerance", c.cluster_tolerance);
-  c.min_cluster_points = static_cast<std::size_t>(readParam(pnh, "min_cluster_points", static_cast<int>(c.min_cluster_points)));
-  c.max_cluster_points = static_cast<std::size_t>(readParam(pnh, "max_cluster_points", static_cast<int>(c.max_cluster_points)));
+  c.min_cluster_points = static_cast<std::size_t>(
+      readParam(pnh, "min_cluster_points", static_cast<int>(c.min_cluster_points)));
+  c.max_cluster_points = static_cast<std::size_t>(
+      readParam(pnh, "max_cluster_points", static_cast<int>(c.max_cluster_points)));
   c.min_length = readParam(pnh, "min_length", c.min_length);
   c.max_length = readParam(pnh, "max_length", c.max_length);
   c.min_width = readParam(pnh, "min_width", c.min_width);
   c.max_width = readParam(pnh, "max_width", c.max_width);
   c.min_height = readParam(pnh, "min_height", c.min_height);
   c.max_height_box = readParam(pnh, "max_height_box", c.max_height_box);
-  limits_.max_points = static_cast<std::size_t>(readParam(pnh, "max_points", 500000));
+  const int max_points = readParam(pnh, "max_points", 500000);
+  if (max_points < 1)
+    throw std::invalid_argument("~max_points must be >= 1");
+  limits_.max_points = static_cast<std::size_t>(max_points);
   c.validate();
   publisher_ = nh.advertise<lidar_completion::SegmentedObjectArray>("objects", 5);
   subscriber_ = nh.subscribe("points", 1, &ClusterSegmenter::onCloud, this);
@@ -134,14 +155,15 @@ void ClusterSegmenter::onCloud(const sensor_msgs::PointCloud2ConstPtr& cloud) {
     std::vector<float> intensity;
     const CloudConversion conversion = fromMessage(*cloud, points, &intensity, limits_);
     if (!conversion.ok()) {
-      ROS_WARN_THROTTLE(5, "cluster segmenter: bad sweep (%s): %s", cloudErrorName(conversion.error),
-                        conversion.reason.c_str());
+      ROS_WARN_THROTTLE(5, "cluster segmenter: bad sweep (%s): %s",
+                        cloudErrorName(conversion.error), conversion.reason.c_str());
       return;
     }
     const ClusterSegmentation result = segmentByClusters(points, config_);
     auto out = boost::make_shared<lidar_completion::SegmentedObjectArray>();
     out->header = cloud->header;
-    for (const auto& s : result.segments) out->objects.push_back(makeObject(*cloud, points, intensity, s, "Unknown", -1));
+    for (const auto& s : result.segments)
+      out->objects.push_back(makeObject(*cloud, points, intensity, s, "Unknown", -1));
     publisher_.publish(out);
   } catch (const std::exception& e) {
     ROS_ERROR_THROTTLE(5, "cluster segmenter: %s", e.what());

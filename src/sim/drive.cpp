@@ -7,29 +7,38 @@
 #include <fstream>
 #include <map>
 
-#include "lidar_completion/sim/kitti.h"
 #include <random>
 #include <stdexcept>
+#include "lidar_completion/sim/kitti.h"
 
 namespace lidar_completion {
 
 void DriveConfig::validate() const {
-  if (frames < 1) throw std::invalid_argument("drive: frames must be >= 1");
-  if (!(ego_speed >= 0)) throw std::invalid_argument("drive: ego_speed must be >= 0");
-  if (!(parked_spacing > 2)) throw std::invalid_argument("drive: parked_spacing must be > 2 m");
-  if (!(street_half_width > 2)) throw std::invalid_argument("drive: street_half_width must be > 2 m");
-  if (!(imu_height > 0)) throw std::invalid_argument("drive: imu_height must be > 0");
+  if (frames < 1)
+    throw std::invalid_argument("drive: frames must be >= 1");
+  if (!(ego_speed >= 0))
+    throw std::invalid_argument("drive: ego_speed must be >= 0");
+  if (!(parked_spacing > 2))
+    throw std::invalid_argument("drive: parked_spacing must be > 2 m");
+  if (!(street_half_width > 2))
+    throw std::invalid_argument("drive: street_half_width must be > 2 m");
+  if (!(imu_height > 0))
+    throw std::invalid_argument("drive: imu_height must be > 0");
   lidar.validate();
 }
 
-DriveSimulator::DriveSimulator(const std::vector<const LibraryMesh*>& meshes, std::vector<LaserCalibration> lasers,
-                               DriveConfig config)
+DriveSimulator::DriveSimulator(const std::vector<const LibraryMesh*>& meshes,
+                               std::vector<LaserCalibration> lasers, DriveConfig config)
     : config_(config), lidar_(std::move(lasers), config.lidar) {
   config_.validate();
-  if (meshes.empty()) throw std::invalid_argument("drive: no meshes");
+  if (meshes.empty())
+    throw std::invalid_argument("drive: no meshes");
   std::mt19937_64 rng(config_.seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
-  auto pick = [&]() { return meshes[static_cast<std::size_t>(unit(rng) * static_cast<double>(meshes.size())) % meshes.size()]; };
+  auto pick = [&]() {
+    return meshes[static_cast<std::size_t>(unit(rng) * static_cast<double>(meshes.size())) %
+                  meshes.size()];
+  };
   const double duration = static_cast<double>(config_.frames) / config_.lidar.rotation_hz;
   const double x_begin = -40, x_end = config_.ego_speed * duration + 60;
   int track = 0;
@@ -39,8 +48,8 @@ DriveSimulator::DriveSimulator(const std::vector<const LibraryMesh*>& meshes, st
     while (x < x_end) {
       const LibraryMesh* mesh = pick();
       DriveObject o{track++, mesh->entry.object_class, mesh->box, mesh, 0.0};
-      o.box_world.center = Eigen::Vector3d(x, side * (config_.street_half_width + (unit(rng) - 0.5) * 0.4),
-                                           mesh->box.height / 2);
+      o.box_world.center = Eigen::Vector3d(
+          x, side * (config_.street_half_width + (unit(rng) - 0.5) * 0.4), mesh->box.height / 2);
       o.box_world.yaw = (unit(rng) < 0.7 ? 0.0 : M_PI) + (unit(rng) - 0.5) * 0.1;
       objects_.push_back(o);
       x += mesh->box.length + config_.parked_spacing * (0.3 + unit(rng)) - 2.0;
@@ -50,7 +59,8 @@ DriveSimulator::DriveSimulator(const std::vector<const LibraryMesh*>& meshes, st
   for (std::size_t c = 0; c < config_.oncoming_cars; ++c) {
     const LibraryMesh* mesh = pick();
     DriveObject o{track++, mesh->entry.object_class, mesh->box, mesh, config_.oncoming_speed};
-    o.box_world.center = Eigen::Vector3d(15 + 25.0 * static_cast<double>(c) + unit(rng) * 10, 2.8, mesh->box.height / 2);
+    o.box_world.center = Eigen::Vector3d(15 + 25.0 * static_cast<double>(c) + unit(rng) * 10, 2.8,
+                                         mesh->box.height / 2);
     o.box_world.yaw = M_PI;
     objects_.push_back(o);
   }
@@ -75,19 +85,21 @@ DriveFrame DriveSimulator::frame(std::size_t k) const {
     center.x() += std::cos(o.box_world.yaw) * o.speed * t;
     center.y() += std::sin(o.box_world.yaw) * o.speed * t;
     const Eigen::Vector3d local = center - sensor;
-    if (std::hypot(local.x(), local.y()) > reach) continue;
+    if (std::hypot(local.x(), local.y()) > reach)
+      continue;
     scene.addCar(*o.mesh, local.x(), local.y(), o.box_world.yaw - f.ego_yaw, o.track_id);
   }
   for (const auto& p : poles_) {
-    if (std::hypot(p.x() - sensor.x(), p.y() - sensor.y()) < reach) scene.addPole(p.x() - sensor.x(), p.y() - sensor.y());
+    if (std::hypot(p.x() - sensor.x(), p.y() - sensor.y()) < reach)
+      scene.addPole(p.x() - sensor.x(), p.y() - sensor.y());
   }
   f.sweep = lidar_.sweep(scene.rays(), config_.seed * 1000003ull + k);
   f.objects = scene.objects();
   return f;
 }
 
-std::string writeKittiRawDrive(const DriveSimulator& drive, const std::string& root, const std::string& name,
-                               double tracklet_range) {
+std::string writeKittiRawDrive(const DriveSimulator& drive, const std::string& root,
+                               const std::string& name, double tracklet_range) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::path(root) / name;
   fs::create_directories(dir / "velodyne_points" / "data");
@@ -97,19 +109,24 @@ std::string writeKittiRawDrive(const DriveSimulator& drive, const std::string& r
     const DriveFrame frame = drive.frame(f);
     char file[32];
     std::snprintf(file, sizeof file, "%010zu.bin", f);
-    writeKittiVelodyne((dir / "velodyne_points" / "data" / file).string(), {frame.sweep.points, frame.sweep.intensity});
+    writeKittiVelodyne((dir / "velodyne_points" / "data" / file).string(),
+                       {frame.sweep.points, frame.sweep.intensity});
     const auto whole = static_cast<std::time_t>(frame.stamp);
     std::tm utc{};
     gmtime_r(&whole, &utc);
     char line[64];
-    std::snprintf(line, sizeof line, "%04d-%02d-%02d %02d:%02d:%02d.%09ld\n", utc.tm_year + 1900, utc.tm_mon + 1,
-                  utc.tm_mday, utc.tm_hour, utc.tm_min, utc.tm_sec,
-                  static_cast<long>(std::llround((frame.stamp - static_cast<double>(whole)) * 1e9)));
+    std::snprintf(
+        line, sizeof line, "%04d-%02d-%02d %02d:%02d:%02d.%09ld\n", utc.tm_year + 1900,
+        utc.tm_mon + 1, utc.tm_mday, utc.tm_hour, utc.tm_min, utc.tm_sec,
+        static_cast<long>(std::llround((frame.stamp - static_cast<double>(whole)) * 1e9)));
     stamps << line;
     for (const auto& o : frame.objects) {
-      if (std::hypot(o.box.center.x(), o.box.center.y()) > tracklet_range) continue;
+      if (std::hypot(o.box.center.x(), o.box.center.y()) > tracklet_range)
+        continue;
       Tracklet& t = tracklets[o.track_id];
-      if (!t.poses.empty() && t.first_frame + static_cast<int>(t.poses.size()) != static_cast<int>(f)) continue;  // gaps end a tracklet
+      if (!t.poses.empty() &&
+          t.first_frame + static_cast<int>(t.poses.size()) != static_cast<int>(f))
+        continue;  // gaps end a tracklet
       if (t.poses.empty()) {
         t.object_type = "Car";
         t.l = o.box.length;
@@ -127,11 +144,14 @@ std::string writeKittiRawDrive(const DriveSimulator& drive, const std::string& r
     }
   }
   std::vector<Tracklet> list;
-  for (auto& [id, t] : tracklets) list.push_back(t);
+  for (auto& [id, t] : tracklets)
+    list.push_back(t);
   writeKittiTracklets((dir / "tracklet_labels.xml").string(), list);
-  const Eigen::Vector3d t = -drive.config().velo_in_imu;  // calib_imu_to_velo: p_velo = p_imu - velo_in_imu
+  const Eigen::Vector3d t =
+      -drive.config().velo_in_imu;  // calib_imu_to_velo: p_velo = p_imu - velo_in_imu
   std::ofstream calib(fs::path(root) / "calib_imu_to_velo.txt");
-  calib << "calib_time: simulated by lidar_completion\nR: 1 0 0 0 1 0 0 0 1\nT: " << t.x() << ' ' << t.y() << ' ' << t.z() << "\n";
+  calib << "calib_time: simulated by lidar_completion\nR: 1 0 0 0 1 0 0 0 1\nT: " << t.x() << ' '
+        << t.y() << ' ' << t.z() << "\n";
   return dir.string();
 }
 

@@ -20,7 +20,8 @@ namespace {
 namespace fs = std::filesystem;
 
 [[noreturn]] void fail(const std::string& path, int line, const std::string& what) {
-  throw KittiFormatError(path + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " + what);
+  throw KittiFormatError(path + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " +
+                         what);
 }
 
 std::vector<double> numbers(const std::string& text, const std::string& path, int line) {
@@ -30,7 +31,8 @@ std::vector<double> numbers(const std::string& text, const std::string& path, in
   while (in >> word) {
     char* end = nullptr;
     const double v = std::strtod(word.c_str(), &end);
-    if (end != word.c_str() + word.size()) fail(path, line, "'" + word + "' is not a number");
+    if (end != word.c_str() + word.size())
+      fail(path, line, "'" + word + "' is not a number");
     out.push_back(v);
   }
   return out;
@@ -46,9 +48,11 @@ long daysFromCivil(long y, unsigned m, unsigned d) {
   return era * 146097 + static_cast<long>(doe) - 719468;
 }
 
-const tinyxml2::XMLElement* child(const tinyxml2::XMLElement* parent, const char* name, const std::string& path) {
+const tinyxml2::XMLElement* child(const tinyxml2::XMLElement* parent, const char* name,
+                                  const std::string& path) {
   const tinyxml2::XMLElement* e = parent->FirstChildElement(name);
-  if (!e) fail(path, parent->GetLineNum(), std::string("<") + parent->Name() + "> has no <" + name + ">");
+  if (!e)
+    fail(path, parent->GetLineNum(), std::string("<") + parent->Name() + "> has no <" + name + ">");
   return e;
 }
 
@@ -64,25 +68,30 @@ double number(const tinyxml2::XMLElement* parent, const char* name, const std::s
 int integer(const tinyxml2::XMLElement* parent, const char* name, const std::string& path) {
   const tinyxml2::XMLElement* e = child(parent, name, path);
   int v = 0;
-  if (e->QueryIntText(&v) != tinyxml2::XML_SUCCESS) fail(path, e->GetLineNum(), std::string("<") + name + "> is not an integer");
+  if (e->QueryIntText(&v) != tinyxml2::XML_SUCCESS)
+    fail(path, e->GetLineNum(), std::string("<") + name + "> is not an integer");
   return v;
 }
 
 /// The items of a boost-serialised sequence, checked against its <count>.
-std::vector<const tinyxml2::XMLElement*> items(const tinyxml2::XMLElement* sequence, const std::string& path) {
+std::vector<const tinyxml2::XMLElement*> items(const tinyxml2::XMLElement* sequence,
+                                               const std::string& path) {
   const int count = integer(sequence, "count", path);
   std::vector<const tinyxml2::XMLElement*> out;
-  for (auto* e = sequence->FirstChildElement("item"); e; e = e->NextSiblingElement("item")) out.push_back(e);
+  for (auto* e = sequence->FirstChildElement("item"); e; e = e->NextSiblingElement("item"))
+    out.push_back(e);
   if (static_cast<int>(out.size()) != count) {
-    fail(path, sequence->GetLineNum(), "<count> says " + std::to_string(count) + " items, found " +
-                                           std::to_string(out.size()) + " (truncated file?)");
+    fail(path, sequence->GetLineNum(),
+         "<count> says " + std::to_string(count) + " items, found " + std::to_string(out.size()) +
+             " (truncated file?)");
   }
   return out;
 }
 
 std::string findCalibration(const fs::path& drive, const std::string& name) {
   for (const fs::path& dir : {drive, drive.parent_path()}) {
-    if (fs::exists(dir / name)) return (dir / name).string();
+    if (fs::exists(dir / name))
+      return (dir / name).string();
   }
   return {};
 }
@@ -91,11 +100,14 @@ std::string findCalibration(const fs::path& drive, const std::string& name) {
 
 KittiSweep readKittiVelodyne(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) fail(path, 0, "cannot open the velodyne sweep");
+  if (!in)
+    fail(path, 0, "cannot open the velodyne sweep");
   std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (bytes.size() % 16 != 0) {
-    fail(path, 0, "size " + std::to_string(bytes.size()) + " is not a multiple of 16 bytes (x y z reflectance "
-                  "float32): truncated file?");
+    fail(path, 0,
+         "size " + std::to_string(bytes.size()) +
+             " is not a multiple of 16 bytes (x y z reflectance "
+             "float32): truncated file?");
   }
   KittiSweep sweep;
   const std::size_t n = bytes.size() / 16;
@@ -113,66 +125,81 @@ KittiSweep readKittiVelodyne(const std::string& path) {
 void writeKittiVelodyne(const std::string& path, const KittiSweep& sweep) {
   std::ofstream out(path, std::ios::binary);
   for (std::size_t i = 0; i < sweep.points.size(); ++i) {
-    const float v[4] = {static_cast<float>(sweep.points[i].x()), static_cast<float>(sweep.points[i].y()),
+    const float v[4] = {static_cast<float>(sweep.points[i].x()),
+                        static_cast<float>(sweep.points[i].y()),
                         static_cast<float>(sweep.points[i].z()), sweep.reflectance[i]};
     out.write(reinterpret_cast<const char*>(v), sizeof v);
   }
-  if (!out) fail(path, 0, "write failed");
+  if (!out)
+    fail(path, 0, "write failed");
 }
 
 std::vector<double> readKittiTimestamps(const std::string& path) {
   std::ifstream in(path);
-  if (!in) fail(path, 0, "cannot open the timestamps");
+  if (!in)
+    fail(path, 0, "cannot open the timestamps");
   std::vector<double> stamps;
   std::string line;
   for (int number = 1; std::getline(in, line); ++number) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
+    if (!line.empty() && line.back() == '\r')
+      line.pop_back();
+    if (line.empty())
+      continue;
     int y, mo, d, h, mi;
     char sep[6];
     double s;
     std::istringstream fields(line);
-    if (!(fields >> y >> sep[0] >> mo >> sep[1] >> d >> h >> sep[2] >> mi >> sep[3] >> s) || sep[0] != '-' ||
-        sep[1] != '-' || sep[2] != ':' || sep[3] != ':' || mo < 1 || mo > 12 || d < 1 || d > 31) {
+    if (!(fields >> y >> sep[0] >> mo >> sep[1] >> d >> h >> sep[2] >> mi >> sep[3] >> s) ||
+        sep[0] != '-' || sep[1] != '-' || sep[2] != ':' || sep[3] != ':' || mo < 1 || mo > 12 ||
+        d < 1 || d > 31) {
       fail(path, number, "expected 'YYYY-MM-DD hh:mm:ss.fffffffff', got '" + line + "'");
     }
-    stamps.push_back(static_cast<double>(daysFromCivil(y, static_cast<unsigned>(mo), static_cast<unsigned>(d))) * 86400.0 +
-                     h * 3600.0 + mi * 60.0 + s);
+    stamps.push_back(
+        static_cast<double>(daysFromCivil(y, static_cast<unsigned>(mo), static_cast<unsigned>(d))) *
+            86400.0 +
+        h * 3600.0 + mi * 60.0 + s);
   }
   return stamps;
 }
 
 RigidTransform readKittiRigidCalibration(const std::string& path) {
   std::ifstream in(path);
-  if (!in) fail(path, 0, "cannot open the calibration file");
+  if (!in)
+    fail(path, 0, "cannot open the calibration file");
   RigidTransform t;
   bool have_r = false, have_t = false;
   std::string line;
   for (int number = 1; std::getline(in, line); ++number) {
     const auto colon = line.find(':');
-    if (colon == std::string::npos) continue;
+    if (colon == std::string::npos)
+      continue;
     const std::string key = line.substr(0, colon);
     if (key == "R") {
       const auto v = numbers(line.substr(colon + 1), path, number);
-      if (v.size() != 9) fail(path, number, "R needs 9 numbers, got " + std::to_string(v.size()));
-      for (int i = 0; i < 9; ++i) t.rotation(i / 3, i % 3) = v[static_cast<std::size_t>(i)];
+      if (v.size() != 9)
+        fail(path, number, "R needs 9 numbers, got " + std::to_string(v.size()));
+      for (int i = 0; i < 9; ++i)
+        t.rotation(i / 3, i % 3) = v[static_cast<std::size_t>(i)];
       if ((t.rotation * t.rotation.transpose() - Eigen::Matrix3d::Identity()).norm() > 1e-3) {
         fail(path, number, "R is not a rotation matrix");
       }
       have_r = true;
     } else if (key == "T") {
       const auto v = numbers(line.substr(colon + 1), path, number);
-      if (v.size() != 3) fail(path, number, "T needs 3 numbers, got " + std::to_string(v.size()));
+      if (v.size() != 3)
+        fail(path, number, "T needs 3 numbers, got " + std::to_string(v.size()));
       t.translation = {v[0], v[1], v[2]};
       have_t = true;
     }
   }
-  if (!have_r || !have_t) fail(path, 0, "needs an 'R:' and a 'T:' line");
+  if (!have_r || !have_t)
+    fail(path, 0, "needs an 'R:' and a 'T:' line");
   return t;
 }
 
 OrientedBox Tracklet::box(int frame) const {
-  if (!covers(frame)) throw std::out_of_range("tracklet does not cover frame " + std::to_string(frame));
+  if (!covers(frame))
+    throw std::out_of_range("tracklet does not cover frame " + std::to_string(frame));
   const TrackletPose& p = poses[static_cast<std::size_t>(frame - first_frame)];
   OrientedBox b;
   b.center = Eigen::Vector3d(p.tx, p.ty, p.tz + h / 2);  // KITTI gives the bottom-face centre
@@ -186,10 +213,13 @@ OrientedBox Tracklet::box(int frame) const {
 std::vector<Tracklet> readKittiTracklets(const std::string& path) {
   tinyxml2::XMLDocument doc;
   const auto status = doc.LoadFile(path.c_str());
-  if (status == tinyxml2::XML_ERROR_FILE_NOT_FOUND) fail(path, 0, "no such tracklet file");
-  if (status != tinyxml2::XML_SUCCESS) fail(path, doc.ErrorLineNum(), std::string("malformed XML: ") + doc.ErrorStr());
+  if (status == tinyxml2::XML_ERROR_FILE_NOT_FOUND)
+    fail(path, 0, "no such tracklet file");
+  if (status != tinyxml2::XML_SUCCESS)
+    fail(path, doc.ErrorLineNum(), std::string("malformed XML: ") + doc.ErrorStr());
   const tinyxml2::XMLElement* root = doc.FirstChildElement("boost_serialization");
-  if (!root) fail(path, 1, "not a KITTI tracklet file (no <boost_serialization>)");
+  if (!root)
+    fail(path, 1, "not a KITTI tracklet file (no <boost_serialization>)");
   const tinyxml2::XMLElement* list = child(root, "tracklets", path);
   std::vector<Tracklet> tracklets;
   for (const auto* item : items(list, path)) {
@@ -199,9 +229,11 @@ std::vector<Tracklet> readKittiTracklets(const std::string& path) {
     t.h = number(item, "h", path);
     t.w = number(item, "w", path);
     t.l = number(item, "l", path);
-    if (!(t.h > 0 && t.w > 0 && t.l > 0)) fail(path, item->GetLineNum(), "box sizes h, w, l must be > 0");
+    if (!(t.h > 0 && t.w > 0 && t.l > 0))
+      fail(path, item->GetLineNum(), "box sizes h, w, l must be > 0");
     t.first_frame = integer(item, "first_frame", path);
-    if (t.first_frame < 0) fail(path, item->GetLineNum(), "first_frame must be >= 0");
+    if (t.first_frame < 0)
+      fail(path, item->GetLineNum(), "first_frame must be >= 0");
     for (const auto* pose : items(child(item, "poses", path), path)) {
       TrackletPose p;
       p.tx = number(pose, "tx", path);
@@ -223,25 +255,35 @@ std::vector<Tracklet> readKittiTracklets(const std::string& path) {
 void writeKittiTracklets(const std::string& path, const std::vector<Tracklet>& tracklets) {
   std::ofstream out(path);
   out << std::setprecision(9);
-  out << "<?xml version=\"1.0\" encoding=\"UTF-8\" standalone=\"yes\" ?>\n<!DOCTYPE boost_serialization>\n"
+  out << "<?xml version=\"1.0\" encoding=\"UTF-8\" standalone=\"yes\" ?>\n<!DOCTYPE "
+         "boost_serialization>\n"
       << "<boost_serialization signature=\"serialization::archive\" version=\"9\">\n"
       << "<tracklets class_id=\"0\" tracking_level=\"0\" version=\"0\">\n"
       << "\t<count>" << tracklets.size() << "</count>\n\t<item_version>1</item_version>\n";
   bool first = true;
   for (const auto& t : tracklets) {
     out << "\t<item" << (first ? " class_id=\"1\" tracking_level=\"0\" version=\"1\"" : "") << ">\n"
-        << "\t\t<objectType>" << t.object_type << "</objectType>\n\t\t<h>" << t.h << "</h>\n\t\t<w>" << t.w
-        << "</w>\n\t\t<l>" << t.l << "</l>\n\t\t<first_frame>" << t.first_frame << "</first_frame>\n"
-        << "\t\t<poses" << (first ? " class_id=\"2\" tracking_level=\"0\" version=\"0\"" : "") << ">\n"
+        << "\t\t<objectType>" << t.object_type << "</objectType>\n\t\t<h>" << t.h << "</h>\n\t\t<w>"
+        << t.w << "</w>\n\t\t<l>" << t.l << "</l>\n\t\t<first_frame>" << t.first_frame
+        << "</first_frame>\n"
+        << "\t\t<poses" << (first ? " class_id=\"2\" tracking_level=\"0\" version=\"0\"" : "")
+        << ">\n"
         << "\t\t\t<count>" << t.poses.size() << "</count>\n\t\t\t<item_version>2</item_version>\n";
     bool first_pose = true;
     for (const auto& p : t.poses) {
-      out << "\t\t\t<item" << (first && first_pose ? " class_id=\"3\" tracking_level=\"0\" version=\"2\"" : "") << ">\n"
-          << "\t\t\t\t<tx>" << p.tx << "</tx>\n\t\t\t\t<ty>" << p.ty << "</ty>\n\t\t\t\t<tz>" << p.tz << "</tz>\n"
-          << "\t\t\t\t<rx>" << p.rx << "</rx>\n\t\t\t\t<ry>" << p.ry << "</ry>\n\t\t\t\t<rz>" << p.rz << "</rz>\n"
-          << "\t\t\t\t<state>" << p.state << "</state>\n\t\t\t\t<occlusion>" << p.occlusion << "</occlusion>\n"
-          << "\t\t\t\t<occlusion_kf>0</occlusion_kf>\n\t\t\t\t<truncation>" << p.truncation << "</truncation>\n"
-          << "\t\t\t\t<amt_occlusion>-1</amt_occlusion>\n\t\t\t\t<amt_occlusion_kf>-1</amt_occlusion_kf>\n"
+      out << "\t\t\t<item"
+          << (first && first_pose ? " class_id=\"3\" tracking_level=\"0\" version=\"2\"" : "")
+          << ">\n"
+          << "\t\t\t\t<tx>" << p.tx << "</tx>\n\t\t\t\t<ty>" << p.ty << "</ty>\n\t\t\t\t<tz>"
+          << p.tz << "</tz>\n"
+          << "\t\t\t\t<rx>" << p.rx << "</rx>\n\t\t\t\t<ry>" << p.ry << "</ry>\n\t\t\t\t<rz>"
+          << p.rz << "</rz>\n"
+          << "\t\t\t\t<state>" << p.state << "</state>\n\t\t\t\t<occlusion>" << p.occlusion
+          << "</occlusion>\n"
+          << "\t\t\t\t<occlusion_kf>0</occlusion_kf>\n\t\t\t\t<truncation>" << p.truncation
+          << "</truncation>\n"
+          << "\t\t\t\t<amt_occlusion>-1</amt_occlusion>\n\t\t\t\t<amt_occlusion_kf>-1</"
+             "amt_occlusion_kf>\n"
           << "\t\t\t\t<amt_border_l>-1</amt_border_l>\n\t\t\t\t<amt_border_r>-1</amt_border_r>\n"
           << "\t\t\t\t<amt_border_kf>-1</amt_border_kf>\n\t\t\t</item>\n";
       first_pose = false;
@@ -250,29 +292,37 @@ void writeKittiTracklets(const std::string& path, const std::vector<Tracklet>& t
     first = false;
   }
   out << "</tracklets>\n</boost_serialization>\n";
-  if (!out) fail(path, 0, "write failed");
+  if (!out)
+    fail(path, 0, "write failed");
 }
 
 KittiDrive KittiDrive::open(const std::string& directory) {
   const fs::path dir(directory);
-  if (!fs::is_directory(dir)) fail(directory, 0, "no such drive folder");
+  if (!fs::is_directory(dir))
+    fail(directory, 0, "no such drive folder");
   const fs::path velodyne = dir / "velodyne_points";
-  if (!fs::is_directory(velodyne / "data")) fail(directory, 0, "no velodyne_points/data folder (a KITTI raw drive?)");
+  if (!fs::is_directory(velodyne / "data"))
+    fail(directory, 0, "no velodyne_points/data folder (a KITTI raw drive?)");
   KittiDrive drive;
   drive.directory = directory;
   for (const auto& e : fs::directory_iterator(velodyne / "data")) {
-    if (e.path().extension() == ".bin") drive.velodyne_files.push_back(e.path().string());
+    if (e.path().extension() == ".bin")
+      drive.velodyne_files.push_back(e.path().string());
   }
   std::sort(drive.velodyne_files.begin(), drive.velodyne_files.end());
-  if (drive.velodyne_files.empty()) fail((velodyne / "data").string(), 0, "no .bin sweeps");
+  if (drive.velodyne_files.empty())
+    fail((velodyne / "data").string(), 0, "no .bin sweeps");
   const fs::path stamps = velodyne / "timestamps.txt";
-  if (!fs::exists(stamps)) fail(stamps.string(), 0, "missing (one timestamp per sweep)");
+  if (!fs::exists(stamps))
+    fail(stamps.string(), 0, "missing (one timestamp per sweep)");
   drive.timestamps = readKittiTimestamps(stamps.string());
   if (drive.timestamps.size() != drive.velodyne_files.size()) {
-    fail(stamps.string(), 0, std::to_string(drive.timestamps.size()) + " timestamps for " +
-                                 std::to_string(drive.velodyne_files.size()) + " sweeps");
+    fail(stamps.string(), 0,
+         std::to_string(drive.timestamps.size()) + " timestamps for " +
+             std::to_string(drive.velodyne_files.size()) + " sweeps");
   }
-  if (fs::exists(dir / "tracklet_labels.xml")) drive.tracklets = readKittiTracklets((dir / "tracklet_labels.xml").string());
+  if (fs::exists(dir / "tracklet_labels.xml"))
+    drive.tracklets = readKittiTracklets((dir / "tracklet_labels.xml").string());
   const std::string imu = findCalibration(dir, "calib_imu_to_velo.txt");
   if (!imu.empty()) {
     drive.imu_to_velo = readKittiRigidCalibration(imu);
@@ -283,26 +333,33 @@ KittiDrive KittiDrive::open(const std::string& directory) {
 
 BoxCorners readBoxCorners(const std::string& path) {
   std::ifstream in(path);
-  if (!in) fail(path, 0, "cannot open the box file");
+  if (!in)
+    fail(path, 0, "cannot open the box file");
   BoxCorners corners;
   std::string line;
   int row = 0;
   for (int number = 1; std::getline(in, line); ++number) {
     const auto v = numbers(line, path, number);
-    if (v.empty()) continue;
-    if (v.size() != 3) fail(path, number, "a corner needs 3 numbers");
-    if (row >= 8) fail(path, number, "more than 8 corners");
+    if (v.empty())
+      continue;
+    if (v.size() != 3)
+      fail(path, number, "a corner needs 3 numbers");
+    if (row >= 8)
+      fail(path, number, "more than 8 corners");
     corners[static_cast<std::size_t>(row++)] = {v[0], v[1], v[2]};
   }
-  if (row != 8) fail(path, 0, "needs 8 corners, found " + std::to_string(row));
+  if (row != 8)
+    fail(path, 0, "needs 8 corners, found " + std::to_string(row));
   return corners;
 }
 
 void writeBoxCorners(const std::string& path, const BoxCorners& corners) {
   std::ofstream out(path);
   out << std::setprecision(9);
-  for (const auto& c : corners) out << c.x() << ' ' << c.y() << ' ' << c.z() << '\n';
-  if (!out) fail(path, 0, "write failed");
+  for (const auto& c : corners)
+    out << c.x() << ' ' << c.y() << ' ' << c.z() << '\n';
+  if (!out)
+    fail(path, 0, "write failed");
 }
 
 KittiCarSet KittiCarSet::open(const std::string& directory) {
@@ -312,7 +369,8 @@ KittiCarSet KittiCarSet::open(const std::string& directory) {
   }
   KittiCarSet set;
   for (const auto& e : fs::directory_iterator(dir / "cars")) {
-    if (e.path().extension() != ".pcd") continue;
+    if (e.path().extension() != ".pcd")
+      continue;
     KittiCar car;
     car.id = e.path().stem().string();
     if (std::sscanf(car.id.c_str(), "frame_%d_car_%d", &car.frame, &car.index_in_frame) != 2) {
@@ -320,7 +378,8 @@ KittiCarSet KittiCarSet::open(const std::string& directory) {
     }
     car.cloud_path = e.path().string();
     const fs::path box = dir / "bboxes" / (car.id + ".txt");
-    if (!fs::exists(box)) fail(box.string(), 0, "missing box for " + car.id);
+    if (!fs::exists(box))
+      fail(box.string(), 0, "missing box for " + car.id);
     car.corners = readBoxCorners(box.string());
     set.cars.push_back(car);
   }
@@ -329,7 +388,8 @@ KittiCarSet KittiCarSet::open(const std::string& directory) {
   });
   if (fs::is_directory(dir / "tracklets")) {
     std::vector<fs::path> files;
-    for (const auto& e : fs::directory_iterator(dir / "tracklets")) files.push_back(e.path());
+    for (const auto& e : fs::directory_iterator(dir / "tracklets"))
+      files.push_back(e.path());
     std::sort(files.begin(), files.end(), [](const fs::path& a, const fs::path& b) {
       int ka = 0, kb = 0;
       std::sscanf(a.stem().string().c_str(), "tracklet_%d", &ka);
@@ -339,35 +399,44 @@ KittiCarSet KittiCarSet::open(const std::string& directory) {
     for (const auto& f : files) {
       std::ifstream in(f);
       std::vector<std::string> ids;
-      for (std::string id; in >> id;) ids.push_back(id);
+      for (std::string id; in >> id;)
+        ids.push_back(id);
       set.tracklets.push_back(ids);
     }
   }
   return set;
 }
 
-PointCloud KittiCarSet::cloud(std::size_t i) const { return dropZeroPadding(loadPointCloud(cars.at(i).cloud_path)); }
+PointCloud KittiCarSet::cloud(std::size_t i) const {
+  return dropZeroPadding(loadPointCloud(cars.at(i).cloud_path));
+}
 
 KittiCarExport exportKittiCars(const KittiDrive& drive, const std::string& out_directory) {
   const fs::path out(out_directory);
-  for (const char* sub : {"cars", "bboxes", "tracklets"}) fs::create_directories(out / sub);
+  for (const char* sub : {"cars", "bboxes", "tracklets"})
+    fs::create_directories(out / sub);
   KittiCarExport summary;
   std::vector<std::vector<std::string>> per_tracklet(drive.tracklets.size());
   for (std::size_t f = 0; f < drive.velodyne_files.size(); ++f) {
     const int frame = static_cast<int>(f);
     bool any_tracklet = false;
-    for (const auto& t : drive.tracklets) any_tracklet = any_tracklet || (t.object_type == "Car" && t.covers(frame));
-    if (!any_tracklet) continue;
+    for (const auto& t : drive.tracklets)
+      any_tracklet = any_tracklet || (t.object_type == "Car" && t.covers(frame));
+    if (!any_tracklet)
+      continue;
     const KittiSweep sweep = readKittiVelodyne(drive.velodyne_files[f]);
     int j = 0;
     for (std::size_t k = 0; k < drive.tracklets.size(); ++k) {
       const Tracklet& t = drive.tracklets[k];
-      if (t.object_type != "Car" || !t.covers(frame)) continue;
+      if (t.object_type != "Car" || !t.covers(frame))
+        continue;
       const int truncation = t.poses[static_cast<std::size_t>(frame - t.first_frame)].truncation;
-      if (truncation != kInImage && truncation != kTruncated) continue;
+      if (truncation != kInImage && truncation != kTruncated)
+        continue;
       const OrientedBox box = t.box(frame);
       const PointCloud inside = cropToBox(sweep.points, box);
-      if (inside.empty()) continue;
+      if (inside.empty())
+        continue;
       const std::string id = "frame_" + std::to_string(frame) + "_car_" + std::to_string(j++);
       savePointCloud((out / "cars" / (id + ".pcd")).string(), inside);
       writeBoxCorners((out / "bboxes" / (id + ".txt")).string(), box.corners());
@@ -378,9 +447,11 @@ KittiCarExport exportKittiCars(const KittiDrive& drive, const std::string& out_d
   }
   int k_out = 0;
   for (const auto& ids : per_tracklet) {
-    if (ids.empty()) continue;
+    if (ids.empty())
+      continue;
     std::ofstream file(out / "tracklets" / ("tracklet_" + std::to_string(k_out++) + ".txt"));
-    for (const auto& id : ids) file << id << "\n";
+    for (const auto& id : ids)
+      file << id << "\n";
     ++summary.tracklets;
   }
   return summary;

@@ -26,18 +26,26 @@ double unitUniform(std::uint64_t seed, std::uint64_t key) {
 
 void LidarConfig::validate() const {
   auto fail = [](const std::string& what) { throw std::invalid_argument("lidar." + what); };
-  if (!(rotation_hz > 0)) fail("rotation_hz must be > 0");
-  if (azimuth_steps < 1) fail("azimuth_steps must be >= 1");
-  if (!(min_range >= 0) || !(max_range > min_range)) fail("need 0 <= min_range < max_range");
-  if (!(range_noise_sigma >= 0)) fail("range_noise_sigma must be >= 0");
-  if (!(dropout >= 0 && dropout < 1)) fail("dropout must be in [0, 1)");
-  if (!(mount_height > 0)) fail("mount_height must be > 0");
-  if (num_threads < 0) fail("num_threads must be >= 0");
+  if (!(rotation_hz > 0))
+    fail("rotation_hz must be > 0");
+  if (azimuth_steps < 1)
+    fail("azimuth_steps must be >= 1");
+  if (!(min_range >= 0) || !(max_range > min_range))
+    fail("need 0 <= min_range < max_range");
+  if (!(range_noise_sigma >= 0))
+    fail("range_noise_sigma must be >= 0");
+  if (!(dropout >= 0 && dropout < 1))
+    fail("dropout must be in [0, 1)");
+  if (!(mount_height > 0))
+    fail("mount_height must be > 0");
+  if (num_threads < 0)
+    fail("num_threads must be >= 0");
 }
 
 std::vector<LaserCalibration> loadLaserCalibration(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open the LiDAR calibration");
+  if (!in)
+    throw std::runtime_error(path + ": cannot open the LiDAR calibration");
   nlohmann::json j;
   try {
     in >> j;
@@ -51,14 +59,16 @@ std::vector<LaserCalibration> loadLaserCalibration(const std::string& path) {
   for (std::size_t i = 0; i < j["lasers"].size(); ++i) {
     const auto& l = j["lasers"][i];
     if (!l.contains("vert_correction") || !l["vert_correction"].is_number()) {
-      throw std::runtime_error(path + ": lasers[" + std::to_string(i) + "] has no numeric vert_correction");
+      throw std::runtime_error(path + ": lasers[" + std::to_string(i) +
+                               "] has no numeric vert_correction");
     }
     LaserCalibration c;
     c.id = l.value("laser_id", static_cast<int>(i));
     c.elevation = l["vert_correction"].get<double>();
     c.azimuth_offset = l.value("rot_correction", 0.0);
     if (std::abs(c.elevation) > M_PI / 2 || std::abs(c.azimuth_offset) > M_PI) {
-      throw std::runtime_error(path + ": lasers[" + std::to_string(i) + "]: angles must be radians");
+      throw std::runtime_error(path + ": lasers[" + std::to_string(i) +
+                               "]: angles must be radians");
     }
     lasers.push_back(c);
   }
@@ -71,12 +81,15 @@ struct RayScene::Impl {
   bool committed = false;
   Impl() {
     device = rtcNewDevice("verbose=0");
-    if (!device) throw std::runtime_error("Embree: cannot create a device");
+    if (!device)
+      throw std::runtime_error("Embree: cannot create a device");
     scene = rtcNewScene(device);
   }
   ~Impl() {
-    if (scene) rtcReleaseScene(scene);
-    if (device) rtcReleaseDevice(device);
+    if (scene)
+      rtcReleaseScene(scene);
+    if (device)
+      rtcReleaseDevice(device);
   }
 };
 
@@ -84,17 +97,22 @@ RayScene::RayScene() : impl_(std::make_unique<Impl>()) {}
 RayScene::~RayScene() = default;
 
 std::int32_t RayScene::add(const TriangleMesh& mesh, float reflectivity) {
-  if (impl_->committed) throw std::logic_error("RayScene::add after commit");
+  if (impl_->committed)
+    throw std::logic_error("RayScene::add after commit");
   RTCGeometry geometry = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
-  auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
-      geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.vertices.size()));
+  auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0,
+                                                               RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+                                                               mesh.vertices.size()));
   for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
-    for (int c = 0; c < 3; ++c) vertices[3 * i + c] = mesh.vertices[i][c];
+    for (int c = 0; c < 3; ++c)
+      vertices[3 * i + c] = mesh.vertices[i][c];
   }
-  auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-      geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), mesh.triangles.size()));
+  auto* indices = static_cast<unsigned*>(
+      rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                              3 * sizeof(unsigned), mesh.triangles.size()));
   for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
-    for (int c = 0; c < 3; ++c) indices[3 * i + c] = mesh.triangles[i][static_cast<std::size_t>(c)];
+    for (int c = 0; c < 3; ++c)
+      indices[3 * i + c] = mesh.triangles[i][static_cast<std::size_t>(c)];
   }
   rtcCommitGeometry(geometry);
   const unsigned id = rtcAttachGeometry(impl_->scene, geometry);
@@ -119,7 +137,8 @@ void RayScene::commit() {
 
 RayScene::Hit RayScene::cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
                              double max_distance) const {
-  if (!impl_->committed) throw std::logic_error("RayScene::cast before commit");
+  if (!impl_->committed)
+    throw std::logic_error("RayScene::cast before commit");
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   RTCRayHit rh;
@@ -138,7 +157,8 @@ RayScene::Hit RayScene::cast(const Eigen::Vector3d& origin, const Eigen::Vector3
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(impl_->scene, &context, &rh);
   Hit hit;
-  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return hit;
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID)
+    return hit;
   hit.hit = true;
   hit.distance = rh.ray.tfar;
   hit.label = static_cast<std::int32_t>(rh.hit.geomID);
@@ -149,12 +169,14 @@ RayScene::Hit RayScene::cast(const Eigen::Vector3d& origin, const Eigen::Vector3
 LidarSimulator::LidarSimulator(std::vector<LaserCalibration> lasers, LidarConfig config)
     : lasers_(std::move(lasers)), config_(config) {
   config_.validate();
-  if (lasers_.empty()) throw std::invalid_argument("LiDAR simulator: no lasers");
+  if (lasers_.empty())
+    throw std::invalid_argument("LiDAR simulator: no lasers");
 }
 
 Sweep LidarSimulator::sweep(const RayScene& scene, std::uint64_t seed) const {
   std::vector<std::size_t> steps(config_.azimuth_steps);
-  for (std::size_t s = 0; s < steps.size(); ++s) steps[s] = s;
+  for (std::size_t s = 0; s < steps.size(); ++s)
+    steps[s] = s;
   return cast(scene, steps, seed);
 }
 
@@ -163,12 +185,16 @@ Sweep LidarSimulator::sector(const RayScene& scene, double azimuth_min, double a
   std::vector<std::size_t> steps;
   const double two_pi = 2 * M_PI;
   double width = std::fmod(azimuth_max - azimuth_min, two_pi);
-  if (width < 0) width += two_pi;
+  if (width < 0)
+    width += two_pi;
   for (std::size_t s = 0; s < config_.azimuth_steps; ++s) {
-    const double azimuth = two_pi * static_cast<double>(s) / static_cast<double>(config_.azimuth_steps);
+    const double azimuth =
+        two_pi * static_cast<double>(s) / static_cast<double>(config_.azimuth_steps);
     double offset = std::fmod(azimuth - azimuth_min, two_pi);
-    if (offset < 0) offset += two_pi;
-    if (offset <= width) steps.push_back(s);
+    if (offset < 0)
+      offset += two_pi;
+    if (offset <= width)
+      steps.push_back(s);
   }
   return cast(scene, steps, seed);
 }
@@ -185,7 +211,8 @@ Sweep LidarSimulator::cast(const RayScene& scene, const std::vector<std::size_t>
     Sweep& part = parts[block];
     const std::size_t end = std::min(steps.size(), (block + 1) * kBlock);
     for (std::size_t i = block * kBlock; i < end; ++i) {
-      const double base = 2 * M_PI * static_cast<double>(steps[i]) / static_cast<double>(config_.azimuth_steps);
+      const double base =
+          2 * M_PI * static_cast<double>(steps[i]) / static_cast<double>(config_.azimuth_steps);
       for (std::size_t l = 0; l < lasers_.size(); ++l) {
         const double azimuth = base + lasers_[l].azimuth_offset;
         const double ce = std::cos(lasers_[l].elevation);
@@ -193,12 +220,16 @@ Sweep LidarSimulator::cast(const RayScene& scene, const std::vector<std::size_t>
                                         std::sin(lasers_[l].elevation));
         const RayScene::Hit hit = scene.cast(Eigen::Vector3d::Zero(), direction, config_.max_range);
         const std::uint64_t key = (steps[i] * lasers_.size() + l) * 3;
-        const double u = unitUniform(seed, key), u1 = unitUniform(seed, key + 1), u2 = unitUniform(seed, key + 2);
+        const double u = unitUniform(seed, key), u1 = unitUniform(seed, key + 1),
+                     u2 = unitUniform(seed, key + 2);
         // Box-Muller: a standard normal from two uniforms in (0, 1].
-        const double n = config_.range_noise_sigma * std::sqrt(-2 * std::log(u1)) * std::cos(2 * M_PI * u2);
-        if (!hit.hit || u < config_.dropout) continue;
+        const double n =
+            config_.range_noise_sigma * std::sqrt(-2 * std::log(u1)) * std::cos(2 * M_PI * u2);
+        if (!hit.hit || u < config_.dropout)
+          continue;
         const double range = hit.distance + n;
-        if (range < config_.min_range || range > config_.max_range) continue;
+        if (range < config_.min_range || range > config_.max_range)
+          continue;
         part.points.push_back(direction * range);
         const double cosine = std::abs(hit.normal.dot(direction));
         part.intensity.push_back(static_cast<float>(scene.reflectivity(hit.label) * cosine));

@@ -18,25 +18,31 @@ namespace fs = std::filesystem;
 
 std::string shellQuote(const std::string& s) {
   std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  for (char c : s)
+    out += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return out + "'";
 }
 
 void run(const std::string& command, const std::string& what) {
-  if (std::system(command.c_str()) != 0) throw std::runtime_error(what + " failed: " + command);
+  if (std::system(command.c_str()) != 0)
+    throw std::runtime_error(what + " failed: " + command);
 }
 
 /// The folder that holds `root/file` for a source: the installed package, or the cache.
-fs::path sourceRoot(const MeshSource& s, const std::string& cache, const std::vector<std::string>& files,
-                    bool allow_download, std::ostream* log) {
+fs::path sourceRoot(const MeshSource& s, const std::string& cache,
+                    const std::vector<std::string>& files, bool allow_download, std::ostream* log) {
   const fs::path installed = fs::path("/") / s.root;
   bool all_installed = true;
-  for (const auto& f : files) all_installed = all_installed && fs::exists(installed / f);
-  if (all_installed) return installed;
+  for (const auto& f : files)
+    all_installed = all_installed && fs::exists(installed / f);
+  if (all_installed)
+    return installed;
   const fs::path extracted = fs::path(cache) / "meshes" / s.name;
   bool all_cached = true;
-  for (const auto& f : files) all_cached = all_cached && fs::exists(extracted / s.root / f);
-  if (all_cached) return extracted / s.root;
+  for (const auto& f : files)
+    all_cached = all_cached && fs::exists(extracted / s.root / f);
+  if (all_cached)
+    return extracted / s.root;
   if (!allow_download) {
     throw std::runtime_error("meshes of source '" + s.name + "' are missing: install " + s.package +
                              " or allow the download into " + cache);
@@ -48,21 +54,29 @@ fs::path sourceRoot(const MeshSource& s, const std::string& cache, const std::ve
   auto findDeb = [&]() {
     for (const auto& e : fs::directory_iterator(debs)) {
       const std::string name = e.path().filename().string();
-      if (name.rfind(s.package + "_", 0) == 0 && e.path().extension() == ".deb") deb = e.path().string();
+      if (name.rfind(s.package + "_", 0) == 0 && e.path().extension() == ".deb")
+        deb = e.path().string();
     }
   };
   findDeb();
   if (deb.empty()) {
-    if (log) *log << "[meshes] downloading Debian package " << s.package << " into " << debs.string() << "\n";
-    run("cd " + shellQuote(debs.string()) + " && apt-get download -q " + shellQuote(s.package) + " >&2",
+    if (log)
+      *log << "[meshes] downloading Debian package " << s.package << " into " << debs.string()
+           << "\n";
+    run("cd " + shellQuote(debs.string()) + " && apt-get download -q " + shellQuote(s.package) +
+            " >&2",
         "apt-get download " + s.package + " (run `apt-get update` first?)");
     findDeb();
-    if (deb.empty()) throw std::runtime_error("apt-get download " + s.package + " left no .deb");
+    if (deb.empty())
+      throw std::runtime_error("apt-get download " + s.package + " left no .deb");
   }
-  if (log) *log << "[meshes] extracting " << files.size() << " meshes of " << s.package << "\n";
+  if (log)
+    *log << "[meshes] extracting " << files.size() << " meshes of " << s.package << "\n";
   std::string members;
-  for (const auto& f : files) members += " " + shellQuote("./" + s.root + "/" + f);
-  run("dpkg-deb --fsys-tarfile " + shellQuote(deb) + " | tar -x -C " + shellQuote(extracted.string()) + members,
+  for (const auto& f : files)
+    members += " " + shellQuote("./" + s.root + "/" + f);
+  run("dpkg-deb --fsys-tarfile " + shellQuote(deb) + " | tar -x -C " +
+          shellQuote(extracted.string()) + members,
       "extracting meshes from " + deb);
   return extracted / s.root;
 }
@@ -86,8 +100,10 @@ std::string requireString(const YAML::Node& node, const char* key, const std::st
 }  // namespace
 
 std::string MeshLibraryConfig::defaultCacheDir() {
-  if (const char* env = std::getenv("LIDAR_COMPLETION_CACHE")) return env;
-  if (const char* home = std::getenv("HOME")) return std::string(home) + "/.cache/lidar_completion";
+  if (const char* env = std::getenv("LIDAR_COMPLETION_CACHE"))
+    return env;
+  if (const char* home = std::getenv("HOME"))
+    return std::string(home) + "/.cache/lidar_completion";
   return "/tmp/lidar_completion_cache";
 }
 
@@ -101,8 +117,10 @@ const std::vector<std::string>& objectClassNames() {
   return names;
 }
 
-TriangleMesh toObjectFrame(const TriangleMesh& mesh, const std::string& up, double scale, bool front_negative) {
-  if (!(scale > 0)) throw std::runtime_error("mesh scale must be > 0");
+TriangleMesh toObjectFrame(const TriangleMesh& mesh, const std::string& up, double scale,
+                           bool front_negative) {
+  if (!(scale > 0))
+    throw std::runtime_error("mesh scale must be > 0");
   const Eigen::Vector3d z = axisVector(up);
   // The two horizontal file axes, and their extents once up is fixed.
   const int up_index = static_cast<int>((up[1] - 'x'));
@@ -121,7 +139,8 @@ TriangleMesh toObjectFrame(const TriangleMesh& mesh, const std::string& up, doub
   transform.linear() = scale * rotation;
   TriangleMesh out = mesh.transformed(transform);
   const Eigen::Vector3d center = out.bounds().center();
-  for (auto& v : out.vertices) v -= center.cast<float>();
+  for (auto& v : out.vertices)
+    v -= center.cast<float>();
   return out;
 }
 
@@ -133,8 +152,10 @@ void MeshLibrary::readCatalogue(const std::string& path, std::vector<MeshSource>
   } catch (const YAML::Exception& e) {
     throw MeshError(path + ": cannot read the mesh catalogue (" + e.what() + ")");
   }
-  if (!root["sources"] || !root["sources"].IsMap()) throw std::runtime_error(path + ": no 'sources' map");
-  if (!root["meshes"] || !root["meshes"].IsSequence()) throw std::runtime_error(path + ": no 'meshes' list");
+  if (!root["sources"] || !root["sources"].IsMap())
+    throw std::runtime_error(path + ": no 'sources' map");
+  if (!root["meshes"] || !root["meshes"].IsSequence())
+    throw std::runtime_error(path + ": no 'meshes' list");
   for (const auto& kv : root["sources"]) {
     MeshSource s;
     s.name = kv.first.as<std::string>();
@@ -142,11 +163,14 @@ void MeshLibrary::readCatalogue(const std::string& path, std::vector<MeshSource>
     s.package = requireString(kv.second, "package", where);
     s.licence = requireString(kv.second, "licence", where);
     s.root = requireString(kv.second, "root", where);
-    if (kv.second["up"]) s.up = kv.second["up"].as<std::string>();
-    if (kv.second["scale"]) s.scale = kv.second["scale"].as<double>();
+    if (kv.second["up"])
+      s.up = kv.second["up"].as<std::string>();
+    if (kv.second["scale"])
+      s.scale = kv.second["scale"].as<double>();
     if (kv.second["front"]) {
       const std::string front = kv.second["front"].as<std::string>();
-      if (front != "+length" && front != "-length") throw std::runtime_error(where + ": front must be +length or -length");
+      if (front != "+length" && front != "-length")
+        throw std::runtime_error(where + ": front must be +length or -length");
       s.front_negative = front == "-length";
     }
     axisVector(s.up);
@@ -157,10 +181,13 @@ void MeshLibrary::readCatalogue(const std::string& path, std::vector<MeshSource>
     const YAML::Node n = root["meshes"][i];
     const std::string where = path + ": mesh " + std::to_string(i + 1) +
                               (n["id"] ? " (" + n["id"].as<std::string>() + ")" : std::string());
-    MeshEntry e{requireString(n, "id", where), requireString(n, "source", where), requireString(n, "file", where),
-                requireString(n, "class", where), requireString(n, "split", where)};
-    if (!ids.insert(e.id).second) throw std::runtime_error(where + ": duplicate id");
-    if (std::none_of(sources.begin(), sources.end(), [&](const auto& s) { return s.name == e.source; })) {
+    MeshEntry e{requireString(n, "id", where), requireString(n, "source", where),
+                requireString(n, "file", where), requireString(n, "class", where),
+                requireString(n, "split", where)};
+    if (!ids.insert(e.id).second)
+      throw std::runtime_error(where + ": duplicate id");
+    if (std::none_of(sources.begin(), sources.end(),
+                     [&](const auto& s) { return s.name == e.source; })) {
       throw std::runtime_error(where + ": unknown source '" + e.source + "'");
     }
     const auto& splits = splitNames();
@@ -183,17 +210,21 @@ MeshLibrary MeshLibrary::load(const MeshLibraryConfig& config, std::ostream* log
     return list.empty() || std::find(list.begin(), list.end(), v) != list.end();
   };
   for (const auto& name : config.sources) {
-    if (std::none_of(sources.begin(), sources.end(), [&](const auto& s) { return s.name == name; })) {
+    if (std::none_of(sources.begin(), sources.end(),
+                     [&](const auto& s) { return s.name == name; })) {
       std::string valid;
-      for (const auto& s : sources) valid += (valid.empty() ? "" : ", ") + s.name;
+      for (const auto& s : sources)
+        valid += (valid.empty() ? "" : ", ") + s.name;
       throw MeshError("unknown mesh source '" + name + "' (valid: " + valid + ")");
     }
   }
-  const std::string cache = config.cache_dir.empty() ? MeshLibraryConfig::defaultCacheDir() : config.cache_dir;
+  const std::string cache =
+      config.cache_dir.empty() ? MeshLibraryConfig::defaultCacheDir() : config.cache_dir;
   MeshLibrary library;
   std::map<std::uint64_t, std::string> seen;
   for (const auto& source : sources) {
-    if (!wanted(config.sources, source.name)) continue;
+    if (!wanted(config.sources, source.name))
+      continue;
     std::vector<const MeshEntry*> members;
     std::vector<std::string> files;
     for (const auto& e : entries) {
@@ -202,7 +233,8 @@ MeshLibrary MeshLibrary::load(const MeshLibraryConfig& config, std::ostream* log
         files.push_back(e.file);
       }
     }
-    if (members.empty()) continue;
+    if (members.empty())
+      continue;
     const fs::path root = sourceRoot(source, cache, files, config.allow_download, log);
     for (const MeshEntry* e : members) {
       LibraryMesh m;
@@ -223,15 +255,18 @@ MeshLibrary MeshLibrary::load(const MeshLibraryConfig& config, std::ostream* log
       library.meshes_.push_back(std::move(m));
     }
   }
-  if (library.meshes_.empty()) throw MeshError("the mesh library is empty for this selection (check --source/--split)");
-  if (log) *log << "[meshes] " << library.meshes_.size() << " meshes loaded\n";
+  if (library.meshes_.empty())
+    throw MeshError("the mesh library is empty for this selection (check --source/--split)");
+  if (log)
+    *log << "[meshes] " << library.meshes_.size() << " meshes loaded\n";
   return library;
 }
 
 std::vector<const LibraryMesh*> MeshLibrary::split(const std::string& name) const {
   std::vector<const LibraryMesh*> out;
   for (const auto& m : meshes_) {
-    if (m.entry.split == name) out.push_back(&m);
+    if (m.entry.split == name)
+      out.push_back(&m);
   }
   return out;
 }

@@ -22,6 +22,7 @@ struct CompleteOptions {
   std::vector<double> box_center, box_size;
   double box_yaw = 0;
   bool canonical = false;
+  bool keep_measured = false;
   int threads = 2;
 };
 
@@ -59,6 +60,7 @@ nlohmann::json resultJson(const ObjectResult& r) {
           {"message", r.message},
           {"points_in", r.points_in},
           {"points_out", r.points_out},
+          {"points_measured", r.points_measured},
           {"fidelity", optional(r.fidelity)},
           {"mmd", optional(r.mmd)},
           {"inference_ms", r.inference_ms},
@@ -68,9 +70,13 @@ nlohmann::json resultJson(const ObjectResult& r) {
             {"yaw", r.box.yaw}}}};
 }
 
-/// The completion in the input's frame, or in the canonical frame of its box.
-PointCloud outputCloud(const ObjectResult& r, bool canonical) {
-  return canonical ? CanonicalFrame::fromBox(r.box).toCanonical(r.completed) : r.completed;
+/// Writes the completion in the input's frame, or in the canonical frame of its box; with kept
+/// measured points, a `measured` field (1 measured, 0 network) says which point is which.
+void writeCompletion(const std::string& path, const ObjectResult& r, const CompleteOptions& o) {
+  const PointCloud cloud =
+      o.canonical ? CanonicalFrame::fromBox(r.box).toCanonical(r.completed) : r.completed;
+  const ExtraField measured{"measured", r.measuredMask()};
+  savePointCloud(path, cloud, false, o.keep_measured ? &measured : nullptr);
 }
 
 CompletionPipeline makePipeline(const CompleteOptions& o) {
@@ -85,6 +91,7 @@ CompletionPipeline makePipeline(const CompleteOptions& o) {
   }
   PipelineConfig pc;
   pc.max_points = 10'000'000;  // a user's file may be a dense scan: subsampled by the model
+  pc.keep_measured_points = o.keep_measured;
   return CompletionPipeline(Completer::load(cc), bank, pc);
 }
 
@@ -102,7 +109,7 @@ int completeFolder(const CompleteOptions& o) {
     j["id"] = set.cars[i].id;
     if (r.completedOk()) {
       const fs::path file = out_dir / (set.cars[i].id + ".pcd");
-      savePointCloud(file.string(), outputCloud(r, o.canonical));
+      writeCompletion(file.string(), r, o);
       j["out"] = file.string();
       ++completed;
     }
@@ -130,7 +137,7 @@ int completeOne(const CompleteOptions& o) {
     return kInputError;  // every failure of process() is a property of the input
   }
   if (!o.out.empty()) {
-    savePointCloud(o.out, outputCloud(r, o.canonical));
+    writeCompletion(o.out, r, o);
     j["out"] = o.out;
   }
   j["frame"] = o.canonical ? "canonical" : "input";
@@ -162,6 +169,9 @@ Command addCompleteCommand(CLI::App& app) {
   cmd->add_option("--bank", o->bank,
                   "MMD reference bank folder (complete clouds); no MMD without it");
   cmd->add_flag("--canonical", o->canonical, "Write the completion in the box's canonical frame");
+  cmd->add_flag("--keep-measured", o->keep_measured,
+                "Append the measured points to the completion, marked by a `measured` field (1 "
+                "measured, 0 network); Fidelity and MMD stay on the network's points");
   cmd->add_option("--threads", o->threads, "Threads (default 2)")->check(CLI::Range(1, 64));
   return [o]() {
     std::error_code ec;

@@ -1,4 +1,5 @@
-// lidar_completion eval: the paper's metrics for a model on unseen meshes, KITTI-layout cars and real scans.
+// lidar_completion eval: the paper's metrics for a model on unseen meshes, KITTI-layout cars and
+// real scans.
 #include <iostream>
 
 #include "commands.h"
@@ -10,13 +11,18 @@ namespace lidar_completion::tools {
 
 Command addEvalCommand(CLI::App& app) {
   auto opt = std::make_shared<EvalConfig>();
-  CLI::App* cmd = app.add_subcommand("eval", "Evaluate a model: CD-L1/CD-L2 x1e3 and F1@1% on a data set split, "
-                                             "Fidelity/MMD x1e3 and Consistency on KITTI-layout cars");
-  cmd->add_option("--model", opt->model_path, "Model file (.pt or .ts, manifest beside it)")->required();
+  CLI::App* cmd =
+      app.add_subcommand("eval",
+                         "Evaluate a model: CD-L1/CD-L2 x1e3 and F1@1% on a data set split, "
+                         "Fidelity/MMD x1e3 and Consistency on KITTI-layout cars");
+  cmd->add_option("--model", opt->model_path, "Model file (.pt or .ts, manifest beside it)")
+      ->required();
   cmd->add_option("--data", opt->dataset, "Data set folder (lidar_completion dataset)");
   cmd->add_option("--split", opt->split, "Split to evaluate (default test: unseen meshes)");
-  cmd->add_option("--kitti", opt->kitti_sets, "PCN KITTI layout folder (kitti-cars output; repeatable)");
-  cmd->add_option("--real", opt->real_scans, "A real partial scan in the canonical frame (repeatable)");
+  cmd->add_option("--kitti", opt->kitti_sets,
+                  "PCN KITTI layout folder (kitti-cars output; repeatable)");
+  cmd->add_option("--real", opt->real_scans,
+                  "A real partial scan in the canonical frame (repeatable)");
   cmd->add_option("--bank", opt->bank, "MMD reference bank folder (default <data>/train/complete)");
   cmd->add_option("--out", opt->out_dir, "Write results.json, results.md and grid.png here");
   cmd->add_option("--limit", opt->limit, "At most this many samples per set");

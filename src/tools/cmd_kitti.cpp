@@ -22,8 +22,10 @@ Command addKitti2BagCommand(CLI::App& app) {
     std::string drive, out;
   };
   auto opt = std::make_shared<Options>();
-  CLI::App* cmd = app.add_subcommand("kitti2bag", "A KITTI raw drive (velodyne, timestamps, tracklets, calibration) "
-                                                  "to a rosbag with tracks and segmented objects");
+  CLI::App* cmd =
+      app.add_subcommand("kitti2bag",
+                         "A KITTI raw drive (velodyne, timestamps, tracklets, calibration) "
+                         "to a rosbag with tracks and segmented objects");
   cmd->add_option("--drive", opt->drive, "The <date>_drive_<n>_sync folder")->required();
   cmd->add_option("--out", opt->out, "Output bag")->required();
   return [opt]() {
@@ -38,7 +40,8 @@ Command addKitti2BagCommand(CLI::App& app) {
     printJson({{"out", opt->out},
                {"frames", s.frames},
                {"tracklets", drive.tracklets.size()},
-               {"imu_to_velo", drive.has_imu_to_velo ? "calib_imu_to_velo.txt" : "identity (no calibration file)"},
+               {"imu_to_velo",
+                drive.has_imu_to_velo ? "calib_imu_to_velo.txt" : "identity (no calibration file)"},
                {"seconds", s.seconds}});
     return kOk;
   };
@@ -49,20 +52,25 @@ Command addKittiCarsCommand(CLI::App& app) {
     std::string drive, out;
   };
   auto opt = std::make_shared<Options>();
-  CLI::App* cmd = app.add_subcommand("kitti-cars", "Export PCN's KITTI car layout (cars/, bboxes/, tracklets/) "
-                                                   "from a raw drive");
+  CLI::App* cmd = app.add_subcommand("kitti-cars",
+                                     "Export PCN's KITTI car layout (cars/, bboxes/, tracklets/) "
+                                     "from a raw drive");
   cmd->add_option("--drive", opt->drive, "The <date>_drive_<n>_sync folder")->required();
   cmd->add_option("--out", opt->out, "Output folder")->required();
   return [opt]() {
     const KittiDrive drive = openDrive(opt->drive);
-    if (drive.tracklets.empty()) throw UserError(opt->drive + ": no tracklet_labels.xml, no cars to export");
+    if (drive.tracklets.empty())
+      throw UserError(opt->drive + ": no tracklet_labels.xml, no cars to export");
     KittiCarExport s;
     try {
       s = exportKittiCars(drive, opt->out);
     } catch (const KittiFormatError& e) {
       throw UserError(e.what());
     }
-    printJson({{"out", opt->out}, {"cars", s.cars}, {"tracklets", s.tracklets}, {"frames_with_cars", s.frames}});
+    printJson({{"out", opt->out},
+               {"cars", s.cars},
+               {"tracklets", s.tracklets},
+               {"frames_with_cars", s.frames}});
     return kOk;
   };
 }

@@ -23,19 +23,25 @@ Command addTrainCommand(CLI::App& app) {
     TrainConfig config;
     try {
       config = TrainConfig::fromYaml(opt->config);
-      if (opt->steps > 0) config.steps = opt->steps;
+      if (opt->steps > 0)
+        config.steps = opt->steps;
       config.validate();
     } catch (const std::invalid_argument& e) {
       throw UserError(e.what());
     }
     const auto start = std::chrono::steady_clock::now();
     const TrainResult r = train(config, opt->resume, [&](const TrainProgress& p) {
-      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const double elapsed =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       const double eta = p.seconds_per_step * static_cast<double>(p.steps - p.step);
-      std::fprintf(stderr, "\rtrain %lld/%lld  loss %.5g  %.3f s/step  val CD-L1 x1e3 %s  elapsed %.0f s  ETA %.0f s   ",
+      std::fprintf(stderr,
+                   "\rtrain %lld/%lld  loss %.5g  %.3f s/step  val CD-L1 x1e3 %s  elapsed %.0f s  "
+                   "ETA %.0f s   ",
                    p.step, p.steps, p.loss, p.seconds_per_step,
-                   p.val_cd_l1 >= 0 ? std::to_string(1e3 * p.val_cd_l1).c_str() : "-", elapsed, eta);
-      if (p.step == p.steps) std::fprintf(stderr, "\n");
+                   p.val_cd_l1 >= 0 ? std::to_string(1e3 * p.val_cd_l1).c_str() : "-", elapsed,
+                   eta);
+      if (p.step == p.steps)
+        std::fprintf(stderr, "\n");
     });
     printJson({{"model", r.model_path},
                {"steps", r.steps},

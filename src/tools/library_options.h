@@ -20,8 +20,10 @@ struct LibraryOptions {
 
 inline void addLibraryOptions(CLI::App* cmd, LibraryOptions& o) {
   cmd->add_option("--catalogue", o.catalogue, "Reviewed mesh list (default: config/meshes.yaml)");
-  cmd->add_option("--cache", o.cache, "Cache for packages and meshes (default ~/.cache/lidar_completion)");
-  cmd->add_option("--source", o.sources, "Only these mesh sources (flightgear, torcs, opencity; repeatable)");
+  cmd->add_option("--cache", o.cache,
+                  "Cache for packages and meshes (default ~/.cache/lidar_completion)");
+  cmd->add_option("--source", o.sources,
+                  "Only these mesh sources (flightgear, torcs, opencity; repeatable)");
   cmd->add_option("--split", o.splits, "Only these splits (train, val, test; repeatable)");
   cmd->add_flag("--no-download", o.no_download, "Fail instead of downloading missing packages");
 }
@@ -42,7 +44,8 @@ inline MeshLibrary loadLibrary(const LibraryOptions& o) {
 
 /// Validates a config (std::invalid_argument -> UserError) and reads the LiDAR calibration.
 template <typename Config>
-std::vector<LaserCalibration> validateAndLoadLasers(const Config& config, const std::string& calibration) {
+std::vector<LaserCalibration> validateAndLoadLasers(const Config& config,
+                                                    const std::string& calibration) {
   try {
     config.validate();
   } catch (const std::invalid_argument& e) {

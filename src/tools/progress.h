@@ -11,7 +11,8 @@ class ProgressBar {
   explicit ProgressBar(std::string label) : label_(std::move(label)), start_(Clock::now()) {}
   void update(std::size_t done, std::size_t total) {
     const auto now = Clock::now();
-    if (done < total && now - last_ < std::chrono::milliseconds(200)) return;
+    if (done < total && now - last_ < std::chrono::milliseconds(200))
+      return;
     last_ = now;
     const double seconds = std::chrono::duration<double>(now - start_).count();
     const double rate = seconds > 0 ? static_cast<double>(done) / seconds : 0;
@@ -20,8 +21,10 @@ class ProgressBar {
     const int filled = total ? static_cast<int>(width * done / total) : width;
     std::fprintf(stderr, "\r%s [%s%s] %zu/%zu  %.1f/s  ETA %.0f s   ", label_.c_str(),
                  std::string(static_cast<std::size_t>(filled), '#').c_str(),
-                 std::string(static_cast<std::size_t>(width - filled), ' ').c_str(), done, total, rate, eta);
-    if (done >= total) std::fprintf(stderr, "\n");
+                 std::string(static_cast<std::size_t>(width - filled), ' ').c_str(), done, total,
+                 rate, eta);
+    if (done >= total)
+      std::fprintf(stderr, "\n");
   }
 
  private:

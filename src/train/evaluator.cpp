@@ -49,8 +49,8 @@ struct ObjectRow {
 };
 
 const std::vector<std::string>& objectColumns() {
-  static const std::vector<std::string> columns{"fidelity_x1e3", "mmd_x1e3", "cd_l1_x1e3",
-                                                "cd_l2_x1e3", "f1"};
+  static const std::vector<std::string> columns{
+      "fidelity_x1e3", "mmd_x1e3", "cd_l1_x1e3", "cd_l2_x1e3", "f1", "precision", "recall"};
   return columns;
 }
 
@@ -209,6 +209,8 @@ SetMetrics evaluateSplit(EvalContext& ctx) {
     metrics["cd_l1_x1e3"] = 1e3 * m.cd_l1;
     metrics["cd_l2_x1e3"] = 1e3 * m.cd_l2;
     metrics["f1"] = m.f_score;
+    metrics["precision"] = m.precision;  // F1's parts: output near the truth, truth covered
+    metrics["recall"] = m.recall;
   }
   for (std::size_t r : spreadOfPointCounts(ctx.rows, first, ctx.rows.size())) {
     const PointCloud partial = reader.partial(r - first);

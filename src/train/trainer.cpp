@@ -7,7 +7,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iomanip>
+#include <map>
 #include <random>
 
 #include "../model/model_io.h"
@@ -132,6 +134,8 @@ void TrainConfig::validate() const {
     fail("lr_decay_every must be >= 1");
   if (gt_points < 1)
     fail("gt_points must be >= 1");
+  if (coarse_gt_points < 0 || coarse_gt_points > gt_points)
+    fail("coarse_gt_points must be in [0, gt_points], got " + std::to_string(coarse_gt_points));
   if (val_every < 1 || checkpoint_every < 1)
     fail("val_every and checkpoint_every must be >= 1");
   if (val_samples < 1)
@@ -142,6 +146,47 @@ void TrainConfig::validate() const {
     fail("partial_weight must be >= 0 and loss_scale > 0");
 }
 
+namespace {
+
+using KeyReader = std::function<void(TrainConfig&, const YAML::Node&)>;
+
+/// A reader of one scalar field: the key's value converted to the field's type.
+template <typename T>
+KeyReader field(T TrainConfig::*member) {
+  return [member](TrainConfig& c, const YAML::Node& v) { c.*member = v.as<T>(); };
+}
+
+/// Every key of a training config and how it is read: one table, so a new field is one line.
+const std::map<std::string, KeyReader>& trainKeys() {
+  static const std::map<std::string, KeyReader> keys{
+      {"dataset", field(&TrainConfig::dataset)},
+      {"out_dir", field(&TrainConfig::out_dir)},
+      {"loss", [](TrainConfig& c, const YAML::Node& v) { c.loss = lossSpecFromYaml(v); }},
+      {"network",
+       [](TrainConfig& c, const YAML::Node& v) { c.network = NetworkConfig::fromYaml(v); }},
+      {"composition", field(&TrainConfig::composition)},
+      {"partial_weight", field(&TrainConfig::partial_weight)},
+      {"loss_scale", field(&TrainConfig::loss_scale)},
+      {"batch_size", field(&TrainConfig::batch_size)},
+      {"steps", field(&TrainConfig::steps)},
+      {"learning_rate", field(&TrainConfig::learning_rate)},
+      {"lr_decay", field(&TrainConfig::lr_decay)},
+      {"lr_decay_every", field(&TrainConfig::lr_decay_every)},
+      {"min_learning_rate", field(&TrainConfig::min_learning_rate)},
+      {"gt_points", field(&TrainConfig::gt_points)},
+      {"coarse_gt_points", field(&TrainConfig::coarse_gt_points)},
+      {"val_every", field(&TrainConfig::val_every)},
+      {"val_samples", field(&TrainConfig::val_samples)},
+      {"checkpoint_every", field(&TrainConfig::checkpoint_every)},
+      {"seed", field(&TrainConfig::seed)},
+      {"num_threads", field(&TrainConfig::num_threads)},
+      {"packed_inputs", field(&TrainConfig::packed_inputs)},
+      {"tune_allocator", field(&TrainConfig::tune_allocator)}};
+  return keys;
+}
+
+}  // namespace
+
 TrainConfig TrainConfig::fromYaml(const std::string& path) {
   YAML::Node root;
   try {
@@ -150,57 +195,17 @@ TrainConfig TrainConfig::fromYaml(const std::string& path) {
     throw std::invalid_argument(path + ": cannot read the training config (" + e.what() + ")");
   }
   TrainConfig c;
+  std::string key;
   try {
     for (const auto& kv : root) {
-      const std::string key = kv.first.as<std::string>();
-      const YAML::Node& v = kv.second;
-      if (key == "dataset")
-        c.dataset = v.as<std::string>();
-      else if (key == "out_dir")
-        c.out_dir = v.as<std::string>();
-      else if (key == "loss")
-        c.loss = lossSpecFromYaml(v);
-      else if (key == "network")
-        c.network = NetworkConfig::fromYaml(v);
-      else if (key == "composition")
-        c.composition = v.as<std::string>();
-      else if (key == "partial_weight")
-        c.partial_weight = v.as<double>();
-      else if (key == "loss_scale")
-        c.loss_scale = v.as<double>();
-      else if (key == "batch_size")
-        c.batch_size = v.as<int>();
-      else if (key == "steps")
-        c.steps = v.as<long long>();
-      else if (key == "learning_rate")
-        c.learning_rate = v.as<double>();
-      else if (key == "lr_decay")
-        c.lr_decay = v.as<double>();
-      else if (key == "lr_decay_every")
-        c.lr_decay_every = v.as<long long>();
-      else if (key == "min_learning_rate")
-        c.min_learning_rate = v.as<double>();
-      else if (key == "gt_points")
-        c.gt_points = v.as<int>();
-      else if (key == "val_every")
-        c.val_every = v.as<long long>();
-      else if (key == "val_samples")
-        c.val_samples = v.as<int>();
-      else if (key == "checkpoint_every")
-        c.checkpoint_every = v.as<long long>();
-      else if (key == "seed")
-        c.seed = v.as<std::uint64_t>();
-      else if (key == "num_threads")
-        c.num_threads = v.as<int>();
-      else if (key == "packed_inputs")
-        c.packed_inputs = v.as<bool>();
-      else if (key == "tune_allocator")
-        c.tune_allocator = v.as<bool>();
-      else
+      key = kv.first.as<std::string>();
+      const auto reader = trainKeys().find(key);
+      if (reader == trainKeys().end())
         throw std::invalid_argument(path + ": unknown key '" + key + "'");
+      reader->second(c, kv.second);
     }
   } catch (const YAML::Exception& e) {
-    throw std::invalid_argument(path + ": bad value (" + e.what() + ")");
+    throw std::invalid_argument(path + ": " + key + ": bad value (" + e.what() + ")");
   } catch (const InvalidLossSpec& e) {
     throw std::invalid_argument(path + ": " + e.what());
   } catch (const ModelError& e) {
@@ -324,10 +329,11 @@ StepTimes TrainingRun::step(long long step, TrainProgress& p) {
                              ": the network output is not finite (learning rate " +
                              std::to_string(lr) + "); lower learning_rate or check the data set");
   }
+  const std::int64_t coarse_gt_points =
+      std::min(config_.coarse_gt_points > 0 ? config_.coarse_gt_points : output.coarse.size(1),
+               batch.gt.size(1));
   const torch::Tensor coarse_gt =
-      output.coarse.size(1) < batch.gt.size(1)
-          ? batch.gt.narrow(1, 0, output.coarse.size(1))  // a random subset already
-          : batch.gt;
+      batch.gt.narrow(1, 0, coarse_gt_points);  // the ground truth is a random subset already
   const torch::Tensor coarse_loss = (*loss_)(output.coarse, coarse_gt, chamfer_);
   const torch::Tensor fine_loss = (*loss_)(output.fine, batch.gt, chamfer_);
   torch::Tensor partial_loss = torch::zeros({});

@@ -3,6 +3,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "lidar_completion/core/point_cloud.h"
 
@@ -19,8 +20,16 @@ class PointCloudIoError : public std::runtime_error {
 /// the file is missing, unreadable, malformed, of an unknown extension, or has no x/y/z fields.
 PointCloud loadPointCloud(const std::string& path);
 
-/// Writes a PCD (binary unless `ascii`) or, by extension, a PLY file with float32 x y z.
-void savePointCloud(const std::string& path, const PointCloud& cloud, bool ascii = false);
+/// One float32 value per point, written after x y z (a label such as `measured`).
+struct ExtraField {
+  std::string name;           ///< a PCD/PLY field name: letters, digits and '_'
+  std::vector<float> values;  ///< one per point
+};
+
+/// Writes a PCD (binary unless `ascii`) or, by extension, a PLY file with float32 x y z (and
+/// `extra` when given; its size must match the cloud's).
+void savePointCloud(const std::string& path, const PointCloud& cloud, bool ascii = false,
+                    const ExtraField* extra = nullptr);
 
 /// Removes points at exactly (0, 0, 0): the zero padding of PCN-style loaders.
 PointCloud dropZeroPadding(const PointCloud& cloud);

@@ -111,8 +111,8 @@ class KdTree {
 /// Euclidean clustering (as PCL's EuclideanClusterExtraction): connected components of the graph
 /// linking points closer than `tolerance`; clusters outside [min_size, max_size] are dropped.
 /// Clusters are sorted by size, largest first; each lists point indices in increasing order.
-std::vector<std::vector<std::int64_t>> euclideanClusters(const PointCloud& cloud, double tolerance,
-                                                         std::size_t min_size = 1,
-                                                         std::size_t max_size = static_cast<std::size_t>(-1));
+std::vector<std::vector<std::int64_t>> euclideanClusters(
+    const PointCloud& cloud, double tolerance, std::size_t min_size = 1,
+    std::size_t max_size = static_cast<std::size_t>(-1));
 
 }  // namespace lidar_completion

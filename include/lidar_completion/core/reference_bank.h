@@ -83,6 +83,15 @@ class ReferenceBank {
   /// empty or non-finite completion.
   Match closest(const PointCloud& completion, BankSearch search = BankSearch::kPruned,
                 SearchStats* stats = nullptr) const;
+  /// The quality gate's question, MMD <= threshold: whether some bank cloud is within
+  /// `threshold` in CD-L2. Exact like closest (an exact value within 1e-12 relative of the
+  /// threshold counts as within: summation orders differ), and cheaper: it stops at the first
+  /// cloud proven within (by an upper bound or its exact value), or once every lower bound
+  /// exceeds the threshold. When the answer is yes and `match` is given, it gets that cloud and
+  /// an upper bound of its CD-L2 (<= threshold), not the minimum. Throws InvalidInput on a bad
+  /// completion or a negative or non-finite threshold.
+  bool within(const PointCloud& completion, double threshold, Match* match = nullptr,
+              SearchStats* stats = nullptr) const;
 
   std::size_t size() const { return clouds_.size(); }
   /// Bank cloud i: the same points as given, reordered along the bank grid (for locality).
@@ -95,6 +104,10 @@ class ReferenceBank {
 
  private:
   struct Index;
+  /// closest (threshold = inf) or within (finite threshold: the first cloud proven within it;
+  /// index = size() when there is none).
+  Match search(const PointCloud& completion, BankSearch search, SearchStats* stats,
+               double threshold) const;
   std::vector<PointCloud> clouds_;
   std::vector<std::string> names_;
   std::vector<KdTree<double>> trees_;

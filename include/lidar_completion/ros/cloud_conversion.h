@@ -38,11 +38,13 @@ struct CloudConversion {
 
 /// Converts `msg` into `points` (and `intensity` when given and the cloud has such a FLOAT32
 /// field; else filled with 0). Never throws on bad input: the result says what is wrong.
-CloudConversion fromMessage(const sensor_msgs::PointCloud2& msg, PointCloud& points, std::vector<float>* intensity,
-                            const CloudLimits& limits = {});
+CloudConversion fromMessage(const sensor_msgs::PointCloud2& msg, PointCloud& points,
+                            std::vector<float>* intensity, const CloudLimits& limits = {});
 
-/// An unorganised cloud with x y z (and intensity when given) as FLOAT32, point_step 12 or 16.
+/// An unorganised cloud with x y z (and a fourth per-point value when given, named `field`:
+/// intensity, or `measured` for kept measured points) as FLOAT32, point_step 12 or 16.
 sensor_msgs::PointCloud2 toMessage(const PointCloud& points, const std_msgs::Header& header,
-                                   const std::vector<float>* intensity = nullptr);
+                                   const std::vector<float>* intensity = nullptr,
+                                   const char* field = "intensity");
 
 }  // namespace lidar_completion

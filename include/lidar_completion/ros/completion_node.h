@@ -11,8 +11,8 @@
 
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <dynamic_reconfigure/server.h>
-#include <lidar_completion/CompletionConfig.h>
 #include <lidar_completion/CompletedObjectArray.h>
+#include <lidar_completion/CompletionConfig.h>
 #include <lidar_completion/CompletionDiagnostics.h>
 #include <lidar_completion/SegmentedObjectArray.h>
 #include <ros/ros.h>
@@ -35,14 +35,18 @@
 namespace lidar_completion {
 
 struct CompletionNodeConfig {
-  std::string model_path;          ///< required
-  std::string bank_dir;            ///< MMD bank folder; "" = MMD not computed
-  int num_threads = 2;             ///< threads for one message (libtorch: num_threads / parallel_objects each)
-  int parallel_objects = 2;        ///< objects of one message completed at the same time
-  int queue_size = 2;              ///< input messages waiting for the worker (newest wins)
-  std::string target_frame;        ///< "" = publish in the input frame
-  double tf_timeout = 0.1;         ///< seconds to wait for a transform
+  std::string model_path;  ///< required
+  std::string bank_dir;    ///< MMD bank folder; "" = MMD not computed
+  int num_threads = 2;  ///< threads for one message (libtorch: num_threads / parallel_objects each)
+  int parallel_objects = 2;           ///< objects of one message completed at the same time
+  int queue_size = 2;                 ///< input messages waiting for the worker (newest wins)
+  std::string target_frame;           ///< "" = publish in the input frame
+  double tf_timeout = 0.1;            ///< seconds to wait for a transform
   bool withhold_low_quality = false;  ///< do not publish flagged objects on `completed`
+  /// Per input message: objects beyond either budget are reported (too_many_points, "message
+  /// limit"), not completed, so one message cannot take unbounded memory or time.
+  int max_objects_per_message = 256;
+  std::size_t max_points_per_message = 2'000'000;
   PipelineConfig pipeline;
   CloudLimits cloud_limits;
   /// Reads ~parameters; throws std::invalid_argument naming the bad one.
@@ -77,7 +81,8 @@ class CompletionNode {
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   diagnostic_updater::Updater updater_;
   ros::WallTimer diagnostics_timer_;
-  std::unique_ptr<dynamic_reconfigure::Server<lidar_completion::CompletionConfig>> reconfigure_server_;
+  std::unique_ptr<dynamic_reconfigure::Server<lidar_completion::CompletionConfig>>
+      reconfigure_server_;
 
   // The quality gate as last reconfigured; the worker takes it at the start of each message.
   std::mutex gate_mutex_;

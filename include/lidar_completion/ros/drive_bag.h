@@ -1,6 +1,6 @@
 #pragma once
-/// Writing simulated drives and KITTI raw drives as real rosbag files in kitti2bag's layout (the ROS side of the
-/// data tools; kept in its own target so the rest of the CLI stays ROS-free).
+/// Writing simulated drives and KITTI raw drives as real rosbag files in kitti2bag's layout (the
+/// ROS side of the data tools; kept in its own target so the rest of the CLI stays ROS-free).
 ///
 /// Topics:
 ///   /kitti/velo/pointcloud  sensor_msgs/PointCloud2, frame velo_link, fields x y z intensity

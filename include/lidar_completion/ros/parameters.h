@@ -1,15 +1,41 @@
 #pragma once
 #include <ros/node_handle.h>
 
+#include <stdexcept>
 #include <string>
+#include <type_traits>
+#include <vector>
 
 namespace lidar_completion {
 
-/// A private parameter with its default (the default's type selects the parameter's type).
+/// What a parameter of type T must look like, for error messages.
+template <typename T>
+const char* parameterTypeName() {
+  if constexpr (std::is_same_v<T, bool>)
+    return "true or false";
+  else if constexpr (std::is_integral_v<T>)
+    return "an integer";
+  else if constexpr (std::is_floating_point_v<T>)
+    return "a number";
+  else if constexpr (std::is_same_v<T, std::string>)
+    return "a string";
+  else
+    return "a list of strings";
+}
+
+/// A private parameter, or `fallback` when it is not set (the default's type selects the
+/// parameter's type). A parameter set to a value of another type (`num_threads: two`, a number
+/// for a string) throws std::invalid_argument naming it: roscpp's param() would silently fall
+/// back to the default.
 template <typename T>
 T readParam(const ros::NodeHandle& pnh, const std::string& name, const T& fallback) {
+  if (!pnh.hasParam(name))
+    return fallback;
   T value;
-  pnh.param<T>(name, value, fallback);
+  if (!pnh.getParam(name, value)) {
+    throw std::invalid_argument("~" + name + " must be " + parameterTypeName<T>() +
+                                " (check its type in the YAML or launch file)");
+  }
   return value;
 }
 

@@ -37,7 +37,8 @@ class TrackCropSegmenter {
   TrackCropSegmenter(ros::NodeHandle nh, ros::NodeHandle pnh);
 
  private:
-  void onScan(const sensor_msgs::PointCloud2ConstPtr& cloud, const lidar_completion::TrackedObjectArrayConstPtr& tracks);
+  void onScan(const sensor_msgs::PointCloud2ConstPtr& cloud,
+              const lidar_completion::TrackedObjectArrayConstPtr& tracks);
 
   double margin_ = 0;
   int min_points_ = 1;
@@ -46,7 +47,9 @@ class TrackCropSegmenter {
   ros::Publisher publisher_;
   message_filters::Subscriber<sensor_msgs::PointCloud2> cloud_sub_;
   message_filters::Subscriber<lidar_completion::TrackedObjectArray> tracks_sub_;
-  std::unique_ptr<message_filters::TimeSynchronizer<sensor_msgs::PointCloud2, lidar_completion::TrackedObjectArray>> sync_;
+  std::unique_ptr<message_filters::TimeSynchronizer<sensor_msgs::PointCloud2,
+                                                    lidar_completion::TrackedObjectArray>>
+      sync_;
 };
 
 class ClusterSegmenter {

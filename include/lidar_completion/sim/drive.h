@@ -21,8 +21,8 @@ struct DriveConfig {
   double parked_spacing = 7.0;     ///< metres between parked cars along a kerb (mean)
   double street_half_width = 5.5;  ///< kerb distance from the ego lane centre
   std::size_t oncoming_cars = 4;
-  double oncoming_speed = 10.0;    ///< m/s along world -x
-  double imu_height = 0.93;        ///< base_link/imu_link above the ground
+  double oncoming_speed = 10.0;  ///< m/s along world -x
+  double imu_height = 0.93;      ///< base_link/imu_link above the ground
   /// velo_link in imu_link (the inverse of KITTI 2011_09_26's calib_imu_to_velo translation).
   Eigen::Vector3d velo_in_imu{0.81, -0.32, 0.80};
   double start_time = 1317021000.0;  ///< first stamp (s since epoch): KITTI's 2011 wall clock
@@ -40,17 +40,17 @@ struct DriveObject {
 
 struct DriveFrame {
   std::size_t index = 0;
-  double stamp = 0;                      ///< seconds
-  Eigen::Vector3d ego_position;          ///< base_link in world
+  double stamp = 0;              ///< seconds
+  Eigen::Vector3d ego_position;  ///< base_link in world
   double ego_yaw = 0;
-  Sweep sweep;                           ///< velo_link frame
-  std::vector<SceneObject> objects;      ///< boxes in velo_link, within max_range of the sensor
+  Sweep sweep;                       ///< velo_link frame
+  std::vector<SceneObject> objects;  ///< boxes in velo_link, within max_range of the sensor
 };
 
 class DriveSimulator {
  public:
-  DriveSimulator(const std::vector<const LibraryMesh*>& meshes, std::vector<LaserCalibration> lasers,
-                 DriveConfig config);
+  DriveSimulator(const std::vector<const LibraryMesh*>& meshes,
+                 std::vector<LaserCalibration> lasers, DriveConfig config);
   std::size_t frameCount() const { return config_.frames; }
   /// Frame k (any order; deterministic for the seed).
   DriveFrame frame(std::size_t k) const;
@@ -69,6 +69,7 @@ class DriveSimulator {
 /// object within `tracklet_range` metres, truncation IN_IMAGE in front of the sensor, OUT_IMAGE
 /// behind it), and <root>/calib_imu_to_velo.txt. Returns the drive folder.
 std::string writeKittiRawDrive(const DriveSimulator& drive, const std::string& root,
-                               const std::string& name = "2011_09_26_drive_0001_sync", double tracklet_range = 40.0);
+                               const std::string& name = "2011_09_26_drive_0001_sync",
+                               double tracklet_range = 40.0);
 
 }  // namespace lidar_completion

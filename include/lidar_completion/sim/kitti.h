@@ -35,7 +35,9 @@ std::vector<double> readKittiTimestamps(const std::string& path);
 struct RigidTransform {
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
   Eigen::Vector3d translation = Eigen::Vector3d::Zero();
-  RigidTransform inverse() const { return {rotation.transpose(), -rotation.transpose() * translation}; }
+  RigidTransform inverse() const {
+    return {rotation.transpose(), -rotation.transpose() * translation};
+  }
 };
 /// calib_imu_to_velo.txt / calib_velo_to_cam.txt: "R: 9 numbers" and "T: 3 numbers".
 RigidTransform readKittiRigidCalibration(const std::string& path);
@@ -52,7 +54,9 @@ struct Tracklet {
   std::vector<TrackletPose> poses;
   /// The upright box at frame `frame` (which must lie in [first_frame, first_frame + poses)).
   OrientedBox box(int frame) const;
-  bool covers(int frame) const { return frame >= first_frame && frame < first_frame + static_cast<int>(poses.size()); }
+  bool covers(int frame) const {
+    return frame >= first_frame && frame < first_frame + static_cast<int>(poses.size());
+  }
 };
 /// KITTI truncation states.
 enum KittiTruncation { kInImage = 0, kTruncated = 1, kOutOfImage = 2, kUnset = 99 };
@@ -77,7 +81,7 @@ struct KittiDrive {
 
 /// PCN's KITTI car layout.
 struct KittiCar {
-  std::string id;         ///< frame_<i>_car_<j>
+  std::string id;          ///< frame_<i>_car_<j>
   std::string cloud_path;  ///< cars/<id>.pcd, sensor frame
   BoxCorners corners;      ///< bboxes/<id>.txt, sensor frame
   int frame = 0, index_in_frame = 0;

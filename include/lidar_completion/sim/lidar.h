@@ -24,7 +24,7 @@ struct LidarConfig {
   /// Firings per revolution and laser: 2083 at 10 Hz is the HDL-64E's 0.173 degree step
   /// (about 1.33 M points/s, 133k rays per sweep, of which ~120k return in a street scene).
   std::size_t azimuth_steps = 2083;
-  double min_range = 0.9;   ///< metres: returns closer than this are dropped
+  double min_range = 0.9;  ///< metres: returns closer than this are dropped
   double max_range = 120.0;
   double range_noise_sigma = 0.02;  ///< metres, Gaussian
   double dropout = 0.05;            ///< probability that a return is lost
@@ -40,11 +40,11 @@ std::vector<LaserCalibration> loadLaserCalibration(const std::string& path);
 
 /// One sweep. Parallel arrays, one entry per return.
 struct Sweep {
-  PointCloud points;                  ///< sensor frame, metres
-  std::vector<float> intensity;       ///< [0, 1]: reflectivity x |cos(incidence)|
-  std::vector<std::int32_t> label;    ///< which scene geometry was hit (RayScene id)
-  std::vector<std::uint8_t> ring;     ///< laser index
-  std::vector<float> azimuth;         ///< radians
+  PointCloud points;                ///< sensor frame, metres
+  std::vector<float> intensity;     ///< [0, 1]: reflectivity x |cos(incidence)|
+  std::vector<std::int32_t> label;  ///< which scene geometry was hit (RayScene id)
+  std::vector<std::uint8_t> ring;   ///< laser index
+  std::vector<float> azimuth;       ///< radians
 };
 
 /// A static triangle scene for ray casting (Embree). Add geometry, then commit, then cast.
@@ -67,8 +67,11 @@ class RayScene {
     std::int32_t label = -1;
     Eigen::Vector3d normal = Eigen::Vector3d::Zero();
   };
-  Hit cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double max_distance) const;
-  float reflectivity(std::int32_t label) const { return reflectivity_[static_cast<std::size_t>(label)]; }
+  Hit cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+           double max_distance) const;
+  float reflectivity(std::int32_t label) const {
+    return reflectivity_[static_cast<std::size_t>(label)];
+  }
 
  private:
   struct Impl;
@@ -84,13 +87,15 @@ class LidarSimulator {
   Sweep sweep(const RayScene& scene, std::uint64_t seed) const;
   /// Only the firings whose azimuth lies in [azimuth_min, azimuth_max] (radians, may wrap past
   /// pi): the same points a full sweep gives there, for data sets that need one object.
-  Sweep sector(const RayScene& scene, double azimuth_min, double azimuth_max, std::uint64_t seed) const;
+  Sweep sector(const RayScene& scene, double azimuth_min, double azimuth_max,
+               std::uint64_t seed) const;
 
   const LidarConfig& config() const { return config_; }
   const std::vector<LaserCalibration>& lasers() const { return lasers_; }
 
  private:
-  Sweep cast(const RayScene& scene, const std::vector<std::size_t>& steps, std::uint64_t seed) const;
+  Sweep cast(const RayScene& scene, const std::vector<std::size_t>& steps,
+             std::uint64_t seed) const;
   std::vector<LaserCalibration> lasers_;
   LidarConfig config_;
 };

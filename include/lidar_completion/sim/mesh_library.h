@@ -80,6 +80,7 @@ class MeshLibrary {
 /// Maps a mesh from its file axes (given `up`) and units into the object frame (see LibraryMesh):
 /// up to +z, the longer horizontal extent to x with the front at +x (PCN's canonical cars face +x),
 /// centred on its bounding box, in metres.
-TriangleMesh toObjectFrame(const TriangleMesh& mesh, const std::string& up, double scale, bool front_negative = false);
+TriangleMesh toObjectFrame(const TriangleMesh& mesh, const std::string& up, double scale,
+                           bool front_negative = false);
 
 }  // namespace lidar_completion

@@ -17,8 +17,8 @@ struct SceneObject {
   int track_id = -1;
   std::string object_class;  ///< car | van | pickup | suv
   const LibraryMesh* mesh = nullptr;
-  OrientedBox box;            ///< sensor frame
-  std::int32_t label = -1;    ///< RayScene label of its triangles
+  OrientedBox box;          ///< sensor frame
+  std::int32_t label = -1;  ///< RayScene label of its triangles
 };
 
 struct SceneConfig {
@@ -38,13 +38,15 @@ class StreetScene {
   /// (the box's own length/width/height are replaced by the mesh's).
   const SceneObject& addCar(const LibraryMesh& mesh, double x, double y, double yaw, int track_id);
   void addPole(double x, double y, double radius = 0.08, double height = 4.0);
-  void addWall(double x, double y, double yaw, double length, double height = 2.5, double thickness = 0.3);
+  void addWall(double x, double y, double yaw, double length, double height = 2.5,
+               double thickness = 0.3);
   /// Whether a car box at (x, y) of the given mesh would overlap a car already placed.
   bool collides(const LibraryMesh& mesh, double x, double y, double clearance) const;
 
   /// Random cars (from `meshes`), poles and walls, reproducible for a seed.
   static std::unique_ptr<StreetScene> random(const std::vector<const LibraryMesh*>& meshes,
-                                             const SceneConfig& config, double mount_height, std::uint64_t seed);
+                                             const SceneConfig& config, double mount_height,
+                                             std::uint64_t seed);
 
   /// The ray-casting scene (built on first use, after which nothing can be added).
   const RayScene& rays();
@@ -61,12 +63,12 @@ class StreetScene {
 /// What the sensor saw of one object.
 struct ObjectObservation {
   const SceneObject* object = nullptr;
-  BoxCorners corners;                  ///< sensor frame, KITTI / PCN corner order
-  PointCloud partial_sensor;           ///< points inside the box, sensor frame
-  PointCloud partial_canonical;        ///< the same in the canonical frame
-  std::vector<float> intensity;        ///< per partial point
-  std::size_t hits_on_object = 0;      ///< returns from the object's own surface
-  double distance = 0;                 ///< box centre to sensor, metres (xy)
+  BoxCorners corners;              ///< sensor frame, KITTI / PCN corner order
+  PointCloud partial_sensor;       ///< points inside the box, sensor frame
+  PointCloud partial_canonical;    ///< the same in the canonical frame
+  std::vector<float> intensity;    ///< per partial point
+  std::size_t hits_on_object = 0;  ///< returns from the object's own surface
+  double distance = 0;             ///< box centre to sensor, metres (xy)
 };
 
 /// One observation per scene object (objects without points included, with empty clouds).

@@ -13,16 +13,16 @@ namespace lidar_completion {
 
 struct EvalConfig {
   std::string model_path;
-  std::string dataset;                 ///< `lidar_completion dataset` folder ("" = skip)
+  std::string dataset;  ///< `lidar_completion dataset` folder ("" = skip)
   std::string split = "test";
   std::vector<std::string> kitti_sets;  ///< PCN KITTI layout folders (kitti-cars output)
   std::vector<std::string> real_scans;  ///< clouds already in the canonical frame
   /// MMD reference bank: a folder of complete clouds; default <dataset>/train/complete (the
   /// training meshes, our stand-in for PCN's ShapeNet cars).
   std::string bank;
-  std::string out_dir;                 ///< results.json, results.md, grid.png ("" = none)
+  std::string out_dir;  ///< results.json, results.md, grid.png ("" = none)
   double tau = 0.01;
-  int limit = 0;                       ///< at most this many samples per set (0 = all)
+  int limit = 0;  ///< at most this many samples per set (0 = all)
   int num_threads = 2;
 };
 

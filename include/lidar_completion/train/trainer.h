@@ -28,6 +28,9 @@ struct TrainConfig {
   long long lr_decay_every = 500;  ///< ... every this many steps
   double min_learning_rate = 1e-5;
   int gt_points = 4096;  ///< random subset of the complete cloud per sample and step
+  /// Ground-truth points the coarse stage is compared with (the first of the gt_points subset);
+  /// 0 = as many as the coarse stage has points (PCN's coarse term).
+  int coarse_gt_points = 0;
   long long val_every = 250;
   int val_samples = 64;
   long long checkpoint_every = 250;
