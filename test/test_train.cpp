@@ -277,7 +277,8 @@ TEST(Evaluator, WritesPerObjectRowsAndAPicture) {
   std::string header, line;
   std::getline(csv, header);
   EXPECT_EQ(header,
-            "set,name,points_in,distance_m,fidelity_x1e3,mmd_x1e3,cd_l1_x1e3,cd_l2_x1e3,f1");
+            "set,name,points_in,distance_m,fidelity_x1e3,mmd_x1e3,cd_l1_x1e3,cd_l2_x1e3,f1,"
+            "precision,recall");
   std::size_t rows = 0;
   while (std::getline(csv, line)) {
     ++rows;
@@ -285,12 +286,15 @@ TEST(Evaluator, WritesPerObjectRowsAndAPicture) {
     std::stringstream ss(line);
     for (std::string f; std::getline(ss, f, ',');)
       fields.push_back(f);
-    fields.resize(9);
+    fields.resize(11);
     EXPECT_EQ(fields[0], "train");
     EXPECT_GT(std::stod(fields[2]), 0.0);
     EXPECT_GT(std::stod(fields[3]), 0.0) << "the view's distance";
     EXPECT_TRUE(fields[5].empty()) << "no MMD without KITTI or real sets: empty, not 0";
     EXPECT_GT(std::stod(fields[6]), 0.0);
+    const double f1 = std::stod(fields[8]), p = std::stod(fields[9]), rc = std::stod(fields[10]);
+    if (p + rc > 0)
+      EXPECT_NEAR(f1, 2 * p * rc / (p + rc), 1e-6) << "F1 from its precision and recall";
   }
   EXPECT_EQ(rows, 5u);
   if (std::system("command -v gnuplot >/dev/null 2>&1") == 0)

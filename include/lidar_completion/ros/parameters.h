@@ -1,5 +1,6 @@
 #pragma once
 #include <ros/node_handle.h>
+#include <xmlrpcpp/XmlRpcValue.h>
 
 #include <stdexcept>
 #include <string>
@@ -31,6 +32,14 @@ template <typename T>
 T readParam(const ros::NodeHandle& pnh, const std::string& name, const T& fallback) {
   if (!pnh.hasParam(name))
     return fallback;
+  if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
+    // roscpp would truncate 2.5 to 2 without a word: an integer parameter must be one.
+    XmlRpc::XmlRpcValue raw;
+    if (pnh.getParam(name, raw) && raw.getType() != XmlRpc::XmlRpcValue::TypeInt) {
+      throw std::invalid_argument("~" + name + " must be " + parameterTypeName<T>() +
+                                  " (check its type in the YAML or launch file)");
+    }
+  }
   T value;
   if (!pnh.getParam(name, value)) {
     throw std::invalid_argument("~" + name + " must be " + parameterTypeName<T>() +
