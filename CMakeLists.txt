@@ -105,10 +105,14 @@ target_link_libraries(lidar_completion_sim PUBLIC lidar_completion_core
 target_compile_options(lidar_completion_sim PRIVATE ${LC_WARNINGS})
 
 # --- train: trainer (and, later, the evaluator) ----------------------------------------------
-add_library(lidar_completion_train src/train/evaluator.cpp src/train/trainer.cpp)
+add_library(lidar_completion_train src/train/data_parallel.cpp src/train/evaluator.cpp
+  src/train/trainer.cpp)
 target_link_libraries(lidar_completion_train PUBLIC lidar_completion_losses lidar_completion_model lidar_completion_sim
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
 target_compile_options(lidar_completion_train PRIVATE ${LC_WARNINGS})
+# libtorch's c10d with Gloo (libgloo-dev headers; the symbols are in libtorch_cpu): data-parallel
+# training across processes and machines.
+target_compile_definitions(lidar_completion_train PRIVATE USE_C10D_GLOO)
 
 # --- rosbag writing for the data tools (the only ROS code the CLI links) ----------------------
 add_library(lidar_completion_rosbag src/ros/drive_bag.cpp)

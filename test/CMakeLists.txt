@@ -74,6 +74,8 @@ lc_add_gtest(test_model test_model.cpp)
 
 set(LC_TEST_LIBS lidar_completion_train)
 lc_add_gtest(test_train test_train.cpp)
+lc_add_gtest(test_distributed test_distributed.cpp)
+add_dependencies(test_distributed lidar_completion_cli)
 
 # The paired statistics of the experiments (scripts/paired_stats.py), on synthetic numbers.
 add_test(NAME test_paired_stats COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_paired_stats.py)

@@ -293,12 +293,14 @@ TEST(Evaluator, WritesPerObjectRowsAndAPicture) {
     EXPECT_TRUE(fields[5].empty()) << "no MMD without KITTI or real sets: empty, not 0";
     EXPECT_GT(std::stod(fields[6]), 0.0);
     const double f1 = std::stod(fields[8]), p = std::stod(fields[9]), rc = std::stod(fields[10]);
-    if (p + rc > 0)
+    if (p + rc > 0) {
       EXPECT_NEAR(f1, 2 * p * rc / (p + rc), 1e-6) << "F1 from its precision and recall";
+    }
   }
   EXPECT_EQ(rows, 5u);
-  if (std::system("command -v gnuplot >/dev/null 2>&1") == 0)
+  if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
     EXPECT_TRUE(fs::exists(out / "grid.png"));
+  }
   fs::remove_all(run);
   fs::remove_all(out);
 }

@@ -233,6 +233,10 @@ ModelManifest ModelManifest::load(const std::string& path) {
         m.steps = t["steps"].as<long long>();
       if (t["seed"])
         m.seed = t["seed"].as<long long>();
+      if (t["batch_size"])
+        m.batch_size = t["batch_size"].as<long long>();
+      if (t["world_size"])
+        m.world_size = t["world_size"].as<int>();
     }
     if (const auto metrics = root["metrics"]) {
       for (const auto& kv : metrics)
@@ -274,6 +278,10 @@ void ModelManifest::save(const std::string& path) const {
   y << YAML::Key << "split" << YAML::Value << split;
   y << YAML::Key << "steps" << YAML::Value << steps;
   y << YAML::Key << "seed" << YAML::Value << seed;
+  if (batch_size > 0) {
+    y << YAML::Key << "batch_size" << YAML::Value << batch_size;
+    y << YAML::Key << "world_size" << YAML::Value << world_size;
+  }
   y << YAML::EndMap;
   y << YAML::Key << "metrics" << YAML::Value << YAML::BeginMap;
   for (const auto& [k, v] : metrics)

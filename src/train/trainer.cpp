@@ -13,6 +13,7 @@
 #include <random>
 
 #include "../model/model_io.h"
+#include "data_parallel.h"
 #include "lidar_completion/core/metrics.h"
 #include "lidar_completion/model/completer.h"
 #include "lidar_completion/sim/dataset.h"
@@ -84,6 +85,21 @@ Batch makeBatch(const std::vector<const PointCloud*>& partials,
   return batch;
 }
 
+/// Elements [first, first + count) of a batch: a rank's shard of the global batch, cut from the
+/// whole batch so that every element's random sampling is the one a single process would draw.
+Batch shardOf(const Batch& batch, std::int64_t first, std::int64_t count) {
+  if (first == 0 && count == batch.lengths.size(0))
+    return batch;
+  const std::int64_t row = batch.lengths.narrow(0, 0, first).sum().item<std::int64_t>();
+  Batch shard;
+  shard.lengths = batch.lengths.narrow(0, first, count).clone();
+  shard.packed = batch.packed.narrow(0, row, shard.lengths.sum().item<std::int64_t>()).clone();
+  shard.gt = batch.gt.narrow(0, first, count).clone();
+  if (batch.padded.defined())
+    shard.padded = batch.padded.narrow(0, first, count).clone();
+  return shard;
+}
+
 PointCloud toCloud(const torch::Tensor& t) {
   const torch::Tensor d = t.detach().to(torch::kDouble).contiguous();
   PointCloud out(static_cast<std::size_t>(d.size(0)));
@@ -142,6 +158,8 @@ void TrainConfig::validate() const {
     fail("val_samples must be >= 1");
   if (num_threads < 1)
     fail("num_threads must be >= 1");
+  if (stop_after < 0)
+    fail("stop_after must be >= 0");
   if (!(partial_weight >= 0) || !(loss_scale > 0))
     fail("partial_weight must be >= 0 and loss_scale > 0");
 }
@@ -282,6 +300,8 @@ class TrainingRun {
   long long loadCheckpoint(const fs::path& path);
   void writeHistogram(const fs::path& path);
   CompletionNet& net() { return net_; }
+  /// Data parallel: this run is one rank of `dp` (null: a single process).
+  void setDataParallel(DataParallel* dp) { dp_ = dp; }
 
  private:
   NetworkOutput forward(const Batch& batch) {
@@ -297,6 +317,7 @@ class TrainingRun {
   torch::optim::Adam optimizer_;
   std::shared_ptr<const ChamferLoss> loss_;
   ChamferOptions chamfer_;
+  DataParallel* dp_ = nullptr;
 };
 
 Batch TrainingRun::batchFor(long long step) {
@@ -310,7 +331,12 @@ Batch TrainingRun::batchFor(long long step) {
     bc.push_back(&data_.completes[data_.complete_of[k]]);
   }
   const bool padded = !config_.packed_inputs || config_.composition == "sum";
-  return makeBatch(bp, bc, config_.network.max_input_points, config_.gt_points, rng, padded);
+  const Batch batch =
+      makeBatch(bp, bc, config_.network.max_input_points, config_.gt_points, rng, padded);
+  if (!dp_)
+    return batch;
+  const std::int64_t per_rank = config_.batch_size / dp_->worldSize();
+  return shardOf(batch, per_rank * dp_->rank(), per_rank);
 }
 
 StepTimes TrainingRun::step(long long step, TrainProgress& p) {
@@ -358,12 +384,20 @@ StepTimes TrainingRun::step(long long step, TrainProgress& p) {
   optimizer_.zero_grad();
   total.backward();
   t.backward = seconds(clock);
+  // The logged losses are the global batch's: means over the ranks' equal shards.
+  std::vector<double> losses{value, coarse_loss.item<double>(), fine_loss.item<double>(),
+                             partial_loss.item<double>()};
+  if (dp_) {
+    dp_->heartbeat(step);
+    dp_->averageGradients(net_->parameters(), losses, step);
+    t.allreduce = seconds(clock);
+  }
   optimizer_.step();
   t.optimizer = seconds(clock);
-  p.loss = value;
-  p.coarse = coarse_loss.item<double>();
-  p.fine = fine_loss.item<double>();
-  p.partial = partial_loss.item<double>();
+  p.loss = losses[0];
+  p.coarse = losses[1];
+  p.fine = losses[2];
+  p.partial = losses[3];
   p.learning_rate = lr;
   return t;
 }
@@ -460,15 +494,87 @@ void writeLogRow(std::ofstream& log, const TrainProgress& p, const StepTimes& t,
   log << p.step << ',' << p.loss << ',' << p.coarse << ',' << p.fine << ',' << p.partial << ','
       << p.learning_rate << ',' << p.seconds_per_step << ',' << (validated ? p.val_cd_l1 : -1.0)
       << ',' << t.data << ',' << t.forward << ',' << t.loss << ',' << t.backward << ','
-      << t.optimizer << '\n';
+      << t.optimizer << ',' << t.allreduce << '\n';
+}
+
+}  // namespace
+
+namespace {
+
+std::unique_ptr<DataParallel> joinDataParallel(const TrainConfig& config,
+                                               const DistributedConfig& distributed) {
+  if (!distributed.enabled())
+    return nullptr;
+  distributed.validate();
+  if (config.batch_size % distributed.world_size != 0) {
+    throw std::invalid_argument("train: batch_size " + std::to_string(config.batch_size) +
+                                " is the global batch and must be divisible by the world size " +
+                                std::to_string(distributed.world_size));
+  }
+  return std::make_unique<DataParallel>(distributed);
+}
+
+/// The step to start from: the checkpoint's with `resume`, else 0; across ranks, every rank must
+/// have resumed from rank 0's step, and a fresh start takes rank 0's initial weights.
+long long startingStep(TrainingRun& run, const fs::path& checkpoint, bool resume,
+                       DataParallel* dp) {
+  const long long step = resume && fs::exists(checkpoint) ? run.loadCheckpoint(checkpoint) : 0;
+  if (!dp)
+    return step;
+  const long long lead = dp->broadcastValue(step);
+  if (lead != step) {
+    throw std::runtime_error("distributed: rank " + std::to_string(dp->rank()) +
+                             " resumed from step " + std::to_string(step) + " but rank 0 from " +
+                             std::to_string(lead) + " (" + checkpoint.string() +
+                             "): give every rank the same checkpoint");
+  }
+  if (step == 0)
+    dp->broadcastParameters(run.net()->parameters());
+  return step;
+}
+
+std::ofstream openLog(const fs::path& out, long long start_step, bool lead) {
+  if (!lead)
+    return {};
+  std::ofstream log(out / "log.csv", start_step > 0 ? std::ios::app : std::ios::trunc);
+  if (start_step == 0) {
+    log << "step,loss,coarse,fine,partial,learning_rate,seconds_per_step,val_cd_l1,data_s,"
+           "forward_s,loss_s,backward_s,optimizer_s,allreduce_s\n";
+  }
+  log << std::setprecision(8);
+  return log;
+}
+
+void saveModel(const TrainConfig& config, const TrainProgress& p, TrainResult& result,
+               TrainingRun& run, int world_size) {
+  const fs::path out(config.out_dir);
+  run.writeHistogram(out / "histogram.csv");
+  ModelManifest manifest;
+  manifest.loss_name = config.loss.name;
+  manifest.loss_params = makeLoss(config.loss)->parameters();
+  manifest.dataset = config.dataset;
+  manifest.steps = config.steps;
+  manifest.seed = static_cast<long long>(config.seed);
+  manifest.batch_size = config.batch_size;
+  manifest.world_size = world_size;
+  if (result.best_val_cd_l1 >= 0)
+    manifest.metrics["val_cd_l1_x1e3_best"] = 1e3 * result.best_val_cd_l1;
+  manifest.metrics["val_cd_l1_x1e3_final"] = 1e3 * p.val_cd_l1;
+  manifest.metrics["seconds_per_step"] = p.seconds_per_step;
+  result.model_path = (out / "model.pt").string();
+  saveNetwork(run.net(), manifest, result.model_path);
+  writeCurves(out);
 }
 
 }  // namespace
 
 TrainResult train(const TrainConfig& config, bool resume,
-                  const std::function<void(const TrainProgress&)>& progress) {
+                  const std::function<void(const TrainProgress&)>& progress,
+                  const DistributedConfig& distributed) {
   config.validate();
   const auto t0 = std::chrono::steady_clock::now();
+  const std::unique_ptr<DataParallel> dp = joinDataParallel(config, distributed);
+  const bool lead = !dp || dp->rank() == 0;  // writes the log, checkpoints and the model
   if (config.tune_allocator)
     tuneAllocatorForTorch();
   at::set_num_threads(config.num_threads);
@@ -477,16 +583,10 @@ TrainResult train(const TrainConfig& config, bool resume,
   fs::create_directories(out);
   const TrainingData data = loadTrainingData(config);
   TrainingRun run(config, data);
+  run.setDataParallel(dp.get());
   const fs::path checkpoint = out / "checkpoint.pt";
-  const long long start_step =
-      resume && fs::exists(checkpoint) ? run.loadCheckpoint(checkpoint) : 0;
-  std::ofstream log(out / "log.csv", start_step > 0 ? std::ios::app : std::ios::trunc);
-  if (start_step == 0) {
-    log << "step,loss,coarse,fine,partial,learning_rate,seconds_per_step,val_cd_l1,data_s,forward_"
-           "s,loss_s,"
-           "backward_s,optimizer_s\n";
-  }
-  log << std::setprecision(8);
+  const long long start_step = startingStep(run, checkpoint, resume, dp.get());
+  std::ofstream log = openLog(out, start_step, lead);
 
   TrainResult result;
   TrainProgress p;
@@ -498,44 +598,32 @@ TrainResult train(const TrainConfig& config, bool resume,
     p.step = step + 1;
     p.seconds_per_step = t.total();
     p.times = t;
-    const bool do_val = (step + 1) % config.val_every == 0 || step + 1 == config.steps;
+    const bool do_val = lead && ((step + 1) % config.val_every == 0 || step + 1 == config.steps);
     if (do_val) {
       p.val_cd_l1 = run.validate();
       if (p.val_cd_l1 >= 0 && (result.best_val_cd_l1 < 0 || p.val_cd_l1 < result.best_val_cd_l1)) {
         result.best_val_cd_l1 = p.val_cd_l1;
       }
     }
-    writeLogRow(log, p, t, do_val);
-    if ((step + 1) % config.checkpoint_every == 0) {
-      log.flush();
-      run.saveCheckpoint(checkpoint, step + 1);
+    if (lead) {
+      writeLogRow(log, p, t, do_val);
+      if ((step + 1) % config.checkpoint_every == 0) {
+        log.flush();
+        run.saveCheckpoint(checkpoint, step + 1);
+      }
     }
     if (progress)
       progress(p);
     result.final_loss = p.loss;
   }
-  log.flush();
-  run.saveCheckpoint(checkpoint, last_step);
+  if (lead) {
+    log.flush();
+    run.saveCheckpoint(checkpoint, last_step);
+  }
   result.steps = last_step;
   result.seconds_per_step = p.seconds_per_step;
-  if (last_step < config.steps) {
-    result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    return result;  // interrupted on purpose: resume with the same config
-  }
-  run.writeHistogram(out / "histogram.csv");
-  ModelManifest manifest;
-  manifest.loss_name = config.loss.name;
-  manifest.loss_params = makeLoss(config.loss)->parameters();
-  manifest.dataset = config.dataset;
-  manifest.steps = config.steps;
-  manifest.seed = static_cast<long long>(config.seed);
-  if (result.best_val_cd_l1 >= 0)
-    manifest.metrics["val_cd_l1_x1e3_best"] = 1e3 * result.best_val_cd_l1;
-  manifest.metrics["val_cd_l1_x1e3_final"] = 1e3 * p.val_cd_l1;
-  manifest.metrics["seconds_per_step"] = p.seconds_per_step;
-  result.model_path = (out / "model.pt").string();
-  saveNetwork(run.net(), manifest, result.model_path);
-  writeCurves(out);
+  if (lead && last_step == config.steps)  // else interrupted on purpose: resume with the config
+    saveModel(config, p, result, run, dp ? dp->worldSize() : 1);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;
 }

@@ -89,6 +89,8 @@ struct ModelManifest {
   std::string dataset, split = "train";
   long long steps = 0;
   long long seed = 0;
+  long long batch_size = 0;  ///< the global batch (all ranks together); 0 = not recorded
+  int world_size = 1;        ///< ranks that trained it (data parallel)
   std::map<std::string, double> metrics;  ///< e.g. val_cd_l1_x1e3
 
   /// The newest format this build reads.

@@ -7,6 +7,7 @@
 
 #include "lidar_completion/losses/registry.h"
 #include "lidar_completion/model/manifest.h"
+#include "lidar_completion/train/distributed.h"
 
 namespace lidar_completion {
 
@@ -57,7 +58,8 @@ struct StepTimes {
   double loss = 0;       ///< nearest neighbours and the weighted Chamfer terms
   double backward = 0;   ///< autograd
   double optimizer = 0;  ///< Adam
-  double total() const { return data + forward + loss + backward + optimizer; }
+  double allreduce = 0;  ///< averaging gradients over the ranks (0 on one process)
+  double total() const { return data + forward + loss + backward + allreduce + optimizer; }
 };
 
 struct TrainProgress {
@@ -76,7 +78,13 @@ struct TrainResult {
 
 /// Runs (or, with `resume`, continues from out_dir/checkpoint.pt) the training. Throws
 /// std::runtime_error with the step and the reason when the loss becomes NaN or Inf.
+/// With `distributed.world_size` > 1 this process is one rank of a data-parallel run
+/// (distributed.h): it trains on its shard of every global batch of `batch_size` (which the
+/// world size must divide), batches still depend only on (seed, step); rank 0 alone validates
+/// and writes the log, checkpoints, model and manifest; every rank resumes from the same
+/// checkpoint (out_dir on a shared file system, or a copy at the same path).
 TrainResult train(const TrainConfig& config, bool resume,
-                  const std::function<void(const TrainProgress&)>& progress = {});
+                  const std::function<void(const TrainProgress&)>& progress = {},
+                  const DistributedConfig& distributed = {});
 
 }  // namespace lidar_completion
