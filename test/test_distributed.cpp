@@ -41,7 +41,7 @@ std::string writeConfig(const std::string& name, int steps = 20, int seed = 4) {
                       << "network: {architecture: seeded, encoder1_hidden: 16, encoder1_out: 32,"
                       << " encoder2_hidden: 32, global_features: 64, coarse_points: 32,"
                       << " coarse_hidden: 64, grid_size: 2, fold_hidden: 32, input_seeds: 8}\n"
-                      << "loss: {name: landau}\nbatch_size: 8\nsteps: " << steps
+                      << "loss: {name: landau}\nbatch_size: 16\nsteps: " << steps
                       << "\nlearning_rate: 3.0e-3\ngt_points: 512\nval_every: 1000\n"
                       << "val_samples: 4\ncheckpoint_every: 10\nnum_threads: 1\nseed: " << seed
                       << "\n";
@@ -139,7 +139,7 @@ std::pair<double, double> parameterDistance(const std::string& a, const std::str
   return {std::sqrt(diff / norm), worst};
 }
 
-// Two ranks of 4 = one process of 8: the same losses (to the all-reduce's summation order) and
+// Two ranks of 8 = one process of 16: the same losses (to the all-reduce's summation order) and
 // parameters; rank 0 alone writes, the manifest records the world and the global batch.
 TEST(Distributed, TwoRanksTrainAsOneProcessWithTheGlobalBatch) {
   const std::string one = writeConfig("one"), two = writeConfig("two");
@@ -163,7 +163,7 @@ TEST(Distributed, TwoRanksTrainAsOneProcessWithTheGlobalBatch) {
   EXPECT_LT(relative, 1e-2) << "largest difference " << worst;
   const ModelManifest m = ModelManifest::load((workDir() / "two" / "model.yaml").string());
   EXPECT_EQ(m.world_size, 2);
-  EXPECT_EQ(m.batch_size, 8);
+  EXPECT_EQ(m.batch_size, 16);
 }
 
 // Interrupted after 10 steps and resumed by both ranks = the uninterrupted run, exactly.
@@ -187,6 +187,14 @@ TEST(Distributed, AMissingDeadOrDifferentRankIsNamedAndNothingHangs) {
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 30.0);
   EXPECT_NE(readText(alone.err).find("rank(s) 1 did not join"), std::string::npos)
       << readText(alone.err);
+  // Rank 1 pointed at a port where no rank 0 serves the store.
+  t0 = std::chrono::steady_clock::now();
+  Rank lost = start("--config " + config + distFlags(2, 1, 29759, "--dist-timeout 3"), "lost");
+  EXPECT_NE(finish(lost, 60), 0);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 30.0);
+  EXPECT_NE(readText(lost.err).find("cannot reach rank 0's rendezvous store at 127.0.0.1:29759"),
+            std::string::npos)
+      << readText(lost.err);
   // Rank 1 dies in the middle of the run.
   Rank r0 = start("--config " + config + distFlags(2, 0, 29752, "--dist-timeout 10"), "live0");
   Rank r1 = start("--config " + config + distFlags(2, 1, 29752, "--dist-timeout 10"), "live1");
