@@ -8,6 +8,7 @@ function(lc_add_gtest name)
   target_compile_options(${name} PRIVATE ${LC_WARNINGS})
   target_compile_definitions(${name} PRIVATE
     LC_SHARED_DATA_DIR="${LC_SHARED_DATA_DIR}"
+    LC_REAL_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/real"
     LC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     LC_TOOL="$<TARGET_FILE:lidar_completion_cli>")
   add_test(NAME ${name} COMMAND ${name})

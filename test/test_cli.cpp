@@ -1,4 +1,5 @@
-// The lidar_completion tool run as a user runs it, on the real scans of ../shared/data/real.
+// The lidar_completion tool run as a user runs it, on the real scans (test/data/real, and the PCN
+// demo car from ../shared/data/real where it is beside the repository).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -12,6 +13,7 @@
 
 #include "lidar_completion/core/io.h"
 #include "lidar_completion/losses/registry.h"
+#include "test_util.h"
 
 namespace {
 
@@ -38,9 +40,31 @@ std::string stderrText() {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-const std::string kData = std::string(LC_SHARED_DATA_DIR) + "/real/";
-const std::string kPcn = kData + "pcn_demo_car.pcd";
-const std::string kCar6 = kData + "pcl_car6.pcd";
+const std::string kCar6 = lidar_completion::test::realScan("pcl_car6.pcd");  // shipped
+
+/// The PCN demo car (../shared/data/real, not redistributable) or, where it is absent, a stand-in
+/// made from the shipped pcl_car6 scan: every third point of its unit-box form, moved by 2% of
+/// its length (so that it differs from unitCar6()).
+const std::string& pcn() {
+  static const std::string path = [] {
+    const std::string demo = lidar_completion::test::realScan("pcn_demo_car.pcd");
+    if (!demo.empty())
+      return demo;
+    const lidar_completion::PointCloud unit =
+        lidar_completion::normalizeToUnitBox(lidar_completion::loadPointCloud(kCar6));
+    lidar_completion::PointCloud stand_in;
+    for (std::size_t i = 0; i < unit.size(); i += 3)
+      stand_in.push_back(unit[i] + Eigen::Vector3d(0.02, 0, 0));
+    const std::string out = (fs::temp_directory_path() / "lc_cli_pcn_stand_in.pcd").string();
+    lidar_completion::savePointCloud(out, stand_in);
+    return out;
+  }();
+  return path;
+}
+
+std::size_t pcnPoints() {
+  return lidar_completion::loadPointCloud(pcn()).size();
+}
 const std::string kModel = std::string(LC_SOURCE_DIR) + "/models/online_landau.pt";
 
 fs::path unitCar6() {
@@ -54,14 +78,14 @@ TEST(Cli, EveryLossOnTheRealScansPrintsFiniteJson) {
   const fs::path gt = unitCar6();
   for (const auto& name : lidar_completion::lossNames()) {
     SCOPED_TRACE(name);
-    const ToolRun r = run("loss --pred " + kPcn + " --gt " + gt.string() + " --loss " + name);
+    const ToolRun r = run("loss --pred " + pcn() + " --gt " + gt.string() + " --loss " + name);
     ASSERT_EQ(r.code, 0) << stderrText();
     const auto j = nlohmann::json::parse(r.out);
     EXPECT_EQ(j["loss"], name);
     EXPECT_TRUE(j["params"].is_object());
     EXPECT_TRUE(std::isfinite(j["value"].get<double>()));
     EXPECT_GT(j["value"].get<double>(), 0.0);
-    EXPECT_EQ(j["pred_points"], 1511);
+    EXPECT_EQ(j["pred_points"], pcnPoints());
     EXPECT_EQ(j["gt_points"], 10031);
   }
 }
@@ -69,7 +93,7 @@ TEST(Cli, EveryLossOnTheRealScansPrintsFiniteJson) {
 TEST(Cli, ParametersReductionAndGradientFile) {
   const fs::path gt = unitCar6();
   const fs::path grad = fs::temp_directory_path() / "lc_cli_grad.txt";
-  const ToolRun r = run("loss --pred " + kPcn + " --gt " + gt.string() +
+  const ToolRun r = run("loss --pred " + pcn() + " --gt " + gt.string() +
                         " --loss weibull --param k=3 --param lambda=2 --reduction sum --grad-out " +
                         grad.string());
   ASSERT_EQ(r.code, 0) << stderrText();
@@ -85,7 +109,7 @@ TEST(Cli, ParametersReductionAndGradientFile) {
     EXPECT_TRUE(std::isfinite(gx) && std::isfinite(gy) && std::isfinite(gz));
     norm += gx * gx + gy * gy + gz * gz;
   }
-  EXPECT_EQ(lines, 1511u);
+  EXPECT_EQ(lines, pcnPoints());
   EXPECT_GT(norm, 0.0);
 }
 
@@ -94,8 +118,8 @@ TEST(Cli, MetricsWithFidelityAndBank) {
   const fs::path bank = fs::temp_directory_path() / "lc_cli_bank";
   fs::create_directories(bank);
   fs::copy_file(gt, bank / "a.pcd", fs::copy_options::overwrite_existing);
-  fs::copy_file(kPcn, bank / "b.pcd", fs::copy_options::overwrite_existing);
-  const ToolRun r = run("metrics --pred " + kPcn + " --gt " + gt.string() + " --input " + kPcn +
+  fs::copy_file(pcn(), bank / "b.pcd", fs::copy_options::overwrite_existing);
+  const ToolRun r = run("metrics --pred " + pcn() + " --gt " + gt.string() + " --input " + pcn() +
                         " --bank " + bank.string());
   ASSERT_EQ(r.code, 0) << stderrText();
   const auto j = nlohmann::json::parse(r.out);
@@ -187,18 +211,19 @@ TEST(Cli, BadFilesAndOptionsExitTwoWithAMessage) {
     std::string args, fragment;
   };
   const std::vector<Case> cases{
-      {"loss --pred /nonexistent.pcd --gt " + kPcn + " --loss cd_l1",
+      {"loss --pred /nonexistent.pcd --gt " + pcn() + " --loss cd_l1",
        "/nonexistent.pcd: no such file"},
-      {"loss --pred " + (dir / "lc_cli_garbage.pcd").string() + " --gt " + kPcn + " --loss cd_l1",
+      {"loss --pred " + (dir / "lc_cli_garbage.pcd").string() + " --gt " + pcn() + " --loss cd_l1",
        "lc_cli_garbage.pcd"},
-      {"loss --pred " + kPcn + " --gt " + kPcn + " --loss nope", "valid: cd_l1"},
-      {"loss --pred " + kPcn + " --gt " + kPcn + " --loss landau --param sigma=1", "valid: offset"},
-      {"loss --pred " + kPcn + " --gt " + kPcn + " --loss cd_l1 --reduction median", "mean, sum"},
-      {"metrics --pred " + kPcn + " --gt " + kPcn + " --bank /nonexistent_dir", "does not exist"},
-      {"metrics --pred " + kPcn + " --gt " + kPcn + " --tau -1", "--tau"},
+      {"loss --pred " + pcn() + " --gt " + pcn() + " --loss nope", "valid: cd_l1"},
+      {"loss --pred " + pcn() + " --gt " + pcn() + " --loss landau --param sigma=1",
+       "valid: offset"},
+      {"loss --pred " + pcn() + " --gt " + pcn() + " --loss cd_l1 --reduction median", "mean, sum"},
+      {"metrics --pred " + pcn() + " --gt " + pcn() + " --bank /nonexistent_dir", "does not exist"},
+      {"metrics --pred " + pcn() + " --gt " + pcn() + " --tau -1", "--tau"},
       {"distill --histogram /nonexistent.csv", "cannot open"},
       {"distill --method guess", "valid: exact"},
-      {"loss --pred " + kPcn, "required"},
+      {"loss --pred " + pcn(), "required"},
       {"meshes --source nowhere", "valid: flightgear, torcs, opencity"},
       {"dataset --out /tmp/lc_cli_ds --views-per-mesh 0 --source opencity", "views_per_mesh"},
       {"simulate-drive --out /tmp/lc_cli.bag --source opencity --frames 0", "frames"},

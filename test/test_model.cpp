@@ -502,9 +502,12 @@ TEST(ShippedModel, LoadsAndCompletesTheRealScanIntoACarSizedCloud) {
   EXPECT_EQ(completer->manifest().loss_name, "landau");
   EXPECT_EQ(completer->manifest().network.architecture, "seeded");
   EXPECT_GE(completer->manifest().steps, 20000);
-  // The PCN demo car: a real KITTI car already in the canonical frame.
-  const PointCloud input =
-      loadPointCloud(std::string(LC_SHARED_DATA_DIR) + "/real/pcn_demo_car.pcd");
+  // The PCN demo car: a real KITTI car already in the canonical frame (not redistributable, so
+  // only where ../shared/data/real is beside the repository).
+  const std::string path = test::realScan("pcn_demo_car.pcd");
+  if (path.empty())
+    GTEST_SKIP() << "pcn_demo_car.pcd not found (../shared/data/real): the real-car check skipped";
+  const PointCloud input = loadPointCloud(path);
   const PointCloud out = completer->complete(input);
   ASSERT_EQ(out.size(), 2048u);
   const AxisAlignedBox box = boundingBox(out);

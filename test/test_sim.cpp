@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <set>
 
@@ -19,7 +20,6 @@ namespace {
 
 namespace fs = std::filesystem;
 const std::string kSource = LC_SOURCE_DIR;
-const std::string kData = LC_SHARED_DATA_DIR;
 
 // ---- canonical frame ----------------------------------------------------------------------
 
@@ -94,16 +94,19 @@ TEST(BoxFit, RecoversARotatedBoxUpTo180Degrees) {
 
 TEST(RealScans, CanonicalisedTheyHaveACarsProportions) {
   // The PCN demo car is already canonical: unit length along x, a car's height and width.
-  const PointCloud pcn = loadPointCloud(kData + "/real/pcn_demo_car.pcd");
-  const AxisAlignedBox a = boundingBox(pcn);
-  EXPECT_NEAR(a.extent().x(), 1.0, 0.15);
-  EXPECT_GT(a.extent().y(), 0.15);
-  EXPECT_LT(a.extent().y(), 0.45);
+  if (const std::string path = test::realScan("pcn_demo_car.pcd"); !path.empty()) {
+    const AxisAlignedBox a = boundingBox(loadPointCloud(path));
+    EXPECT_NEAR(a.extent().x(), 1.0, 0.15);
+    EXPECT_GT(a.extent().y(), 0.15);
+    EXPECT_LT(a.extent().y(), 0.45);
+  } else {
+    std::cout << "[ note ] pcn_demo_car.pcd not found (../shared/data/real): its check skipped\n";
+  }
   // pcl_car6 is a raw sensor-frame segment that holds two cars parked side by side (seen on a
   // top view), joined by a thin line of points, so Euclidean clustering does not part them (it
   // gives one cluster from 0.15 m up). Split the pair at the emptiest strip across its box, fit
   // each car's box and canonicalise it.
-  const PointCloud car6 = loadPointCloud(kData + "/real/pcl_car6.pcd");
+  const PointCloud car6 = loadPointCloud(test::realScan("pcl_car6.pcd"));
   const OrientedBox pair = fitOrientedBox(car6);
   const double bin = 0.05;
   const int bins = static_cast<int>(pair.width / bin) + 1;

@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <filesystem>
 #include <random>
+#include <string>
 
 #include "lidar_completion/core/point_cloud.h"
 
@@ -22,6 +24,18 @@ inline PointCloud randomCloud(std::mt19937& rng, std::size_t n, double scale = 1
   for (auto& p : cloud)
     p = {u(rng), u(rng), u(rng)};
   return cloud;
+}
+
+/// A real scan by file name: the repository's test/data/real/ first, then the shared data folder
+/// beside the repository (LC_SHARED_DATA_DIR/real: files that may not be redistributed, such as
+/// the ShapeNet-derived PCN demo car). "" when neither has it: the caller says what it skips.
+inline std::string realScan(const std::string& file) {
+  for (const std::string& dir :
+       {std::string(LC_REAL_DATA_DIR), std::string(LC_SHARED_DATA_DIR) + "/real"}) {
+    if (std::filesystem::is_regular_file(dir + "/" + file))
+      return dir + "/" + file;
+  }
+  return "";
 }
 
 /// Adds "seed=N" to every failure message in the scope.
