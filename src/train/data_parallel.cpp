@@ -54,6 +54,30 @@ void waitForRanks(c10d::Store& store, const DistributedConfig& c, const std::str
   }
 }
 
+/// One configuration for all: each rank compares its digest with rank 0's, and rank 0 with
+/// everyone's. Every rank says it has compared before rank 0 goes on (or refuses, and with it the
+/// store goes), so that each refused rank reads its reason first.
+void checkSameConfiguration(c10d::Store& store, const DistributedConfig& c) {
+  const std::string lead = text(store.get("joined/0"));
+  std::string refusal;
+  for (int r = 0; r < c.world_size; ++r) {
+    if (c.rank != 0 && r != c.rank)
+      continue;
+    const std::string theirs = text(store.get("joined/" + std::to_string(r)));
+    if (theirs != lead && refusal.empty()) {
+      refusal = "distributed: rank " + std::to_string(r) +
+                "'s configuration differs from rank 0's (digest " + theirs.substr(0, 12) + " vs " +
+                lead.substr(0, 12) +
+                "): every rank must train with the same config file and options";
+    }
+  }
+  store.set("checked/" + std::to_string(c.rank), bytes(refusal.empty() ? "ok" : "refused"));
+  if (c.rank == 0)
+    waitForRanks(store, c, "checked/", "did not check the configuration");
+  if (!refusal.empty())
+    throw std::runtime_error(refusal);
+}
+
 std::shared_ptr<::gloo::transport::Device> glooDevice(const DistributedConfig& c) {
   // Loopback runs bind to loopback; across machines, GLOO_SOCKET_IFNAME picks the interface
   // (as for torchrun), else the address this host's name resolves to.
@@ -124,26 +148,7 @@ DataParallel::DataParallel(const DistributedConfig& config) : config_(config) {
   }
   store_->set("joined/" + std::to_string(c.rank), bytes(c.config_digest));
   waitForRanks(*store_, c, "joined/", "did not join");
-  // One configuration for all: each rank compares with rank 0, and rank 0 with everyone. Every
-  // rank says it has compared before rank 0 goes on (or refuses and, with it, the store goes).
-  const std::string lead = text(store_->get("joined/0"));
-  std::string refusal;
-  for (int r = 0; r < c.world_size; ++r) {
-    if (c.rank != 0 && r != c.rank)
-      continue;
-    const std::string theirs = text(store_->get("joined/" + std::to_string(r)));
-    if (theirs != lead && refusal.empty()) {
-      refusal = "distributed: rank " + std::to_string(r) +
-                "'s configuration differs from rank 0's (digest " + theirs.substr(0, 12) + " vs " +
-                lead.substr(0, 12) +
-                "): every rank must train with the same config file and options";
-    }
-  }
-  store_->set("checked/" + std::to_string(c.rank), bytes(refusal.empty() ? "ok" : "refused"));
-  if (c.rank == 0)
-    waitForRanks(*store_, c, "checked/", "did not check the configuration");
-  if (!refusal.empty())
-    throw std::runtime_error(refusal);
+  checkSameConfiguration(*store_, c);
   auto gloo = c10d::ProcessGroupGloo::Options::create(millis(c.timeout_s));
   gloo->devices.push_back(glooDevice(c));
   try {
