@@ -758,8 +758,8 @@ ReferenceBank::Match ReferenceBank::search(const PointCloud& input, BankSearch s
     // Gate mode: an upper bound of the candidate's CD-L2, tightened like the lower one; the
     // factor covers the float rounding of the stored fields (relative 2^-23 on a square).
     double upper = c.bound;
-    for (const Term& term : terms)
-      upper += term.weighted_slack;
+    for (std::size_t t = 0; gate && t < terms.size(); ++t)
+      upper += terms[t].weighted_slack;
     auto provenWithin = [&] { return gate && upper * (1 + 1e-6) <= threshold; };
     if (gate && (found.load() || provenWithin())) {
       if (!found.load())
