@@ -196,6 +196,60 @@ TEST(Completion, ParametersOfTheWrongTypeOrOutOfRangeAreRefusedByName) {
   }
 }
 
+/// One message of three objects against max_objects_per_message 2 (the launch file's): the
+/// first two are completed, the third is reported as a message limit, all three in order.
+void expectMessageBudgetReported(ros::NodeHandle& nh, std::mutex& m,
+                                 const std::vector<Quality>& received) {
+  ros::Publisher pub = nh.advertise<lidar_completion::SegmentedObjectArray>("/objects", 10);
+  const ros::WallTime wait = ros::WallTime::now() + ros::WallDuration(10);
+  while (pub.getNumSubscribers() == 0 && ros::WallTime::now() < wait)
+    ros::WallDuration(0.05).sleep();
+  ASSERT_GT(pub.getNumSubscribers(), 0u) << "the node does not subscribe to /objects";
+  lidar_completion::SegmentedObjectArray message;
+  message.header.frame_id = "velo_link";
+  message.header.stamp = ros::Time::now();
+  for (int k = 0; k < 3; ++k) {
+    lidar_completion::SegmentedObject o;
+    o.header = message.header;
+    o.cloud = validCloud();
+    o.box_pose.position.x = 12;
+    o.box_pose.position.y = 2;
+    o.box_pose.position.z = -1;
+    o.box_pose.orientation.w = 1;
+    o.box_size.x = 4.4;
+    o.box_size.y = 1.8;
+    o.box_size.z = 1.4;
+    o.object_class = "Car";
+    o.track_id = 100 + k;
+    message.objects.push_back(o);
+  }
+  std::size_t before;
+  {
+    std::lock_guard<std::mutex> l(m);
+    before = received.size();
+  }
+  pub.publish(message);
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(20);
+  while (ros::WallTime::now() < deadline) {
+    {
+      std::lock_guard<std::mutex> l(m);
+      if (received.size() >= before + 3)
+        break;
+    }
+    ros::WallDuration(0.02).sleep();
+  }
+  std::lock_guard<std::mutex> l(m);
+  ASSERT_GE(received.size(), before + 3) << "one diagnostic per object of the message";
+  for (std::size_t k = 0; k < 2; ++k) {
+    const std::uint8_t st = received[before + k].status;
+    EXPECT_TRUE(st == Quality::STATUS_OK || st == Quality::STATUS_LOW_QUALITY)
+        << k << ": " << received[before + k].status_text;
+  }
+  EXPECT_EQ(received[before + 2].status, Quality::STATUS_TOO_MANY_POINTS);
+  EXPECT_NE(received[before + 2].status_text.find("message limit"), std::string::npos)
+      << received[before + 2].status_text;
+}
+
 /// keep_measured_points switched on: the published cloud is the network's 2,048 points, then the
 /// input's, marked 0 / 1 by a `measured` field; Fidelity stays the network's own (not ~0).
 template <typename Reconfigure, typename Send>
@@ -381,6 +435,8 @@ TEST(Completion, BadInputGivesAnErrorDiagnosticAndTheNodeGoesOn) {
     EXPECT_EQ(completed_clouds, completed_before + 1) << "before " << completed_before;
   }
   expectMeasuredPointsKept(reconfigure, sendAndWait, m, last_completed);
+  reconfigure({}, {{"keep_measured_points", false}});
+  expectMessageBudgetReported(nh, m, received);
   spinner.stop();
 }
 
