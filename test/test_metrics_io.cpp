@@ -337,6 +337,10 @@ TEST(PointCloudIo, HostileHeadersAndSpecialFiles) {
       dir / "many_ascii.pcd",
       head + "WIDTH 100000000000000000\nHEIGHT 1\nPOINTS 100000000000000000\nDATA ascii\n1 2 3\n");
   expectIoError(dir / "many_ascii.pcd", "claims 100000000000000000 points");
+  // Found by scripts/fuzz: an unknown DATA kind skipped every size check and allocated for
+  // WIDTH x HEIGHT points (6e14 x 32) before it was refused.
+  writeText(dir / "unknown_kind.pcd", head + "WIDTH 633333333333333\nHEIGHT 32\nDATA L \n");
+  expectIoError(dir / "unknown_kind.pcd", "unknown DATA 'L'");
   writeText(dir / "wrap.pcd",
             head + "WIDTH 4294967296\nHEIGHT 4294967296\nPOINTS 0\nDATA binary\n");
   expectIoError(dir / "wrap.pcd", "WIDTH x HEIGHT overflows");

@@ -278,6 +278,11 @@ PointCloud readPcd(const std::string& path) {
       requirePointsFit(points, point_step, 132 * static_cast<std::uint64_t>(available), path,
                        "compressed");
     }
+  } else {
+    // Refused here, before the allocation: no size check above applies to an unknown kind (a
+    // fuzzing run found WIDTH 6e14 with DATA 'L' allocating petabytes).
+    throw PointCloudIoError(path + ": unknown DATA '" + data_kind +
+                            "' (expected ascii, binary or binary_compressed)");
   }
   const std::size_t n = static_cast<std::size_t>(points);
   PointCloud cloud(n);
@@ -355,9 +360,6 @@ PointCloud readPcd(const std::string& path) {
             reinterpret_cast<const char*>(plain.data()) + field_start + i * stride, sizes[f]);
       }
     }
-  } else {
-    throw PointCloudIoError(path + ": unknown DATA kind '" + data_kind +
-                            "' (expected ascii, binary or binary_compressed)");
   }
   return cloud;
 }
