@@ -196,6 +196,23 @@ TEST(Completion, ParametersOfTheWrongTypeOrOutOfRangeAreRefusedByName) {
   }
 }
 
+/// The number of diagnostics received so far, under their lock.
+std::size_t countReceived(std::mutex& m, const std::vector<Quality>& received) {
+  std::lock_guard<std::mutex> l(m);
+  return received.size();
+}
+
+/// Waits up to 20 s for at least `wanted` diagnostics; false when they did not come.
+bool waitForDiagnostics(std::mutex& m, const std::vector<Quality>& received, std::size_t wanted) {
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(20);
+  while (countReceived(m, received) < wanted) {
+    if (ros::WallTime::now() >= deadline)
+      return false;
+    ros::WallDuration(0.02).sleep();
+  }
+  return true;
+}
+
 /// One message of three objects against max_objects_per_message 2 (the launch file's): the
 /// first two are completed, the third is reported as a message limit, all three in order.
 void expectMessageBudgetReported(ros::NodeHandle& nh, std::mutex& m,
@@ -223,21 +240,9 @@ void expectMessageBudgetReported(ros::NodeHandle& nh, std::mutex& m,
     o.track_id = 100 + k;
     message.objects.push_back(o);
   }
-  std::size_t before;
-  {
-    std::lock_guard<std::mutex> l(m);
-    before = received.size();
-  }
+  const std::size_t before = countReceived(m, received);
   pub.publish(message);
-  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(20);
-  while (ros::WallTime::now() < deadline) {
-    {
-      std::lock_guard<std::mutex> l(m);
-      if (received.size() >= before + 3)
-        break;
-    }
-    ros::WallDuration(0.02).sleep();
-  }
+  waitForDiagnostics(m, received, before + 3);
   std::lock_guard<std::mutex> l(m);
   ASSERT_GE(received.size(), before + 3) << "one diagnostic per object of the message";
   for (std::size_t k = 0; k < 2; ++k) {
@@ -338,23 +343,14 @@ TEST(Completion, BadInputGivesAnErrorDiagnosticAndTheNodeGoesOn) {
       {"truncated", Quality::STATUS_BAD_CLOUD},     {"huge", Quality::STATUS_TOO_MANY_POINTS},
       {"unknown_frame", Quality::STATUS_TF_ERROR}};
   auto sendAndWait = [&](const sensor_msgs::PointCloud2& cloud) -> Quality {
-    std::size_t before;
-    {
-      std::lock_guard<std::mutex> l(m);
-      before = received.size();
-    }
+    const std::size_t before = countReceived(m, received);
     pub.publish(cloud);
-    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(20);
-    while (ros::WallTime::now() < deadline) {
-      {
-        std::lock_guard<std::mutex> l(m);
-        if (received.size() > before)
-          return received[before];
-      }
-      ros::WallDuration(0.02).sleep();
+    if (!waitForDiagnostics(m, received, before + 1)) {
+      ADD_FAILURE() << "no diagnostic within 20 s: the node is not responding";
+      return Quality{};
     }
-    ADD_FAILURE() << "no diagnostic within 20 s: the node is not responding";
-    return Quality{};
+    std::lock_guard<std::mutex> l(m);
+    return received[before];
   };
   Quality q = sendAndWait(validCloud());
   EXPECT_TRUE(q.status == Quality::STATUS_OK || q.status == Quality::STATUS_LOW_QUALITY)

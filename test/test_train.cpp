@@ -196,6 +196,19 @@ TEST(Trainer, TrainsOnAnAugmentedSet) {
   fs::remove_all(out);
 }
 
+/// A training config of `dataset`, `out_dir` and `keys` must be refused with `fragment` in the
+/// message.
+void expectConfigError(const std::string& keys, const std::string& fragment) {
+  const fs::path yaml = fs::temp_directory_path() / "lc_train_bad.yaml";
+  std::ofstream(yaml) << "dataset: x\nout_dir: y\n" << keys;
+  try {
+    TrainConfig::fromYaml(yaml.string());
+    ADD_FAILURE() << "accepted: " << keys;
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+  }
+}
+
 TEST(Trainer, NanStopsWithAClearMessageAndBadConfigsAreRejected) {
   const fs::path out = fs::temp_directory_path() / ("lc_train_nan_" + std::to_string(::getpid()));
   TrainConfig config = smallConfig(out.string());
@@ -215,38 +228,12 @@ TEST(Trainer, NanStopsWithAClearMessageAndBadConfigsAreRejected) {
   bad = smallConfig(out.string());
   bad.loss.name = "cd_l3";
   EXPECT_THROW(bad.validate(), std::exception);
-  const fs::path yaml = fs::temp_directory_path() / "lc_train_bad.yaml";
-  std::ofstream(yaml) << "dataset: x\nout_dir: y\nstepz: 3\n";
-  try {
-    TrainConfig::fromYaml(yaml.string());
-    ADD_FAILURE();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("unknown key 'stepz'"), std::string::npos) << e.what();
-  }
-  // A network key of the wrong type names the key.
-  std::ofstream(yaml)
-      << "dataset: x\nout_dir: y\nnetwork: {architecture: seeded, input_seeds: many}\n";
-  try {
-    TrainConfig::fromYaml(yaml.string());
-    ADD_FAILURE();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("input_seeds"), std::string::npos) << e.what();
-  }
-  // A training key of the wrong type, or out of range, names the key.
-  std::ofstream(yaml) << "dataset: x\nout_dir: y\nbatch_size: sixteen\n";
-  try {
-    TrainConfig::fromYaml(yaml.string());
-    ADD_FAILURE();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("batch_size"), std::string::npos) << e.what();
-  }
-  std::ofstream(yaml) << "dataset: x\nout_dir: y\ngt_points: 1024\ncoarse_gt_points: 2048\n";
-  try {
-    TrainConfig::fromYaml(yaml.string());
-    ADD_FAILURE();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("coarse_gt_points"), std::string::npos) << e.what();
-  }
+  // An unknown key, a network or training key of the wrong type, or a value out of range: the
+  // error names the key.
+  expectConfigError("stepz: 3\n", "unknown key 'stepz'");
+  expectConfigError("network: {architecture: seeded, input_seeds: many}\n", "input_seeds");
+  expectConfigError("batch_size: sixteen\n", "batch_size");
+  expectConfigError("gt_points: 1024\ncoarse_gt_points: 2048\n", "coarse_gt_points");
   // Every shipped config parses.
   for (const auto& entry : fs::directory_iterator(std::string(LC_SOURCE_DIR) + "/config/train")) {
     if (entry.path().extension() == ".yaml") {

@@ -421,9 +421,12 @@ void CompletionNode::processJob(const Job& job) {
     }
     lidar_completion::CompletedObject object;
     object.header = out_objects->header;
-    const std::vector<float> measured = r.measuredMask();
-    object.cloud = keep_measured ? toMessage(completed, out_objects->header, &measured, "measured")
-                                 : toMessage(completed, out_objects->header);
+    if (keep_measured) {
+      const std::vector<float> measured = r.measuredMask();
+      object.cloud = toMessage(completed, out_objects->header, &measured, "measured");
+    } else {
+      object.cloud = toMessage(completed, out_objects->header);
+    }
     boxToMessage(box, object.box_pose, object.box_size);
     object.object_class = in.object_class;
     object.track_id = in.track_id;

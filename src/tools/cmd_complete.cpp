@@ -75,8 +75,12 @@ nlohmann::json resultJson(const ObjectResult& r) {
 void writeCompletion(const std::string& path, const ObjectResult& r, const CompleteOptions& o) {
   const PointCloud cloud =
       o.canonical ? CanonicalFrame::fromBox(r.box).toCanonical(r.completed) : r.completed;
+  if (!o.keep_measured) {
+    savePointCloud(path, cloud);
+    return;
+  }
   const ExtraField measured{"measured", r.measuredMask()};
-  savePointCloud(path, cloud, false, o.keep_measured ? &measured : nullptr);
+  savePointCloud(path, cloud, false, &measured);
 }
 
 CompletionPipeline makePipeline(const CompleteOptions& o) {

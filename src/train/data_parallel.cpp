@@ -164,14 +164,10 @@ DataParallel::~DataParallel() = default;
 
 void DataParallel::broadcastParameters(const std::vector<torch::Tensor>& parameters) {
   torch::NoGradGuard no_grad;
-  std::vector<torch::Tensor> flat{torch::cat(
-      [&] {
-        std::vector<torch::Tensor> parts;
-        for (const auto& p : parameters)
-          parts.push_back(p.detach().reshape(-1));
-        return parts;
-      }(),
-      0)};
+  std::vector<torch::Tensor> parts;
+  for (const auto& p : parameters)
+    parts.push_back(p.detach().reshape(-1));
+  std::vector<torch::Tensor> flat{torch::cat(parts, 0)};
   group_->broadcast(flat)->wait();
   std::int64_t offset = 0;
   for (const auto& p : parameters) {
