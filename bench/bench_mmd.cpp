@@ -114,8 +114,8 @@ int main(int argc, char** argv) {
     for (std::size_t i : picks)
       completions.push_back(completer->complete(reader.partial(i)));
 
-    std::vector<double> pruned_ms, early_ms, brute_ms, pruned_on_brute_ms, gate_ms;
-    std::size_t gate_yes = 0;
+    std::vector<double> pruned_ms, early_ms, brute_ms, pruned_on_brute_ms, gate_ms, gate_search_ms;
+    std::size_t gate_yes = 0, gate_quick = 0;
     double exact_started = 0, exact_completed = 0, second_bounds = 0, field_queries = 0,
            pruned_queries = 0, brute_queries = 0, certified = 0, looked_at = 0;
     std::size_t mismatches = 0;
@@ -133,10 +133,16 @@ int main(int argc, char** argv) {
       pruned_queries += static_cast<double>(stats.exact_queries + stats.field_queries);
       if (gate > 0) {
         t0 = std::chrono::steady_clock::now();
-        const bool yes = bank.within(completions[c], gate);
+        lc::ReferenceBank::SearchStats gate_stats;
+        const bool yes = bank.within(completions[c], gate, nullptr, &gate_stats);
         gate_ms.push_back(msSince(t0));
         gate_yes += yes ? 1 : 0;
-        if (yes != (pruned.cd_l2 <= gate))
+        gate_quick += yes && gate_stats.field_queries == 0 ? 1 : 0;  // no pruned search ran
+        // The previous version in the same run: the pruned search alone.
+        t0 = std::chrono::steady_clock::now();
+        const bool search_yes = bank.within(completions[c], gate, nullptr, nullptr, false);
+        gate_search_ms.push_back(msSince(t0));
+        if (yes != (pruned.cd_l2 <= gate) || search_yes != yes)
           ++mismatches;
       }
       if (c < brute_objects) {
@@ -170,7 +176,10 @@ int main(int argc, char** argv) {
               << ",\n  \"pruned_on_brute_objects\": " << json(pruned_sub)
               << ",\n  \"gate\": {\"threshold\": " << gate
               << ", \"within_share\": " << static_cast<double>(gate_yes) / n
-              << ", \"ms\": " << (gate > 0 ? json(summarize(gate_ms)) : std::string("null")) << "}"
+              << ", \"quick_share\": " << static_cast<double>(gate_quick) / n
+              << ", \"ms\": " << (gate > 0 ? json(summarize(gate_ms)) : std::string("null"))
+              << ", \"pruned_search_only_ms\": "
+              << (gate > 0 ? json(summarize(gate_search_ms)) : std::string("null")) << "}"
               << ",\n  \"early_exit\": " << json(early) << ",\n  \"brute_force\": " << json(brute)
               << ",\n  \"speedup_vs_brute_force\": " << brute.mean / pruned_sub.mean
               << ", \"speedup_vs_early_exit\": " << early.mean / pruned_sub.mean

@@ -14,9 +14,19 @@ namespace lc = lidar_completion;
 
 namespace {
 
-/// Benchmark argument -> network: 0 online, 1 seeded (the shipped architecture).
+/// Benchmark argument -> network: 0 online, 1 seeded (128 seeds of 4 x 4), 2 seeded with 512
+/// seeds of 2 x 2 (config/train/seeds512_landau.yaml).
 lc::NetworkConfig networkFor(std::int64_t architecture) {
-  return architecture == 1 ? lc::NetworkConfig::seeded() : lc::NetworkConfig::online();
+  if (architecture == 0)
+    return lc::NetworkConfig::online();
+  lc::NetworkConfig c = lc::NetworkConfig::seeded();
+  if (architecture == 2) {
+    c.coarse_points = 384;
+    c.input_seeds = 64;
+    c.grid_size = 2;
+    c.grid_scale = 0.015;
+  }
+  return c;
 }
 
 /// Points per car of simulated drive views (docs/DATA.md): log-uniform between 20 and 2,048,
@@ -153,13 +163,15 @@ void BM_Gemm(benchmark::State& state) {
 
 BENCHMARK(BM_Gemm)->Unit(benchmark::kMillisecond)->UseRealTime();
 // Untuned first: tuning is process-wide and cannot be undone.
-// Args: threads, allocator tuned (0/1), architecture (0 online, 1 seeded).
+// Args: threads, allocator tuned (0/1), architecture (0 online, 1 seeded, 2 seeded 512 seeds).
 BENCHMARK(BM_OnlineModel)
     ->Args({2, 0, 0})
     ->Args({1, 1, 0})
     ->Args({2, 1, 0})
     ->Args({1, 1, 1})
     ->Args({2, 1, 1})
+    ->Args({1, 1, 2})
+    ->Args({2, 1, 2})
     ->ArgNames({"threads", "tuned", "arch"})
     ->Iterations(1000)
     ->Unit(benchmark::kMillisecond)
@@ -168,6 +180,7 @@ BENCHMARK(BM_OnlineModelMaxInput)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_TenCarScan)
     ->Arg(0)
     ->Arg(1)
+    ->Arg(2)
     ->ArgName("arch")
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

@@ -1,7 +1,7 @@
 # Completion node (lidar_completion/CompletionNodelet, completion_node). Every key is validated at
 # start: a bad value makes the node refuse to start with the reason. max_fidelity, max_mmd,
-# compute_mmd and withhold_low_quality can also be changed while it runs (dynamic_reconfigure,
-# cfg/Completion.cfg; both gate values in [1e-6, 1]).
+# compute_mmd, mmd_refresh, mmd_budget_ms, keep_measured_points and withhold_low_quality can also
+# be changed while it runs (dynamic_reconfigure, cfg/Completion.cfg; both gate values in [1e-6, 1]).
 model_path: ""              # NAME.pt or NAME.ts with NAME.yaml beside it (launch files set the shipped model)
 bank_dir: ""                # folder of complete reference clouds for MMD; "" = no MMD
 num_threads: 2              # threads for one message (1-64): each inference gets num_threads / parallel_objects (at least 1), an MMD search running alone all of them
@@ -15,6 +15,9 @@ max_objects_per_message: 256      # objects of one message beyond this are repor
 max_points_per_message: 2000000   # the same for the message's points (>= max_points): bounds one message's memory and time
 max_fidelity: 0.005         # quality gate, canonical units: Fidelity above this flags low_quality
 max_mmd: 0.01               # quality gate: MMD above this flags low_quality
-compute_mmd: true           # exact MMD against bank_dir: ~7-9 ms per object against 92 cars of 16,384 points on 2 threads (docs/BENCHMARKS.md)
+compute_mmd: true           # the MMD gate against bank_dir for every completed object (ReferenceBank::within: exact yes/no, ~0.5 ms at max_mmd 0.01), and exact MMD values per mmd_refresh
+mmd_refresh: budget         # every: the exact MMD of every completion (~6-9 ms per object on 2 threads: 18 cars do not fit a 10 Hz sweep); budget: exact values per track after each message within mmd_budget_ms, oldest first, published with their age (mmd_age); off: the gate only
+mmd_budget_ms: 25.0         # (0-1000) mmd_refresh budget: wall time per input message for exact values (stops early when the next message waits)
+max_mmd_age: 2.0            # (0-3600 s) /diagnostics counts published objects whose MMD value is older than this, or missing, as stale
 keep_measured_points: false # true: the published cloud is the completion, then the object's measured points, with a FLOAT32 field `measured` (1 measured, 0 network); Fidelity/MMD stay on the network's points
 withhold_low_quality: false # true: flagged objects are not published on `completed` (still on completed_objects)

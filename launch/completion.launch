@@ -9,6 +9,8 @@
   <arg name="threads" default="2"/>
   <arg name="queue_size" default="2"/>
   <arg name="parallel_objects" default="2"/>
+  <!-- exact MMD values: every completion, per track within a budget per message, or off (the gate's yes/no is always on with a bank) -->
+  <arg name="mmd_refresh" default="budget"/>
   <arg name="manager" default="lidar_completion_manager"/>
   <arg name="start_manager" default="true"/>
 
@@ -24,6 +26,7 @@
     <param name="num_threads" value="$(arg threads)"/>
     <param name="queue_size" value="$(arg queue_size)"/>
     <param name="parallel_objects" value="$(arg parallel_objects)"/>
+    <param name="mmd_refresh" value="$(arg mmd_refresh)"/>
     <remap from="objects" to="$(arg input)"/>
     <remap from="points" to="$(arg points)"/>
   </node>

@@ -14,6 +14,8 @@
   <arg name="rviz" default="false"/>
   <arg name="queue_size" default="2"/>
   <arg name="parallel_objects" default="2"/>
+  <!-- exact MMD values: every completion, per track within a budget per message, or off (the gate's yes/no is always on with a bank) -->
+  <arg name="mmd_refresh" default="budget"/>
   <!-- true: everything stops when the bag ends (headless replay); rostests set false. -->
   <arg name="stop_at_end" default="true"/>
   <!-- true: the bag plays in a loop (soak tests); the clock jumps back at each restart. -->
@@ -37,6 +39,7 @@
     <arg name="target_frame" value="$(arg target_frame)"/>
     <arg name="queue_size" value="$(arg queue_size)"/>
     <arg name="parallel_objects" value="$(arg parallel_objects)"/>
+    <arg name="mmd_refresh" value="$(arg mmd_refresh)"/>
     <arg name="start_manager" value="false"/>
   </include>
   <node if="$(eval record != '')" pkg="rosbag" type="record" name="record"

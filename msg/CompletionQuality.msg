@@ -12,7 +12,13 @@ uint8 status
 string status_text
 # Canonical-frame values (the paper reports them x1e3); -1 when not computed.
 float64 fidelity      # mean squared distance input -> completion
-float64 mmd           # CD-L2 to the closest reference car
+float64 mmd           # CD-L2 to the closest reference car, exact, of this completion or (mmd_refresh budget) of an earlier one of the track: see mmd_age
+float64 mmd_age       # seconds of input stamps from the completion `mmd` was computed on to this one: 0 = this completion, -1 = no value yet
+# The quality gate's MMD decision for this completion (exact: ReferenceBank::within), whatever mmd_age is.
+uint8 MMD_NOT_CHECKED=0   # no bank, compute_mmd off, or the object failed
+uint8 MMD_WITHIN=1        # some reference car is within max_mmd in CD-L2
+uint8 MMD_EXCEEDED=2      # every reference car is farther than max_mmd: the object is low_quality
+uint8 mmd_gate
 float64 consistency   # CD-L1 to the previous completion of the same track
 uint32 points_in
 uint32 points_out       # the network's points

@@ -82,6 +82,11 @@ class Monitor:
         self.first_in = self.last_in = None
         self.last_out = None
         self.dropped_by_node = 0
+        # The MMD gate: completed objects with and without a decision; per track, when it was
+        # first seen (input stamp) and the age of its exact MMD value on each object.
+        self.gate_decided = self.gate_missing = 0
+        self.track_first_seen = {}
+        self.mmd_ages, self.mmd_ages_settled, self.missing_settled = [], [], 0
         self.rss = []
         self.pid = None
         rospy.Subscriber(args.input, SegmentedObjectArray, self.on_input, queue_size=1000)
@@ -111,6 +116,23 @@ class Monitor:
     def on_diagnostics(self, msg):
         with self.lock:
             self.dropped_by_node = max(self.dropped_by_node, msg.dropped_inputs)
+            stamp = msg.header.stamp.to_sec()
+            for track, q in zip(msg.track_ids, msg.objects):
+                if q.status not in (0, 1):
+                    continue
+                if q.mmd_gate in (1, 2):
+                    self.gate_decided += 1
+                else:
+                    self.gate_missing += 1
+                first = self.track_first_seen.setdefault(track, stamp)
+                if q.mmd_age >= 0:
+                    self.mmd_ages.append(q.mmd_age)
+                # "Settled": a track seen for 2 s or more (input stamps) must have a fresh value.
+                if track >= 0 and stamp - first >= 2.0:
+                    if q.mmd_age >= 0:
+                        self.mmd_ages_settled.append(q.mmd_age)
+                    else:
+                        self.missing_settled += 1
             for q in msg.objects:
                 if q.status in (0, 1):
                     self.node_latency_ms.append(q.latency_ms)
@@ -160,6 +182,14 @@ class Monitor:
                                "p99": percentile(self.metrics_ms, 0.99)},
                 "latency_minus_inference_and_metrics_ms": {"p50": percentile(self.overhead_ms, 0.5),
                                                            "p99": percentile(self.overhead_ms, 0.99)},
+                "mmd_gate": {"decided": self.gate_decided, "not_checked": self.gate_missing},
+                "mmd_age_s": {"p50": percentile(self.mmd_ages, 0.5),
+                              "p99": percentile(self.mmd_ages, 0.99),
+                              "values": len(self.mmd_ages)},
+                "mmd_age_tracks_seen_2s": {"max": max(self.mmd_ages_settled, default=None),
+                                           "p99": percentile(self.mmd_ages_settled, 0.99),
+                                           "values": len(self.mmd_ages_settled),
+                                           "without_value": self.missing_settled},
             }
             if self.rss:
                 first, last = self.rss[0][1], self.rss[-1][1]

@@ -60,7 +60,8 @@ add_rostest(segmenters.test ARGS bag:=${LC_TEST_BAG} DEPENDENCIES test_segmenter
 add_executable(test_completion_node test_completion_node.cpp)
 target_link_libraries(test_completion_node PRIVATE lidar_completion_ros GTest::gtest)
 add_dependencies(test_completion_node lc_test_data)
-add_rostest(completion.test ARGS bag:=${LC_TEST_BAG} DEPENDENCIES test_completion_node lidar_completion_ros)
+add_rostest(completion.test ARGS bag:=${LC_TEST_BAG} bank:=${LC_TEST_BANK}/train/complete
+  DEPENDENCIES test_completion_node lidar_completion_ros)
 add_rostest(completion_bad_input.test ARGS bank:=${LC_TEST_BANK}/train/complete
   DEPENDENCIES test_completion_node completion_node)
 

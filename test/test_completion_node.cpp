@@ -94,7 +94,8 @@ TEST(Completion, ReplayEveryObjectInGivesOneCompletionOut) {
   std::cout << "completed_objects at " << rate_hz << " Hz (wall clock, median gap)" << std::endl;
   EXPECT_GE(rate_hz, min_rate_hz) << "the completion node does not keep up with the 10 Hz replay";
   EXPECT_LE(rate_hz, 10.0 * 1.5) << "more outputs than sweeps";
-  std::size_t completed = 0, with_consistency = 0, checked = 0;
+  std::size_t completed = 0, with_consistency = 0, checked = 0, settled = 0, fresh = 0;
+  std::map<std::int64_t, double> first_seen;  // track -> first input stamp
   for (const auto& [t, out] : outputs) {
     // This node's three subscriptions connect at slightly different times: a stamp whose input or
     // diagnostics it did not see is skipped, and most stamps must be complete.
@@ -122,6 +123,18 @@ TEST(Completion, ReplayEveryObjectInGivesOneCompletionOut) {
       EXPECT_GT(q.latency_ms, 0.0);
       EXPECT_LT(q.fidelity, 1.0);
       with_consistency += q.consistency >= 0;
+      // The gate is on: every completed object has its decision.
+      EXPECT_TRUE(q.mmd_gate == Quality::MMD_WITHIN || q.mmd_gate == Quality::MMD_EXCEEDED)
+          << "object " << i << " of sweep " << t << " has no gate decision";
+      // Exact values per track: a track seen for 1.5 s should have one at most 2 s old. Under
+      // load the node computes one per sweep only (the sweeps come first), and the 20-30 tracks
+      // that appear at the start then wait their turn: most, not all, are checked.
+      const double first = first_seen.emplace(d.track_ids[i], t).first->second;
+      if (t - first >= 1.5) {
+        ++settled;
+        fresh += q.mmd >= 0 && q.mmd_age >= 0 && q.mmd_age <= 2.0;
+        EXPECT_LE(q.mmd_age, 2.0) << "track " << d.track_ids[i];
+      }
     }
     for (const auto& o : out->objects) {
       ++completed;
@@ -147,6 +160,10 @@ TEST(Completion, ReplayEveryObjectInGivesOneCompletionOut) {
   EXPECT_GE(checked, static_cast<std::size_t>(frames) * 3 / 4) << "stamps seen on all three topics";
   EXPECT_GT(completed, static_cast<std::size_t>(frames));
   EXPECT_GT(with_consistency, completed / 2) << "Consistency is computed for tracks seen before";
+  EXPECT_GT(settled, 0u) << "no track was seen for 1.5 s: the age check did not run";
+  std::cout << fresh << " of " << settled << " objects of tracks seen for 1.5 s have an exact MMD "
+            << "value at most 2 s old" << std::endl;
+  EXPECT_GE(fresh * 2, settled) << "exact MMD values are not refreshed";
 }
 
 sensor_msgs::PointCloud2 validCloud(int n = 300) {
@@ -179,7 +196,10 @@ TEST(Completion, ParametersOfTheWrongTypeOrOutOfRangeAreRefusedByName) {
                                 {"model_path", XmlRpc::XmlRpcValue(3)},
                                 {"tf_timeout", XmlRpc::XmlRpcValue(1e9)},
                                 {"max_objects_per_message", XmlRpc::XmlRpcValue(0)},
-                                {"max_points_per_message", XmlRpc::XmlRpcValue(10)}};
+                                {"max_points_per_message", XmlRpc::XmlRpcValue(10)},
+                                {"mmd_refresh", XmlRpc::XmlRpcValue("sometimes")},
+                                {"mmd_budget_ms", XmlRpc::XmlRpcValue(-5.0)},
+                                {"max_mmd_age", XmlRpc::XmlRpcValue("old")}};
   for (std::size_t k = 0; k < cases.size(); ++k) {
     const Case& c = cases[k];
     SCOPED_TRACE(c.name + " = " + XmlRpc::XmlRpcValue(c.value).toXml());
@@ -376,8 +396,15 @@ TEST(Completion, BadInputGivesAnErrorDiagnosticAndTheNodeGoesOn) {
         last_completed = *cloud;
       });
   auto reconfigure = [&](const std::map<std::string, double>& doubles,
-                         const std::map<std::string, bool>& bools) {
+                         const std::map<std::string, bool>& bools,
+                         const std::map<std::string, std::string>& strings = {}) {
     dynamic_reconfigure::Reconfigure srv;
+    for (const auto& [name, value] : strings) {
+      dynamic_reconfigure::StrParameter p;
+      p.name = name;
+      p.value = value;
+      srv.request.config.strs.push_back(p);
+    }
     for (const auto& [name, value] : doubles) {
       dynamic_reconfigure::DoubleParameter p;
       p.name = name;
@@ -399,13 +426,25 @@ TEST(Completion, BadInputGivesAnErrorDiagnosticAndTheNodeGoesOn) {
   reconfigure({{"max_fidelity", 1.0}, {"max_mmd", 1.0}}, {});  // the gate open: every object ok
   q = sendAndWait(validCloud());
   EXPECT_EQ(q.status, Quality::STATUS_OK) << q.status_text;
-  EXPECT_GE(q.mmd, 0.0) << "the bank is set: MMD is computed by default";
+  EXPECT_EQ(q.mmd_gate, Quality::MMD_WITHIN) << "the bank is set: the gate decides by default";
+  EXPECT_EQ(q.mmd, -1.0) << "mmd_refresh budget keeps exact values per track; this has none";
+  EXPECT_EQ(q.mmd_age, -1.0);
   EXPECT_GT(q.inference_ms, 0.0);
   EXPECT_GT(q.metrics_ms, 0.0);
   EXPECT_LE(q.inference_ms + q.metrics_ms, q.latency_ms);
-  reconfigure({}, {{"compute_mmd", false}});
+  reconfigure({}, {}, {{"mmd_refresh", "every"}});
+  q = sendAndWait(validCloud());
+  EXPECT_GE(q.mmd, 0.0) << "mmd_refresh every: the exact value of every completion";
+  EXPECT_EQ(q.mmd_age, 0.0);
+  EXPECT_EQ(q.mmd_gate, Quality::MMD_WITHIN);
+  reconfigure({{"max_mmd", 1e-6}}, {});
+  q = sendAndWait(validCloud());
+  EXPECT_EQ(q.mmd_gate, Quality::MMD_EXCEEDED);
+  EXPECT_EQ(q.status, Quality::STATUS_LOW_QUALITY) << "the gate flags, it does not drop";
+  reconfigure({{"max_mmd", 1.0}}, {{"compute_mmd", false}});
   q = sendAndWait(validCloud());
   EXPECT_EQ(q.mmd, -1.0) << "compute_mmd false: no MMD";
+  EXPECT_EQ(q.mmd_gate, Quality::MMD_NOT_CHECKED);
   reconfigure({{"max_fidelity", 1e-6}}, {{"withhold_low_quality", true}});
   ros::WallDuration(0.5).sleep();
   std::size_t completed_before;

@@ -106,6 +106,42 @@ void expectGateAnswersLikeBruteForce(const ReferenceBank& bank, const ReferenceB
   }
 }
 
+// The gate's quick upper bound: at a threshold well above the minimum (the node's case: max_mmd
+// 0.01 against a typical MMD of 0.001) within() answers from it, with no pruned search, and the
+// bound it returns is a true upper bound of that cloud's CD-L2.
+TEST(ReferenceBankTest, QuickUpperBoundAnswersLooseThresholdsAndBoundsFromAbove) {
+  const auto seed = testSeed(23);
+  LC_SEED_TRACE(seed);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> jitter(-0.08, 0.08);
+  std::vector<PointCloud> bank_clouds;
+  for (int i = 0; i < 12; ++i) {
+    const Eigen::Vector3d size(1.0, 0.42 + jitter(rng), 0.33 + jitter(rng));
+    bank_clouds.push_back(boxSurface(rng, 4000, size));
+  }
+  ReferenceBankConfig config;
+  config.distance_field_nodes = 1 << 16;
+  const ReferenceBank bank(bank_clouds, {}, config);
+  for (int trial = 0; trial < 4; ++trial) {
+    const Eigen::Vector3d size(1.0, 0.42 + jitter(rng), 0.33 + jitter(rng));
+    const PointCloud completion = boxSurface(rng, 2048, size);
+    const double best = bank.closest(completion, BankSearch::kBruteForce).cd_l2;
+    ReferenceBank::SearchStats stats;
+    ReferenceBank::Match match{-1, bank.size()};
+    ASSERT_TRUE(bank.within(completion, 10 * best, &match, &stats));
+    EXPECT_GE(stats.quick_bounds, 1u);
+    EXPECT_EQ(stats.second_bounds, 0u) << "answered by the quick bound, no pruned search";
+    EXPECT_EQ(stats.exact_started, 0u);
+    ASSERT_LT(match.index, bank.size());
+    const double exact = chamferMetrics(completion, bank_clouds[match.index]).cd_l2;
+    EXPECT_LE(exact, match.cd_l2) << "the quick bound is an upper bound";
+    EXPECT_LE(match.cd_l2, 10 * best);
+    // Below the minimum the quick bound cannot say yes; the pruned search says no.
+    EXPECT_FALSE(bank.within(completion, best * 0.999, nullptr, &stats));
+    EXPECT_GT(stats.second_bounds + stats.field_queries, 0u);
+  }
+}
+
 TEST(ReferenceBankTest, EverySearchFindsTheBruteForceMinimum) {
   const auto seed = testSeed(21);
   LC_SEED_TRACE(seed);

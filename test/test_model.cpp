@@ -434,6 +434,128 @@ TEST(Pipeline, CompletesInTheSensorFrameAndMeasuresQuality) {
   EXPECT_THROW(pipeline.setQualityGate(-1, 1, true), std::invalid_argument);
 }
 
+/// 300 points of a car-sized box surface seen from one side, in the sensor frame.
+PointCloud sideOfBox(std::mt19937& rng, const OrientedBox& box) {
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  PointCloud points;
+  for (int i = 0; i < 300; ++i)
+    points.push_back(CanonicalFrame::fromBox(box).fromCanonical({u(rng), 0.2 * u(rng), 0.2}));
+  return points;
+}
+
+// The MMD gate for every object; exact values per mmd_refresh: every (in process), budget (per
+// track in refreshMmd, published with their age on the track's next object), off.
+TEST(Pipeline, MmdGateForEveryObjectAndExactValuesPerRefreshPolicy) {
+  std::mt19937 rng(test::testSeed(12));
+  std::vector<PointCloud> bank_clouds{test::randomCloud(rng, 500, 0.3),
+                                      test::randomCloud(rng, 600, 0.3)};
+  auto bank = std::make_shared<ReferenceBank>(bank_clouds);
+  OrientedBox box;
+  box.center = {12, 3, -1};
+  box.length = 4.4;
+  box.width = 1.8;
+  box.height = 1.5;
+  const PointCloud points = sideOfBox(rng, box);
+  PipelineConfig config;
+  config.max_fidelity = 1.0;  // this test is about MMD
+  config.max_mmd = 1.0;       // far above a random network's MMD against these clouds
+  config.mmd_refresh = MmdRefresh::every;
+  CompletionPipeline every(randomOnlineModel("mmd_every"), bank, config);
+  const ObjectResult exact = every.process(points, box, 3, 10.0);
+  ASSERT_TRUE(exact.completedOk()) << exact.message;
+  EXPECT_EQ(exact.mmd_gate, MmdGate::within);
+  EXPECT_GE(exact.mmd, 0.0);
+  EXPECT_EQ(exact.mmd_age_s, 0.0);
+  EXPECT_EQ(every.refreshMmd(100).refreshed, 0u) << "every: nothing left to refresh";
+
+  config.mmd_refresh = MmdRefresh::budget;
+  CompletionPipeline budget(randomOnlineModel("mmd_every"), bank, config);
+  const ObjectResult first = budget.process(points, box, 3, 10.0);
+  EXPECT_EQ(first.mmd_gate, MmdGate::within);
+  EXPECT_EQ(first.mmd, -1.0) << "no exact value yet";
+  EXPECT_EQ(first.mmd_age_s, -1.0);
+  EXPECT_EQ(budget.refreshMmd(0).refreshed, 0u) << "a zero budget computes nothing";
+  EXPECT_EQ(budget.refreshMmd(100, [] { return true; }).refreshed, 0u) << "interrupted";
+  EXPECT_EQ(budget
+                .refreshMmd(
+                    0, [] { return true; }, 0.5)
+                .refreshed,
+            0u)
+      << "not due yet";
+  budget.process(points, box, 3, 10.5);  // 0.5 s after the track's first completion: due
+  const auto due = budget.refreshMmd(
+      0, [] { return true; }, 0.5);
+  EXPECT_EQ(due.refreshed, 1u) << "a due track is refreshed whatever the budget and interrupt";
+  EXPECT_EQ(due.due, 1u);
+  budget.process(points, box, 4, 10.0);  // a second track
+  const auto report = budget.refreshMmd(1000);
+  EXPECT_EQ(report.refreshed, 1u) << "track 3 has its value from the due refresh";
+  EXPECT_EQ(report.pending, 0u);
+  EXPECT_EQ(budget.refreshMmd(1000).refreshed, 0u) << "every track's latest completion measured";
+  const ObjectResult later = budget.process(points, box, 3, 11.0);
+  EXPECT_NEAR(later.mmd, exact.mmd, 1e-12) << "the exact value of the track's earlier completion";
+  EXPECT_NEAR(later.mmd_age_s, 0.5, 1e-12);
+  EXPECT_EQ(budget.refreshMmd(1000).refreshed, 1u) << "only track 3 has a new completion";
+  const ObjectResult untracked = budget.process(points, box, -1, 11.5);
+  EXPECT_EQ(untracked.mmd_gate, MmdGate::within);
+  EXPECT_EQ(untracked.mmd, -1.0) << "budget keeps values per track only";
+
+  config.mmd_refresh = MmdRefresh::off;
+  CompletionPipeline off(randomOnlineModel("mmd_every"), bank, config);
+  const ObjectResult gate_only = off.process(points, box, 3, 10.0);
+  EXPECT_EQ(gate_only.mmd_gate, MmdGate::within);
+  EXPECT_EQ(gate_only.mmd, -1.0);
+  EXPECT_EQ(off.refreshMmd(1000).refreshed, 0u);
+  // Over the threshold: the gate says exceeded and flags the object.
+  off.setQualityGate(1.0, 1e-9, true);
+  const ObjectResult flagged = off.process(points, box, 3, 10.1);
+  EXPECT_EQ(flagged.mmd_gate, MmdGate::exceeded);
+  EXPECT_EQ(flagged.status, ObjectStatus::low_quality);
+  off.setQualityGate(1.0, 1e-9, false);
+  EXPECT_EQ(off.process(points, box, 3, 10.2).mmd_gate, MmdGate::not_checked);
+  CompletionPipeline no_bank(randomOnlineModel("mmd_every"), nullptr, config);
+  EXPECT_EQ(no_bank.process(points, box, 3, 10.0).mmd_gate, MmdGate::not_checked);
+  EXPECT_EQ(parseMmdRefresh("budget"), MmdRefresh::budget);
+  EXPECT_THROW(parseMmdRefresh("sometimes"), std::invalid_argument);
+}
+
+// Under sustained load (input always waiting), due tracks are still refreshed: every track's
+// value stays within twice the due age, the node's max_mmd_age.
+TEST(Pipeline, DueTracksKeepFreshValuesUnderLoad) {
+  std::mt19937 rng(test::testSeed(13));
+  auto bank = std::make_shared<ReferenceBank>(
+      std::vector<PointCloud>{test::randomCloud(rng, 500, 0.3), test::randomCloud(rng, 500, 0.3)});
+  OrientedBox box;
+  box.center = {12, 3, -1};
+  box.length = 4.4;
+  box.width = 1.8;
+  box.height = 1.5;
+  const PointCloud points = sideOfBox(rng, box);
+  PipelineConfig config;
+  config.max_fidelity = config.max_mmd = 1.0;
+  config.mmd_refresh = MmdRefresh::budget;
+  CompletionPipeline pipeline(randomOnlineModel("mmd_due"), bank, config);
+  double worst_age = 0;
+  std::size_t with_value = 0;
+  // A track seen once at the start and never again must not hold the others back.
+  pipeline.process(points, box, 99, -0.1);
+  for (int sweep = 0; sweep < 40; ++sweep) {  // 4 s at 10 Hz, 12 tracks
+    const double stamp = 0.1 * sweep;
+    for (std::int64_t track = 0; track < 12; ++track) {
+      const ObjectResult r = pipeline.process(points, box, track, stamp);
+      if (stamp >= 2.0) {
+        ASSERT_GE(r.mmd, 0.0) << "track " << track << " at " << stamp << " s has no value";
+        worst_age = std::max(worst_age, r.mmd_age_s);
+        ++with_value;
+      }
+    }
+    pipeline.refreshMmd(
+        25, [] { return true; }, 1.0);  // input always waits: due tracks only
+  }
+  EXPECT_EQ(with_value, 12u * 20);
+  EXPECT_LE(worst_age, 2.0 + 1e-9);
+}
+
 TEST(Pipeline, ObjectsOfDifferentTracksAtOnceGiveTheSequentialResults) {
   std::mt19937 rng(test::testSeed(10));
   std::vector<PointCloud> bank_clouds;

@@ -187,7 +187,43 @@ struct ReferenceBank::Index {
     float mean_offset;
   };
   std::vector<std::vector<Cluster>> clusters;
+  /// Per bank cloud, its points grouped by fine node, for the gate's quick upper bound of
+  /// bank -> completion: d(b, Q) <= d(node, Q) + |b - node|, summed per node from the count and
+  /// the sums of the offsets and of their squares (both rounded up).
+  struct FineCluster {
+    std::uint32_t node;
+    float count;
+    float offset_sum;
+    float offset_square_sum;
+  };
+  std::vector<std::vector<FineCluster>> fine_clusters;
+  /// Points grouped by their fine node (node ids and offsets rounded up, one per point).
+  static std::vector<FineCluster> groupByNode(const std::vector<std::uint32_t>& node,
+                                              const std::vector<float>& offset);
 };
+
+std::vector<ReferenceBank::Index::FineCluster> ReferenceBank::Index::groupByNode(
+    const std::vector<std::uint32_t>& node, const std::vector<float>& offset) {
+  std::vector<std::size_t> order(node.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return node[a] < node[b]; });
+  std::vector<FineCluster> clusters;
+  for (std::size_t begin = 0; begin < order.size();) {
+    double sum = 0, square_sum = 0;
+    std::size_t end = begin;
+    for (; end < order.size() && node[order[end]] == node[order[begin]]; ++end) {
+      const double e = offset[order[end]];
+      sum += e;
+      square_sum += e * e;
+    }
+    // The sums are rounded up (relative 1e-9 covers double summation), then stored as float up.
+    clusters.push_back({node[order[begin]], static_cast<float>(end - begin),
+                        floatUp(sum * (1 + 1e-9)), floatUp(square_sum * (1 + 1e-9))});
+    begin = end;
+  }
+  return clusters;
+}
 
 void ReferenceBankConfig::validate() const {
   if (distance_field_nodes < 64 || distance_field_nodes > (std::size_t{1} << 26))
@@ -247,6 +283,7 @@ ReferenceBank::ReferenceBank(std::vector<PointCloud> clouds, std::vector<std::st
   index->fine_offset.resize(banks);
   index->coarse_offset.resize(banks);
   index->clusters.resize(banks);
+  index->fine_clusters.resize(banks);
   const Grid& field_grid = index->field_grid;
   const Grid& coarse_grid = index->coarse_grid;
   // One work item per slab of nodes (all bank clouds) plus one per bank cloud for its points.
@@ -296,6 +333,7 @@ ReferenceBank::ReferenceBank(std::vector<PointCloud> clouds, std::vector<std::st
             {node, static_cast<float>(count), floatUp(offsets / count * (1 + 1e-9))});
         begin = end;
       }
+      index->fine_clusters[i] = Index::groupByNode(index->fine_node[i], index->fine_offset[i]);
     }
   });
   std::vector<char> used(coarse_grid.nodes(), 0);
@@ -379,7 +417,9 @@ std::size_t ReferenceBank::indexBytes() const {
   std::size_t bytes = 0;
   bytes += index_->distance_field.size() * sizeof(float);
   for (std::size_t i = 0; i < clouds_.size(); ++i)
-    bytes += index_->fine_node[i].size() * 2 * (sizeof(std::uint32_t) + sizeof(float));
+    bytes += index_->fine_node[i].size() * 2 * (sizeof(std::uint32_t) + sizeof(float)) +
+             index_->clusters[i].size() * sizeof(Index::Cluster) +
+             index_->fine_clusters[i].size() * sizeof(Index::FineCluster);
   return bytes;
 }
 
@@ -393,15 +433,82 @@ ReferenceBank::Match ReferenceBank::closest(const PointCloud& completion, BankSe
 }
 
 bool ReferenceBank::within(const PointCloud& completion, double threshold, Match* match,
-                           SearchStats* stats) const {
+                           SearchStats* stats, bool quick_bound) const {
   if (!(threshold >= 0) || !std::isfinite(threshold))
     throw InvalidInput("ReferenceBank::within: the threshold must be finite and >= 0");
-  const Match found = search(completion, BankSearch::kPruned, stats, threshold);
+  requireFiniteNonEmpty(view(completion), "completion");
+  SearchStats quick;
+  Match found = quick_bound ? quickUpperBound(completion, threshold, &quick)
+                            : Match{threshold, clouds_.size()};
+  if (found.index >= clouds_.size()) {  // not proven by the quick bound: the full search
+    found = search(completion, BankSearch::kPruned, stats, threshold);
+    if (stats) {
+      stats->quick_bounds = quick.quick_bounds;
+      stats->exact_queries += quick.exact_queries;
+    }
+  } else if (stats) {
+    *stats = quick;
+  }
   if (found.index >= clouds_.size())
     return false;
   if (match)
     *match = found;
   return true;
+}
+
+ReferenceBank::Match ReferenceBank::quickUpperBound(const PointCloud& completion, double threshold,
+                                                    SearchStats* stats) const {
+  // Completion -> bank for every cloud from each point's nearest node:
+  // d(q, B) <= d_B(node) + |q - node| (the stored field is rounded down: scaled up first).
+  const Index& index = *index_;
+  const std::size_t banks = clouds_.size(), n = completion.size();
+  constexpr double kFieldUp = 1 + 1.0 / (1 << 20);
+  std::vector<double> to_bank(banks, 0.0);
+  for (const auto& q : completion) {
+    double offset;
+    const std::size_t node = index.field_grid.nearestNode(q, &offset);
+    const float* row = &index.distance_field[node * banks];
+    for (std::size_t i = 0; i < banks; ++i) {
+      const double d = static_cast<double>(row[i]) * kFieldUp + offset;
+      to_bank[i] += d * d;
+    }
+  }
+  std::vector<std::size_t> order(banks);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return to_bank[a] < to_bank[b]; });
+  // Bank -> completion for the most promising clouds, per fine node of the cloud:
+  // sum_b (D + e_b)^2 = count D^2 + 2 D sum e_b + sum e_b^2 with D = d(node, Q) exact.
+  const KdTree<double> tree(view(completion));
+  const double inv_n = 1.0 / static_cast<double>(n);
+  constexpr std::size_t kTries = 2;
+  for (std::size_t r = 0; r < std::min(kTries, banks); ++r) {
+    const std::size_t i = order[r];
+    const double from_completion = to_bank[i] * inv_n;
+    if (from_completion > threshold)
+      break;
+    ++stats->quick_bounds;
+    // The sum only grows: abandoned once it cannot end within the threshold.
+    const double limit = (threshold - from_completion) * static_cast<double>(clouds_[i].size());
+    double from_bank = 0;
+    std::int64_t nearest;
+    double d2;
+    for (const auto& c : index.fine_clusters[i]) {
+      if (from_bank > limit)
+        break;
+      const Eigen::Vector3d p = index.field_grid.position(c.node);
+      tree.nearest(p.data(), &nearest, &d2);
+      ++stats->exact_queries;
+      const double d = std::sqrt(d2);
+      from_bank += c.count * d2 + 2 * d * c.offset_sum + c.offset_square_sum;
+    }
+    // A relative 1e-9 covers the rounding of the double sums above.
+    const double bound =
+        (from_completion + from_bank / static_cast<double>(clouds_[i].size())) * (1 + 1e-9);
+    if (bound <= threshold)
+      return {bound, i};
+  }
+  return {threshold, banks};
 }
 
 ReferenceBank::Match ReferenceBank::search(const PointCloud& input, BankSearch search,

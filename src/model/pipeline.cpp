@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
+#include <tuple>
 
 namespace lidar_completion {
 
@@ -37,6 +39,38 @@ const char* statusName(ObjectStatus status) {
   return "unknown";
 }
 
+const char* mmdRefreshName(MmdRefresh refresh) {
+  switch (refresh) {
+    case MmdRefresh::every:
+      return "every";
+    case MmdRefresh::budget:
+      return "budget";
+    case MmdRefresh::off:
+      return "off";
+  }
+  return "unknown";
+}
+
+MmdRefresh parseMmdRefresh(const std::string& name) {
+  for (MmdRefresh r : {MmdRefresh::every, MmdRefresh::budget, MmdRefresh::off}) {
+    if (name == mmdRefreshName(r))
+      return r;
+  }
+  throw std::invalid_argument("mmd_refresh must be every, budget or off, got '" + name + "'");
+}
+
+const char* mmdGateName(MmdGate gate) {
+  switch (gate) {
+    case MmdGate::not_checked:
+      return "not_checked";
+    case MmdGate::within:
+      return "within";
+    case MmdGate::exceeded:
+      return "exceeded";
+  }
+  return "unknown";
+}
+
 CompletionPipeline::CompletionPipeline(std::unique_ptr<Completer> completer,
                                        std::shared_ptr<const ReferenceBank> bank,
                                        PipelineConfig config)
@@ -55,6 +89,10 @@ void CompletionPipeline::setQualityGate(double max_fidelity, double max_mmd, boo
   config_ = next;
 }
 
+void CompletionPipeline::setMmdRefresh(MmdRefresh refresh) {
+  config_.mmd_refresh = refresh;
+}
+
 void CompletionPipeline::setKeepMeasuredPoints(bool keep) {
   config_.keep_measured_points = keep;
 }
@@ -65,9 +103,49 @@ std::vector<float> ObjectResult::measuredMask() const {
   return mask;
 }
 
+std::optional<std::pair<ObjectStatus, std::string>> CompletionPipeline::inputProblem(
+    const PointCloud& points) const {
+  if (points.size() < config_.min_points) {
+    return std::make_pair(
+        ObjectStatus::too_few_points,
+        std::to_string(points.size()) + " points, need " + std::to_string(config_.min_points));
+  }
+  if (points.size() > config_.max_points) {
+    return std::make_pair(ObjectStatus::too_many_points, std::to_string(points.size()) +
+                                                             " points, the limit is " +
+                                                             std::to_string(config_.max_points));
+  }
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (!points[i].allFinite())
+      return std::make_pair(ObjectStatus::non_finite,
+                            "point " + std::to_string(i) + " is not finite");
+  }
+  return std::nullopt;
+}
+
+void CompletionPipeline::measureQuality(const PointCloud& canonical, const PointCloud& completion,
+                                        std::int64_t track_id, double stamp_s, ObjectResult* r) {
+  const auto start = std::chrono::steady_clock::now();
+  r->fidelity = fidelity(canonical, completion);
+  double exact_mmd = -1;
+  std::tie(r->mmd_gate, exact_mmd) = gateMmd(completion);
+  r->mmd = exact_mmd;
+  r->mmd_age_s = exact_mmd >= 0 ? 0.0 : -1.0;
+  if (track_id >= 0) {
+    const auto [track_mmd, track_mmd_stamp] =
+        rememberTrack(track_id, completion, stamp_s, exact_mmd, &r->consistency);
+    if (exact_mmd < 0 && track_mmd >= 0) {  // the track's latest exact value (budget refresh)
+      r->mmd = track_mmd;
+      r->mmd_age_s = std::max(0.0, stamp_s - track_mmd_stamp);
+    }
+  }
+  r->metrics_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
 ObjectResult CompletionPipeline::process(const PointCloud& points,
                                          const std::optional<OrientedBox>& given_box,
-                                         std::int64_t track_id) {
+                                         std::int64_t track_id, double stamp_s) {
   const auto start = std::chrono::steady_clock::now();
   ObjectResult r;
   r.points_in = points.size();
@@ -78,19 +156,8 @@ ObjectResult CompletionPipeline::process(const PointCloud& points,
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return r;
   };
-  if (points.size() < config_.min_points) {
-    return fail(ObjectStatus::too_few_points, std::to_string(points.size()) + " points, need " +
-                                                  std::to_string(config_.min_points));
-  }
-  if (points.size() > config_.max_points) {
-    return fail(ObjectStatus::too_many_points, std::to_string(points.size()) +
-                                                   " points, the limit is " +
-                                                   std::to_string(config_.max_points));
-  }
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    if (!points[i].allFinite())
-      return fail(ObjectStatus::non_finite, "point " + std::to_string(i) + " is not finite");
-  }
+  if (const auto problem = inputProblem(points))
+    return fail(problem->first, problem->second);
   try {
     r.box = given_box ? *given_box : fitOrientedBox(points);
     if (!(r.box.length > 0 && r.box.width > 0 && r.box.height > 0) || !r.box.center.allFinite() ||
@@ -119,34 +186,7 @@ ObjectResult CompletionPipeline::process(const PointCloud& points,
       return fail(ObjectStatus::inference_error,
                   "the network output is not finite (check the box)");
   }
-  const auto metrics_start = std::chrono::steady_clock::now();
-  r.fidelity = fidelity(canonical, completion);
-  if (config_.compute_mmd && bank_)
-    r.mmd = bank_->closest(completion).cd_l2;
-  if (track_id >= 0) {
-    std::shared_ptr<const PointCloud> previous;
-    {
-      std::lock_guard<std::mutex> lock(previous_mutex_);
-      const auto it = previous_.find(track_id);
-      if (it != previous_.end())
-        previous = it->second.second;
-    }
-    if (previous)
-      r.consistency = chamferMetrics(*previous, completion).cd_l1;
-    std::lock_guard<std::mutex> lock(previous_mutex_);
-    previous_[track_id] = {++counter_, std::make_shared<const PointCloud>(completion)};
-    if (previous_.size() > config_.track_memory) {
-      auto oldest = previous_.begin();
-      for (auto p = previous_.begin(); p != previous_.end(); ++p) {
-        if (p->second.first < oldest->second.first)
-          oldest = p;
-      }
-      previous_.erase(oldest);
-    }
-  }
-  r.metrics_ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - metrics_start)
-          .count();
+  measureQuality(canonical, completion, track_id, stamp_s, &r);
   r.completed = frame.fromCanonical(completion);
   for (const auto& p : r.completed) {
     if (!p.allFinite()) {
@@ -160,14 +200,134 @@ ObjectResult CompletionPipeline::process(const PointCloud& points,
     r.completed.insert(r.completed.end(), points.begin(), points.end());
     r.points_measured = points.size();
   }
-  const bool low = r.fidelity > config_.max_fidelity || (r.mmd >= 0 && r.mmd > config_.max_mmd);
+  const bool low = r.fidelity > config_.max_fidelity || r.mmd_gate == MmdGate::exceeded;
   r.status = low ? ObjectStatus::low_quality : ObjectStatus::ok;
   r.message = low ? "quality gate: fidelity " + std::to_string(r.fidelity) + ", mmd " +
-                        std::to_string(r.mmd)
+                        mmdGateName(r.mmd_gate) + " " + std::to_string(config_.max_mmd)
                   : "ok";
   r.latency_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return r;
+}
+
+std::pair<MmdGate, double> CompletionPipeline::gateMmd(const PointCloud& completion) const {
+  if (!config_.compute_mmd || !bank_)
+    return {MmdGate::not_checked, -1.0};
+  if (config_.mmd_refresh == MmdRefresh::every) {
+    const double exact = bank_->closest(completion).cd_l2;
+    return {exact <= config_.max_mmd ? MmdGate::within : MmdGate::exceeded, exact};
+  }
+  return {bank_->within(completion, config_.max_mmd) ? MmdGate::within : MmdGate::exceeded, -1.0};
+}
+
+std::pair<double, double> CompletionPipeline::rememberTrack(std::int64_t track_id,
+                                                            const PointCloud& completion,
+                                                            double stamp_s, double exact_mmd,
+                                                            double* consistency) {
+  std::shared_ptr<const PointCloud> previous;
+  {
+    std::lock_guard<std::mutex> lock(tracks_mutex_);
+    const auto it = tracks_.find(track_id);
+    if (it != tracks_.end())
+      previous = it->second.completion;
+  }
+  if (previous)  // outside the lock: other tracks go on meanwhile
+    *consistency = chamferMetrics(*previous, completion).cd_l1;
+  std::lock_guard<std::mutex> lock(tracks_mutex_);
+  const bool known = tracks_.count(track_id) > 0;
+  Track& track = tracks_[track_id];
+  if (!known)
+    track.first_stamp_s = stamp_s;
+  track.last_use = ++counter_;
+  track.completion = std::make_shared<const PointCloud>(completion);
+  track.stamp_s = stamp_s;
+  track.measured = exact_mmd >= 0;
+  if (exact_mmd >= 0) {
+    track.mmd = exact_mmd;
+    track.mmd_stamp_s = stamp_s;
+  }
+  const std::pair<double, double> latest{track.mmd, track.mmd_stamp_s};
+  if (tracks_.size() > config_.track_memory) {
+    auto oldest = tracks_.begin();
+    for (auto t = tracks_.begin(); t != tracks_.end(); ++t) {
+      if (t->second.last_use < oldest->second.last_use)
+        oldest = t;
+    }
+    tracks_.erase(oldest);
+  }
+  return latest;
+}
+
+const CompletionPipeline::Track* CompletionPipeline::nextToRefresh(double due_age_s,
+                                                                   std::int64_t* id,
+                                                                   bool* due) const {
+  // A track's value (or, without one, its first completion) against its latest completion:
+  // the age its next object would publish. Due tracks first, the most overdue first; then the
+  // oldest. A track that is no longer seen has a small age and never blocks a due one.
+  const Track* pick = nullptr;
+  double pick_age = 0;
+  *due = false;
+  for (const auto& [track_id, track] : tracks_) {
+    if (track.measured)
+      continue;
+    const double age = track.stamp_s - (track.mmd < 0 ? track.first_stamp_s : track.mmd_stamp_s);
+    const bool track_due = age >= due_age_s;
+    const double key = track.mmd < 0 ? track.first_stamp_s : track.mmd_stamp_s;
+    const bool better = !pick || (track_due && !*due) ||
+                        (track_due == *due && (track_due ? age > pick_age : key < pick_age));
+    if (better) {
+      pick = &track;
+      *due = track_due;
+      pick_age = track_due ? age : key;
+      *id = track_id;
+    }
+  }
+  return pick;
+}
+
+CompletionPipeline::MmdRefreshReport CompletionPipeline::refreshMmd(
+    double budget_ms, const std::function<bool()>& interrupt, double due_age_s) {
+  MmdRefreshReport report;
+  const auto start = std::chrono::steady_clock::now();
+  auto elapsedMs = [&] {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+        .count();
+  };
+  const bool active = bank_ && config_.compute_mmd && config_.mmd_refresh == MmdRefresh::budget;
+  while (active) {
+    std::int64_t id = 0;
+    std::shared_ptr<const PointCloud> completion;
+    double stamp = 0;
+    bool due = false;
+    {
+      std::lock_guard<std::mutex> lock(tracks_mutex_);
+      const Track* pick = nextToRefresh(due_age_s, &id, &due);
+      if (!pick)
+        break;
+      completion = pick->completion;
+      stamp = pick->stamp_s;
+    }
+    // Due tracks come first, so once the pick is not due, no other is.
+    if (!due && (elapsedMs() >= budget_ms || (interrupt && interrupt())))
+      break;
+    const double exact = bank_->closest(*completion).cd_l2;
+    ++report.refreshed;
+    report.due += due ? 1 : 0;
+    std::lock_guard<std::mutex> lock(tracks_mutex_);
+    const auto it = tracks_.find(id);
+    if (it == tracks_.end())
+      continue;  // forgotten meanwhile
+    it->second.mmd = exact;
+    it->second.mmd_stamp_s = stamp;
+    it->second.measured = it->second.completion == completion;
+  }
+  {
+    std::lock_guard<std::mutex> lock(tracks_mutex_);
+    for (const auto& [track_id, track] : tracks_)
+      report.pending += track.measured ? 0 : 1;
+  }
+  report.ms = elapsedMs();
+  return report;
 }
 
 }  // namespace lidar_completion

@@ -36,8 +36,52 @@ lidar_completion::CompletionQuality failure(std::uint8_t code, const std::string
   lidar_completion::CompletionQuality q;
   q.status = code;
   q.status_text = text;
-  q.fidelity = q.mmd = q.consistency = -1;
+  q.fidelity = q.mmd = q.mmd_age = q.consistency = -1;
+  q.mmd_gate = lidar_completion::CompletionQuality::MMD_NOT_CHECKED;
   q.points_in = static_cast<std::uint32_t>(points_in);
+  return q;
+}
+
+std::uint8_t cloudErrorStatus(CloudError error) {
+  switch (error) {
+    case CloudError::too_many_points:
+      return lidar_completion::CompletionQuality::STATUS_TOO_MANY_POINTS;
+    case CloudError::non_finite:
+      return lidar_completion::CompletionQuality::STATUS_NON_FINITE;
+    case CloudError::empty:
+      return lidar_completion::CompletionQuality::STATUS_TOO_FEW_POINTS;
+    default:
+      return lidar_completion::CompletionQuality::STATUS_BAD_CLOUD;
+  }
+}
+
+std::uint8_t mmdGateCode(MmdGate gate) {
+  switch (gate) {
+    case MmdGate::within:
+      return lidar_completion::CompletionQuality::MMD_WITHIN;
+    case MmdGate::exceeded:
+      return lidar_completion::CompletionQuality::MMD_EXCEEDED;
+    case MmdGate::not_checked:
+      break;
+  }
+  return lidar_completion::CompletionQuality::MMD_NOT_CHECKED;
+}
+
+lidar_completion::CompletionQuality qualityOf(const ObjectResult& r, const ros::WallTime& arrival) {
+  lidar_completion::CompletionQuality q;
+  q.status = statusCode(r.status);
+  q.status_text = r.message;
+  q.fidelity = r.fidelity;
+  q.mmd = r.mmd;
+  q.mmd_age = r.mmd_age_s;
+  q.mmd_gate = mmdGateCode(r.mmd_gate);
+  q.consistency = r.consistency;
+  q.points_in = static_cast<std::uint32_t>(r.points_in);
+  q.points_out = static_cast<std::uint32_t>(r.points_out);
+  q.points_measured = static_cast<std::uint32_t>(r.points_measured);
+  q.latency_ms = (ros::WallTime::now() - arrival).toSec() * 1e3;
+  q.inference_ms = r.inference_ms;
+  q.metrics_ms = r.metrics_ms;
   return q;
 }
 
@@ -59,6 +103,12 @@ void CompletionNodeConfig::validate() const {
     throw std::invalid_argument("~tf_timeout must be in [0, 10] s");
   if (max_objects_per_message < 1)
     throw std::invalid_argument("~max_objects_per_message must be >= 1");
+  if (!(mmd_budget_ms >= 0) || mmd_budget_ms > 1000)
+    throw std::invalid_argument("~mmd_budget_ms must be in [0, 1000] ms, got " +
+                                std::to_string(mmd_budget_ms));
+  if (!(max_mmd_age >= 0) || max_mmd_age > 3600)
+    throw std::invalid_argument("~max_mmd_age must be in [0, 3600] s, got " +
+                                std::to_string(max_mmd_age));
   if (max_points_per_message < pipeline.max_points)
     throw std::invalid_argument("~max_points_per_message must be >= ~max_points (" +
                                 std::to_string(pipeline.max_points) + ")");
@@ -96,6 +146,14 @@ CompletionNodeConfig CompletionNodeConfig::fromParameters(const ros::NodeHandle&
   c.pipeline.max_fidelity = readParam(pnh, "max_fidelity", c.pipeline.max_fidelity);
   c.pipeline.max_mmd = readParam(pnh, "max_mmd", c.pipeline.max_mmd);
   c.pipeline.compute_mmd = readParam(pnh, "compute_mmd", c.pipeline.compute_mmd);
+  try {
+    c.pipeline.mmd_refresh = parseMmdRefresh(
+        readParam<std::string>(pnh, "mmd_refresh", mmdRefreshName(MmdRefresh::budget)));
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("~") + e.what());
+  }
+  c.mmd_budget_ms = readParam(pnh, "mmd_budget_ms", c.mmd_budget_ms);
+  c.max_mmd_age = readParam(pnh, "max_mmd_age", c.max_mmd_age);
   c.pipeline.keep_measured_points =
       readParam(pnh, "keep_measured_points", c.pipeline.keep_measured_points);
   // Clouds far larger than an object are rejected before conversion, by the same limit.
@@ -131,6 +189,7 @@ CompletionNode::CompletionNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   object_pool_ = std::make_unique<WorkerPool>(config_.parallel_objects);
   gate_ = config_.pipeline;
   withhold_low_quality_ = config_.withhold_low_quality;
+  mmd_budget_ms_ = config_.mmd_budget_ms;
   ROS_INFO("completion: model %s (%s, %d points out), bank %s, target frame '%s'",
            config_.model_path.c_str(),
            pipeline_->completer().manifest().network.architecture.c_str(),
@@ -194,6 +253,7 @@ void CompletionNode::reconfigure(lidar_completion::CompletionConfig& update, uin
   next.compute_mmd = update.compute_mmd;
   next.keep_measured_points = update.keep_measured_points;
   try {
+    next.mmd_refresh = parseMmdRefresh(update.mmd_refresh);
     next.validate();
   } catch (const std::invalid_argument& e) {  // the server's ranges should prevent this
     ROS_ERROR("completion: reconfigure refused: %s", e.what());
@@ -203,15 +263,19 @@ void CompletionNode::reconfigure(lidar_completion::CompletionConfig& update, uin
     update.compute_mmd = gate_.compute_mmd;
     update.withhold_low_quality = withhold_low_quality_;
     update.keep_measured_points = gate_.keep_measured_points;
+    update.mmd_refresh = mmdRefreshName(gate_.mmd_refresh);
+    update.mmd_budget_ms = mmd_budget_ms_;
     return;
   }
   std::lock_guard<std::mutex> lock(gate_mutex_);
   gate_ = next;
   withhold_low_quality_ = update.withhold_low_quality;
+  mmd_budget_ms_ = update.mmd_budget_ms;
   ROS_INFO(
-      "completion: quality gate max_fidelity %g, max_mmd %g, compute_mmd %s, withhold_low_quality "
-      "%s, keep_measured_points %s",
+      "completion: quality gate max_fidelity %g, max_mmd %g, compute_mmd %s, mmd_refresh %s, "
+      "mmd_budget_ms %g, withhold_low_quality %s, keep_measured_points %s",
       next.max_fidelity, next.max_mmd, next.compute_mmd ? "true" : "false",
+      mmdRefreshName(next.mmd_refresh), update.mmd_budget_ms,
       update.withhold_low_quality ? "true" : "false", next.keep_measured_points ? "true" : "false");
 }
 
@@ -255,76 +319,46 @@ void CompletionNode::workerLoop() {
   }
 }
 
-void CompletionNode::processJob(const Job& job) {
-  bool withhold_low_quality, keep_measured;
-  {
-    std::lock_guard<std::mutex> lock(gate_mutex_);
-    pipeline_->setQualityGate(gate_.max_fidelity, gate_.max_mmd, gate_.compute_mmd);
-    pipeline_->setKeepMeasuredPoints(gate_.keep_measured_points);
-    withhold_low_quality = withhold_low_quality_;
-    keep_measured = gate_.keep_measured_points;
+CompletionNode::Settings CompletionNode::applySettings() {
+  std::lock_guard<std::mutex> lock(gate_mutex_);
+  pipeline_->setQualityGate(gate_.max_fidelity, gate_.max_mmd, gate_.compute_mmd);
+  pipeline_->setKeepMeasuredPoints(gate_.keep_measured_points);
+  pipeline_->setMmdRefresh(gate_.mmd_refresh);
+  return {gate_, withhold_low_quality_, mmd_budget_ms_};
+}
+
+std::optional<Eigen::Isometry3d> CompletionNode::lookupTarget(const std_msgs::Header& header,
+                                                              std::string* error) {
+  if (config_.target_frame.empty() || config_.target_frame == header.frame_id)
+    return std::nullopt;
+  try {
+    const auto t = tf_buffer_->lookupTransform(config_.target_frame, header.frame_id, header.stamp,
+                                               ros::Duration(config_.tf_timeout));
+    Eigen::Isometry3d iso = Eigen::Isometry3d::Identity();
+    iso.translation() = Eigen::Vector3d(t.transform.translation.x, t.transform.translation.y,
+                                        t.transform.translation.z);
+    iso.linear() = Eigen::Quaterniond(t.transform.rotation.w, t.transform.rotation.x,
+                                      t.transform.rotation.y, t.transform.rotation.z)
+                       .toRotationMatrix();
+    if (!iso.matrix().allFinite())
+      throw std::runtime_error("the transform is not finite");
+    return iso;
+  } catch (const std::exception& e) {
+    *error = e.what();
+    return std::nullopt;
   }
-  struct Input {
-    const sensor_msgs::PointCloud2* cloud;
-    std::optional<OrientedBox> box;
-    std::string object_class;
-    std::int64_t track_id;
-  };
-  std::vector<Input> inputs;
-  std_msgs::Header header;
-  if (job.objects) {
-    header = job.objects->header;
-    for (const auto& o : job.objects->objects) {
-      inputs.push_back(
-          {&o.cloud, boxFromMessage(o.box_pose, o.box_size), o.object_class, o.track_id});
-    }
-  } else {
-    header = job.cloud->header;
-    inputs.push_back({job.cloud.get(), std::nullopt, "", -1});
-  }
-  // The transform into target_frame, once per message.
-  std::optional<Eigen::Isometry3d> to_target;
-  std::string tf_error;
-  if (!config_.target_frame.empty() && config_.target_frame != header.frame_id) {
-    try {
-      const auto t = tf_buffer_->lookupTransform(config_.target_frame, header.frame_id,
-                                                 header.stamp, ros::Duration(config_.tf_timeout));
-      Eigen::Isometry3d iso = Eigen::Isometry3d::Identity();
-      iso.translation() = Eigen::Vector3d(t.transform.translation.x, t.transform.translation.y,
-                                          t.transform.translation.z);
-      iso.linear() = Eigen::Quaterniond(t.transform.rotation.w, t.transform.rotation.x,
-                                        t.transform.rotation.y, t.transform.rotation.z)
-                         .toRotationMatrix();
-      if (!iso.matrix().allFinite())
-        throw std::runtime_error("the transform is not finite");
-      to_target = iso;
-    } catch (const std::exception& e) {
-      tf_error = e.what();
-    }
-  }
-  auto out_objects = boost::make_shared<lidar_completion::CompletedObjectArray>();
-  auto diagnostics = boost::make_shared<lidar_completion::CompletionDiagnostics>();
-  out_objects->header = header;
-  if (!config_.target_frame.empty())
-    out_objects->header.frame_id = config_.target_frame;
-  diagnostics->header = header;
-  std::size_t ok = 0;
-  std::map<std::string, std::size_t> errors;
-  std::vector<double> latencies;
-  // 1. Convert and validate every object (cheap; failures are reported in input order below).
-  struct Slot {
-    std::optional<lidar_completion::CompletionQuality> failure;
-    PointCloud points;
-    ObjectResult result;
-  };
-  std::vector<Slot> slots(inputs.size());
+}
+
+std::vector<std::size_t> CompletionNode::admit(const std::vector<Input>& inputs,
+                                               const std::string& tf_error,
+                                               const std_msgs::Header& header,
+                                               std::vector<Slot>* slots,
+                                               std::map<std::string, std::size_t>* errors) {
   std::vector<std::size_t> runnable;
-  std::set<std::int64_t> tracks;
-  bool repeated_track = false;
   std::size_t message_points = 0;  // of the objects admitted so far
   for (std::size_t k = 0; k < inputs.size(); ++k) {
     const auto& in = inputs[k];
-    Slot& slot = slots[k];
+    Slot& slot = (*slots)[k];
     const std::size_t claimed = static_cast<std::size_t>(in.cloud->width) * in.cloud->height;
     if (k >= static_cast<std::size_t>(config_.max_objects_per_message) ||
         message_points + claimed > config_.max_points_per_message) {
@@ -337,24 +371,17 @@ void CompletionNode::processJob(const Job& job) {
               std::to_string(config_.max_objects_per_message) + ") or max_points_per_message (" +
               std::to_string(config_.max_points_per_message) + ")",
           claimed);
-      ++errors["message_limit"];
+      ++(*errors)["message_limit"];
       continue;
     }
     message_points += claimed;
     const CloudConversion conversion =
         fromMessage(*in.cloud, slot.points, nullptr, config_.cloud_limits);
     if (!conversion.ok()) {
-      const std::uint8_t code = conversion.error == CloudError::too_many_points
-                                    ? lidar_completion::CompletionQuality::STATUS_TOO_MANY_POINTS
-                                : conversion.error == CloudError::non_finite
-                                    ? lidar_completion::CompletionQuality::STATUS_NON_FINITE
-                                : conversion.error == CloudError::empty
-                                    ? lidar_completion::CompletionQuality::STATUS_TOO_FEW_POINTS
-                                    : lidar_completion::CompletionQuality::STATUS_BAD_CLOUD;
-      slot.failure =
-          failure(code, std::string(cloudErrorName(conversion.error)) + ": " + conversion.reason,
-                  static_cast<std::size_t>(in.cloud->width) * in.cloud->height);
-      ++errors[cloudErrorName(conversion.error)];
+      slot.failure = failure(
+          cloudErrorStatus(conversion.error),
+          std::string(cloudErrorName(conversion.error)) + ": " + conversion.reason, claimed);
+      ++(*errors)[cloudErrorName(conversion.error)];
       continue;
     }
     if (!tf_error.empty()) {
@@ -362,78 +389,121 @@ void CompletionNode::processJob(const Job& job) {
           lidar_completion::CompletionQuality::STATUS_TF_ERROR,
           "no transform " + header.frame_id + " -> " + config_.target_frame + ": " + tf_error,
           slot.points.size());
-      ++errors["tf"];
+      ++(*errors)["tf"];
       continue;
     }
-    if (in.track_id >= 0 && !tracks.insert(in.track_id).second)
-      repeated_track = true;
     runnable.push_back(k);
   }
-  // 2. Complete them, parallel_objects at a time. A track seen twice in one message is done in
-  // order, so that its Consistency does not depend on thread timing.
+  return runnable;
+}
+
+void CompletionNode::completeRunnable(const std::vector<Input>& inputs,
+                                      const std::vector<std::size_t>& runnable, double stamp_s,
+                                      std::vector<Slot>* slots) {
   auto complete = [&](std::size_t r) {
     const std::size_t k = runnable[r];
-    slots[k].result = pipeline_->process(slots[k].points, inputs[k].box, inputs[k].track_id);
+    (*slots)[k].result =
+        pipeline_->process((*slots)[k].points, inputs[k].box, inputs[k].track_id, stamp_s);
   };
+  // A track seen twice in one message is done in order, so that its Consistency does not depend
+  // on thread timing.
+  std::set<std::int64_t> tracks;
+  bool repeated_track = false;
+  for (const std::size_t k : runnable) {
+    if (inputs[k].track_id >= 0 && !tracks.insert(inputs[k].track_id).second)
+      repeated_track = true;
+  }
   if (repeated_track) {
     for (std::size_t r = 0; r < runnable.size(); ++r)
       complete(r);
   } else {
     object_pool_->run(runnable.size(), complete);
   }
-  // 3. Messages in input order.
+}
+
+lidar_completion::CompletedObject CompletionNode::completedObject(
+    const Input& in, const ObjectResult& r, const lidar_completion::CompletionQuality& quality,
+    const std_msgs::Header& header, const std::optional<Eigen::Isometry3d>& to_target,
+    bool keep_measured) const {
+  PointCloud completed = r.completed;
+  OrientedBox box = r.box;
+  if (to_target) {
+    for (auto& p : completed)
+      p = *to_target * p;
+    const Eigen::Vector3d heading =
+        to_target->linear() * Eigen::Vector3d(std::cos(box.yaw), std::sin(box.yaw), 0);
+    box.center = *to_target * box.center;
+    box.yaw = std::atan2(heading.y(), heading.x());
+  }
+  lidar_completion::CompletedObject object;
+  object.header = header;
+  if (keep_measured) {
+    const std::vector<float> measured = r.measuredMask();
+    object.cloud = toMessage(completed, header, &measured, "measured");
+  } else {
+    object.cloud = toMessage(completed, header);
+  }
+  boxToMessage(box, object.box_pose, object.box_size);
+  object.object_class = in.object_class;
+  object.track_id = in.track_id;
+  object.quality = quality;
+  return object;
+}
+
+void CompletionNode::processJob(const Job& job) {
+  const Settings settings = applySettings();
+  std::vector<Input> inputs;
+  std_msgs::Header header;
+  if (job.objects) {
+    header = job.objects->header;
+    for (const auto& o : job.objects->objects) {
+      inputs.push_back(
+          {&o.cloud, boxFromMessage(o.box_pose, o.box_size), o.object_class, o.track_id});
+    }
+  } else {
+    header = job.cloud->header;
+    inputs.push_back({job.cloud.get(), std::nullopt, "", -1});
+  }
+  std::string tf_error;
+  const std::optional<Eigen::Isometry3d> to_target = lookupTarget(header, &tf_error);
+  auto out_objects = boost::make_shared<lidar_completion::CompletedObjectArray>();
+  auto diagnostics = boost::make_shared<lidar_completion::CompletionDiagnostics>();
+  out_objects->header = header;
+  if (!config_.target_frame.empty())
+    out_objects->header.frame_id = config_.target_frame;
+  diagnostics->header = header;
+  std::map<std::string, std::size_t> errors;
+  std::vector<Slot> slots(inputs.size());
+  const std::vector<std::size_t> runnable = admit(inputs, tf_error, header, &slots, &errors);
+  completeRunnable(inputs, runnable, header.stamp.toSec(), &slots);
+  // Messages in input order.
+  std::size_t ok = 0, within = 0, exceeded = 0, stale = 0;
+  std::vector<double> latencies;
+  const bool track_values = settings.gate.compute_mmd &&
+                            settings.gate.mmd_refresh != MmdRefresh::off &&
+                            !config_.bank_dir.empty();
   for (std::size_t k = 0; k < inputs.size(); ++k) {
-    const auto& in = inputs[k];
-    diagnostics->track_ids.push_back(in.track_id);
+    diagnostics->track_ids.push_back(inputs[k].track_id);
     if (slots[k].failure) {
       diagnostics->objects.push_back(*slots[k].failure);
       continue;
     }
     const ObjectResult& r = slots[k].result;
-    lidar_completion::CompletionQuality q;
-    q.status = statusCode(r.status);
-    q.status_text = r.message;
-    q.fidelity = r.fidelity;
-    q.mmd = r.mmd;
-    q.consistency = r.consistency;
-    q.points_in = static_cast<std::uint32_t>(r.points_in);
-    q.points_out = static_cast<std::uint32_t>(r.points_out);
-    q.points_measured = static_cast<std::uint32_t>(r.points_measured);
-    q.latency_ms = (ros::WallTime::now() - job.arrival).toSec() * 1e3;
-    q.inference_ms = r.inference_ms;
-    q.metrics_ms = r.metrics_ms;
+    const lidar_completion::CompletionQuality q = qualityOf(r, job.arrival);
     diagnostics->objects.push_back(q);
     if (!r.completedOk()) {
       ++errors[statusName(r.status)];
       continue;
     }
     ++ok;
+    within += r.mmd_gate == MmdGate::within;
+    exceeded += r.mmd_gate == MmdGate::exceeded;
+    stale += track_values && (r.mmd_age_s < 0 || r.mmd_age_s > config_.max_mmd_age);
     latencies.push_back(q.latency_ms);
-    PointCloud completed = r.completed;
-    OrientedBox box = r.box;
-    if (to_target) {
-      for (auto& p : completed)
-        p = *to_target * p;
-      const Eigen::Vector3d heading =
-          to_target->linear() * Eigen::Vector3d(std::cos(box.yaw), std::sin(box.yaw), 0);
-      box.center = *to_target * box.center;
-      box.yaw = std::atan2(heading.y(), heading.x());
-    }
-    lidar_completion::CompletedObject object;
-    object.header = out_objects->header;
-    if (keep_measured) {
-      const std::vector<float> measured = r.measuredMask();
-      object.cloud = toMessage(completed, out_objects->header, &measured, "measured");
-    } else {
-      object.cloud = toMessage(completed, out_objects->header);
-    }
-    boxToMessage(box, object.box_pose, object.box_size);
-    object.object_class = in.object_class;
-    object.track_id = in.track_id;
-    object.quality = q;
-    if (!(withhold_low_quality && r.status == ObjectStatus::low_quality)) {
+    lidar_completion::CompletedObject object = completedObject(
+        inputs[k], r, q, out_objects->header, to_target, settings.gate.keep_measured_points);
+    if (!(settings.withhold_low_quality && r.status == ObjectStatus::low_quality))
       completed_pub_.publish(boost::make_shared<sensor_msgs::PointCloud2>(object.cloud));
-    }
     out_objects->objects.push_back(std::move(object));
   }
   {
@@ -442,15 +512,39 @@ void CompletionNode::processJob(const Job& job) {
   }
   objects_pub_.publish(out_objects);
   diagnostics_pub_.publish(diagnostics);
+  {
+    std::lock_guard<std::mutex> lock(stats_mutex_);
+    ++messages_;
+    objects_ok_ += ok;
+    gate_within_ += within;
+    gate_exceeded_ += exceeded;
+    mmd_stale_ += stale;
+    for (const auto& [kind, n] : errors)
+      errors_[kind] += n;
+    for (double l : latencies)
+      latencies_ms_.push_back(l);
+    if (latencies_ms_.size() > 200)
+      latencies_ms_.erase(latencies_ms_.begin(), latencies_ms_.end() - 200);
+  }
+  if (settings.gate.mmd_refresh == MmdRefresh::budget)
+    refreshMmd(settings.mmd_budget_ms);
+}
+
+void CompletionNode::refreshMmd(double budget_ms) {
+  // After publication, so that the message's latency does not include it. Within the budget
+  // while no message waits; tracks whose value is half of max_mmd_age old are refreshed in any
+  // case, so that values stay within max_mmd_age while the node keeps up with its input (under
+  // overload they age, and /diagnostics counts the stale ones).
+  const CompletionPipeline::MmdRefreshReport report = pipeline_->refreshMmd(
+      budget_ms,
+      [this] {
+        std::lock_guard<std::mutex> lock(mutex_);
+        return stopping_ || !queue_.empty();
+      },
+      config_.max_mmd_age / 2);
   std::lock_guard<std::mutex> lock(stats_mutex_);
-  ++messages_;
-  objects_ok_ += ok;
-  for (const auto& [k, n] : errors)
-    errors_[k] += n;
-  for (double l : latencies)
-    latencies_ms_.push_back(l);
-  if (latencies_ms_.size() > 200)
-    latencies_ms_.erase(latencies_ms_.begin(), latencies_ms_.end() - 200);
+  mmd_refreshed_ += report.refreshed;
+  mmd_pending_ = report.pending;
 }
 
 void CompletionNode::produceDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status) {
@@ -478,6 +572,11 @@ void CompletionNode::produceDiagnostics(diagnostic_updater::DiagnosticStatusWrap
   status.add("dropped inputs", dropped_);
   status.add("latency p50 ms", pct(0.5));
   status.add("latency p99 ms", pct(0.99));
+  status.add("mmd gate within", gate_within_);
+  status.add("mmd gate exceeded", gate_exceeded_);
+  status.add("mmd values refreshed", mmd_refreshed_);
+  status.add("mmd stale objects", mmd_stale_);
+  status.add("mmd tracks pending", mmd_pending_);
   for (const auto& [k, n] : errors_)
     status.add("errors: " + k, n);
 }

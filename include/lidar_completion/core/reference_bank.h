@@ -78,6 +78,7 @@ class ReferenceBank {
     std::size_t exact_queries = 0;    ///< exact nearest-neighbour queries
     std::size_t bank_points = 0;      ///< bank points looked at for bank -> completion bounds
     std::size_t certified = 0;        ///< ... whose nearest completion point the grid proved
+    std::size_t quick_bounds = 0;     ///< within: clouds given the quick upper bound
   };
   /// The exact minimum over the bank of CD-L2(completion, bank cloud). Throws InvalidInput on an
   /// empty or non-finite completion.
@@ -85,13 +86,18 @@ class ReferenceBank {
                 SearchStats* stats = nullptr) const;
   /// The quality gate's question, MMD <= threshold: whether some bank cloud is within
   /// `threshold` in CD-L2. Exact like closest (an exact value within 1e-12 relative of the
-  /// threshold counts as within: summation orders differ), and cheaper: it stops at the first
-  /// cloud proven within (by an upper bound or its exact value), or once every lower bound
-  /// exceeds the threshold. When the answer is yes and `match` is given, it gets that cloud and
+  /// threshold counts as within: summation orders differ), and cheaper: first a quick upper
+  /// bound of the CD-L2 to the two clouds that look closest (the bank's distance fields at the
+  /// completion's nearest nodes one way, one exact query per fine node the cloud occupies the
+  /// other; one thread, ~10x cheaper than `closest`), which answers most yeses at a threshold
+  /// well above the typical MMD; then the pruned search, which stops at the first cloud proven
+  /// within (by an upper bound or its exact value), or once every lower bound exceeds the
+  /// threshold. When the answer is yes and `match` is given, it gets that cloud and
   /// an upper bound of its CD-L2 (<= threshold), not the minimum. Throws InvalidInput on a bad
   /// completion or a negative or non-finite threshold.
+  /// `quick_bound` false skips the quick upper bound (the pruned search alone: for benchmarks).
   bool within(const PointCloud& completion, double threshold, Match* match = nullptr,
-              SearchStats* stats = nullptr) const;
+              SearchStats* stats = nullptr, bool quick_bound = true) const;
 
   std::size_t size() const { return clouds_.size(); }
   /// Bank cloud i: the same points as given, reordered along the bank grid (for locality).
@@ -108,6 +114,8 @@ class ReferenceBank {
   /// index = size() when there is none).
   Match search(const PointCloud& completion, BankSearch search, SearchStats* stats,
                double threshold) const;
+  /// within's first try: an upper bound <= threshold for some cloud (index = size() if none).
+  Match quickUpperBound(const PointCloud& completion, double threshold, SearchStats* stats) const;
   std::vector<PointCloud> clouds_;
   std::vector<std::string> names_;
   std::vector<KdTree<double>> trees_;

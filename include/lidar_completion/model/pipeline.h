@@ -6,6 +6,8 @@
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -19,6 +21,25 @@
 
 namespace lidar_completion {
 
+/// How exact MMD values (CD-L2 to the closest bank car) are computed. The gate's yes/no
+/// (MMD <= max_mmd, ReferenceBank::within) is decided for every completed object either way.
+enum class MmdRefresh {
+  every,   ///< the exact value of every completion, in process() (~6 ms per object)
+  budget,  ///< per track, in refreshMmd() within a time budget, the oldest value first
+  off      ///< no exact values: the gate's yes/no only
+};
+const char* mmdRefreshName(MmdRefresh refresh);
+/// "every" | "budget" | "off"; std::invalid_argument naming the valid values otherwise.
+MmdRefresh parseMmdRefresh(const std::string& name);
+
+/// The gate's MMD decision for one completion.
+enum class MmdGate {
+  not_checked,  ///< no bank or compute_mmd off
+  within,       ///< some bank car is within max_mmd (exact: proven by an upper bound or value)
+  exceeded      ///< every bank car is farther than max_mmd
+};
+const char* mmdGateName(MmdGate gate);
+
 struct PipelineConfig {
   std::size_t min_points = 1;       ///< fewer points: rejected (status too_few_points)
   std::size_t max_points = 100000;  ///< more points: rejected (a segmentation error, not a car)
@@ -26,7 +47,8 @@ struct PipelineConfig {
   /// flagged `low_quality`.
   double max_fidelity = 0.005;
   double max_mmd = 0.01;
-  bool compute_mmd = true;
+  bool compute_mmd = true;  ///< the MMD gate (and exact values per mmd_refresh) with a bank
+  MmdRefresh mmd_refresh = MmdRefresh::every;
   /// Append the object's measured points to `completed` (after the network's points_out points)
   /// for users who grasp on what was seen; Fidelity, MMD and Consistency stay on the network's
   /// output alone.
@@ -54,7 +76,11 @@ struct ObjectResult {
   PointCloud completed;
   OrientedBox box;       ///< the box used (given or fitted)
   double fidelity = -1;  ///< canonical frame; -1 when not computed
+  MmdGate mmd_gate = MmdGate::not_checked;
+  /// The exact MMD of this completion (mmd_age_s 0) or, with MmdRefresh::budget, of the track's
+  /// completion mmd_age_s seconds (of input stamps) earlier; -1 when there is none yet.
   double mmd = -1;
+  double mmd_age_s = -1;
   double consistency = -1;  ///< CD-L1 to the previous completion of the track; -1 without one
   std::size_t points_in = 0, points_out = 0, points_measured = 0;
   double latency_ms = 0;    ///< all of process()
@@ -73,17 +99,37 @@ class CompletionPipeline {
   CompletionPipeline(std::unique_ptr<Completer> completer,
                      std::shared_ptr<const ReferenceBank> bank, PipelineConfig config);
 
-  /// One object: its points in the sensor frame, its box when known, its track (-1 = none).
-  /// Never throws on bad input: the result's status says what was wrong. Thread-safe: objects of
-  /// different tracks may be processed at the same time (the completer and the bank allow
-  /// concurrent calls); two calls for one track at once would race for its previous completion.
+  /// One object: its points in the sensor frame, its box when known, its track (-1 = none), the
+  /// input's stamp in seconds (for the age of MMD values). Never throws on bad input: the
+  /// result's status says what was wrong. Thread-safe: objects of different tracks may be
+  /// processed at the same time (the completer and the bank allow concurrent calls); two calls
+  /// for one track at once would race for its previous completion.
   ObjectResult process(const PointCloud& points, const std::optional<OrientedBox>& box,
-                       std::int64_t track_id);
+                       std::int64_t track_id, double stamp_s = 0);
+
+  struct MmdRefreshReport {
+    std::size_t refreshed = 0;  ///< exact values computed
+    std::size_t due = 0;        ///< of which for due tracks
+    std::size_t pending = 0;    ///< tracks whose latest completion still has none
+    double ms = 0;              ///< wall time spent
+  };
+  /// MmdRefresh::budget: exact MMD values for the remembered tracks whose latest completion has
+  /// none, the oldest value (or, without one, the oldest first completion) first, one at a time
+  /// (each on the bank's search threads), until `budget_ms` is spent (a value started before the
+  /// end is finished) or `interrupt()` says new input waits. Tracks that are due (their value, or
+  /// their first completion when they have none, is `due_age_s` or more older than their latest
+  /// completion, in input stamps) are refreshed whatever the budget and interrupt say, so that
+  /// values keep within a bound age under sustained load. Not at the same time as process() calls
+  /// for the same tracks.
+  MmdRefreshReport refreshMmd(double budget_ms, const std::function<bool()>& interrupt = {},
+                              double due_age_s = std::numeric_limits<double>::infinity());
 
   const Completer& completer() const { return *completer_; }
   const PipelineConfig& config() const { return config_; }
   /// Not while a process() call runs (the node applies it between messages).
   void setQualityGate(double max_fidelity, double max_mmd, bool compute_mmd);
+  /// Not while a process() call runs.
+  void setMmdRefresh(MmdRefresh refresh);
   /// Not while a process() call runs (PipelineConfig::keep_measured_points).
   void setKeepMeasuredPoints(bool keep);
 
@@ -91,9 +137,32 @@ class CompletionPipeline {
   std::unique_ptr<Completer> completer_;
   std::shared_ptr<const ReferenceBank> bank_;
   PipelineConfig config_;
-  std::mutex previous_mutex_;  ///< guards previous_ and counter_
-  /// track -> (use counter, canonical completion); shared so that a reader needs no copy.
-  std::map<std::int64_t, std::pair<std::uint64_t, std::shared_ptr<const PointCloud>>> previous_;
+  /// What the pipeline remembers of a track: its latest completion (for Consistency and exact
+  /// MMD values) and its latest exact MMD value.
+  struct Track {
+    std::uint64_t last_use = 0;
+    std::shared_ptr<const PointCloud> completion;  ///< canonical; shared: readers copy no points
+    double stamp_s = 0;                            ///< of that completion's input
+    double first_stamp_s = 0;                      ///< of the track's first completion
+    bool measured = false;                         ///< its exact MMD is computed
+    double mmd = -1, mmd_stamp_s = 0;  ///< the latest exact value, and its completion's stamp
+  };
+  /// Consistency with the track's previous completion; remembers this one (oldest forgotten).
+  /// Returns the track's latest exact MMD value and its stamp (-1 when none).
+  std::pair<double, double> rememberTrack(std::int64_t track_id, const PointCloud& completion,
+                                          double stamp_s, double exact_mmd, double* consistency);
+  /// What is wrong with an object's points before any work, if anything.
+  std::optional<std::pair<ObjectStatus, std::string>> inputProblem(const PointCloud& points) const;
+  /// Fidelity, the MMD gate and value, Consistency (and the track remembered) into r.
+  void measureQuality(const PointCloud& canonical, const PointCloud& completion,
+                      std::int64_t track_id, double stamp_s, ObjectResult* r);
+  /// The gate's decision and, with MmdRefresh::every, the exact value (else -1).
+  std::pair<MmdGate, double> gateMmd(const PointCloud& completion) const;
+  /// The track refreshMmd measures next (none: nullptr) and whether it is due; under
+  /// tracks_mutex_.
+  const Track* nextToRefresh(double due_age_s, std::int64_t* id, bool* due) const;
+  std::mutex tracks_mutex_;  ///< guards tracks_ and counter_
+  std::map<std::int64_t, Track> tracks_;
   std::uint64_t counter_ = 0;
 };
 

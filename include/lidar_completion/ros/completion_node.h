@@ -5,9 +5,12 @@
 /// thread (bounded queue, newest wins, drops counted; the objects of one message parallel_objects
 /// at a time, published together in input order); publishes `completed` (PointCloud2 per
 /// object), `completed_objects` (CompletedObjectArray), `completion_diagnostics`
-/// (CompletionDiagnostics) and /diagnostics. Parameters: config/completion.yaml; the quality gate
-/// and compute_mmd also through dynamic_reconfigure (cfg/Completion.cfg), applied from the next
-/// input message on.
+/// (CompletionDiagnostics) and /diagnostics. Every completed object gets the MMD gate's exact
+/// yes/no; with mmd_refresh budget, exact MMD values are computed per track after each message's
+/// publication, within mmd_budget_ms and until the next message waits, and published with their
+/// age on the track's next objects. Parameters: config/completion.yaml; the quality gate, MMD and
+/// kept points also through dynamic_reconfigure (cfg/Completion.cfg), applied from the next input
+/// message on.
 
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <dynamic_reconfigure/server.h>
@@ -20,12 +23,15 @@
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
+#include <Eigen/Geometry>
+
 #include <atomic>
 #include <condition_variable>
 #include <deque>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "lidar_completion/core/parallel.h"
@@ -47,7 +53,9 @@ struct CompletionNodeConfig {
   /// limit"), not completed, so one message cannot take unbounded memory or time.
   int max_objects_per_message = 256;
   std::size_t max_points_per_message = 2'000'000;
-  PipelineConfig pipeline;
+  double mmd_budget_ms = 25;  ///< mmd_refresh budget: wall time per message for exact values
+  double max_mmd_age = 2;     ///< s: older (or missing) MMD values are counted stale
+  PipelineConfig pipeline;    ///< mmd_refresh defaults to budget in the node
   CloudLimits cloud_limits;
   /// Reads ~parameters; throws std::invalid_argument naming the bad one.
   static CompletionNodeConfig fromParameters(const ros::NodeHandle& pnh);
@@ -66,9 +74,46 @@ class CompletionNode {
     sensor_msgs::PointCloud2ConstPtr cloud;
     ros::WallTime arrival;
   };
+  /// One object of a message: its cloud, box, class and track.
+  struct Input {
+    const sensor_msgs::PointCloud2* cloud;
+    std::optional<OrientedBox> box;
+    std::string object_class;
+    std::int64_t track_id;
+  };
+  /// One object's way through processJob: refused before completion (failure), or its result.
+  struct Slot {
+    std::optional<lidar_completion::CompletionQuality> failure;
+    PointCloud points;
+    ObjectResult result;
+  };
+  /// What the worker takes from the reconfigurable settings at the start of a message.
+  struct Settings {
+    PipelineConfig gate;
+    bool withhold_low_quality = false;
+    double mmd_budget_ms = 0;
+  };
   void enqueue(Job job);
   void workerLoop();
   void processJob(const Job& job);
+  Settings applySettings();
+  /// The transform into target_frame for a message's header (nullopt: none needed, or error set).
+  std::optional<Eigen::Isometry3d> lookupTarget(const std_msgs::Header& header, std::string* error);
+  /// Converts and checks each input (the message's budgets, the cloud, the transform) into slots;
+  /// returns the indices of the runnable ones. `errors` counts the refusals by kind.
+  std::vector<std::size_t> admit(const std::vector<Input>& inputs, const std::string& tf_error,
+                                 const std_msgs::Header& header, std::vector<Slot>* slots,
+                                 std::map<std::string, std::size_t>* errors);
+  /// The runnable slots through the pipeline, parallel_objects at a time.
+  void completeRunnable(const std::vector<Input>& inputs, const std::vector<std::size_t>& runnable,
+                        double stamp_s, std::vector<Slot>* slots);
+  /// One completed object's message (the cloud in the output frame, the box, the quality).
+  lidar_completion::CompletedObject completedObject(
+      const Input& in, const ObjectResult& r, const lidar_completion::CompletionQuality& quality,
+      const std_msgs::Header& header, const std::optional<Eigen::Isometry3d>& to_target,
+      bool keep_measured) const;
+  /// Exact MMD values per track after a message (mmd_refresh budget), until the next one waits.
+  void refreshMmd(double budget_ms);
   void produceDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status);
   void reconfigure(lidar_completion::CompletionConfig& update, uint32_t level);
 
@@ -88,6 +133,7 @@ class CompletionNode {
   std::mutex gate_mutex_;
   PipelineConfig gate_;
   bool withhold_low_quality_ = false;
+  double mmd_budget_ms_ = 0;
 
   std::mutex mutex_;
   std::condition_variable wake_;
@@ -98,6 +144,10 @@ class CompletionNode {
   // Statistics for /diagnostics (under stats_mutex_).
   std::mutex stats_mutex_;
   std::size_t messages_ = 0, objects_ok_ = 0, dropped_ = 0;
+  // The MMD gate and exact values: decisions, values refreshed, published objects whose value was
+  // older than max_mmd_age or missing (stale), tracks still without a value after the last refresh.
+  std::size_t gate_within_ = 0, gate_exceeded_ = 0, mmd_refreshed_ = 0, mmd_stale_ = 0,
+              mmd_pending_ = 0;
   std::map<std::string, std::size_t> errors_;
   std::vector<double> latencies_ms_;  // the last 200
 };
