@@ -16,7 +16,7 @@ max_points_per_message: 2000000   # the same for the message's points (>= max_po
 max_fidelity: 0.005         # quality gate, canonical units: Fidelity above this flags low_quality
 max_mmd: 0.01               # quality gate: MMD above this flags low_quality
 compute_mmd: true           # the MMD gate against bank_dir for every completed object (ReferenceBank::within: exact yes/no, ~0.5 ms at max_mmd 0.01), and exact MMD values per mmd_refresh
-mmd_refresh: budget         # every: the exact MMD of every completion (~6-9 ms per object on 2 threads: 18 cars do not fit a 10 Hz sweep); budget: exact values per track after each message within mmd_budget_ms, oldest first, published with their age (mmd_age); off: the gate only
+mmd_refresh: budget         # every: the exact MMD of every completion (~6-9 ms per object on 2 threads: 18 cars do not fit a 10 Hz sweep); budget: exact values per track after each message within mmd_budget_ms, oldest first, published with their age (mmd_age); untracked objects (track -1, the `points` input) then get the gate's decision but no value: use every for them; off: the gate only
 mmd_budget_ms: 25.0         # (0-1000) mmd_refresh budget: wall time per input message for exact values (stops early when the next message waits)
 max_mmd_age: 2.0            # (0-3600 s) /diagnostics counts published objects whose MMD value is older than this, or missing, as stale
 keep_measured_points: false # true: the published cloud is the completion, then the object's measured points, with a FLOAT32 field `measured` (1 measured, 0 network); Fidelity/MMD stay on the network's points

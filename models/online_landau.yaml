@@ -6,18 +6,20 @@ network:
   encoder1_out: 64
   encoder2_hidden: 128
   global_features: 256
-  coarse_points: 64
+  coarse_points: 384
   coarse_hidden: 512
-  grid_size: 4
+  grid_size: 2
   fold_hidden: 128
   max_input_points: 2048
-  input_seeds: 32
-  grid_scale: 0.050000000000000003
+  input_seeds: 64
+  refine_neighbors: 0
+  refine_hidden: 64
+  grid_scale: 0.014999999999999999
   mirror_seeds: true
   output_points: 2048
 frame: pcn_canonical
 weights_file: online_landau.pt
-weights_sha256: 211ae632d517d16431559f00bf459b14f03fac53eb070439fddc022eb6b9f1d3
+weights_sha256: 10a572269a7208942ba0cad17abdb1039c8bc2ee16c0d8883d044e8f6172c2f8
 libtorch_version: 1.13.0
 training:
   loss:
@@ -28,7 +30,9 @@ training:
   split: train
   steps: 20000
   seed: 1
+  batch_size: 16
+  world_size: 1
 metrics:
-  seconds_per_step: 0.14140609200000001
-  val_cd_l1_x1e3_best: 16.943033947378204
-  val_cd_l1_x1e3_final: 16.943033947378204
+  seconds_per_step: 0.145572283
+  val_cd_l1_x1e3_best: 16.360011487269539
+  val_cd_l1_x1e3_final: 16.360011487269539

@@ -7,6 +7,7 @@ import rosbag
 
 STATUS = {0: "ok", 1: "low_quality", 2: "too_few_points", 3: "too_many_points", 4: "non_finite",
           5: "bad_box", 6: "inference_error", 7: "bad_cloud", 8: "tf_error"}
+GATE = {0: "-", 1: "within", 2: "exceeded"}
 
 
 def main(path, max_rows=60):
@@ -19,11 +20,12 @@ def main(path, max_rows=60):
     if not rows:
         print("no completion diagnostics in", path)
         return 1
-    print(f"{'frame':>5} {'track':>6} {'points in':>9} {'Fidelity x1e3':>14} {'MMD x1e3':>9} {'Consist. x1e3':>13} {'latency ms':>10}  status")
+    print(f"{'frame':>5} {'track':>6} {'points in':>9} {'Fidelity x1e3':>14} {'MMD gate':>9} {'MMD x1e3':>9} {'age s':>6} {'Consist. x1e3':>13} {'latency ms':>10}  status")
     for frame, track, q in rows[:max_rows]:
         def f(v):
             return f"{1e3 * v:.3f}" if v >= 0 else "-"
-        print(f"{frame:>5} {track:>6} {q.points_in:>9} {f(q.fidelity):>14} {f(q.mmd):>9} {f(q.consistency):>13} {q.latency_ms:>10.1f}  {STATUS.get(q.status, q.status)}")
+        age = f"{q.mmd_age:.1f}" if q.mmd_age >= 0 else "-"
+        print(f"{frame:>5} {track:>6} {q.points_in:>9} {f(q.fidelity):>14} {GATE.get(q.mmd_gate, '?'):>9} {f(q.mmd):>9} {age:>6} {f(q.consistency):>13} {q.latency_ms:>10.1f}  {STATUS.get(q.status, q.status)}")
     if len(rows) > max_rows:
         print(f"... {len(rows) - max_rows} more objects")
     ok = [q for _, _, q in rows if q.status in (0, 1)]
@@ -31,8 +33,18 @@ def main(path, max_rows=60):
     print(f"\nsummary: {len(stamps)} sweeps, {len(rows)} objects, {len(ok)} completed "
           f"({sum(q.status == 1 for q in ok)} flagged low quality), {len(rows) - len(ok)} not completed")
     if ok:
-        print(f"  Fidelity x1e3 median {1e3 * statistics.median(q.fidelity for q in ok):.3f}; "
-              f"MMD x1e3 median {1e3 * statistics.median(q.mmd for q in ok):.3f}" if ok[0].mmd >= 0 else "  (no MMD bank)")
+        print(f"  Fidelity x1e3 median {1e3 * statistics.median(q.fidelity for q in ok):.3f}")
+        gated = [q for q in ok if q.mmd_gate in (1, 2)]
+        valued = [q for q in ok if q.mmd >= 0]
+        if gated:
+            print(f"  MMD gate: {len(gated)} of {len(ok)} completed objects decided "
+                  f"({sum(q.mmd_gate == 2 for q in gated)} exceeded max_mmd)")
+        if valued:
+            print(f"  MMD x1e3 median {1e3 * statistics.median(q.mmd for q in valued):.3f} over the "
+                  f"{len(valued)} objects with an exact value (age median "
+                  f"{statistics.median(q.mmd_age for q in valued):.1f} s, max {max(q.mmd_age for q in valued):.1f} s)")
+        if not gated:
+            print("  (no MMD bank)")
         cons = [q.consistency for q in ok if q.consistency >= 0]
         if cons:
             print(f"  Consistency x1e3 median {1e3 * statistics.median(cons):.3f} over {len(cons)} repeated tracks")

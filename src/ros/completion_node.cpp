@@ -466,23 +466,38 @@ void CompletionNode::processJob(const Job& job) {
   }
   std::string tf_error;
   const std::optional<Eigen::Isometry3d> to_target = lookupTarget(header, &tf_error);
+  Tally tally;
+  std::vector<Slot> slots(inputs.size());
+  const std::vector<std::size_t> runnable = admit(inputs, tf_error, header, &slots, &tally.errors);
+  completeRunnable(inputs, runnable, header.stamp.toSec(), &slots);
   auto out_objects = boost::make_shared<lidar_completion::CompletedObjectArray>();
   auto diagnostics = boost::make_shared<lidar_completion::CompletionDiagnostics>();
-  out_objects->header = header;
+  out_objects->header = diagnostics->header = header;
   if (!config_.target_frame.empty())
     out_objects->header.frame_id = config_.target_frame;
-  diagnostics->header = header;
-  std::map<std::string, std::size_t> errors;
-  std::vector<Slot> slots(inputs.size());
-  const std::vector<std::size_t> runnable = admit(inputs, tf_error, header, &slots, &errors);
-  completeRunnable(inputs, runnable, header.stamp.toSec(), &slots);
-  // Messages in input order.
-  std::size_t ok = 0, within = 0, exceeded = 0, stale = 0;
-  std::vector<double> latencies;
+  fillOutputs(job, inputs, slots, settings, to_target, out_objects.get(), diagnostics.get(),
+              &tally);
+  {
+    std::lock_guard<std::mutex> lock(stats_mutex_);
+    diagnostics->dropped_inputs = dropped_;
+  }
+  objects_pub_.publish(out_objects);
+  diagnostics_pub_.publish(diagnostics);
+  record(tally);
+  if (settings.gate.mmd_refresh == MmdRefresh::budget)
+    refreshMmd(settings.mmd_budget_ms);
+}
+
+void CompletionNode::fillOutputs(const Job& job, const std::vector<Input>& inputs,
+                                 const std::vector<Slot>& slots, const Settings& settings,
+                                 const std::optional<Eigen::Isometry3d>& to_target,
+                                 lidar_completion::CompletedObjectArray* out_objects,
+                                 lidar_completion::CompletionDiagnostics* diagnostics,
+                                 Tally* tally) {
   const bool track_values = settings.gate.compute_mmd &&
                             settings.gate.mmd_refresh != MmdRefresh::off &&
                             !config_.bank_dir.empty();
-  for (std::size_t k = 0; k < inputs.size(); ++k) {
+  for (std::size_t k = 0; k < inputs.size(); ++k) {  // in input order
     diagnostics->track_ids.push_back(inputs[k].track_id);
     if (slots[k].failure) {
       diagnostics->objects.push_back(*slots[k].failure);
@@ -492,42 +507,35 @@ void CompletionNode::processJob(const Job& job) {
     const lidar_completion::CompletionQuality q = qualityOf(r, job.arrival);
     diagnostics->objects.push_back(q);
     if (!r.completedOk()) {
-      ++errors[statusName(r.status)];
+      ++tally->errors[statusName(r.status)];
       continue;
     }
-    ++ok;
-    within += r.mmd_gate == MmdGate::within;
-    exceeded += r.mmd_gate == MmdGate::exceeded;
-    stale += track_values && (r.mmd_age_s < 0 || r.mmd_age_s > config_.max_mmd_age);
-    latencies.push_back(q.latency_ms);
+    ++tally->ok;
+    tally->within += r.mmd_gate == MmdGate::within;
+    tally->exceeded += r.mmd_gate == MmdGate::exceeded;
+    tally->stale += track_values && (r.mmd_age_s < 0 || r.mmd_age_s > config_.max_mmd_age);
+    tally->latencies.push_back(q.latency_ms);
     lidar_completion::CompletedObject object = completedObject(
         inputs[k], r, q, out_objects->header, to_target, settings.gate.keep_measured_points);
     if (!(settings.withhold_low_quality && r.status == ObjectStatus::low_quality))
       completed_pub_.publish(boost::make_shared<sensor_msgs::PointCloud2>(object.cloud));
     out_objects->objects.push_back(std::move(object));
   }
-  {
-    std::lock_guard<std::mutex> lock(stats_mutex_);
-    diagnostics->dropped_inputs = dropped_;
-  }
-  objects_pub_.publish(out_objects);
-  diagnostics_pub_.publish(diagnostics);
-  {
-    std::lock_guard<std::mutex> lock(stats_mutex_);
-    ++messages_;
-    objects_ok_ += ok;
-    gate_within_ += within;
-    gate_exceeded_ += exceeded;
-    mmd_stale_ += stale;
-    for (const auto& [kind, n] : errors)
-      errors_[kind] += n;
-    for (double l : latencies)
-      latencies_ms_.push_back(l);
-    if (latencies_ms_.size() > 200)
-      latencies_ms_.erase(latencies_ms_.begin(), latencies_ms_.end() - 200);
-  }
-  if (settings.gate.mmd_refresh == MmdRefresh::budget)
-    refreshMmd(settings.mmd_budget_ms);
+}
+
+void CompletionNode::record(const Tally& tally) {
+  std::lock_guard<std::mutex> lock(stats_mutex_);
+  ++messages_;
+  objects_ok_ += tally.ok;
+  gate_within_ += tally.within;
+  gate_exceeded_ += tally.exceeded;
+  mmd_stale_ += tally.stale;
+  for (const auto& [kind, n] : tally.errors)
+    errors_[kind] += n;
+  for (double l : tally.latencies)
+    latencies_ms_.push_back(l);
+  if (latencies_ms_.size() > 200)
+    latencies_ms_.erase(latencies_ms_.begin(), latencies_ms_.end() - 200);
 }
 
 void CompletionNode::refreshMmd(double budget_ms) {

@@ -112,6 +112,19 @@ class CompletionNode {
       const Input& in, const ObjectResult& r, const lidar_completion::CompletionQuality& quality,
       const std_msgs::Header& header, const std::optional<Eigen::Isometry3d>& to_target,
       bool keep_measured) const;
+  /// What one message adds to the statistics of /diagnostics.
+  struct Tally {
+    std::size_t ok = 0, within = 0, exceeded = 0, stale = 0;
+    std::vector<double> latencies;
+    std::map<std::string, std::size_t> errors;
+  };
+  /// The message's diagnostics (one per input, in order) and completed objects (`completed`
+  /// published per object as it goes).
+  void fillOutputs(const Job& job, const std::vector<Input>& inputs, const std::vector<Slot>& slots,
+                   const Settings& settings, const std::optional<Eigen::Isometry3d>& to_target,
+                   lidar_completion::CompletedObjectArray* out_objects,
+                   lidar_completion::CompletionDiagnostics* diagnostics, Tally* tally);
+  void record(const Tally& tally);
   /// Exact MMD values per track after a message (mmd_refresh budget), until the next one waits.
   void refreshMmd(double budget_ms);
   void produceDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status);
