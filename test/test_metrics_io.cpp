@@ -82,6 +82,13 @@ PointCloud boxSurface(std::mt19937& rng, std::size_t n, const Eigen::Vector3d& s
   return cloud;
 }
 
+/// n points on the surface of a car-like box: length 1, width 0.42 and height 0.33, each +-0.08.
+PointCloud carLikeSurface(std::mt19937& rng, std::size_t n) {
+  std::uniform_real_distribution<double> jitter(-0.08, 0.08);
+  const Eigen::Vector3d size(1.0, 0.42 + jitter(rng), 0.33 + jitter(rng));
+  return boxSurface(rng, n, size);
+}
+
 /// within(threshold) against the brute-force minimum `best`: below it (no), at it and above (yes,
 /// with a cloud that really is within), on one and on several search threads.
 void expectGateAnswersLikeBruteForce(const ReferenceBank& bank, const ReferenceBank& threaded,
@@ -113,18 +120,14 @@ TEST(ReferenceBankTest, QuickUpperBoundAnswersLooseThresholdsAndBoundsFromAbove)
   const auto seed = testSeed(23);
   LC_SEED_TRACE(seed);
   std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> jitter(-0.08, 0.08);
   std::vector<PointCloud> bank_clouds;
-  for (int i = 0; i < 12; ++i) {
-    const Eigen::Vector3d size(1.0, 0.42 + jitter(rng), 0.33 + jitter(rng));
-    bank_clouds.push_back(boxSurface(rng, 4000, size));
-  }
+  for (int i = 0; i < 12; ++i)
+    bank_clouds.push_back(carLikeSurface(rng, 4000));
   ReferenceBankConfig config;
   config.distance_field_nodes = 1 << 16;
   const ReferenceBank bank(bank_clouds, {}, config);
   for (int trial = 0; trial < 4; ++trial) {
-    const Eigen::Vector3d size(1.0, 0.42 + jitter(rng), 0.33 + jitter(rng));
-    const PointCloud completion = boxSurface(rng, 2048, size);
+    const PointCloud completion = carLikeSurface(rng, 2048);
     const double best = bank.closest(completion, BankSearch::kBruteForce).cd_l2;
     ReferenceBank::SearchStats stats;
     ReferenceBank::Match match{-1, bank.size()};
@@ -146,12 +149,9 @@ TEST(ReferenceBankTest, EverySearchFindsTheBruteForceMinimum) {
   const auto seed = testSeed(21);
   LC_SEED_TRACE(seed);
   std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> jitter(-0.08, 0.08);
   std::vector<PointCloud> bank_clouds;
-  for (int i = 0; i < 30; ++i) {
-    const Eigen::Vector3d size(1.0, 0.42 + jitter(rng), 0.33 + jitter(rng));
-    bank_clouds.push_back(boxSurface(rng, 1500 + 37 * i, size));
-  }
+  for (int i = 0; i < 30; ++i)
+    bank_clouds.push_back(carLikeSurface(rng, 1500 + 37 * i));
   bank_clouds.push_back(bank_clouds[4]);  // an exact duplicate: ties go to the lower index
   ReferenceBankConfig config;
   config.distance_field_nodes = 20000;
@@ -161,8 +161,7 @@ TEST(ReferenceBankTest, EverySearchFindsTheBruteForceMinimum) {
   const ReferenceBank threaded_bank(bank_clouds, {}, config);
   std::vector<PointCloud> completions;
   for (int trial = 0; trial < 6; ++trial) {
-    const Eigen::Vector3d size(1.0, 0.42 + jitter(rng), 0.33 + jitter(rng));
-    completions.push_back(boxSurface(rng, 512, size));
+    completions.push_back(carLikeSurface(rng, 512));
   }
   completions.push_back(bank_clouds[4]);  // distance 0 to two bank clouds
   PointCloud large = bank_clouds[2];      // mostly outside the grid: bounds loosen, stay exact

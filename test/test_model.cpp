@@ -434,6 +434,16 @@ TEST(Pipeline, CompletesInTheSensorFrameAndMeasuresQuality) {
   EXPECT_THROW(pipeline.setQualityGate(-1, 1, true), std::invalid_argument);
 }
 
+/// A car's box 12 m ahead in the sensor frame.
+OrientedBox carBox() {
+  OrientedBox box;
+  box.center = {12, 3, -1};
+  box.length = 4.4;
+  box.width = 1.8;
+  box.height = 1.5;
+  return box;
+}
+
 /// 300 points of a car-sized box surface seen from one side, in the sensor frame.
 PointCloud sideOfBox(std::mt19937& rng, const OrientedBox& box) {
   std::uniform_real_distribution<double> u(-0.5, 0.5);
@@ -450,11 +460,7 @@ TEST(Pipeline, MmdGateForEveryObjectAndExactValuesPerRefreshPolicy) {
   std::vector<PointCloud> bank_clouds{test::randomCloud(rng, 500, 0.3),
                                       test::randomCloud(rng, 600, 0.3)};
   auto bank = std::make_shared<ReferenceBank>(bank_clouds);
-  OrientedBox box;
-  box.center = {12, 3, -1};
-  box.length = 4.4;
-  box.width = 1.8;
-  box.height = 1.5;
+  const OrientedBox box = carBox();
   const PointCloud points = sideOfBox(rng, box);
   PipelineConfig config;
   config.max_fidelity = 1.0;  // this test is about MMD
@@ -525,11 +531,7 @@ TEST(Pipeline, DueTracksKeepFreshValuesUnderLoad) {
   std::mt19937 rng(test::testSeed(13));
   auto bank = std::make_shared<ReferenceBank>(
       std::vector<PointCloud>{test::randomCloud(rng, 500, 0.3), test::randomCloud(rng, 500, 0.3)});
-  OrientedBox box;
-  box.center = {12, 3, -1};
-  box.length = 4.4;
-  box.width = 1.8;
-  box.height = 1.5;
+  const OrientedBox box = carBox();
   const PointCloud points = sideOfBox(rng, box);
   PipelineConfig config;
   config.max_fidelity = config.max_mmd = 1.0;

@@ -264,24 +264,24 @@ const CompletionPipeline::Track* CompletionPipeline::nextToRefresh(double due_ag
   // A track's value (or, without one, its first completion) against its latest completion:
   // the age its next object would publish. Due tracks first, the most overdue first; then the
   // oldest. A track that is no longer seen has a small age and never blocks a due one.
+  // Rank (lower first): due before not due; among due the largest age, among the rest the
+  // oldest stamp the value (or first completion) refers to.
   const Track* pick = nullptr;
-  double pick_age = 0;
-  *due = false;
+  std::pair<int, double> pick_rank;
   for (const auto& [track_id, track] : tracks_) {
     if (track.measured)
       continue;
-    const double age = track.stamp_s - (track.mmd < 0 ? track.first_stamp_s : track.mmd_stamp_s);
+    const double since = track.mmd < 0 ? track.first_stamp_s : track.mmd_stamp_s;
+    const double age = track.stamp_s - since;
     const bool track_due = age >= due_age_s;
-    const double key = track.mmd < 0 ? track.first_stamp_s : track.mmd_stamp_s;
-    const bool better = !pick || (track_due && !*due) ||
-                        (track_due == *due && (track_due ? age > pick_age : key < pick_age));
-    if (better) {
+    const std::pair<int, double> rank{track_due ? 0 : 1, track_due ? -age : since};
+    if (!pick || rank < pick_rank) {
       pick = &track;
-      *due = track_due;
-      pick_age = track_due ? age : key;
+      pick_rank = rank;
       *id = track_id;
     }
   }
+  *due = pick && pick_rank.first == 0;
   return pick;
 }
 
