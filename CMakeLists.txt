@@ -23,11 +23,13 @@ find_package(catkin REQUIRED COMPONENTS message_generation std_msgs sensor_msgs 
   roscpp rosbag tf2_msgs nodelet pluginlib message_filters rostest tf2_ros diagnostic_updater diagnostic_msgs
   dynamic_reconfigure)
 find_package(Eigen3 REQUIRED)
-# PCL only for tests (cross-checking our PCD reader on PCL-written files) and benchmarks
-# (KdTreeFLANN baseline). Debian's VTK, pulled in by PCL io, exports a target that links
-# MPI::MPI_C: define it first.
+# PCL: the interop library lidar_completion_pcl (our clouds <-> pcl::PointCloud, PointCloud2
+# through pcl_conversions), tests (our PCD reader on PCL-written files; SACSegmentation and
+# EuclideanClusterExtraction as the segmenter's reference) and benchmarks (KdTreeFLANN, PCL's
+# segmentation). Debian's VTK, pulled in by PCL io, exports a target that links MPI::MPI_C:
+# define it first.
 find_package(MPI QUIET COMPONENTS C)
-find_package(PCL REQUIRED COMPONENTS common io kdtree)
+find_package(PCL REQUIRED COMPONENTS common io kdtree search sample_consensus segmentation)
 find_package(Torch REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -44,7 +46,7 @@ catkin_package(
   INCLUDE_DIRS include
   LIBRARIES lidar_completion_core lidar_completion_losses lidar_completion_model lidar_completion_train
     lidar_completion_sim lidar_completion_rosbag
-    lidar_completion_ros
+    lidar_completion_ros lidar_completion_pcl
   CATKIN_DEPENDS message_runtime std_msgs sensor_msgs geometry_msgs roscpp rosbag tf2_msgs nodelet
     pluginlib message_filters tf2_ros diagnostic_updater diagnostic_msgs dynamic_reconfigure)
 
@@ -99,7 +101,8 @@ add_library(lidar_completion_sim
   src/sim/lidar.cpp
   src/sim/mesh.cpp
   src/sim/mesh_library.cpp
-  src/sim/scene.cpp)
+  src/sim/scene.cpp
+  src/sim/segmenter_evaluation.cpp)
 target_link_libraries(lidar_completion_sim PUBLIC lidar_completion_core
   PRIVATE embree assimp yaml-cpp nlohmann_json::nlohmann_json tinyxml2)
 target_compile_options(lidar_completion_sim PRIVATE ${LC_WARNINGS})
@@ -135,6 +138,16 @@ target_link_libraries(lidar_completion_ros PUBLIC lidar_completion_model ${catki
 add_dependencies(lidar_completion_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 target_compile_options(lidar_completion_ros PRIVATE ${LC_WARNINGS})
 
+# Our clouds and PointCloud2 <-> PCL clouds, for stacks that hold pcl::PointCloud; PCL's ground
+# plane and clusters as the cluster segmenter's reference.
+add_library(lidar_completion_pcl src/pcl/pcl_bridge.cpp src/ros/pcl_messages.cpp)
+target_include_directories(lidar_completion_pcl SYSTEM PUBLIC ${catkin_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS})
+target_compile_definitions(lidar_completion_pcl PUBLIC ${PCL_DEFINITIONS})
+target_link_libraries(lidar_completion_pcl PUBLIC lidar_completion_core ${PCL_COMMON_LIBRARIES}
+  ${PCL_SEARCH_LIBRARIES} ${PCL_SAMPLE_CONSENSUS_LIBRARIES} ${PCL_SEGMENTATION_LIBRARIES}
+  ${catkin_LIBRARIES})
+target_compile_options(lidar_completion_pcl PRIVATE ${LC_WARNINGS})
+
 add_executable(completion_node src/ros/completion_main.cpp)
 target_link_libraries(completion_node PRIVATE lidar_completion_ros)
 target_compile_options(completion_node PRIVATE ${LC_WARNINGS})
@@ -155,7 +168,8 @@ add_executable(lidar_completion_cli
   src/tools/cmd_kitti.cpp
   src/tools/cmd_train.cpp
   src/tools/cmd_eval.cpp
-  src/tools/cmd_complete.cpp)
+  src/tools/cmd_complete.cpp
+  src/tools/cmd_segment_eval.cpp)
 target_compile_definitions(lidar_completion_cli PRIVATE LC_PACKAGE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(lidar_completion_cli PROPERTIES OUTPUT_NAME lidar_completion
   RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -175,7 +189,7 @@ endif()
 # --- install ---------------------------------------------------------------------------------
 install(TARGETS lidar_completion_core lidar_completion_losses lidar_completion_model lidar_completion_train
   lidar_completion_sim lidar_completion_rosbag
-  lidar_completion_ros
+  lidar_completion_ros lidar_completion_pcl
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})

@@ -32,6 +32,7 @@
   <!-- System libraries (Debian package names in scripts/debian-packages.txt). -->
   <build_depend>eigen</build_depend>
   <depend>pcl</depend>
+  <depend>pcl_conversions</depend>
   <depend>yaml-cpp</depend>
 
   <test_depend>gtest</test_depend>

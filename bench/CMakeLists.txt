@@ -26,3 +26,9 @@ target_compile_options(ros_overhead_probe PRIVATE ${LC_WARNINGS})
 add_executable(bench_train bench_train.cpp)
 target_link_libraries(bench_train PRIVATE lidar_completion_train CLI11::CLI11)
 target_compile_options(bench_train PRIVATE ${LC_WARNINGS})
+
+add_executable(bench_segmentation bench_segmentation.cpp)
+target_link_libraries(bench_segmentation PRIVATE lidar_completion_sim lidar_completion_pcl
+  CLI11::CLI11)
+target_compile_definitions(bench_segmentation PRIVATE LC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_options(bench_segmentation PRIVATE ${LC_WARNINGS})

@@ -9,10 +9,12 @@ max_height: 1.5              # (with max_height_box) ignore points higher above 
 cluster_tolerance: 0.5       # Euclidean clustering distance
 min_cluster_points: 20
 max_cluster_points: 30000
+split_levels: 2              # a cluster too large for a vehicle is clustered again in xy at 0.6x the tolerance, this many times; one still too long is cut where its top dips
 min_length: 1.5              # keep clusters whose fitted box looks like a vehicle
 max_length: 8.0
 min_width: 0.5
 max_width: 3.5
 min_height: 0.4
 max_height_box: 3.5
+min_vehicle_score: 0.5       # clusters scoring lower are published as class Unknown, the others as Car (core/segmentation.h: VehicleScoreConfig)
 max_points: 500000           # sweeps with more points are rejected as malformed

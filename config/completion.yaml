@@ -21,3 +21,4 @@ mmd_budget_ms: 25.0         # (0-1000) mmd_refresh budget: wall time per input m
 max_mmd_age: 2.0            # (0-3600 s) /diagnostics counts published objects whose MMD value is older than this, or missing, as stale
 keep_measured_points: false # true: the published cloud is the completion, then the object's measured points, with a FLOAT32 field `measured` (1 measured, 0 network); Fidelity/MMD stay on the network's points
 withhold_low_quality: false # true: flagged objects are not published on `completed` (still on completed_objects)
+classes: [Car]              # object classes completed (exact names); objects of other classes (the cluster segmenter's Unknown, KITTI's Pedestrian, ...) are skipped and counted (skipped_class, /diagnostics); [] = every class

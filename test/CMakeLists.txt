@@ -30,10 +30,14 @@ add_dependencies(test_cli lidar_completion_cli)
 
 set(LC_TEST_LIBS lidar_completion_sim nlohmann_json::nlohmann_json)
 lc_add_gtest(test_sim test_sim.cpp)
+set(LC_TEST_LIBS lidar_completion_sim lidar_completion_pcl)
+lc_add_gtest(test_segmentation test_segmentation.cpp)
 
 set(LC_TEST_LIBS lidar_completion_rosbag)
 lc_add_gtest(test_drive_bag test_drive_bag.cpp)
 lc_add_gtest(test_kitti test_kitti.cpp)
+set(LC_TEST_LIBS lidar_completion_pcl lidar_completion_ros)
+lc_add_gtest(test_pcl test_pcl.cpp)
 
 # --- rostests: real nodelets in a real manager, fed by a bag made at build time ---------------
 set(LC_TEST_BAG ${CMAKE_BINARY_DIR}/test_data/drive_opencity.bag)

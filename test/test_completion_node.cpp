@@ -199,7 +199,8 @@ TEST(Completion, ParametersOfTheWrongTypeOrOutOfRangeAreRefusedByName) {
                                 {"max_points_per_message", XmlRpc::XmlRpcValue(10)},
                                 {"mmd_refresh", XmlRpc::XmlRpcValue("sometimes")},
                                 {"mmd_budget_ms", XmlRpc::XmlRpcValue(-5.0)},
-                                {"max_mmd_age", XmlRpc::XmlRpcValue("old")}};
+                                {"max_mmd_age", XmlRpc::XmlRpcValue("old")},
+                                {"classes", XmlRpc::XmlRpcValue("Car")}};
   for (std::size_t k = 0; k < cases.size(); ++k) {
     const Case& c = cases[k];
     SCOPED_TRACE(c.name + " = " + XmlRpc::XmlRpcValue(c.value).toXml());
@@ -233,10 +234,12 @@ bool waitForDiagnostics(std::mutex& m, const std::vector<Quality>& received, std
   return true;
 }
 
-/// One message of three objects against max_objects_per_message 2 (the launch file's): the
-/// first two are completed, the third is reported as a message limit, all three in order.
+/// One message of three cars and a pedestrian against max_objects_per_message 2 (the launch
+/// file's) and classes [Car]: the pedestrian is skipped and counted, the first two cars are
+/// completed, the third is reported as a message limit, all three in order.
 void expectMessageBudgetReported(ros::NodeHandle& nh, std::mutex& m,
-                                 const std::vector<Quality>& received) {
+                                 const std::vector<Quality>& received,
+                                 const std::size_t& skipped_class) {
   ros::Publisher pub = nh.advertise<lidar_completion::SegmentedObjectArray>("/objects", 10);
   const ros::WallTime wait = ros::WallTime::now() + ros::WallDuration(10);
   while (pub.getNumSubscribers() == 0 && ros::WallTime::now() < wait)
@@ -259,8 +262,16 @@ void expectMessageBudgetReported(ros::NodeHandle& nh, std::mutex& m,
     o.object_class = "Car";
     o.track_id = 100 + k;
     message.objects.push_back(o);
+    if (k == 0) {
+      o.object_class = "Pedestrian";
+      message.objects.push_back(o);
+    }
   }
   const std::size_t before = countReceived(m, received);
+  const std::size_t skipped_before = [&] {
+    std::lock_guard<std::mutex> l(m);
+    return skipped_class;
+  }();
   pub.publish(message);
   waitForDiagnostics(m, received, before + 3);
   std::lock_guard<std::mutex> l(m);
@@ -271,6 +282,7 @@ void expectMessageBudgetReported(ros::NodeHandle& nh, std::mutex& m,
         << k << ": " << received[before + k].status_text;
   }
   EXPECT_EQ(received[before + 2].status, Quality::STATUS_TOO_MANY_POINTS);
+  EXPECT_EQ(skipped_class, skipped_before + 1) << "the pedestrian, skipped and counted";
   EXPECT_NE(received[before + 2].status_text.find("message limit"), std::string::npos)
       << received[before + 2].status_text;
 }
@@ -320,9 +332,11 @@ TEST(Completion, BadInputGivesAnErrorDiagnosticAndTheNodeGoesOn) {
   ros::Publisher pub = nh.advertise<sensor_msgs::PointCloud2>("/points", 10);
   std::mutex m;
   std::vector<Quality> received;
+  std::size_t skipped_class = 0;
   auto sub = nh.subscribe<lidar_completion::CompletionDiagnostics>(
       "/completion_diagnostics", 100, [&](const auto& d) {
         std::lock_guard<std::mutex> l(m);
+        skipped_class += d->skipped_class;
         for (const auto& q : d->objects)
           received.push_back(q);
       });
@@ -471,7 +485,7 @@ TEST(Completion, BadInputGivesAnErrorDiagnosticAndTheNodeGoesOn) {
   }
   expectMeasuredPointsKept(reconfigure, sendAndWait, m, last_completed);
   reconfigure({}, {{"keep_measured_points", false}});
-  expectMessageBudgetReported(nh, m, received);
+  expectMessageBudgetReported(nh, m, received, skipped_class);
   spinner.stop();
 }
 

@@ -86,13 +86,14 @@ TEST(Segmenters, TrackCropAndClustersOnAReplayedDrive) {
       for (const auto& p : points)
         ASSERT_TRUE(box.contains(p, 1e-3));
       EXPECT_EQ(object.object_class, by_id[object.track_id]->object_class);
-      // Near, well-seen cars must be found by the clusters too (box centre within 1 m).
+      // Near, well-seen cars must be found by the clusters too, as cars (box centre within 1 m).
       if (std::hypot(box.center.x(), box.center.y()) < 20 && points.size() > 200 &&
           r.clusters.count(t)) {
         ++near_tracks;
         for (const auto& c : r.clusters[t]->objects) {
           const OrientedBox cb = boxFromMessage(c.box_pose, c.box_size);
-          if (std::hypot(cb.center.x() - box.center.x(), cb.center.y() - box.center.y()) < 1.0) {
+          if (c.object_class == "Car" &&
+              std::hypot(cb.center.x() - box.center.x(), cb.center.y() - box.center.y()) < 1.0) {
             ++near_found;
             break;
           }
@@ -111,6 +112,7 @@ TEST(Segmenters, TrackCropAndClustersOnAReplayedDrive) {
   for (const auto& [t, clusters] : r.clusters) {
     for (const auto& c : clusters->objects) {
       EXPECT_EQ(c.track_id, -1);
+      EXPECT_TRUE(c.object_class == "Car" || c.object_class == "Unknown") << c.object_class;
       EXPECT_GT(c.cloud.width, 0u);
     }
   }

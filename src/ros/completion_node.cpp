@@ -156,6 +156,7 @@ CompletionNodeConfig CompletionNodeConfig::fromParameters(const ros::NodeHandle&
   c.max_mmd_age = readParam(pnh, "max_mmd_age", c.max_mmd_age);
   c.pipeline.keep_measured_points =
       readParam(pnh, "keep_measured_points", c.pipeline.keep_measured_points);
+  c.classes = readParam(pnh, "classes", c.classes);
   // Clouds far larger than an object are rejected before conversion, by the same limit.
   c.cloud_limits.max_points = c.pipeline.max_points;
   c.validate();
@@ -454,9 +455,15 @@ void CompletionNode::processJob(const Job& job) {
   const Settings settings = applySettings();
   std::vector<Input> inputs;
   std_msgs::Header header;
+  Tally tally;
   if (job.objects) {
     header = job.objects->header;
     for (const auto& o : job.objects->objects) {
+      if (!config_.classes.empty() && std::find(config_.classes.begin(), config_.classes.end(),
+                                                o.object_class) == config_.classes.end()) {
+        ++tally.skipped_class;
+        continue;
+      }
       inputs.push_back(
           {&o.cloud, boxFromMessage(o.box_pose, o.box_size), o.object_class, o.track_id});
     }
@@ -466,7 +473,6 @@ void CompletionNode::processJob(const Job& job) {
   }
   std::string tf_error;
   const std::optional<Eigen::Isometry3d> to_target = lookupTarget(header, &tf_error);
-  Tally tally;
   std::vector<Slot> slots(inputs.size());
   const std::vector<std::size_t> runnable = admit(inputs, tf_error, header, &slots, &tally.errors);
   completeRunnable(inputs, runnable, header.stamp.toSec(), &slots);
@@ -481,6 +487,7 @@ void CompletionNode::processJob(const Job& job) {
     std::lock_guard<std::mutex> lock(stats_mutex_);
     diagnostics->dropped_inputs = dropped_;
   }
+  diagnostics->skipped_class = static_cast<std::uint32_t>(tally.skipped_class);
   objects_pub_.publish(out_objects);
   diagnostics_pub_.publish(diagnostics);
   record(tally);
@@ -527,6 +534,7 @@ void CompletionNode::record(const Tally& tally) {
   std::lock_guard<std::mutex> lock(stats_mutex_);
   ++messages_;
   objects_ok_ += tally.ok;
+  skipped_class_ += tally.skipped_class;
   gate_within_ += tally.within;
   gate_exceeded_ += tally.exceeded;
   mmd_stale_ += tally.stale;
@@ -577,6 +585,7 @@ void CompletionNode::produceDiagnostics(diagnostic_updater::DiagnosticStatusWrap
   }
   status.add("messages", messages_);
   status.add("objects completed", objects_ok_);
+  status.add("objects skipped (class not in ~classes)", skipped_class_);
   status.add("dropped inputs", dropped_);
   status.add("latency p50 ms", pct(0.5));
   status.add("latency p99 ms", pct(0.99));

@@ -127,7 +127,9 @@ DriveBagSummary writeDriveBag(const DriveSimulator& drive, const std::string& pa
     tracks.header.stamp = stamp;
     tracks.header.frame_id = "velo_link";
     for (const auto& o : frame.objects)
-      tracks.objects.push_back(tracked(o.box, o.object_class, o.track_id));
+      // KITTI names every simulated vehicle Car, as writeKittiRawDrive does; the mesh class
+      // (car, van, pickup, suv) stays in the data set index.
+      tracks.objects.push_back(tracked(o.box, "Car", o.track_id));
     bag.write("/kitti/tracks", stamp, tracks);
     ++summary.frames;
     summary.points += frame.sweep.points.size();

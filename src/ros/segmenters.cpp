@@ -140,6 +140,8 @@ ClusterSegmenter::ClusterSegmenter(ros::NodeHandle nh, ros::NodeHandle pnh) {
   c.max_width = readParam(pnh, "max_width", c.max_width);
   c.min_height = readParam(pnh, "min_height", c.min_height);
   c.max_height_box = readParam(pnh, "max_height_box", c.max_height_box);
+  c.split_levels = readParam(pnh, "split_levels", c.split_levels);
+  c.min_vehicle_score = readParam(pnh, "min_vehicle_score", c.min_vehicle_score);
   const int max_points = readParam(pnh, "max_points", 500000);
   if (max_points < 1)
     throw std::invalid_argument("~max_points must be >= 1");
@@ -162,8 +164,10 @@ void ClusterSegmenter::onCloud(const sensor_msgs::PointCloud2ConstPtr& cloud) {
     const ClusterSegmentation result = segmentByClusters(points, config_);
     auto out = boost::make_shared<lidar_completion::SegmentedObjectArray>();
     out->header = cloud->header;
-    for (const auto& s : result.segments)
-      out->objects.push_back(makeObject(*cloud, points, intensity, s, "Unknown", -1));
+    for (const auto& s : result.segments) {
+      out->objects.push_back(
+          makeObject(*cloud, points, intensity, s, s.vehicle ? "Car" : "Unknown", -1));
+    }
     publisher_.publish(out);
   } catch (const std::exception& e) {
     ROS_ERROR_THROTTLE(5, "cluster segmenter: %s", e.what());

@@ -67,6 +67,45 @@ DriveSimulator::DriveSimulator(const std::vector<const LibraryMesh*>& meshes,
   for (double x = x_begin; x < x_end; x += 12 + unit(rng) * 8) {
     poles_.emplace_back(x, (unit(rng) < 0.5 ? -1 : 1) * (config_.street_half_width + 1.6));
   }
+  if (config_.clutter)
+    placeClutter(x_begin, x_end);
+}
+
+void DriveSimulator::placeClutter(double x_begin, double x_end) {
+  // Its own generator: the cars and poles of a seed are the same with and without clutter.
+  std::mt19937_64 rng(config_.seed * 7919 + 17);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  auto range = [&](double lo, double hi) { return lo + (hi - lo) * unit(rng); };
+  auto add = [&](const char* kind, double x, double y, double length, double width, double height) {
+    OrientedBox box;
+    box.center = Eigen::Vector3d(x, y, height / 2);
+    box.length = length;
+    box.width = width;
+    box.height = height;
+    clutter_.push_back({kind, box});
+  };
+  const double kerb = config_.street_half_width + 1.0;  // parked cars end ~1 m from their line
+  for (int side : {-1, 1}) {
+    for (double x = x_begin + range(0, 8); x < x_end; x += range(4, 14))
+      add("pedestrian", x, side * (kerb + range(1.3, 2.5)), 0.3, 0.45, range(1.5, 1.9));
+    // Front gardens: a hedge, a low wall or open, each 5-14 m long with gaps between.
+    for (double x = x_begin; x < x_end;) {
+      const double length = range(5, 14), kind = unit(rng);
+      if (kind < 0.45) {
+        const double depth = range(0.6, 1.2);
+        add("hedge", x + length / 2, side * (kerb + 3.4 + depth / 2), length, depth,
+            range(0.8, 1.7));
+      } else if (kind < 0.8) {
+        add("garden_wall", x + length / 2, side * (kerb + 3.6), length, 0.25, range(0.5, 1.4));
+      }
+      x += length + range(1.5, 4);
+    }
+    for (double x = x_begin; x < x_end;) {
+      const double length = range(8, 20);
+      add("building", x + length / 2, side * (kerb + 7.5), length, 0.4, range(4, 9));
+      x += length + range(1, 5);
+    }
+  }
 }
 
 DriveFrame DriveSimulator::frame(std::size_t k) const {
@@ -92,6 +131,19 @@ DriveFrame DriveSimulator::frame(std::size_t k) const {
   for (const auto& p : poles_) {
     if (std::hypot(p.x() - sensor.x(), p.y() - sensor.y()) < reach)
       scene.addPole(p.x() - sensor.x(), p.y() - sensor.y());
+  }
+  for (std::size_t c = 0; c < clutter_.size(); ++c) {
+    const ClutterObject& o = clutter_[c];
+    const Eigen::Vector3d at = o.box_world.center - sensor;
+    if (std::hypot(at.x(), at.y()) - o.box_world.length / 2 > reach)
+      continue;
+    const OrientedBox& b = o.box_world;
+    if (o.kind == "pedestrian")
+      scene.addPedestrian(at.x(), at.y(), b.yaw, b.height);
+    else if (o.kind == "hedge")
+      scene.addHedge(at.x(), at.y(), b.yaw, b.length, b.height, b.width, config_.seed + c);
+    else
+      scene.addWall(at.x(), at.y(), b.yaw, b.length, b.height, b.width);
   }
   f.sweep = lidar_.sweep(scene.rays(), config_.seed * 1000003ull + k);
   f.objects = scene.objects();

@@ -1,5 +1,6 @@
 #include "lidar_completion/sim/scene.h"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -56,6 +57,36 @@ void StreetScene::addWall(double x, double y, double yaw, double length, double 
   Eigen::Affine3d pose =
       Eigen::Translation3d(x, y, ground_z_) * Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ());
   rays_->add(wall.transformed(pose), 0.3f);
+}
+
+void StreetScene::addHedge(double x, double y, double yaw, double length, double height,
+                           double depth, std::uint64_t seed) {
+  if (committed_)
+    throw std::logic_error("StreetScene: add after the scene was built");
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> vary(0.85, 1.0);
+  const int sections = std::max(1, static_cast<int>(std::round(length / 0.4)));
+  const double step = length / sections;
+  const Eigen::Affine3d pose =
+      Eigen::Translation3d(x, y, ground_z_) * Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ());
+  for (int s = 0; s < sections; ++s) {
+    const double begin = -length / 2 + s * step, half_depth = depth * vary(rng) / 2;
+    rays_->add(boxMesh({begin, -half_depth, 0}, {begin + step, half_depth, height * vary(rng)})
+                   .transformed(pose),
+               0.2f);
+  }
+}
+
+void StreetScene::addPedestrian(double x, double y, double yaw, double height) {
+  if (committed_)
+    throw std::logic_error("StreetScene: add after the scene was built");
+  const Eigen::Affine3d pose =
+      Eigen::Translation3d(x, y, ground_z_) * Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ());
+  const double hip = 0.47 * height;
+  for (double side : {-0.1, 0.1})
+    rays_->add(boxMesh({-0.075, side - 0.075, 0}, {0.075, side + 0.075, hip}).transformed(pose),
+               0.3f);
+  rays_->add(boxMesh({-0.15, -0.225, hip}, {0.15, 0.225, height}).transformed(pose), 0.3f);
 }
 
 bool StreetScene::collides(const LibraryMesh& mesh, double x, double y, double clearance) const {

@@ -29,6 +29,9 @@ Command addSimulateDriveCommand(CLI::App& app) {
   cmd->add_option("--seed", opt->drive.seed, "Seed (default 1)");
   cmd->add_option("--speed", opt->drive.ego_speed, "Ego speed, m/s (default 8)");
   cmd->add_option("--oncoming", opt->drive.oncoming_cars, "Oncoming cars (default 4)");
+  cmd->add_flag(
+      "--clutter", opt->drive.clutter,
+      "Add pedestrians, hedges, garden walls and buildings beside the street (untracked)");
   cmd->add_option("--threads", opt->drive.lidar.num_threads, "Ray-casting threads (default 1)");
   cmd->add_option("--calibration", opt->calibration,
                   "LiDAR calibration JSON (default: HDL-64E S2.1)");

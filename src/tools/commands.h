@@ -36,5 +36,6 @@ Command addKittiCarsCommand(CLI::App& app);
 Command addTrainCommand(CLI::App& app);
 Command addEvalCommand(CLI::App& app);
 Command addCompleteCommand(CLI::App& app);
+Command addSegmentEvalCommand(CLI::App& app);
 
 }  // namespace lidar_completion::tools

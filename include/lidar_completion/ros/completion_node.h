@@ -55,7 +55,11 @@ struct CompletionNodeConfig {
   std::size_t max_points_per_message = 2'000'000;
   double mmd_budget_ms = 25;  ///< mmd_refresh budget: wall time per message for exact values
   double max_mmd_age = 2;     ///< s: older (or missing) MMD values are counted stale
-  PipelineConfig pipeline;    ///< mmd_refresh defaults to budget in the node
+  /// Object classes completed (SegmentedObject.object_class, exact names); objects of other
+  /// classes are skipped and counted (CompletionDiagnostics.skipped_class). Empty = every class.
+  /// The cluster segmenter names clusters below its vehicle score "Unknown".
+  std::vector<std::string> classes{"Car"};
+  PipelineConfig pipeline;  ///< mmd_refresh defaults to budget in the node
   CloudLimits cloud_limits;
   /// Reads ~parameters; throws std::invalid_argument naming the bad one.
   static CompletionNodeConfig fromParameters(const ros::NodeHandle& pnh);
@@ -114,7 +118,7 @@ class CompletionNode {
       bool keep_measured) const;
   /// What one message adds to the statistics of /diagnostics.
   struct Tally {
-    std::size_t ok = 0, within = 0, exceeded = 0, stale = 0;
+    std::size_t ok = 0, within = 0, exceeded = 0, stale = 0, skipped_class = 0;
     std::vector<double> latencies;
     std::map<std::string, std::size_t> errors;
   };
@@ -156,7 +160,7 @@ class CompletionNode {
 
   // Statistics for /diagnostics (under stats_mutex_).
   std::mutex stats_mutex_;
-  std::size_t messages_ = 0, objects_ok_ = 0, dropped_ = 0;
+  std::size_t messages_ = 0, objects_ok_ = 0, dropped_ = 0, skipped_class_ = 0;
   // The MMD gate and exact values: decisions, values refreshed, published objects whose value was
   // older than max_mmd_age or missing (stale), tracks still without a value after the last refresh.
   std::size_t gate_within_ = 0, gate_exceeded_ = 0, mmd_refreshed_ = 0, mmd_stale_ = 0,

@@ -7,9 +7,11 @@
 ///   (lidar_completion/TrackedObjectArray) with equal stamps and frames; crops the points inside
 ///   each track's box (PCN's KITTI protocol). Parameters: ~margin (m, 0), ~min_points (1),
 ///   ~classes (list of class names, empty = all), ~queue_size (5).
-/// ClusterSegmenter: subscribes `points`; RANSAC ground removal, Euclidean clustering, oriented
-///   box fit, vehicle-sized boxes kept (track_id -1, class "Unknown"). Parameters: the fields of
-///   ClusterSegmenterConfig under the same names, ~max_points (500000).
+/// ClusterSegmenter: subscribes `points`; RANSAC ground removal, Euclidean clustering (clusters
+///   too large for a vehicle split again), oriented box fit; every vehicle-sized cluster is
+///   published (track_id -1), class "Car" when its vehicle score reaches ~min_vehicle_score
+///   (0.5), else "Unknown" (the completion node completes ~classes, default [Car]). Parameters:
+///   the fields of ClusterSegmenterConfig under the same names, ~max_points (500000).
 
 #include <lidar_completion/SegmentedObjectArray.h>
 #include <lidar_completion/TrackedObjectArray.h>

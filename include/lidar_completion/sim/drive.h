@@ -1,6 +1,7 @@
 #pragma once
 /// A simulated KITTI-like drive: the ego car drives along a straight street past parked cars
-/// (both kerbs) and oncoming traffic, with poles; one HDL-64E sweep per frame at 10 Hz.
+/// (both kerbs) and oncoming traffic, with poles (and, as an option, street clutter); one HDL-64E
+/// sweep per frame at 10 Hz.
 ///
 /// Frames (as in KITTI raw / kitti2bag): world (fixed, z = 0 on the ground), base_link = imu_link
 /// (on the ego car, 0.93 m above the ground, x forward, z up), velo_link (the sensor, 1.73 m above
@@ -26,6 +27,11 @@ struct DriveConfig {
   /// velo_link in imu_link (the inverse of KITTI 2011_09_26's calib_imu_to_velo translation).
   Eigen::Vector3d velo_in_imu{0.81, -0.32, 0.80};
   double start_time = 1317021000.0;  ///< first stamp (s since epoch): KITTI's 2011 wall clock
+  /// Street clutter beside the parked cars (off by default, so that the default drive and the
+  /// data made from it do not change): pedestrians on the pavement, hedges and low garden walls
+  /// behind it and building fronts further back. None of it is tracked; it is what a cluster
+  /// segmenter must not call a car.
+  bool clutter = false;
   LidarConfig lidar;
   void validate() const;
 };
@@ -36,6 +42,12 @@ struct DriveObject {
   OrientedBox box_world;
   const LibraryMesh* mesh;
   double speed;  ///< m/s along the box heading
+};
+
+/// One piece of street clutter (drive frame: world).
+struct ClutterObject {
+  std::string kind;  ///< pedestrian | hedge | garden_wall | building
+  OrientedBox box_world;
 };
 
 struct DriveFrame {
@@ -56,12 +68,16 @@ class DriveSimulator {
   DriveFrame frame(std::size_t k) const;
   const DriveConfig& config() const { return config_; }
   const std::vector<DriveObject>& objects() const { return objects_; }
+  const std::vector<ClutterObject>& clutter() const { return clutter_; }
 
  private:
   DriveConfig config_;
   LidarSimulator lidar_;
   std::vector<DriveObject> objects_;
   std::vector<Eigen::Vector2d> poles_;
+  std::vector<ClutterObject> clutter_;
+
+  void placeClutter(double x_begin, double x_end);
 };
 
 /// Writes the drive in KITTI's raw layout under `root` (a date folder): the drive folder

@@ -40,6 +40,12 @@ class StreetScene {
   void addPole(double x, double y, double radius = 0.08, double height = 4.0);
   void addWall(double x, double y, double yaw, double length, double height = 2.5,
                double thickness = 0.3);
+  /// A hedge: `length` along yaw, of 0.4 m sections whose height and depth vary by up to 15%
+  /// (reproducible for `seed`), so its top and face are uneven as a clipped hedge's are.
+  void addHedge(double x, double y, double yaw, double length, double height, double depth,
+                std::uint64_t seed);
+  /// A standing pedestrian: legs (two 0.15 m columns) under a 0.45 x 0.3 m torso and head.
+  void addPedestrian(double x, double y, double yaw, double height = 1.75);
   /// Whether a car box at (x, y) of the given mesh would overlap a car already placed.
   bool collides(const LibraryMesh& mesh, double x, double y, double clearance) const;
 

@@ -1,0 +1,143 @@
+#include "lidar_completion/sim/segmenter_evaluation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace lidar_completion {
+namespace {
+
+double xyDistance(const Eigen::Vector3d& p) {
+  return std::hypot(p.x(), p.y());
+}
+
+/// The band holding distance d, or -1 beyond the last edge.
+int bandOf(const SegmenterEvaluationConfig& config, double d) {
+  for (std::size_t b = 0; b + 1 < config.band_edges.size(); ++b) {
+    if (d >= config.band_edges[b] && d < config.band_edges[b + 1])
+      return static_cast<int>(b);
+  }
+  return -1;
+}
+
+/// The clutter kind whose box (grown by 0.5 m) holds the point (sensor frame), else "other".
+std::string clutterAt(const DriveSimulator& drive, const Eigen::Vector3d& sensor,
+                      const Eigen::Vector3d& p) {
+  for (const auto& c : drive.clutter()) {
+    OrientedBox box = c.box_world;
+    box.center -= sensor;
+    box.center.z() = p.z();
+    if (box.contains(p, 0.5))
+      return c.kind;
+  }
+  return "other";
+}
+
+}  // namespace
+
+void SegmenterEvaluationConfig::validate() const {
+  if (band_edges.size() < 2 || !std::is_sorted(band_edges.begin(), band_edges.end()) ||
+      band_edges.front() < 0) {
+    throw std::invalid_argument("segmenter evaluation: band_edges must be >= 2 increasing values");
+  }
+  if (!(match_margin >= 0))
+    throw std::invalid_argument("segmenter evaluation: match_margin must be >= 0");
+}
+
+double SegmenterBand::precision() const {
+  return vehicle_segments ? static_cast<double>(true_vehicles) / vehicle_segments : 1.0;
+}
+
+double SegmenterBand::recall() const {
+  return cars_visible ? static_cast<double>(cars_found) / cars_visible : 1.0;
+}
+
+void SegmenterBand::add(const SegmenterBand& o) {
+  cars_visible += o.cars_visible;
+  cars_found += o.cars_found;
+  vehicle_segments += o.vehicle_segments;
+  true_vehicles += o.true_vehicles;
+  other_segments += o.other_segments;
+}
+
+void scoreSegmentation(const DriveSimulator& drive, const DriveFrame& frame,
+                       const ClusterSegmentation& segmentation,
+                       const SegmenterEvaluationConfig& config, SegmenterEvaluation& out) {
+  const auto& cars = frame.objects;
+  const Eigen::Vector3d sensor = frame.ego_position + drive.config().velo_in_imu;
+  std::vector<bool> found(cars.size(), false), claimed(cars.size(), false);
+  for (const Segment& s : segmentation.segments) {
+    std::vector<std::size_t> inside(cars.size(), 0);
+    for (auto i : s.indices) {
+      for (std::size_t c = 0; c < cars.size(); ++c)
+        inside[c] += cars[c].box.contains(frame.sweep.points[static_cast<std::size_t>(i)],
+                                          config.match_margin);
+    }
+    const auto best = std::max_element(inside.begin(), inside.end());
+    const bool on_car = best != inside.end() && 2 * *best >= s.indices.size();
+    const auto car = static_cast<std::size_t>(best - inside.begin());
+    const std::string truth = !on_car        ? clutterAt(drive, sensor, s.box.center)
+                              : claimed[car] ? "car_part"
+                                             : "car";
+    claimed[car] = claimed[car] || on_car;
+    SegmentRecord record{frame.index, truth, s.evidence, s.vehicle_score, s.vehicle};
+    out.segments.push_back(record);
+    const int band = bandOf(config, xyDistance(s.box.center));
+    if (band < 0)
+      continue;
+    SegmenterBand& b = out.bands[static_cast<std::size_t>(band)];
+    if (!s.vehicle) {
+      ++b.other_segments;
+      continue;
+    }
+    ++b.vehicle_segments;
+    if (on_car && !found[car]) {
+      found[car] = true;
+      ++b.true_vehicles;
+    }
+  }
+  for (std::size_t c = 0; c < cars.size(); ++c) {
+    const int band = bandOf(config, xyDistance(cars[c].box.center));
+    if (band < 0)
+      continue;
+    PointCloud points;
+    for (const auto& p : frame.sweep.points) {
+      if (cars[c].box.contains(p))
+        points.push_back(p);
+    }
+    if (points.size() < config.min_visible_points)
+      continue;
+    SegmenterBand& b = out.bands[static_cast<std::size_t>(band)];
+    ++b.cars_visible;
+    b.cars_found += found[c];
+    if (!found[c]) {  // what the car showed, for the records
+      const ClusterEvidence e =
+          describeCluster(points, fitOrientedBox(points), segmentation.ground_plane);
+      out.segments.push_back({frame.index, "missed_car", e, vehicleScore(e), false});
+    }
+  }
+}
+
+SegmenterEvaluation evaluateClusterSegmenter(const DriveSimulator& drive, std::size_t first,
+                                             std::size_t count,
+                                             const ClusterSegmenterConfig& segmenter,
+                                             const SegmenterEvaluationConfig& config) {
+  config.validate();
+  segmenter.validate();
+  if (first + count > drive.frameCount())
+    throw std::invalid_argument("segmenter evaluation: frames beyond the drive");
+  SegmenterEvaluation out;
+  for (std::size_t b = 0; b + 1 < config.band_edges.size(); ++b)
+    out.bands.push_back({config.band_edges[b], config.band_edges[b + 1]});
+  for (std::size_t k = first; k < first + count; ++k) {
+    const DriveFrame frame = drive.frame(k);
+    scoreSegmentation(drive, frame, segmentByClusters(frame.sweep.points, segmenter), config, out);
+    ++out.frames;
+  }
+  out.total = {config.band_edges.front(), config.band_edges.back()};
+  for (const auto& b : out.bands)
+    out.total.add(b);
+  return out;
+}
+
+}  // namespace lidar_completion
