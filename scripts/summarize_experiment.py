@@ -1,60 +1,211 @@
-"""Summarises the loss experiment: per loss, mean and spread over seeds of the evaluation metrics
-(eval/<run>/results.json), median seconds per training step (runs/<run>/log.csv), and the last
-validation CD-L1. Usage: python3 scripts/summarize_experiment.py runs/ eval/
-Prints markdown tables for docs/RESULTS.md."""
+#!/usr/bin/env python3
+"""Summarises the loss experiment (scripts/experiment) for docs/RESULTS.md.
+
+Runs are runs/<backbone>_<loss>_seed<s>/ (log.csv) with their evaluations in eval/<same>/
+(results.json, objects.csv). Prints, for one backbone:
+1. per loss: seeds, steps, mean +- sd over seeds of test CD-L1, CD-L2, F1, simulated-KITTI
+   Fidelity, MMD and Consistency, real-scan Fidelity, the last validation CD-L1, and the median
+   seconds per step of its logs (shared cores: the controlled cost is bench_train's);
+2. paired against a reference loss (cd_l1): per metric, the mean per-view difference over the
+   seeds both losses have, a hierarchical bootstrap 95% interval (seeds resampled, then views),
+   and the Wilcoxon signed-rank p-value of the per-view differences averaged over those seeds;
+   a difference is called only when its interval excludes 0.
+With --curves PREFIX it also writes PREFIX.dat/.gp/.png: validation CD-L1 against step, mean over
+seeds, one line per loss (gnuplot).
+
+Usage: scripts/summarize_experiment.py [--runs runs] [--evals eval] [--backbone seeds512]
+       [--reference cd_l1] [--boot 2000] [--curves docs/results/curves_experiment_seeds512]
+Pure Python; the statistics are unit-tested in test/test_summarize_experiment.py.
+"""
+import argparse
 import csv
 import glob
 import json
 import os
+import random
 import statistics
+import subprocess
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import paired_stats  # noqa: E402
+
+TABLE = [("test", "cd_l1_x1e3", "test CD-L1 x1e3"), ("test", "cd_l2_x1e3", "test CD-L2 x1e3"),
+         ("test", "f1", "test F1@1%"), ("kitti", "fidelity_x1e3", "KITTI-sim Fidelity x1e3"),
+         ("kitti", "mmd_x1e3", "KITTI-sim MMD x1e3"),
+         ("kitti", "consistency_x1e3", "KITTI-sim Consistency x1e3"),
+         ("real", "fidelity_x1e3", "real Fidelity x1e3")]
+PAIRED = [("test", "cd_l1_x1e3"), ("test", "cd_l2_x1e3"), ("test", "f1"),
+          ("kitti", "fidelity_x1e3"), ("kitti", "mmd_x1e3")]
 
 
 def mean_sd(values):
+    """'m +- sd' over seeds ('m (1 seed)' for one, '-' for none)."""
     if not values:
         return "-"
     if len(values) == 1:
-        return f"{values[0]:.3f} (1 seed)"
-    return f"{statistics.mean(values):.3f} ± {statistics.stdev(values):.3f}"
+        return f"{values[0]:.4g} (1 seed)"
+    return f"{statistics.mean(values):.4g} ± {statistics.stdev(values):.2g}"
 
 
-def main(runs, evals):
-    rows = {}
-    for log in sorted(glob.glob(os.path.join(runs, "online_*_seed*", "log.csv"))):
+def hierarchical_bootstrap(diffs_by_seed, boot=2000, seed=1, level=0.95):
+    """Percentile interval of the mean difference when both seeds and views vary: each
+    replicate draws seeds with replacement, then for each drawn seed views with replacement.
+    diffs_by_seed: {seed: [per-view difference]} (the same views for every seed)."""
+    seeds = sorted(diffs_by_seed)
+    if not seeds or not diffs_by_seed[seeds[0]]:
+        return float("nan"), float("nan")
+    rng = random.Random(seed)
+    means = []
+    for _ in range(boot):
+        total, count = 0.0, 0
+        for _ in seeds:
+            d = diffs_by_seed[seeds[rng.randrange(len(seeds))]]
+            n = len(d)
+            total += sum(d[rng.randrange(n)] for _ in range(n))
+            count += n
+        means.append(total / count)
+    means.sort()
+    return means[int((1 - level) / 2 * (boot - 1))], means[int((1 + level) / 2 * (boot - 1))]
+
+
+def paired_by_seed(runs_a, runs_b, set_name, metric, boot=2000, seed=1):
+    """runs_x: {seed: objects rows} of two losses. The comparison over their common seeds and
+    the views every one of them evaluated, or None when there are none."""
+    common = sorted(set(runs_a) & set(runs_b))
+    diffs = {}  # seed -> {view: B - A}
+    for s in common:
+        diffs[s] = {key: float(b[metric]) - float(a[metric])
+                    for key, a in runs_a[s].items()
+                    for b in [runs_b[s].get(key)]
+                    if key[0].startswith(set_name) and b and a.get(metric) and b.get(metric)}
+    views = sorted(set.intersection(*(set(d) for d in diffs.values()))) if diffs else []
+    if not views:
+        return None
+    by_seed = {s: [diffs[s][v] for v in views] for s in common}
+    view_means = [statistics.mean(by_seed[s][i] for s in common) for i in range(len(views))]
+    lo, hi = hierarchical_bootstrap(by_seed, boot, seed)
+    _, p = paired_stats.wilcoxon_signed_rank(view_means)
+    return {"seeds": common, "n": len(views), "diff": statistics.mean(view_means),
+            "ci_lo": lo, "ci_hi": hi, "p": p, "called": not (lo <= 0.0 <= hi)}
+
+
+def read_runs(runs_dir, evals_dir, backbone):
+    """{loss: {seed: {"log": [rows], "results": dict|None, "objects": rows|None}}}"""
+    out = {}
+    prefix = backbone + "_"
+    for log in sorted(glob.glob(os.path.join(runs_dir, prefix + "*_seed*", "log.csv"))):
         run = os.path.basename(os.path.dirname(log))
-        loss = run[len("online_"):run.rindex("_seed")]
-        seed = run[run.rindex("_seed") + 5:]
-        steps = list(csv.DictReader(line for line in open(log) if not line.startswith("#")))
-        if not steps:
-            continue
-        r = rows.setdefault(loss, {"seeds": [], "sps": [], "val": [], "steps": []})
-        r["seeds"].append(seed)
-        r["steps"].append(int(steps[-1]["step"]))
-        r["sps"].append(statistics.median(float(s["seconds_per_step"]) for s in steps))
-        vals = [float(s["val_cd_l1"]) for s in steps if float(s["val_cd_l1"]) > 0]
-        if vals:
-            r["val"].append(1e3 * vals[-1])
-        result = os.path.join(evals, run, "results.json")
+        loss, seed = run[len(prefix):run.rindex("_seed")], int(run[run.rindex("_seed") + 5:])
+        with open(log) as f:
+            rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
+        entry = {"log": rows, "results": None, "objects": None}
+        result = os.path.join(evals_dir, run, "results.json")
         if os.path.exists(result):
-            for set_name, m in json.load(open(result))["sets"].items():
-                for key, value in m["mean"].items():
-                    r.setdefault((set_name, key), []).append(value)
-    base = statistics.mean(rows["cd_l1"]["sps"]) if "cd_l1" in rows else None
-    print("| loss | seeds | steps | test CD-L1 x1e3 | test CD-L2 x1e3 | test F1@1% | KITTI-sim Fidelity x1e3 | KITTI-sim MMD x1e3 | KITTI-sim Consistency x1e3 | real Fidelity x1e3 | s/step | vs CD-L1 |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
-    for loss in ["cd_l1", "hyper_cd", "landau"]:
-        if loss not in rows:
+            with open(result) as f:
+                entry["results"] = json.load(f)
+            entry["objects"] = paired_stats.read_objects(os.path.join(evals_dir, run))
+        out.setdefault(loss, {})[seed] = entry
+    return out
+
+
+def number(text):
+    try:
+        return float(text)
+    except (TypeError, ValueError):
+        return -1.0
+
+
+def validations(log):
+    """The validation CD-L1 values of a log (raw, not x1e3), in step order."""
+    return [number(r.get("val_cd_l1")) for r in log if number(r.get("val_cd_l1")) > 0]
+
+
+def set_mean(results, set_prefix, metric):
+    for name, s in results["sets"].items():
+        if name.startswith(set_prefix) and metric in s["mean"]:
+            return s["mean"][metric]
+    return None
+
+
+def print_tables(runs, reference, boot):
+    print("| loss | seeds (evaluated) | steps | " + " | ".join(t[2] for t in TABLE) +
+          " | last val CD-L1 x1e3 | s/step (logs) |")
+    print("|---" * (len(TABLE) + 5) + "|")
+    for loss in sorted(runs):
+        seeds = runs[loss]
+        done = [s for s in sorted(seeds) if seeds[s]["results"]]
+        cells = [mean_sd([v for v in (set_mean(seeds[s]["results"], t[0], t[1]) for s in done)
+                          if v is not None]) for t in TABLE]
+        vals = [1e3 * v[-1] for v in (validations(s["log"]) for s in seeds.values()) if v]
+        sps = [statistics.median(number(r["seconds_per_step"]) for r in s["log"])
+               for s in seeds.values() if s["log"]]
+        steps = min(int(s["log"][-1]["step"]) for s in seeds.values() if s["log"])
+        print(f"| {loss} | {len(seeds)} ({len(done)}) | {steps} | " + " | ".join(cells) +
+              f" | {mean_sd(vals)} | {mean_sd(sps)} |")
+    if reference not in runs:
+        return
+    print(f"\nPaired against {reference} (B - A over the seeds both have; intervals over seeds "
+          "and views):\n")
+    print("| loss | metric | seeds | views | B - A | 95% CI | Wilcoxon p | called |")
+    print("|---|---|---|---|---|---|---|---|")
+    ref = {s: e["objects"] for s, e in runs[reference].items() if e["objects"]}
+    for loss in sorted(runs):
+        if loss == reference:
             continue
-        r = rows[loss]
-        kitti = [k for k in r if isinstance(k, tuple) and k[0].startswith("kitti:")]
-        kname = kitti[0][0] if kitti else None
-        sps = statistics.mean(r["sps"])
-        print(f"| {loss} | {','.join(r['seeds'])} | {min(r['steps'])} | {mean_sd(r.get(('test', 'cd_l1_x1e3'), []))} | "
-              f"{mean_sd(r.get(('test', 'cd_l2_x1e3'), []))} | {mean_sd(r.get(('test', 'f1'), []))} | "
-              f"{mean_sd(r.get((kname, 'fidelity_x1e3'), []))} | {mean_sd(r.get((kname, 'mmd_x1e3'), []))} | "
-              f"{mean_sd(r.get((kname, 'consistency_x1e3'), []))} | {mean_sd(r.get(('real', 'fidelity_x1e3'), []))} | "
-              f"{sps:.3f} | {sps / base:.3f} |" if base else "")
+        other = {s: e["objects"] for s, e in runs[loss].items() if e["objects"]}
+        for set_name, metric in PAIRED:
+            r = paired_by_seed(ref, other, set_name, metric, boot)
+            if r:
+                print(f"| {loss} | {set_name} {metric} | {','.join(map(str, r['seeds']))} | "
+                      f"{r['n']} | {r['diff']:+.4g} | [{r['ci_lo']:+.4g}, {r['ci_hi']:+.4g}] | "
+                      f"{r['p']:.2g} | {'yes' if r['called'] else 'no'} |")
+
+
+def write_curves(runs, prefix):
+    """Validation CD-L1 x1e3 against step, mean over seeds, one column per loss."""
+    losses = sorted(runs)
+    table = {}
+    for i, loss in enumerate(losses):
+        for entry in runs[loss].values():
+            for r in entry["log"]:
+                if number(r.get("val_cd_l1")) > 0:
+                    table.setdefault(int(r["step"]), [[] for _ in losses])[i].append(
+                        1e3 * number(r["val_cd_l1"]))
+    with open(prefix + ".dat", "w") as f:
+        f.write("# step " + " ".join(losses) + "  (validation CD-L1 x1e3, mean over seeds)\n")
+        for step in sorted(table):
+            f.write(f"{step} " + " ".join(f"{statistics.mean(v):.4f}" if v else "NaN"
+                                          for v in table[step]) + "\n")
+    plots = ", ".join(f"'{prefix}.dat' using 1:{i + 2} with linespoints title '{loss}'"
+                      for i, loss in enumerate(losses))
+    with open(prefix + ".gp", "w") as f:
+        f.write(f"set terminal pngcairo size 900,600\nset output '{prefix}.png'\n"
+                "set xlabel 'step'\nset ylabel 'validation CD-L1 x1e3'\nset key top right\n"
+                f"set datafile missing 'NaN'\nplot {plots}\n")
+    try:
+        subprocess.run(["gnuplot", prefix + ".gp"], check=True)
+    except (OSError, subprocess.CalledProcessError) as e:
+        print(f"summarize_experiment.py: no picture ({e}); the data is in {prefix}.dat",
+              file=sys.stderr)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--runs", default="runs")
+    ap.add_argument("--evals", default="eval")
+    ap.add_argument("--backbone", default="seeds512")
+    ap.add_argument("--reference", default="cd_l1")
+    ap.add_argument("--boot", type=int, default=2000)
+    ap.add_argument("--curves")
+    args = ap.parse_args()
+    runs = read_runs(args.runs, args.evals, args.backbone)
+    if not runs:
+        sys.exit(f"summarize_experiment.py: no runs {args.runs}/{args.backbone}_<loss>_seed<s>/log.csv")
+    print_tables(runs, args.reference, args.boot)
+    if args.curves:
+        write_curves(runs, args.curves)
 
 
 if __name__ == "__main__":
-    main(sys.argv[1], sys.argv[2])
+    main()

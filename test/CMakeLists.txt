@@ -83,8 +83,11 @@ lc_add_gtest(test_train test_train.cpp)
 lc_add_gtest(test_distributed test_distributed.cpp)
 add_dependencies(test_distributed lidar_completion_cli)
 
-# The paired statistics of the experiments (scripts/paired_stats.py), on synthetic numbers.
+# The paired statistics of the experiments (scripts/paired_stats.py, summarize_experiment.py), on
+# synthetic numbers.
 add_test(NAME test_paired_stats COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_paired_stats.py)
+add_test(NAME test_summarize_experiment
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_summarize_experiment.py)
 
 # Every C++ file follows .clang-format (scripts/check_format --fix formats them).
 add_test(NAME test_format COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_format)

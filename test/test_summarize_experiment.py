@@ -1,0 +1,65 @@
+#!/usr/bin/env python3
+"""Unit test of scripts/summarize_experiment.py's statistics on synthetic numbers."""
+import os
+import random
+import sys
+import unittest
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "scripts"))
+import summarize_experiment as se  # noqa: E402
+
+
+def rows(values, metric="cd_l1_x1e3"):
+    return {("test", f"car/{i}"): {metric: str(v)} for i, v in enumerate(values)}
+
+
+class SummarizeExperiment(unittest.TestCase):
+    def test_mean_sd_over_seeds(self):
+        self.assertEqual(se.mean_sd([]), "-")
+        self.assertEqual(se.mean_sd([2.0]), "2 (1 seed)")
+        self.assertEqual(se.mean_sd([1.0, 3.0]), "2 ± 1.4")  # sd of {1, 3} = sqrt(2)
+
+    def test_a_constant_shift_is_called_with_a_point_interval(self):
+        rng = random.Random(1)
+        a = {s: rows([10 + rng.random() for _ in range(40)]) for s in (1, 2, 3)}
+        b = {s: rows([float(r["cd_l1_x1e3"]) - 1.0 for r in a[s].values()]) for s in a}
+        r = se.paired_by_seed(a, b, "test", "cd_l1_x1e3", boot=300)
+        self.assertEqual(r["seeds"], [1, 2, 3])
+        self.assertEqual(r["n"], 40)
+        self.assertAlmostEqual(r["diff"], -1.0)
+        self.assertAlmostEqual(r["ci_lo"], -1.0)
+        self.assertAlmostEqual(r["ci_hi"], -1.0)
+        self.assertTrue(r["called"])
+        self.assertLess(r["p"], 1e-6)
+
+    def test_seed_to_seed_spread_widens_the_interval(self):
+        # Every view of seed 1 improves by 1, of seed 2 worsens by 1: over views alone the
+        # mean (0) would look exact; resampling seeds shows it is not known.
+        a = {s: rows([10.0] * 30) for s in (1, 2)}
+        b = {1: rows([9.0] * 30), 2: rows([11.0] * 30)}
+        r = se.paired_by_seed(a, b, "test", "cd_l1_x1e3", boot=400)
+        self.assertAlmostEqual(r["diff"], 0.0)
+        self.assertLessEqual(r["ci_lo"], -0.99)
+        self.assertGreaterEqual(r["ci_hi"], 0.99)
+        self.assertFalse(r["called"])
+
+    def test_only_common_seeds_and_views_are_paired(self):
+        a = {1: rows([5.0, 5.0, 5.0]), 2: rows([5.0, 5.0, 5.0])}
+        b = {2: rows([4.0, 4.0]), 3: rows([1.0, 1.0, 1.0])}
+        r = se.paired_by_seed(a, b, "test", "cd_l1_x1e3", boot=50)
+        self.assertEqual(r["seeds"], [2])
+        self.assertEqual(r["n"], 2)
+        self.assertAlmostEqual(r["diff"], -1.0)
+        self.assertIsNone(se.paired_by_seed(a, {4: rows([1.0])}, "test", "cd_l1_x1e3"))
+        self.assertIsNone(se.paired_by_seed(a, b, "kitti", "cd_l1_x1e3"))
+
+    def test_hierarchical_bootstrap_of_symmetric_noise_covers_zero(self):
+        rng = random.Random(7)
+        d = {s: [rng.gauss(0, 1) for _ in range(200)] for s in range(3)}
+        lo, hi = se.hierarchical_bootstrap(d, boot=500, seed=2)
+        self.assertLess(lo, 0.0)
+        self.assertGreater(hi, 0.0)
+
+
+if __name__ == "__main__":
+    unittest.main()
