@@ -95,5 +95,6 @@ add_test(NAME test_format COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_format)
 # The fuzz targets' seed corpora and every input a fuzzing run crashed on (test/fuzz/), replayed
 # through the same targets in the normal build; scripts/fuzz runs the targets under libFuzzer.
 add_executable(fuzz_replay fuzz/fuzz_replay.cpp fuzz/fuzz_targets.cpp)
-target_link_libraries(fuzz_replay PRIVATE lidar_completion_sim lidar_completion_model)
+target_link_libraries(fuzz_replay PRIVATE lidar_completion_sim lidar_completion_model
+  lidar_completion_ros)
 add_test(NAME test_fuzz_regressions COMMAND fuzz_replay ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)

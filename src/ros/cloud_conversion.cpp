@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 namespace lidar_completion {
 
@@ -91,12 +92,14 @@ CloudConversion fromMessage(const sensor_msgs::PointCloud2& msg, PointCloud& poi
       } else {
         std::memcpy(&v, record + xyz[c]->offset, 8);
       }
-      if (!std::isfinite(v)) {
+      // Beyond FLOAT32's range is as unusable as Inf: every output and the network are FLOAT32.
+      if (!std::isfinite(v) || std::abs(v) > std::numeric_limits<float>::max()) {
         points.clear();
         if (intensity)
           intensity->clear();
-        return {CloudError::non_finite,
-                "point " + std::to_string(i) + " has a non-finite '" + names[c] + "'"};
+        return {CloudError::non_finite, "point " + std::to_string(i) + " has a non-finite '" +
+                                            names[c] + "'" +
+                                            (std::isfinite(v) ? " (beyond FLOAT32's range)" : "")};
       }
       points[i][c] = v;
     }
@@ -134,6 +137,32 @@ sensor_msgs::PointCloud2 toMessage(const PointCloud& points, const std_msgs::Hea
     std::memcpy(msg.data.data() + i * msg.point_step, v, msg.point_step);
   }
   return msg;
+}
+
+double yawOf(const geometry_msgs::Quaternion& q) {
+  return std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
+}
+
+OrientedBox boxFromMessage(const geometry_msgs::Pose& pose, const geometry_msgs::Vector3& size) {
+  OrientedBox box;
+  box.center = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
+  box.yaw = yawOf(pose.orientation);
+  box.length = size.x;
+  box.width = size.y;
+  box.height = size.z;
+  return box;
+}
+
+void boxToMessage(const OrientedBox& box, geometry_msgs::Pose& pose, geometry_msgs::Vector3& size) {
+  pose.position.x = box.center.x();
+  pose.position.y = box.center.y();
+  pose.position.z = box.center.z();
+  pose.orientation.x = pose.orientation.y = 0;
+  pose.orientation.z = std::sin(box.yaw / 2);
+  pose.orientation.w = std::cos(box.yaw / 2);
+  size.x = box.length;
+  size.y = box.width;
+  size.z = box.height;
 }
 
 }  // namespace lidar_completion

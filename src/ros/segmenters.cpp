@@ -30,32 +30,6 @@ lidar_completion::SegmentedObject makeObject(const sensor_msgs::PointCloud2& clo
 
 }  // namespace
 
-double yawOf(const geometry_msgs::Quaternion& q) {
-  return std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
-}
-
-OrientedBox boxFromMessage(const geometry_msgs::Pose& pose, const geometry_msgs::Vector3& size) {
-  OrientedBox box;
-  box.center = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
-  box.yaw = yawOf(pose.orientation);
-  box.length = size.x;
-  box.width = size.y;
-  box.height = size.z;
-  return box;
-}
-
-void boxToMessage(const OrientedBox& box, geometry_msgs::Pose& pose, geometry_msgs::Vector3& size) {
-  pose.position.x = box.center.x();
-  pose.position.y = box.center.y();
-  pose.position.z = box.center.z();
-  pose.orientation.x = pose.orientation.y = 0;
-  pose.orientation.z = std::sin(box.yaw / 2);
-  pose.orientation.w = std::cos(box.yaw / 2);
-  size.x = box.length;
-  size.y = box.width;
-  size.z = box.height;
-}
-
 TrackCropSegmenter::TrackCropSegmenter(ros::NodeHandle nh, ros::NodeHandle pnh) {
   margin_ = readParam(pnh, "margin", 0.0);
   min_points_ = readParam(pnh, "min_points", 1);

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iostream>
 #include <iterator>
+#include <string>
 #include <vector>
 
 #include "fuzz_targets.h"
@@ -14,8 +15,13 @@
 namespace fs = std::filesystem;
 
 int main(int argc, char** argv) {
+  if (argc == 3 && std::string(argv[1]) == "--write-message-seeds") {
+    lidar_completion::fuzz::writeMessageSeeds(argv[2]);
+    return 0;
+  }
   if (argc != 2) {
-    std::cerr << "usage: fuzz_replay FUZZ_DIR (with corpus/<target>/ and regressions/<target>/)\n";
+    std::cerr << "usage: fuzz_replay FUZZ_DIR (with corpus/<target>/ and regressions/<target>/)\n"
+                 "       fuzz_replay --write-message-seeds FUZZ_DIR\n";
     return 2;
   }
   std::size_t files = 0, failures = 0;

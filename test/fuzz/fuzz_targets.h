@@ -24,5 +24,9 @@ const Target* findTarget(const std::string& name);
 /// Writes the input to a per-process file with the target's extension and runs the target on
 /// it. Returns 0 (libFuzzer's convention); an unexpected exception propagates (a finding).
 int runOnce(const Target& target, const std::uint8_t* data, std::size_t size);
+/// Writes the seed corpora of the message targets (clouds made by our toMessage, in the targets'
+/// structural encoding) into `fuzz_dir`/corpus/<target>/:
+/// `fuzz_replay --write-message-seeds test/fuzz`.
+void writeMessageSeeds(const std::string& fuzz_dir);
 
 }  // namespace lidar_completion::fuzz

@@ -27,11 +27,6 @@
 
 namespace lidar_completion {
 
-/// Yaw of a quaternion about z (the box heading).
-double yawOf(const geometry_msgs::Quaternion& q);
-OrientedBox boxFromMessage(const geometry_msgs::Pose& pose, const geometry_msgs::Vector3& size);
-void boxToMessage(const OrientedBox& box, geometry_msgs::Pose& pose, geometry_msgs::Vector3& size);
-
 class TrackCropSegmenter {
  public:
   /// Reads and validates the parameters (throws std::invalid_argument naming a bad one), then
