@@ -35,6 +35,11 @@ std::string json(const Summary& s) {
          ", \"p99_ms\": " + std::to_string(s.p99) + ", \"max_ms\": " + std::to_string(s.max) + "}";
 }
 
+/// a / b as JSON: null without a measurement (--brute-objects 0), where a / b would be NaN.
+std::string ratio(double a, double b) {
+  return b > 0 && a > 0 ? std::to_string(a / b) : std::string("null");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -181,8 +186,8 @@ int main(int argc, char** argv) {
               << ", \"pruned_search_only_ms\": "
               << (gate > 0 ? json(summarize(gate_search_ms)) : std::string("null")) << "}"
               << ",\n  \"early_exit\": " << json(early) << ",\n  \"brute_force\": " << json(brute)
-              << ",\n  \"speedup_vs_brute_force\": " << brute.mean / pruned_sub.mean
-              << ", \"speedup_vs_early_exit\": " << early.mean / pruned_sub.mean
+              << ",\n  \"speedup_vs_brute_force\": " << ratio(brute.mean, pruned_sub.mean)
+              << ", \"speedup_vs_early_exit\": " << ratio(early.mean, pruned_sub.mean)
               << ",\n  \"per_object\": {\"exact_started\": " << exact_started / n
               << ", \"exact_completed\": " << exact_completed / n
               << ", \"second_bounds\": " << second_bounds / n

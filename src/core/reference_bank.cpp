@@ -511,239 +511,88 @@ ReferenceBank::Match ReferenceBank::quickUpperBound(const PointCloud& completion
   return {threshold, banks};
 }
 
-ReferenceBank::Match ReferenceBank::search(const PointCloud& input, BankSearch search,
-                                           SearchStats* stats, double threshold) const {
-  requireFiniteNonEmpty(view(input), "completion");
-  SearchStats local;
-  SearchStats& s = stats ? *stats : local;
-  s = SearchStats{};
-  // The pruned search reads the completion in grid order (for memory locality, as the bank).
-  PointCloud sorted;
-  if (search == BankSearch::kPruned) {
-    sorted = input;
-    sortByNode(index_->field_grid, &sorted);
-  }
-  const PointCloud& completion = search == BankSearch::kPruned ? sorted : input;
+ReferenceBank::Match ReferenceBank::exhaustive(const PointCloud& completion, BankSearch search,
+                                               SearchStats& s, double threshold) const {
   const KdTree<double> completion_tree(view(completion));
-  const std::size_t n = completion.size();
-  const double inv_n = 1.0 / static_cast<double>(n);
+  const double inv_n = 1.0 / static_cast<double>(completion.size());
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  // Gate mode (a finite threshold): the first bank cloud proven within it ends the search;
-  // `best` starts at the threshold with no cloud (index = size()).
-  const bool gate = threshold < kInf;
-  Match best = gate ? Match{threshold, clouds_.size()} : Match{kInf, 0};
+  Match best = threshold < kInf ? Match{threshold, clouds_.size()} : Match{kInf, 0};
   std::int64_t nearest;
   double d2;
-
-  if (search != BankSearch::kPruned) {
-    for (std::size_t i = 0; i < clouds_.size(); ++i) {
-      const PointCloud& reference = clouds_[i];
-      const double inv_m = 1.0 / static_cast<double>(reference.size());
-      const double stop = search == BankSearch::kEarlyExit ? best.cd_l2 : kInf;
-      // CD-L2 = sum_x d^2 / n + sum_y d^2 / m: both sums only grow.
-      double value = 0;
-      ++s.exact_started;
-      for (std::size_t j = 0; j < n && value < stop; ++j, ++s.exact_queries) {
-        trees_[i].nearest(completion[j].data(), &nearest, &d2);
-        value += d2 * inv_n;
-      }
-      for (std::size_t k = 0; k < reference.size() && value < stop; ++k, ++s.exact_queries) {
-        completion_tree.nearest(reference[k].data(), &nearest, &d2);
-        value += d2 * inv_m;
-      }
-      if (value < best.cd_l2) {
-        best = {value, i};
-        ++s.exact_completed;
-      }
+  for (std::size_t i = 0; i < clouds_.size(); ++i) {
+    const PointCloud& reference = clouds_[i];
+    const double inv_m = 1.0 / static_cast<double>(reference.size());
+    const double stop = search == BankSearch::kEarlyExit ? best.cd_l2 : kInf;
+    // CD-L2 = sum_x d^2 / n + sum_y d^2 / m: both sums only grow.
+    double value = 0;
+    ++s.exact_started;
+    for (std::size_t j = 0; j < completion.size() && value < stop; ++j, ++s.exact_queries) {
+      trees_[i].nearest(completion[j].data(), &nearest, &d2);
+      value += d2 * inv_n;
     }
-    return best;
-  }
-
-  const Index& index = *index_;
-  const Grid& grid = index.field_grid;
-  const std::size_t banks = clouds_.size();
-  const int threads = index.pool->threads();
-  WorkerPool& pool = *index.pool;
-  std::atomic<std::size_t> field_queries{0}, exact_queries{0}, exact_started{0}, exact_completed{0},
-      second_bounds{0}, certified{0}, bank_points{0};
-
-  // The completion's exact distance field on the coarse grid, at every node that holds bank
-  // points: far from the completion, where the splatted field below does not reach.
-  // Buffers of the size of the grids, kept between searches: allocating them anew costs page
-  // faults. A second search running at the same time gets its own.
-  std::unique_lock<std::mutex> scratch_lock(index.scratch_mutex, std::try_to_lock);
-  SearchScratch own;
-  SearchScratch& scratch = scratch_lock.owns_lock() ? index.scratch : own;
-  scratch.prepare(index.coarse_grid.nodes(), index.fine_slots, n, banks);
-  std::vector<float>& coarse_field = scratch.coarse_field;
-  const auto& used = index.coarse_nodes_used;
-  pool.run(static_cast<std::size_t>(threads), [&](std::size_t t) {
-    std::int64_t nearest_local;
-    double d2_local;
-    for (std::size_t u = t; u < used.size(); u += static_cast<std::size_t>(threads)) {
-      const Eigen::Vector3d p = index.coarse_grid.position(used[u]);
-      completion_tree.nearest(p.data(), &nearest_local, &d2_local);
-      coarse_field[used[u]] = floatDown(std::sqrt(d2_local));
+    for (std::size_t k = 0; k < reference.size() && value < stop; ++k, ++s.exact_queries) {
+      completion_tree.nearest(reference[k].data(), &nearest, &d2);
+      value += d2 * inv_m;
     }
-  });
-  field_queries += used.size();
-
-  // Stage 1, for every bank cloud: completion -> bank from the 8 corners of each completion
-  // point's cell (rows of the node-major fields are contiguous across the bank), the better of
-  //  - Lipschitz: d_B(q) >= d_B(c) - |q - c| for every corner c;
-  //  - concavity: d_B(x)^2 - |x|^2 = min_b (|b|^2 - 2 x.b) is concave, so with q's trilinear
-  //    weights w_c (convex, sum_c w_c c = q): d_B(q)^2 >= sum_c w_c d_B(c)^2 - sum_c w_c |c - q|^2,
-  //    tighter than Lipschitz a cell or more away from the cloud;
-  // plus bank -> completion on the coarse grid by clusters (for the points of one coarse node,
-  // the mean of max(0, d_Q(node) - delta)^2 is at least its value at their mean delta: Jensen,
-  // the function is convex in delta).
-  std::vector<std::uint32_t>& corner = scratch.corner;
-  std::vector<double>& corner_distance = scratch.corner_distance;
-  const float* to_bank_terms = scratch.to_bank_terms.data();
-  std::vector<double> to_bank(banks, 0.0), first_bound(banks, 0.0);
-  {
-    // Completion points in one chunk per thread, each with its own sums.
-    const auto chunks = static_cast<std::size_t>(threads);
-    std::vector<std::vector<double>> partial(chunks, std::vector<double>(banks, 0.0));
-    pool.run(chunks, [&](std::size_t chunk) {
-      std::vector<float> lipschitz(banks), weighted(banks);
-      std::vector<double>& sum = partial[chunk];
-      const double cell_sq = grid.cell * grid.cell;
-      for (std::size_t j = n * chunk / chunks; j < n * (chunk + 1) / chunks; ++j) {
-        std::array<double, 8> weight{};
-        const bool inside =
-            grid.cellCorners(completion[j], &corner[8 * j], &corner_distance[8 * j], weight.data());
-        // spread = sum_c w_c |c - q|^2, rounded up, with an absolute margin for the rounding of
-        // the weights themselves; outside the grid the weights are not convex: no such bound.
-        double spread = 0;
-        std::array<float, 8> weight_f{};
-        for (std::size_t c = 0; c < 8; ++c) {
-          spread += weight[c] * corner_distance[8 * j + c] * corner_distance[8 * j + c];
-          weight_f[c] = static_cast<float>(weight[c]);
-        }
-        const float spread_up =
-            inside ? floatUp(spread + 1e-9 * cell_sq) : std::numeric_limits<float>::infinity();
-        std::fill(lipschitz.begin(), lipschitz.end(), 0.0f);
-        std::fill(weighted.begin(), weighted.end(), 0.0f);
-        for (std::size_t c = 8 * j; c < 8 * j + 8; ++c) {
-          const float* row = &index.distance_field[static_cast<std::size_t>(corner[c]) * banks];
-          const float offset = floatUp(corner_distance[c]);
-          const float w = weight_f[c - 8 * j];
-          for (std::size_t i = 0; i < banks; ++i) {
-            lipschitz[i] = std::max(lipschitz[i], (row[i] - offset) * kFloatShrink);
-            weighted[i] += w * row[i] * row[i];
-          }
-        }
-        float* terms = &scratch.to_bank_terms[j * banks];
-        for (std::size_t i = 0; i < banks; ++i) {
-          // In float for speed: fields are rounded down, offsets and spread up, and the shrink
-          // factors cover the rounding of the float arithmetic (weighted sums of 8 products:
-          // under 2^-20 relative), so both stay lower bounds.
-          const float concave = (weighted[i] * kFloatSumShrink - spread_up) * kFloatShrink;
-          const float term =
-              std::max(lipschitz[i] * lipschitz[i] * kFloatShrink, std::max(concave, 0.0f));
-          terms[i] = term;
-          sum[i] += static_cast<double>(term);
-        }
-      }
-    });
-    for (const auto& sum : partial) {
-      for (std::size_t i = 0; i < banks; ++i)
-        to_bank[i] += sum[i];
+    if (value < best.cd_l2) {
+      best = {value, i};
+      ++s.exact_completed;
     }
   }
-  pool.run(banks, [&](std::size_t i) {
-    double clustered = 0;
-    for (const auto& cluster : index.clusters[i]) {
-      clustered += static_cast<double>(cluster.count) *
-                   squaredPositive(static_cast<double>(coarse_field[cluster.node]) -
-                                   static_cast<double>(cluster.mean_offset));
-    }
-    to_bank[i] *= inv_n;
-    first_bound[i] = to_bank[i] + clustered / static_cast<double>(clouds_[i].size());
-  });
+  return best;
+}
 
-  // Stage 2, bank -> completion: the completion splatted on the bank grid. Every completion
-  // point writes its squared distance into the nodes within splat_cells of its own node, and
-  // each node keeps its kSplatList nearest completion points. A completion point missing from a
-  // node's list is at least as far from the node as the last entry (or splat_radius when the
-  // list is not full).
-  const float cap_sq = floatDown(index.splat_radius * index.splat_radius);
-  SplatNode empty_node;
-  empty_node.squared.fill(cap_sq);
-  empty_node.point.fill(kNone);
-  SplatNode* splat = scratch.splat.data();
-  const std::int32_t* slot_of = index.fine_slot.data();
-  const long reach = index.splat_cells;
-  // Threads own disjoint x-slabs of the grid (and fill their slots first), so they never write
-  // the same node.
-  const long slab = (grid.dims[0] + threads - 1) / threads;
-  const std::size_t plane =
-      static_cast<std::size_t>(grid.dims[1]) * static_cast<std::size_t>(grid.dims[2]);
-  pool.run(static_cast<std::size_t>(threads), [&](std::size_t t) {
-    const long slab_begin = static_cast<long>(t) * slab;
-    const long slab_end = std::min(static_cast<long>(grid.dims[0]), slab_begin + slab) - 1;
-    if (slab_end < slab_begin)
-      return;
-    for (std::size_t node = static_cast<std::size_t>(slab_begin) * plane;
-         node < static_cast<std::size_t>(slab_end + 1) * plane; ++node) {
-      if (slot_of[node] >= 0)
-        splat[static_cast<std::size_t>(slot_of[node])] = empty_node;
-    }
-    for (std::size_t j = 0; j < n; ++j) {
-      const Eigen::Vector3d& q = completion[j];
-      std::array<long, 3> lo_i{}, hi_i{};
-      for (int a = 0; a < 3; ++a) {
-        const long c = std::lround((q[a] - grid.origin[a]) / grid.cell);
-        lo_i[a] = std::max(0L, c - reach);
-        hi_i[a] = std::min(static_cast<long>(grid.dims[a]) - 1, c + reach);
-      }
-      lo_i[0] = std::max(lo_i[0], slab_begin);
-      hi_i[0] = std::min(hi_i[0], slab_end);
-      for (long ix = lo_i[0]; ix <= hi_i[0]; ++ix) {
-        const double dx = grid.origin[0] + grid.cell * static_cast<double>(ix) - q[0];
-        for (long iy = lo_i[1]; iy <= hi_i[1]; ++iy) {
-          const double dy = grid.origin[1] + grid.cell * static_cast<double>(iy) - q[1];
-          const double dxy = dx * dx + dy * dy;
-          if (!(dxy < static_cast<double>(cap_sq)))
-            continue;  // the whole row is beyond the cap: nothing would change
-          // Only the nodes of the row inside the cap's sphere can change (a third of the cube's
-          // nodes are outside it); one node of margin on each side for rounding.
-          const double half_chord = std::sqrt(static_cast<double>(cap_sq) - dxy) / grid.cell;
-          const double z_center = (q[2] - grid.origin[2]) / grid.cell;
-          const long z_begin =
-              std::max(lo_i[2], static_cast<long>(std::floor(z_center - half_chord)));
-          const long z_end = std::min(hi_i[2], static_cast<long>(std::ceil(z_center + half_chord)));
-          const std::int32_t* row_slots =
-              slot_of + grid.node(static_cast<std::size_t>(ix), static_cast<std::size_t>(iy), 0);
-          for (long iz = z_begin; iz <= z_end; ++iz) {
-            if (row_slots[iz] < 0)
-              continue;  // no bank point reads this node
-            const double dz = grid.origin[2] + grid.cell * static_cast<double>(iz) - q[2];
-            const float v = floatDown(dxy + dz * dz);
-            SplatNode& node = splat[static_cast<std::size_t>(row_slots[iz])];
-            if (!(v < node.squared[kSplatList - 1]))
-              continue;
-            std::size_t r = kSplatList - 1;
-            for (; r > 0 && v < node.squared[r - 1]; --r) {
-              node.squared[r] = node.squared[r - 1];
-              node.point[r] = node.point[r - 1];
-            }
-            node.squared[r] = v;
-            node.point[r] = static_cast<std::uint32_t>(j);
-          }
-        }
-      }
-    }
-  });
+/// The pruned exact search of one completion: stage 1 bounds every bank cloud from the bank's
+/// distance fields and the completion's coarse field; stage 2 tightens the bank -> completion
+/// side of the likely ones from the completion splatted on the bank grid; candidates are then
+/// evaluated exactly in order of bound, each abandoned once its tightened bound exceeds the
+/// best value found (gate mode: the first cloud proven within the threshold ends the search).
+class ReferenceBank::PrunedSearch {
+ public:
+  PrunedSearch(const ReferenceBank& bank, const PointCloud& input, double threshold)
+      : bank_(bank),
+        index_(*bank.index_),
+        grid_(index_.field_grid),
+        pool_(*index_.pool),
+        threads_(index_.pool->threads()),
+        completion_(sortedByNode(input, grid_)),
+        tree_(view(completion_)),
+        n_(completion_.size()),
+        banks_(bank.clouds_.size()),
+        inv_n_(1.0 / static_cast<double>(n_)),
+        gate_(threshold < kInf),
+        threshold_(threshold),
+        scratch_lock_(index_.scratch_mutex, std::try_to_lock),
+        scratch_(scratch_lock_.owns_lock() ? index_.scratch : own_scratch_),
+        best_(gate_ ? Match{threshold, banks_} : Match{kInf, 0}),
+        best_value_(best_.cd_l2) {
+    // Buffers of the size of the grids, kept between searches: allocating them anew costs page
+    // faults. A second search running at the same time gets its own.
+    scratch_.prepare(index_.coarse_grid.nodes(), index_.fine_slots, n_, banks_);
+  }
 
-  // For a bank point b at node v (|b - v| = delta), every completion point off v's list is at
-  // least last(v) - delta from b: when the nearest listed point is closer than that, it is b's
-  // exact nearest neighbour and needs no search. The others keep a lower and an upper bound and
-  // are searched only if the candidate is evaluated.
+  Match run(SearchStats& s) {
+    completionField();
+    firstBounds();
+    splatCompletion();
+    evaluateCandidates();
+    s.field_queries = field_queries_;
+    s.exact_queries = exact_queries_;
+    s.exact_started = exact_started_;
+    s.exact_completed = exact_completed_;
+    s.second_bounds = second_bounds_;
+    s.certified = certified_;
+    s.bank_points = bank_points_;
+    return best_;
+  }
+
+ private:
+  static constexpr double kInf = std::numeric_limits<double>::infinity();
+  /// A bank point whose nearest completion point stage 2 could not certify: squared-distance
+  /// bounds, searched only if its cloud is evaluated.
   struct Open {
     std::uint32_t point;
-    double lower;  ///< squared-distance bounds
+    double lower;
     double slack;  ///< upper - lower
   };
   struct BankSide {
@@ -751,98 +600,303 @@ ReferenceBank::Match ReferenceBank::search(const PointCloud& input, BankSearch s
     double bound = 0;      ///< sum of the open points' lower bounds
     std::vector<Open> open;
   };
-  // `limit`: the candidate is ruled out (nullopt) as soon as to_bank plus the partial sum passes
-  // it (every term is >= 0), checked every 256 points.
-  auto bankSide = [&](std::size_t i, double limit) -> std::optional<BankSide> {
+  struct Candidate {
+    double bound = 0;
+    std::size_t index = 0;
     BankSide side;
-    const PointCloud& cloud = clouds_[i];
-    const auto& fine_node = index.fine_node[i];
-    const auto& fine_offset = index.fine_offset[i];
+  };
+  /// One squared distance of a candidate's CD-L2 still bounded, not exact.
+  struct Term {
+    double weighted_slack;
+    double lower;  ///< lower bound of the squared distance
+    std::uint32_t point;
+    bool from_completion;
+  };
+
+  /// The pruned search reads the completion in grid order (for memory locality, as the bank).
+  static PointCloud sortedByNode(const PointCloud& input, const Grid& grid) {
+    PointCloud sorted = input;
+    sortByNode(grid, &sorted);
+    return sorted;
+  }
+
+  /// The completion's exact distance field on the coarse grid, at every node that holds bank
+  /// points: far from the completion, where the splatted field of stage 2 does not reach.
+  void completionField() {
+    const auto& used = index_.coarse_nodes_used;
+    pool_.run(static_cast<std::size_t>(threads_), [&](std::size_t t) {
+      std::int64_t nearest;
+      double d2;
+      for (std::size_t u = t; u < used.size(); u += static_cast<std::size_t>(threads_)) {
+        const Eigen::Vector3d p = index_.coarse_grid.position(used[u]);
+        tree_.nearest(p.data(), &nearest, &d2);
+        scratch_.coarse_field[used[u]] = floatDown(std::sqrt(d2));
+      }
+    });
+    field_queries_ += used.size();
+  }
+
+  /// Stage 1, for every bank cloud: completion -> bank from the 8 corners of each completion
+  /// point's cell (rows of the node-major fields are contiguous across the bank), the better of
+  ///  - Lipschitz: d_B(q) >= d_B(c) - |q - c| for every corner c;
+  ///  - concavity: d_B(x)^2 - |x|^2 = min_b (|b|^2 - 2 x.b) is concave, so with q's trilinear
+  ///    weights w_c (convex, sum_c w_c c = q): d_B(q)^2 >= sum_c w_c d_B(c)^2 - sum_c w_c
+  ///    |c - q|^2, tighter than Lipschitz a cell or more away from the cloud;
+  /// plus bank -> completion on the coarse grid by clusters (for the points of one coarse node,
+  /// the mean of max(0, d_Q(node) - delta)^2 is at least its value at their mean delta: Jensen,
+  /// the function is convex in delta).
+  void firstBounds() {
+    to_bank_.assign(banks_, 0.0);
+    first_bound_.assign(banks_, 0.0);
+    // Completion points in one chunk per thread, each with its own sums.
+    const auto chunks = static_cast<std::size_t>(threads_);
+    std::vector<std::vector<double>> partial(chunks, std::vector<double>(banks_, 0.0));
+    pool_.run(chunks, [&](std::size_t chunk) {
+      std::vector<float> lipschitz(banks_), weighted(banks_);
+      for (std::size_t j = n_ * chunk / chunks; j < n_ * (chunk + 1) / chunks; ++j)
+        completionToBankTerms(j, lipschitz, weighted, partial[chunk]);
+    });
+    for (const auto& sum : partial) {
+      for (std::size_t i = 0; i < banks_; ++i)
+        to_bank_[i] += sum[i];
+    }
+    pool_.run(banks_, [&](std::size_t i) {
+      double clustered = 0;
+      for (const auto& cluster : index_.clusters[i]) {
+        clustered += static_cast<double>(cluster.count) *
+                     squaredPositive(static_cast<double>(scratch_.coarse_field[cluster.node]) -
+                                     static_cast<double>(cluster.mean_offset));
+      }
+      to_bank_[i] *= inv_n_;
+      first_bound_[i] = to_bank_[i] + clustered / static_cast<double>(bank_.clouds_[i].size());
+    });
+  }
+
+  /// Stage 1's lower bounds of completion point j's squared distance to every bank cloud, into
+  /// to_bank_terms and added to `sum` (lipschitz and weighted: the caller's buffers, one entry
+  /// per bank cloud).
+  void completionToBankTerms(std::size_t j, std::vector<float>& lipschitz,
+                             std::vector<float>& weighted, std::vector<double>& sum) {
+    std::uint32_t* corner = &scratch_.corner[8 * j];
+    double* corner_distance = &scratch_.corner_distance[8 * j];
+    std::array<double, 8> weight{};
+    const bool inside = grid_.cellCorners(completion_[j], corner, corner_distance, weight.data());
+    // spread = sum_c w_c |c - q|^2, rounded up, with an absolute margin for the rounding of the
+    // weights themselves; outside the grid the weights are not convex: no such bound.
+    double spread = 0;
+    std::array<float, 8> weight_f{};
+    for (std::size_t c = 0; c < 8; ++c) {
+      spread += weight[c] * corner_distance[c] * corner_distance[c];
+      weight_f[c] = static_cast<float>(weight[c]);
+    }
+    const float spread_up = inside ? floatUp(spread + 1e-9 * grid_.cell * grid_.cell)
+                                   : std::numeric_limits<float>::infinity();
+    std::fill(lipschitz.begin(), lipschitz.end(), 0.0f);
+    std::fill(weighted.begin(), weighted.end(), 0.0f);
+    for (std::size_t c = 0; c < 8; ++c) {
+      const float* row = &index_.distance_field[static_cast<std::size_t>(corner[c]) * banks_];
+      const float offset = floatUp(corner_distance[c]);
+      for (std::size_t i = 0; i < banks_; ++i) {
+        lipschitz[i] = std::max(lipschitz[i], (row[i] - offset) * kFloatShrink);
+        weighted[i] += weight_f[c] * row[i] * row[i];
+      }
+    }
+    float* terms = &scratch_.to_bank_terms[j * banks_];
+    for (std::size_t i = 0; i < banks_; ++i) {
+      // In float for speed: fields are rounded down, offsets and spread up, and the shrink
+      // factors cover the rounding of the float arithmetic (weighted sums of 8 products: under
+      // 2^-20 relative), so both stay lower bounds.
+      const float concave = (weighted[i] * kFloatSumShrink - spread_up) * kFloatShrink;
+      terms[i] = std::max(lipschitz[i] * lipschitz[i] * kFloatShrink, std::max(concave, 0.0f));
+      sum[i] += static_cast<double>(terms[i]);
+    }
+  }
+
+  /// Stage 2, bank -> completion: the completion splatted on the bank grid. Every completion
+  /// point writes its squared distance into the nodes within splat_cells of its own node, and
+  /// each node keeps its kSplatList nearest completion points. A completion point missing from
+  /// a node's list is at least as far from the node as the last entry (or splat_radius when the
+  /// list is not full). Threads own disjoint x-slabs of the grid (and fill their slots first),
+  /// so they never write the same node.
+  void splatCompletion() {
+    const long slab = (grid_.dims[0] + threads_ - 1) / threads_;
+    const std::size_t plane =
+        static_cast<std::size_t>(grid_.dims[1]) * static_cast<std::size_t>(grid_.dims[2]);
+    SplatNode empty_node;
+    empty_node.squared.fill(capSquared());
+    empty_node.point.fill(kNone);
+    pool_.run(static_cast<std::size_t>(threads_), [&](std::size_t t) {
+      const long slab_begin = static_cast<long>(t) * slab;
+      const long slab_end = std::min(static_cast<long>(grid_.dims[0]), slab_begin + slab) - 1;
+      if (slab_end < slab_begin)
+        return;
+      for (std::size_t node = static_cast<std::size_t>(slab_begin) * plane;
+           node < static_cast<std::size_t>(slab_end + 1) * plane; ++node) {
+        if (index_.fine_slot[node] >= 0)
+          scratch_.splat[static_cast<std::size_t>(index_.fine_slot[node])] = empty_node;
+      }
+      for (std::size_t j = 0; j < n_; ++j)
+        splatPoint(j, slab_begin, slab_end);
+    });
+  }
+
+  float capSquared() const { return floatDown(index_.splat_radius * index_.splat_radius); }
+
+  /// Completion point j into the nodes of x-slab [slab_begin, slab_end] within its reach.
+  void splatPoint(std::size_t j, long slab_begin, long slab_end) {
+    const Eigen::Vector3d& q = completion_[j];
+    const long reach = index_.splat_cells;
+    const float cap_sq = capSquared();
+    SplatNode* const splat = scratch_.splat.data();  // local: stores through it alias nothing
+    const std::int32_t* const slot_of = index_.fine_slot.data();
+    std::array<long, 3> lo{}, hi{};
+    for (int a = 0; a < 3; ++a) {
+      const long c = std::lround((q[a] - grid_.origin[a]) / grid_.cell);
+      lo[a] = std::max(0L, c - reach);
+      hi[a] = std::min(static_cast<long>(grid_.dims[a]) - 1, c + reach);
+    }
+    lo[0] = std::max(lo[0], slab_begin);
+    hi[0] = std::min(hi[0], slab_end);
+    for (long ix = lo[0]; ix <= hi[0]; ++ix) {
+      const double dx = grid_.origin[0] + grid_.cell * static_cast<double>(ix) - q[0];
+      for (long iy = lo[1]; iy <= hi[1]; ++iy) {
+        const double dy = grid_.origin[1] + grid_.cell * static_cast<double>(iy) - q[1];
+        const double dxy = dx * dx + dy * dy;
+        if (!(dxy < static_cast<double>(cap_sq)))
+          continue;  // the whole row is beyond the cap: nothing would change
+        // Only the nodes of the row inside the cap's sphere can change (a third of the cube's
+        // nodes are outside it); one node of margin on each side for rounding.
+        const double half_chord = std::sqrt(static_cast<double>(cap_sq) - dxy) / grid_.cell;
+        const double z_center = (q[2] - grid_.origin[2]) / grid_.cell;
+        const long z_begin = std::max(lo[2], static_cast<long>(std::floor(z_center - half_chord)));
+        const long z_end = std::min(hi[2], static_cast<long>(std::ceil(z_center + half_chord)));
+        const std::int32_t* row_slots =
+            slot_of + grid_.node(static_cast<std::size_t>(ix), static_cast<std::size_t>(iy), 0);
+        for (long iz = z_begin; iz <= z_end; ++iz) {
+          if (row_slots[iz] < 0)
+            continue;  // no bank point reads this node
+          const double dz = grid_.origin[2] + grid_.cell * static_cast<double>(iz) - q[2];
+          insertListed(splat[static_cast<std::size_t>(row_slots[iz])], floatDown(dxy + dz * dz),
+                       static_cast<std::uint32_t>(j));
+        }
+      }
+    }
+  }
+
+  /// Keeps the node's list of its kSplatList nearest completion points sorted.
+  static void insertListed(SplatNode& node, float squared, std::uint32_t point) {
+    if (!(squared < node.squared[kSplatList - 1]))
+      return;
+    std::size_t r = kSplatList - 1;
+    for (; r > 0 && squared < node.squared[r - 1]; --r) {
+      node.squared[r] = node.squared[r - 1];
+      node.point[r] = node.point[r - 1];
+    }
+    node.squared[r] = squared;
+    node.point[r] = point;
+  }
+
+  /// For a bank point b at node v (|b - v| = delta), every completion point off v's list is at
+  /// least last(v) - delta from b: when the nearest listed point is closer than that, it is b's
+  /// exact nearest neighbour and needs no search. The others keep a lower and an upper bound.
+  /// The candidate is ruled out (nullopt) as soon as to_bank plus the partial sum passes
+  /// `limit` (every term is >= 0), checked every 256 points.
+  std::optional<BankSide> bankSide(std::size_t i, double limit) {
+    BankSide side;
+    const PointCloud& cloud = bank_.clouds_[i];
     const double inv_m = 1.0 / static_cast<double>(cloud.size());
+    const SplatNode* const splat = scratch_.splat.data();
+    const float* const coarse_field = scratch_.coarse_field.data();
+    const auto& fine_node = index_.fine_node[i];
+    const auto& fine_offset = index_.fine_offset[i];
     for (std::size_t k = 0; k < cloud.size(); ++k) {
-      if ((k & 255) == 255 && to_bank[i] + (side.certified + side.bound) * inv_m > limit) {
-        bank_points += k;
+      if ((k & 255) == 255 && to_bank_[i] + (side.certified + side.bound) * inv_m > limit) {
+        bank_points_ += k;
         return std::nullopt;
       }
       const SplatNode& node = splat[fine_node[k]];  // fine_node holds slots
       const double delta = static_cast<double>(fine_offset[k]);
       double listed_sq = kInf;
       for (std::size_t r = 0; r < kSplatList && node.point[r] != kNone; ++r)
-        listed_sq = std::min(listed_sq, (cloud[k] - completion[node.point[r]]).squaredNorm());
+        listed_sq = std::min(listed_sq, (cloud[k] - completion_[node.point[r]]).squaredNorm());
       const double off_list = std::sqrt(static_cast<double>(node.squared[kSplatList - 1])) - delta;
       if (off_list > 0 && listed_sq <= off_list * off_list) {
         side.certified += listed_sq;
         continue;
       }
       const double listed = std::sqrt(listed_sq);
-      const double coarse = static_cast<double>(coarse_field[index.coarse_node[i][k]]);
-      const double coarse_offset = static_cast<double>(index.coarse_offset[i][k]);
+      const double coarse = static_cast<double>(coarse_field[index_.coarse_node[i][k]]);
+      const double coarse_offset = static_cast<double>(index_.coarse_offset[i][k]);
       const double lower =
           squaredPositive(std::max(std::min(listed, off_list), coarse - coarse_offset));
       const double upper = std::min(listed, coarse + coarse_offset);
       side.bound += lower;
       side.open.push_back({static_cast<std::uint32_t>(k), lower, upper * upper - lower});
     }
-    certified += cloud.size() - side.open.size();
-    bank_points += cloud.size();
+    certified_ += cloud.size() - side.open.size();
+    bank_points_ += cloud.size();
     return side;
-  };
+  }
 
-  struct Candidate {
-    double bound = 0;
-    std::size_t index = 0;
-    BankSide side;
-  };
-  // The best so far, shared by the evaluating threads: a candidate is dropped only when its
-  // bound exceeds a value that some bank cloud reaches, so the answer stays exact.
-  std::mutex best_mutex;
-  std::atomic<double> best_value{best.cd_l2};
-  std::atomic<bool> found{false};  // gate mode: some cloud is proven within the threshold
-  auto offer = [&](double value, std::size_t i) {
-    std::lock_guard<std::mutex> lock(best_mutex);
-    if (gate) {
-      if (!found.load())
-        best = {value, i};
-      found.store(true);
+  /// Stage 2 of one candidate, or false once it is ruled out against `limit`.
+  bool secondBound(std::size_t i, double limit, Candidate* out) {
+    ++second_bounds_;
+    if (first_bound_[i] > limit)
+      return false;
+    std::optional<BankSide> side = bankSide(i, limit);
+    if (!side)
+      return false;
+    const double bound = to_bank_[i] + (side->certified + side->bound) /
+                                           static_cast<double>(bank_.clouds_[i].size());
+    if (bound > limit)
+      return false;
+    *out = {bound, i, std::move(*side)};
+    return true;
+  }
+
+  /// The best so far, shared by the evaluating threads: a candidate is dropped only when its
+  /// bound exceeds a value that some bank cloud reaches, so the answer stays exact.
+  void offer(double value, std::size_t i) {
+    std::lock_guard<std::mutex> lock(best_mutex_);
+    if (gate_) {
+      if (!found_.load())
+        best_ = {value, i};
+      found_.store(true);
       return;
     }
-    if (value < best.cd_l2 || (value == best.cd_l2 && i < best.index)) {
-      best = {value, i};
-      best_value.store(value);
+    if (value < best_.cd_l2 || (value == best_.cd_l2 && i < best_.index)) {
+      best_ = {value, i};
+      best_value_.store(value);
     }
-  };
-  // The exact CD-L2 of a candidate, abandoned once its bound, with the bound terms replaced one
-  // by one by exact ones, exceeds the best so far (the relative slack keeps exact ties). Terms
-  // go loosest first (upper minus lower bound, times the direction's 1/size), both directions
-  // mixed, so that a loser is dropped after as few searches as possible.
-  auto evaluate = [&](const Candidate& c) {
+  }
+
+  /// The candidate's bounded terms, both directions, with their slack weighted by 1/size.
+  std::vector<Term> termsOf(const Candidate& c) const {
     const std::size_t i = c.index;
-    const PointCloud& reference = clouds_[i];
-    const double inv_m = 1.0 / static_cast<double>(reference.size());
-    struct Term {
-      double weighted_slack;
-      double lower;  ///< lower bound of the squared distance
-      std::uint32_t point;
-      bool from_completion;
-    };
+    const double inv_m = 1.0 / static_cast<double>(bank_.clouds_[i].size());
     std::vector<Term> terms;
-    terms.reserve(c.side.open.size() + n);
+    terms.reserve(c.side.open.size() + n_);
     for (const Open& o : c.side.open)
       terms.push_back({o.slack * inv_m, o.lower, o.point, false});
-    for (std::size_t j = 0; j < n; ++j) {
+    for (std::size_t j = 0; j < n_; ++j) {
       double upper = kInf;
-      for (std::size_t k = 8 * j; k < 8 * j + 8; ++k)
-        upper =
-            std::min(upper, static_cast<double>(index.field(corner[k], i)) + corner_distance[k]);
+      for (std::size_t k = 8 * j; k < 8 * j + 8; ++k) {
+        upper = std::min(upper, static_cast<double>(index_.field(scratch_.corner[k], i)) +
+                                    scratch_.corner_distance[k]);
+      }
       // The very value stage 1 summed into the candidate's bound, so that replacing it by the
       // exact value keeps the running sum a bound.
-      const auto lower = static_cast<double>(to_bank_terms[j * banks + i]);
+      const auto lower = static_cast<double>(scratch_.to_bank_terms[j * banks_ + i]);
       terms.push_back(
-          {(upper * upper - lower) * inv_n, lower, static_cast<std::uint32_t>(j), true});
+          {(upper * upper - lower) * inv_n_, lower, static_cast<std::uint32_t>(j), true});
     }
-    // Loosest first, by octave of weighted slack (a counting sort, not a heap: a loser is
-    // usually dropped after a small share of its terms, and within an octave the grid order of
-    // the points keeps the trees' leaves in cache).
+    return terms;
+  }
+
+  /// Term indices loosest first, by octave of weighted slack (a counting sort, not a heap: a
+  /// loser is usually dropped after a small share of its terms, and within an octave the grid
+  /// order of the points keeps the trees' leaves in cache).
+  static std::vector<std::uint32_t> loosestFirst(const std::vector<Term>& terms) {
     constexpr int kOctaves = 24;
     double max_slack = 0;
     for (const Term& term : terms)
@@ -861,77 +915,84 @@ ReferenceBank::Match ReferenceBank::search(const PointCloud& input, BankSearch s
     std::vector<std::uint32_t> order(terms.size());
     for (std::size_t t = 0; t < terms.size(); ++t)
       order[start[static_cast<std::size_t>(octave(terms[t]))]++] = static_cast<std::uint32_t>(t);
-    double tightened = c.bound, exact = c.side.certified * inv_m;
-    // Gate mode: an upper bound of the candidate's CD-L2, tightened like the lower one; the
-    // factor covers the float rounding of the stored fields (relative 2^-23 on a square).
-    double upper = c.bound;
-    for (std::size_t t = 0; gate && t < terms.size(); ++t)
+    return order;
+  }
+
+  /// The exact CD-L2 of a candidate, abandoned once its bound, with the bound terms replaced
+  /// one by one by exact ones (loosest first), exceeds the best so far (the relative slack
+  /// keeps exact ties). Gate mode also tightens an upper bound (the factor covers the float
+  /// rounding of the stored fields: relative 2^-23 on a square) and stops at a proven yes.
+  void evaluate(const Candidate& c) {
+    const std::size_t i = c.index;
+    const PointCloud& reference = bank_.clouds_[i];
+    const double inv_m = 1.0 / static_cast<double>(reference.size());
+    const std::vector<Term> terms = termsOf(c);
+    const std::vector<std::uint32_t> order = loosestFirst(terms);
+    double tightened = c.bound, exact = c.side.certified * inv_m, upper = c.bound;
+    for (std::size_t t = 0; gate_ && t < terms.size(); ++t)
       upper += terms[t].weighted_slack;
-    auto provenWithin = [&] { return gate && upper * (1 + 1e-6) <= threshold; };
-    if (gate && (found.load() || provenWithin())) {
-      if (!found.load())
+    auto provenWithin = [&] { return gate_ && upper * (1 + 1e-6) <= threshold_; };
+    if (gate_ && (found_.load() || provenWithin())) {
+      if (!found_.load())
         offer(upper * (1 + 1e-6), i);
       return;
     }
-    std::int64_t nearest_local;
-    double d2_local;
+    std::int64_t nearest;
+    double d2;
     std::size_t queries = 0;
     bool dropped = false;
-    ++exact_started;
+    ++exact_started_;
     for (std::size_t t = 0; t < order.size() && !dropped; ++t) {
       const Term& term = terms[order[t]];
-      double weight;
-      if (term.from_completion) {
-        trees_[i].nearest(completion[term.point].data(), &nearest_local, &d2_local);
-        weight = inv_n;
-      } else {
-        completion_tree.nearest(reference[term.point].data(), &nearest_local, &d2_local);
-        weight = inv_m;
-      }
+      if (term.from_completion)
+        bank_.trees_[i].nearest(completion_[term.point].data(), &nearest, &d2);
+      else
+        tree_.nearest(reference[term.point].data(), &nearest, &d2);
+      const double weight = term.from_completion ? inv_n_ : inv_m;
       ++queries;
-      exact += d2_local * weight;
-      tightened += (d2_local - term.lower) * weight;
-      dropped = tightened > best_value.load(std::memory_order_relaxed) * (1 + 1e-12);
-      if (gate) {
-        upper += (d2_local - term.lower) * weight - term.weighted_slack;
-        if (found.load(std::memory_order_relaxed))
+      exact += d2 * weight;
+      tightened += (d2 - term.lower) * weight;
+      dropped = tightened > best_value_.load(std::memory_order_relaxed) * (1 + 1e-12);
+      if (gate_) {
+        upper += (d2 - term.lower) * weight - term.weighted_slack;
+        if (found_.load(std::memory_order_relaxed))
           break;  // another cloud answered: this one's value is not needed
         if (provenWithin()) {
-          exact_queries += queries;
+          exact_queries_ += queries;
           offer(upper * (1 + 1e-6), i);
           return;
         }
       }
     }
-    exact_queries += queries;
-    if (gate && found.load())
+    exact_queries_ += queries;
+    if (gate_ && found_.load())
       return;
     if (!dropped) {
-      ++exact_completed;
+      ++exact_completed_;
       offer(exact, i);
     }
-  };
-  // The first candidate is summed in full, both directions in chunks shared by the threads.
-  auto evaluateInFull = [&](const Candidate& c) {
+  }
+
+  /// The first candidate is summed in full, both directions in chunks shared by the threads.
+  void evaluateInFull(const Candidate& c) {
     const std::size_t i = c.index;
-    const PointCloud& reference = clouds_[i];
+    const PointCloud& reference = bank_.clouds_[i];
     const std::size_t open = c.side.open.size();
     constexpr std::size_t kChunks = 16;  // per direction
     std::array<double, 2 * kChunks> part{};
-    pool.run(2 * kChunks, [&](std::size_t item) {
-      std::int64_t nearest_local;
-      double d2_local, sum = 0;
+    pool_.run(2 * kChunks, [&](std::size_t item) {
+      std::int64_t nearest;
+      double d2, sum = 0;
       const std::size_t chunk = item % kChunks;
       if (item < kChunks) {
         for (std::size_t o = open * chunk / kChunks; o < open * (chunk + 1) / kChunks; ++o) {
-          completion_tree.nearest(reference[c.side.open[o].point].data(), &nearest_local,
-                                  &d2_local);
-          sum += d2_local;
+          tree_.nearest(reference[c.side.open[o].point].data(), &nearest, &d2);
+          sum += d2;
         }
       } else {
-        for (std::size_t j = n * chunk / kChunks; j < n * (chunk + 1) / kChunks; ++j) {
-          trees_[i].nearest(completion[j].data(), &nearest_local, &d2_local);
-          sum += d2_local;
+        for (std::size_t j = n_ * chunk / kChunks; j < n_ * (chunk + 1) / kChunks; ++j) {
+          bank_.trees_[i].nearest(completion_[j].data(), &nearest, &d2);
+          sum += d2;
         }
       }
       part[item] = sum;
@@ -941,82 +1002,91 @@ ReferenceBank::Match ReferenceBank::search(const PointCloud& input, BankSearch s
       bank_side += part[chunk];
       completion_side += part[kChunks + chunk];
     }
-    ++exact_started;
-    ++exact_completed;
-    exact_queries += open + n;
-    offer(completion_side * inv_n + bank_side / static_cast<double>(reference.size()), i);
-  };
-  // Stage 2 of one candidate, or false once it is ruled out against `limit`.
-  auto secondBound = [&](std::size_t i, double limit, Candidate* out) {
-    ++second_bounds;
-    if (first_bound[i] > limit)
-      return false;
-    std::optional<BankSide> side = bankSide(i, limit);
-    if (!side)
-      return false;
-    const double bound =
-        to_bank[i] + (side->certified + side->bound) / static_cast<double>(clouds_[i].size());
-    if (bound > limit)
-      return false;
-    *out = {bound, i, std::move(*side)};
-    return true;
-  };
-  auto byBound = [](const Candidate& a, const Candidate& b) { return a.bound < b.bound; };
-
-  std::vector<std::size_t> order(banks);
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(),
-            [&](std::size_t a, std::size_t b) { return first_bound[a] < first_bound[b]; });
-  // Before any exact value is known, the few best by stage 1 get stage 2, and the best of those
-  // is summed in full: the first upper bound on the answer.
-  // In gate mode the threshold is that bound already, and candidates are taken one at a time in
-  // the order of their first bounds: the answer is usually the first one (a yes by its upper
-  // bound, often without an exact query) or none (every first bound above the threshold).
-  if (gate) {
-    for (std::size_t r = 0; r < banks && !found.load(); ++r) {
-      if (first_bound[order[r]] > threshold)
-        break;  // sorted: every later candidate is ruled out as well
-      Candidate c;
-      if (secondBound(order[r], threshold, &c))
-        evaluate(c);
-    }
+    ++exact_started_;
+    ++exact_completed_;
+    exact_queries_ += open + n_;
+    offer(completion_side * inv_n_ + bank_side / static_cast<double>(reference.size()), i);
   }
-  constexpr std::size_t kSeedCandidates = 3;
-  const std::size_t seeds = gate ? 0 : std::min(kSeedCandidates, banks);
-  std::vector<Candidate> candidates(seeds);
-  if (!gate) {
-    pool.run(seeds, [&](std::size_t r) { secondBound(order[r], kInf, &candidates[r]); });
+
+  /// Candidates in order of their first bounds. Gate mode: one at a time (the answer is usually
+  /// the first one, a yes by its upper bound, or none: every first bound above the threshold).
+  /// Otherwise the few best get stage 2 and the best of those is summed in full (the first
+  /// upper bound on the answer); the rest that stage 1 cannot rule out get stage 2, then exact
+  /// values in order of bound.
+  void evaluateCandidates() {
+    std::vector<std::size_t> order(banks_);
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(),
+              [&](std::size_t a, std::size_t b) { return first_bound_[a] < first_bound_[b]; });
+    if (gate_) {
+      for (std::size_t r = 0; r < banks_ && !found_.load(); ++r) {
+        if (first_bound_[order[r]] > threshold_)
+          break;  // sorted: every later candidate is ruled out as well
+        Candidate c;
+        if (secondBound(order[r], threshold_, &c))
+          evaluate(c);
+      }
+      return;
+    }
+    auto byBound = [](const Candidate& a, const Candidate& b) { return a.bound < b.bound; };
+    constexpr std::size_t kSeedCandidates = 3;
+    const std::size_t seeds = std::min(kSeedCandidates, banks_);
+    std::vector<Candidate> candidates(seeds);
+    pool_.run(seeds, [&](std::size_t r) { secondBound(order[r], kInf, &candidates[r]); });
     std::sort(candidates.begin(), candidates.end(), byBound);
     evaluateInFull(candidates.front());
     candidates.erase(candidates.begin());
+    std::size_t rest = seeds;
+    while (rest < banks_ && first_bound_[order[rest]] <= best_.cd_l2)
+      ++rest;
+    std::vector<Candidate> more(rest - seeds);
+    std::vector<char> kept(more.size(), 0);
+    const double limit = best_.cd_l2;
+    pool_.run(more.size(),
+              [&](std::size_t r) { kept[r] = secondBound(order[seeds + r], limit, &more[r]); });
+    for (std::size_t r = 0; r < more.size(); ++r) {
+      if (kept[r])
+        candidates.push_back(std::move(more[r]));
+    }
+    std::sort(candidates.begin(), candidates.end(), byBound);
+    pool_.run(candidates.size(), [&](std::size_t r) {
+      if (candidates[r].bound <= best_value_.load() * (1 + 1e-12))
+        evaluate(candidates[r]);
+    });
   }
-  // Stage 2 for the rest that stage 1 cannot rule out, then exact values in order of bound
-  // (nothing is left in gate mode).
-  std::size_t rest = seeds;
-  while (!gate && rest < banks && first_bound[order[rest]] <= best.cd_l2)
-    ++rest;
-  std::vector<Candidate> more(rest - seeds);
-  std::vector<char> kept(more.size(), 0);
-  const double limit = best.cd_l2;
-  pool.run(more.size(),
-           [&](std::size_t r) { kept[r] = secondBound(order[seeds + r], limit, &more[r]); });
-  for (std::size_t r = 0; r < more.size(); ++r) {
-    if (kept[r])
-      candidates.push_back(std::move(more[r]));
-  }
-  std::sort(candidates.begin(), candidates.end(), byBound);
-  pool.run(candidates.size(), [&](std::size_t r) {
-    if (candidates[r].bound <= best_value.load() * (1 + 1e-12))
-      evaluate(candidates[r]);
-  });
-  s.field_queries = field_queries;
-  s.exact_queries = exact_queries;
-  s.exact_started = exact_started;
-  s.exact_completed = exact_completed;
-  s.second_bounds = second_bounds;
-  s.certified = certified;
-  s.bank_points = bank_points;
-  return best;
+
+  const ReferenceBank& bank_;
+  const Index& index_;
+  const Grid& grid_;
+  WorkerPool& pool_;
+  const int threads_;
+  const PointCloud completion_;
+  const KdTree<double> tree_;
+  const std::size_t n_, banks_;
+  const double inv_n_;
+  const bool gate_;  ///< a finite threshold: the first cloud proven within it ends the search
+  const double threshold_;
+  std::unique_lock<std::mutex> scratch_lock_;
+  SearchScratch own_scratch_;
+  SearchScratch& scratch_;
+  std::vector<double> to_bank_, first_bound_;
+  std::mutex best_mutex_;
+  Match best_;  ///< gate mode: starts at the threshold with no cloud (index = size())
+  std::atomic<double> best_value_;
+  std::atomic<bool> found_{false};  ///< gate mode: some cloud is proven within the threshold
+  std::atomic<std::size_t> field_queries_{0}, exact_queries_{0}, exact_started_{0},
+      exact_completed_{0}, second_bounds_{0}, certified_{0}, bank_points_{0};
+};
+
+ReferenceBank::Match ReferenceBank::search(const PointCloud& input, BankSearch search,
+                                           SearchStats* stats, double threshold) const {
+  requireFiniteNonEmpty(view(input), "completion");
+  SearchStats local;
+  SearchStats& s = stats ? *stats : local;
+  s = SearchStats{};
+  if (search != BankSearch::kPruned)
+    return exhaustive(input, search, s, threshold);
+  return PrunedSearch(*this, input, threshold).run(s);
 }
 
 }  // namespace lidar_completion

@@ -114,6 +114,10 @@ class ReferenceBank {
   /// index = size() when there is none).
   Match search(const PointCloud& completion, BankSearch search, SearchStats* stats,
                double threshold) const;
+  /// kBruteForce and kEarlyExit: every cloud in turn, exact.
+  Match exhaustive(const PointCloud& completion, BankSearch search, SearchStats& stats,
+                   double threshold) const;
+  class PrunedSearch;  ///< kPruned: the lower-bound stages and the exact candidates
   /// within's first try: an upper bound <= threshold for some cloud (index = size() if none).
   Match quickUpperBound(const PointCloud& completion, double threshold, SearchStats* stats) const;
   std::vector<PointCloud> clouds_;
