@@ -180,7 +180,7 @@ def write_curves(runs, prefix):
     plots = ", ".join(f"'{prefix}.dat' using 1:{i + 2} with linespoints title '{loss}'"
                       for i, loss in enumerate(losses))
     with open(prefix + ".gp", "w") as f:
-        f.write(f"set terminal pngcairo size 900,600\nset output '{prefix}.png'\n"
+        f.write(f"set terminal pngcairo size 900,600 noenhanced\nset output '{prefix}.png'\n"
                 "set xlabel 'step'\nset ylabel 'validation CD-L1 x1e3'\nset key top right\n"
                 f"set datafile missing 'NaN'\nplot {plots}\n")
     try:
