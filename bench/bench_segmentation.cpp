@@ -25,9 +25,8 @@ double msSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0 : v[v.size() / 2];
+double median(const std::vector<double>& v) {
+  return lc::bench::summarize(v).p50;
 }
 
 /// The sweep's points above the plane and below 3 m within max_range: the clustering input.

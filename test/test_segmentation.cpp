@@ -40,6 +40,15 @@ std::vector<const LibraryMesh*> opencityMeshes() {
   return meshes;
 }
 
+/// A drive past opencity's cars with street clutter.
+DriveSimulator clutteredDrive(std::size_t frames, std::uint64_t seed) {
+  DriveConfig config;
+  config.frames = frames;
+  config.seed = seed;
+  config.clutter = true;
+  return DriveSimulator(opencityMeshes(), hdl64(), config);
+}
+
 ClusterEvidence carProfile() {
   ClusterEvidence e;
   e.length = 4.4;
@@ -178,11 +187,7 @@ TEST(DriveClutter, AddsEveryKindWithoutChangingTheCars) {
 }
 
 TEST(ClusterSegmenter, PclsGroundPlaneAndClustersAreTheReference) {
-  DriveConfig config;
-  config.frames = 12;
-  config.seed = 5;
-  config.clutter = true;
-  const DriveSimulator drive(opencityMeshes(), hdl64(), config);
+  const DriveSimulator drive = clutteredDrive(12, 5);
   const ClusterSegmenterConfig seg;
   for (std::size_t k : {0u, 11u}) {
     const Sweep sweep = drive.frame(k).sweep;
@@ -219,11 +224,7 @@ TEST(ClusterSegmenter, PclsGroundPlaneAndClustersAreTheReference) {
 TEST(ClusterSegmenter, KeepsCarsAndNotClutterOnASimulatedDrive) {
   // opencity's four cars (the CI library): docs/DATA.md reports the reviewed library's test
   // meshes (precision and recall >= 0.9 within 30 m); these toy-scale models score lower.
-  DriveConfig config;
-  config.frames = 20;
-  config.seed = 3;
-  config.clutter = true;
-  const DriveSimulator drive(opencityMeshes(), hdl64(), config);
+  const DriveSimulator drive = clutteredDrive(20, 3);
   ClusterSegmenterConfig segmenter;
   const SegmenterEvaluation scored = evaluateClusterSegmenter(drive, 0, 20, segmenter);
   segmenter.min_vehicle_score = 0;  // every vehicle-sized cluster a car: the old segmenter

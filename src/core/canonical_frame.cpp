@@ -23,6 +23,10 @@ Eigen::Vector3d OrientedBox::toBox(const Eigen::Vector3d& p) const {
   return {c * d.x() + s * d.y(), -s * d.x() + c * d.y(), d.z()};
 }
 
+bool OrientedBox::usable() const {
+  return length > 0 && width > 0 && height > 0 && center.allFinite() && std::isfinite(yaw);
+}
+
 bool OrientedBox::contains(const Eigen::Vector3d& p, double margin) const {
   const Eigen::Vector3d q = toBox(p);
   return std::abs(q.x()) <= length / 2 + margin && std::abs(q.y()) <= width / 2 + margin &&

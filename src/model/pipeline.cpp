@@ -160,8 +160,7 @@ ObjectResult CompletionPipeline::process(const PointCloud& points,
     return fail(problem->first, problem->second);
   try {
     r.box = given_box ? *given_box : fitOrientedBox(points);
-    if (!(r.box.length > 0 && r.box.width > 0 && r.box.height > 0) || !r.box.center.allFinite() ||
-        !std::isfinite(r.box.yaw)) {
+    if (!r.box.usable()) {
       return fail(ObjectStatus::bad_box, "the box has a zero or non-finite size or pose");
     }
   } catch (const std::exception& e) {

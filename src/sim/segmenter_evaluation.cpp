@@ -20,6 +20,21 @@ int bandOf(const SegmenterEvaluationConfig& config, double d) {
   return -1;
 }
 
+/// How many indices two increasing index lists share.
+std::size_t sharedIndices(const std::vector<std::int64_t>& a, const std::vector<std::int64_t>& b) {
+  std::size_t n = 0;
+  for (auto i = a.begin(), j = b.begin(); i != a.end() && j != b.end();) {
+    if (*i < *j) {
+      ++i;
+    } else if (*j < *i) {
+      ++j;
+    } else {
+      ++n, ++i, ++j;
+    }
+  }
+  return n;
+}
+
 /// The clutter kind whose box (grown by 0.5 m) holds the point (sensor frame), else "other".
 std::string clutterAt(const DriveSimulator& drive, const Eigen::Vector3d& sensor,
                       const Eigen::Vector3d& p) {
@@ -65,14 +80,18 @@ void scoreSegmentation(const DriveSimulator& drive, const DriveFrame& frame,
                        const SegmenterEvaluationConfig& config, SegmenterEvaluation& out) {
   const auto& cars = frame.objects;
   const Eigen::Vector3d sensor = frame.ego_position + drive.config().velo_in_imu;
+  std::vector<OrientedBox> boxes;
+  for (const auto& car : cars)
+    boxes.push_back(car.box);
+  // The sweep's points in each car's box, and in it grown by the match margin (sorted indices).
+  const std::vector<Segment> in_box = segmentByBoxes(frame.sweep.points, boxes);
+  const std::vector<Segment> near_box =
+      segmentByBoxes(frame.sweep.points, boxes, config.match_margin);
   std::vector<bool> found(cars.size(), false), claimed(cars.size(), false);
   for (const Segment& s : segmentation.segments) {
     std::vector<std::size_t> inside(cars.size(), 0);
-    for (auto i : s.indices) {
-      for (std::size_t c = 0; c < cars.size(); ++c)
-        inside[c] += cars[c].box.contains(frame.sweep.points[static_cast<std::size_t>(i)],
-                                          config.match_margin);
-    }
+    for (std::size_t c = 0; c < cars.size(); ++c)
+      inside[c] = sharedIndices(s.indices, near_box[c].indices);
     const auto best = std::max_element(inside.begin(), inside.end());
     const bool on_car = best != inside.end() && 2 * *best >= s.indices.size();
     const auto car = static_cast<std::size_t>(best - inside.begin());
@@ -100,17 +119,15 @@ void scoreSegmentation(const DriveSimulator& drive, const DriveFrame& frame,
     const int band = bandOf(config, xyDistance(cars[c].box.center));
     if (band < 0)
       continue;
-    PointCloud points;
-    for (const auto& p : frame.sweep.points) {
-      if (cars[c].box.contains(p))
-        points.push_back(p);
-    }
-    if (points.size() < config.min_visible_points)
+    if (in_box[c].indices.size() < config.min_visible_points)
       continue;
     SegmenterBand& b = out.bands[static_cast<std::size_t>(band)];
     ++b.cars_visible;
     b.cars_found += found[c];
     if (!found[c]) {  // what the car showed, for the records
+      PointCloud points;
+      for (auto i : in_box[c].indices)
+        points.push_back(frame.sweep.points[static_cast<std::size_t>(i)]);
       const ClusterEvidence e =
           describeCluster(points, fitOrientedBox(points), segmentation.ground_plane);
       out.segments.push_back({frame.index, "missed_car", e, vehicleScore(e), false});

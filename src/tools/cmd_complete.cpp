@@ -46,9 +46,7 @@ std::optional<OrientedBox> boxFromOptions(const CompleteOptions& o) {
   box.center = {o.box_center[0], o.box_center[1], o.box_center[2]};
   box.length = o.box_size[0], box.width = o.box_size[1], box.height = o.box_size[2];
   box.yaw = o.box_yaw;
-  if (!box.center.allFinite() || !std::isfinite(box.yaw) ||
-      !(box.length > 0 && box.width > 0 && box.height > 0) ||
-      !std::isfinite(box.length + box.width + box.height)) {
+  if (!box.usable() || !std::isfinite(box.length + box.width + box.height)) {
     throw UserError("the box needs a finite centre and yaw and positive, finite sizes");
   }
   return box;

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -178,6 +179,20 @@ void pointCloud2(const std::string& path) {
 /// The completion node's intake of a SegmentedObjectArray: every object's cloud converted and
 /// its box read; a box the pipeline accepts (positive finite size and pose) gives a canonical
 /// frame, or InvalidInput, never another error.
+/// The ten doubles of an object's box in the targets' encoding: pose position, orientation, size.
+std::array<double*, 10> boxFields(geometry_msgs::Pose& pose, geometry_msgs::Vector3& size) {
+  return {&pose.position.x,
+          &pose.position.y,
+          &pose.position.z,
+          &pose.orientation.x,
+          &pose.orientation.y,
+          &pose.orientation.z,
+          &pose.orientation.w,
+          &size.x,
+          &size.y,
+          &size.z};
+}
+
 /// u8 object count (up to 4), per object the box (7 pose and 3 size doubles) and a cloud.
 void segmentedObjects(const std::string& path) {
   Decoder d(readAll(path));
@@ -185,14 +200,11 @@ void segmentedObjects(const std::string& path) {
   for (int k = 0; k < objects && d.left() > 0; ++k) {
     geometry_msgs::Pose pose;
     geometry_msgs::Vector3 size;
-    for (double* v :
-         {&pose.position.x, &pose.position.y, &pose.position.z, &pose.orientation.x,
-          &pose.orientation.y, &pose.orientation.z, &pose.orientation.w, &size.x, &size.y, &size.z})
+    for (double* v : boxFields(pose, size))
       *v = d.next<double>();
     convertCloud(decodeCloud(d));
     const OrientedBox box = boxFromMessage(pose, size);
-    if (!(box.length > 0 && box.width > 0 && box.height > 0) || !box.center.allFinite() ||
-        !std::isfinite(box.yaw))
+    if (!box.usable())
       continue;  // bad_box
     expectOnly<InvalidInput>([&] {
       const CanonicalFrame frame = CanonicalFrame::fromBox(box);
@@ -275,11 +287,9 @@ void writeMessageSeeds(const std::string& fuzz_dir) {
     geometry_msgs::Pose pose;
     geometry_msgs::Vector3 size;
     boxToMessage(box, pose, size);
-    for (double v :
-         {pose.position.x, pose.position.y, pose.position.z, pose.orientation.x, pose.orientation.y,
-          pose.orientation.z, pose.orientation.w, size.x, size.y, size.z}) {
-      const auto* p = reinterpret_cast<const std::uint8_t*>(&v);
-      objects.insert(objects.end(), p, p + sizeof v);
+    for (const double* v : boxFields(pose, size)) {
+      const auto* p = reinterpret_cast<const std::uint8_t*>(v);
+      objects.insert(objects.end(), p, p + sizeof *v);
     }
     encodeCloud(cloud, objects);
   }

@@ -21,6 +21,9 @@ struct OrientedBox {
   double yaw = 0;                                    ///< rotation about z, radians
 
   BoxCorners corners() const;
+  /// Positive length, width and height, a finite centre and yaw: a box CompletionPipeline can
+  /// canonicalise (it reports any other as bad_box).
+  bool usable() const;
   /// Whether p lies inside the box grown by `margin` on every side.
   bool contains(const Eigen::Vector3d& p, double margin = 0.0) const;
   /// p in the box's own axes (origin at the centre).
