@@ -24,3 +24,28 @@ lc_setup() {
   LC_BIN="$LC_BUILD/devel/lib/lidar_completion"
   export LC_BIN
 }
+
+# The data sets every training run and evaluation uses (resumable and deterministic: complete
+# ones are only checked): the car set, its augmented training set and the simulated KITTI cars.
+# Run from $LC_ROOT with the tool built.
+lc_datasets() {
+  local tool="$LC_BUILD/devel/lib/lidar_completion/lidar_completion"
+  lc_step "data sets (resumable; already complete ones are only checked)"
+  "$tool" dataset --out data/cars --views-per-mesh 64 --seed 1 --threads 2 >/dev/null
+  "$tool" dataset --out data/cars_aug --views-per-mesh 64 --variants-per-mesh 31 --views-per-variant 16 \
+    --seed 1 --threads 2 >/dev/null
+  if [ ! -d data/kitti_sim/cars ]; then
+    "$tool" simulate-drive --kitti-raw data/kitti_sim/2011_09_26 --frames 40 --seed 7 --threads 2 >/dev/null
+    "$tool" kitti-cars --drive data/kitti_sim/2011_09_26/2011_09_26_drive_0001_sync --out data/kitti_sim/cars >/dev/null
+  fi
+}
+
+# lc_evaluate MODEL OUT [THREADS]: the evaluation of every run in docs/RESULTS.md (the first 200
+# test views, 200 simulated KITTI cars, the real PCN car when ../shared has it).
+lc_evaluate() {
+  local tool="$LC_BUILD/devel/lib/lidar_completion/lidar_completion"
+  local real=()
+  [ -f "$LC_ROOT/../shared/data/real/pcn_demo_car.pcd" ] && real=(--real "$LC_ROOT/../shared/data/real/pcn_demo_car.pcd")
+  "$tool" eval --model "$1" --data data/cars --limit 200 --kitti data/kitti_sim/cars "${real[@]}" \
+    --out "$2" --threads "${3:-2}"
+}
