@@ -131,7 +131,8 @@ add_library(lidar_completion_ros
   src/ros/completion_node.cpp
   src/ros/completion_nodelet.cpp
   src/ros/segmenters.cpp
-  src/ros/segmenter_nodelets.cpp)
+  src/ros/segmenter_nodelets.cpp
+  src/ros/subscriber_drops.cpp)
 target_include_directories(lidar_completion_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
 target_include_directories(lidar_completion_ros PUBLIC ${CATKIN_DEVEL_PREFIX}/include)
 target_link_libraries(lidar_completion_ros PUBLIC lidar_completion_model ${catkin_LIBRARIES})

@@ -8,3 +8,8 @@ lidar_completion/CompletionQuality[] objects
 uint64 dropped_inputs
 # Objects of this message skipped because their class is not in ~classes.
 uint32 skipped_class
+# Objects in the input messages the node's queue dropped (counted in dropped_inputs).
+uint64 dropped_objects
+# Input messages roscpp's subscriber queue dropped before the node saw them (their objects are
+# unknown); included in dropped_inputs. Read from roscpp once a second.
+uint64 dropped_unseen

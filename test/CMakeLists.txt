@@ -68,6 +68,8 @@ add_rostest(completion.test ARGS bag:=${LC_TEST_BAG} bank:=${LC_TEST_BANK}/train
   DEPENDENCIES test_completion_node lidar_completion_ros)
 add_rostest(completion_bad_input.test ARGS bank:=${LC_TEST_BANK}/train/complete
   DEPENDENCIES test_completion_node completion_node)
+add_rostest(completion_abuse.test ARGS bank:=${LC_TEST_BANK}/train/complete
+  DEPENDENCIES test_completion_node lidar_completion_ros)
 
 find_package(roslaunch REQUIRED)
 foreach(launch_file segmentation.launch completion.launch robot.launch)

@@ -1,16 +1,20 @@
-// rostest node for the completion nodelet/node: `mode` replay (end to end on a bag) or bad_input.
+// rostest node for the completion nodelet/node: `mode` replay (end to end on a bag), bad_input or
+// abuse (a flood of valid and invalid messages).
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <dynamic_reconfigure/Reconfigure.h>
 #include <gtest/gtest.h>
 #include <lidar_completion/CompletedObjectArray.h>
 #include <lidar_completion/CompletionDiagnostics.h>
 #include <lidar_completion/SegmentedObjectArray.h>
+#include <ros/network.h>
 #include <ros/ros.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <tf2_ros/static_transform_broadcaster.h>
+#include <xmlrpcpp/XmlRpcClient.h>
 
 #include <algorithm>
 #include <cstring>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <mutex>
@@ -486,6 +490,221 @@ TEST(Completion, BadInputGivesAnErrorDiagnosticAndTheNodeGoesOn) {
   expectMeasuredPointsKept(reconfigure, sendAndWait, m, last_completed);
   reconfigure({}, {{"keep_measured_points", false}});
   expectMessageBudgetReported(nh, m, received, skipped_class);
+  spinner.stop();
+}
+
+// --- mode abuse (completion_abuse.test) ---------------------------------------------------------
+
+/// The process id of a node, through its XML-RPC getPid (as rosnode does); -1 if unreachable.
+int nodePid(const std::string& node) {
+  XmlRpc::XmlRpcValue args, reply, payload;
+  args[0] = ros::this_node::getName();
+  args[1] = node;
+  if (!ros::master::execute("lookupNode", args, reply, payload, false))
+    return -1;
+  std::string host;
+  std::uint32_t port = 0;
+  if (!ros::network::splitURI(static_cast<std::string>(payload), host, port))
+    return -1;
+  XmlRpc::XmlRpcClient client(host.c_str(), static_cast<int>(port), "/");
+  XmlRpc::XmlRpcValue pid_args, pid_reply;
+  pid_args[0] = ros::this_node::getName();
+  if (!client.execute("getPid", pid_args, pid_reply) || pid_reply.size() < 3)
+    return -1;
+  return static_cast<int>(pid_reply[2]);
+}
+
+/// VmRSS of a process in MB; -1 when the process is gone.
+double rssMb(int pid) {
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(status, line))
+    if (line.rfind("VmRSS:", 0) == 0)
+      return std::stod(line.substr(6)) / 1024.0;
+  return -1;
+}
+
+lidar_completion::SegmentedObject carObject(const std_msgs::Header& header, std::int64_t track,
+                                            int points = 300) {
+  lidar_completion::SegmentedObject o;
+  o.header = header;
+  o.cloud = validCloud(points);
+  o.cloud.header = header;
+  o.box_pose.position.x = 12;
+  o.box_pose.position.y = 2;
+  o.box_pose.position.z = -1;
+  o.box_pose.orientation.w = 1;
+  o.box_size.x = 4.4;
+  o.box_size.y = 1.8;
+  o.box_size.z = 1.4;
+  o.object_class = "Car";
+  o.track_id = track;
+  return o;
+}
+
+/// Message i of the flood: by i, many large objects (beyond the 2,000,000-point budget),
+/// degenerate boxes between valid cars, malformed clouds, an unknown frame, or plain cars and a
+/// pedestrian.
+lidar_completion::SegmentedObjectArray abuseMessage(int i, const ros::Time& stamp) {
+  lidar_completion::SegmentedObjectArray m;
+  m.header.frame_id = "velo_link";
+  m.header.stamp = stamp;
+  const std::int64_t track = 1000 + 10 * i;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  auto car = [&](int k, int points = 300) { return carObject(m.header, track + k, points); };
+  if (i % 50 == 0) {  // 40 x 60,000 points: the first 33 fit the message budget
+    for (int k = 0; k < 40; ++k)
+      m.objects.push_back(car(k, 60000));
+  } else if (i % 10 == 1) {  // degenerate boxes between valid cars
+    std::vector<lidar_completion::SegmentedObject> bad(4, car(1));
+    bad[0].box_size.x = 0;
+    bad[1].box_pose.position.y = nan;
+    bad[2].box_size.z = 1e-40;
+    bad[3].box_pose.orientation.w = 0;  // a zero quaternion
+    for (auto& o : bad) {
+      m.objects.push_back(car(0));
+      m.objects.push_back(o);
+    }
+    m.objects.push_back(car(2));
+  } else if (i % 10 == 2) {  // malformed clouds between valid cars
+    auto nan_cloud = car(1), empty = car(2), mistyped = car(3), truncated = car(4);
+    const float fnan = std::numeric_limits<float>::quiet_NaN();
+    std::memcpy(nan_cloud.cloud.data.data() + 16, &fnan, 4);
+    empty.cloud.data.clear();
+    empty.cloud.width = 0;
+    empty.cloud.row_step = 0;
+    mistyped.cloud.fields[1].datatype = sensor_msgs::PointField::INT8;
+    truncated.cloud.data.resize(truncated.cloud.data.size() / 2);
+    m.objects = {car(0), nan_cloud, empty, mistyped, truncated, car(5)};
+  } else if (i % 10 == 3) {  // no transform from this frame
+    m.header.frame_id = "mars_link";
+    m.objects = {car(0), car(1)};
+  } else {
+    m.objects = {car(0), car(1), car(2)};
+    m.objects[1].object_class = "Pedestrian";
+  }
+  return m;
+}
+
+struct Received {
+  std::size_t entries = 0, skipped = 0;
+  bool statuses_named = true;  ///< every failed entry has a status text
+};
+
+TEST(Completion, AbuseEveryInputIsAccountedForAndTheNodeStaysUp) {
+  if (mode() != "abuse")
+    GTEST_SKIP();
+  ros::NodeHandle nh, pnh("~");
+  const int messages = pnh.param("messages", 300);
+  const double max_growth_mb = pnh.param("max_rss_growth_mb", 1500.0);
+  const std::string manager = pnh.param<std::string>("manager", "/abuse_manager");
+  tf2_ros::StaticTransformBroadcaster static_tf;
+  geometry_msgs::TransformStamped velo;
+  velo.header.stamp = ros::Time::now();
+  velo.header.frame_id = "base_link";
+  velo.child_frame_id = "velo_link";
+  velo.transform.rotation.w = 1.0;
+  static_tf.sendTransform(velo);
+  // A publisher queue as long as the flood: what roscpp's publisher drops would be lost before
+  // the node (the node cannot count what never reached it).
+  ros::Publisher pub = nh.advertise<lidar_completion::SegmentedObjectArray>("/objects", 100000);
+  std::mutex m;
+  std::map<double, Received> received;  // by stamp
+  lidar_completion::CompletionDiagnostics last;
+  auto sub = nh.subscribe<lidar_completion::CompletionDiagnostics>(
+      "/completion_diagnostics", 100000, [&](const auto& d) {
+        std::lock_guard<std::mutex> l(m);
+        Received& r = received[d->header.stamp.toSec()];
+        r.entries += d->objects.size();
+        r.skipped += d->skipped_class;
+        for (const auto& q : d->objects)
+          if (q.status != Quality::STATUS_OK && q.status != Quality::STATUS_LOW_QUALITY &&
+              q.status_text.empty())
+            r.statuses_named = false;
+        last = *d;
+      });
+  ros::AsyncSpinner spinner(1);
+  spinner.start();
+  const ros::WallTime wait_for_node = ros::WallTime::now() + ros::WallDuration(60);
+  while (pub.getNumSubscribers() == 0 && ros::WallTime::now() < wait_for_node)
+    ros::WallDuration(0.1).sleep();
+  ASSERT_GT(pub.getNumSubscribers(), 0u) << "the completion nodelet did not subscribe";
+  const int pid = nodePid(manager);
+  ASSERT_GT(pid, 0) << "no pid for " << manager;
+  ros::WallDuration(0.5).sleep();
+  auto count = [&] {
+    std::lock_guard<std::mutex> l(m);
+    return received.size();
+  };
+  auto sendOne = [&](const ros::Time& stamp) {  // one valid car, waited for
+    const std::size_t before = count();
+    lidar_completion::SegmentedObjectArray one;
+    one.header.frame_id = "velo_link";
+    one.header.stamp = stamp;
+    one.objects.push_back(carObject(one.header, 1));
+    pub.publish(one);
+    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(30);
+    while (count() <= before && ros::WallTime::now() < deadline)
+      ros::WallDuration(0.02).sleep();
+    return count() > before;
+  };
+  const ros::Time t0 = ros::Time::now();
+  for (int k = 0; k < 3; ++k)
+    ASSERT_TRUE(sendOne(t0 + ros::Duration(0.001 * k))) << "no answer to a valid message";
+  const double rss_before = rssMb(pid);
+
+  std::map<double, std::size_t> sent;  // stamp -> objects
+  const ros::Time t1 = t0 + ros::Duration(1.0);
+  for (int i = 0; i < messages; ++i) {
+    const ros::Time stamp = t1 + ros::Duration(0.001 * i);
+    const auto msg = abuseMessage(i, stamp);
+    sent[stamp.toSec()] = msg.objects.size();
+    pub.publish(msg);
+  }
+  // Settled: nothing new for 3 s (the node works through its queue), then past one poll of
+  // roscpp's drop counts (1 s timer), then one more valid message carries the totals.
+  std::size_t seen = count();
+  ros::WallTime quiet_since = ros::WallTime::now();
+  const ros::WallTime give_up = ros::WallTime::now() + ros::WallDuration(150);
+  while (ros::WallTime::now() - quiet_since < ros::WallDuration(3.0) &&
+         ros::WallTime::now() < give_up) {
+    ros::WallDuration(0.1).sleep();
+    if (count() != seen) {
+      seen = count();
+      quiet_since = ros::WallTime::now();
+    }
+  }
+  const double rss_after = rssMb(pid);
+  ros::WallDuration(1.5).sleep();
+  ASSERT_TRUE(sendOne(t1 + ros::Duration(0.001 * messages + 1.0)))
+      << "the node does not answer after the flood";
+  EXPECT_EQ(nodePid(manager), pid) << "the nodelet manager was restarted";
+
+  std::lock_guard<std::mutex> l(m);
+  std::size_t answered = 0, lost_objects = 0;
+  for (const auto& [stamp, objects] : sent) {
+    const auto it = received.find(stamp);
+    if (it == received.end()) {
+      lost_objects += objects;
+      continue;
+    }
+    ++answered;
+    EXPECT_EQ(it->second.entries + it->second.skipped, objects)
+        << "message at " << stamp << ": one diagnostic or skip per object";
+    EXPECT_TRUE(it->second.statuses_named) << "a failed object without a status text";
+  }
+  std::cout << "[ abuse    ] " << messages << " messages: " << answered << " answered, "
+            << last.dropped_inputs << " dropped (" << last.dropped_unseen << " by roscpp), "
+            << last.dropped_objects << " dropped objects of " << lost_objects << " unanswered; RSS "
+            << rss_before << " -> " << rss_after << " MB" << std::endl;
+  EXPECT_EQ(answered + last.dropped_inputs, static_cast<std::size_t>(messages))
+      << "every input message answered or counted as dropped";
+  if (last.dropped_unseen == 0)
+    EXPECT_EQ(last.dropped_objects, lost_objects) << "every unanswered object counted";
+  else
+    EXPECT_LE(last.dropped_objects, lost_objects);
+  EXPECT_GT(rss_after, 0) << "the nodelet manager is gone";
+  EXPECT_LE(rss_after - rss_before, max_growth_mb) << "RSS " << rss_before << " -> " << rss_after;
   spinner.stop();
 }
 

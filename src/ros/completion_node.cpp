@@ -204,8 +204,11 @@ CompletionNode::CompletionNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   updater_.setHardwareID("lidar_completion");
   updater_.add("completion", this, &CompletionNode::produceDiagnostics);
   // Wall time: /diagnostics keeps reporting while a bag is paused or over (sim time stops).
-  diagnostics_timer_ = nh.createWallTimer(
-      ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { updater_.force_update(); });
+  diagnostics_timer_ =
+      nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) {
+        pollSubscriberDrops();
+        updater_.force_update();
+      });
   // Starts from the validated parameters (the server reads the same ~names).
   reconfigure_server_ =
       std::make_unique<dynamic_reconfigure::Server<lidar_completion::CompletionConfig>>(pnh);
@@ -215,21 +218,31 @@ CompletionNode::CompletionNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   // TCP_NODELAY: a cloud is one large write, and Nagle's algorithm would hold its last segment
   // back until the previous one is acknowledged (delayed ACKs: up to tens of ms).
   const auto no_delay = ros::TransportHints().tcpNoDelay();
-  objects_sub_ = nh.subscribe<lidar_completion::SegmentedObjectArray>(
-      "objects", 1,
+  ros::NodeHandle intake(nh);
+  intake.setCallbackQueue(&intake_queue_);
+  objects_sub_ = intake.subscribe<lidar_completion::SegmentedObjectArray>(
+      "objects", config_.queue_size,
       [this](const lidar_completion::SegmentedObjectArrayConstPtr& m) {
         enqueue({m, nullptr, ros::WallTime::now()});
       },
       ros::VoidConstPtr(), no_delay);
-  points_sub_ = nh.subscribe<sensor_msgs::PointCloud2>(
-      "points", 1,
+  points_sub_ = intake.subscribe<sensor_msgs::PointCloud2>(
+      "points", config_.queue_size,
       [this](const sensor_msgs::PointCloud2ConstPtr& m) {
         enqueue({nullptr, m, ros::WallTime::now()});
       },
       ros::VoidConstPtr(), no_delay);
+  subscriber_drops_ = std::make_unique<SubscriberDrops>(
+      std::vector<std::string>{objects_sub_.getTopic(), points_sub_.getTopic()});
+  intake_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &intake_queue_);
+  intake_spinner_->start();
 }
 
 CompletionNode::~CompletionNode() {
+  if (intake_spinner_)
+    intake_spinner_->stop();
+  objects_sub_.shutdown();
+  points_sub_.shutdown();
   {
     std::lock_guard<std::mutex> lock(mutex_);
     stopping_ = true;
@@ -281,11 +294,13 @@ void CompletionNode::reconfigure(lidar_completion::CompletionConfig& update, uin
 }
 
 void CompletionNode::enqueue(Job job) {
-  std::size_t dropped = 0;
+  std::size_t dropped = 0, dropped_objects = 0;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     queue_.push_back(std::move(job));
     while (static_cast<int>(queue_.size()) > config_.queue_size) {
+      const Job& oldest = queue_.front();
+      dropped_objects += oldest.objects ? oldest.objects->objects.size() : 1;
       queue_.pop_front();  // newest wins
       ++dropped;
     }
@@ -293,6 +308,7 @@ void CompletionNode::enqueue(Job job) {
   if (dropped) {
     std::lock_guard<std::mutex> lock(stats_mutex_);
     dropped_ += dropped;
+    dropped_objects_ += dropped_objects;
     ROS_WARN_THROTTLE(5, "completion: the worker is behind, %zu input messages dropped so far",
                       dropped_);
   }
@@ -485,7 +501,9 @@ void CompletionNode::processJob(const Job& job) {
               &tally);
   {
     std::lock_guard<std::mutex> lock(stats_mutex_);
-    diagnostics->dropped_inputs = dropped_;
+    diagnostics->dropped_inputs = dropped_ + dropped_unseen_;
+    diagnostics->dropped_objects = dropped_objects_;
+    diagnostics->dropped_unseen = dropped_unseen_;
   }
   diagnostics->skipped_class = static_cast<std::uint32_t>(tally.skipped_class);
   objects_pub_.publish(out_objects);
@@ -563,6 +581,21 @@ void CompletionNode::refreshMmd(double budget_ms) {
   mmd_pending_ = report.pending;
 }
 
+void CompletionNode::pollSubscriberDrops() {
+  std::string error;
+  const std::uint64_t unseen = subscriber_drops_->poll(&error);
+  if (!error.empty())
+    ROS_WARN_THROTTLE(60, "completion: cannot read roscpp's subscriber drops: %s", error.c_str());
+  std::lock_guard<std::mutex> lock(stats_mutex_);
+  if (unseen > dropped_unseen_)
+    ROS_WARN(
+        "completion: roscpp's subscriber queue dropped %llu input messages before the node "
+        "saw them (%llu so far); raise ~queue_size or lower the input rate",
+        static_cast<unsigned long long>(unseen - dropped_unseen_),
+        static_cast<unsigned long long>(unseen));
+  dropped_unseen_ = static_cast<std::size_t>(unseen);
+}
+
 void CompletionNode::produceDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status) {
   std::lock_guard<std::mutex> lock(stats_mutex_);
   std::vector<double> sorted = latencies_ms_;
@@ -586,7 +619,9 @@ void CompletionNode::produceDiagnostics(diagnostic_updater::DiagnosticStatusWrap
   status.add("messages", messages_);
   status.add("objects completed", objects_ok_);
   status.add("objects skipped (class not in ~classes)", skipped_class_);
-  status.add("dropped inputs", dropped_);
+  status.add("dropped inputs", dropped_ + dropped_unseen_);
+  status.add("dropped objects (in inputs the node dropped)", dropped_objects_);
+  status.add("dropped inputs unseen (roscpp's subscriber queue)", dropped_unseen_);
   status.add("latency p50 ms", pct(0.5));
   status.add("latency p99 ms", pct(0.99));
   status.add("mmd gate within", gate_within_);

@@ -18,6 +18,7 @@
 #include <lidar_completion/CompletionConfig.h>
 #include <lidar_completion/CompletionDiagnostics.h>
 #include <lidar_completion/SegmentedObjectArray.h>
+#include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <tf2_ros/buffer.h>
@@ -37,6 +38,7 @@
 #include "lidar_completion/core/parallel.h"
 #include "lidar_completion/model/pipeline.h"
 #include "lidar_completion/ros/cloud_conversion.h"
+#include "lidar_completion/ros/subscriber_drops.h"
 
 namespace lidar_completion {
 
@@ -131,6 +133,8 @@ class CompletionNode {
   void record(const Tally& tally);
   /// Exact MMD values per track after a message (mmd_refresh budget), until the next one waits.
   void refreshMmd(double budget_ms);
+  /// Reads roscpp's subscriber-queue drops on the inputs into dropped_unseen_ (diagnostics timer).
+  void pollSubscriberDrops();
   void produceDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status);
   void reconfigure(lidar_completion::CompletionConfig& update, uint32_t level);
 
@@ -138,7 +142,12 @@ class CompletionNode {
   std::unique_ptr<CompletionPipeline> pipeline_;
   std::unique_ptr<WorkerPool> object_pool_;  ///< parallel_objects threads, the worker's included
   ros::Publisher completed_pub_, objects_pub_, diagnostics_pub_;
+  // Intake on its own queue and thread: the callbacks only enqueue, so roscpp's subscriber queue
+  // (queue_size) fills only if this thread starves; what it drops then is read back from roscpp.
+  ros::CallbackQueue intake_queue_;
+  std::unique_ptr<ros::AsyncSpinner> intake_spinner_;
   ros::Subscriber objects_sub_, points_sub_;
+  std::unique_ptr<SubscriberDrops> subscriber_drops_;  ///< polled by the diagnostics timer
   std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   diagnostic_updater::Updater updater_;
@@ -160,7 +169,10 @@ class CompletionNode {
 
   // Statistics for /diagnostics (under stats_mutex_).
   std::mutex stats_mutex_;
-  std::size_t messages_ = 0, objects_ok_ = 0, dropped_ = 0, skipped_class_ = 0;
+  std::size_t messages_ = 0, objects_ok_ = 0, skipped_class_ = 0;
+  // Inputs dropped: by the node's queue (messages and their objects), and by roscpp's subscriber
+  // queue before the node saw them (messages, contents unknown).
+  std::size_t dropped_ = 0, dropped_objects_ = 0, dropped_unseen_ = 0;
   // The MMD gate and exact values: decisions, values refreshed, published objects whose value was
   // older than max_mmd_age or missing (stale), tracks still without a value after the last refresh.
   std::size_t gate_within_ = 0, gate_exceeded_ = 0, mmd_refreshed_ = 0, mmd_stale_ = 0,
