@@ -98,5 +98,5 @@ add_test(NAME test_format COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_format)
 # through the same targets in the normal build; scripts/fuzz runs the targets under libFuzzer.
 add_executable(fuzz_replay fuzz/fuzz_replay.cpp fuzz/fuzz_targets.cpp)
 target_link_libraries(fuzz_replay PRIVATE lidar_completion_sim lidar_completion_model
-  lidar_completion_ros)
+  lidar_completion_ros lidar_completion_train yaml-cpp)
 add_test(NAME test_fuzz_regressions COMMAND fuzz_replay ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)

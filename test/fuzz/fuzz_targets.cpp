@@ -13,12 +13,14 @@
 #include <geometry_msgs/Pose.h>
 #include <geometry_msgs/Vector3.h>
 #include <sensor_msgs/PointCloud2.h>
+#include <yaml-cpp/yaml.h>
 
 #include "lidar_completion/core/io.h"
 #include "lidar_completion/model/manifest.h"
 #include "lidar_completion/ros/cloud_conversion.h"
 #include "lidar_completion/sim/kitti.h"
 #include "lidar_completion/sim/lidar.h"
+#include "lidar_completion/train/train_config.h"
 
 namespace lidar_completion::fuzz {
 namespace {
@@ -213,6 +215,36 @@ void segmentedObjects(const std::string& path) {
   }
 }
 
+/// A training config file (`lidar_completion train --config`): std::invalid_argument naming the
+/// key is its documented error (a loss or network error included).
+void trainConfig(const std::string& path) {
+  expectOnly<std::invalid_argument>([&] { TrainConfig::fromYaml(path); });
+}
+
+/// A loss as the CLI takes it (line 1 the name, line 2 the reduction, then key=value lines), and
+/// the same text as the YAML `loss:` map of a training config.
+void lossSpec(const std::string& path) {
+  const std::vector<std::uint8_t> bytes = readAll(path);
+  const std::string text(bytes.begin(), bytes.end());
+  std::vector<std::string> lines;
+  std::size_t begin = 0;
+  while (begin <= text.size()) {
+    const std::size_t end = std::min(text.find('\n', begin), text.size());
+    lines.push_back(text.substr(begin, end - begin));
+    begin = end + 1;
+  }
+  lines.resize(std::max<std::size_t>(lines.size(), 2));
+  const std::vector<std::string> key_values(lines.begin() + 2, lines.end());
+  expectOnly<InvalidLossSpec>([&] { parseLossSpec(lines[0], key_values, lines[1]); });
+  YAML::Node node;
+  try {
+    node = YAML::Load(text);
+  } catch (const YAML::Exception&) {
+    return;  // not YAML: the config reader refuses it with the file's name
+  }
+  expectOnly<InvalidLossSpec>([&] { lossSpecFromYaml(node); });
+}
+
 }  // namespace
 
 const std::vector<Target>& targets() {
@@ -226,7 +258,9 @@ const std::vector<Target>& targets() {
                                        {"laser_calibration", ".json", laserCalibration},
                                        {"model_manifest", ".yaml", modelManifest},
                                        {"pointcloud2", ".bin", pointCloud2},
-                                       {"segmented_objects", ".bin", segmentedObjects}};
+                                       {"segmented_objects", ".bin", segmentedObjects},
+                                       {"train_config", ".yaml", trainConfig},
+                                       {"loss_spec", ".txt", lossSpec}};
   return all;
 }
 

@@ -5,51 +5,10 @@
 #include <functional>
 #include <string>
 
-#include "lidar_completion/losses/registry.h"
-#include "lidar_completion/model/manifest.h"
 #include "lidar_completion/train/distributed.h"
+#include "lidar_completion/train/train_config.h"
 
 namespace lidar_completion {
-
-struct TrainConfig {
-  std::string dataset;  ///< folder made by `lidar_completion dataset`
-  std::string out_dir;  ///< model.pt/.yaml, checkpoint.pt, log.csv, histogram.csv, curves.png
-  NetworkConfig network = NetworkConfig::online();
-  LossSpec loss;  ///< default: landau, mean
-  /// pcn: coarse + alpha(step) * fine, PCN's alpha schedule scaled to `steps` (0.01, 0.1, 0.5, 1 at
-  /// 0/10/20/50% of training); sum: coarse + fine + partial_weight * one-sided(partial -> fine),
-  /// the public code's form.
-  std::string composition = "pcn";
-  double partial_weight = 1.0;  ///< sum composition only
-  double loss_scale = 1.0;      ///< multiplies the total (the public code uses 1e3)
-  int batch_size = 16;
-  long long steps = 2000;
-  double learning_rate = 1e-3;
-  double lr_decay = 0.7;           ///< multiply the rate by this ...
-  long long lr_decay_every = 500;  ///< ... every this many steps
-  double min_learning_rate = 1e-5;
-  int gt_points = 4096;  ///< random subset of the complete cloud per sample and step
-  /// Ground-truth points the coarse stage is compared with (the first of the gt_points subset);
-  /// 0 = as many as the coarse stage has points (PCN's coarse term).
-  int coarse_gt_points = 0;
-  long long val_every = 250;
-  int val_samples = 64;
-  long long checkpoint_every = 250;
-  std::uint64_t seed = 1;
-  int num_threads = 2;
-  /// Stop (with a checkpoint) after this step, as an interrupted run would; 0 = run to `steps`.
-  long long stop_after = 0;
-  /// Inputs packed (all elements' points concatenated, segment max-pool) instead of padded to
-  /// the batch's longest; the padded path is kept for the benchmark that compares them.
-  bool packed_inputs = true;
-  /// glibc keeps freed tensor buffers (tuneAllocatorForTorch); off only for the benchmark.
-  bool tune_allocator = true;
-
-  /// Reads config/train/NAME.yaml (keys as the fields; `network:` and `loss:` as maps). Throws
-  /// std::invalid_argument naming a bad key or value.
-  static TrainConfig fromYaml(const std::string& path);
-  void validate() const;
-};
 
 /// Wall seconds of one training step by phase.
 struct StepTimes {

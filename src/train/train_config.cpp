@@ -1,0 +1,118 @@
+#include "lidar_completion/train/train_config.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <functional>
+#include <map>
+#include <stdexcept>
+
+namespace lidar_completion {
+
+void TrainConfig::validate() const {
+  auto fail = [](const std::string& m) { throw std::invalid_argument("train: " + m); };
+  if (dataset.empty())
+    fail("dataset is required");
+  if (out_dir.empty())
+    fail("out_dir is required");
+  network.validate();
+  if (network.architecture == "torchscript")
+    fail("a TorchScript model cannot be trained here");
+  makeLoss(loss);
+  if (composition != "pcn" && composition != "sum")
+    fail("composition must be pcn or sum, got " + composition);
+  if (batch_size < 1)
+    fail("batch_size must be >= 1");
+  if (steps < 1)
+    fail("steps must be >= 1");
+  if (!(learning_rate > 0))
+    fail("learning_rate must be > 0");
+  if (!(lr_decay > 0 && lr_decay <= 1))
+    fail("lr_decay must be in (0, 1]");
+  if (lr_decay_every < 1)
+    fail("lr_decay_every must be >= 1");
+  if (gt_points < 1)
+    fail("gt_points must be >= 1");
+  if (coarse_gt_points < 0 || coarse_gt_points > gt_points)
+    fail("coarse_gt_points must be in [0, gt_points], got " + std::to_string(coarse_gt_points));
+  if (val_every < 1 || checkpoint_every < 1)
+    fail("val_every and checkpoint_every must be >= 1");
+  if (val_samples < 1)
+    fail("val_samples must be >= 1");
+  if (num_threads < 1)
+    fail("num_threads must be >= 1");
+  if (stop_after < 0)
+    fail("stop_after must be >= 0");
+  if (!(partial_weight >= 0) || !(loss_scale > 0))
+    fail("partial_weight must be >= 0 and loss_scale > 0");
+}
+
+namespace {
+
+using KeyReader = std::function<void(TrainConfig&, const YAML::Node&)>;
+
+/// A reader of one scalar field: the key's value converted to the field's type.
+template <typename T>
+KeyReader field(T TrainConfig::*member) {
+  return [member](TrainConfig& c, const YAML::Node& v) { c.*member = v.as<T>(); };
+}
+
+/// Every key of a training config and how it is read: one table, so a new field is one line.
+const std::map<std::string, KeyReader>& trainKeys() {
+  static const std::map<std::string, KeyReader> keys{
+      {"dataset", field(&TrainConfig::dataset)},
+      {"out_dir", field(&TrainConfig::out_dir)},
+      {"loss", [](TrainConfig& c, const YAML::Node& v) { c.loss = lossSpecFromYaml(v); }},
+      {"network",
+       [](TrainConfig& c, const YAML::Node& v) { c.network = NetworkConfig::fromYaml(v); }},
+      {"composition", field(&TrainConfig::composition)},
+      {"partial_weight", field(&TrainConfig::partial_weight)},
+      {"loss_scale", field(&TrainConfig::loss_scale)},
+      {"batch_size", field(&TrainConfig::batch_size)},
+      {"steps", field(&TrainConfig::steps)},
+      {"learning_rate", field(&TrainConfig::learning_rate)},
+      {"lr_decay", field(&TrainConfig::lr_decay)},
+      {"lr_decay_every", field(&TrainConfig::lr_decay_every)},
+      {"min_learning_rate", field(&TrainConfig::min_learning_rate)},
+      {"gt_points", field(&TrainConfig::gt_points)},
+      {"coarse_gt_points", field(&TrainConfig::coarse_gt_points)},
+      {"val_every", field(&TrainConfig::val_every)},
+      {"val_samples", field(&TrainConfig::val_samples)},
+      {"checkpoint_every", field(&TrainConfig::checkpoint_every)},
+      {"seed", field(&TrainConfig::seed)},
+      {"num_threads", field(&TrainConfig::num_threads)},
+      {"packed_inputs", field(&TrainConfig::packed_inputs)},
+      {"tune_allocator", field(&TrainConfig::tune_allocator)}};
+  return keys;
+}
+
+}  // namespace
+
+TrainConfig TrainConfig::fromYaml(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument(path + ": cannot read the training config (" + e.what() + ")");
+  }
+  TrainConfig c;
+  std::string key;
+  try {
+    for (const auto& kv : root) {
+      key = kv.first.as<std::string>();
+      const auto reader = trainKeys().find(key);
+      if (reader == trainKeys().end())
+        throw std::invalid_argument(path + ": unknown key '" + key + "'");
+      reader->second(c, kv.second);
+    }
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument(path + ": " + key + ": bad value (" + e.what() + ")");
+  } catch (const InvalidLossSpec& e) {
+    throw std::invalid_argument(path + ": " + e.what());
+  } catch (const ModelError& e) {
+    throw std::invalid_argument(path + ": " + e.what());
+  }
+  c.validate();
+  return c;
+}
+
+}  // namespace lidar_completion
