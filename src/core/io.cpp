@@ -159,14 +159,30 @@ bool lzfDecompress(const std::uint8_t* in, std::size_t in_size, std::uint8_t* ou
   return op == out_end;
 }
 
-PointCloud readPcd(const std::string& path) {
-  const std::string bytes = readWholeFile(path);
-  HeaderReader header(bytes, path);
+/// Reads an ascii coordinate; a word that is not entirely a number fails at its line.
+double parseCoordinate(const std::string& word, const HeaderReader& at) {
+  char* end = nullptr;
+  const double v = std::strtod(word.c_str(), &end);
+  if (end != word.c_str() + word.size())
+    at.fail("'" + word + "' is not a number");
+  return v;
+}
+
+/// A PCD header: the fields of a point record, the point count and the kind of data.
+struct PcdLayout {
   std::vector<std::string> fields, types;
   std::vector<std::uint64_t> sizes, counts;
   std::uint64_t width = 0, height = 1, points = 0;
   bool have_width = false, have_points = false;
   std::string data_kind;
+  std::vector<std::size_t> offsets;  ///< of each field within a record
+  std::size_t point_step = 0;        ///< bytes per record
+  int xyz[3] = {-1, -1, -1};         ///< the fields of x, y and z
+};
+
+/// The header lines up to DATA, as written (the reader stops at the first data byte).
+PcdLayout readPcdHeaderLines(HeaderReader& header) {
+  PcdLayout l;
   std::string line;
   while (header.next(line)) {
     const auto words = splitWords(line);
@@ -189,178 +205,207 @@ PointCloud readPcd(const std::string& path) {
     if (key == "VERSION" || key == "VIEWPOINT") {
       continue;
     } else if (key == "FIELDS" || key == "COLUMNS") {
-      fields.assign(words.begin() + 1, words.end());
+      l.fields.assign(words.begin() + 1, words.end());
     } else if (key == "SIZE") {
-      numbers(sizes);
+      numbers(l.sizes);
     } else if (key == "TYPE") {
-      types.assign(words.begin() + 1, words.end());
+      l.types.assign(words.begin() + 1, words.end());
     } else if (key == "COUNT") {
-      numbers(counts);
+      numbers(l.counts);
     } else if (key == "WIDTH") {
-      single(width);
-      have_width = true;
+      single(l.width);
+      l.have_width = true;
     } else if (key == "HEIGHT") {
-      single(height);
+      single(l.height);
     } else if (key == "POINTS") {
-      single(points);
-      have_points = true;
+      single(l.points);
+      l.have_points = true;
     } else if (key == "DATA") {
       if (words.size() != 2)
         header.fail("DATA needs one of ascii, binary, binary_compressed");
-      data_kind = words[1];
+      l.data_kind = words[1];
       break;
     } else {
       header.fail("unknown PCD header key '" + key + "' (is this a PCD file?)");
     }
   }
-  if (data_kind.empty())
+  return l;
+}
+
+/// The header's lists agree in length and its point counts with each other.
+void checkPcdCounts(PcdLayout& l, const std::string& path) {
+  if (l.data_kind.empty())
     throw PointCloudIoError(path + ": malformed PCD header: no DATA line");
-  if (fields.empty())
+  if (l.fields.empty())
     throw PointCloudIoError(path + ": malformed PCD header: no FIELDS line");
-  if (counts.empty())
-    counts.assign(fields.size(), 1);
-  if (sizes.size() != fields.size() || types.size() != fields.size() ||
-      counts.size() != fields.size()) {
+  if (l.counts.empty())
+    l.counts.assign(l.fields.size(), 1);
+  if (l.sizes.size() != l.fields.size() || l.types.size() != l.fields.size() ||
+      l.counts.size() != l.fields.size()) {
     throw PointCloudIoError(path +
                             ": malformed PCD header: FIELDS, SIZE, TYPE and COUNT differ "
                             "in length");
   }
-  if (!have_points && !have_width) {
+  if (!l.have_points && !l.have_width) {
     throw PointCloudIoError(path + ": malformed PCD header: no POINTS or WIDTH");
   }
-  if (!have_points)
-    points = checkedProduct(width, height, path, "WIDTH x HEIGHT");
-  if (have_width && checkedProduct(width, height, path, "WIDTH x HEIGHT") != points) {
+  if (!l.have_points)
+    l.points = checkedProduct(l.width, l.height, path, "WIDTH x HEIGHT");
+  if (l.have_width && checkedProduct(l.width, l.height, path, "WIDTH x HEIGHT") != l.points) {
     throw PointCloudIoError(path + ": malformed PCD header: WIDTH x HEIGHT != POINTS");
   }
-  // Field layout within a record.
-  std::vector<std::size_t> offsets(fields.size());
-  std::size_t point_step = 0;
-  for (std::size_t f = 0; f < fields.size(); ++f) {
-    if (sizes[f] != 1 && sizes[f] != 2 && sizes[f] != 4 && sizes[f] != 8) {
-      throw PointCloudIoError(path + ": field '" + fields[f] + "' has size " +
-                              std::to_string(sizes[f]) + " (need 1, 2, 4 or 8)");
+}
+
+/// Field offsets within a record, and x, y and z as FLOAT32 or FLOAT64 fields.
+void layOutPcdFields(PcdLayout& l, const std::string& path) {
+  l.offsets.resize(l.fields.size());
+  for (std::size_t f = 0; f < l.fields.size(); ++f) {
+    if (l.sizes[f] != 1 && l.sizes[f] != 2 && l.sizes[f] != 4 && l.sizes[f] != 8) {
+      throw PointCloudIoError(path + ": field '" + l.fields[f] + "' has size " +
+                              std::to_string(l.sizes[f]) + " (need 1, 2, 4 or 8)");
     }
-    if (counts[f] == 0 || counts[f] > 1 << 16) {
-      throw PointCloudIoError(path + ": field '" + fields[f] + "' has a bad COUNT");
+    if (l.counts[f] == 0 || l.counts[f] > 1 << 16) {
+      throw PointCloudIoError(path + ": field '" + l.fields[f] + "' has a bad COUNT");
     }
-    offsets[f] = point_step;
-    point_step += sizes[f] * counts[f];
-    if (point_step > (1u << 30))
+    l.offsets[f] = l.point_step;
+    l.point_step += l.sizes[f] * l.counts[f];
+    if (l.point_step > (1u << 30))
       throw PointCloudIoError(path + ": malformed PCD header: a point record over 1 GiB");
   }
-  int xyz[3] = {-1, -1, -1};
   const char* axis[3] = {"x", "y", "z"};
   for (int c = 0; c < 3; ++c) {
-    for (std::size_t f = 0; f < fields.size(); ++f) {
-      if (fields[f] == axis[c])
-        xyz[c] = static_cast<int>(f);
+    for (std::size_t f = 0; f < l.fields.size(); ++f) {
+      if (l.fields[f] == axis[c])
+        l.xyz[c] = static_cast<int>(f);
     }
-    if (xyz[c] < 0)
+    if (l.xyz[c] < 0)
       throw PointCloudIoError(path + ": no '" + axis[c] + "' field (need x, y and z)");
-    const auto f = static_cast<std::size_t>(xyz[c]);
-    if (types[f] != "F" || (sizes[f] != 4 && sizes[f] != 8)) {
+    const auto f = static_cast<std::size_t>(l.xyz[c]);
+    if (l.types[f] != "F" || (l.sizes[f] != 4 && l.sizes[f] != 8)) {
       throw PointCloudIoError(path + ": field '" + std::string(axis[c]) +
                               "' must be FLOAT32 or FLOAT64 (PCD type F, size 4 or 8)");
     }
   }
-  const std::size_t data_start = header.offset();
-  const std::size_t available = bytes.size() - data_start;
-  // Before the allocation: an ascii point needs at least "0 0 0\n", binary data its records.
-  if (data_kind == "ascii") {
-    requirePointsFit(points, 6, available, path, "ascii");
-  } else if (data_kind == "binary") {
-    requirePointsFit(points, point_step, available, path, "binary");
-  } else if (data_kind == "binary_compressed") {
+}
+
+/// Before the allocation: the points fit the bytes after the header (an ascii point needs at
+/// least "0 0 0\n", binary data its records) and the kind of data is known.
+void requirePcdDataFits(const PcdLayout& l, std::size_t available, const std::string& path) {
+  if (l.data_kind == "ascii") {
+    requirePointsFit(l.points, 6, available, path, "ascii");
+  } else if (l.data_kind == "binary") {
+    requirePointsFit(l.points, l.point_step, available, path, "binary");
+  } else if (l.data_kind == "binary_compressed") {
     // An LZF back reference of 3 bytes expands to at most 264: no block expands beyond 132x.
-    const std::uint64_t raw = checkedProduct(points, point_step, path, "POINTS x record size");
+    const std::uint64_t raw = checkedProduct(l.points, l.point_step, path, "POINTS x record size");
     if (raw / 132 > available) {
-      requirePointsFit(points, point_step, 132 * static_cast<std::uint64_t>(available), path,
+      requirePointsFit(l.points, l.point_step, 132 * static_cast<std::uint64_t>(available), path,
                        "compressed");
     }
   } else {
     // Refused here, before the allocation: no size check above applies to an unknown kind (a
     // fuzzing run found WIDTH 6e14 with DATA 'L' allocating petabytes).
-    throw PointCloudIoError(path + ": unknown DATA '" + data_kind +
+    throw PointCloudIoError(path + ": unknown DATA '" + l.data_kind +
                             "' (expected ascii, binary or binary_compressed)");
   }
-  const std::size_t n = static_cast<std::size_t>(points);
-  PointCloud cloud(n);
-  if (data_kind == "ascii") {
-    std::size_t column_of[3];
+}
+
+void readPcdAscii(const PcdLayout& l, HeaderReader& lines, const std::string& path,
+                  PointCloud& cloud) {
+  std::size_t column_of[3];
+  for (int c = 0; c < 3; ++c) {
+    std::size_t column = 0;
+    for (std::size_t f = 0; f < static_cast<std::size_t>(l.xyz[c]); ++f)
+      column += l.counts[f];
+    column_of[c] = column;
+  }
+  const std::size_t n = cloud.size();
+  std::size_t read = 0;
+  std::string line;
+  while (read < n && lines.next(line)) {
+    const auto words = splitWords(line);
+    if (words.empty())
+      continue;
     for (int c = 0; c < 3; ++c) {
-      std::size_t column = 0;
-      for (std::size_t f = 0; f < static_cast<std::size_t>(xyz[c]); ++f)
-        column += counts[f];
-      column_of[c] = column;
+      if (column_of[c] >= words.size())
+        lines.fail("too few values on a point line");
+      cloud[read][c] = parseCoordinate(words[column_of[c]], lines);
     }
-    std::size_t read = 0;
-    while (read < n && header.next(line)) {
-      const auto words = splitWords(line);
-      if (words.empty())
-        continue;
-      for (int c = 0; c < 3; ++c) {
-        if (column_of[c] >= words.size())
-          header.fail("too few values on a point line");
-        const std::string& w = words[column_of[c]];
-        char* end = nullptr;
-        const double v = std::strtod(w.c_str(), &end);
-        if (end != w.c_str() + w.size())
-          header.fail("'" + w + "' is not a number");
-        cloud[read][c] = v;
-      }
-      ++read;
-    }
-    if (read < n) {
-      throw PointCloudIoError(path + ": truncated ascii data (" + std::to_string(read) + " of " +
-                              std::to_string(n) + " points)");
-    }
-  } else if (data_kind == "binary") {
-    const std::size_t need = n * point_step;
-    if (bytes.size() - data_start < need) {
-      throw PointCloudIoError(path + ": truncated binary data (" +
-                              std::to_string(bytes.size() - data_start) + " of " +
-                              std::to_string(need) + " bytes)");
-    }
-    const char* base = bytes.data() + data_start;
-    for (std::size_t i = 0; i < n; ++i) {
-      for (int c = 0; c < 3; ++c) {
-        const auto f = static_cast<std::size_t>(xyz[c]);
-        cloud[i][c] = readFloat(base + i * point_step + offsets[f], sizes[f]);
-      }
-    }
-  } else if (data_kind == "binary_compressed") {
-    if (bytes.size() - data_start < 8)
-      throw PointCloudIoError(path + ": truncated compressed data");
-    std::uint32_t compressed = 0, uncompressed = 0;
-    std::memcpy(&compressed, bytes.data() + data_start, 4);
-    std::memcpy(&uncompressed, bytes.data() + data_start + 4, 4);
-    if (uncompressed != n * point_step) {
-      throw PointCloudIoError(path + ": compressed block holds " + std::to_string(uncompressed) +
-                              " bytes, the header implies " + std::to_string(n * point_step));
-    }
-    if (bytes.size() - data_start - 8 < compressed) {
-      throw PointCloudIoError(path + ": truncated compressed data (" +
-                              std::to_string(bytes.size() - data_start - 8) + " of " +
-                              std::to_string(compressed) + " bytes)");
-    }
-    std::vector<std::uint8_t> plain(uncompressed);
-    if (n > 0 &&
-        !lzfDecompress(reinterpret_cast<const std::uint8_t*>(bytes.data() + data_start + 8),
-                       compressed, plain.data(), plain.size())) {
-      throw PointCloudIoError(path + ": corrupt compressed data (LZF)");
-    }
-    // binary_compressed stores fields one after another (all x, then all y, ...).
+    ++read;
+  }
+  if (read < n) {
+    throw PointCloudIoError(path + ": truncated ascii data (" + std::to_string(read) + " of " +
+                            std::to_string(n) + " points)");
+  }
+}
+
+void readPcdBinary(const PcdLayout& l, const std::string& bytes, std::size_t data_start,
+                   const std::string& path, PointCloud& cloud) {
+  const std::size_t n = cloud.size();
+  const std::size_t need = n * l.point_step;
+  if (bytes.size() - data_start < need) {
+    throw PointCloudIoError(path + ": truncated binary data (" +
+                            std::to_string(bytes.size() - data_start) + " of " +
+                            std::to_string(need) + " bytes)");
+  }
+  const char* base = bytes.data() + data_start;
+  for (std::size_t i = 0; i < n; ++i) {
     for (int c = 0; c < 3; ++c) {
-      const auto f = static_cast<std::size_t>(xyz[c]);
-      const std::size_t field_start = offsets[f] * n;
-      const std::size_t stride = sizes[f] * counts[f];
-      for (std::size_t i = 0; i < n; ++i) {
-        cloud[i][c] = readFloat(
-            reinterpret_cast<const char*>(plain.data()) + field_start + i * stride, sizes[f]);
-      }
+      const auto f = static_cast<std::size_t>(l.xyz[c]);
+      cloud[i][c] = readFloat(base + i * l.point_step + l.offsets[f], l.sizes[f]);
     }
   }
+}
+
+void readPcdCompressed(const PcdLayout& l, const std::string& bytes, std::size_t data_start,
+                       const std::string& path, PointCloud& cloud) {
+  const std::size_t n = cloud.size();
+  if (bytes.size() - data_start < 8)
+    throw PointCloudIoError(path + ": truncated compressed data");
+  std::uint32_t compressed = 0, uncompressed = 0;
+  std::memcpy(&compressed, bytes.data() + data_start, 4);
+  std::memcpy(&uncompressed, bytes.data() + data_start + 4, 4);
+  if (uncompressed != n * l.point_step) {
+    throw PointCloudIoError(path + ": compressed block holds " + std::to_string(uncompressed) +
+                            " bytes, the header implies " + std::to_string(n * l.point_step));
+  }
+  if (bytes.size() - data_start - 8 < compressed) {
+    throw PointCloudIoError(path + ": truncated compressed data (" +
+                            std::to_string(bytes.size() - data_start - 8) + " of " +
+                            std::to_string(compressed) + " bytes)");
+  }
+  std::vector<std::uint8_t> plain(uncompressed);
+  if (n > 0 && !lzfDecompress(reinterpret_cast<const std::uint8_t*>(bytes.data() + data_start + 8),
+                              compressed, plain.data(), plain.size())) {
+    throw PointCloudIoError(path + ": corrupt compressed data (LZF)");
+  }
+  // binary_compressed stores fields one after another (all x, then all y, ...).
+  for (int c = 0; c < 3; ++c) {
+    const auto f = static_cast<std::size_t>(l.xyz[c]);
+    const std::size_t field_start = l.offsets[f] * n;
+    const std::size_t stride = l.sizes[f] * l.counts[f];
+    for (std::size_t i = 0; i < n; ++i) {
+      cloud[i][c] = readFloat(
+          reinterpret_cast<const char*>(plain.data()) + field_start + i * stride, l.sizes[f]);
+    }
+  }
+}
+
+PointCloud readPcd(const std::string& path) {
+  const std::string bytes = readWholeFile(path);
+  HeaderReader header(bytes, path);
+  PcdLayout layout = readPcdHeaderLines(header);
+  checkPcdCounts(layout, path);
+  layOutPcdFields(layout, path);
+  const std::size_t data_start = header.offset();
+  requirePcdDataFits(layout, bytes.size() - data_start, path);
+  PointCloud cloud(static_cast<std::size_t>(layout.points));
+  if (layout.data_kind == "ascii")
+    readPcdAscii(layout, header, path, cloud);
+  else if (layout.data_kind == "binary")
+    readPcdBinary(layout, bytes, data_start, path, cloud);
+  else
+    readPcdCompressed(layout, bytes, data_start, path, cloud);
   return cloud;
 }
 
@@ -380,24 +425,40 @@ bool plyIsFloat(const std::string& type) {
   return type == "float" || type == "float32" || type == "double" || type == "float64";
 }
 
-PointCloud readPly(const std::string& path) {
-  const std::string bytes = readWholeFile(path);
-  HeaderReader header(bytes, path);
+struct PlyProperty {
+  std::string name, type;
+  bool list = false;
+};
+
+struct PlyElement {
+  std::string name;
+  std::uint64_t count = 0;
+  std::vector<PlyProperty> properties;
+  /// Bytes of one binary record (list properties have no fixed size and count 0).
+  std::size_t recordSize() const {
+    std::size_t size = 0;
+    for (const auto& p : properties)
+      size += plyTypeSize(p.type);
+    return size;
+  }
+};
+
+/// A PLY header: its format and elements, and where x, y and z are among the vertex properties.
+struct PlyLayout {
+  std::string format;
+  std::vector<PlyElement> elements;
+  std::size_t vertex_element = 0;  ///< index in elements
+  int xyz[3] = {-1, -1, -1};       ///< vertex properties of x, y and z
+  const PlyElement& vertex() const { return elements[vertex_element]; }
+};
+
+/// The header lines up to end_header, as written (the reader stops at the first data byte).
+PlyLayout readPlyHeaderLines(HeaderReader& header, const std::string& path) {
   std::string line;
   if (!header.next(line) || line != "ply") {
     throw PointCloudIoError(path + ": not a PLY file (first line is not 'ply')");
   }
-  struct Property {
-    std::string name, type;
-    bool list = false;
-  };
-  struct Element {
-    std::string name;
-    std::uint64_t count = 0;
-    std::vector<Property> properties;
-  };
-  std::vector<Element> elements;
-  std::string format;
+  PlyLayout l;
   bool ended = false;
   while (header.next(line)) {
     const auto words = splitWords(line);
@@ -408,21 +469,21 @@ PointCloud readPly(const std::string& path) {
     if (words[0] == "format") {
       if (words.size() < 2)
         header.fail("format needs a kind");
-      format = words[1];
+      l.format = words[1];
     } else if (words[0] == "element") {
       std::uint64_t count;
       if (words.size() != 3 || !parseUnsigned(words[2], count))
         header.fail("bad element line");
-      elements.push_back({words[1], count, {}});
+      l.elements.push_back({words[1], count, {}});
     } else if (words[0] == "property") {
-      if (elements.empty())
+      if (l.elements.empty())
         header.fail("property before any element");
       if (words.size() == 5 && words[1] == "list") {
-        elements.back().properties.push_back({words[4], words[3], true});
+        l.elements.back().properties.push_back({words[4], words[3], true});
       } else if (words.size() == 3) {
         if (plyTypeSize(words[1]) == 0)
           header.fail("unknown property type '" + words[1] + "'");
-        elements.back().properties.push_back({words[2], words[1], false});
+        l.elements.back().properties.push_back({words[2], words[1], false});
       } else {
         header.fail("bad property line");
       }
@@ -435,21 +496,25 @@ PointCloud readPly(const std::string& path) {
   }
   if (!ended)
     throw PointCloudIoError(path + ": malformed PLY header: no end_header");
-  if (format != "ascii" && format != "binary_little_endian") {
-    throw PointCloudIoError(path + ": PLY format '" + format +
+  return l;
+}
+
+/// A supported format, the vertex element, and x, y and z as float or double properties.
+void locatePlyVertices(PlyLayout& l, const std::string& path) {
+  if (l.format != "ascii" && l.format != "binary_little_endian") {
+    throw PointCloudIoError(path + ": PLY format '" + l.format +
                             "' is not supported (ascii or binary_little_endian)");
   }
-  std::size_t vertex_element = elements.size();
-  for (std::size_t e = 0; e < elements.size(); ++e) {
-    if (elements[e].name == "vertex") {
-      vertex_element = e;
+  l.vertex_element = l.elements.size();
+  for (std::size_t e = 0; e < l.elements.size(); ++e) {
+    if (l.elements[e].name == "vertex") {
+      l.vertex_element = e;
       break;
     }
   }
-  if (vertex_element == elements.size())
+  if (l.vertex_element == l.elements.size())
     throw PointCloudIoError(path + ": no 'vertex' element");
-  const Element& vertex = elements[vertex_element];
-  int xyz[3] = {-1, -1, -1};
+  const PlyElement& vertex = l.vertex();
   const char* axis[3] = {"x", "y", "z"};
   for (std::size_t p = 0; p < vertex.properties.size(); ++p) {
     if (vertex.properties[p].list) {
@@ -457,87 +522,99 @@ PointCloud readPly(const std::string& path) {
     }
     for (int c = 0; c < 3; ++c) {
       if (vertex.properties[p].name == axis[c])
-        xyz[c] = static_cast<int>(p);
+        l.xyz[c] = static_cast<int>(p);
     }
   }
   for (int c = 0; c < 3; ++c) {
-    if (xyz[c] < 0)
+    if (l.xyz[c] < 0)
       throw PointCloudIoError(path + ": no '" + axis[c] + "' property (need x, y and z)");
-    if (!plyIsFloat(vertex.properties[static_cast<std::size_t>(xyz[c])].type)) {
+    if (!plyIsFloat(vertex.properties[static_cast<std::size_t>(l.xyz[c])].type)) {
       throw PointCloudIoError(path + ": property '" + std::string(axis[c]) +
                               "' must be float or double");
     }
   }
-  const std::size_t n = static_cast<std::size_t>(vertex.count);
-  std::size_t vertex_step = 0;
-  for (const auto& p : vertex.properties)
-    vertex_step += plyTypeSize(p.type);
-  // Before the allocation: an ascii vertex needs at least "0 0 0\n", a binary one its record.
-  requirePointsFit(vertex.count, format == "ascii" ? 6 : std::max<std::size_t>(1, vertex_step),
-                   bytes.size() - std::min(bytes.size(), header.offset()), path,
-                   format == "ascii" ? "ascii" : "binary");
-  PointCloud cloud(n);
-  if (format == "ascii") {
-    std::uint64_t skip = 0;  // lines of the elements before the vertices
-    for (std::size_t e = 0; e < vertex_element; ++e)
-      skip += elements[e].count;
-    for (std::uint64_t i = 0; i < skip; ++i) {
-      if (!header.next(line))
-        throw PointCloudIoError(path + ": truncated PLY data");
+}
+
+void readPlyAscii(const PlyLayout& l, HeaderReader& lines, const std::string& path,
+                  PointCloud& cloud) {
+  std::string line;
+  std::uint64_t skip = 0;  // lines of the elements before the vertices
+  for (std::size_t e = 0; e < l.vertex_element; ++e)
+    skip += l.elements[e].count;
+  for (std::uint64_t i = 0; i < skip; ++i) {
+    if (!lines.next(line))
+      throw PointCloudIoError(path + ": truncated PLY data");
+  }
+  const std::size_t n = cloud.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!lines.next(line)) {
+      throw PointCloudIoError(path + ": truncated ascii data (" + std::to_string(i) + " of " +
+                              std::to_string(n) + " vertices)");
     }
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!header.next(line)) {
-        throw PointCloudIoError(path + ": truncated ascii data (" + std::to_string(i) + " of " +
-                                std::to_string(n) + " vertices)");
-      }
-      const auto words = splitWords(line);
-      if (words.size() < vertex.properties.size())
-        header.fail("too few values on a vertex line");
-      for (int c = 0; c < 3; ++c) {
-        const std::string& w = words[static_cast<std::size_t>(xyz[c])];
-        char* end = nullptr;
-        cloud[i][c] = std::strtod(w.c_str(), &end);
-        if (end != w.c_str() + w.size())
-          header.fail("'" + w + "' is not a number");
-      }
-    }
-  } else {
-    for (std::size_t e = 0; e < vertex_element; ++e) {
-      for (const auto& p : elements[e].properties) {
-        if (p.list) {
-          throw PointCloudIoError(path +
-                                  ": binary PLY with list properties before the vertices "
-                                  "is not supported");
-        }
-      }
-    }
-    std::size_t skip = 0, step = 0;
-    for (std::size_t e = 0; e < vertex_element; ++e) {
-      std::size_t s = 0;
-      for (const auto& p : elements[e].properties)
-        s += plyTypeSize(p.type);
-      skip += checkedProduct(s, elements[e].count, path, "element size x count");
-      if (skip > bytes.size())
-        throw PointCloudIoError(path + ": truncated PLY data (elements before the vertices)");
-    }
-    std::vector<std::size_t> offsets;
-    for (const auto& p : vertex.properties) {
-      offsets.push_back(step);
-      step += plyTypeSize(p.type);
-    }
-    const std::size_t start = header.offset() + skip;
-    if (bytes.size() < start || bytes.size() - start < n * step) {
-      throw PointCloudIoError(path + ": truncated binary data (need " + std::to_string(n * step) +
-                              " bytes of vertices)");
-    }
-    for (std::size_t i = 0; i < n; ++i) {
-      for (int c = 0; c < 3; ++c) {
-        const auto p = static_cast<std::size_t>(xyz[c]);
-        cloud[i][c] = readFloat(bytes.data() + start + i * step + offsets[p],
-                                plyTypeSize(vertex.properties[p].type));
+    const auto words = splitWords(line);
+    if (words.size() < l.vertex().properties.size())
+      lines.fail("too few values on a vertex line");
+    for (int c = 0; c < 3; ++c)
+      cloud[i][c] = parseCoordinate(words[static_cast<std::size_t>(l.xyz[c])], lines);
+  }
+}
+
+void readPlyBinary(const PlyLayout& l, const std::string& bytes, std::size_t data_start,
+                   const std::string& path, PointCloud& cloud) {
+  std::size_t skip = 0;  // bytes of the elements before the vertices
+  for (std::size_t e = 0; e < l.vertex_element; ++e) {
+    for (const auto& p : l.elements[e].properties) {
+      if (p.list) {
+        throw PointCloudIoError(path +
+                                ": binary PLY with list properties before the vertices "
+                                "is not supported");
       }
     }
   }
+  for (std::size_t e = 0; e < l.vertex_element; ++e) {
+    skip += checkedProduct(l.elements[e].recordSize(), l.elements[e].count, path,
+                           "element size x count");
+    if (skip > bytes.size())
+      throw PointCloudIoError(path + ": truncated PLY data (elements before the vertices)");
+  }
+  const PlyElement& vertex = l.vertex();
+  std::vector<std::size_t> offsets;
+  std::size_t step = 0;
+  for (const auto& p : vertex.properties) {
+    offsets.push_back(step);
+    step += plyTypeSize(p.type);
+  }
+  const std::size_t n = cloud.size();
+  const std::size_t start = data_start + skip;
+  if (bytes.size() < start || bytes.size() - start < n * step) {
+    throw PointCloudIoError(path + ": truncated binary data (need " + std::to_string(n * step) +
+                            " bytes of vertices)");
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int c = 0; c < 3; ++c) {
+      const auto p = static_cast<std::size_t>(l.xyz[c]);
+      cloud[i][c] = readFloat(bytes.data() + start + i * step + offsets[p],
+                              plyTypeSize(vertex.properties[p].type));
+    }
+  }
+}
+
+PointCloud readPly(const std::string& path) {
+  const std::string bytes = readWholeFile(path);
+  HeaderReader header(bytes, path);
+  PlyLayout layout = readPlyHeaderLines(header, path);
+  locatePlyVertices(layout, path);
+  const PlyElement& vertex = layout.vertex();
+  const bool ascii = layout.format == "ascii";
+  // Before the allocation: an ascii vertex needs at least "0 0 0\n", a binary one its record.
+  requirePointsFit(vertex.count, ascii ? 6 : std::max<std::size_t>(1, vertex.recordSize()),
+                   bytes.size() - std::min(bytes.size(), header.offset()), path,
+                   ascii ? "ascii" : "binary");
+  PointCloud cloud(static_cast<std::size_t>(vertex.count));
+  if (ascii)
+    readPlyAscii(layout, header, path, cloud);
+  else
+    readPlyBinary(layout, bytes, header.offset(), path, cloud);
   return cloud;
 }
 
