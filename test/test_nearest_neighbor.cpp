@@ -1,9 +1,11 @@
 // The nearest-neighbour engine against an exhaustive double-precision search.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <limits>
+#include <random>
 #include <stdexcept>
 #include <thread>
 
@@ -264,6 +266,36 @@ TEST(FarthestPointSampling, SpreadsOverTheCloud) {
   EXPECT_EQ(sorted, (std::vector<std::int64_t>{0, 1, 2, 3, 4}));
   EXPECT_THROW(farthestPointSample(view(c), 6), InvalidInput);
   EXPECT_THROW(farthestPointSample(view(c), 0), InvalidInput);
+}
+
+TEST(RandomSubset, AllPointsWhenFewerElseADistinctUniformSampleOfThem) {
+  std::mt19937 make(7);
+  const PointCloud cloud = randomCloud(make, 200);
+  std::mt19937_64 rng(1);
+  EXPECT_EQ(randomSubset(cloud, 200, rng), cloud) << "never padded, never reordered";
+  EXPECT_EQ(randomSubset(cloud, 1 << 20, rng), cloud) << "never upsampled";
+  const PointCloud fifty = randomSubset(cloud, 50, rng);
+  ASSERT_EQ(fifty.size(), 50u);
+  std::vector<std::size_t> picked;
+  for (const auto& p : fifty) {
+    const auto it = std::find(cloud.begin(), cloud.end(), p);
+    ASSERT_NE(it, cloud.end()) << "a point not in the cloud";
+    picked.push_back(static_cast<std::size_t>(it - cloud.begin()));
+  }
+  std::sort(picked.begin(), picked.end());
+  EXPECT_EQ(std::unique(picked.begin(), picked.end()), picked.end()) << "drawn without replacement";
+  std::mt19937_64 a(3), b(3);
+  EXPECT_EQ(randomSubset(cloud, 50, a), randomSubset(cloud, 50, b))
+      << "the same seed, the same subset";
+  // Uniform: over many draws of 50 of 200, every point is drawn about a quarter of the time.
+  std::vector<int> hits(cloud.size(), 0);
+  for (int draw = 0; draw < 2000; ++draw) {
+    for (const auto& p : randomSubset(cloud, 50, rng))
+      ++hits[static_cast<std::size_t>(std::find(cloud.begin(), cloud.end(), p) - cloud.begin())];
+  }
+  for (int h : hits)
+    EXPECT_NEAR(h, 500, 100);
+  EXPECT_TRUE(randomSubset(PointCloud{}, 5, rng).empty());
 }
 
 }  // namespace

@@ -383,16 +383,6 @@ TEST(Dataset, DeterministicResumableAndReadable) {
   config.out_dir = a.string();
   config.seed = 99;
   EXPECT_THROW(buildDataset(library, lasers, config), std::runtime_error);
-  // Input sampling: never more than asked, never padded, all points when fewer.
-  std::mt19937_64 rng(1);
-  const PointCloud partial = ra.partial(0);
-  EXPECT_EQ(sampleInput(partial, 1 << 20, rng), partial);
-  if (partial.size() > 5) {
-    const PointCloud five = sampleInput(partial, 5, rng);
-    EXPECT_EQ(five.size(), 5u);
-    for (const auto& p : five)
-      EXPECT_NE(std::find(partial.begin(), partial.end(), p), partial.end());
-  }
   EXPECT_THROW(DatasetReader::open("/nonexistent_dataset", "train"), std::runtime_error);
   fs::remove_all(a);
   fs::remove_all(b);

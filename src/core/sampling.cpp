@@ -44,4 +44,21 @@ template std::vector<std::int64_t> farthestPointSample<float>(CloudView<float>, 
 template std::vector<std::int64_t> farthestPointSample<double>(CloudView<double>, std::size_t,
                                                                std::size_t);
 
+PointCloud randomSubset(const PointCloud& cloud, std::size_t max_points, std::mt19937_64& rng) {
+  if (cloud.size() <= max_points)
+    return cloud;
+  std::vector<std::size_t> order(cloud.size());
+  for (std::size_t i = 0; i < order.size(); ++i)
+    order[i] = i;
+  for (std::size_t i = 0; i < max_points; ++i) {
+    std::uniform_int_distribution<std::size_t> pick(i, order.size() - 1);
+    std::swap(order[i], order[pick(rng)]);
+  }
+  PointCloud out;
+  out.reserve(max_points);
+  for (std::size_t i = 0; i < max_points; ++i)
+    out.push_back(cloud[order[i]]);
+  return out;
+}
+
 }  // namespace lidar_completion

@@ -7,6 +7,7 @@
 #include <mutex>
 #include <random>
 
+#include "lidar_completion/core/sampling.h"
 #include "lidar_completion/core/sha256.h"
 #include "model_io.h"
 
@@ -22,21 +23,13 @@ std::string libtorchVersion() {
 
 torch::Tensor toInput(const PointCloud& cloud, int max_points) {
   requireFiniteNonEmpty(view(cloud), "completion input");
-  std::vector<std::size_t> order(cloud.size());
-  for (std::size_t i = 0; i < order.size(); ++i)
-    order[i] = i;
-  const std::size_t n = std::min<std::size_t>(cloud.size(), static_cast<std::size_t>(max_points));
-  if (n < cloud.size()) {
-    std::mt19937_64 rng(0x5eed);  // fixed: the same input always gives the same output
-    for (std::size_t i = 0; i < n; ++i)
-      std::swap(order[i],
-                order[std::uniform_int_distribution<std::size_t>(i, order.size() - 1)(rng)]);
-  }
-  torch::Tensor t = torch::empty({1, static_cast<std::int64_t>(n), 3}, torch::kFloat);
+  std::mt19937_64 rng(0x5eed);  // fixed: the same input always gives the same output
+  const PointCloud input = randomSubset(cloud, static_cast<std::size_t>(max_points), rng);
+  torch::Tensor t = torch::empty({1, static_cast<std::int64_t>(input.size()), 3}, torch::kFloat);
   float* out = t.data_ptr<float>();
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = 0; i < input.size(); ++i) {
     for (int c = 0; c < 3; ++c)
-      out[3 * i + c] = static_cast<float>(cloud[order[i]][c]);
+      out[3 * i + c] = static_cast<float>(input[i][c]);
   }
   return t;
 }

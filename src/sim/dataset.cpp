@@ -367,22 +367,4 @@ PointCloud DatasetReader::complete(std::size_t i) const {
   return loadPointCloud(samples_.at(i).complete_path);
 }
 
-PointCloud sampleInput(const PointCloud& partial, std::size_t max_points, std::mt19937_64& rng) {
-  if (partial.size() <= max_points)
-    return partial;
-  std::vector<std::size_t> order(partial.size());
-  for (std::size_t i = 0; i < order.size(); ++i)
-    order[i] = i;
-  // A partial Fisher-Yates shuffle: the first max_points entries are a uniform sample.
-  for (std::size_t i = 0; i < max_points; ++i) {
-    std::uniform_int_distribution<std::size_t> pick(i, order.size() - 1);
-    std::swap(order[i], order[pick(rng)]);
-  }
-  PointCloud out;
-  out.reserve(max_points);
-  for (std::size_t i = 0; i < max_points; ++i)
-    out.push_back(partial[order[i]]);
-  return out;
-}
-
 }  // namespace lidar_completion

@@ -15,6 +15,7 @@
 #include "../model/model_io.h"
 #include "data_parallel.h"
 #include "lidar_completion/core/metrics.h"
+#include "lidar_completion/core/sampling.h"
 #include "lidar_completion/model/completer.h"
 #include "lidar_completion/sim/dataset.h"
 
@@ -51,7 +52,7 @@ Batch makeBatch(const std::vector<const PointCloud*>& partials,
   std::vector<PointCloud> inputs;
   std::int64_t total = 0, longest = 1;
   for (const PointCloud* p : partials) {
-    inputs.push_back(sampleInput(*p, static_cast<std::size_t>(max_input), rng));
+    inputs.push_back(randomSubset(*p, static_cast<std::size_t>(max_input), rng));
     total += static_cast<std::int64_t>(inputs.back().size());
     longest = std::max(longest, static_cast<std::int64_t>(inputs.back().size()));
   }
@@ -73,8 +74,8 @@ Batch makeBatch(const std::vector<const PointCloud*>& partials,
       }
     }
     batch.lengths[i] = static_cast<std::int64_t>(input.size());
-    const PointCloud gt = sampleInput(*completes[static_cast<std::size_t>(i)],
-                                      static_cast<std::size_t>(gt_points), rng);
+    const PointCloud gt = randomSubset(*completes[static_cast<std::size_t>(i)],
+                                       static_cast<std::size_t>(gt_points), rng);
     float* g = batch.gt[i].data_ptr<float>();
     for (int k = 0; k < gt_points; ++k) {
       const auto& q = gt[static_cast<std::size_t>(k) % gt.size()];
@@ -297,7 +298,7 @@ double TrainingRun::validate() {
   double sum = 0;
   for (std::size_t i = 0; i < data_.val_partials.size(); ++i) {
     std::mt19937_64 rng(i);
-    const PointCloud input = sampleInput(
+    const PointCloud input = randomSubset(
         data_.val_partials[i], static_cast<std::size_t>(config_.network.max_input_points), rng);
     torch::Tensor x = torch::empty({1, static_cast<std::int64_t>(input.size()), 3});
     float* xp = x.data_ptr<float>();

@@ -1,6 +1,7 @@
 #pragma once
 #include <cstddef>
 #include <cstdint>
+#include <random>
 #include <vector>
 
 #include "lidar_completion/core/point_cloud.h"
@@ -12,5 +13,11 @@ namespace lidar_completion {
 template <typename Scalar>
 std::vector<std::int64_t> farthestPointSample(CloudView<Scalar> cloud, std::size_t count,
                                               std::size_t start = 0);
+
+/// All of `cloud` when it has at most `max_points` points, else `max_points` of them drawn
+/// uniformly without replacement (a partial Fisher-Yates shuffle driven by `rng`). Never padded,
+/// never upsampled. The network input of training (a seeded generator per step) and of inference
+/// (a fixed seed, so the same input gives the same output) alike.
+PointCloud randomSubset(const PointCloud& cloud, std::size_t max_points, std::mt19937_64& rng);
 
 }  // namespace lidar_completion

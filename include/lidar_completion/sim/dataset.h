@@ -86,8 +86,4 @@ class DatasetReader {
   std::vector<DatasetSample> samples_;
 };
 
-/// The network input for a partial cloud: all its real points when it has at most `max_points`,
-/// else `max_points` of them drawn uniformly without replacement. Never padded, never upsampled.
-PointCloud sampleInput(const PointCloud& partial, std::size_t max_points, std::mt19937_64& rng);
-
 }  // namespace lidar_completion
