@@ -12,6 +12,15 @@ set(LC_WARNINGS -Wall -Wextra -Wpedantic -Wno-unused-parameter)
 
 option(LC_BUILD_TESTS "Build the gtest suites" ON)
 option(LC_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+# AddressSanitizer + UndefinedBehaviorSanitizer for every target of this package (SANITIZE=1
+# scripts/test builds with it in build-sanitize/). Debian's libraries (libtorch, roscpp) stay
+# uninstrumented; UBSan findings stop the program.
+option(LC_SANITIZE "Build with ASan and UBSan" OFF)
+if(LC_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+    -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # --- dependencies ---------------------------------------------------------------------------
 # Debian's catkin runs its generators with python3 and needs catkin_pkg: a python3 found first on
@@ -53,6 +62,7 @@ catkin_package(
 # --- core: geometry, nearest neighbours, metrics, I/O (no ROS, no torch) --------------------
 add_library(lidar_completion_core
   src/core/canonical_frame.cpp
+  src/core/gnuplot.cpp
   src/core/io.cpp
   src/core/metrics.cpp
   src/core/nearest_neighbor.cpp

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "lidar_completion/core/gnuplot.h"
 #include "lidar_completion/losses/distillation.h"
 #include "lidar_completion/sim/dataset.h"
 #include "lidar_completion/train/evaluator.h"
@@ -93,6 +94,9 @@ TEST(Trainer, AShortRunLowersTheLossAndWritesEverything) {
   EXPECT_LT(last, 0.8 * first) << "first 10 steps " << first / 10 << ", last 10 " << last / 10;
   for (const char* f : {"model.pt", "model.yaml", "checkpoint.pt", "histogram.csv"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
+  if (gnuplotAvailable()) {
+    EXPECT_GT(fs::file_size(out / "curves.png"), 1000u) << "the training curves";
+  }
   EXPECT_GT(r.best_val_cd_l1, 0.0);
   // The histogram is a distribution over distances.
   std::ifstream hist(out / "histogram.csv");
@@ -285,7 +289,7 @@ TEST(Evaluator, WritesPerObjectRowsAndAPicture) {
     }
   }
   EXPECT_EQ(rows, 5u);
-  if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
+  if (gnuplotAvailable()) {
     EXPECT_TRUE(fs::exists(out / "grid.png"));
   }
   fs::remove_all(run);

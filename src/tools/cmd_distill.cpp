@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "commands.h"
+#include "lidar_completion/core/gnuplot.h"
 #include "lidar_completion/losses/distillation.h"
 #include "lidar_completion/losses/registry.h"
 
@@ -66,9 +67,8 @@ void writeYaml(const std::string& path, const std::vector<DistillationResult>& r
 void writePlot(const std::string& png, const std::vector<DistillationResult>& results,
                const DistanceDistribution& dist, const std::vector<double>& reference,
                const DistillationConfig& config) {
-  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
+  if (!gnuplotAvailable())
     throw std::runtime_error("--plot needs gnuplot (Debian package gnuplot-nox); not found");
-  }
   const std::string data = png + ".dat", script = png + ".gp";
   {
     std::ofstream out(data);
@@ -85,7 +85,7 @@ void writePlot(const std::string& png, const std::vector<DistillationResult>& re
       out << '\n';
     }
   }
-  std::ofstream gp(script);
+  std::ostringstream gp;
   gp << "set terminal pngcairo size 1000,650 enhanced font 'sans,11'\n"
      << "set output '" << png << "'\n"
      << "set title 'Gradient matching (" << methodName(config.method) << "): rescaled z_W vs "
@@ -99,10 +99,9 @@ void writePlot(const std::string& png, const std::vector<DistillationResult>& re
        << "' noenhanced";
   }
   gp << "\n";
-  gp.close();
-  const std::string command = "gnuplot '" + script + "'";
-  if (std::system(command.c_str()) != 0)
-    throw std::runtime_error("gnuplot failed on " + script);
+  std::string error;
+  if (!runGnuplot(script, gp.str(), /*quiet=*/false, &error))
+    throw std::runtime_error(error);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "lidar_completion/core/gnuplot.h"
 #include "lidar_completion/core/io.h"
 #include "lidar_completion/core/metrics.h"
 #include "lidar_completion/model/completer.h"
@@ -82,9 +83,9 @@ struct Example {
 /// Side (x-y) and top (x-z) views of each example: input, completion and ground truth side by
 /// side, one row per example.
 void writeGrid(const fs::path& dir, const std::vector<Example>& examples, const std::string& name) {
-  if (examples.empty() || std::system("command -v gnuplot >/dev/null 2>&1") != 0)
+  if (examples.empty() || !gnuplotAvailable())
     return;
-  std::ofstream gp(dir / (name + ".gp"));
+  std::ostringstream gp;
   gp << "set terminal pngcairo size 2000," << 330 * examples.size() << "\nset output '"
      << (dir / (name + ".png")).string() << "'\nset multiplot layout " << examples.size()
      << ",6\nset size ratio -1\nunset key\nset xrange [-0.6:0.6]\n";
@@ -114,8 +115,7 @@ void writeGrid(const fs::path& dir, const std::vector<Example>& examples, const 
     }
   }
   gp << "unset multiplot\n";
-  gp.close();
-  std::system(("gnuplot '" + (dir / (name + ".gp")).string() + "' 2>/dev/null").c_str());
+  runGnuplot((dir / (name + ".gp")).string(), gp.str(), /*quiet=*/true);
 }
 
 /// Four objects at the 10th, 40th, 70th and 95th percentile of the input point counts.

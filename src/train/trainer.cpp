@@ -11,9 +11,11 @@
 #include <iomanip>
 #include <map>
 #include <random>
+#include <sstream>
 
 #include "../model/model_io.h"
 #include "data_parallel.h"
+#include "lidar_completion/core/gnuplot.h"
 #include "lidar_completion/core/metrics.h"
 #include "lidar_completion/core/sampling.h"
 #include "lidar_completion/model/completer.h"
@@ -111,9 +113,9 @@ PointCloud toCloud(const torch::Tensor& t) {
 }
 
 void writeCurves(const fs::path& dir) {
-  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0)
+  if (!gnuplotAvailable())
     return;
-  std::ofstream gp(dir / "curves.gp");
+  std::ostringstream gp;
   gp << "set terminal pngcairo size 1000,600\nset output '" << (dir / "curves.png").string()
      << "'\n"
      << "set datafile separator ','\nset key autotitle columnhead\nset logscale y\nset grid\n"
@@ -121,8 +123,7 @@ void writeCurves(const fs::path& dir) {
      << "plot '" << (dir / "log.csv").string() << "' using 1:2 with lines title 'total loss', "
      << "'' using 1:3 with lines title 'coarse', '' using 1:4 with lines title 'fine', "
      << "'' using 1:($8 > 0 ? $8 : 1/0) with linespoints pt 7 lw 2 title 'val CD-L1'\n";
-  gp.close();
-  std::system(("gnuplot '" + (dir / "curves.gp").string() + "' 2>/dev/null").c_str());
+  runGnuplot((dir / "curves.gp").string(), gp.str(), /*quiet=*/true);
 }
 
 /// Every cloud of the run in memory, each complete cloud once (per mesh or variant).
