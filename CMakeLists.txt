@@ -29,8 +29,8 @@ if(NOT PYTHON_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python used by catkin")
 endif()
 find_package(catkin REQUIRED COMPONENTS message_generation std_msgs sensor_msgs geometry_msgs
-  roscpp rosbag tf2_msgs nodelet pluginlib message_filters rostest tf2_ros diagnostic_updater diagnostic_msgs
-  dynamic_reconfigure)
+  roscpp rosbag tf2_msgs nodelet pluginlib message_filters rostest tf2_ros tf2_eigen
+  diagnostic_updater diagnostic_msgs dynamic_reconfigure)
 find_package(Eigen3 REQUIRED)
 # PCL: the interop library lidar_completion_pcl (our clouds <-> pcl::PointCloud, PointCloud2
 # through pcl_conversions), tests (our PCD reader on PCL-written files; SACSegmentation and

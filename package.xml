@@ -24,6 +24,7 @@
   <depend>pluginlib</depend>
   <depend>message_filters</depend>
   <depend>tf2_ros</depend>
+  <depend>tf2_eigen</depend>
   <depend>diagnostic_updater</depend>
   <depend>diagnostic_msgs</depend>
   <depend>dynamic_reconfigure</depend>

@@ -1,12 +1,13 @@
 #include "lidar_completion/ros/completion_node.h"
 
+#include <tf2_eigen/tf2_eigen.h>
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <optional>
 #include <set>
 
 #include "lidar_completion/ros/parameters.h"
-#include "lidar_completion/ros/segmenters.h"
 
 namespace lidar_completion {
 namespace {
@@ -351,12 +352,7 @@ std::optional<Eigen::Isometry3d> CompletionNode::lookupTarget(const std_msgs::He
   try {
     const auto t = tf_buffer_->lookupTransform(config_.target_frame, header.frame_id, header.stamp,
                                                ros::Duration(config_.tf_timeout));
-    Eigen::Isometry3d iso = Eigen::Isometry3d::Identity();
-    iso.translation() = Eigen::Vector3d(t.transform.translation.x, t.transform.translation.y,
-                                        t.transform.translation.z);
-    iso.linear() = Eigen::Quaterniond(t.transform.rotation.w, t.transform.rotation.x,
-                                      t.transform.rotation.y, t.transform.rotation.z)
-                       .toRotationMatrix();
+    const Eigen::Isometry3d iso = tf2::transformToEigen(t);
     if (!iso.matrix().allFinite())
       throw std::runtime_error("the transform is not finite");
     return iso;

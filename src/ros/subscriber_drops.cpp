@@ -17,21 +17,25 @@ bool isArray(const XmlRpcValue& v) {
   return v.getType() == XmlRpcValue::TypeArray;
 }
 
-/// The statistics lists of a getBusStats reply: roscpp 1.15 answers [publish, subscribe, ...]
-/// (its callback overwrites the status code with the statistics), the documented form is
-/// [code, message, [publish, subscribe, service]]. Both are accepted.
-XmlRpcValue statisticsLists(XmlRpcValue& reply) {
-  if (!isArray(reply))
+/// The subscriber statistics of a getBusStats reply: [[topic, [[id, bytes, messages, drops, 0],
+/// ...]], ...]. roscpp 1.15 answers [publish, subscribe] (its callback overwrites the status code
+/// with the statistics and the service list with an empty value); the documented form is
+/// [code, message, [publish, subscribe, service]]. Both are accepted. The publisher list has
+/// entries of the same shape (its fourth field counts messages sent), so only the position tells
+/// them apart.
+XmlRpcValue subscriberStats(XmlRpcValue& reply) {
+  if (!isArray(reply) || reply.size() < 2)
     return XmlRpcValue();
-  if (reply.size() >= 3 && reply[0].getType() == XmlRpcValue::TypeInt)
-    return isArray(reply[2]) ? reply[2] : XmlRpcValue();
-  return reply;
+  if (reply[0].getType() == XmlRpcValue::TypeInt) {
+    if (reply.size() < 3 || !isArray(reply[2]) || reply[2].size() < 2)
+      return XmlRpcValue();
+    return reply[2][1];
+  }
+  return reply[1];
 }
 
-/// A subscriber connection's entry is [id, bytes, messages, drops, 0]; a publisher's has four
-/// fields, so a topic this process both publishes and subscribes is read from the right list.
-bool isSubscriberConnection(XmlRpcValue& connection) {
-  return isArray(connection) && connection.size() >= 5 &&
+bool isConnectionStats(XmlRpcValue& connection) {
+  return isArray(connection) && connection.size() >= 4 &&
          connection[0].getType() == XmlRpcValue::TypeInt &&
          connection[3].getType() == XmlRpcValue::TypeInt;
 }
@@ -58,7 +62,7 @@ void SubscriberDrops::readConnections(XmlRpc::XmlRpcValue& list) {
       continue;
     for (int c = 0; c < entry[1].size(); ++c) {
       XmlRpcValue& connection = entry[1][c];
-      if (!isSubscriberConnection(connection))
+      if (!isConnectionStats(connection))
         continue;
       const int drops = connection[3];
       std::uint64_t& kept = per_connection_[{topic, static_cast<int>(connection[0])}];
@@ -84,16 +88,13 @@ std::uint64_t SubscriberDrops::poll(std::string* error) {
     return total();
   }
   try {
-    XmlRpcValue lists = statisticsLists(reply);
-    if (!isArray(lists)) {
+    XmlRpcValue subscribers = subscriberStats(reply);
+    if (!isArray(subscribers)) {
       if (error)
         *error = "getBusStats answered in an unknown layout";
       return total();
     }
-    for (int l = 0; l < lists.size(); ++l) {
-      if (isArray(lists[l]))
-        readConnections(lists[l]);
-    }
+    readConnections(subscribers);
   } catch (const XmlRpc::XmlRpcException& e) {
     if (error)
       *error = "getBusStats answered in an unknown layout: " + e.getMessage();

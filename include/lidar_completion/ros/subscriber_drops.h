@@ -28,7 +28,7 @@ class SubscriberDrops {
   std::uint64_t total() const;
 
  private:
-  /// Adds the drops of the subscriber connections in one statistics list ([[topic, conns]...]).
+  /// Keeps the drops of the connections on `topics_` from the subscriber statistics.
   void readConnections(XmlRpc::XmlRpcValue& list);
   std::vector<std::string> topics_;
   std::map<std::pair<std::string, int>, std::uint64_t> per_connection_;  ///< (topic, id) -> drops
