@@ -132,6 +132,25 @@ void BM_TenCarScanBatched(benchmark::State& state) {
     benchmark::DoNotOptimize(net->forward(points, lengths).fine.data_ptr<float>());
   }
 }
+/// The same ten cars packed without padding ([P, 3] and lengths, the trainer's path) in one
+/// forwardPacked call: sweep-at-once inference without paying for padding.
+void BM_TenCarScanPacked(benchmark::State& state) {
+  lc::tuneAllocatorForTorch();
+  at::set_num_threads(2);
+  lc::CompletionNet net(networkFor(state.range(0)));
+  net->eval();
+  const auto sizes = inputSizes(10);
+  std::int64_t total = 0;
+  for (auto n : sizes)
+    total += n;
+  const torch::Tensor packed = torch::rand({total, 3});
+  const torch::Tensor lengths = torch::tensor(sizes, torch::kLong);
+  for (auto _ : state) {
+    c10::InferenceMode guard;
+    benchmark::DoNotOptimize(net->forwardPacked(packed, lengths).fine.data_ptr<float>());
+  }
+}
+
 void BM_PcnPaper(benchmark::State& state) {
   lc::tuneAllocatorForTorch();
   at::set_num_threads(2);
@@ -185,5 +204,11 @@ BENCHMARK(BM_TenCarScan)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK(BM_TenCarScanBatched)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_TenCarScanPacked)
+    ->Arg(0)
+    ->Arg(2)
+    ->ArgName("arch")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(BM_PcnPaper)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(20);
 BENCHMARK_MAIN();
