@@ -83,10 +83,15 @@ def bootstrap_ci(diffs, boot=2000, seed=1, level=0.95):
         return float("nan"), float("nan")
     rng = random.Random(seed)
     n = len(diffs)
-    means = sorted(sum(diffs[rng.randrange(n)] for _ in range(n)) / n for _ in range(boot))
-    lo = means[int((1 - level) / 2 * (boot - 1))]
-    hi = means[int((1 + level) / 2 * (boot - 1))]
-    return lo, hi
+    return percentile_interval([sum(diffs[rng.randrange(n)] for _ in range(n)) / n
+                                for _ in range(boot)], level)
+
+
+def percentile_interval(replicates, level=0.95):
+    """The central `level` interval of bootstrap replicates (nearest-rank percentiles)."""
+    means = sorted(replicates)
+    return (means[int((1 - level) / 2 * (len(means) - 1))],
+            means[int((1 + level) / 2 * (len(means) - 1))])
 
 
 def compare(a_rows, b_rows, metrics, boot, seed):

@@ -65,8 +65,7 @@ def hierarchical_bootstrap(diffs_by_seed, boot=2000, seed=1, level=0.95):
             total += sum(d[rng.randrange(n)] for _ in range(n))
             count += n
         means.append(total / count)
-    means.sort()
-    return means[int((1 - level) / 2 * (boot - 1))], means[int((1 + level) / 2 * (boot - 1))]
+    return paired_stats.percentile_interval(means, level)
 
 
 def paired_by_seed(runs_a, runs_b, set_name, metric, boot=2000, seed=1):
