@@ -13,8 +13,8 @@
 #include <iostream>
 #include <random>
 
-#include "latency_summary.h"
 #include "lidar_completion/core/io.h"
+#include "lidar_completion/core/latency_summary.h"
 #include "lidar_completion/core/reference_bank.h"
 #include "lidar_completion/model/completer.h"
 #include "lidar_completion/sim/dataset.h"
@@ -28,8 +28,8 @@ double msSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-using Summary = lc::bench::LatencySummary;
-using lc::bench::summarize;
+using Summary = lc::LatencySummary;
+using lc::summarize;
 std::string json(const Summary& s) {
   return "{\"mean_ms\": " + std::to_string(s.mean) + ", \"p50_ms\": " + std::to_string(s.p50) +
          ", \"p99_ms\": " + std::to_string(s.p99) + ", \"max_ms\": " + std::to_string(s.max) + "}";

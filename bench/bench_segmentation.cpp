@@ -11,7 +11,7 @@
 #include <iostream>
 #include <set>
 
-#include "latency_summary.h"
+#include "lidar_completion/core/latency_summary.h"
 #include "lidar_completion/core/nearest_neighbor.h"
 #include "lidar_completion/core/segmentation.h"
 #include "lidar_completion/pcl/pcl_bridge.h"
@@ -26,7 +26,7 @@ double msSince(std::chrono::steady_clock::time_point t0) {
 }
 
 double median(const std::vector<double>& v) {
-  return lc::bench::summarize(v).p50;
+  return lc::summarize(v).p50;
 }
 
 /// The sweep's points above the plane and below 3 m within max_range: the clustering input.

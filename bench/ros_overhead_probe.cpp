@@ -25,8 +25,8 @@
 #include <sstream>
 #include <thread>
 
-#include "latency_summary.h"
 #include "lidar_completion/CompletionDiagnostics.h"
+#include "lidar_completion/core/latency_summary.h"
 #include "lidar_completion/ros/cloud_conversion.h"
 
 namespace lc = lidar_completion;
@@ -49,7 +49,7 @@ lc::PointCloud boxSurface(std::size_t n, unsigned seed) {
   return cloud;
 }
 
-std::string json(const lc::bench::LatencySummary& p) {
+std::string json(const lc::LatencySummary& p) {
   std::ostringstream s;
   s << "{\"mean\": " << p.mean << ", \"p50\": " << p.p50 << ", \"p90\": " << p.p90
     << ", \"p99\": " << p.p99 << ", \"max\": " << p.max << "}";
@@ -180,12 +180,12 @@ int main(int argc, char** argv) {
          << (baseline ? "the trivial relay" : "the completion node") << "\", \"clouds\": " << count
          << ", \"points_per_cloud\": " << points << ", \"rate_hz\": " << rate
          << ", \"completed\": " << end_to_end.size()
-         << ",\n  \"end_to_end_ms\": " << json(lc::bench::summarize(end_to_end))
-         << ",\n  \"in_node_ms\": " << json(lc::bench::summarize(in_node))
-         << ",\n  \"inference_ms\": " << json(lc::bench::summarize(inference))
-         << ",\n  \"metrics_ms\": " << json(lc::bench::summarize(metrics))
-         << ",\n  \"transport_and_publication_ms\": " << json(lc::bench::summarize(transport))
-         << ",\n  \"ros_overhead_ms\": " << json(lc::bench::summarize(overhead)) << "\n}\n";
+         << ",\n  \"end_to_end_ms\": " << json(lc::summarize(end_to_end))
+         << ",\n  \"in_node_ms\": " << json(lc::summarize(in_node))
+         << ",\n  \"inference_ms\": " << json(lc::summarize(inference))
+         << ",\n  \"metrics_ms\": " << json(lc::summarize(metrics))
+         << ",\n  \"transport_and_publication_ms\": " << json(lc::summarize(transport))
+         << ",\n  \"ros_overhead_ms\": " << json(lc::summarize(overhead)) << "\n}\n";
   std::cout << report.str();
   if (!out.empty())
     std::ofstream(out) << report.str();

@@ -7,6 +7,7 @@
 #include <optional>
 #include <set>
 
+#include "lidar_completion/core/latency_summary.h"
 #include "lidar_completion/ros/parameters.h"
 
 namespace lidar_completion {
@@ -594,13 +595,7 @@ void CompletionNode::pollSubscriberDrops() {
 
 void CompletionNode::produceDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status) {
   std::lock_guard<std::mutex> lock(stats_mutex_);
-  std::vector<double> sorted = latencies_ms_;
-  std::sort(sorted.begin(), sorted.end());
-  auto pct = [&](double q) {
-    return sorted.empty()
-               ? 0.0
-               : sorted[std::min(sorted.size() - 1, static_cast<std::size_t>(q * sorted.size()))];
-  };
+  const LatencySummary latency = summarize(latencies_ms_);
   std::size_t error_total = 0;
   for (const auto& [k, n] : errors_)
     error_total += n;
@@ -618,8 +613,8 @@ void CompletionNode::produceDiagnostics(diagnostic_updater::DiagnosticStatusWrap
   status.add("dropped inputs", dropped_ + dropped_unseen_);
   status.add("dropped objects (in inputs the node dropped)", dropped_objects_);
   status.add("dropped inputs unseen (roscpp's subscriber queue)", dropped_unseen_);
-  status.add("latency p50 ms", pct(0.5));
-  status.add("latency p99 ms", pct(0.99));
+  status.add("latency p50 ms", latency.p50);
+  status.add("latency p99 ms", latency.p99);
   status.add("mmd gate within", gate_within_);
   status.add("mmd gate exceeded", gate_exceeded_);
   status.add("mmd values refreshed", mmd_refreshed_);

@@ -1,10 +1,11 @@
 #pragma once
-/// Mean and percentiles of a series of timings, shared by the benchmark programs.
+/// Mean and percentiles of a series of timings: the benchmark programs' figures and the
+/// completion node's latency on /diagnostics.
 #include <algorithm>
 #include <cstddef>
 #include <vector>
 
-namespace lidar_completion::bench {
+namespace lidar_completion {
 
 struct LatencySummary {
   double mean = 0, p50 = 0, p90 = 0, p99 = 0, max = 0;
@@ -28,4 +29,4 @@ inline LatencySummary summarize(std::vector<double> values) {
   return s;
 }
 
-}  // namespace lidar_completion::bench
+}  // namespace lidar_completion
