@@ -2,7 +2,15 @@
 # Sourced, not run. Prints what it does.
 set -euo pipefail
 LC_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-LC_BUILD="${LC_BUILD_DIR:-$LC_ROOT/build}"
+# SANITIZE=1: ASan + UBSan build of everything in its own folder (the normal build stays as is).
+LC_SANITIZE="${SANITIZE:-0}"
+if [ "$LC_SANITIZE" = 1 ]; then
+  LC_BUILD="${LC_BUILD_DIR:-$LC_ROOT/build-sanitize}"
+  LC_CMAKE_EXTRA=(-DLC_SANITIZE=ON -DLC_BUILD_BENCHMARKS=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo)
+else
+  LC_BUILD="${LC_BUILD_DIR:-$LC_ROOT/build}"
+  LC_CMAKE_EXTRA=(-DCMAKE_BUILD_TYPE=Release)
+fi
 LC_JOBS="${LC_JOBS:-2}"
 # Debian's catkin needs the system python (a pyenv python3 first on PATH lacks catkin_pkg).
 export PATH="/usr/bin:/bin:$PATH"
@@ -16,7 +24,7 @@ lc_setup() {
   "$LC_ROOT/scripts/install-deps"
   lc_step "configuring into $LC_BUILD"
   mkdir -p "$LC_BUILD"
-  cmake -S "$LC_ROOT" -B "$LC_BUILD" -DCMAKE_BUILD_TYPE=Release \
+  cmake -S "$LC_ROOT" -B "$LC_BUILD" "${LC_CMAKE_EXTRA[@]}" \
     -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3 >"$LC_BUILD/configure.log" 2>&1 \
     || { cat "$LC_BUILD/configure.log"; echo "configure failed" >&2; exit 1; }
   lc_step "building with -j$LC_JOBS"
