@@ -127,7 +127,7 @@ int main(int argc, char** argv) {
     for (std::size_t c = 0; c < completions.size(); ++c) {
       lc::ReferenceBank::SearchStats stats;
       t0 = std::chrono::steady_clock::now();
-      const auto pruned = bank.closest(completions[c], lc::BankSearch::kPruned, &stats);
+      const auto pruned = bank.closest(completions[c], lc::BankSearch::pruned, &stats);
       pruned_ms.push_back(msSince(t0));
       exact_started += static_cast<double>(stats.exact_started);
       exact_completed += static_cast<double>(stats.exact_completed);
@@ -153,10 +153,10 @@ int main(int argc, char** argv) {
       if (c < brute_objects) {
         pruned_on_brute_ms.push_back(pruned_ms.back());
         t0 = std::chrono::steady_clock::now();
-        const auto early = bank.closest(completions[c], lc::BankSearch::kEarlyExit);
+        const auto early = bank.closest(completions[c], lc::BankSearch::early_exit);
         early_ms.push_back(msSince(t0));
         t0 = std::chrono::steady_clock::now();
-        const auto brute = bank.closest(completions[c], lc::BankSearch::kBruteForce, &stats);
+        const auto brute = bank.closest(completions[c], lc::BankSearch::brute_force, &stats);
         brute_ms.push_back(msSince(t0));
         brute_queries += static_cast<double>(stats.exact_queries);
         if (brute.index != pruned.index || brute.index != early.index ||

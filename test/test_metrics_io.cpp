@@ -128,7 +128,7 @@ TEST(ReferenceBankTest, QuickUpperBoundAnswersLooseThresholdsAndBoundsFromAbove)
   const ReferenceBank bank(bank_clouds, {}, config);
   for (int trial = 0; trial < 4; ++trial) {
     const PointCloud completion = carLikeSurface(rng, 2048);
-    const double best = bank.closest(completion, BankSearch::kBruteForce).cd_l2;
+    const double best = bank.closest(completion, BankSearch::brute_force).cd_l2;
     ReferenceBank::SearchStats stats;
     ReferenceBank::Match match{-1, bank.size()};
     ASSERT_TRUE(bank.within(completion, 10 * best, &match, &stats));
@@ -182,9 +182,9 @@ TEST(ReferenceBankTest, EverySearchFindsTheBruteForceMinimum) {
       }
     }
     ReferenceBank::SearchStats pruned_stats, brute_stats;
-    const auto pruned = bank.closest(completions[c], BankSearch::kPruned, &pruned_stats);
-    const auto early = bank.closest(completions[c], BankSearch::kEarlyExit);
-    const auto brute = bank.closest(completions[c], BankSearch::kBruteForce, &brute_stats);
+    const auto pruned = bank.closest(completions[c], BankSearch::pruned, &pruned_stats);
+    const auto early = bank.closest(completions[c], BankSearch::early_exit);
+    const auto brute = bank.closest(completions[c], BankSearch::brute_force, &brute_stats);
     const auto threaded = threaded_bank.closest(completions[c]);
     for (const auto& match : {pruned, early, brute, threaded}) {
       EXPECT_EQ(match.index, best_index);

@@ -441,7 +441,7 @@ bool ReferenceBank::within(const PointCloud& completion, double threshold, Match
   Match found = quick_bound ? quickUpperBound(completion, threshold, &quick)
                             : Match{threshold, clouds_.size()};
   if (found.index >= clouds_.size()) {  // not proven by the quick bound: the full search
-    found = search(completion, BankSearch::kPruned, stats, threshold);
+    found = search(completion, BankSearch::pruned, stats, threshold);
     if (stats) {
       stats->quick_bounds = quick.quick_bounds;
       stats->exact_queries += quick.exact_queries;
@@ -522,7 +522,7 @@ ReferenceBank::Match ReferenceBank::exhaustive(const PointCloud& completion, Ban
   for (std::size_t i = 0; i < clouds_.size(); ++i) {
     const PointCloud& reference = clouds_[i];
     const double inv_m = 1.0 / static_cast<double>(reference.size());
-    const double stop = search == BankSearch::kEarlyExit ? best.cd_l2 : kInf;
+    const double stop = search == BankSearch::early_exit ? best.cd_l2 : kInf;
     // CD-L2 = sum_x d^2 / n + sum_y d^2 / m: both sums only grow.
     double value = 0;
     ++s.exact_started;
@@ -1084,7 +1084,7 @@ ReferenceBank::Match ReferenceBank::search(const PointCloud& input, BankSearch s
   SearchStats local;
   SearchStats& s = stats ? *stats : local;
   s = SearchStats{};
-  if (search != BankSearch::kPruned)
+  if (search != BankSearch::pruned)
     return exhaustive(input, search, s, threshold);
   return PrunedSearch(*this, input, threshold).run(s);
 }

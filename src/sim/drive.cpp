@@ -191,7 +191,8 @@ std::string writeKittiRawDrive(const DriveSimulator& drive, const std::string& r
       p.ty = o.box.center.y();
       p.tz = o.box.center.z() - o.box.height / 2;
       p.rz = o.box.yaw;
-      p.truncation = o.box.center.x() > 0 ? kInImage : kOutOfImage;
+      p.truncation =
+          toInt(o.box.center.x() > 0 ? KittiTruncation::in_image : KittiTruncation::out_of_image);
       t.poses.push_back(p);
     }
   }

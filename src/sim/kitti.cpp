@@ -431,7 +431,8 @@ KittiCarExport exportKittiCars(const KittiDrive& drive, const std::string& out_d
       if (t.object_type != "Car" || !t.covers(frame))
         continue;
       const int truncation = t.poses[static_cast<std::size_t>(frame - t.first_frame)].truncation;
-      if (truncation != kInImage && truncation != kTruncated)
+      if (truncation != toInt(KittiTruncation::in_image) &&
+          truncation != toInt(KittiTruncation::truncated))
         continue;
       const OrientedBox box = t.box(frame);
       const PointCloud inside = cropToBox(sweep.points, box);

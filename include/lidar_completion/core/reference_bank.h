@@ -45,9 +45,9 @@ struct ReferenceBankConfig {
 
 /// How `ReferenceBank::closest` searches; all three give the same minimum.
 enum class BankSearch {
-  kPruned,     ///< lower bounds and early exit (the default)
-  kEarlyExit,  ///< every bank cloud, each summed until it exceeds the best so far
-  kBruteForce  ///< every bank cloud summed in full: the reference for tests and benchmarks
+  pruned,      ///< lower bounds and early exit (the default)
+  early_exit,  ///< every bank cloud, each summed until it exceeds the best so far
+  brute_force  ///< every bank cloud summed in full: the reference for tests and benchmarks
 };
 
 class ReferenceBank {
@@ -82,7 +82,7 @@ class ReferenceBank {
   };
   /// The exact minimum over the bank of CD-L2(completion, bank cloud). Throws InvalidInput on an
   /// empty or non-finite completion.
-  Match closest(const PointCloud& completion, BankSearch search = BankSearch::kPruned,
+  Match closest(const PointCloud& completion, BankSearch search = BankSearch::pruned,
                 SearchStats* stats = nullptr) const;
   /// The quality gate's question, MMD <= threshold: whether some bank cloud is within
   /// `threshold` in CD-L2. Exact like closest (an exact value within 1e-12 relative of the
@@ -114,10 +114,10 @@ class ReferenceBank {
   /// index = size() when there is none).
   Match search(const PointCloud& completion, BankSearch search, SearchStats* stats,
                double threshold) const;
-  /// kBruteForce and kEarlyExit: every cloud in turn, exact.
+  /// brute_force and early_exit: every cloud in turn, exact.
   Match exhaustive(const PointCloud& completion, BankSearch search, SearchStats& stats,
                    double threshold) const;
-  class PrunedSearch;  ///< kPruned: the lower-bound stages and the exact candidates
+  class PrunedSearch;  ///< pruned: the lower-bound stages and the exact candidates
   /// within's first try: an upper bound <= threshold for some cloud (index = size() if none).
   Match quickUpperBound(const PointCloud& completion, double threshold, SearchStats* stats) const;
   std::vector<PointCloud> clouds_;

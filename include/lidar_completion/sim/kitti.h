@@ -58,8 +58,11 @@ struct Tracklet {
     return frame >= first_frame && frame < first_frame + static_cast<int>(poses.size());
   }
 };
-/// KITTI truncation states.
-enum KittiTruncation { kInImage = 0, kTruncated = 1, kOutOfImage = 2, kUnset = 99 };
+/// KITTI truncation states; TrackletPose::truncation holds the file's integer (toInt).
+enum class KittiTruncation : int { in_image = 0, truncated = 1, out_of_image = 2, unset = 99 };
+constexpr int toInt(KittiTruncation t) {
+  return static_cast<int>(t);
+}
 
 /// tracklet_labels.xml as the KITTI devkit writes it (boost serialisation XML).
 std::vector<Tracklet> readKittiTracklets(const std::string& path);
