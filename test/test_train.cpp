@@ -238,6 +238,11 @@ TEST(Trainer, NanStopsWithAClearMessageAndBadConfigsAreRejected) {
   expectConfigError("network: {architecture: seeded, input_seeds: many}\n", "input_seeds");
   expectConfigError("batch_size: sixteen\n", "batch_size");
   expectConfigError("gt_points: 1024\ncoarse_gt_points: 2048\n", "coarse_gt_points");
+  // Checks across keys name the file too, the network's included (they throw ModelError
+  // inside; a fuzzing run found one escaping: test/fuzz/regressions/train_config/).
+  expectConfigError("network: {architecture: online, input_seeds: 64}\n",
+                    "lc_train_bad.yaml: network.input_seeds is for the seeded architecture");
+  expectConfigError("learning_rate: -1\n", "lc_train_bad.yaml: train: learning_rate");
   // Every shipped config parses.
   for (const auto& entry : fs::directory_iterator(std::string(LC_SOURCE_DIR) + "/config/train")) {
     if (entry.path().extension() == ".yaml") {

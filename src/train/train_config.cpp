@@ -111,7 +111,15 @@ TrainConfig TrainConfig::fromYaml(const std::string& path) {
   } catch (const ModelError& e) {
     throw std::invalid_argument(path + ": " + e.what());
   }
-  c.validate();
+  // The whole config's checks name the file too; the network's throw ModelError (a fuzzing run
+  // found `network: {architecture: online, input_seeds: 64}` escaping as one).
+  try {
+    c.validate();
+  } catch (const ModelError& e) {
+    throw std::invalid_argument(path + ": " + e.what());
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(path + ": " + e.what());
+  }
   return c;
 }
 
