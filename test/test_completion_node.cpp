@@ -238,6 +238,47 @@ bool waitForDiagnostics(std::mutex& m, const std::vector<Quality>& received, std
   return true;
 }
 
+/// A car-sized box at (12, 2, -1) in velo_link with validCloud's points.
+lidar_completion::SegmentedObject carObject(const std_msgs::Header& header, std::int64_t track,
+                                            int points = 300) {
+  lidar_completion::SegmentedObject o;
+  o.header = header;
+  o.cloud = validCloud(points);
+  o.cloud.header = header;
+  o.box_pose.position.x = 12;
+  o.box_pose.position.y = 2;
+  o.box_pose.position.z = -1;
+  o.box_pose.orientation.w = 1;
+  o.box_size.x = 4.4;
+  o.box_size.y = 1.8;
+  o.box_size.z = 1.4;
+  o.object_class = "Car";
+  o.track_id = track;
+  return o;
+}
+
+/// Publishes the static base_link -> velo_link transform (translation in metres).
+void sendVeloTransform(tf2_ros::StaticTransformBroadcaster& static_tf, double x, double y,
+                       double z) {
+  geometry_msgs::TransformStamped velo;
+  velo.header.stamp = ros::Time::now();
+  velo.header.frame_id = "base_link";
+  velo.child_frame_id = "velo_link";
+  velo.transform.translation.x = x;
+  velo.transform.translation.y = y;
+  velo.transform.translation.z = z;
+  velo.transform.rotation.w = 1.0;
+  static_tf.sendTransform(velo);
+}
+
+/// Waits up to `seconds` for a subscriber of `pub`; true when one is there.
+bool waitForSubscriber(const ros::Publisher& pub, double seconds) {
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(seconds);
+  while (pub.getNumSubscribers() == 0 && ros::WallTime::now() < deadline)
+    ros::WallDuration(0.05).sleep();
+  return pub.getNumSubscribers() > 0;
+}
+
 /// One message of three cars and a pedestrian against max_objects_per_message 2 (the launch
 /// file's) and classes [Car]: the pedestrian is skipped and counted, the first two cars are
 /// completed, the third is reported as a message limit, all three in order.
@@ -245,26 +286,12 @@ void expectMessageBudgetReported(ros::NodeHandle& nh, std::mutex& m,
                                  const std::vector<Quality>& received,
                                  const std::size_t& skipped_class) {
   ros::Publisher pub = nh.advertise<lidar_completion::SegmentedObjectArray>("/objects", 10);
-  const ros::WallTime wait = ros::WallTime::now() + ros::WallDuration(10);
-  while (pub.getNumSubscribers() == 0 && ros::WallTime::now() < wait)
-    ros::WallDuration(0.05).sleep();
-  ASSERT_GT(pub.getNumSubscribers(), 0u) << "the node does not subscribe to /objects";
+  ASSERT_TRUE(waitForSubscriber(pub, 10)) << "the node does not subscribe to /objects";
   lidar_completion::SegmentedObjectArray message;
   message.header.frame_id = "velo_link";
   message.header.stamp = ros::Time::now();
   for (int k = 0; k < 3; ++k) {
-    lidar_completion::SegmentedObject o;
-    o.header = message.header;
-    o.cloud = validCloud();
-    o.box_pose.position.x = 12;
-    o.box_pose.position.y = 2;
-    o.box_pose.position.z = -1;
-    o.box_pose.orientation.w = 1;
-    o.box_size.x = 4.4;
-    o.box_size.y = 1.8;
-    o.box_size.z = 1.4;
-    o.object_class = "Car";
-    o.track_id = 100 + k;
+    lidar_completion::SegmentedObject o = carObject(message.header, 100 + k);
     message.objects.push_back(o);
     if (k == 0) {
       o.object_class = "Pedestrian";
@@ -324,15 +351,7 @@ TEST(Completion, BadInputGivesAnErrorDiagnosticAndTheNodeGoesOn) {
     GTEST_SKIP();
   ros::NodeHandle nh;
   tf2_ros::StaticTransformBroadcaster static_tf;
-  geometry_msgs::TransformStamped velo;
-  velo.header.stamp = ros::Time::now();
-  velo.header.frame_id = "base_link";
-  velo.child_frame_id = "velo_link";
-  velo.transform.translation.x = 0.81;
-  velo.transform.translation.y = -0.32;
-  velo.transform.translation.z = 0.80;
-  velo.transform.rotation.w = 1.0;
-  static_tf.sendTransform(velo);
+  sendVeloTransform(static_tf, 0.81, -0.32, 0.80);
   ros::Publisher pub = nh.advertise<sensor_msgs::PointCloud2>("/points", 10);
   std::mutex m;
   std::vector<Quality> received;
@@ -346,10 +365,7 @@ TEST(Completion, BadInputGivesAnErrorDiagnosticAndTheNodeGoesOn) {
       });
   ros::AsyncSpinner spinner(1);
   spinner.start();
-  const ros::WallTime wait_for_node = ros::WallTime::now() + ros::WallDuration(30);
-  while (pub.getNumSubscribers() == 0 && ros::WallTime::now() < wait_for_node)
-    ros::WallDuration(0.1).sleep();
-  ASSERT_GT(pub.getNumSubscribers(), 0u) << "completion_node did not subscribe";
+  ASSERT_TRUE(waitForSubscriber(pub, 30)) << "completion_node did not subscribe";
   ros::WallDuration(0.5).sleep();
 
   std::vector<std::pair<std::string, sensor_msgs::PointCloud2>> bad;
@@ -524,24 +540,6 @@ double rssMb(int pid) {
   return -1;
 }
 
-lidar_completion::SegmentedObject carObject(const std_msgs::Header& header, std::int64_t track,
-                                            int points = 300) {
-  lidar_completion::SegmentedObject o;
-  o.header = header;
-  o.cloud = validCloud(points);
-  o.cloud.header = header;
-  o.box_pose.position.x = 12;
-  o.box_pose.position.y = 2;
-  o.box_pose.position.z = -1;
-  o.box_pose.orientation.w = 1;
-  o.box_size.x = 4.4;
-  o.box_size.y = 1.8;
-  o.box_size.z = 1.4;
-  o.object_class = "Car";
-  o.track_id = track;
-  return o;
-}
-
 /// Message i of the flood: by i, many large objects (beyond the 2,000,000-point budget),
 /// degenerate boxes between valid cars, malformed clouds, an unknown frame, or plain cars and a
 /// pedestrian.
@@ -599,12 +597,7 @@ TEST(Completion, AbuseEveryInputIsAccountedForAndTheNodeStaysUp) {
   const double max_growth_mb = pnh.param("max_rss_growth_mb", 1500.0);
   const std::string manager = pnh.param<std::string>("manager", "/abuse_manager");
   tf2_ros::StaticTransformBroadcaster static_tf;
-  geometry_msgs::TransformStamped velo;
-  velo.header.stamp = ros::Time::now();
-  velo.header.frame_id = "base_link";
-  velo.child_frame_id = "velo_link";
-  velo.transform.rotation.w = 1.0;
-  static_tf.sendTransform(velo);
+  sendVeloTransform(static_tf, 0, 0, 0);
   // A publisher queue as long as the flood: what roscpp's publisher drops would be lost before
   // the node (the node cannot count what never reached it).
   ros::Publisher pub = nh.advertise<lidar_completion::SegmentedObjectArray>("/objects", 100000);
@@ -625,10 +618,7 @@ TEST(Completion, AbuseEveryInputIsAccountedForAndTheNodeStaysUp) {
       });
   ros::AsyncSpinner spinner(1);
   spinner.start();
-  const ros::WallTime wait_for_node = ros::WallTime::now() + ros::WallDuration(60);
-  while (pub.getNumSubscribers() == 0 && ros::WallTime::now() < wait_for_node)
-    ros::WallDuration(0.1).sleep();
-  ASSERT_GT(pub.getNumSubscribers(), 0u) << "the completion nodelet did not subscribe";
+  ASSERT_TRUE(waitForSubscriber(pub, 60)) << "the completion nodelet did not subscribe";
   const int pid = nodePid(manager);
   ASSERT_GT(pid, 0) << "no pid for " << manager;
   ros::WallDuration(0.5).sleep();
