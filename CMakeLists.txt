@@ -53,7 +53,7 @@ generate_dynamic_reconfigure_options(cfg/Completion.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES lidar_completion_core lidar_completion_losses lidar_completion_model lidar_completion_train
+  LIBRARIES lidar_completion_core lidar_completion_tensor lidar_completion_losses lidar_completion_model lidar_completion_train
     lidar_completion_sim lidar_completion_rosbag
     lidar_completion_ros lidar_completion_pcl
   CATKIN_DEPENDS message_runtime std_msgs sensor_msgs geometry_msgs roscpp rosbag tf2_msgs nodelet
@@ -78,6 +78,12 @@ target_include_directories(lidar_completion_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_
 target_link_libraries(lidar_completion_core PUBLIC Threads::Threads)
 target_compile_options(lidar_completion_core PRIVATE ${LC_WARNINGS})
 
+# --- tensor: PointCloud <-> tensor conversion, shared by every libtorch layer -----------------
+add_library(lidar_completion_tensor src/tensor/cloud_tensor.cpp)
+target_include_directories(lidar_completion_tensor SYSTEM PUBLIC ${TORCH_INCLUDE_DIRS})
+target_link_libraries(lidar_completion_tensor PUBLIC lidar_completion_core ${TORCH_LIBRARIES})
+target_compile_options(lidar_completion_tensor PRIVATE ${LC_WARNINGS})
+
 # --- losses: differentiable Chamfer family, registry, distillation (libtorch) ---------------
 add_library(lidar_completion_losses
   src/losses/chamfer_torch.cpp
@@ -86,7 +92,7 @@ add_library(lidar_completion_losses
   src/losses/registry.cpp
   src/losses/distillation.cpp)
 target_include_directories(lidar_completion_losses SYSTEM PUBLIC ${TORCH_INCLUDE_DIRS})
-target_link_libraries(lidar_completion_losses PUBLIC lidar_completion_core ${TORCH_LIBRARIES}
+target_link_libraries(lidar_completion_losses PUBLIC lidar_completion_tensor ${TORCH_LIBRARIES}
   PRIVATE yaml-cpp)
 target_compile_options(lidar_completion_losses PRIVATE ${LC_WARNINGS})
 
@@ -97,7 +103,8 @@ add_library(lidar_completion_model
   src/model/networks.cpp
   src/model/pipeline.cpp)
 target_include_directories(lidar_completion_model SYSTEM PUBLIC ${TORCH_INCLUDE_DIRS})
-target_link_libraries(lidar_completion_model PUBLIC lidar_completion_core ${TORCH_LIBRARIES} PRIVATE yaml-cpp)
+target_link_libraries(lidar_completion_model PUBLIC lidar_completion_tensor ${TORCH_LIBRARIES}
+  PRIVATE yaml-cpp)
 target_compile_options(lidar_completion_model PRIVATE ${LC_WARNINGS})
 
 # --- sim: car meshes, LiDAR simulator, scenes, data sets (Embree, assimp) -----------------
@@ -199,7 +206,7 @@ if(LC_BUILD_BENCHMARKS)
 endif()
 
 # --- install ---------------------------------------------------------------------------------
-install(TARGETS lidar_completion_core lidar_completion_losses lidar_completion_model lidar_completion_train
+install(TARGETS lidar_completion_core lidar_completion_tensor lidar_completion_losses lidar_completion_model lidar_completion_train
   lidar_completion_sim lidar_completion_rosbag
   lidar_completion_ros lidar_completion_pcl
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

@@ -14,11 +14,17 @@ function(lc_add_gtest name)
   add_test(NAME ${name} COMMAND ${name})
 endfunction()
 
+# One test program per unit (docs/CONTRIBUTING.md): test_<unit>.cpp tests src/*/<unit>.cpp.
 set(LC_TEST_LIBS lidar_completion_core)
 lc_add_gtest(test_nearest_neighbor test_nearest_neighbor.cpp)
-lc_add_gtest(test_metrics_io test_metrics_io.cpp)
-target_include_directories(test_metrics_io SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
-target_link_libraries(test_metrics_io PRIVATE ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES})
+lc_add_gtest(test_worker_pool test_worker_pool.cpp)
+lc_add_gtest(test_sampling test_sampling.cpp)
+lc_add_gtest(test_sha256 test_sha256.cpp)
+lc_add_gtest(test_metrics test_metrics.cpp)
+lc_add_gtest(test_reference_bank test_reference_bank.cpp)
+lc_add_gtest(test_io test_io.cpp)
+target_include_directories(test_io SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_link_libraries(test_io PRIVATE ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES})
 
 set(LC_TEST_LIBS lidar_completion_losses yaml-cpp)
 lc_add_gtest(test_losses test_losses.cpp)
@@ -38,6 +44,8 @@ lc_add_gtest(test_drive_bag test_drive_bag.cpp)
 lc_add_gtest(test_kitti test_kitti.cpp)
 set(LC_TEST_LIBS lidar_completion_pcl lidar_completion_ros)
 lc_add_gtest(test_pcl test_pcl.cpp)
+set(LC_TEST_LIBS lidar_completion_ros)
+lc_add_gtest(test_cloud_conversion test_cloud_conversion.cpp)
 
 # --- rostests: real nodelets in a real manager, fed by a bag made at build time ---------------
 set(LC_TEST_BAG ${CMAKE_BINARY_DIR}/test_data/drive_opencity.bag)
@@ -79,6 +87,7 @@ roslaunch_add_file_check(${PROJECT_SOURCE_DIR}/launch/kitti_replay.launch bag:=$
 
 set(LC_TEST_LIBS lidar_completion_model yaml-cpp)
 lc_add_gtest(test_model test_model.cpp)
+lc_add_gtest(test_pipeline test_pipeline.cpp)
 
 set(LC_TEST_LIBS lidar_completion_train)
 lc_add_gtest(test_train test_train.cpp)

@@ -9,6 +9,7 @@
 #include <map>
 
 #include "lidar_completion/losses/registry.h"
+#include "lidar_completion/tensor/cloud_tensor.h"
 #include "test_util.h"
 
 namespace lidar_completion {

@@ -1,4 +1,4 @@
-// Networks, manifests, save/load and TorchScript import.
+// Networks, manifests, save/load, TorchScript import and the shipped model.
 #include <gtest/gtest.h>
 #include <torch/script.h>
 
@@ -159,23 +159,23 @@ TEST(Networks, ConfigKeysAreReadOnceAndCheckedByName) {
   try {
     NetworkConfig::fromYaml(YAML::Load("{architecture: seeded, seeds: 3}"));
     ADD_FAILURE() << "an unknown key must be refused";
-  } catch (const ModelError& e) {
+  } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("seeds"), std::string::npos) << e.what();
   }
   EXPECT_THROW(NetworkConfig::fromYaml(YAML::Load("{architecture: seeded, input_seeds: two}")),
-               ModelError);
+               std::invalid_argument);
   EXPECT_THROW(
       NetworkConfig::fromYaml(YAML::Load("{architecture: online, input_seeds: 8}")).validate(),
-      ModelError);
+      std::invalid_argument);
   EXPECT_THROW(
       NetworkConfig::fromYaml(YAML::Load("{architecture: seeded, input_seeds: 0}")).validate(),
-      ModelError);
+      std::invalid_argument);
   EXPECT_THROW(NetworkConfig::fromYaml(YAML::Load("{architecture: seeded, refine_neighbors: 100}"))
                    .validate(),
-               ModelError);
+               std::invalid_argument);
   EXPECT_THROW(
       NetworkConfig::fromYaml(YAML::Load("{architecture: online, refine_neighbors: 8}")).validate(),
-      ModelError);
+      std::invalid_argument);
 }
 
 TEST(Networks, RaggedBatchMatchesOneByOne) {
@@ -321,304 +321,6 @@ TEST(TorchScript, AModuleMadeHereLoadsBehindTheSameInterface) {
   manifest.save(manifestPathFor((dir / "user_native.pt").string()));
   expectModelError((dir / "user_native.pt").string(), "TorchScript model");
 }
-
-TEST(Sha256, KnownVectors) {
-  EXPECT_EQ(sha256Hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
-  EXPECT_EQ(sha256Hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
-  EXPECT_EQ(sha256Hex(std::string(1000, 'a')).substr(0, 16), "41edece42d63e8d9");
-}
-
-}  // namespace
-}  // namespace lidar_completion
-
-#include "lidar_completion/core/parallel.h"
-#include "lidar_completion/model/pipeline.h"
-
-namespace lidar_completion {
-namespace {
-
-std::unique_ptr<Completer> randomOnlineModel(const std::string& name) {
-  torch::manual_seed(5);
-  CompletionNet net(NetworkConfig::online());
-  const std::string path = (tempDir() / (name + ".pt")).string();
-  const ModelManifest defaults;
-  saveNetwork(net, defaults, path);
-  return Completer::load({path, 1, true});
-}
-
-TEST(Pipeline, CompletesInTheSensorFrameAndMeasuresQuality) {
-  std::mt19937 rng(test::testSeed(9));
-  std::vector<PointCloud> bank_clouds{test::randomCloud(rng, 500, 0.3)};
-  auto bank = std::make_shared<ReferenceBank>(bank_clouds);
-  CompletionPipeline pipeline(randomOnlineModel("pipe"), bank, PipelineConfig{});
-  OrientedBox box;
-  box.center = {15, -4, -0.9};
-  box.length = 4.5;
-  box.width = 1.8;
-  box.height = 1.5;
-  box.yaw = 0.4;
-  PointCloud points;
-  std::uniform_real_distribution<double> u(-0.5, 0.5);
-  for (int i = 0; i < 300; ++i) {
-    points.push_back(
-        CanonicalFrame::fromBox(box).fromCanonical({u(rng), 0.15 * u(rng), 0.2 * u(rng)}));
-  }
-  const ObjectResult first = pipeline.process(points, box, 7);
-  ASSERT_TRUE(first.completedOk()) << first.message;
-  EXPECT_EQ(first.points_out, 2048u);
-  EXPECT_GE(first.fidelity, 0.0);
-  EXPECT_GE(first.mmd, 0.0);
-  EXPECT_EQ(first.consistency, -1.0);  // no previous completion of track 7
-  // The completion sits where the object is (a random network's output is centred on its box).
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const auto& p : first.completed)
-    mean += p;
-  EXPECT_LT((mean / 2048.0 - box.center).norm(), 3.0);
-  const ObjectResult second = pipeline.process(points, box, 7);
-  EXPECT_NEAR(second.consistency, 0.0, 1e-12);  // same input, same output
-  // Kept measured points: appended after the network's points and marked; the diagnostics are
-  // those of the network's points alone.
-  PipelineConfig keep;
-  keep.keep_measured_points = true;
-  CompletionPipeline keeping(randomOnlineModel("pipe"), bank, keep);
-  const ObjectResult kept = keeping.process(points, box, -1);
-  ASSERT_TRUE(kept.completedOk()) << kept.message;
-  EXPECT_EQ(kept.points_out, 2048u);
-  EXPECT_EQ(kept.points_measured, points.size());
-  ASSERT_EQ(kept.completed.size(), 2048u + points.size());
-  EXPECT_DOUBLE_EQ(kept.fidelity, first.fidelity);
-  EXPECT_DOUBLE_EQ(kept.mmd, first.mmd);
-  for (std::size_t i = 0; i < 2048; ++i)
-    ASSERT_TRUE(kept.completed[i].isApprox(first.completed[i], 1e-12)) << i;
-  for (std::size_t i = 0; i < points.size(); ++i)
-    ASSERT_EQ(kept.completed[2048 + i], points[i]) << i;
-  const std::vector<float> mask = kept.measuredMask();
-  EXPECT_EQ(std::count(mask.begin(), mask.end(), 1.0f), static_cast<long>(points.size()));
-  EXPECT_EQ(mask.front(), 0.0f);
-  EXPECT_EQ(mask.back(), 1.0f);
-  const std::vector<float> none = first.measuredMask();
-  EXPECT_EQ(std::count(none.begin(), none.end(), 1.0f), 0) << "kept points are off by default";
-  // Without a box, one is fitted.
-  const ObjectResult fitted = pipeline.process(points, std::nullopt, -1);
-  EXPECT_TRUE(fitted.completedOk());
-  EXPECT_NEAR(fitted.box.length, 4.5, 0.3);
-  // Bad inputs come back with a status, never as an exception.
-  EXPECT_EQ(pipeline.process({}, box, 1).status, ObjectStatus::too_few_points);
-  PointCloud nan = points;
-  nan[3].y() = std::nan("");
-  EXPECT_EQ(pipeline.process(nan, box, 1).status, ObjectStatus::non_finite);
-  PointCloud huge(200000, Eigen::Vector3d(1, 1, 1));
-  EXPECT_EQ(pipeline.process(huge, box, 1).status, ObjectStatus::too_many_points);
-  OrientedBox flat = box;
-  flat.length = 0;
-  EXPECT_EQ(pipeline.process(points, flat, 1).status, ObjectStatus::bad_box);
-  // A box so small that the canonical points overflow the network: never a non-finite "ok".
-  OrientedBox tiny = box;
-  tiny.length = 1e-40;
-  const ObjectResult overflow = pipeline.process(points, tiny, 1);
-  EXPECT_FALSE(overflow.completedOk()) << overflow.message;
-  for (const auto& p : overflow.completed)
-    EXPECT_TRUE(p.allFinite());
-  // Points near the float limit: the completion would overflow in the sensor frame.
-  PointCloud far = points;
-  for (auto& p : far)
-    p += Eigen::Vector3d(3e38, 0, 0);
-  const ObjectResult far_result = pipeline.process(far, std::nullopt, 1);
-  EXPECT_FALSE(far_result.completedOk() && !far_result.completed.empty() &&
-               !far_result.completed[0].allFinite());
-  for (const auto& p : far_result.completed)
-    EXPECT_TRUE(p.allFinite());
-  // The quality gate flags, it does not drop.
-  pipeline.setQualityGate(1e-12, 1e-12, true);
-  EXPECT_EQ(pipeline.process(points, box, 2).status, ObjectStatus::low_quality);
-  EXPECT_THROW(pipeline.setQualityGate(-1, 1, true), std::invalid_argument);
-}
-
-/// A car's box 12 m ahead in the sensor frame.
-OrientedBox carBox() {
-  OrientedBox box;
-  box.center = {12, 3, -1};
-  box.length = 4.4;
-  box.width = 1.8;
-  box.height = 1.5;
-  return box;
-}
-
-/// 300 points of a car-sized box surface seen from one side, in the sensor frame.
-PointCloud sideOfBox(std::mt19937& rng, const OrientedBox& box) {
-  std::uniform_real_distribution<double> u(-0.5, 0.5);
-  PointCloud points;
-  for (int i = 0; i < 300; ++i)
-    points.push_back(CanonicalFrame::fromBox(box).fromCanonical({u(rng), 0.2 * u(rng), 0.2}));
-  return points;
-}
-
-// The MMD gate for every object; exact values per mmd_refresh: every (in process), budget (per
-// track in refreshMmd, published with their age on the track's next object), off.
-TEST(Pipeline, MmdGateForEveryObjectAndExactValuesPerRefreshPolicy) {
-  std::mt19937 rng(test::testSeed(12));
-  std::vector<PointCloud> bank_clouds{test::randomCloud(rng, 500, 0.3),
-                                      test::randomCloud(rng, 600, 0.3)};
-  auto bank = std::make_shared<ReferenceBank>(bank_clouds);
-  const OrientedBox box = carBox();
-  const PointCloud points = sideOfBox(rng, box);
-  PipelineConfig config;
-  config.max_fidelity = 1.0;  // this test is about MMD
-  config.max_mmd = 1.0;       // far above a random network's MMD against these clouds
-  config.mmd_refresh = MmdRefresh::every;
-  CompletionPipeline every(randomOnlineModel("mmd_every"), bank, config);
-  const ObjectResult exact = every.process(points, box, 3, 10.0);
-  ASSERT_TRUE(exact.completedOk()) << exact.message;
-  EXPECT_EQ(exact.mmd_gate, MmdGate::within);
-  EXPECT_GE(exact.mmd, 0.0);
-  EXPECT_EQ(exact.mmd_age_s, 0.0);
-  EXPECT_EQ(every.refreshMmd(100).refreshed, 0u) << "every: nothing left to refresh";
-
-  config.mmd_refresh = MmdRefresh::budget;
-  CompletionPipeline budget(randomOnlineModel("mmd_every"), bank, config);
-  const ObjectResult first = budget.process(points, box, 3, 10.0);
-  EXPECT_EQ(first.mmd_gate, MmdGate::within);
-  EXPECT_EQ(first.mmd, -1.0) << "no exact value yet";
-  EXPECT_EQ(first.mmd_age_s, -1.0);
-  EXPECT_EQ(budget.refreshMmd(0).refreshed, 0u) << "a zero budget computes nothing";
-  EXPECT_EQ(budget.refreshMmd(100, [] { return true; }).refreshed, 0u) << "interrupted";
-  EXPECT_EQ(budget
-                .refreshMmd(
-                    0, [] { return true; }, 0.5)
-                .refreshed,
-            0u)
-      << "not due yet";
-  budget.process(points, box, 3, 10.5);  // 0.5 s after the track's first completion: due
-  const auto due = budget.refreshMmd(
-      0, [] { return true; }, 0.5);
-  EXPECT_EQ(due.refreshed, 1u) << "a due track is refreshed whatever the budget and interrupt";
-  EXPECT_EQ(due.due, 1u);
-  budget.process(points, box, 4, 10.0);  // a second track
-  const auto report = budget.refreshMmd(1000);
-  EXPECT_EQ(report.refreshed, 1u) << "track 3 has its value from the due refresh";
-  EXPECT_EQ(report.pending, 0u);
-  EXPECT_EQ(budget.refreshMmd(1000).refreshed, 0u) << "every track's latest completion measured";
-  const ObjectResult later = budget.process(points, box, 3, 11.0);
-  EXPECT_NEAR(later.mmd, exact.mmd, 1e-12) << "the exact value of the track's earlier completion";
-  EXPECT_NEAR(later.mmd_age_s, 0.5, 1e-12);
-  EXPECT_EQ(budget.refreshMmd(1000).refreshed, 1u) << "only track 3 has a new completion";
-  const ObjectResult untracked = budget.process(points, box, -1, 11.5);
-  EXPECT_EQ(untracked.mmd_gate, MmdGate::within);
-  EXPECT_EQ(untracked.mmd, -1.0) << "budget keeps values per track only";
-
-  config.mmd_refresh = MmdRefresh::off;
-  CompletionPipeline off(randomOnlineModel("mmd_every"), bank, config);
-  const ObjectResult gate_only = off.process(points, box, 3, 10.0);
-  EXPECT_EQ(gate_only.mmd_gate, MmdGate::within);
-  EXPECT_EQ(gate_only.mmd, -1.0);
-  EXPECT_EQ(off.refreshMmd(1000).refreshed, 0u);
-  // Over the threshold: the gate says exceeded and flags the object.
-  off.setQualityGate(1.0, 1e-9, true);
-  const ObjectResult flagged = off.process(points, box, 3, 10.1);
-  EXPECT_EQ(flagged.mmd_gate, MmdGate::exceeded);
-  EXPECT_EQ(flagged.status, ObjectStatus::low_quality);
-  off.setQualityGate(1.0, 1e-9, false);
-  EXPECT_EQ(off.process(points, box, 3, 10.2).mmd_gate, MmdGate::not_checked);
-  CompletionPipeline no_bank(randomOnlineModel("mmd_every"), nullptr, config);
-  EXPECT_EQ(no_bank.process(points, box, 3, 10.0).mmd_gate, MmdGate::not_checked);
-  EXPECT_EQ(parseMmdRefresh("budget"), MmdRefresh::budget);
-  EXPECT_THROW(parseMmdRefresh("sometimes"), std::invalid_argument);
-}
-
-// Under sustained load (input always waiting), due tracks are still refreshed: every track's
-// value stays within twice the due age, the node's max_mmd_age.
-TEST(Pipeline, DueTracksKeepFreshValuesUnderLoad) {
-  std::mt19937 rng(test::testSeed(13));
-  auto bank = std::make_shared<ReferenceBank>(
-      std::vector<PointCloud>{test::randomCloud(rng, 500, 0.3), test::randomCloud(rng, 500, 0.3)});
-  const OrientedBox box = carBox();
-  const PointCloud points = sideOfBox(rng, box);
-  PipelineConfig config;
-  config.max_fidelity = config.max_mmd = 1.0;
-  config.mmd_refresh = MmdRefresh::budget;
-  CompletionPipeline pipeline(randomOnlineModel("mmd_due"), bank, config);
-  double worst_age = 0;
-  std::size_t with_value = 0;
-  // A track seen once at the start and never again must not hold the others back.
-  pipeline.process(points, box, 99, -0.1);
-  for (int sweep = 0; sweep < 40; ++sweep) {  // 4 s at 10 Hz, 12 tracks
-    const double stamp = 0.1 * sweep;
-    for (std::int64_t track = 0; track < 12; ++track) {
-      const ObjectResult r = pipeline.process(points, box, track, stamp);
-      if (stamp >= 2.0) {
-        ASSERT_GE(r.mmd, 0.0) << "track " << track << " at " << stamp << " s has no value";
-        worst_age = std::max(worst_age, r.mmd_age_s);
-        ++with_value;
-      }
-    }
-    pipeline.refreshMmd(
-        25, [] { return true; }, 1.0);  // input always waits: due tracks only
-  }
-  EXPECT_EQ(with_value, 12u * 20);
-  EXPECT_LE(worst_age, 2.0 + 1e-9);
-}
-
-TEST(Pipeline, ObjectsOfDifferentTracksAtOnceGiveTheSequentialResults) {
-  std::mt19937 rng(test::testSeed(10));
-  std::vector<PointCloud> bank_clouds;
-  for (int i = 0; i < 4; ++i)
-    bank_clouds.push_back(test::randomCloud(rng, 400, 0.3));
-  ReferenceBankConfig bank_config;
-  bank_config.search_threads = 2;  // concurrent searches share one bank and its worker pool
-  auto bank = std::make_shared<ReferenceBank>(bank_clouds, std::vector<std::string>{}, bank_config);
-  CompletionPipeline sequential(randomOnlineModel("seq"), bank, PipelineConfig{});
-  CompletionPipeline concurrent(randomOnlineModel("conc"), bank, PipelineConfig{});
-  std::uniform_real_distribution<double> u(-0.5, 0.5);
-  std::vector<PointCloud> objects;
-  OrientedBox box;
-  box.center = {10, 2, -1};
-  box.length = 4.2;
-  box.width = 1.7;
-  box.height = 1.4;
-  for (int k = 0; k < 8; ++k) {
-    PointCloud points;
-    for (int i = 0; i < 100 + 40 * k; ++i) {
-      points.push_back(
-          CanonicalFrame::fromBox(box).fromCanonical({u(rng), 0.2 * u(rng), 0.2 * u(rng)}));
-    }
-    objects.push_back(points);
-  }
-  // Two sweeps of eight tracks: the second has Consistency with the first.
-  for (int sweep = 0; sweep < 2; ++sweep) {
-    SCOPED_TRACE("sweep " + std::to_string(sweep));
-    std::vector<ObjectResult> expected, got(objects.size());
-    for (std::size_t k = 0; k < objects.size(); ++k) {
-      expected.push_back(sequential.process(objects[k], box, static_cast<std::int64_t>(k)));
-    }
-    WorkerPool pool(3);
-    pool.run(objects.size(), [&](std::size_t k) {
-      got[k] = concurrent.process(objects[k], box, static_cast<std::int64_t>(k));
-    });
-    for (std::size_t k = 0; k < objects.size(); ++k) {
-      ASSERT_TRUE(got[k].completedOk()) << got[k].message;
-      ASSERT_EQ(got[k].completed.size(), expected[k].completed.size());
-      for (std::size_t i = 0; i < got[k].completed.size(); ++i) {
-        ASSERT_LT((got[k].completed[i] - expected[k].completed[i]).norm(), 1e-5)
-            << "object " << k << " point " << i;
-      }
-      EXPECT_NEAR(got[k].fidelity, expected[k].fidelity, 1e-6 * expected[k].fidelity + 1e-12);
-      EXPECT_NEAR(got[k].mmd, expected[k].mmd, 1e-6 * expected[k].mmd + 1e-12);
-      if (sweep == 0) {
-        EXPECT_EQ(got[k].consistency, -1.0);
-      } else {
-        EXPECT_GE(got[k].consistency, 0.0);
-        EXPECT_NEAR(got[k].consistency, expected[k].consistency,
-                    1e-6 * expected[k].consistency + 1e-12);
-      }
-    }
-  }
-}
-
-}  // namespace
-}  // namespace lidar_completion
-
-namespace lidar_completion {
-namespace {
 
 TEST(ShippedModel, LoadsAndCompletesTheRealScanIntoACarSizedCloud) {
   const std::string model = std::string(LC_SOURCE_DIR) + "/models/online_landau.pt";

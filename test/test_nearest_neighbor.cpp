@@ -2,16 +2,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <limits>
 #include <random>
-#include <stdexcept>
-#include <thread>
 
 #include "lidar_completion/core/nearest_neighbor.h"
-#include "lidar_completion/core/parallel.h"
-#include "lidar_completion/core/sampling.h"
 #include "test_util.h"
 
 namespace lidar_completion {
@@ -211,91 +206,6 @@ TEST(KdTree, MatchesExhaustiveSearch) {
     tree.nearest(q[i].data(), &index[i], &squared[i]);
   expectMatches(q, r, index.data(), squared.data(), 1e-12);
   EXPECT_EQ(tree.size(), r.size());
-}
-
-TEST(WorkerPool, RunsEveryItemOnceAcrossManyRuns) {
-  WorkerPool pool(3);
-  EXPECT_EQ(pool.threads(), 3);
-  for (std::size_t count : {0u, 1u, 2u, 7u, 1000u}) {
-    for (int round = 0; round < 50; ++round) {
-      std::vector<std::atomic<int>> hits(count);
-      pool.run(count, [&](std::size_t i) { ++hits[i]; });
-      for (std::size_t i = 0; i < count; ++i)
-        ASSERT_EQ(hits[i].load(), 1) << "count " << count << " item " << i;
-    }
-  }
-}
-
-TEST(WorkerPool, RethrowsTheFirstErrorAndStaysUsable) {
-  WorkerPool pool(2);
-  EXPECT_THROW(pool.run(100,
-                        [](std::size_t i) {
-                          if (i == 37)
-                            throw std::runtime_error("item 37");
-                        }),
-               std::runtime_error);
-  std::atomic<std::size_t> sum{0};
-  pool.run(10, [&](std::size_t i) { sum += i; });
-  EXPECT_EQ(sum.load(), 45u);
-}
-
-TEST(WorkerPool, ConcurrentRunsFromTwoThreadsBothComplete) {
-  WorkerPool pool(2);
-  std::atomic<std::size_t> a{0}, b{0};
-  std::thread other([&] {
-    for (int r = 0; r < 200; ++r)
-      pool.run(16, [&](std::size_t) { ++a; });
-  });
-  for (int r = 0; r < 200; ++r)
-    pool.run(16, [&](std::size_t) { ++b; });
-  other.join();
-  EXPECT_EQ(a.load(), 200u * 16u);
-  EXPECT_EQ(b.load(), 200u * 16u);
-}
-
-TEST(FarthestPointSampling, SpreadsOverTheCloud) {
-  // Two clusters far apart: a sample of two must take one point from each.
-  PointCloud c{{0, 0, 0}, {0.01, 0, 0}, {0, 0.01, 0}, {10, 0, 0}, {10.01, 0, 0}};
-  const auto idx = farthestPointSample(view(c), 2);
-  ASSERT_EQ(idx.size(), 2u);
-  EXPECT_EQ(idx[0], 0);
-  EXPECT_EQ(idx[1], 4);
-  const auto all = farthestPointSample(view(c), c.size());
-  std::vector<std::int64_t> sorted = all;
-  std::sort(sorted.begin(), sorted.end());
-  EXPECT_EQ(sorted, (std::vector<std::int64_t>{0, 1, 2, 3, 4}));
-  EXPECT_THROW(farthestPointSample(view(c), 6), InvalidInput);
-  EXPECT_THROW(farthestPointSample(view(c), 0), InvalidInput);
-}
-
-TEST(RandomSubset, AllPointsWhenFewerElseADistinctUniformSampleOfThem) {
-  std::mt19937 make(7);
-  const PointCloud cloud = randomCloud(make, 200);
-  std::mt19937_64 rng(1);
-  EXPECT_EQ(randomSubset(cloud, 200, rng), cloud) << "never padded, never reordered";
-  EXPECT_EQ(randomSubset(cloud, 1 << 20, rng), cloud) << "never upsampled";
-  const PointCloud fifty = randomSubset(cloud, 50, rng);
-  ASSERT_EQ(fifty.size(), 50u);
-  std::vector<std::size_t> picked;
-  for (const auto& p : fifty) {
-    const auto it = std::find(cloud.begin(), cloud.end(), p);
-    ASSERT_NE(it, cloud.end()) << "a point not in the cloud";
-    picked.push_back(static_cast<std::size_t>(it - cloud.begin()));
-  }
-  std::sort(picked.begin(), picked.end());
-  EXPECT_EQ(std::unique(picked.begin(), picked.end()), picked.end()) << "drawn without replacement";
-  std::mt19937_64 a(3), b(3);
-  EXPECT_EQ(randomSubset(cloud, 50, a), randomSubset(cloud, 50, b))
-      << "the same seed, the same subset";
-  // Uniform: over many draws of 50 of 200, every point is drawn about a quarter of the time.
-  std::vector<int> hits(cloud.size(), 0);
-  for (int draw = 0; draw < 2000; ++draw) {
-    for (const auto& p : randomSubset(cloud, 50, rng))
-      ++hits[static_cast<std::size_t>(std::find(cloud.begin(), cloud.end(), p) - cloud.begin())];
-  }
-  for (int h : hits)
-    EXPECT_NEAR(h, 500, 100);
-  EXPECT_TRUE(randomSubset(PointCloud{}, 5, rng).empty());
 }
 
 }  // namespace

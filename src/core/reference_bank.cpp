@@ -361,32 +361,13 @@ ReferenceBank::ReferenceBank(std::vector<PointCloud> clouds, std::vector<std::st
       node = static_cast<std::uint32_t>(index->fine_slot[node]);
   }
   index->pool = std::make_unique<WorkerPool>(config.search_threads);
-  index_ = index.release();
+  index_ = std::move(index);
 }
 
-ReferenceBank::~ReferenceBank() {
-  delete index_;
-}
-
-ReferenceBank::ReferenceBank(ReferenceBank&& other) noexcept
-    : clouds_(std::move(other.clouds_)),
-      names_(std::move(other.names_)),
-      trees_(std::move(other.trees_)),
-      index_(other.index_) {
-  other.index_ = nullptr;
-}
-
-ReferenceBank& ReferenceBank::operator=(ReferenceBank&& other) noexcept {
-  if (this != &other) {
-    delete index_;
-    clouds_ = std::move(other.clouds_);
-    names_ = std::move(other.names_);
-    trees_ = std::move(other.trees_);
-    index_ = other.index_;
-    other.index_ = nullptr;
-  }
-  return *this;
-}
+// Defined here, where Index is complete (the header only declares it).
+ReferenceBank::~ReferenceBank() = default;
+ReferenceBank::ReferenceBank(ReferenceBank&&) noexcept = default;
+ReferenceBank& ReferenceBank::operator=(ReferenceBank&&) noexcept = default;
 
 ReferenceBank ReferenceBank::loadDirectory(const std::string& directory,
                                            const ReferenceBankConfig& config) {

@@ -6,9 +6,11 @@
 #include <filesystem>
 #include <mutex>
 #include <random>
+#include <stdexcept>
 
 #include "lidar_completion/core/sampling.h"
 #include "lidar_completion/core/sha256.h"
+#include "lidar_completion/tensor/cloud_tensor.h"
 #include "model_io.h"
 
 namespace lidar_completion {
@@ -24,25 +26,14 @@ std::string libtorchVersion() {
 torch::Tensor toInput(const PointCloud& cloud, int max_points) {
   requireFiniteNonEmpty(view(cloud), "completion input");
   std::mt19937_64 rng(0x5eed);  // fixed: the same input always gives the same output
-  const PointCloud input = randomSubset(cloud, static_cast<std::size_t>(max_points), rng);
-  torch::Tensor t = torch::empty({1, static_cast<std::int64_t>(input.size()), 3}, torch::kFloat);
-  float* out = t.data_ptr<float>();
-  for (std::size_t i = 0; i < input.size(); ++i) {
-    for (int c = 0; c < 3; ++c)
-      out[3 * i + c] = static_cast<float>(input[i][c]);
-  }
-  return t;
+  return cloudToTensor(randomSubset(cloud, static_cast<std::size_t>(max_points), rng),
+                       /*single_precision=*/true);
 }
 
 PointCloud fromOutput(const torch::Tensor& fine) {
-  const torch::Tensor t = fine.to(torch::kDouble).contiguous();
-  TORCH_CHECK(t.dim() == 3 && t.size(0) == 1 && t.size(2) == 3,
-              "the network output must be [1, K, 3], got ", t.sizes());
-  PointCloud cloud(static_cast<std::size_t>(t.size(1)));
-  const double* d = t.data_ptr<double>();
-  for (std::size_t i = 0; i < cloud.size(); ++i)
-    cloud[i] = {d[3 * i], d[3 * i + 1], d[3 * i + 2]};
-  return cloud;
+  TORCH_CHECK(fine.dim() == 3 && fine.size(0) == 1 && fine.size(2) == 3,
+              "the network output must be [1, K, 3], got ", fine.sizes());
+  return tensorToCloud(fine);
 }
 
 class NativeCompleter : public Completer {
@@ -99,9 +90,9 @@ class TorchScriptCompleter : public Completer {
 
 void CompleterConfig::validate() const {
   if (model_path.empty())
-    throw ModelError("completer: model_path is empty");
+    throw std::invalid_argument("completer: model_path is empty");
   if (num_threads < 1)
-    throw ModelError("completer: num_threads must be >= 1");
+    throw std::invalid_argument("completer: num_threads must be >= 1");
 }
 
 void tuneAllocatorForTorch() {

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
 #include <vector>
 
 namespace lidar_completion {
@@ -23,12 +24,14 @@ int NetworkConfig::outputPoints() const {
 void NetworkConfig::validate() const {
   auto positive = [](int v, const char* name) {
     if (v < 1)
-      throw ModelError(std::string("network.") + name + " must be >= 1, got " + std::to_string(v));
+      throw std::invalid_argument(std::string("network.") + name + " must be >= 1, got " +
+                                  std::to_string(v));
   };
   if (architecture != "online" && architecture != "seeded" && architecture != "pcn" &&
       architecture != "foldingnet" && architecture != "torchscript") {
-    throw ModelError("network.architecture '" + architecture +
-                     "' is unknown (valid: online, seeded, pcn, foldingnet, torchscript)");
+    throw std::invalid_argument(
+        "network.architecture '" + architecture +
+        "' is unknown (valid: online, seeded, pcn, foldingnet, torchscript)");
   }
   positive(encoder1_hidden, "encoder1_hidden");
   positive(encoder1_out, "encoder1_out");
@@ -40,25 +43,28 @@ void NetworkConfig::validate() const {
   positive(fold_hidden, "fold_hidden");
   positive(max_input_points, "max_input_points");
   if (!(grid_scale > 0) || !(grid_scale < 10)) {
-    throw ModelError("network.grid_scale must be in (0, 10), got " + std::to_string(grid_scale));
+    throw std::invalid_argument("network.grid_scale must be in (0, 10), got " +
+                                std::to_string(grid_scale));
   }
   if (architecture == "seeded")
     positive(input_seeds, "input_seeds");
   if (refine_neighbors < 0 || refine_neighbors > 64) {
-    throw ModelError("network.refine_neighbors must be in [0, 64], got " +
-                     std::to_string(refine_neighbors));
+    throw std::invalid_argument("network.refine_neighbors must be in [0, 64], got " +
+                                std::to_string(refine_neighbors));
   }
   if (refine_hidden < 2)
-    throw ModelError("network.refine_hidden must be >= 2, got " + std::to_string(refine_hidden));
+    throw std::invalid_argument("network.refine_hidden must be >= 2, got " +
+                                std::to_string(refine_hidden));
   if (architecture != "seeded" && refine_neighbors != 0) {
-    throw ModelError("network.refine_neighbors is for the seeded architecture only");
+    throw std::invalid_argument("network.refine_neighbors is for the seeded architecture only");
   }
   if (architecture != "seeded" && input_seeds != 0) {
-    throw ModelError("network.input_seeds is for the seeded architecture only, got " +
-                     std::to_string(input_seeds) + " with " + architecture);
+    throw std::invalid_argument("network.input_seeds is for the seeded architecture only, got " +
+                                std::to_string(input_seeds) + " with " + architecture);
   }
   if (outputPoints() > (1 << 20)) {
-    throw ModelError("network: " + std::to_string(outputPoints()) + " output points is over 2^20");
+    throw std::invalid_argument("network: " + std::to_string(outputPoints()) +
+                                " output points is over 2^20");
   }
 }
 
@@ -137,7 +143,7 @@ const std::vector<std::pair<const char*, int NetworkConfig::*>>& intKeys() {
 
 NetworkConfig NetworkConfig::fromYaml(const YAML::Node& node) {
   if (!node.IsMap())
-    throw ModelError("network: expected a map of keys");
+    throw std::invalid_argument("network: expected a map of keys");
   const std::string arch = node["architecture"] ? node["architecture"].as<std::string>() : "online";
   NetworkConfig c = forArchitecture(arch);
   for (const auto& kv : node) {
@@ -159,9 +165,9 @@ NetworkConfig NetworkConfig::fromYaml(const YAML::Node& node) {
           c.*field = kv.second.as<int>(), known = true;
       }
       if (!known)
-        throw ModelError("network: unknown key '" + key + "'");
+        throw std::invalid_argument("network: unknown key '" + key + "'");
     } catch (const YAML::Exception& e) {
-      throw ModelError("network." + key + ": bad value (" + e.what() + ")");
+      throw std::invalid_argument("network." + key + ": bad value (" + e.what() + ")");
     }
   }
   return c;
@@ -207,7 +213,7 @@ ModelManifest ModelManifest::load(const std::string& path) {
       throw ModelError(path + ": no 'network' section");
     try {
       m.network = NetworkConfig::fromYaml(root["network"]);
-    } catch (const ModelError& e) {
+    } catch (const std::invalid_argument& e) {  // a bad file: the reader's own error type
       throw ModelError(path + ": " + e.what());
     }
     if (!root["weights_file"])
@@ -247,7 +253,7 @@ ModelManifest ModelManifest::load(const std::string& path) {
   }
   try {
     m.network.validate();
-  } catch (const ModelError& e) {
+  } catch (const std::invalid_argument& e) {
     throw ModelError(path + ": " + e.what());
   }
   if (m.frame != "pcn_canonical")

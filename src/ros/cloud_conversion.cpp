@@ -62,8 +62,15 @@ CloudConversion fromMessage(const sensor_msgs::PointCloud2& msg, PointCloud& poi
   }
   if (msg.is_bigendian)
     return {CloudError::wrong_datatype, "big-endian clouds are not supported"};
-  const std::size_t count = static_cast<std::size_t>(msg.width) * msg.height;
-  if (count * msg.point_step != msg.data.size()) {
+  const std::size_t count = static_cast<std::size_t>(msg.width) * msg.height;  // < 2^64
+  std::size_t bytes = 0;
+  if (__builtin_mul_overflow(count, static_cast<std::size_t>(msg.point_step), &bytes)) {
+    return {CloudError::size_mismatch, "width x height x point_step = " + std::to_string(count) +
+                                           " x " + std::to_string(msg.point_step) +
+                                           " overflows (data size " +
+                                           std::to_string(msg.data.size()) + ")"};
+  }
+  if (bytes != msg.data.size()) {
     return {CloudError::size_mismatch, "width x height x point_step = " + std::to_string(count) +
                                            " x " + std::to_string(msg.point_step) +
                                            " != data size " + std::to_string(msg.data.size())};

@@ -6,6 +6,7 @@
 #include "json_output.h"
 #include "lidar_completion/core/io.h"
 #include "lidar_completion/losses/registry.h"
+#include "lidar_completion/tensor/cloud_tensor.h"
 
 namespace lidar_completion::tools {
 

@@ -1,10 +1,9 @@
 #include <iostream>
 #include <map>
+#include <stdexcept>
 
 #include "commands.h"
 #include "lidar_completion/core/io.h"
-#include "lidar_completion/core/point_cloud.h"
-#include "lidar_completion/losses/registry.h"
 #include "lidar_completion/model/manifest.h"
 #include "lidar_completion/sim/kitti.h"
 
@@ -49,9 +48,7 @@ int main(int argc, char** argv) {
     return commands.at(name)();
   } catch (const PointCloudIoError& e) {
     return report("error", e, tools::kInputError);
-  } catch (const InvalidLossSpec& e) {
-    return report("error", e, tools::kInputError);
-  } catch (const InvalidInput& e) {
+  } catch (const std::invalid_argument& e) {  // a bad value: InvalidInput, InvalidLossSpec, ...
     return report("error", e, tools::kInputError);
   } catch (const ModelError& e) {
     return report("error", e, tools::kInputError);

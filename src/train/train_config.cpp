@@ -106,17 +106,13 @@ TrainConfig TrainConfig::fromYaml(const std::string& path) {
     }
   } catch (const YAML::Exception& e) {
     throw std::invalid_argument(path + ": " + key + ": bad value (" + e.what() + ")");
-  } catch (const InvalidLossSpec& e) {
-    throw std::invalid_argument(path + ": " + e.what());
-  } catch (const ModelError& e) {
+  } catch (const std::invalid_argument& e) {  // a loss spec or the network's keys
     throw std::invalid_argument(path + ": " + e.what());
   }
-  // The whole config's checks name the file too; the network's throw ModelError (a fuzzing run
-  // found `network: {architecture: online, input_seeds: 64}` escaping as one).
+  // The whole config's checks name the file too, the network's included (a fuzzing run found
+  // `network: {architecture: online, input_seeds: 64}` escaping without it).
   try {
     c.validate();
-  } catch (const ModelError& e) {
-    throw std::invalid_argument(path + ": " + e.what());
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(path + ": " + e.what());
   }

@@ -20,6 +20,7 @@
 #include "lidar_completion/core/sampling.h"
 #include "lidar_completion/model/completer.h"
 #include "lidar_completion/sim/dataset.h"
+#include "lidar_completion/tensor/cloud_tensor.h"
 
 namespace lidar_completion {
 namespace {
@@ -101,15 +102,6 @@ Batch shardOf(const Batch& batch, std::int64_t first, std::int64_t count) {
   if (batch.padded.defined())
     shard.padded = batch.padded.narrow(0, first, count).clone();
   return shard;
-}
-
-PointCloud toCloud(const torch::Tensor& t) {
-  const torch::Tensor d = t.detach().to(torch::kDouble).contiguous();
-  PointCloud out(static_cast<std::size_t>(d.size(0)));
-  const double* p = d.data_ptr<double>();
-  for (std::size_t i = 0; i < out.size(); ++i)
-    out[i] = {p[3 * i], p[3 * i + 1], p[3 * i + 2]};
-  return out;
 }
 
 void writeCurves(const fs::path& dir) {
@@ -307,7 +299,7 @@ double TrainingRun::validate() {
       for (int c = 0; c < 3; ++c)
         xp[3 * k + c] = static_cast<float>(input[k][c]);
     }
-    sum += chamferMetrics(toCloud(net_->forward(x).fine[0]), data_.val_completes[i], 0.01,
+    sum += chamferMetrics(tensorToCloud(net_->forward(x).fine[0]), data_.val_completes[i], 0.01,
                           chamfer_.nearest_neighbor)
                .cd_l1;
   }
@@ -355,7 +347,7 @@ void TrainingRun::writeHistogram(const fs::path& path) {
     std::mt19937_64 rng(i);
     const Batch one = makeBatch({&data_.partials[i]}, {&complete}, config_.network.max_input_points,
                                 config_.gt_points, rng, false);
-    const PointCloud pred = toCloud(net_->forwardPacked(one.packed, one.lengths).fine[0]);
+    const PointCloud pred = tensorToCloud(net_->forwardPacked(one.packed, one.lengths).fine[0]);
     const auto nn = bidirectionalNearestNeighbors(pred, complete, chamfer_.nearest_neighbor);
     for (const auto* side : {&nn.x_to_y_squared, &nn.y_to_x_squared}) {
       for (double d2 : *side) {

@@ -15,6 +15,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -123,7 +124,7 @@ class ReferenceBank {
   std::vector<PointCloud> clouds_;
   std::vector<std::string> names_;
   std::vector<KdTree<double>> trees_;
-  Index* index_ = nullptr;
+  std::unique_ptr<Index> index_;
 };
 
 }  // namespace lidar_completion

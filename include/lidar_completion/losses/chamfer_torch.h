@@ -44,11 +44,6 @@ struct NearestPairs {
 NearestPairs nearestPairs(const at::Tensor& pred, const at::Tensor& gt,
                           const ChamferOptions& options = {});
 
-/// A cloud as a [1, N, 3] tensor (float64 unless `single_precision`).
-at::Tensor cloudToTensor(const PointCloud& cloud, bool single_precision = false);
-/// A [N, 3] or [1, N, 3] tensor as a cloud.
-PointCloud tensorToCloud(const at::Tensor& points);
-
 /// Farthest point sampling of every element of a [B, M, 3] tensor down to `count` points
 /// ([B, count, 3], differentiable through the gather).
 at::Tensor farthestPointSubset(const at::Tensor& points, std::int64_t count);

@@ -16,6 +16,7 @@ struct CompleterConfig {
   /// glibc malloc tuned for small-batch inference (mmap/trim thresholds, top pad; process-wide):
   /// without it every activation tensor pays page faults (docs/BENCHMARKS.md).
   bool tune_allocator = true;
+  /// Throws std::invalid_argument naming the bad field.
   void validate() const;
 };
 
@@ -23,7 +24,8 @@ class Completer {
  public:
   virtual ~Completer() = default;
   /// Loads the manifest, checks the weights' checksum, loads the network once. Throws
-  /// ModelError with the reason (missing or corrupt file, wrong architecture, checksum).
+  /// ModelError with the reason (missing or corrupt file, wrong architecture, checksum), and
+  /// std::invalid_argument on a bad config.
   static std::unique_ptr<Completer> load(const CompleterConfig& config);
 
   /// input: the object's points in the canonical frame (>= 1 point, finite). Inputs larger than

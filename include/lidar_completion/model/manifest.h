@@ -53,7 +53,8 @@ struct NetworkConfig {
   /// Points the network outputs: seedCount() * grid_size^2 (online, seeded, pcn) or grid_size^2
   /// (foldingnet).
   int outputPoints() const;
-  /// Throws ModelError naming the bad field.
+  /// Throws std::invalid_argument naming the bad field (a bad configuration, as every config
+  /// struct; ModelManifest::load turns it into a ModelError naming the file).
   void validate() const;
 
   /// The paper's PCN: 2,048 inputs, 1,024 coarse, 16,384 fine by 4x4 folding (6.86 M parameters).
@@ -65,11 +66,13 @@ struct NetworkConfig {
   /// The online model with input seeds: 64 predicted + 32 input + 32 mirrored seeds, x 4 x 4 =
   /// 2,048 out.
   static NetworkConfig seeded();
-  /// The defaults of an architecture name (online for torchscript); ModelError when unknown.
+  /// The defaults of an architecture name (online for torchscript); std::invalid_argument when
+  /// unknown.
   static NetworkConfig forArchitecture(const std::string& architecture);
 
   /// Reads the keys of a `network:` YAML map over the defaults of its architecture. An unknown
-  /// key or a value of the wrong type is a ModelError naming it. The one list of network keys.
+  /// key or a value of the wrong type is a std::invalid_argument naming it. The one list of
+  /// network keys.
   static NetworkConfig fromYaml(const YAML::Node& node);
   /// Writes every key (and output_points) into an open YAML map.
   void toYaml(YAML::Emitter& out) const;
