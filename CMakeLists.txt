@@ -67,6 +67,7 @@ add_library(lidar_completion_core
   src/core/metrics.cpp
   src/core/nearest_neighbor.cpp
   src/core/parallel.cpp
+  src/core/parse_number.cpp
   src/core/point_cloud.cpp
   src/core/reference_bank.cpp
   src/core/sampling.cpp
@@ -125,7 +126,8 @@ target_link_libraries(lidar_completion_sim PUBLIC lidar_completion_core
 target_compile_options(lidar_completion_sim PRIVATE ${LC_WARNINGS})
 
 # --- train: trainer (and, later, the evaluator) ----------------------------------------------
-add_library(lidar_completion_train src/train/data_parallel.cpp src/train/evaluator.cpp
+add_library(lidar_completion_train src/train/batching.cpp src/train/checkpoint.cpp
+  src/train/data_parallel.cpp src/train/evaluator.cpp
   src/train/train_config.cpp
   src/train/trainer.cpp)
 target_link_libraries(lidar_completion_train PUBLIC lidar_completion_losses lidar_completion_model lidar_completion_sim

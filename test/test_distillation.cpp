@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <string>
 
 #include "lidar_completion/losses/distillation.h"
 
@@ -96,6 +97,42 @@ TEST(Histogram, InterpolatedOntoThePaperGridAndNormalised) {
   EXPECT_NEAR(total, 1.0, 1e-12);
   EXPECT_NEAR(dist.p[25] / dist.p[12], 1.0 / (12.0 / 25.0), 1e-9);  // triangle peak at 0.005
   EXPECT_EQ(dist.p[0], 0.0);
+}
+
+TEST(Histogram, WrittenByTrainingAndReadByDistillation) {
+  DistanceHistogram histogram;
+  // Three distances in the bin [0.001, 0.0012), one in [0.003, 0.0032), one beyond 0.05.
+  histogram.addSquared({0.0011 * 0.0011, 0.00105 * 0.00105, 0.00119 * 0.00119});
+  histogram.addSquared({0.0031 * 0.0031, 0.07 * 0.07});
+  const auto path = std::filesystem::temp_directory_path() / "lc_hist_written.csv";
+  histogram.write(path.string());
+  std::ifstream in(path);
+  std::string comment, header, row;
+  std::getline(in, comment);
+  std::getline(in, header);
+  EXPECT_NE(comment.find("share beyond 0.05: 0.2"), std::string::npos) << comment;
+  EXPECT_EQ(header, "d,p");
+  int rows = 0;
+  double total = 0;
+  while (std::getline(in, row)) {
+    const double d = std::stod(row.substr(0, row.find(','))),
+                 p = std::stod(row.substr(row.find(',') + 1));
+    if (rows == 5) {
+      EXPECT_NEAR(d, 0.0011, 1e-12);
+      EXPECT_NEAR(p, 0.6, 1e-12);
+    }
+    if (rows == 15) {
+      EXPECT_NEAR(p, 0.2, 1e-12);
+    }
+    total += p;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 250);  // bins of 2e-4 up to 0.05
+  EXPECT_NEAR(total, 0.8, 1e-9);
+  const DistanceDistribution dist = DistanceDistribution::fromHistogram(path.string());
+  EXPECT_EQ(dist.source, path.string());
+  EXPECT_GT(dist.p[5] + dist.p[6], 0.0);
+  EXPECT_THROW(histogram.write("/nonexistent_dir/h.csv"), std::runtime_error);
 }
 
 TEST(Histogram, BadFilesNameFileAndLine) {

@@ -10,8 +10,11 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <vector>
+
+#include "lidar_completion/core/parse_number.h"
 
 namespace lidar_completion {
 namespace {
@@ -161,11 +164,10 @@ bool lzfDecompress(const std::uint8_t* in, std::size_t in_size, std::uint8_t* ou
 
 /// Reads an ascii coordinate; a word that is not entirely a number fails at its line.
 double parseCoordinate(const std::string& word, const HeaderReader& at) {
-  char* end = nullptr;
-  const double v = std::strtod(word.c_str(), &end);
-  if (end != word.c_str() + word.size())
+  const std::optional<double> v = parseWholeNumber(word);
+  if (!v)
     at.fail("'" + word + "' is not a number");
-  return v;
+  return *v;
 }
 
 /// A PCD header: the fields of a point record, the point count and the kind of data.

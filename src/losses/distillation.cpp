@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iomanip>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -79,6 +80,36 @@ DistanceDistribution DistanceDistribution::uniformGrid(double d_min, double d_ma
     dist.d.push_back(d_min + step * static_cast<double>(i));
   dist.p.assign(count, 1.0 / static_cast<double>(count));
   return dist;
+}
+
+DistanceHistogram::DistanceHistogram() : counts_(static_cast<std::size_t>(kMax / kBin), 0.0) {}
+
+void DistanceHistogram::addSquared(const std::vector<double>& squared_distances) {
+  for (const double d2 : squared_distances) {
+    const auto k = static_cast<std::size_t>(std::sqrt(d2) / kBin);
+    if (k < counts_.size())
+      counts_[k] += 1;
+    total_ += 1;
+  }
+}
+
+void DistanceHistogram::write(const std::string& csv_path) const {
+  std::ofstream hist(csv_path);
+  if (!hist)
+    throw std::runtime_error(csv_path + ": cannot write the histogram");
+  double inside = 0;
+  for (const double c : counts_)
+    inside += c;
+  hist << "# nearest-neighbour distances of the trained model on training views, both directions; "
+          "share beyond "
+       << kMax << ": " << (total_ > 0 ? 1.0 - inside / total_ : 0.0) << "\n";
+  hist << "d,p\n" << std::setprecision(8);
+  for (std::size_t k = 0; k < counts_.size(); ++k) {
+    hist << (static_cast<double>(k) + 0.5) * kBin << ',' << counts_[k] / std::max(1.0, total_)
+         << '\n';
+  }
+  if (!hist)
+    throw std::runtime_error(csv_path + ": cannot write the histogram");
 }
 
 DistanceDistribution DistanceDistribution::fromHistogram(const std::string& csv_path, double d_min,

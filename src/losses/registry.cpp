@@ -4,8 +4,10 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
-#include <cstdlib>
 #include <functional>
+#include <optional>
+
+#include "lidar_completion/core/parse_number.h"
 
 namespace lidar_completion {
 namespace {
@@ -25,12 +27,11 @@ std::vector<std::string> keysOf(const ParameterMap& map) {
 }
 
 double parseNumber(const std::string& loss, const std::string& key, const std::string& text) {
-  char* end = nullptr;
-  const double value = std::strtod(text.c_str(), &end);
-  if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(value)) {
+  const std::optional<double> value = parseWholeNumber(text);
+  if (!value || !std::isfinite(*value)) {
     throw InvalidLossSpec(loss + ": parameter " + key + " must be a number, got '" + text + "'");
   }
-  return value;
+  return *value;
 }
 
 bool isDensity(const std::string& name) {

@@ -44,29 +44,10 @@ sensor_msgs::PointCloud2 toCloud(const PointCloud& points, const std::vector<flo
   return cloud;
 }
 
-geometry_msgs::Pose boxPose(const OrientedBox& box) {
-  geometry_msgs::Pose pose;
-  pose.position.x = box.center.x();
-  pose.position.y = box.center.y();
-  pose.position.z = box.center.z();
-  pose.orientation.z = std::sin(box.yaw / 2);
-  pose.orientation.w = std::cos(box.yaw / 2);
-  return pose;
-}
-
-geometry_msgs::Vector3 boxSize(const OrientedBox& box) {
-  geometry_msgs::Vector3 size;
-  size.x = box.length;
-  size.y = box.width;
-  size.z = box.height;
-  return size;
-}
-
 lidar_completion::TrackedObject tracked(const OrientedBox& box, const std::string& object_class,
                                         std::int64_t track_id) {
   lidar_completion::TrackedObject t;
-  t.box_pose = boxPose(box);
-  t.box_size = boxSize(box);
+  boxToMessage(box, t.box_pose, t.box_size);
   t.object_class = object_class;
   t.track_id = track_id;
   return t;
@@ -193,8 +174,7 @@ DriveBagSummary writeKittiBag(const KittiDrive& drive, const std::string& path,
       lidar_completion::SegmentedObject object;
       object.header = cloud.header;
       object.cloud = toCloud(inside, intensity, stamp);
-      object.box_pose = boxPose(box);
-      object.box_size = boxSize(box);
+      boxToMessage(box, object.box_pose, object.box_size);
       object.object_class = t.object_type;
       object.track_id = static_cast<std::int64_t>(k);
       objects.objects.push_back(object);

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "lidar_completion/core/io.h"
+#include "lidar_completion/core/parse_number.h"
 
 namespace lidar_completion {
 namespace {
@@ -29,11 +30,10 @@ std::vector<double> numbers(const std::string& text, const std::string& path, in
   std::vector<double> out;
   std::string word;
   while (in >> word) {
-    char* end = nullptr;
-    const double v = std::strtod(word.c_str(), &end);
-    if (end != word.c_str() + word.size())
+    const std::optional<double> v = parseWholeNumber(word);
+    if (!v)
       fail(path, line, "'" + word + "' is not a number");
-    out.push_back(v);
+    out.push_back(*v);
   }
   return out;
 }

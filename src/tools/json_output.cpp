@@ -1,17 +1,17 @@
 #include "json_output.h"
 
-#include <cstdlib>
 #include <iostream>
+#include <optional>
+
+#include "lidar_completion/core/parse_number.h"
 
 namespace lidar_completion::tools {
 
 nlohmann::json parametersToJson(const ParameterMap& params) {
   nlohmann::json out = nlohmann::json::object();
   for (const auto& [key, value] : params) {
-    char* end = nullptr;
-    const double number = std::strtod(value.c_str(), &end);
-    if (!value.empty() && end == value.c_str() + value.size()) {
-      out[key] = number;
+    if (const std::optional<double> number = parseWholeNumber(value)) {
+      out[key] = *number;
     } else {
       out[key] = value;
     }

@@ -14,10 +14,13 @@
 #include <sstream>
 
 #include "../model/model_io.h"
+#include "batching.h"
+#include "checkpoint.h"
 #include "data_parallel.h"
 #include "lidar_completion/core/gnuplot.h"
 #include "lidar_completion/core/metrics.h"
 #include "lidar_completion/core/sampling.h"
+#include "lidar_completion/losses/distillation.h"
 #include "lidar_completion/model/completer.h"
 #include "lidar_completion/sim/dataset.h"
 #include "lidar_completion/tensor/cloud_tensor.h"
@@ -39,71 +42,6 @@ double learningRateAt(const TrainConfig& c, long long step) {
       c.learning_rate * std::pow(c.lr_decay, static_cast<double>(step / c.lr_decay_every)));
 }
 
-struct Batch {
-  torch::Tensor packed;   ///< [P, 3] real input points of every element, element by element
-  torch::Tensor lengths;  ///< [B] int64, points per element (sum P)
-  torch::Tensor padded;   ///< [B, N, 3] the same points zero-padded (only when asked for)
-  torch::Tensor gt;       ///< [B, gt_points, 3] random subsets of the complete clouds
-};
-
-/// Partial inputs packed (no padding reaches the network or the losses), optionally also as a
-/// padded batch with lengths; ground truth as random subsets of the complete clouds.
-Batch makeBatch(const std::vector<const PointCloud*>& partials,
-                const std::vector<const PointCloud*>& completes, int max_input, int gt_points,
-                std::mt19937_64& rng, bool with_padded) {
-  const auto b = static_cast<std::int64_t>(partials.size());
-  std::vector<PointCloud> inputs;
-  std::int64_t total = 0, longest = 1;
-  for (const PointCloud* p : partials) {
-    inputs.push_back(randomSubset(*p, static_cast<std::size_t>(max_input), rng));
-    total += static_cast<std::int64_t>(inputs.back().size());
-    longest = std::max(longest, static_cast<std::int64_t>(inputs.back().size()));
-  }
-  Batch batch;
-  batch.packed = torch::empty({total, 3});
-  batch.lengths = torch::empty({b}, torch::kLong);
-  batch.gt = torch::empty({b, gt_points, 3});
-  if (with_padded)
-    batch.padded = torch::zeros({b, longest, 3});
-  float* packed = batch.packed.data_ptr<float>();
-  for (std::int64_t i = 0; i < b; ++i) {
-    const PointCloud& input = inputs[static_cast<std::size_t>(i)];
-    float* padded = with_padded ? batch.padded[i].data_ptr<float>() : nullptr;
-    for (std::size_t k = 0; k < input.size(); ++k) {
-      for (int c = 0; c < 3; ++c) {
-        *packed++ = static_cast<float>(input[k][c]);
-        if (padded)
-          padded[3 * k + c] = static_cast<float>(input[k][c]);
-      }
-    }
-    batch.lengths[i] = static_cast<std::int64_t>(input.size());
-    const PointCloud gt = randomSubset(*completes[static_cast<std::size_t>(i)],
-                                       static_cast<std::size_t>(gt_points), rng);
-    float* g = batch.gt[i].data_ptr<float>();
-    for (int k = 0; k < gt_points; ++k) {
-      const auto& q = gt[static_cast<std::size_t>(k) % gt.size()];
-      for (int c = 0; c < 3; ++c)
-        g[3 * k + c] = static_cast<float>(q[c]);
-    }
-  }
-  return batch;
-}
-
-/// Elements [first, first + count) of a batch: a rank's shard of the global batch, cut from the
-/// whole batch so that every element's random sampling is the one a single process would draw.
-Batch shardOf(const Batch& batch, std::int64_t first, std::int64_t count) {
-  if (first == 0 && count == batch.lengths.size(0))
-    return batch;
-  const std::int64_t row = batch.lengths.narrow(0, 0, first).sum().item<std::int64_t>();
-  Batch shard;
-  shard.lengths = batch.lengths.narrow(0, first, count).clone();
-  shard.packed = batch.packed.narrow(0, row, shard.lengths.sum().item<std::int64_t>()).clone();
-  shard.gt = batch.gt.narrow(0, first, count).clone();
-  if (batch.padded.defined())
-    shard.padded = batch.padded.narrow(0, first, count).clone();
-  return shard;
-}
-
 void writeCurves(const fs::path& dir) {
   if (!gnuplotAvailable())
     return;
@@ -116,46 +54,6 @@ void writeCurves(const fs::path& dir) {
      << "'' using 1:3 with lines title 'coarse', '' using 1:4 with lines title 'fine', "
      << "'' using 1:($8 > 0 ? $8 : 1/0) with linespoints pt 7 lw 2 title 'val CD-L1'\n";
   runGnuplot((dir / "curves.gp").string(), gp.str(), /*quiet=*/true);
-}
-
-/// Every cloud of the run in memory, each complete cloud once (per mesh or variant).
-struct TrainingData {
-  std::vector<PointCloud> partials;      ///< per training view
-  std::vector<std::size_t> complete_of;  ///< per training view: its entry of `completes`
-  std::vector<PointCloud> completes;     ///< per training mesh
-  std::vector<PointCloud> val_partials, val_completes;
-};
-
-TrainingData loadTrainingData(const TrainConfig& config) {
-  const DatasetReader train_set = DatasetReader::open(config.dataset, "train");
-  const DatasetReader val_set = DatasetReader::open(config.dataset, "val");
-  if (train_set.samples().empty())
-    throw std::runtime_error(config.dataset + ": no training views");
-  TrainingData data;
-  std::map<std::string, std::size_t> mesh_index;
-  for (std::size_t i = 0; i < train_set.samples().size(); ++i) {
-    data.partials.push_back(train_set.partial(i));
-    const auto [it, inserted] =
-        mesh_index.emplace(train_set.samples()[i].mesh_id, data.completes.size());
-    if (inserted)
-      data.completes.push_back(train_set.complete(i));
-    data.complete_of.push_back(it->second);
-  }
-  // Validation views spread evenly over the set (it is ordered by mesh), so every validation
-  // mesh is seen.
-  const std::size_t n_val = val_set.samples().size();
-  const std::size_t take =
-      std::min<std::size_t>(n_val, static_cast<std::size_t>(config.val_samples));
-  std::map<std::string, PointCloud> val_complete;
-  for (std::size_t k = 0; k < take; ++k) {
-    const std::size_t i = k * n_val / take;
-    data.val_partials.push_back(val_set.partial(i));
-    auto& c = val_complete[val_set.samples()[i].mesh_id];
-    if (c.empty())
-      c = val_set.complete(i);
-    data.val_completes.push_back(c);
-  }
-  return data;
 }
 
 double seconds(std::chrono::steady_clock::time_point& since) {
@@ -179,8 +77,12 @@ class TrainingRun {
 
   StepTimes step(long long step, TrainProgress& p);
   double validate();
-  void saveCheckpoint(const fs::path& path, long long step);
-  long long loadCheckpoint(const fs::path& path);
+  void saveCheckpoint(const fs::path& path, long long step) {
+    lidar_completion::saveCheckpoint(path, step, *net_, optimizer_);
+  }
+  long long loadCheckpoint(const fs::path& path) {
+    return lidar_completion::loadCheckpoint(path, *net_, optimizer_);
+  }
   void writeHistogram(const fs::path& path);
   CompletionNet& net() { return net_; }
   /// Data parallel: this run is one rank of `dp` (null: a single process).
@@ -293,12 +195,7 @@ double TrainingRun::validate() {
     std::mt19937_64 rng(i);
     const PointCloud input = randomSubset(
         data_.val_partials[i], static_cast<std::size_t>(config_.network.max_input_points), rng);
-    torch::Tensor x = torch::empty({1, static_cast<std::int64_t>(input.size()), 3});
-    float* xp = x.data_ptr<float>();
-    for (std::size_t k = 0; k < input.size(); ++k) {
-      for (int c = 0; c < 3; ++c)
-        xp[3 * k + c] = static_cast<float>(input[k][c]);
-    }
+    const torch::Tensor x = cloudToTensor(input, /*single_precision=*/true);
     sum += chamferMetrics(tensorToCloud(net_->forward(x).fine[0]), data_.val_completes[i], 0.01,
                           chamfer_.nearest_neighbor)
                .cd_l1;
@@ -307,39 +204,12 @@ double TrainingRun::validate() {
   return data_.val_partials.empty() ? -1.0 : sum / static_cast<double>(data_.val_partials.size());
 }
 
-void TrainingRun::saveCheckpoint(const fs::path& path, long long step) {
-  torch::serialize::OutputArchive archive, model_archive, optimizer_archive;
-  net_->save(model_archive);
-  optimizer_.save(optimizer_archive);
-  archive.write("model", model_archive);
-  archive.write("optimizer", optimizer_archive);
-  archive.write("step", torch::tensor(static_cast<std::int64_t>(step)));
-  const fs::path tmp = path.string() + ".tmp";
-  archive.save_to(tmp.string());
-  fs::rename(tmp, path);  // never a half-written checkpoint
-}
-
-long long TrainingRun::loadCheckpoint(const fs::path& path) {
-  torch::serialize::InputArchive archive;
-  archive.load_from(path.string());
-  torch::serialize::InputArchive model_archive, optimizer_archive;
-  archive.read("model", model_archive);
-  archive.read("optimizer", optimizer_archive);
-  net_->load(model_archive);
-  optimizer_.load(optimizer_archive);
-  torch::Tensor step;
-  archive.read("step", step);
-  return step.item<std::int64_t>();
-}
-
 /// The nearest-neighbour distance histogram of the trained model on training views: the
 /// reference distribution p(d) for `lidar_completion distill`.
 void TrainingRun::writeHistogram(const fs::path& path) {
   net_->eval();
   torch::NoGradGuard no_grad;
-  const double bin = 2e-4, d_max = 0.05;
-  std::vector<double> counts(static_cast<std::size_t>(d_max / bin), 0.0);
-  double total = 0;
+  DistanceHistogram histogram;
   const std::size_t views = std::min<std::size_t>(data_.partials.size(), 64);
   for (std::size_t v = 0; v < views; ++v) {
     const std::size_t i = v * data_.partials.size() / views;  // spread over meshes and variants
@@ -349,27 +219,10 @@ void TrainingRun::writeHistogram(const fs::path& path) {
                                 config_.gt_points, rng, false);
     const PointCloud pred = tensorToCloud(net_->forwardPacked(one.packed, one.lengths).fine[0]);
     const auto nn = bidirectionalNearestNeighbors(pred, complete, chamfer_.nearest_neighbor);
-    for (const auto* side : {&nn.x_to_y_squared, &nn.y_to_x_squared}) {
-      for (double d2 : *side) {
-        const auto k = static_cast<std::size_t>(std::sqrt(d2) / bin);
-        if (k < counts.size())
-          counts[k] += 1;
-        total += 1;
-      }
-    }
+    histogram.addSquared(nn.x_to_y_squared);
+    histogram.addSquared(nn.y_to_x_squared);
   }
-  std::ofstream hist(path);
-  double inside = 0;
-  for (double c : counts)
-    inside += c;
-  // p is the share of all nearest-neighbour distances (both directions) in each bin of width 2e-4;
-  // distances beyond the last bin are counted in the comment line only.
-  hist << "# nearest-neighbour distances of the trained model on training views, both directions; "
-          "share beyond "
-       << d_max << ": " << (total > 0 ? 1.0 - inside / total : 0.0) << "\n";
-  hist << "d,p\n" << std::setprecision(8);
-  for (std::size_t k = 0; k < counts.size(); ++k)
-    hist << (static_cast<double>(k) + 0.5) * bin << ',' << counts[k] / std::max(1.0, total) << '\n';
+  histogram.write(path.string());
   net_->train();
 }
 

@@ -44,6 +44,26 @@ struct DistanceDistribution {
                                             double d_max = 0.01, double step = 2e-4);
 };
 
+/// A trained model's nearest-neighbour distance histogram, the p(d) that distillation reads
+/// (DistanceDistribution::fromHistogram): bins of 2e-4 from 0 to 0.05 (canonical-frame units),
+/// p = the share of all distances added in each bin; distances beyond the last bin count in the
+/// total and are reported in the file's comment line. `train` writes it as histogram.csv.
+class DistanceHistogram {
+ public:
+  static constexpr double kBin = 2e-4;
+  static constexpr double kMax = 0.05;
+  DistanceHistogram();
+  /// Adds distances given squared (as the nearest-neighbour engine returns them).
+  void addSquared(const std::vector<double>& squared_distances);
+  /// Writes `# comment`, `d,p` and one row per bin centre. Throws std::runtime_error naming the
+  /// file when it cannot be written.
+  void write(const std::string& csv_path) const;
+
+ private:
+  std::vector<double> counts_;
+  double total_ = 0;
+};
+
 /// One parameter's search range, inclusive.
 struct ParameterRange {
   std::string name;

@@ -1,0 +1,101 @@
+#include "batching.h"
+
+#include <torch/torch.h>
+
+#include <algorithm>
+#include <map>
+#include <stdexcept>
+#include <string>
+
+#include "lidar_completion/core/sampling.h"
+#include "lidar_completion/sim/dataset.h"
+
+namespace lidar_completion {
+
+Batch makeBatch(const std::vector<const PointCloud*>& partials,
+                const std::vector<const PointCloud*>& completes, int max_input, int gt_points,
+                std::mt19937_64& rng, bool with_padded) {
+  const auto b = static_cast<std::int64_t>(partials.size());
+  std::vector<PointCloud> inputs;
+  std::int64_t total = 0, longest = 1;
+  for (const PointCloud* p : partials) {
+    inputs.push_back(randomSubset(*p, static_cast<std::size_t>(max_input), rng));
+    total += static_cast<std::int64_t>(inputs.back().size());
+    longest = std::max(longest, static_cast<std::int64_t>(inputs.back().size()));
+  }
+  Batch batch;
+  batch.packed = torch::empty({total, 3});
+  batch.lengths = torch::empty({b}, torch::kLong);
+  batch.gt = torch::empty({b, gt_points, 3});
+  if (with_padded)
+    batch.padded = torch::zeros({b, longest, 3});
+  float* packed = batch.packed.data_ptr<float>();
+  for (std::int64_t i = 0; i < b; ++i) {
+    const PointCloud& input = inputs[static_cast<std::size_t>(i)];
+    float* padded = with_padded ? batch.padded[i].data_ptr<float>() : nullptr;
+    for (std::size_t k = 0; k < input.size(); ++k) {
+      for (int c = 0; c < 3; ++c) {
+        *packed++ = static_cast<float>(input[k][c]);
+        if (padded)
+          padded[3 * k + c] = static_cast<float>(input[k][c]);
+      }
+    }
+    batch.lengths[i] = static_cast<std::int64_t>(input.size());
+    const PointCloud gt = randomSubset(*completes[static_cast<std::size_t>(i)],
+                                       static_cast<std::size_t>(gt_points), rng);
+    float* g = batch.gt[i].data_ptr<float>();
+    for (int k = 0; k < gt_points; ++k) {
+      const auto& q = gt[static_cast<std::size_t>(k) % gt.size()];
+      for (int c = 0; c < 3; ++c)
+        g[3 * k + c] = static_cast<float>(q[c]);
+    }
+  }
+  return batch;
+}
+
+Batch shardOf(const Batch& batch, std::int64_t first, std::int64_t count) {
+  if (first == 0 && count == batch.lengths.size(0))
+    return batch;
+  const std::int64_t row = batch.lengths.narrow(0, 0, first).sum().item<std::int64_t>();
+  Batch shard;
+  shard.lengths = batch.lengths.narrow(0, first, count).clone();
+  shard.packed = batch.packed.narrow(0, row, shard.lengths.sum().item<std::int64_t>()).clone();
+  shard.gt = batch.gt.narrow(0, first, count).clone();
+  if (batch.padded.defined())
+    shard.padded = batch.padded.narrow(0, first, count).clone();
+  return shard;
+}
+
+TrainingData loadTrainingData(const TrainConfig& config) {
+  const DatasetReader train_set = DatasetReader::open(config.dataset, "train");
+  const DatasetReader val_set = DatasetReader::open(config.dataset, "val");
+  if (train_set.samples().empty())
+    throw std::runtime_error(config.dataset + ": no training views");
+  TrainingData data;
+  std::map<std::string, std::size_t> mesh_index;
+  for (std::size_t i = 0; i < train_set.samples().size(); ++i) {
+    data.partials.push_back(train_set.partial(i));
+    const auto [it, inserted] =
+        mesh_index.emplace(train_set.samples()[i].mesh_id, data.completes.size());
+    if (inserted)
+      data.completes.push_back(train_set.complete(i));
+    data.complete_of.push_back(it->second);
+  }
+  // Validation views spread evenly over the set (it is ordered by mesh), so every validation
+  // mesh is seen.
+  const std::size_t n_val = val_set.samples().size();
+  const std::size_t take =
+      std::min<std::size_t>(n_val, static_cast<std::size_t>(config.val_samples));
+  std::map<std::string, PointCloud> val_complete;
+  for (std::size_t k = 0; k < take; ++k) {
+    const std::size_t i = k * n_val / take;
+    data.val_partials.push_back(val_set.partial(i));
+    auto& c = val_complete[val_set.samples()[i].mesh_id];
+    if (c.empty())
+      c = val_set.complete(i);
+    data.val_completes.push_back(c);
+  }
+  return data;
+}
+
+}  // namespace lidar_completion

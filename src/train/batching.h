@@ -1,0 +1,47 @@
+#pragma once
+/// Training data in memory and the batches drawn from it (private to the train layer): partial
+/// views packed into one tensor without padding (optionally also padded), ground truth as random
+/// subsets of the complete clouds, and a rank's shard of a global batch. Canonical frame.
+
+#include <ATen/core/Tensor.h>
+
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "lidar_completion/core/point_cloud.h"
+#include "lidar_completion/train/train_config.h"
+
+namespace lidar_completion {
+
+struct Batch {
+  at::Tensor packed;   ///< [P, 3] real input points of every element, element by element
+  at::Tensor lengths;  ///< [B] int64, points per element (sum P)
+  at::Tensor padded;   ///< [B, N, 3] the same points zero-padded (only when asked for)
+  at::Tensor gt;       ///< [B, gt_points, 3] random subsets of the complete clouds
+};
+
+/// Partial inputs packed (no padding reaches the network or the losses), optionally also as a
+/// padded batch with lengths; ground truth as random subsets of the complete clouds (gt_points
+/// each, repeated cyclically when a cloud has fewer). Every input keeps at most max_input points.
+Batch makeBatch(const std::vector<const PointCloud*>& partials,
+                const std::vector<const PointCloud*>& completes, int max_input, int gt_points,
+                std::mt19937_64& rng, bool with_padded);
+
+/// Elements [first, first + count) of a batch: a rank's shard of the global batch, cut from the
+/// whole batch so that every element's random sampling is the one a single process would draw.
+Batch shardOf(const Batch& batch, std::int64_t first, std::int64_t count);
+
+/// Every cloud of the run in memory, each complete cloud once (per mesh or variant).
+struct TrainingData {
+  std::vector<PointCloud> partials;      ///< per training view
+  std::vector<std::size_t> complete_of;  ///< per training view: its entry of `completes`
+  std::vector<PointCloud> completes;     ///< per training mesh
+  std::vector<PointCloud> val_partials, val_completes;
+};
+
+/// Reads the training views and complete clouds and config.val_samples validation views spread
+/// over the validation meshes; throws when the set has no training views.
+TrainingData loadTrainingData(const TrainConfig& config);
+
+}  // namespace lidar_completion
