@@ -29,18 +29,6 @@ double median(const std::vector<double>& v) {
   return lc::summarize(v).p50;
 }
 
-/// The sweep's points above the plane and below 3 m within max_range: the clustering input.
-lc::PointCloud aboveGround(const lc::PointCloud& sweep, const Eigen::Vector4d& plane,
-                           const lc::ClusterSegmenterConfig& c) {
-  lc::PointCloud out;
-  for (const auto& p : sweep) {
-    const double h = plane.head<3>().dot(p) + plane[3];
-    if (p.allFinite() && h > c.ground_distance && h < 3 && std::hypot(p.x(), p.y()) < c.max_range)
-      out.push_back(p);
-  }
-  return out;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -87,7 +75,7 @@ int main(int argc, char** argv) {
         std::max(worst_angle_deg,
                  std::acos(std::min(1.0, ground.ground_plane.head<3>().dot(pcl_plane.head<3>()))) *
                      180 / M_PI);
-    const lc::PointCloud above = aboveGround(sweep, ours.ground_plane, config);
+    const lc::PointCloud above = lc::clusteringInput(sweep, ours.ground_plane, config);
     t0 = std::chrono::steady_clock::now();
     const auto mine = lc::euclideanClusters(above, config.cluster_tolerance,
                                             config.min_cluster_points, config.max_cluster_points);

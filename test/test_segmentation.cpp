@@ -199,13 +199,8 @@ TEST(ClusterSegmenter, PclsGroundPlaneAndClustersAreTheReference) {
         std::acos(std::min(1.0, ours.ground_plane.head<3>().dot(pcl_plane.head<3>())));
     EXPECT_LT(angle * 180 / M_PI, 1.0);
     EXPECT_NEAR(ours.ground_plane[3], pcl_plane[3], 0.05);
-    // The clusters of the same above-ground points, ours against PCL's.
-    PointCloud above;
-    for (const auto& p : sweep.points) {
-      const double h = ours.ground_plane.head<3>().dot(p) + ours.ground_plane[3];
-      if (h > seg.ground_distance && h < 3 && std::hypot(p.x(), p.y()) < seg.max_range)
-        above.push_back(p);
-    }
+    // The clusters of the segmenter's own input, ours against PCL's.
+    const PointCloud above = clusteringInput(sweep.points, ours.ground_plane, seg);
     const auto mine = euclideanClusters(above, seg.cluster_tolerance, seg.min_cluster_points,
                                         seg.max_cluster_points);
     const auto theirs = pclEuclideanClusters(above, seg);

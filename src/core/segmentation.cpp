@@ -307,28 +307,37 @@ void clusterInto(const PointCloud& kept, const std::vector<std::int64_t>& kept_i
 
 }  // namespace
 
-ClusterSegmentation segmentByClusters(const PointCloud& sweep,
-                                      const ClusterSegmenterConfig& config) {
-  config.validate();
-  ClusterSegmentation result;
-  fitGround(sweep, config, result);
-  const Eigen::Vector4d plane = heightPlane(result, config);
+PointCloud clusteringInput(const PointCloud& sweep, const Eigen::Vector4d& plane,
+                           const ClusterSegmenterConfig& config, std::vector<std::int64_t>* index,
+                           std::size_t* ground_points) {
   PointCloud kept;
-  std::vector<std::int64_t> kept_index;
   for (std::size_t i = 0; i < sweep.size(); ++i) {
     const Eigen::Vector3d& p = sweep[i];
     if (!p.allFinite() || std::hypot(p.x(), p.y()) > config.max_range)
       continue;
     const double height = plane.head<3>().dot(p) + plane[3];
     if (height < config.ground_distance) {
-      ++result.ground_points;
+      if (ground_points)
+        ++*ground_points;
       continue;
     }
     if (height > config.max_height + config.max_height_box)
       continue;
     kept.push_back(p);
-    kept_index.push_back(static_cast<std::int64_t>(i));
+    if (index)
+      index->push_back(static_cast<std::int64_t>(i));
   }
+  return kept;
+}
+
+ClusterSegmentation segmentByClusters(const PointCloud& sweep,
+                                      const ClusterSegmenterConfig& config) {
+  config.validate();
+  ClusterSegmentation result;
+  fitGround(sweep, config, result);
+  std::vector<std::int64_t> kept_index;
+  const PointCloud kept = clusteringInput(sweep, heightPlane(result, config), config, &kept_index,
+                                          &result.ground_points);
   std::vector<std::int64_t> all(kept.size());
   for (std::size_t k = 0; k < all.size(); ++k)
     all[k] = static_cast<std::int64_t>(k);

@@ -4,14 +4,27 @@
 
 namespace lidar_completion {
 
-at::Tensor cloudToTensor(const PointCloud& cloud, bool single_precision) {
-  at::Tensor t = at::empty({1, static_cast<std::int64_t>(cloud.size()), 3}, at::kDouble);
-  double* out = t.data_ptr<double>();
+namespace {
+
+template <typename Scalar>
+void fill(const PointCloud& cloud, Scalar* out) {
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     for (int c = 0; c < 3; ++c)
-      out[3 * i + c] = cloud[i][c];
+      out[3 * i + c] = static_cast<Scalar>(cloud[i][c]);
   }
-  return single_precision ? t.to(at::kFloat) : t;
+}
+
+}  // namespace
+
+at::Tensor cloudToTensor(const PointCloud& cloud, bool single_precision) {
+  // Filled in the target dtype directly: the completer calls this per object.
+  at::Tensor t = at::empty({1, static_cast<std::int64_t>(cloud.size()), 3},
+                           single_precision ? at::kFloat : at::kDouble);
+  if (single_precision)
+    fill(cloud, t.data_ptr<float>());
+  else
+    fill(cloud, t.data_ptr<double>());
+  return t;
 }
 
 PointCloud tensorToCloud(const at::Tensor& points) {

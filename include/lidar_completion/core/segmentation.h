@@ -107,6 +107,16 @@ struct ClusterSegmentation {
 void fitGround(const PointCloud& sweep, const ClusterSegmenterConfig& config,
                ClusterSegmentation& result);
 
+/// The second stage: the points segmentByClusters clusters, in sweep order: finite, within
+/// max_range of the sensor (xy), and between ground_distance and max_height + max_height_box
+/// above `plane` (n.p + d = height). Their sweep indices go to `index` and the count of points
+/// below ground_distance to `ground_points` when given. PCL's clustering is compared on the same
+/// points (test_segmentation, bench_segmentation).
+PointCloud clusteringInput(const PointCloud& sweep, const Eigen::Vector4d& plane,
+                           const ClusterSegmenterConfig& config,
+                           std::vector<std::int64_t>* index = nullptr,
+                           std::size_t* ground_points = nullptr);
+
 ClusterSegmentation segmentByClusters(const PointCloud& sweep,
                                       const ClusterSegmenterConfig& config = {});
 
