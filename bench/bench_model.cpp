@@ -7,8 +7,8 @@
 #include <algorithm>
 #include <random>
 
-#include "../src/model/networks.h"
 #include "lidar_completion/model/completer.h"
+#include "lidar_completion/model/networks.h"
 
 namespace lc = lidar_completion;
 

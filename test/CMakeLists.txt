@@ -30,6 +30,7 @@ target_link_libraries(test_io PRIVATE ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES
 set(LC_TEST_LIBS lidar_completion_losses yaml-cpp)
 lc_add_gtest(test_losses test_losses.cpp)
 lc_add_gtest(test_distillation test_distillation.cpp)
+lc_add_gtest(test_repulsion test_repulsion.cpp)
 
 set(LC_TEST_LIBS nlohmann_json::nlohmann_json lidar_completion_losses yaml-cpp)
 lc_add_gtest(test_cli test_cli.cpp)

@@ -112,6 +112,12 @@ TEST(CloudConversion, OrganisedFloat64FieldsAtAnyOffsetAreRead) {
     EXPECT_EQ(back[i], cloud[i]) << i;  // FLOAT64 is copied exactly
     EXPECT_EQ(intensity[i], 0.5f + static_cast<float>(i));
   }
+  // An intensity field at an offset near 2^32: offset + 4 must not wrap into the point (a fuzzing
+  // finding: the reader copied from 4 GB past the data).
+  sensor_msgs::PointCloud2 far = msg;
+  far.fields[4].offset = std::numeric_limits<std::uint32_t>::max() - 2;
+  ASSERT_TRUE(fromMessage(far, back, &intensity).ok());
+  EXPECT_EQ(intensity, std::vector<float>(cloud.size(), 0.0f));
   // Intensity of another type is not guessed at: zeros.
   sensor_msgs::PointCloud2 other = msg;
   other.fields[4].datatype = PointField::UINT16;

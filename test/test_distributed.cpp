@@ -11,7 +11,7 @@
 #include <sstream>
 #include <thread>
 
-#include "../src/model/model_io.h"
+#include "lidar_completion/model/network_io.h"
 
 namespace lidar_completion {
 namespace {

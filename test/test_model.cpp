@@ -8,11 +8,11 @@
 #include <filesystem>
 #include <fstream>
 
-#include "../src/model/model_io.h"
 #include "lidar_completion/core/io.h"
 #include "lidar_completion/core/metrics.h"
 #include "lidar_completion/core/sha256.h"
 #include "lidar_completion/model/completer.h"
+#include "lidar_completion/model/network_io.h"
 #include "test_util.h"
 
 namespace lidar_completion {
@@ -176,6 +176,17 @@ TEST(Networks, ConfigKeysAreReadOnceAndCheckedByName) {
   EXPECT_THROW(
       NetworkConfig::fromYaml(YAML::Load("{architecture: online, refine_neighbors: 8}")).validate(),
       std::invalid_argument);
+  // Sizes whose product overflows int (a fuzzing finding) are refused, not wrapped.
+  for (const char* huge : {"{architecture: seeded, coarse_points: 640000003}",
+                           "{architecture: seeded, input_seeds: 2000000000}",
+                           "{architecture: foldingnet, grid_size: 65536}"}) {
+    try {
+      NetworkConfig::fromYaml(YAML::Load(huge)).validate();
+      ADD_FAILURE() << huge << " was accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("2^20"), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(Networks, RaggedBatchMatchesOneByOne) {

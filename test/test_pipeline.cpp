@@ -5,10 +5,10 @@
 
 #include <filesystem>
 
-#include "../src/model/model_io.h"
 #include "lidar_completion/core/metrics.h"
 #include "lidar_completion/core/parallel.h"
 #include "lidar_completion/model/completer.h"
+#include "lidar_completion/model/network_io.h"
 #include "lidar_completion/model/pipeline.h"
 #include "test_util.h"
 

@@ -10,8 +10,8 @@
 
 #include "lidar_completion/core/sampling.h"
 #include "lidar_completion/core/sha256.h"
+#include "lidar_completion/model/network_io.h"
 #include "lidar_completion/tensor/cloud_tensor.h"
-#include "model_io.h"
 
 namespace lidar_completion {
 namespace {

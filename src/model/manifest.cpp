@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -62,8 +63,22 @@ void NetworkConfig::validate() const {
     throw std::invalid_argument("network.input_seeds is for the seeded architecture only, got " +
                                 std::to_string(input_seeds) + " with " + architecture);
   }
-  if (outputPoints() > (1 << 20)) {
-    throw std::invalid_argument("network: " + std::to_string(outputPoints()) +
+  // Each factor bounded before the product (in 64 bits): a manifest claiming 640,000,003 coarse
+  // points overflowed int in outputPoints() (a fuzzing finding, UBSan).
+  constexpr std::int64_t kMaxPoints = 1 << 20;
+  if (coarse_points > kMaxPoints || input_seeds > kMaxPoints || grid_size > 1024) {
+    throw std::invalid_argument(
+        "network: coarse_points and input_seeds must be <= 2^20 and "
+        "grid_size <= 1024, got " +
+        std::to_string(coarse_points) + ", " + std::to_string(input_seeds) + ", " +
+        std::to_string(grid_size));
+  }
+  const std::int64_t seeds =
+      static_cast<std::int64_t>(coarse_points) + std::int64_t{input_seeds} * (mirror_seeds ? 2 : 1);
+  const std::int64_t grid = std::int64_t{grid_size} * grid_size;
+  const std::int64_t points = architecture == "foldingnet" ? grid : seeds * grid;
+  if (points > kMaxPoints) {
+    throw std::invalid_argument("network: " + std::to_string(points) +
                                 " output points is over 2^20");
   }
 }

@@ -1,4 +1,4 @@
-#include "networks.h"
+#include "lidar_completion/model/networks.h"
 
 #include <limits>
 

@@ -110,7 +110,10 @@ CloudConversion fromMessage(const sensor_msgs::PointCloud2& msg, PointCloud& poi
       }
       points[i][c] = v;
     }
-    if (intensity && reflectance && reflectance->offset + 4 <= msg.point_step) {
+    // In 64 bits: offset + 4 in the field's uint32 wraps for an offset near 2^32 (a fuzzing
+    // finding: it read far outside the point).
+    if (intensity && reflectance &&
+        static_cast<std::size_t>(reflectance->offset) + 4 <= msg.point_step) {
       std::memcpy(&(*intensity)[i], record + reflectance->offset, 4);
     }
   }

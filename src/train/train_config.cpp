@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <functional>
 #include <map>
 #include <stdexcept>
@@ -44,6 +45,10 @@ void TrainConfig::validate() const {
     fail("stop_after must be >= 0");
   if (!(partial_weight >= 0) || !(loss_scale > 0))
     fail("partial_weight must be >= 0 and loss_scale > 0");
+  if (!(repulsion_weight >= 0) || !std::isfinite(repulsion_weight))
+    fail("repulsion_weight must be finite and >= 0, got " + std::to_string(repulsion_weight));
+  if (!(repulsion_radius > 0 && repulsion_radius <= 1))
+    fail("repulsion_radius must be in (0, 1], got " + std::to_string(repulsion_radius));
 }
 
 namespace {
@@ -67,6 +72,8 @@ const std::map<std::string, KeyReader>& trainKeys() {
       {"composition", field(&TrainConfig::composition)},
       {"partial_weight", field(&TrainConfig::partial_weight)},
       {"loss_scale", field(&TrainConfig::loss_scale)},
+      {"repulsion_weight", field(&TrainConfig::repulsion_weight)},
+      {"repulsion_radius", field(&TrainConfig::repulsion_radius)},
       {"batch_size", field(&TrainConfig::batch_size)},
       {"steps", field(&TrainConfig::steps)},
       {"learning_rate", field(&TrainConfig::learning_rate)},

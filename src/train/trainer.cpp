@@ -13,7 +13,6 @@
 #include <random>
 #include <sstream>
 
-#include "../model/model_io.h"
 #include "batching.h"
 #include "checkpoint.h"
 #include "data_parallel.h"
@@ -21,7 +20,9 @@
 #include "lidar_completion/core/metrics.h"
 #include "lidar_completion/core/sampling.h"
 #include "lidar_completion/losses/distillation.h"
+#include "lidar_completion/losses/repulsion.h"
 #include "lidar_completion/model/completer.h"
+#include "lidar_completion/model/network_io.h"
 #include "lidar_completion/sim/dataset.h"
 #include "lidar_completion/tensor/cloud_tensor.h"
 
@@ -158,6 +159,8 @@ StepTimes TrainingRun::step(long long step, TrainProgress& p) {
     partial_loss = loss_->oneSided(batch.padded, output.fine, one);
     total = coarse_loss + fine_loss + config_.partial_weight * partial_loss;
   }
+  if (config_.repulsion_weight > 0)
+    total = total + config_.repulsion_weight * repulsionLoss(output.fine, config_.repulsion_radius);
   total = config_.loss_scale * total;
   const double value = total.item<double>();
   if (!std::isfinite(value)) {

@@ -22,6 +22,11 @@ struct TrainConfig {
   std::string composition = "pcn";
   double partial_weight = 1.0;  ///< sum composition only
   double loss_scale = 1.0;      ///< multiplies the total (the public code uses 1e3)
+  /// Weight of the repulsion term on the fine output (losses/repulsion.h), added to the total;
+  /// 0 = off (the default: every shipped model trained without it).
+  double repulsion_weight = 0.0;
+  double repulsion_radius = 0.03;  ///< canonical-frame units (car length 1): ~the spacing of
+                                   ///< 2,048 points on a car's surface
   int batch_size = 16;
   long long steps = 2000;
   double learning_rate = 1e-3;

@@ -1,9 +1,10 @@
 #pragma once
-// Completion networks in libtorch (private to the model and train layers: includes torch.h).
-// Shapes: points [B, N, 3] float32 in the canonical frame, lengths int64 [B] (optional: real
-// points per element of a padded batch); packed points [P, 3] with lengths [B] summing to P
-// (element b's points are rows offset_b .. offset_b + lengths[b]); coarse [B, M, 3];
-// fine [B, K, 3].
+/// Completion networks in libtorch. A torch header (includes torch.h): for the model and train
+/// layers, their tests and benchmarks only (docs/CONTRIBUTING.md); others use model/completer.h.
+/// Shapes: points [B, N, 3] float32 in the canonical frame, lengths int64 [B] (optional: real
+/// points per element of a padded batch); packed points [P, 3] with lengths [B] summing to P
+/// (element b's points are rows offset_b .. offset_b + lengths[b]); coarse [B, M, 3];
+/// fine [B, K, 3].
 #include <torch/torch.h>
 
 #include "lidar_completion/model/manifest.h"

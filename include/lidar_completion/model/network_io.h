@@ -1,6 +1,7 @@
 #pragma once
-// Saving and loading native networks with their manifests (private: includes torch.h).
-#include "networks.h"
+/// Saving and loading native networks with their manifests. A torch header (includes torch.h):
+/// for the model and train layers, their tests and benchmarks only (docs/CONTRIBUTING.md).
+#include "lidar_completion/model/networks.h"
 
 namespace lidar_completion {
 

@@ -1,0 +1,74 @@
+// The repulsion term (losses/repulsion.h): a hand-computed value, its gradient against finite
+// differences and its direction, spaced points untouched, bad input.
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include <limits>
+
+#include "lidar_completion/core/point_cloud.h"
+#include "lidar_completion/losses/repulsion.h"
+
+namespace lidar_completion {
+namespace {
+
+torch::Tensor twoElements() {
+  // Element 0: one pair 0.01 apart and a far point; element 1: every point 0.5 apart.
+  return torch::tensor({0.0, 0.0, 0.0, 0.01, 0.0, 0.0, 1.0, 0.0, 0.0,  //
+                        0.0, 0.0, 0.0, 0.5, 0.0, 0.0, 0.0, 0.5, 0.0},
+                       torch::kDouble)
+      .reshape({2, 3, 3});
+}
+
+TEST(Repulsion, HandComputedValueAndAGradientThatPushesApart) {
+  torch::Tensor pred = twoElements().requires_grad_(true);
+  const torch::Tensor loss = repulsionLoss(pred, 0.03);
+  // One pair: (0.03 - 0.01)^2, per output point of the batch (2 x 3).
+  EXPECT_NEAR(loss.item<double>(), 0.02 * 0.02 / 6.0, 1e-15);
+  loss.backward();
+  const torch::Tensor g = pred.grad();
+  EXPECT_GT(g[0][0][0].item<double>(), 0) << "descent moves the first point away (-x)";
+  EXPECT_LT(g[0][1][0].item<double>(), 0) << "and the second away (+x)";
+  EXPECT_EQ(g[0][2].abs().sum().item<double>(), 0.0) << "the far point is untouched";
+  EXPECT_EQ(g[1].abs().sum().item<double>(), 0.0) << "spaced points are untouched";
+  // Central finite differences on every coordinate.
+  const double h = 1e-7;
+  const torch::Tensor base = twoElements();
+  for (std::int64_t e = 0; e < base.numel(); ++e) {
+    torch::Tensor plus = base.clone(), minus = base.clone();
+    plus.view({-1})[e] += h;
+    minus.view({-1})[e] -= h;
+    const double numeric =
+        (repulsionLoss(plus, 0.03).item<double>() - repulsionLoss(minus, 0.03).item<double>()) /
+        (2 * h);
+    EXPECT_NEAR(g.view({-1})[e].item<double>(), numeric, 1e-7) << "coordinate " << e;
+  }
+}
+
+TEST(Repulsion, SpacedPointsGiveZeroAndFloat32Works) {
+  torch::Tensor spaced = twoElements()[1].unsqueeze(0).to(torch::kFloat).requires_grad_(true);
+  const torch::Tensor loss = repulsionLoss(spaced, 0.3);
+  EXPECT_EQ(loss.scalar_type(), torch::kFloat);
+  EXPECT_EQ(loss.item<float>(), 0.0f);
+  loss.backward();
+  EXPECT_EQ(spaced.grad().abs().sum().item<float>(), 0.0f);
+  // Coincident points: the largest penalty, and a finite gradient.
+  torch::Tensor same = torch::zeros({1, 2, 3}, torch::kFloat).requires_grad_(true);
+  const torch::Tensor both = repulsionLoss(same, 0.1);
+  EXPECT_NEAR(both.item<float>(), 0.01f / 2.0f, 1e-6f);
+  both.backward();
+  EXPECT_TRUE(torch::isfinite(same.grad()).all().item<bool>());
+}
+
+TEST(Repulsion, BadInputIsAClearError) {
+  EXPECT_THROW(repulsionLoss(torch::zeros({4, 3}), 0.03), InvalidInput);
+  EXPECT_THROW(repulsionLoss(torch::zeros({1, 4, 2}), 0.03), InvalidInput);
+  EXPECT_THROW(repulsionLoss(torch::zeros({1, 0, 3}), 0.03), InvalidInput);
+  torch::Tensor nan = torch::zeros({1, 2, 3});
+  nan[0][1][0] = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_THROW(repulsionLoss(nan, 0.03), InvalidInput);
+  EXPECT_THROW(repulsionLoss(torch::zeros({1, 2, 3}), 0.0), std::invalid_argument);
+  EXPECT_THROW(repulsionLoss(torch::zeros({1, 2, 3}), 2.0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace lidar_completion
