@@ -196,6 +196,29 @@ TEST(NearestNeighbor, InvalidConfigIsRejected) {
   EXPECT_GE(config.resolvedThreads(), 1);
 }
 
+TEST(KdTree, NearestKAreTheKClosestInOrder) {
+  std::mt19937 rng(testSeed(12));
+  const PointCloud r = randomCloud(rng, 500), q = randomCloud(rng, 40, 1.5);
+  const KdTree<double> tree(view(r));
+  std::vector<std::int64_t> index;
+  std::vector<double> squared;
+  for (const auto& query : q) {
+    std::vector<double> all;
+    for (const auto& p : r)
+      all.push_back((p - query).squaredNorm());
+    std::sort(all.begin(), all.end());
+    tree.nearestK(query.data(), 7, index, squared);
+    ASSERT_EQ(index.size(), 7u);
+    ASSERT_EQ(squared.size(), 7u);
+    for (std::size_t n = 0; n < 7; ++n) {
+      EXPECT_NEAR(squared[n], all[n], 1e-12) << n;
+      EXPECT_NEAR((r[static_cast<std::size_t>(index[n])] - query).squaredNorm(), squared[n], 1e-12);
+    }
+  }
+  tree.nearestK(q[0].data(), 10000, index, squared);  // more than there are: all of them
+  EXPECT_EQ(index.size(), r.size());
+}
+
 TEST(KdTree, MatchesExhaustiveSearch) {
   std::mt19937 rng(testSeed(11));
   const PointCloud r = randomCloud(rng, 4000), q = randomCloud(rng, 300, 1.5);

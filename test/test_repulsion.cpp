@@ -22,8 +22,9 @@ torch::Tensor twoElements() {
 TEST(Repulsion, HandComputedValueAndAGradientThatPushesApart) {
   torch::Tensor pred = twoElements().requires_grad_(true);
   const torch::Tensor loss = repulsionLoss(pred, 0.03);
-  // One pair: (0.03 - 0.01)^2, per output point of the batch (2 x 3).
-  EXPECT_NEAR(loss.item<double>(), 0.02 * 0.02 / 6.0, 1e-15);
+  // One close pair, each point the other's neighbour: 2 x (0.03 - 0.01)^2, per output point of
+  // the batch (2 x 3).
+  EXPECT_NEAR(loss.item<double>(), 2 * 0.02 * 0.02 / 6.0, 1e-15);
   loss.backward();
   const torch::Tensor g = pred.grad();
   EXPECT_GT(g[0][0][0].item<double>(), 0) << "descent moves the first point away (-x)";
@@ -54,9 +55,16 @@ TEST(Repulsion, SpacedPointsGiveZeroAndFloat32Works) {
   // Coincident points: the largest penalty, and a finite gradient.
   torch::Tensor same = torch::zeros({1, 2, 3}, torch::kFloat).requires_grad_(true);
   const torch::Tensor both = repulsionLoss(same, 0.1);
-  EXPECT_NEAR(both.item<float>(), 0.01f / 2.0f, 1e-6f);
+  EXPECT_NEAR(both.item<float>(), 2 * 0.01f / 2.0f, 1e-6f);
   both.backward();
   EXPECT_TRUE(torch::isfinite(same.grad()).all().item<bool>());
+}
+
+TEST(Repulsion, OnlyTheNearestNeighboursCount) {
+  // 20 coincident points: each has 19 others at distance 0, of which the 8 nearest count.
+  const torch::Tensor collapsed = torch::zeros({1, 20, 3}, torch::kDouble);
+  EXPECT_NEAR(repulsionLoss(collapsed, 0.1).item<double>(), 8 * 0.01, 1e-5);
+  EXPECT_NEAR(repulsionLoss(collapsed, 0.1, 3).item<double>(), 3 * 0.01, 1e-5);
 }
 
 TEST(Repulsion, BadInputIsAClearError) {
@@ -68,6 +76,7 @@ TEST(Repulsion, BadInputIsAClearError) {
   EXPECT_THROW(repulsionLoss(nan, 0.03), InvalidInput);
   EXPECT_THROW(repulsionLoss(torch::zeros({1, 2, 3}), 0.0), std::invalid_argument);
   EXPECT_THROW(repulsionLoss(torch::zeros({1, 2, 3}), 2.0), std::invalid_argument);
+  EXPECT_THROW(repulsionLoss(torch::zeros({1, 2, 3}), 0.03, 0), std::invalid_argument);
 }
 
 }  // namespace

@@ -243,6 +243,8 @@ TEST(Trainer, NanStopsWithAClearMessageAndBadConfigsAreRejected) {
   expectConfigError("network: {architecture: online, input_seeds: 64}\n",
                     "lc_train_bad.yaml: network.input_seeds is for the seeded architecture");
   expectConfigError("learning_rate: -1\n", "lc_train_bad.yaml: train: learning_rate");
+  expectConfigError("repulsion_weight: -0.5\n", "repulsion_weight must be finite and >= 0");
+  expectConfigError("repulsion_radius: 0\n", "repulsion_radius must be in (0, 1]");
   // Every shipped config parses.
   for (const auto& entry : fs::directory_iterator(std::string(LC_SOURCE_DIR) + "/config/train")) {
     if (entry.path().extension() == ".yaml") {

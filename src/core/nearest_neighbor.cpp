@@ -228,24 +228,18 @@ struct KdTree<Scalar>::Impl {
 };
 
 template <typename Scalar>
-KdTree<Scalar>::KdTree(CloudView<Scalar> reference, std::size_t leaf_size) : impl_(nullptr) {
+KdTree<Scalar>::KdTree(CloudView<Scalar> reference, std::size_t leaf_size) {
   if (reference.size == 0)
     throw InvalidInput("KD-tree: reference set is empty");
-  impl_ = new Impl(reference, std::max<std::size_t>(1, leaf_size));
+  impl_ = std::make_unique<Impl>(reference, std::max<std::size_t>(1, leaf_size));
 }
+// Defined here, where Impl is complete.
 template <typename Scalar>
-KdTree<Scalar>::~KdTree() {
-  delete impl_;
-}
+KdTree<Scalar>::~KdTree() = default;
 template <typename Scalar>
-KdTree<Scalar>::KdTree(KdTree&& other) noexcept : impl_(other.impl_) {
-  other.impl_ = nullptr;
-}
+KdTree<Scalar>::KdTree(KdTree&&) noexcept = default;
 template <typename Scalar>
-KdTree<Scalar>& KdTree<Scalar>::operator=(KdTree&& other) noexcept {
-  std::swap(impl_, other.impl_);
-  return *this;
-}
+KdTree<Scalar>& KdTree<Scalar>::operator=(KdTree&&) noexcept = default;
 template <typename Scalar>
 void KdTree<Scalar>::nearest(const Scalar* query, std::int64_t* index,
                              Scalar* squared_distance) const {
@@ -255,6 +249,21 @@ void KdTree<Scalar>::nearest(const Scalar* query, std::int64_t* index,
   impl_->tree.findNeighbors(result, query, nanoflann::SearchParams());
   *index = found;
 }
+template <typename Scalar>
+void KdTree<Scalar>::nearestK(const Scalar* query, std::size_t k,
+                              std::vector<std::int64_t>& indices,
+                              std::vector<Scalar>& squared_distances) const {
+  k = std::min(k, size());
+  std::vector<std::uint32_t> found(k);
+  squared_distances.resize(k);
+  nanoflann::KNNResultSet<Scalar, std::uint32_t> result(k);
+  result.init(found.data(), squared_distances.data());
+  impl_->tree.findNeighbors(result, query, nanoflann::SearchParams());
+  k = result.size();
+  indices.assign(found.begin(), found.begin() + static_cast<std::ptrdiff_t>(k));
+  squared_distances.resize(k);
+}
+
 template <typename Scalar>
 void KdTree<Scalar>::withinRadius(const Scalar* query, Scalar radius,
                                   std::vector<std::int64_t>& indices) const {

@@ -12,8 +12,9 @@
 namespace lidar_completion {
 namespace {
 
-/// Every unordered pair of points of element b closer than radius: flat indices into [B * K].
-void closePairs(const at::Tensor& points, std::int64_t b, double radius,
+/// For every point of element b, its `neighbors` nearest other points closer than radius: flat
+/// indices into [B * K] of each (point, neighbour) pair.
+void closePairs(const at::Tensor& points, std::int64_t b, double radius, int neighbors,
                 std::vector<std::int64_t>& first, std::vector<std::int64_t>& second) {
   const at::Tensor element = points[b].to(torch::kDouble).contiguous();
   const auto k = element.size(0);
@@ -22,21 +23,25 @@ void closePairs(const at::Tensor& points, std::int64_t b, double radius,
   requireFiniteNonEmpty(cloud, "repulsion: pred");
   const KdTree<double> tree(cloud);
   std::vector<std::int64_t> near;
+  std::vector<double> squared;
+  const double radius_squared = radius * radius;
   for (std::int64_t i = 0; i < k; ++i) {
-    near.clear();
-    tree.withinRadius(data + 3 * i, radius, near);
-    for (const std::int64_t j : near) {
-      if (j > i) {  // each pair once, never a point with itself
-        first.push_back(b * k + i);
-        second.push_back(b * k + j);
-      }
+    tree.nearestK(data + 3 * i, static_cast<std::size_t>(neighbors) + 1, near, squared);
+    // k + 1 asked for: the point itself is among them, unless ties at distance 0 push it out.
+    int taken = 0;
+    for (std::size_t n = 0; n < near.size() && taken < neighbors; ++n) {
+      if (near[n] == i || squared[n] >= radius_squared)
+        continue;
+      first.push_back(b * k + i);
+      second.push_back(b * k + near[n]);
+      ++taken;
     }
   }
 }
 
 }  // namespace
 
-at::Tensor repulsionLoss(const at::Tensor& pred, double radius) {
+at::Tensor repulsionLoss(const at::Tensor& pred, double radius, int neighbors) {
   if (pred.dim() != 3 || pred.size(2) != 3 || pred.size(1) < 1 || !pred.is_floating_point() ||
       !pred.device().is_cpu()) {
     throw InvalidInput("repulsion: pred must be a CPU floating [B, K, 3] tensor, got " +
@@ -45,12 +50,15 @@ at::Tensor repulsionLoss(const at::Tensor& pred, double radius) {
   if (!(radius > 0 && radius <= 1))
     throw std::invalid_argument("repulsion: radius must be in (0, 1], got " +
                                 std::to_string(radius));
+  if (neighbors < 1 || neighbors > 64)
+    throw std::invalid_argument("repulsion: neighbors must be in [1, 64], got " +
+                                std::to_string(neighbors));
   std::vector<std::int64_t> first, second;
   {
     torch::NoGradGuard no_grad;
     const at::Tensor points = pred.detach();
     for (std::int64_t b = 0; b < pred.size(0); ++b)
-      closePairs(points, b, radius, first, second);
+      closePairs(points, b, radius, neighbors, first, second);
   }
   const double per_point = 1.0 / static_cast<double>(pred.size(0) * pred.size(1));
   if (first.empty())

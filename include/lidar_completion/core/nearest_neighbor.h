@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "lidar_completion/core/point_cloud.h"
@@ -99,13 +100,17 @@ class KdTree {
 
   /// Nearest reference point of `query` (3 values): its index and squared distance.
   void nearest(const Scalar* query, std::int64_t* index, Scalar* squared_distance) const;
+  /// The min(k, size()) reference points nearest to `query`, nearest first: indices and squared
+  /// distances (both resized).
+  void nearestK(const Scalar* query, std::size_t k, std::vector<std::int64_t>& indices,
+                std::vector<Scalar>& squared_distances) const;
   /// Indices of all reference points within `radius` of `query` (unsorted).
   void withinRadius(const Scalar* query, Scalar radius, std::vector<std::int64_t>& indices) const;
   std::size_t size() const;
 
  private:
   struct Impl;
-  Impl* impl_;
+  std::unique_ptr<Impl> impl_;
 };
 
 /// Euclidean clustering (as PCL's EuclideanClusterExtraction): connected components of the graph

@@ -10,12 +10,14 @@
 
 namespace lidar_completion {
 
-/// pred: [B, K, 3] float32 or float64, CPU, finite. Returns a scalar of pred's dtype:
-/// sum over unordered pairs {i, j} of one element's points with d_ij < radius of
-/// (radius - d_ij)^2, divided by B * K (per output point, so it grows with clumping, not with
-/// K). Differentiable in pred (the pairs are found without gradient, on the core KD-tree).
-/// Throws InvalidInput on a bad shape or non-finite points and std::invalid_argument on a
-/// radius outside (0, 1].
-at::Tensor repulsionLoss(const at::Tensor& pred, double radius);
+/// pred: [B, K, 3] float32 or float64, CPU, finite. Returns a scalar of pred's dtype: the sum,
+/// over every point i and each of its `neighbors` nearest other points j (of the same element)
+/// closer than `radius`, of (radius - d_ij)^2, divided by B * K (per output point, so it grows
+/// with clumping, not with K; a pair in each other's neighbours counts twice). The nearest
+/// neighbours bound the cost where the output has collapsed (early training). Differentiable in
+/// pred (neighbours found without gradient, on the core KD-tree). Throws InvalidInput on a bad
+/// shape or non-finite points and std::invalid_argument on a radius outside (0, 1] or
+/// neighbors outside [1, 64].
+at::Tensor repulsionLoss(const at::Tensor& pred, double radius, int neighbors = 8);
 
 }  // namespace lidar_completion

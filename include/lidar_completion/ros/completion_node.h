@@ -26,7 +26,6 @@
 
 #include <Eigen/Geometry>
 
-#include <atomic>
 #include <condition_variable>
 #include <deque>
 #include <map>

@@ -57,7 +57,6 @@ class StreetScene {
   /// The ray-casting scene (built on first use, after which nothing can be added).
   const RayScene& rays();
   const std::vector<SceneObject>& objects() const { return objects_; }
-  double groundZ() const { return ground_z_; }
 
  private:
   double ground_z_;
