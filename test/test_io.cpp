@@ -22,9 +22,7 @@ using test::realScan;
 using test::testSeed;
 
 fs::path tempDir() {
-  const fs::path dir = fs::temp_directory_path() / ("lc_test_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return dir;
+  return test::tempDir("lc_test_");
 }
 
 TEST(PointCloudIo, RoundTripEveryFormat) {

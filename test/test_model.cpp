@@ -21,9 +21,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path tempDir() {
-  const fs::path d = fs::temp_directory_path() / ("lc_model_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d;
+  return test::tempDir("lc_model_");
 }
 
 TEST(Networks, OutputShapesForEveryBackboneAndInputSize) {

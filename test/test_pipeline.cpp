@@ -18,9 +18,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path tempDir() {
-  const fs::path d = fs::temp_directory_path() / ("lc_pipeline_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d;
+  return test::tempDir("lc_pipeline_");
 }
 
 std::unique_ptr<Completer> randomOnlineModel(const std::string& name) {

@@ -2,6 +2,8 @@
 // Helpers shared by the test suites: seeded random clouds, with the seed printed on failure.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cstdint>
 #include <filesystem>
 #include <random>
@@ -36,6 +38,14 @@ inline std::string realScan(const std::string& file) {
       return dir + "/" + file;
   }
   return "";
+}
+
+/// A folder of this test process under the system's temp folder (`prefix` + pid), created.
+inline std::filesystem::path tempDir(const std::string& prefix) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / (prefix + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  return dir;
 }
 
 /// Adds "seed=N" to every failure message in the scope.
