@@ -106,7 +106,7 @@ add_library(lidar_completion_model
   src/model/pipeline.cpp)
 target_include_directories(lidar_completion_model SYSTEM PUBLIC ${TORCH_INCLUDE_DIRS})
 target_link_libraries(lidar_completion_model PUBLIC lidar_completion_tensor ${TORCH_LIBRARIES}
-  PRIVATE yaml-cpp)
+  PRIVATE yaml-cpp ${CMAKE_DL_LIBS})
 target_compile_options(lidar_completion_model PRIVATE ${LC_WARNINGS})
 
 # --- sim: car meshes, LiDAR simulator, scenes, data sets (Embree, assimp) -----------------

@@ -55,7 +55,7 @@ double forwardFlops(const lc::NetworkConfig& c, std::int64_t n) {
 void BM_OnlineModel(benchmark::State& state) {
   if (state.range(1))
     lc::tuneAllocatorForTorch();
-  at::set_num_threads(static_cast<int>(state.range(0)));
+  lc::setComputeThreads(static_cast<int>(state.range(0)));
   torch::manual_seed(1);
   lc::CompletionNet net(networkFor(state.range(2)));
   net->eval();
@@ -85,7 +85,7 @@ void BM_OnlineModel(benchmark::State& state) {
 
 void BM_OnlineModelMaxInput(benchmark::State& state) {
   lc::tuneAllocatorForTorch();
-  at::set_num_threads(2);
+  lc::setComputeThreads(2);
   lc::CompletionNet net(lc::NetworkConfig::online());
   net->eval();
   const torch::Tensor x = torch::rand({1, 2048, 3});
@@ -100,7 +100,7 @@ void BM_OnlineModelMaxInput(benchmark::State& state) {
 
 void BM_TenCarScan(benchmark::State& state) {
   lc::tuneAllocatorForTorch();
-  at::set_num_threads(2);
+  lc::setComputeThreads(2);
   lc::CompletionNet net(networkFor(state.range(0)));
   net->eval();
   const auto sizes = inputSizes(10);
@@ -118,7 +118,7 @@ void BM_TenCarScan(benchmark::State& state) {
 /// sweep-at-once inference would cost.
 void BM_TenCarScanBatched(benchmark::State& state) {
   lc::tuneAllocatorForTorch();
-  at::set_num_threads(2);
+  lc::setComputeThreads(2);
   lc::CompletionNet net(lc::NetworkConfig::online());
   net->eval();
   const auto sizes = inputSizes(10);
@@ -136,7 +136,7 @@ void BM_TenCarScanBatched(benchmark::State& state) {
 /// forwardPacked call: sweep-at-once inference without paying for padding.
 void BM_TenCarScanPacked(benchmark::State& state) {
   lc::tuneAllocatorForTorch();
-  at::set_num_threads(2);
+  lc::setComputeThreads(2);
   lc::CompletionNet net(networkFor(state.range(0)));
   net->eval();
   const auto sizes = inputSizes(10);
@@ -153,7 +153,7 @@ void BM_TenCarScanPacked(benchmark::State& state) {
 
 void BM_PcnPaper(benchmark::State& state) {
   lc::tuneAllocatorForTorch();
-  at::set_num_threads(2);
+  lc::setComputeThreads(2);
   lc::CompletionNet net(lc::NetworkConfig::pcn());
   net->eval();
   const torch::Tensor x = torch::rand({1, 2048, 3});
@@ -166,7 +166,7 @@ void BM_PcnPaper(benchmark::State& state) {
 
 void BM_Gemm(benchmark::State& state) {
   lc::tuneAllocatorForTorch();
-  at::set_num_threads(2);
+  lc::setComputeThreads(2);
   const torch::Tensor a = torch::rand({2048, 512}), b = torch::rand({512, 512});
   torch::Tensor c = torch::empty({2048, 512});
   for (auto _ : state) {

@@ -202,6 +202,16 @@ TEST(Networks, RaggedBatchMatchesOneByOne) {
   EXPECT_TRUE(torch::allclose(both.fine[1], net->forward(b).fine[0], 1e-5, 1e-5));
 }
 
+TEST(ComputeThreads, SetTorchAndOpenBlasPoolsTogether) {
+  // Debian's libtorch runs on OpenBLAS, whose own pool at::set_num_threads does not touch.
+  EXPECT_EQ(setComputeThreads(2), 2);
+  EXPECT_EQ(at::get_num_threads(), 2);
+  EXPECT_EQ(setComputeThreads(1), 1);
+  EXPECT_EQ(at::get_num_threads(), 1);
+  EXPECT_THROW(setComputeThreads(0), std::invalid_argument);
+  EXPECT_EQ(at::get_num_threads(), 1);
+}
+
 TEST(ModelFiles, SaveLoadRoundTripGivesIdenticalOutputs) {
   torch::manual_seed(3);
   const fs::path dir = tempDir();

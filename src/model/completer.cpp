@@ -1,5 +1,6 @@
 #include "lidar_completion/model/completer.h"
 
+#include <dlfcn.h>
 #include <malloc.h>
 #include <torch/script.h>
 
@@ -105,6 +106,31 @@ void tuneAllocatorForTorch() {
   });
 }
 
+int setComputeThreads(int threads) {
+  if (threads < 1)
+    throw std::invalid_argument("setComputeThreads: threads must be >= 1, got " +
+                                std::to_string(threads));
+  at::set_num_threads(threads);
+  // OpenBLAS is a dependency of libtorch, loaded with it (RTLD_NOLOAD: never loaded here); a
+  // nodelet's libraries are not in the global scope, so it is looked up by name.
+  for (const char* library : {"libopenblas.so.0", "libblas.so.3"}) {
+    void* handle = dlopen(library, RTLD_LAZY | RTLD_NOLOAD);
+    if (!handle)
+      continue;
+    auto set = reinterpret_cast<void (*)(int)>(dlsym(handle, "openblas_set_num_threads"));
+    auto get = reinterpret_cast<int (*)()>(dlsym(handle, "openblas_get_num_threads"));
+    int now = 0;
+    if (set && get) {
+      set(threads);
+      now = get();
+    }
+    dlclose(handle);  // drops only the reference this dlopen took
+    if (now > 0)
+      return now;
+  }
+  return 0;
+}
+
 ModelManifest readCheckedManifest(const std::string& model_path) {
   if (!fs::exists(model_path))
     throw ModelError(model_path + ": no such model file");
@@ -155,7 +181,7 @@ std::unique_ptr<Completer> Completer::load(const CompleterConfig& config) {
   config.validate();
   if (config.tune_allocator)
     tuneAllocatorForTorch();
-  at::set_num_threads(config.num_threads);
+  setComputeThreads(config.num_threads);
   try {
     if (fs::path(config.model_path).extension() == ".ts")
       return std::make_unique<TorchScriptCompleter>(config.model_path);

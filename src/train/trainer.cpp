@@ -316,7 +316,7 @@ TrainResult train(const TrainConfig& config, bool resume,
   const bool lead = !dp || dp->rank() == 0;  // writes the log, checkpoints and the model
   if (config.tune_allocator)
     tuneAllocatorForTorch();
-  at::set_num_threads(config.num_threads);
+  setComputeThreads(config.num_threads);
   torch::manual_seed(config.seed);
   const fs::path out(config.out_dir);
   fs::create_directories(out);

@@ -12,7 +12,7 @@ namespace lidar_completion {
 
 struct CompleterConfig {
   std::string model_path;  ///< NAME.pt (native) or NAME.ts (TorchScript), with NAME.yaml beside it
-  int num_threads = 1;     ///< libtorch intra-op threads (process-wide setting)
+  int num_threads = 1;  ///< threads of one inference (setComputeThreads: process-wide setting)
   /// glibc malloc tuned for small-batch inference (mmap/trim thresholds, top pad; process-wide):
   /// without it every activation tensor pays page faults (docs/BENCHMARKS.md).
   bool tune_allocator = true;
@@ -44,5 +44,13 @@ class Completer {
 /// and trimming cost page faults on every new activation): used by inference
 /// (CompleterConfig::tune_allocator) and by training alike. Idempotent, process-wide.
 void tuneAllocatorForTorch();
+
+/// Sets the threads one torch call may use, process-wide: libtorch's intra-op pool and, when
+/// libtorch runs on OpenBLAS (Debian's), OpenBLAS's own pool, which at::set_num_threads leaves at
+/// one thread per core. Left there, its idle workers spin in sched_yield between calls and
+/// concurrent callers (objects completed side by side) queue on the one pool: in the 10 Hz
+/// replay that tripled the per-object inference time (docs/BENCHMARKS.md). threads >= 1.
+/// Returns OpenBLAS's thread count after the call, or 0 when the BLAS is not OpenBLAS.
+int setComputeThreads(int threads);
 
 }  // namespace lidar_completion
