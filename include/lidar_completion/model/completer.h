@@ -12,7 +12,7 @@ namespace lidar_completion {
 
 struct CompleterConfig {
   std::string model_path;  ///< NAME.pt (native) or NAME.ts (TorchScript), with NAME.yaml beside it
-  int num_threads = 1;  ///< threads of one inference (setComputeThreads: process-wide setting)
+  int num_threads = 1;     ///< threads of one inference (setComputeThreads: process-wide setting)
   /// glibc malloc tuned for small-batch inference (mmap/trim thresholds, top pad; process-wide):
   /// without it every activation tensor pays page faults (docs/BENCHMARKS.md).
   bool tune_allocator = true;
