@@ -48,7 +48,7 @@ void tuneAllocatorForTorch();
 /// Sets the threads one torch call may use, process-wide: libtorch's intra-op pool and, when
 /// libtorch runs on OpenBLAS (Debian's), OpenBLAS's own pool, which at::set_num_threads leaves at
 /// one thread per core. Left there, its idle workers spin in sched_yield between calls and
-/// concurrent callers (objects completed side by side) queue on the one pool: in the 10 Hz
+/// concurrent callers (objects completed side by side) share the one pool: in the 10 Hz
 /// replay that tripled the per-object inference time (docs/BENCHMARKS.md). threads >= 1.
 /// Returns OpenBLAS's thread count after the call, or 0 when the BLAS is not OpenBLAS.
 int setComputeThreads(int threads);
