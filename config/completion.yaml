@@ -4,7 +4,7 @@
 # be changed while it runs (dynamic_reconfigure, cfg/Completion.cfg; both gate values in [1e-6, 1]).
 model_path: ""              # NAME.pt or NAME.ts with NAME.yaml beside it (launch files set the shipped model)
 bank_dir: ""                # folder of complete reference clouds for MMD; "" = no MMD
-num_threads: 2              # threads for one message (1-64): each inference gets num_threads / parallel_objects (at least 1), an MMD search running alone all of them
+num_threads: 2              # threads for one message (1-64): each inference gets num_threads / parallel_objects (at least 1; libtorch's and OpenBLAS's pools, setComputeThreads), an MMD search running alone all of them
 parallel_objects: 2         # objects of one message completed at the same time (1-64); their outputs are published together, in input order
 queue_size: 2               # (1-10000) input messages waiting for the worker; newest wins, drops are counted
 target_frame: ""            # publish completions in this frame (tf2); "" = the input frame
