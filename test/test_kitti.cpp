@@ -12,6 +12,7 @@
 #include <fstream>
 
 #include "lidar_completion/ros/drive_bag.h"
+#include "test_util.h"
 
 namespace lidar_completion {
 namespace {
@@ -82,8 +83,7 @@ TEST(Kitti, ReadersOnAFileSetInTheRealFormats) {
 }
 
 TEST(Kitti, BadFilesNameTheFileAndTheLine) {
-  const fs::path dir = fs::temp_directory_path() / ("lc_kitti_bad_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const fs::path dir = test::tempDir("lc_kitti_bad_");
   writeText(dir / "cut.bin", std::string(33, '\0'));
   expectKittiError([&] { readKittiVelodyne((dir / "cut.bin").string()); }, "not a multiple of 16");
   writeText(dir / "timestamps.txt", "2011-09-26 13:02:25.964389445\n2011/09/26 13:02:26\n");
