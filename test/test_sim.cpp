@@ -475,6 +475,90 @@ TEST(ShapeAugmentation, BadRangesNameTheKeyAndValue) {
   EXPECT_EQ(message(ShapeAugmentationConfig{}), "");
 }
 
+TEST(ShapeAugmentation, SplicedHalvesMeetAtTheCutAndLoseNoSurface) {
+  // Two boxes of different size: the rear one is fitted to the front's box, so the splice of
+  // two boxes is the front's box again, with exactly its area (clipping adds and loses none).
+  const TriangleMesh front = boxMesh({-2, -0.9, -0.7}, {2, 0.9, 0.7});
+  const TriangleMesh rear = boxMesh({-1, -0.5, 0}, {1.5, 0.5, 1.2});
+  for (const double cut_u : {-0.3, 0.0, 0.15}) {
+    const TriangleMesh out = spliceMeshes(front, rear, cut_u);
+    const AxisAlignedBox b = out.bounds(), f = front.bounds();
+    EXPECT_LT((b.min - f.min).norm(), 1e-5);
+    EXPECT_LT((b.max - f.max).norm(), 1e-5);
+    EXPECT_NEAR(out.area(), front.area(), 1e-4);
+    // Every triangle lies on one side of the cut plane.
+    const double cut = 2 * cut_u;
+    for (const auto& t : out.triangles) {
+      double lo = 1e9, hi = -1e9;
+      for (auto i : t)
+        lo = std::min<double>(lo, out.vertices[i].x()),
+        hi = std::max<double>(hi, out.vertices[i].x());
+      EXPECT_TRUE(lo >= cut - 1e-5 || hi <= cut + 1e-5) << lo << " " << hi;
+    }
+  }
+  // A front with a fin at its rear end: behind the cut the fin is gone and the rear box takes
+  // its place, fitted to the finned box (z up to 1.0) and scaled down to the front's section
+  // at the cut (z up to 0.7) there, so that the roof line meets the front's at the seam.
+  TriangleMesh finned = front;
+  finned.append(boxMesh({-1.9, -0.1, 0.7}, {-1.5, 0.1, 1.0}));
+  const TriangleMesh spliced = spliceMeshes(finned, rear, 0.0);
+  auto topNear = [&](double x) {
+    double top = -1e9;
+    for (const auto& t : spliced.triangles)
+      for (auto i : t)
+        if (std::abs(spliced.vertices[i].x() - x) < 1e-4)
+          top = std::max<double>(top, spliced.vertices[i].z());
+    return top;
+  };
+  EXPECT_NEAR(topNear(0.0), 0.7, 1e-4) << "the seam";
+  EXPECT_NEAR(topNear(-2.0), 1.0, 1e-4) << "the rear end keeps the fitted height";
+  EXPECT_NEAR(spliced.bounds().min.z(), -0.7, 1e-5) << "the floor stays";
+  EXPECT_THROW(spliceMeshes(front, rear, 1.0), InvalidInput);
+  EXPECT_THROW(spliceMeshes(front, boxMesh({0, 0, 0}, {1, 1, 0}), 0.0), InvalidInput);
+}
+
+TEST(ShapeAugmentation, SplicedVariantsNameTheirPartnerAndAreDeterministic) {
+  const MeshLibrary library = opencity();
+  const std::vector<const LibraryMesh*> train = library.split("train");
+  ASSERT_GE(train.size(), 2u);
+  const LibraryMesh& source = *train.front();
+  ShapeAugmentationConfig config;
+  // Off: partners change nothing (variants made before splicing existed stay the same).
+  for (std::size_t v = 1; v <= 3; ++v)
+    EXPECT_EQ(makeVariant(source, config, v, 1, train).mesh.vertices,
+              makeVariant(source, config, v, 1).mesh.vertices);
+  EXPECT_TRUE(makeVariant(source, config, 1, 1, train).splice_partner.empty());
+  config.splice_probability = 1;
+  std::set<std::string> partners;
+  for (std::size_t v = 1; v <= 8; ++v) {
+    const LibraryMesh a = makeVariant(source, config, v, 1, train);
+    EXPECT_EQ(a.mesh.vertices, makeVariant(source, config, v, 1, train).mesh.vertices);
+    EXPECT_NE(a.splice_partner, source.entry.id);
+    EXPECT_EQ(library.split("train").size(), train.size());
+    bool known = false;
+    for (const LibraryMesh* m : train)
+      known = known || m->entry.id == a.splice_partner;
+    EXPECT_TRUE(known) << a.splice_partner << " is not a training mesh";
+    partners.insert(a.splice_partner);
+    EXPECT_EQ(sourceMeshId(a.entry.id), source.entry.id);
+    EXPECT_NEAR(a.box.length, a.mesh.bounds().extent().x(), 1e-9);
+    EXPECT_NE(a.geometry_hash, makeVariant(source, ShapeAugmentationConfig{}, v, 1).geometry_hash);
+  }
+  EXPECT_FALSE(partners.empty());
+  // No partner but itself: not spliced.
+  EXPECT_TRUE(makeVariant(source, config, 1, 1, {&source}).splice_partner.empty());
+  config.splice_probability = 1.5;
+  EXPECT_THROW(config.validate(), std::invalid_argument);
+  config.splice_probability = 0.5;
+  config.max_splice_offset = 0.6;
+  try {
+    config.validate();
+    ADD_FAILURE() << "max_splice_offset 0.6 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("max_splice_offset"), std::string::npos) << e.what();
+  }
+}
+
 // Augmented data set: variants only of training meshes, each with its own complete cloud and
 // views; validation and test untouched; resumable; settings recorded.
 TEST(Dataset, AugmentedSetKeepsSplitsBySourceMeshAndResumes) {
@@ -540,6 +624,24 @@ TEST(Dataset, AugmentedSetKeepsSplitsBySourceMeshAndResumes) {
   // Other augmentation settings in the same folder are refused.
   config.augmentation.max_taper = 0.05;
   EXPECT_THROW(buildDataset(library, lasers, config), std::runtime_error);
+  config.augmentation.max_taper = ShapeAugmentationConfig{}.max_taper;
+  config.augmentation.splice_probability = 0.5;
+  EXPECT_THROW(buildDataset(library, lasers, config), std::runtime_error) << "splicing differs";
+  // Spliced: each variant's partner is another training mesh, named in the index.
+  fs::remove_all(dir);
+  config.augmentation.splice_probability = 1;
+  buildDataset(library, lasers, config);
+  std::set<std::string> train_ids;
+  for (const LibraryMesh* m : library.split("train"))
+    train_ids.insert(m->entry.id);
+  const nlohmann::json index = nlohmann::json::parse(std::ifstream(dir / "index.json"));
+  ASSERT_EQ(index.at("variants").size(), train_meshes * 3);
+  for (const auto& v : index.at("variants")) {
+    const std::string partner = v.value("splice_partner", "");
+    EXPECT_TRUE(train_ids.count(partner)) << v.dump();
+    EXPECT_NE(partner, v.at("source_mesh").get<std::string>());
+  }
+  EXPECT_EQ(index.at("settings").at("augmentation").at("splice_probability"), 1.0);
   fs::remove_all(dir);
   fs::remove_all(plain);
 }

@@ -103,6 +103,11 @@ nlohmann::json contentSettings(const DatasetConfig& config) {
         {"height", {a.min_height, a.max_height}},   {"max_scale_change", a.max_scale_change},
         {"max_overhang", a.max_overhang},           {"max_cabin_shift", a.max_cabin_shift},
         {"max_roof_change", a.max_roof_change},     {"max_taper", a.max_taper}};
+    // Recorded only when on, so that the settings of sets made before splicing still match.
+    if (a.splice_probability > 0) {
+      settings["augmentation"]["splice_probability"] = a.splice_probability;
+      settings["augmentation"]["max_splice_offset"] = a.max_splice_offset;
+    }
   }
   return settings;
 }
@@ -153,9 +158,10 @@ std::string completePath(const LibraryMesh& mesh) {
 /// The meshes to scan: the library's, then the variants of its training meshes.
 std::vector<LibraryMesh> makeVariants(const MeshLibrary& library, const DatasetConfig& config) {
   std::vector<LibraryMesh> variants;
-  for (const LibraryMesh* mesh : library.split("train")) {
+  const std::vector<const LibraryMesh*> train = library.split("train");
+  for (const LibraryMesh* mesh : train) {
     for (std::size_t v = 1; v <= config.augmentation.variants_per_mesh; ++v) {
-      variants.push_back(makeVariant(*mesh, config.augmentation, v, config.seed));
+      variants.push_back(makeVariant(*mesh, config.augmentation, v, config.seed, train));
     }
   }
   return variants;
@@ -237,6 +243,8 @@ nlohmann::json variantsJson(const std::vector<LibraryMesh>& variants) {
                    {"length_m", v.box.length},
                    {"width_m", v.box.width},
                    {"height_m", v.box.height}});
+    if (!v.splice_partner.empty())
+      out.back()["splice_partner"] = v.splice_partner;
   }
   return out;
 }

@@ -32,6 +32,11 @@ void addAugmentationOptions(CLI::App* cmd, DatasetConfig& d) {
   cmd->add_option("--aug-max-cabin-shift", a.max_cabin_shift, "Largest cabin shift (0.12)");
   cmd->add_option("--aug-max-roof", a.max_roof_change, "Largest roof height change (0.08)");
   cmd->add_option("--aug-max-taper", a.max_taper, "Largest tumblehome change (0.1)");
+  cmd->add_option("--aug-splice", a.splice_probability,
+                  "Share of variants spliced from the front of one training mesh and the rear "
+                  "of another (default 0: off)");
+  cmd->add_option("--aug-max-splice-offset", a.max_splice_offset,
+                  "Largest distance of the splice cut from the box centre, in half lengths (0.2)");
 }
 
 }  // namespace

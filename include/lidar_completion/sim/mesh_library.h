@@ -33,6 +33,8 @@ struct LibraryMesh {
   TriangleMesh mesh;
   OrientedBox box;
   std::uint64_t geometry_hash = 0;
+  /// A spliced variant's other mesh (sim/augmentation.h); empty for every other mesh.
+  std::string splice_partner;
 };
 
 struct MeshLibraryConfig {
