@@ -5,10 +5,12 @@
 #include <pcl/point_types.h>
 #include <sys/stat.h>
 
+#include <atomic>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <thread>
 
 #include "lidar_completion/core/io.h"
 #include "test_util.h"
@@ -218,6 +220,39 @@ TEST(PointCloudIo, ZeroPaddingIsDropped) {
   const PointCloud kept = dropZeroPadding(padded);
   ASSERT_EQ(kept.size(), 2u);
   EXPECT_EQ(kept[1], Eigen::Vector3d(0, 0, 1));
+}
+
+TEST(AtomicWrite, ReadersSeeTheOldFileOrTheNewNeverHalf) {
+  const std::filesystem::path dir = test::tempDir("lc_atomic_");
+  const std::string path = (dir / "index.json").string();
+  const std::string a(1 << 20, 'a'), b(1 << 19, 'b');
+  writeFileAtomically(path, a);
+  std::atomic<bool> done{false};
+  std::size_t torn = 0, reads = 0;
+  std::thread reader([&] {
+    while (!done) {
+      std::ifstream in(path, std::ios::binary);
+      const std::string got((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      torn += got != a && got != b;
+      ++reads;
+    }
+  });
+  for (int i = 0; i < 200; ++i)
+    writeFileAtomically(path, i % 2 ? a : b);
+  done = true;
+  reader.join();
+  EXPECT_EQ(torn, 0u) << "of " << reads << " reads";
+  std::size_t files = 0;
+  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir))
+    ++files;
+  EXPECT_EQ(files, 1u) << "no temporary file is left";
+  try {
+    writeFileAtomically((dir / "missing" / "index.json").string(), a);
+    ADD_FAILURE() << "a write into a missing folder succeeded";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("missing/index.json"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

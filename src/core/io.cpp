@@ -14,6 +14,8 @@
 #include <sstream>
 #include <vector>
 
+#include <unistd.h>
+
 #include "lidar_completion/core/parse_number.h"
 
 namespace lidar_completion {
@@ -714,6 +716,27 @@ PointCloud dropZeroPadding(const PointCloud& cloud) {
       kept.push_back(p);
   }
   return kept;
+}
+
+void writeFileAtomically(const std::string& path, const std::string& contents) {
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << contents;
+    out.flush();
+    if (!out) {
+      std::error_code ignored;
+      std::filesystem::remove(tmp, ignored);
+      throw std::runtime_error(path + ": cannot write (" + std::strerror(errno) + ")");
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::error_code ignored;
+    std::filesystem::remove(tmp, ignored);
+    throw std::runtime_error(path + ": cannot replace (" + ec.message() + ")");
+  }
 }
 
 }  // namespace lidar_completion

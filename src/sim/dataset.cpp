@@ -123,7 +123,7 @@ void checkOrWriteSettings(const fs::path& root, const nlohmann::json& settings,
                                settings_path.string() + "); choose another --out or remove it");
     }
   } else {
-    std::ofstream(settings_path) << settings.dump(2) << "\n";
+    writeFileAtomically(settings_path.string(), settings.dump(2) + "\n");
   }
 }
 
@@ -332,7 +332,8 @@ DatasetSummary buildDataset(const MeshLibrary& library, const std::vector<LaserC
                        {"views", records}};
   if (!variants.empty())
     index["variants"] = variantsJson(variants);
-  std::ofstream(root / "index.json") << index.dump(1) << "\n";
+  // Atomic: a training run or evaluation may be opening the index while a rerun rewrites it.
+  writeFileAtomically((root / "index.json").string(), index.dump(1) + "\n");
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;
 }

@@ -34,4 +34,10 @@ void savePointCloud(const std::string& path, const PointCloud& cloud, bool ascii
 /// Removes points at exactly (0, 0, 0): the zero padding of PCN-style loaders.
 PointCloud dropZeroPadding(const PointCloud& cloud);
 
+/// Writes `contents` to a temporary file beside `path` (named with this process's id) and
+/// renames it over `path`: another process reading `path` sees the old file or the new one,
+/// never half of one (a data set index rewritten while a training run opens it). Throws
+/// std::runtime_error naming the path when the write fails; the temporary file is removed.
+void writeFileAtomically(const std::string& path, const std::string& contents);
+
 }  // namespace lidar_completion
