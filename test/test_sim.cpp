@@ -2,12 +2,19 @@
 // calibration, meshes from the small opencity-data package, scenes and data sets.
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <thread>
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include "lidar_completion/core/io.h"
 #include "lidar_completion/core/metrics.h"
@@ -557,6 +564,37 @@ TEST(ShapeAugmentation, SplicedVariantsNameTheirPartnerAndAreDeterministic) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("max_splice_offset"), std::string::npos) << e.what();
   }
+}
+
+// Two builds of one folder: the second waits for the first's lock, then finds its views done.
+TEST(Dataset, ASecondBuildOfTheSameFolderWaitsForTheFirst) {
+  const MeshLibrary library = opencity();
+  const auto lasers =
+      loadLaserCalibration(kSource + "/config/sensors/hdl64e_s2.1_calibration.json");
+  const fs::path dir = test::tempDir("lc_ds_lock_");
+  DatasetConfig config;
+  config.out_dir = dir.string();
+  config.views_per_mesh = 1;
+  config.complete_points = 256;
+  // Another process's build, as the kernel sees it: an exclusive flock on DIR/.lock.
+  const int holder = ::open((dir / ".lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  ASSERT_GE(holder, 0);
+  ASSERT_EQ(::flock(holder, LOCK_EX), 0);
+  std::atomic<bool> finished{false};
+  DatasetSummary summary;
+  std::thread build([&] {
+    summary = buildDataset(library, lasers, config);
+    finished = true;
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(600));
+  EXPECT_FALSE(finished) << "built while the folder was locked";
+  EXPECT_FALSE(fs::exists(dir / "index.json"));
+  ::close(holder);  // the other build is done
+  build.join();
+  EXPECT_TRUE(finished);
+  EXPECT_EQ(summary.written + summary.failed, 4u);
+  EXPECT_EQ(buildDataset(library, lasers, config).written, 0u) << "the lock is released";
+  fs::remove_all(dir);
 }
 
 // Augmented data set: variants only of training meshes, each with its own complete cloud and

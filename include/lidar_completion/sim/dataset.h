@@ -58,6 +58,9 @@ using ProgressCallback = std::function<void(std::size_t done, std::size_t total)
 
 /// Writes (or completes, when the folder holds a partial run with the same settings) the data set.
 /// Deterministic for a seed: each view's scene and noise depend only on (seed, mesh, view).
+/// Two processes building the same folder (two experiment streams on a fresh machine) do not
+/// both write it: the second waits on an exclusive lock (`DIR/.lock`, flock) until the first is
+/// done, then finds its views done. Readers need no lock: the index is replaced atomically.
 DatasetSummary buildDataset(const MeshLibrary& library, const std::vector<LaserCalibration>& lasers,
                             const DatasetConfig& config, const ProgressCallback& progress = {});
 
