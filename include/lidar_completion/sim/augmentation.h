@@ -72,8 +72,8 @@ TriangleMesh deformMesh(const TriangleMesh& mesh, const ShapeDeformation& d);
 /// `front`'s part ahead of the plane x = cut_u L/2 (L: front's length, x from front's box
 /// centre) and `rear`'s part behind it, `rear` first fitted to `front`'s bounding box (centre
 /// and extents) and its section at the cut matched to `front`'s (file comment); triangles
-/// across the plane are clipped at it. Throws InvalidInput on a mesh
-/// without triangles, a flat mesh or |cut_u| >= 1.
+/// across the plane are clipped at it. Throws InvalidInput on a mesh without triangles, a flat
+/// mesh or |cut_u| >= 1.
 TriangleMesh spliceMeshes(const TriangleMesh& front, const TriangleMesh& rear, double cut_u);
 
 /// Variant `variant` (>= 1) of `source`: id "<id>~aNN", same class and split, deformed mesh and
