@@ -10,6 +10,7 @@
 #include "lidar_completion/sim/dataset.h"
 #include "lidar_completion/train/evaluator.h"
 #include "lidar_completion/train/trainer.h"
+#include "test_util.h"
 
 namespace lidar_completion {
 namespace {
@@ -202,6 +203,41 @@ TEST(Trainer, TrainsOnAnAugmentedSet) {
 
 /// A training config of `dataset`, `out_dir` and `keys` must be refused with `fragment` in the
 /// message.
+// An auxiliary loss (aux_loss, aux_weight) adds its weighted value on the fine output: at step 1
+// (same seed, so the same batch and the same initial network) the totals differ by exactly
+// that, DCD's mean in (0, 1], while the coarse and fine terms are the same.
+TEST(Trainer, AnAuxiliaryLossAddsItsTermToTheTotal) {
+  const fs::path a = test::tempDir("lc_train_noaux_"), b = test::tempDir("lc_train_aux_");
+  TrainConfig plain = smallConfig(a.string());
+  plain.steps = 1;
+  TrainConfig aux = plain;
+  aux.out_dir = b.string();
+  aux.aux_loss.name = "dcd";
+  aux.aux_weight = 1.0;
+  train(plain, false);
+  train(aux, false);
+  auto firstRow = [](const fs::path& log) {
+    std::ifstream in(log);
+    std::string line;
+    std::getline(in, line);
+    std::getline(in, line);
+    std::vector<double> v;
+    std::istringstream fields(line);
+    for (std::string f; std::getline(fields, f, ',') && v.size() < 4;)
+      v.push_back(std::stod(f));
+    return v;  // step, loss, coarse, fine
+  };
+  const auto p = firstRow(a / "log.csv"), q = firstRow(b / "log.csv");
+  ASSERT_EQ(p.size(), 4u);
+  ASSERT_EQ(q.size(), 4u);
+  EXPECT_NEAR(q[2], p[2], 1e-6 * std::abs(p[2])) << "coarse term";
+  EXPECT_NEAR(q[3], p[3], 1e-6 * std::abs(p[3])) << "fine term";
+  EXPECT_GT(q[1] - p[1], 0.0) << "the DCD term";
+  EXPECT_LE(q[1] - p[1], 1.0 + 1e-6);
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
 void expectConfigError(const std::string& keys, const std::string& fragment) {
   const fs::path yaml = fs::temp_directory_path() / "lc_train_bad.yaml";
   std::ofstream(yaml) << "dataset: x\nout_dir: y\n" << keys;
@@ -245,6 +281,9 @@ TEST(Trainer, NanStopsWithAClearMessageAndBadConfigsAreRejected) {
   expectConfigError("learning_rate: -1\n", "lc_train_bad.yaml: train: learning_rate");
   expectConfigError("repulsion_weight: -0.5\n", "repulsion_weight must be finite and >= 0");
   expectConfigError("repulsion_radius: 0\n", "repulsion_radius must be in (0, 1]");
+  expectConfigError("aux_weight: -1\n", "aux_weight must be finite and >= 0");
+  expectConfigError("aux_loss: {name: nope}\naux_weight: 0.5\n", "aux_loss");
+  expectConfigError("aux_loss: {name: dcd, params: {beta: 1}}\n", "aux_loss");
   // Every shipped config parses.
   for (const auto& entry : fs::directory_iterator(std::string(LC_SOURCE_DIR) + "/config/train")) {
     if (entry.path().extension() == ".yaml") {

@@ -49,6 +49,13 @@ void TrainConfig::validate() const {
     fail("repulsion_weight must be finite and >= 0, got " + std::to_string(repulsion_weight));
   if (!(repulsion_radius > 0 && repulsion_radius <= 1))
     fail("repulsion_radius must be in (0, 1], got " + std::to_string(repulsion_radius));
+  if (!(aux_weight >= 0) || !std::isfinite(aux_weight))
+    fail("aux_weight must be finite and >= 0, got " + std::to_string(aux_weight));
+  try {
+    makeLoss(aux_loss);
+  } catch (const std::exception& e) {
+    fail(std::string("aux_loss: ") + e.what());
+  }
 }
 
 namespace {
@@ -74,6 +81,8 @@ const std::map<std::string, KeyReader>& trainKeys() {
       {"loss_scale", field(&TrainConfig::loss_scale)},
       {"repulsion_weight", field(&TrainConfig::repulsion_weight)},
       {"repulsion_radius", field(&TrainConfig::repulsion_radius)},
+      {"aux_loss", [](TrainConfig& c, const YAML::Node& v) { c.aux_loss = lossSpecFromYaml(v); }},
+      {"aux_weight", field(&TrainConfig::aux_weight)},
       {"batch_size", field(&TrainConfig::batch_size)},
       {"steps", field(&TrainConfig::steps)},
       {"learning_rate", field(&TrainConfig::learning_rate)},
@@ -92,6 +101,22 @@ const std::map<std::string, KeyReader>& trainKeys() {
   return keys;
 }
 
+/// Reads one `key: value` of `path` into `c`; errors name the file and the key.
+void readKey(TrainConfig& c, const YAML::Node& key_node, const YAML::Node& value,
+             const std::string& path) {
+  const std::string key = key_node.as<std::string>();
+  const auto reader = trainKeys().find(key);
+  if (reader == trainKeys().end())
+    throw std::invalid_argument(path + ": unknown key '" + key + "'");
+  try {
+    reader->second(c, value);
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument(path + ": " + key + ": bad value (" + e.what() + ")");
+  } catch (const std::invalid_argument& e) {  // a loss spec or the network's keys
+    throw std::invalid_argument(path + ": " + key + ": " + e.what());
+  }
+}
+
 }  // namespace
 
 TrainConfig TrainConfig::fromYaml(const std::string& path) {
@@ -102,19 +127,11 @@ TrainConfig TrainConfig::fromYaml(const std::string& path) {
     throw std::invalid_argument(path + ": cannot read the training config (" + e.what() + ")");
   }
   TrainConfig c;
-  std::string key;
   try {
-    for (const auto& kv : root) {
-      key = kv.first.as<std::string>();
-      const auto reader = trainKeys().find(key);
-      if (reader == trainKeys().end())
-        throw std::invalid_argument(path + ": unknown key '" + key + "'");
-      reader->second(c, kv.second);
-    }
-  } catch (const YAML::Exception& e) {
-    throw std::invalid_argument(path + ": " + key + ": bad value (" + e.what() + ")");
-  } catch (const std::invalid_argument& e) {  // a loss spec or the network's keys
-    throw std::invalid_argument(path + ": " + e.what());
+    for (const auto& kv : root)
+      readKey(c, kv.first, kv.second, path);
+  } catch (const YAML::Exception& e) {  // a document that is not a map of keys
+    throw std::invalid_argument(path + ": not a map of training keys (" + e.what() + ")");
   }
   // The whole config's checks name the file too, the network's included (a fuzzing run found
   // `network: {architecture: online, input_seeds: 64}` escaping without it).

@@ -72,7 +72,8 @@ class TrainingRun {
         data_(data),
         net_(config.network),
         optimizer_(net_->parameters(), torch::optim::AdamOptions(config.learning_rate)),
-        loss_(makeLoss(config.loss)) {
+        loss_(makeLoss(config.loss)),
+        aux_loss_(config.aux_weight > 0 ? makeLoss(config.aux_loss) : nullptr) {
     chamfer_.nearest_neighbor.num_threads = config.num_threads;
   }
 
@@ -102,6 +103,7 @@ class TrainingRun {
   CompletionNet net_;
   torch::optim::Adam optimizer_;
   std::shared_ptr<const ChamferLoss> loss_;
+  std::shared_ptr<const ChamferLoss> aux_loss_;  ///< null when aux_weight is 0
   ChamferOptions chamfer_;
   DataParallel* dp_ = nullptr;
 };
@@ -161,6 +163,8 @@ StepTimes TrainingRun::step(long long step, TrainProgress& p) {
   }
   if (config_.repulsion_weight > 0)
     total = total + config_.repulsion_weight * repulsionLoss(output.fine, config_.repulsion_radius);
+  if (aux_loss_)
+    total = total + config_.aux_weight * (*aux_loss_)(output.fine, batch.gt, chamfer_);
   total = config_.loss_scale * total;
   const double value = total.item<double>();
   if (!std::isfinite(value)) {

@@ -27,6 +27,11 @@ struct TrainConfig {
   double repulsion_weight = 0.0;
   double repulsion_radius = 0.03;  ///< canonical-frame units (car length 1): ~the spacing of
                                    ///< 2,048 points on a car's surface
+  /// A second loss of the registry on the fine output against the same ground truth (for
+  /// example DCD's density-aware term beside Landau CD), weighted by `aux_weight` and added to
+  /// the total; aux_weight 0 = off (the default: every shipped model trained without it).
+  LossSpec aux_loss{"dcd", {}, Reduction::mean};
+  double aux_weight = 0.0;
   int batch_size = 16;
   long long steps = 2000;
   double learning_rate = 1e-3;
