@@ -89,6 +89,18 @@ def paired_by_seed(runs_a, runs_b, set_name, metric, boot=2000, seed=1):
             "ci_lo": lo, "ci_hi": hi, "p": p, "called": not (lo <= 0.0 <= hi)}
 
 
+# The loss registry's names (losses/registry.h): a run's name part after the backbone must be one
+# of them, or one followed by its parameters ("weibull_k_1.7_lambda_4.5"), so that other runs
+# sharing the backbone prefix (seeds512_splice_landau_seed1: a data candidate) are not losses.
+LOSS_NAMES = ("cd_l1", "cd_l2", "hyper_cd", "hyper_cd_reference", "info_cd", "dcd", "landau",
+              "landau_reference", "chi_squared", "extreme_value", "weibull", "log_logistic",
+              "gamma", "logistic", "normal")
+
+
+def is_loss_run(loss):
+    return any(loss == n or loss.startswith(n + "_") for n in LOSS_NAMES)
+
+
 def read_runs(runs_dir, evals_dir, backbone):
     """{loss: {seed: {"log": [rows], "results": dict|None, "objects": rows|None}}}"""
     out = {}
@@ -96,6 +108,8 @@ def read_runs(runs_dir, evals_dir, backbone):
     for log in sorted(glob.glob(os.path.join(runs_dir, prefix + "*_seed*", "log.csv"))):
         run = os.path.basename(os.path.dirname(log))
         loss, seed = run[len(prefix):run.rindex("_seed")], int(run[run.rindex("_seed") + 5:])
+        if not is_loss_run(loss):
+            continue
         with open(log) as f:
             rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
         entry = {"log": rows, "results": None, "objects": None}

@@ -3,6 +3,7 @@
 import os
 import random
 import sys
+import tempfile
 import unittest
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "scripts"))
@@ -59,6 +60,17 @@ class SummarizeExperiment(unittest.TestCase):
         lo, hi = se.hierarchical_bootstrap(d, boot=500, seed=2)
         self.assertLess(lo, 0.0)
         self.assertGreater(hi, 0.0)
+
+    def test_only_runs_named_after_a_loss_are_read(self):
+        with tempfile.TemporaryDirectory() as root:
+            for run in ("seeds512_landau_seed1", "seeds512_weibull_k_1.7_lambda_4.5_seed2",
+                        "seeds512_splice_landau_seed1", "online_landau_seed1"):
+                os.makedirs(os.path.join(root, run))
+                with open(os.path.join(root, run, "log.csv"), "w") as f:
+                    f.write("step,loss,val_cd_l1\n1,0.5,-1\n")
+            runs = se.read_runs(root, os.path.join(root, "eval"), "seeds512")
+            self.assertEqual(sorted(runs), ["landau", "weibull_k_1.7_lambda_4.5"])
+            self.assertEqual(sorted(runs["weibull_k_1.7_lambda_4.5"]), [2])
 
 
 if __name__ == "__main__":
