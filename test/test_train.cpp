@@ -62,19 +62,24 @@ TrainConfig smallConfig(const std::string& out) {
   return c;
 }
 
-std::vector<double> losses(const fs::path& log) {
+/// One column of a training log.csv, step by step (0 step, 1 loss, 2 coarse, 3 fine, ...).
+std::vector<double> logColumn(const fs::path& log, int column) {
   std::ifstream in(log);
   std::string line;
   std::getline(in, line);
   std::vector<double> out;
   while (std::getline(in, line)) {
     std::istringstream fields(line);
-    std::string step, loss;
-    std::getline(fields, step, ',');
-    std::getline(fields, loss, ',');
-    out.push_back(std::stod(loss));
+    std::string field;
+    for (int k = 0; k <= column; ++k)
+      std::getline(fields, field, ',');
+    out.push_back(std::stod(field));
   }
   return out;
+}
+
+std::vector<double> losses(const fs::path& log) {
+  return logColumn(log, 1);
 }
 
 TEST(Trainer, AShortRunLowersTheLossAndWritesEverything) {
@@ -216,20 +221,12 @@ TEST(Trainer, AnAuxiliaryLossAddsItsTermToTheTotal) {
   aux.aux_weight = 1.0;
   train(plain, false);
   train(aux, false);
-  auto firstRow = [](const fs::path& log) {
-    std::ifstream in(log);
-    std::string line;
-    std::getline(in, line);
-    std::getline(in, line);
-    std::vector<double> v;
-    std::istringstream fields(line);
-    for (std::string f; std::getline(fields, f, ',') && v.size() < 4;)
-      v.push_back(std::stod(f));
-    return v;  // step, loss, coarse, fine
-  };
-  const auto p = firstRow(a / "log.csv"), q = firstRow(b / "log.csv");
-  ASSERT_EQ(p.size(), 4u);
-  ASSERT_EQ(q.size(), 4u);
+  // Step 1's total, coarse and fine terms of each run.
+  std::vector<double> p, q;
+  for (int column : {0, 1, 2, 3}) {
+    p.push_back(logColumn(a / "log.csv", column).at(0));
+    q.push_back(logColumn(b / "log.csv", column).at(0));
+  }
   EXPECT_NEAR(q[2], p[2], 1e-6 * std::abs(p[2])) << "coarse term";
   EXPECT_NEAR(q[3], p[3], 1e-6 * std::abs(p[3])) << "fine term";
   EXPECT_GT(q[1] - p[1], 0.0) << "the DCD term";
