@@ -100,7 +100,8 @@ add_dependencies(test_distributed lidar_completion_cli)
 # synthetic numbers.
 add_test(NAME test_paired_stats COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_paired_stats.py)
 add_test(NAME test_summarize_experiment
-  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_summarize_experiment.py)
+  COMMAND ${CMAKE_COMMAND} -E env LIDAR_COMPLETION_CLI=$<TARGET_FILE:lidar_completion_cli>
+          /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_summarize_experiment.py)
 
 # Every C++ file follows .clang-format (scripts/check_format --fix formats them).
 add_test(NAME test_format COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_format)

@@ -2,6 +2,8 @@
 """Unit test of scripts/summarize_experiment.py's statistics on synthetic numbers."""
 import os
 import random
+import re
+import subprocess
 import sys
 import tempfile
 import unittest
@@ -71,6 +73,15 @@ class SummarizeExperiment(unittest.TestCase):
             runs = se.read_runs(root, os.path.join(root, "eval"), "seeds512")
             self.assertEqual(sorted(runs), ["landau", "weibull_k_1.7_lambda_4.5"])
             self.assertEqual(sorted(runs["weibull_k_1.7_lambda_4.5"]), [2])
+
+    @unittest.skipUnless(os.environ.get("LIDAR_COMPLETION_CLI"), "LIDAR_COMPLETION_CLI not set")
+    def test_loss_names_are_the_registry_names(self):
+        # LOSS_NAMES is a copy of the C++ registry's names; the CLI's help prints the registry.
+        help_text = subprocess.run([os.environ["LIDAR_COMPLETION_CLI"], "loss", "--help"],
+                                   capture_output=True, text=True, check=True).stdout
+        listed = re.search(r"Loss name: ([a-z0-9_ ]+)", help_text)
+        self.assertIsNotNone(listed, help_text)
+        self.assertEqual(sorted(listed.group(1).split()), sorted(se.LOSS_NAMES))
 
 
 if __name__ == "__main__":
