@@ -90,9 +90,9 @@ def paired_by_seed(runs_a, runs_b, set_name, metric, boot=2000, seed=1):
 
 
 # The loss registry's names (losses/registry.h): a run's name part after the backbone must be one
+# of them, or one followed by its parameters ("weibull_k_1.7_lambda_4.5"), so that other runs
 # sharing the backbone prefix (seeds512_splice_landau_seed1: a data candidate) are not losses.
 # test_summarize_experiment checks this list against the CLI's (the registry's) names.
-# sharing the backbone prefix (seeds512_splice_landau_seed1: a data candidate) are not losses.
 LOSS_NAMES = ("cd_l1", "cd_l2", "hyper_cd", "hyper_cd_reference", "info_cd", "dcd", "landau",
               "landau_reference", "chi_squared", "extreme_value", "weibull", "log_logistic",
               "gamma", "logistic", "normal")
