@@ -62,6 +62,7 @@ catkin_package(
 # --- core: geometry, nearest neighbours, metrics, I/O (no ROS, no torch) --------------------
 add_library(lidar_completion_core
   src/core/canonical_frame.cpp
+  src/core/folder_lock.cpp
   src/core/gnuplot.cpp
   src/core/io.cpp
   src/core/metrics.cpp

@@ -1,17 +1,21 @@
 // PCD/PLY reading and writing (core/io.h): round trips, extra fields, parity with PCL's reader,
-// bad and hostile files, the real scans.
+// bad and hostile files, the real scans; atomic writes and the folder lock.
 #include <gtest/gtest.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <atomic>
+#include <chrono>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <thread>
 
+#include "lidar_completion/core/folder_lock.h"
 #include "lidar_completion/core/io.h"
 #include "test_util.h"
 
@@ -252,6 +256,37 @@ TEST(AtomicWrite, ReadersSeeTheOldFileOrTheNewNeverHalf) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("missing/index.json"), std::string::npos) << e.what();
   }
+  std::filesystem::remove_all(dir);
+}
+
+// One writer per folder: a second kFail lock is refused with the holder's pid, a kBlock lock
+// waits for the holder, and the kernel's release (the object destroyed) frees the folder.
+TEST(FolderLock, OneHolderAtATime) {
+  const std::string dir = test::tempDir("lc_folder_lock_").string();
+  std::optional<FolderLock> held;
+  held.emplace(dir, FolderLock::Wait::kFail, "training run");
+  EXPECT_EQ(held->path(), dir + "/.lock");
+  try {
+    FolderLock second(dir, FolderLock::Wait::kFail, "training run");
+    ADD_FAILURE() << "a second lock on a held folder succeeded";
+  } catch (const FolderBusy& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find(dir), std::string::npos) << message;
+    EXPECT_NE(message.find("another training run"), std::string::npos) << message;
+    EXPECT_NE(message.find("process " + std::to_string(::getpid())), std::string::npos) << message;
+  }
+  std::atomic<bool> got{false};
+  std::thread waiter([&] {
+    const FolderLock blocking(dir, FolderLock::Wait::kBlock);
+    got = true;
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  EXPECT_FALSE(got) << "a blocking lock was taken while the folder was held";
+  held.reset();
+  waiter.join();
+  EXPECT_TRUE(got);
+  EXPECT_NO_THROW(FolderLock(dir, FolderLock::Wait::kFail));
+  EXPECT_THROW(FolderLock((std::filesystem::path(dir) / "missing").string()), std::runtime_error);
   std::filesystem::remove_all(dir);
 }
 

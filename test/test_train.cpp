@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "lidar_completion/core/folder_lock.h"
 #include "lidar_completion/core/gnuplot.h"
 #include "lidar_completion/losses/distillation.h"
 #include "lidar_completion/sim/dataset.h"
@@ -145,6 +146,30 @@ TEST(Trainer, ResumeContinuesWhereTheCheckpointStopped) {
     EXPECT_NEAR(la[i], lb[i], 1e-4 * std::abs(la[i])) << "step " << i + 1;
   fs::remove_all(a);
   fs::remove_all(b);
+}
+
+// A second run on a folder that a run is writing fails at once, naming the folder, and leaves
+// the folder as it was; once the holder is gone the run trains.
+TEST(Trainer, ASecondRunOnTheSameFolderIsRefused) {
+  const fs::path out = fs::temp_directory_path() / ("lc_train_busy_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  fs::create_directories(out);
+  TrainConfig config = smallConfig(out.string());
+  config.steps = 4;
+  {
+    const FolderLock other_run(out.string(), FolderLock::Wait::kFail, "training run");
+    try {
+      train(config, true);
+      ADD_FAILURE() << "trained into a locked folder";
+    } catch (const FolderBusy& e) {
+      EXPECT_NE(std::string(e.what()).find(out.string()), std::string::npos) << e.what();
+    }
+    EXPECT_FALSE(fs::exists(out / "log.csv"));
+    EXPECT_FALSE(fs::exists(out / "checkpoint.pt"));
+  }
+  EXPECT_EQ(train(config, true).steps, 4);
+  EXPECT_TRUE(fs::exists(out / "model.pt"));
+  fs::remove_all(out);
 }
 
 // Packed inputs (the default) train as the padded path does: the same losses step by step

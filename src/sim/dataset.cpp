@@ -1,10 +1,8 @@
 #include "lidar_completion/sim/dataset.h"
 
 #include <algorithm>
-#include <cerrno>
 #include <chrono>
 #include <cmath>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -14,10 +12,7 @@
 #include <set>
 #include <sstream>
 
-#include <fcntl.h>
-#include <sys/file.h>
-#include <unistd.h>
-
+#include "lidar_completion/core/folder_lock.h"
 #include "lidar_completion/core/io.h"
 #include "lidar_completion/core/parallel.h"
 #include "lidar_completion/sim/kitti.h"
@@ -26,32 +21,6 @@ namespace lidar_completion {
 namespace {
 
 namespace fs = std::filesystem;
-
-/// An exclusive flock on `dir/.lock` for the lifetime of the object; waits while another process
-/// (or another open of the file) holds it. Released by the kernel if the holder dies.
-class FolderLock {
- public:
-  explicit FolderLock(const fs::path& dir) {
-    const std::string path = (dir / ".lock").string();
-    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ < 0)
-      throw std::runtime_error(path + ": cannot open the data set lock (" + std::strerror(errno) +
-                               ")");
-    while (::flock(fd_, LOCK_EX) != 0) {
-      if (errno != EINTR) {
-        const int error = errno;
-        ::close(fd_);
-        throw std::runtime_error(path + ": cannot lock (" + std::strerror(error) + ")");
-      }
-    }
-  }
-  ~FolderLock() { ::close(fd_); }
-  FolderLock(const FolderLock&) = delete;
-  FolderLock& operator=(const FolderLock&) = delete;
-
- private:
-  int fd_ = -1;
-};
 
 std::uint64_t mix(std::uint64_t a, std::uint64_t b) {
   std::uint64_t z = a * 0x9E3779B97F4A7C15ull ^ (b + 0x7F4A7C159E3779B9ull + (a << 6) + (a >> 2));
@@ -289,7 +258,7 @@ DatasetSummary buildDataset(const MeshLibrary& library, const std::vector<LaserC
   const auto start = std::chrono::steady_clock::now();
   const fs::path root(config.out_dir);
   fs::create_directories(root);
-  const FolderLock lock(root);
+  const FolderLock lock(root.string(), FolderLock::Wait::kBlock, "data set build");
   const nlohmann::json settings = contentSettings(config);
   checkOrWriteSettings(root, settings, config.out_dir);
   std::vector<nlohmann::json> records = readResumeLog(root);

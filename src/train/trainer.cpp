@@ -10,12 +10,14 @@
 #include <functional>
 #include <iomanip>
 #include <map>
+#include <optional>
 #include <random>
 #include <sstream>
 
 #include "batching.h"
 #include "checkpoint.h"
 #include "data_parallel.h"
+#include "lidar_completion/core/folder_lock.h"
 #include "lidar_completion/core/gnuplot.h"
 #include "lidar_completion/core/metrics.h"
 #include "lidar_completion/core/sampling.h"
@@ -324,6 +326,10 @@ TrainResult train(const TrainConfig& config, bool resume,
   torch::manual_seed(config.seed);
   const fs::path out(config.out_dir);
   fs::create_directories(out);
+  // One lead per run folder: a second run on it would interleave log rows and checkpoints.
+  std::optional<FolderLock> folder_lock;
+  if (lead)
+    folder_lock.emplace(out.string(), FolderLock::Wait::kFail, "training run");
   const TrainingData data = loadTrainingData(config);
   TrainingRun run(config, data);
   run.setDataParallel(dp.get());
