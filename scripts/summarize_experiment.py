@@ -3,7 +3,7 @@
 
 Runs are runs/<backbone>_<loss>_seed<s>/ (log.csv) with their evaluations in eval/<same>/
 (results.json, objects.csv). Prints, for one backbone:
-1. per loss: seeds, steps, mean +- sd over seeds of test CD-L1, CD-L2, F1, simulated-KITTI
+1. per loss, over its finished (evaluated) seeds only: seeds, steps, mean +- sd of test CD-L1, CD-L2, F1, simulated-KITTI
    Fidelity, MMD and Consistency, real-scan Fidelity, the last validation CD-L1, and the median
    seconds per step of its logs (shared cores: the controlled cost is bench_train's);
 2. paired against a reference loss (cd_l1): per metric, the mean per-view difference over the
@@ -11,7 +11,7 @@ Runs are runs/<backbone>_<loss>_seed<s>/ (log.csv) with their evaluations in eva
    and the Wilcoxon signed-rank p-value of the per-view differences averaged over those seeds;
    a difference is called only when its interval excludes 0.
 With --curves PREFIX it also writes PREFIX.dat/.gp/.png: validation CD-L1 against step, mean over
-seeds, one line per loss (gnuplot).
+finished seeds, one line per loss (gnuplot).
 
 Usage: scripts/summarize_experiment.py [--runs runs] [--evals eval] [--backbone seeds512]
        [--reference cd_l1] [--boot 2000] [--curves docs/results/curves_experiment_seeds512]
@@ -142,21 +142,33 @@ def set_mean(results, set_prefix, metric):
     return None
 
 
+def finished(seeds):
+    """The evaluated (finished) runs of one loss, by seed: a run still training has no results,
+    and its log would mix an earlier step into the figures of finished runs."""
+    return {s: e for s, e in sorted(seeds.items()) if e["results"]}
+
+
+def loss_row(seeds):
+    """One loss's table cells, every figure over its finished runs only."""
+    done = finished(seeds)
+    cells = [mean_sd([v for v in (set_mean(e["results"], t[0], t[1]) for e in done.values())
+                      if v is not None]) for t in TABLE]
+    vals = [1e3 * v[-1] for v in (validations(e["log"]) for e in done.values()) if v]
+    sps = [statistics.median(number(r["seconds_per_step"]) for r in e["log"])
+           for e in done.values() if e["log"]]
+    steps = min((int(e["log"][-1]["step"]) for e in done.values() if e["log"]), default=0)
+    return {"seeds": len(seeds), "finished": len(done), "steps": steps, "cells": cells,
+            "last_val": mean_sd(vals), "seconds_per_step": mean_sd(sps)}
+
+
 def print_tables(runs, reference, boot):
-    print("| loss | seeds (evaluated) | steps | " + " | ".join(t[2] for t in TABLE) +
+    print("| loss | seeds (finished) | steps | " + " | ".join(t[2] for t in TABLE) +
           " | last val CD-L1 x1e3 | s/step (logs) |")
     print("|---" * (len(TABLE) + 5) + "|")
     for loss in sorted(runs):
-        seeds = runs[loss]
-        done = [s for s in sorted(seeds) if seeds[s]["results"]]
-        cells = [mean_sd([v for v in (set_mean(seeds[s]["results"], t[0], t[1]) for s in done)
-                          if v is not None]) for t in TABLE]
-        vals = [1e3 * v[-1] for v in (validations(s["log"]) for s in seeds.values()) if v]
-        sps = [statistics.median(number(r["seconds_per_step"]) for r in s["log"])
-               for s in seeds.values() if s["log"]]
-        steps = min(int(s["log"][-1]["step"]) for s in seeds.values() if s["log"])
-        print(f"| {loss} | {len(seeds)} ({len(done)}) | {steps} | " + " | ".join(cells) +
-              f" | {mean_sd(vals)} | {mean_sd(sps)} |")
+        row = loss_row(runs[loss])
+        print(f"| {loss} | {row['seeds']} ({row['finished']}) | {row['steps']} | " +
+              " | ".join(row["cells"]) + f" | {row['last_val']} | {row['seconds_per_step']} |")
     if reference not in runs:
         return
     print(f"\nPaired against {reference} (B - A over the seeds both have; intervals over seeds "
@@ -177,11 +189,11 @@ def print_tables(runs, reference, boot):
 
 
 def write_curves(runs, prefix):
-    """Validation CD-L1 x1e3 against step, mean over seeds, one column per loss."""
+    """Validation CD-L1 x1e3 against step, mean over finished seeds, one column per loss."""
     losses = sorted(runs)
     table = {}
     for i, loss in enumerate(losses):
-        for entry in runs[loss].values():
+        for entry in finished(runs[loss]).values():
             for r in entry["log"]:
                 if number(r.get("val_cd_l1")) > 0:
                     table.setdefault(int(r["step"]), [[] for _ in losses])[i].append(

@@ -74,6 +74,18 @@ class SummarizeExperiment(unittest.TestCase):
             self.assertEqual(sorted(runs), ["landau", "weibull_k_1.7_lambda_4.5"])
             self.assertEqual(sorted(runs["weibull_k_1.7_lambda_4.5"]), [2])
 
+    def test_a_run_still_training_is_left_out_of_the_figures(self):
+        def log(step, val):
+            return [{"step": str(step), "val_cd_l1": str(val), "seconds_per_step": "0.2"}]
+        seeds = {1: {"log": log(20000, 0.016), "results": {"sets": {"test": {"mean": {
+                    "cd_l1_x1e3": 15.5}}}}, "objects": None},
+                 2: {"log": log(1500, 0.030), "results": None, "objects": None}}
+        row = se.loss_row(seeds)
+        self.assertEqual((row["seeds"], row["finished"], row["steps"]), (2, 1, 20000))
+        self.assertEqual(row["last_val"], "16 (1 seed)")
+        self.assertEqual(row["cells"][0], "15.5 (1 seed)")
+        self.assertEqual(se.loss_row({2: seeds[2]})["steps"], 0)
+
     @unittest.skipUnless(os.environ.get("LIDAR_COMPLETION_CLI"), "LIDAR_COMPLETION_CLI not set")
     def test_loss_names_are_the_registry_names(self):
         # LOSS_NAMES is a copy of the C++ registry's names; the CLI's help prints the registry.
