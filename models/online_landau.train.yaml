@@ -1,10 +1,12 @@
-# The seeded network with 512 folding seeds of 4 points (384 predicted + 64 input + 64 mirrored,
-# 2 x 2 grid) instead of 128 of 16, trained as the shipped model (Landau CD, 20,000 steps of 16,
-# the augmented car set): the long run of the session-6 candidate candidate_seeds512i64_2k.yaml.
-# Data: lidar_completion dataset --out data/cars_aug --views-per-mesh 64 --variants-per-mesh 31
-#       --views-per-variant 16 --seed 1 --threads 2
-dataset: data/cars_aug
-out_dir: runs/seeds512_landau_seed1
+# Splicing at the shipped budget (session 11, issue "Completion quality"): the shipped model's
+# network, loss, schedule and 20,000 steps of 16 (config/train/seeds512_landau.yaml) on the set
+# where half of the 31 variants of each training mesh are spliced from two training meshes
+# (docs/DATA.md). Its baseline is the shipped configuration's three Landau CD seeds of the loss
+# comparison (runs seeds512_landau_seed{1,2,3}); only the data differ.
+# Data: lidar_completion dataset --out data/cars_splice --views-per-mesh 64 --variants-per-mesh 31
+#       --views-per-variant 16 --seed 1 --threads 2 --aug-splice 0.5
+dataset: data/cars_splice
+out_dir: runs/seeds512_splice_landau_seed1
 network: {architecture: seeded, coarse_points: 384, input_seeds: 64, grid_size: 2, grid_scale: 0.015}
 loss: {name: landau}
 composition: pcn        # coarse + alpha * fine, PCN's alpha schedule
@@ -18,4 +20,4 @@ val_every: 1000
 val_samples: 128
 checkpoint_every: 500
 seed: 1
-num_threads: 2
+num_threads: 1

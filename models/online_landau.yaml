@@ -19,20 +19,20 @@ network:
   output_points: 2048
 frame: pcn_canonical
 weights_file: online_landau.pt
-weights_sha256: 10a572269a7208942ba0cad17abdb1039c8bc2ee16c0d8883d044e8f6172c2f8
+weights_sha256: 741745657067887917c2145db1d0426f108873ef0460a3ddbcd08a0db011cc24
 libtorch_version: 1.13.0
 training:
   loss:
     name: landau
     params:
       offset: mode
-  dataset: data/cars_aug
+  dataset: data/cars_splice
   split: train
   steps: 20000
   seed: 1
   batch_size: 16
   world_size: 1
 metrics:
-  seconds_per_step: 0.145572283
-  val_cd_l1_x1e3_best: 16.360011487269539
-  val_cd_l1_x1e3_final: 16.360011487269539
+  seconds_per_step: 0.16343986999999999
+  val_cd_l1_x1e3_best: 16.185111316706752
+  val_cd_l1_x1e3_final: 16.243945373419674

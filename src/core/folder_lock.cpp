@@ -23,9 +23,10 @@ std::string holderPid(int fd) {
 
 void writePid(int fd) {
   const std::string pid = std::to_string(::getpid()) + "\n";
-  // Best effort: the pid only makes a FolderBusy message more useful.
-  if (::ftruncate(fd, 0) == 0 && ::pwrite(fd, pid.data(), pid.size(), 0) < 0)
-    return;
+  // Best effort: the pid only makes a FolderBusy message more useful, so a failed write is ignored.
+  if (::ftruncate(fd, 0) == 0) {
+    [[maybe_unused]] const ssize_t written = ::pwrite(fd, pid.data(), pid.size(), 0);
+  }
 }
 
 }  // namespace
