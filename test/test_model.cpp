@@ -363,7 +363,7 @@ TEST(ShippedModel, LoadsAndCompletesTheRealScanIntoACarSizedCloud) {
   EXPECT_LT(box.extent().y(), 0.5);
   EXPECT_GT(box.extent().z(), 0.25);
   EXPECT_LT(box.extent().z(), 0.6);
-  // Fidelity bound: the goal for this car, 0.35e-3 (the shipped model: 0.19e-3; the
+  // Fidelity bound: the goal for this car, 0.35e-3 (the shipped model: 0.14e-3; the
   // paper's Landau-CD FoldingNet reaches 1.956e-3 on KITTI).
   EXPECT_LT(fidelity(input, out), 0.35e-3);
 }
