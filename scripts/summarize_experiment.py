@@ -102,6 +102,23 @@ def is_loss_run(loss):
     return any(loss == n or loss.startswith(n + "_") for n in LOSS_NAMES)
 
 
+def one_row_per_step(rows):
+    """Log rows in step order, one per step, as an uninterrupted run would have logged them.
+    Trainers before session 12 resumed a killed run from its last checkpoint by appending: the
+    steps after the checkpoint appear twice, and a torn last line glued to the next row reads as
+    one row with a far larger step. A step that does not follow the last kept one is a resume:
+    the rows from that step on are replaced by the later ones."""
+    kept = []
+    for r in rows:
+        step = r.get("step") or ""
+        if not step.isdigit() or None in r or any(v is None for v in r.values()):
+            continue  # torn
+        while kept and int(kept[-1]["step"]) >= int(step):
+            kept.pop()
+        kept.append(r)
+    return kept
+
+
 def read_runs(runs_dir, evals_dir, backbone):
     """{loss: {seed: {"log": [rows], "results": dict|None, "objects": rows|None}}}"""
     out = {}
@@ -112,7 +129,7 @@ def read_runs(runs_dir, evals_dir, backbone):
         if not is_loss_run(loss):
             continue
         with open(log) as f:
-            rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
+            rows = one_row_per_step(csv.DictReader(line for line in f if not line.startswith("#")))
         entry = {"log": rows, "results": None, "objects": None}
         result = os.path.join(evals_dir, run, "results.json")
         if os.path.exists(result):

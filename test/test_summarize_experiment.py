@@ -86,6 +86,16 @@ class SummarizeExperiment(unittest.TestCase):
         self.assertEqual(row["cells"][0], "15.5 (1 seed)")
         self.assertEqual(se.loss_row({2: seeds[2]})["steps"], 0)
 
+    def test_a_log_resumed_after_a_kill_gives_one_row_per_step(self):
+        with tempfile.TemporaryDirectory() as root:
+            os.makedirs(os.path.join(root, "seeds512_landau_seed1"))
+            with open(os.path.join(root, "seeds512_landau_seed1", "log.csv"), "w") as f:
+                f.write("step,loss,val_cd_l1\n1,0.5,-1\n2,0.4,-1\n3,0.3,-1\n32,0.31,-1\n"
+                        "3,0.29,-1\n4,0.2,0.017\n")
+            log = se.read_runs(root, os.path.join(root, "eval"), "seeds512")["landau"][1]["log"]
+            self.assertEqual([r["step"] for r in log], ["1", "2", "3", "4"])
+            self.assertEqual(log[2]["loss"], "0.29")
+
     @unittest.skipUnless(os.environ.get("LIDAR_COMPLETION_CLI"), "LIDAR_COMPLETION_CLI not set")
     def test_loss_names_are_the_registry_names(self):
         # LOSS_NAMES is a copy of the C++ registry's names; the CLI's help prints the registry.

@@ -8,6 +8,7 @@
 #include "lidar_completion/core/folder_lock.h"
 #include "lidar_completion/core/gnuplot.h"
 #include "lidar_completion/losses/distillation.h"
+#include "lidar_completion/model/manifest.h"
 #include "lidar_completion/sim/dataset.h"
 #include "lidar_completion/train/evaluator.h"
 #include "lidar_completion/train/trainer.h"
@@ -170,6 +171,55 @@ TEST(Trainer, ASecondRunOnTheSameFolderIsRefused) {
   EXPECT_EQ(train(config, true).steps, 4);
   EXPECT_TRUE(fs::exists(out / "model.pt"));
   fs::remove_all(out);
+}
+
+// A run killed some steps after its last checkpoint, its log ending in a torn line, resumes
+// as an uninterrupted run: one row per step, the same losses, and the manifest's validation
+// figures over the whole run (not only the steps after the resume).
+TEST(Trainer, AResumeAfterAKillKeepsOneLogRowPerStep) {
+  const fs::path a = fs::temp_directory_path() / ("lc_train_ka_" + std::to_string(::getpid()));
+  const fs::path b = fs::temp_directory_path() / ("lc_train_kb_" + std::to_string(::getpid()));
+  fs::remove_all(a);
+  fs::remove_all(b);
+  TrainConfig full = smallConfig(a.string());
+  full.steps = 40;
+  full.checkpoint_every = 20;
+  full.val_every = 10;
+  train(full, false);
+  TrainConfig run = full;
+  run.out_dir = b.string();
+  run.stop_after = 20;
+  train(run, false);
+  fs::copy_file(b / "checkpoint.pt", b / "step20.pt");
+  run.stop_after = 30;  // the run goes on to step 30, then is killed before its next checkpoint
+  train(run, true);
+  fs::rename(b / "step20.pt", b / "checkpoint.pt");
+  std::ofstream(b / "log.csv", std::ios::app) << "31,0.0";  // the row being written at the kill
+  run.stop_after = 0;
+  train(run, true);
+  const auto steps = logColumn(b / "log.csv", 0);
+  ASSERT_EQ(steps.size(), 40u);
+  for (std::size_t i = 0; i < steps.size(); ++i)
+    EXPECT_EQ(steps[i], static_cast<double>(i + 1));
+  const auto la = losses(a / "log.csv"), lb = losses(b / "log.csv");
+  for (std::size_t i = 0; i < 40; ++i)
+    EXPECT_NEAR(la[i], lb[i], 1e-4 * std::abs(la[i])) << "step " << i + 1;
+  const ModelManifest ma = ModelManifest::load((a / "model.yaml").string());
+  const ModelManifest mb = ModelManifest::load((b / "model.yaml").string());
+  for (const char* key : {"val_cd_l1_x1e3_best", "val_cd_l1_x1e3_final"}) {
+    ASSERT_TRUE(mb.metrics.count(key)) << key;
+    EXPECT_NEAR(mb.metrics.at(key), ma.metrics.at(key), 1e-3 * ma.metrics.at(key)) << key;
+  }
+  // Resumed once more at its last step, a finished run only saves its model again.
+  train(run, true);
+  EXPECT_EQ(logColumn(b / "log.csv", 0).size(), 40u);
+  const ModelManifest again = ModelManifest::load((b / "model.yaml").string());
+  // (read back from the log's 8 significant digits)
+  EXPECT_NEAR(again.metrics.at("val_cd_l1_x1e3_final"), mb.metrics.at("val_cd_l1_x1e3_final"),
+              1e-6 * mb.metrics.at("val_cd_l1_x1e3_final"));
+  EXPECT_GT(again.metrics.at("seconds_per_step"), 0.0);
+  fs::remove_all(a);
+  fs::remove_all(b);
 }
 
 // Packed inputs (the default) train as the padded path does: the same losses step by step

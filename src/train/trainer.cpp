@@ -3,6 +3,7 @@
 #include <torch/torch.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -19,7 +20,9 @@
 #include "data_parallel.h"
 #include "lidar_completion/core/folder_lock.h"
 #include "lidar_completion/core/gnuplot.h"
+#include "lidar_completion/core/io.h"
 #include "lidar_completion/core/metrics.h"
+#include "lidar_completion/core/parse_number.h"
 #include "lidar_completion/core/sampling.h"
 #include "lidar_completion/losses/distillation.h"
 #include "lidar_completion/losses/repulsion.h"
@@ -278,14 +281,58 @@ long long startingStep(TrainingRun& run, const fs::path& checkpoint, bool resume
   return step;
 }
 
+constexpr const char* kLogHeader =
+    "step,loss,coarse,fine,partial,learning_rate,seconds_per_step,val_cd_l1,data_s,forward_s,"
+    "loss_s,backward_s,optimizer_s,allreduce_s";
+
+/// What a resumed run knows of its steps before the checkpoint, read back from its log.
+struct LogHistory {
+  double best_val_cd_l1 = -1, last_val_cd_l1 = -1, seconds_per_step = 0;
+};
+
+/// Rewrites log.csv as the header and one whole row per step up to `step` (the checkpoint's).
+/// A run killed after its last checkpoint wrote rows past it, perhaps a torn last line; resumed
+/// from the checkpoint, it would append those steps again, and the torn line would swallow the
+/// next row. Of a step logged twice (by an earlier resume) the later row is kept.
+LogHistory trimLogTo(const fs::path& path, long long step) {
+  std::map<long long, std::string> rows;
+  std::ifstream in(path);
+  std::string line;
+  const std::string header = kLogHeader;
+  const auto commas = std::count(header.begin(), header.end(), ',');
+  while (std::getline(in, line)) {
+    if (std::count(line.begin(), line.end(), ',') != commas)
+      continue;  // a torn or glued line
+    const std::optional<double> row_step = parseWholeNumber(line.substr(0, line.find(',')));
+    if (row_step && *row_step >= 1 && *row_step <= static_cast<double>(step))
+      rows[static_cast<long long>(*row_step)] = line;
+  }
+  LogHistory history;
+  std::string kept = header + "\n";
+  for (const auto& [row_step, row] : rows) {
+    std::vector<std::string> field;
+    std::stringstream fields(row);
+    for (std::string f; std::getline(fields, f, ',');)
+      field.push_back(f);
+    const double val = parseWholeNumber(field[7]).value_or(-1);
+    if (val >= 0) {
+      history.last_val_cd_l1 = val;
+      if (history.best_val_cd_l1 < 0 || val < history.best_val_cd_l1)
+        history.best_val_cd_l1 = val;
+    }
+    history.seconds_per_step = parseWholeNumber(field[6]).value_or(0);
+    kept += row + "\n";
+  }
+  writeFileAtomically(path.string(), kept);
+  return history;
+}
+
 std::ofstream openLog(const fs::path& out, long long start_step, bool lead) {
   if (!lead)
     return {};
   std::ofstream log(out / "log.csv", start_step > 0 ? std::ios::app : std::ios::trunc);
-  if (start_step == 0) {
-    log << "step,loss,coarse,fine,partial,learning_rate,seconds_per_step,val_cd_l1,data_s,"
-           "forward_s,loss_s,backward_s,optimizer_s,allreduce_s\n";
-  }
+  if (start_step == 0)
+    log << kLogHeader << "\n";
   log << std::setprecision(8);
   return log;
 }
@@ -335,11 +382,16 @@ TrainResult train(const TrainConfig& config, bool resume,
   run.setDataParallel(dp.get());
   const fs::path checkpoint = out / "checkpoint.pt";
   const long long start_step = startingStep(run, checkpoint, resume, dp.get());
+  const LogHistory history =
+      lead && start_step > 0 ? trimLogTo(out / "log.csv", start_step) : LogHistory{};
   std::ofstream log = openLog(out, start_step, lead);
 
   TrainResult result;
+  result.best_val_cd_l1 = history.best_val_cd_l1;
   TrainProgress p;
   p.steps = config.steps;
+  p.val_cd_l1 = history.last_val_cd_l1;
+  p.seconds_per_step = history.seconds_per_step;
   const long long last_step =
       config.stop_after > 0 ? std::min(config.stop_after, config.steps) : config.steps;
   for (long long step = start_step; step < last_step; ++step) {
