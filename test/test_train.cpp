@@ -84,6 +84,16 @@ std::vector<double> losses(const fs::path& log) {
   return logColumn(log, 1);
 }
 
+/// Two runs' logs hold `steps` rows each with the same loss step by step, within `relative`.
+void expectSameLosses(const fs::path& log_a, const fs::path& log_b, std::size_t steps,
+                      double relative) {
+  const auto la = losses(log_a), lb = losses(log_b);
+  ASSERT_EQ(la.size(), steps);
+  ASSERT_EQ(lb.size(), steps);
+  for (std::size_t i = 0; i < steps; ++i)
+    EXPECT_NEAR(la[i], lb[i], relative * std::abs(la[i])) << "step " << i + 1;
+}
+
 TEST(Trainer, AShortRunLowersTheLossAndWritesEverything) {
   const fs::path out = fs::temp_directory_path() / ("lc_train_" + std::to_string(::getpid()));
   fs::remove_all(out);
@@ -140,11 +150,7 @@ TEST(Trainer, ResumeContinuesWhereTheCheckpointStopped) {
   EXPECT_EQ(train(half, false).steps, 20);
   half.stop_after = 0;
   train(half, true);
-  const auto la = losses(a / "log.csv"), lb = losses(b / "log.csv");
-  ASSERT_EQ(la.size(), 40u);
-  ASSERT_EQ(lb.size(), 40u);
-  for (std::size_t i = 0; i < 40; ++i)
-    EXPECT_NEAR(la[i], lb[i], 1e-4 * std::abs(la[i])) << "step " << i + 1;
+  expectSameLosses(a / "log.csv", b / "log.csv", 40, 1e-4);
   fs::remove_all(a);
   fs::remove_all(b);
 }
@@ -201,9 +207,7 @@ TEST(Trainer, AResumeAfterAKillKeepsOneLogRowPerStep) {
   ASSERT_EQ(steps.size(), 40u);
   for (std::size_t i = 0; i < steps.size(); ++i)
     EXPECT_EQ(steps[i], static_cast<double>(i + 1));
-  const auto la = losses(a / "log.csv"), lb = losses(b / "log.csv");
-  for (std::size_t i = 0; i < 40; ++i)
-    EXPECT_NEAR(la[i], lb[i], 1e-4 * std::abs(la[i])) << "step " << i + 1;
+  expectSameLosses(a / "log.csv", b / "log.csv", 40, 1e-4);
   const ModelManifest ma = ModelManifest::load((a / "model.yaml").string());
   const ModelManifest mb = ModelManifest::load((b / "model.yaml").string());
   for (const char* key : {"val_cd_l1_x1e3_best", "val_cd_l1_x1e3_final"}) {
@@ -242,11 +246,7 @@ TEST(Trainer, PackedAndPaddedInputsGiveTheSameRun) {
     padded.packed_inputs = false;
     train(packed, false);
     train(padded, false);
-    const auto la = losses(a / "log.csv"), lb = losses(b / "log.csv");
-    ASSERT_EQ(la.size(), 15u);
-    ASSERT_EQ(lb.size(), 15u);
-    for (std::size_t i = 0; i < la.size(); ++i)
-      EXPECT_NEAR(la[i], lb[i], 1e-3 * std::abs(la[i])) << "step " << i + 1;
+    expectSameLosses(a / "log.csv", b / "log.csv", 15, 1e-3);
     fs::remove_all(a);
     fs::remove_all(b);
   }
