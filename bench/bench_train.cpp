@@ -3,12 +3,13 @@
 // after the other. Usage:
 //   bench_train --config config/train/X.yaml --dataset DIR [--steps 40] [--warmup 5]
 //               [--paths packed,padded] [--threads 2] [--no-tune-allocator]
-// The allocator setting is process-wide, so compare it across two invocations
-// (scripts/bench_train).
+// The allocator setting and OPENBLAS_THREAD_TIMEOUT are process-wide, so compare them across
+// invocations (scripts/bench_train).
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <sstream>
 #include <vector>
@@ -55,11 +56,14 @@ void print(const PathResult& r, bool tuned, int threads) {
   std::vector<double> total;
   for (const auto& s : r.steps)
     total.push_back(s.total());
-  std::printf("| %s | %s | %d | %zu | **%.3f** | %.3f | %.3f | %.3f | %.3f | %.3f |\n",
-              r.path.c_str(), tuned ? "tuned" : "glibc default", threads, r.steps.size(),
-              median(total), med(&lc::StepTimes::data), med(&lc::StepTimes::forward),
-              med(&lc::StepTimes::loss), med(&lc::StepTimes::backward),
-              med(&lc::StepTimes::optimizer));
+  // OpenBLAS reads its spin timeout when it loads, so the row names what this process had.
+  const char* timeout = std::getenv("OPENBLAS_THREAD_TIMEOUT");
+  const std::string blas = timeout ? std::string("2^") + timeout : "default (2^28)";
+  std::printf("| %s | %s | %s | %d | %zu | **%.3f** | %.3f | %.3f | %.3f | %.3f | %.3f |\n",
+              r.path.c_str(), tuned ? "tuned" : "glibc default", blas.c_str(), threads,
+              r.steps.size(), median(total), med(&lc::StepTimes::data),
+              med(&lc::StepTimes::forward), med(&lc::StepTimes::loss),
+              med(&lc::StepTimes::backward), med(&lc::StepTimes::optimizer));
 }
 
 }  // namespace
@@ -86,8 +90,8 @@ int main(int argc, char** argv) {
     config.num_threads = threads;
     config.tune_allocator = !no_tune;
     std::printf(
-        "| inputs | allocator | threads | steps timed | median s/step | data | forward | loss | "
-        "backward | optimiser |\n|---|---|---|---|---|---|---|---|---|---|\n");
+        "| inputs | allocator | OpenBLAS spin | threads | steps timed | median s/step | data | "
+        "forward | loss | backward | optimiser |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
     std::stringstream list(paths);
     for (std::string path; std::getline(list, path, ',');) {
       if (path != "packed" && path != "padded")
