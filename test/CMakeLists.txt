@@ -102,6 +102,10 @@ add_test(NAME test_paired_stats COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_
 add_test(NAME test_summarize_experiment
   COMMAND ${CMAKE_COMMAND} -E env LIDAR_COMPLETION_CLI=$<TARGET_FILE:lidar_completion_cli>
           /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_summarize_experiment.py)
+# The nearest-training-car oracle of docs/RESULTS.md, through the CLI's metrics on tiny clouds.
+add_test(NAME test_nearest_training_car
+  COMMAND ${CMAKE_COMMAND} -E env LIDAR_COMPLETION_CLI=$<TARGET_FILE:lidar_completion_cli>
+          /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_nearest_training_car.py)
 
 # Every C++ file follows .clang-format (scripts/check_format --fix formats them).
 add_test(NAME test_format COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_format)
