@@ -19,9 +19,9 @@ export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-PASSIVE}"
 
 # For training only: OpenBLAS's idle workers spin in sched_yield for 2^28 cycles after each
 # product and take the cores from libtorch's threads (the loss's k-d tree search); 2^12 lets
-# them sleep at once. Training steps 11% faster with bit-identical losses; 2-thread inference
-# 2-4% slower, so the node's launch files leave it out (docs/BENCHMARKS.md). OpenBLAS reads it
-# when it loads: it must be in the environment before the process starts.
+# them sleep at once. 2-thread training steps 7-13% faster, bit-identical losses; 2-thread
+# inference 2-4% slower, so the node's launch files leave it out (docs/BENCHMARKS.md).
+# OpenBLAS reads it when it loads: it must be in the environment before the process starts.
 lc_training_env() { export OPENBLAS_THREAD_TIMEOUT="${OPENBLAS_THREAD_TIMEOUT:-12}"; }
 
 lc_step() { printf '\n==> %s\n' "$*"; }
