@@ -9,7 +9,10 @@ Runs are runs/<backbone>_<loss>_seed<s>/ (log.csv) with their evaluations in eva
 2. paired against a reference loss (cd_l1): per metric, the mean per-view difference over the
    seeds both losses have, a hierarchical bootstrap 95% interval (seeds resampled, then views),
    and the Wilcoxon signed-rank p-value of the per-view differences averaged over those seeds;
-   a difference is called only when its interval excludes 0.
+   a difference is called only when its interval excludes 0. A second interval resamples the
+   objects' meshes as well (seeds, then meshes, then views within them; a view's mesh is its
+   name before "/"): views of one mesh are not independent, so this one says whether a call
+   would survive other test cars. It is reported beside the call, not used for it.
 With --curves PREFIX it also writes PREFIX.dat/.gp/.png: validation CD-L1 against step, mean over
 finished seeds, one line per loss (gnuplot).
 
@@ -72,6 +75,38 @@ def hierarchical_bootstrap(diffs_by_seed, boot=2000, seed=1, level=0.95):
     return paired_stats.percentile_interval(means, level)
 
 
+def mesh_of(view_name):
+    """The source mesh of a view ('fg_bmw3/12' -> 'fg_bmw3'); a name without '/' is its own."""
+    return view_name.split("/", 1)[0]
+
+
+def mesh_bootstrap(diffs_by_seed, meshes, boot=2000, seed=1, level=0.95):
+    """Percentile interval of the mean difference when seeds, meshes and views vary: each
+    replicate draws seeds with replacement, then (once, for all its seeds: every seed sees the
+    same meshes) meshes with replacement, then for each drawn seed and mesh that mesh's views
+    with replacement. meshes: the mesh of each view index (the same views for every seed)."""
+    seeds = sorted(diffs_by_seed)
+    groups = {}
+    for i, m in enumerate(meshes):
+        groups.setdefault(m, []).append(i)
+    groups = list(groups.values())
+    if not seeds or not groups:
+        return float("nan"), float("nan")
+    rng = random.Random(seed)
+    means = []
+    for _ in range(boot):
+        drawn_seeds = [seeds[rng.randrange(len(seeds))] for _ in seeds]
+        drawn_meshes = [groups[rng.randrange(len(groups))] for _ in groups]
+        total, count = 0.0, 0
+        for s in drawn_seeds:
+            d = diffs_by_seed[s]
+            for g in drawn_meshes:
+                total += sum(d[g[rng.randrange(len(g))]] for _ in g)
+                count += len(g)
+        means.append(total / count)
+    return paired_stats.percentile_interval(means, level)
+
+
 def paired_by_seed(runs_a, runs_b, set_name, metric, boot=2000, seed=1):
     """runs_x: {seed: objects rows} of two losses. The comparison over their common seeds and
     the views every one of them evaluated, or None when there are none."""
@@ -88,9 +123,21 @@ def paired_by_seed(runs_a, runs_b, set_name, metric, boot=2000, seed=1):
     by_seed = {s: [diffs[s][v] for v in views] for s in common}
     view_means = [statistics.mean(by_seed[s][i] for s in common) for i in range(len(views))]
     lo, hi = hierarchical_bootstrap(by_seed, boot, seed)
+    meshes = [mesh_of(v[1]) for v in views]
+    mesh_lo, mesh_hi = mesh_bootstrap(by_seed, meshes, boot, seed)
     _, p = paired_stats.wilcoxon_signed_rank(view_means)
     return {"seeds": common, "n": len(views), "diff": statistics.mean(view_means),
-            "ci_lo": lo, "ci_hi": hi, "p": p, "called": not (lo <= 0.0 <= hi)}
+            "ci_lo": lo, "ci_hi": hi, "p": p, "called": not (lo <= 0.0 <= hi),
+            "meshes": len(set(meshes)), "mesh_ci_lo": mesh_lo, "mesh_ci_hi": mesh_hi,
+            "survives_meshes": not (mesh_lo <= 0.0 <= mesh_hi)}
+
+
+def mesh_cells(r):
+    """The mesh-resampled interval's cells; '-' where every view is its own object (KITTI)."""
+    if r["meshes"] == r["n"]:
+        return "- | -"
+    return (f"{r['meshes']}: [{r['mesh_ci_lo']:+.4g}, {r['mesh_ci_hi']:+.4g}] | "
+            f"{'yes' if r['survives_meshes'] else 'no'}")
 
 
 # The loss registry's names (losses/registry.h): a run's name part after the backbone must be one
@@ -194,8 +241,9 @@ def print_tables(runs, reference, boot):
         return
     print(f"\nPaired against {reference} (B - A over the seeds both have; intervals over seeds "
           "and views):\n")
-    print("| loss | metric | seeds | views | B - A | 95% CI | Wilcoxon p | called |")
-    print("|---|---|---|---|---|---|---|---|")
+    print("| loss | metric | seeds | views | B - A | 95% CI | Wilcoxon p | called | meshes: 95% CI "
+          "with meshes resampled | excludes 0 |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     ref = {s: e["objects"] for s, e in runs[reference].items() if e["objects"]}
     for loss in sorted(runs):
         if loss == reference:
@@ -206,7 +254,7 @@ def print_tables(runs, reference, boot):
             if r:
                 print(f"| {loss} | {set_name} {metric} | {','.join(map(str, r['seeds']))} | "
                       f"{r['n']} | {r['diff']:+.4g} | [{r['ci_lo']:+.4g}, {r['ci_hi']:+.4g}] | "
-                      f"{r['p']:.2g} | {'yes' if r['called'] else 'no'} |")
+                      f"{r['p']:.2g} | {'yes' if r['called'] else 'no'} | {mesh_cells(r)} |")
 
 
 def write_curves(runs, prefix):
@@ -249,8 +297,9 @@ def compare_folders(a_folders, b_folders, boot):
     runs_a = {i + 1: paired_stats.read_objects(f) for i, f in enumerate(a_folders)}
     runs_b = {i + 1: paired_stats.read_objects(f) for i, f in enumerate(b_folders)}
     sets = sorted({key[0] for rows in runs_a.values() for key in rows})
-    print("| set | metric | seeds | views | B - A | 95% CI | Wilcoxon p | called |")
-    print("|---|---|---|---|---|---|---|---|")
+    print("| set | metric | seeds | views | B - A | 95% CI | Wilcoxon p | called | meshes: 95% CI "
+          "with meshes resampled | excludes 0 |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for set_name in sets:
         for metric in COMPARE_METRICS:
             r = paired_by_seed(runs_a, runs_b, set_name, metric, boot)
@@ -259,7 +308,8 @@ def compare_folders(a_folders, b_folders, boot):
             # A set of a few views (the one real car) says nothing about the views' spread.
             called = ("yes" if r["called"] else "no") if r["n"] >= 10 else "- (under 10 views)"
             print(f"| {set_name} | {metric} | {len(r['seeds'])} | {r['n']} | {r['diff']:+.4g} | "
-                  f"[{r['ci_lo']:+.4g}, {r['ci_hi']:+.4g}] | {r['p']:.2g} | {called} |")
+                  f"[{r['ci_lo']:+.4g}, {r['ci_hi']:+.4g}] | {r['p']:.2g} | {called} | "
+                  f"{mesh_cells(r)} |")
 
 
 def main():

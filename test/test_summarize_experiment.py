@@ -63,6 +63,33 @@ class SummarizeExperiment(unittest.TestCase):
         self.assertLess(lo, 0.0)
         self.assertGreater(hi, 0.0)
 
+    def test_a_difference_carried_by_one_mesh_is_called_over_views_but_not_over_meshes(self):
+        # Mesh m1's 20 views all improve by 2, mesh m2's 20 views by 0: over views the mean of
+        # 1 looks certain; over meshes it could be 0 (m2 twice), 1 or 2 (m1 twice).
+        def views(diff_by_mesh):
+            return {("test", f"{m}/{i}"): {"cd_l1_x1e3": str(10.0 - d)}
+                    for m, d in diff_by_mesh.items() for i in range(20)}
+        a = {s: views({"m1": 0.0, "m2": 0.0}) for s in (1, 2)}
+        b = {s: views({"m1": 2.0, "m2": 0.0}) for s in (1, 2)}
+        r = se.paired_by_seed(a, b, "test", "cd_l1_x1e3", boot=400)
+        self.assertAlmostEqual(r["diff"], -1.0)
+        self.assertTrue(r["called"])
+        self.assertEqual(r["meshes"], 2)
+        self.assertAlmostEqual(r["mesh_ci_lo"], -2.0)
+        self.assertAlmostEqual(r["mesh_ci_hi"], 0.0)
+        self.assertFalse(r["survives_meshes"])
+        self.assertEqual(se.mesh_of("fg_bmw3/12"), "fg_bmw3")
+        self.assertEqual(se.mesh_of("frame_0_car_1"), "frame_0_car_1")
+
+    def test_a_shift_on_every_mesh_survives_resampling_the_meshes(self):
+        a = {s: {("test", f"m{m}/{i}"): {"f1": "0.3"} for m in range(3) for i in range(5)}
+             for s in (1, 2, 3)}
+        b = {s: {k: {"f1": "0.35"} for k in a[s]} for s in a}
+        r = se.paired_by_seed(a, b, "test", "f1", boot=200)
+        self.assertAlmostEqual(r["mesh_ci_lo"], 0.05)
+        self.assertAlmostEqual(r["mesh_ci_hi"], 0.05)
+        self.assertTrue(r["survives_meshes"])
+
     def test_only_runs_named_after_a_loss_are_read(self):
         with tempfile.TemporaryDirectory() as root:
             for run in ("seeds512_landau_seed1", "seeds512_weibull_k_1.7_lambda_4.5_seed2",
