@@ -28,6 +28,9 @@ import tempfile
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 DEFAULT_CLI = os.path.join(ROOT, "build", "devel", "lib", "lidar_completion", "lidar_completion")
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import paired_stats  # noqa: E402
+
 
 def read_pcd(path):
     """Points of a binary x y z float PCD (the format the package writes)."""
@@ -92,11 +95,11 @@ def cd_matrix(cli, data, points, seed, scratch):
 
 
 def model_means(eval_dir):
+    """{test mesh: (mean CD-L1 x1e3 over its views, views)} of an eval folder."""
     per_mesh = {}
-    with open(os.path.join(eval_dir, "objects.csv")) as f:
-        for r in csv.DictReader(f):
-            if r["set"] == "test":
-                per_mesh.setdefault(r["name"].split("/")[0], []).append(float(r["cd_l1_x1e3"]))
+    for (set_name, name), r in paired_stats.read_objects(eval_dir).items():
+        if set_name == "test":
+            per_mesh.setdefault(paired_stats.mesh_of(name), []).append(float(r["cd_l1_x1e3"]))
     return {m: (statistics.mean(v), len(v)) for m, v in per_mesh.items()}
 
 

@@ -32,6 +32,11 @@ def read_objects(folder):
     return rows
 
 
+def mesh_of(view_name):
+    """The source mesh of a view ('fg_bmw3/12' -> 'fg_bmw3'); a name without '/' is its own."""
+    return view_name.split("/", 1)[0]
+
+
 def paired_values(a_rows, b_rows, set_name, metric):
     """(a, b) values of the objects of one set present in both with the metric computed."""
     pairs = []

@@ -75,11 +75,6 @@ def hierarchical_bootstrap(diffs_by_seed, boot=2000, seed=1, level=0.95):
     return paired_stats.percentile_interval(means, level)
 
 
-def mesh_of(view_name):
-    """The source mesh of a view ('fg_bmw3/12' -> 'fg_bmw3'); a name without '/' is its own."""
-    return view_name.split("/", 1)[0]
-
-
 def mesh_bootstrap(diffs_by_seed, meshes, boot=2000, seed=1, level=0.95):
     """Percentile interval of the mean difference when seeds, meshes and views vary: each
     replicate draws seeds with replacement, then (once, for all its seeds: every seed sees the
@@ -123,8 +118,10 @@ def paired_by_seed(runs_a, runs_b, set_name, metric, boot=2000, seed=1):
     by_seed = {s: [diffs[s][v] for v in views] for s in common}
     view_means = [statistics.mean(by_seed[s][i] for s in common) for i in range(len(views))]
     lo, hi = hierarchical_bootstrap(by_seed, boot, seed)
-    meshes = [mesh_of(v[1]) for v in views]
-    mesh_lo, mesh_hi = mesh_bootstrap(by_seed, meshes, boot, seed)
+    meshes = [paired_stats.mesh_of(v[1]) for v in views]
+    # Every view its own mesh (KITTI cars): nothing to resample beyond the views.
+    mesh_lo, mesh_hi = (mesh_bootstrap(by_seed, meshes, boot, seed)
+                        if len(set(meshes)) < len(views) else (float("nan"), float("nan")))
     _, p = paired_stats.wilcoxon_signed_rank(view_means)
     return {"seeds": common, "n": len(views), "diff": statistics.mean(view_means),
             "ci_lo": lo, "ci_hi": hi, "p": p, "called": not (lo <= 0.0 <= hi),

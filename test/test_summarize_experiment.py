@@ -78,8 +78,8 @@ class SummarizeExperiment(unittest.TestCase):
         self.assertAlmostEqual(r["mesh_ci_lo"], -2.0)
         self.assertAlmostEqual(r["mesh_ci_hi"], 0.0)
         self.assertFalse(r["survives_meshes"])
-        self.assertEqual(se.mesh_of("fg_bmw3/12"), "fg_bmw3")
-        self.assertEqual(se.mesh_of("frame_0_car_1"), "frame_0_car_1")
+        self.assertEqual(se.paired_stats.mesh_of("fg_bmw3/12"), "fg_bmw3")
+        self.assertEqual(se.paired_stats.mesh_of("frame_0_car_1"), "frame_0_car_1")
 
     def test_a_shift_on_every_mesh_survives_resampling_the_meshes(self):
         a = {s: {("test", f"m{m}/{i}"): {"f1": "0.3"} for m in range(3) for i in range(5)}
