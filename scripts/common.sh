@@ -53,6 +53,12 @@ lc_datasets() {
     "$tool" simulate-drive --kitti-raw data/kitti_sim/2011_09_26 --frames 40 --seed 7 --threads 2 >/dev/null
     "$tool" kitti-cars --drive data/kitti_sim/2011_09_26/2011_09_26_drive_0001_sync --out data/kitti_sim/cars >/dev/null
   fi
+  # The same cars without the road's returns under them (docs/RESULTS.md, "The road in the
+  # track crop"): closer to PCN's released KITTI cars.
+  if [ ! -d data/kitti_sim/clear005/cars ]; then
+    "$tool" kitti-cars --drive data/kitti_sim/2011_09_26/2011_09_26_drive_0001_sync \
+      --out data/kitti_sim/clear005/cars --ground-clearance 0.05 >/dev/null
+  fi
 }
 
 # lc_evaluate MODEL OUT [THREADS]: the evaluation of every run in docs/RESULTS.md (the first 200

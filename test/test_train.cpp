@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "lidar_completion/core/folder_lock.h"
@@ -62,6 +63,14 @@ TrainConfig smallConfig(const std::string& out) {
   c.checkpoint_every = 30;
   c.loss.name = "landau";
   return c;
+}
+
+std::vector<std::string> readLines(const fs::path& file) {
+  std::ifstream in(file);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);)
+    lines.push_back(line);
+  return lines;
 }
 
 /// One column of a training log.csv, step by step (0 step, 1 loss, 2 coarse, 3 fine, ...).
@@ -274,7 +283,45 @@ TEST(Trainer, TrainsOnAnAugmentedSet) {
   config.steps = 10;
   EXPECT_EQ(train(config, false).steps, 10);
   EXPECT_TRUE(fs::exists(out / "model.pt"));
+  // One source mesh of the two: its 2 views and the 2 views of each of its 2 variants.
+  config.source_meshes = 1;
+  config.steps = 1;
+  train(config, false);
+  const std::vector<std::string> lines = readLines(out / "train_meshes.txt");
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_EQ(lines[0].substr(lines[0].find(' ')), " 6") << lines[0];
   fs::remove_all(data);
+  fs::remove_all(out);
+}
+
+// source_meshes trains on a seeded subset of the training meshes (both of the two, each chosen
+// under some seed), lists it with its views in train_meshes.txt, and refuses more than there are.
+TEST(Trainer, TrainsOnASeededSubsetOfTheSourceMeshes) {
+  const fs::path out = test::tempDir("lc_train_subset_");
+  TrainConfig config = smallConfig(out.string());
+  config.steps = 1;
+  train(config, false);
+  EXPECT_EQ(readLines(out / "train_meshes.txt"),
+            (std::vector<std::string>{"oc_buick 6", "oc_clio 6"}));
+  std::set<std::string> chosen;
+  config.source_meshes = 1;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    config.source_mesh_seed = seed;
+    train(config, false);
+    const std::vector<std::string> lines = readLines(out / "train_meshes.txt");
+    ASSERT_EQ(lines.size(), 1u);
+    chosen.insert(lines[0]);
+  }
+  EXPECT_EQ(chosen, (std::set<std::string>{"oc_buick 6", "oc_clio 6"}));
+  config.source_meshes = 3;
+  try {
+    train(config, false);
+    ADD_FAILURE() << "3 of 2 source meshes accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("source_meshes: 3 asked for, the training split has 2"),
+              std::string::npos)
+        << e.what();
+  }
   fs::remove_all(out);
 }
 
@@ -351,6 +398,8 @@ TEST(Trainer, NanStopsWithAClearMessageAndBadConfigsAreRejected) {
   expectConfigError("repulsion_weight: -0.5\n", "repulsion_weight must be finite and >= 0");
   expectConfigError("repulsion_radius: 0\n", "repulsion_radius must be in (0, 1]");
   expectConfigError("aux_weight: -1\n", "aux_weight must be finite and >= 0");
+  expectConfigError("source_meshes: -2\n", "source_meshes must be >= 0");
+  expectConfigError("source_meshes: many\n", "source_meshes");
   expectConfigError("aux_loss: {name: nope}\naux_weight: 0.5\n", "aux_loss");
   expectConfigError("aux_loss: {name: dcd, params: {beta: 1}}\n", "aux_loss");
   // Every shipped config parses.

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <map>
+#include <set>
 #include <stdexcept>
 #include <string>
 
@@ -66,14 +67,42 @@ Batch shardOf(const Batch& batch, std::int64_t first, std::int64_t count) {
   return shard;
 }
 
+std::vector<std::string> chooseSourceMeshes(const std::vector<DatasetSample>& train,
+                                            int source_meshes, std::uint64_t source_mesh_seed) {
+  std::set<std::string> names;
+  for (const DatasetSample& s : train)
+    names.insert(s.source_mesh);
+  std::vector<std::string> order(names.begin(), names.end());
+  if (source_meshes == 0)
+    return order;
+  if (static_cast<std::size_t>(source_meshes) > order.size())
+    throw std::invalid_argument("source_meshes: " + std::to_string(source_meshes) +
+                                " asked for, the training split has " +
+                                std::to_string(order.size()) + " source meshes");
+  // Fisher-Yates on the engine's raw output (std::shuffle's draws differ between libraries).
+  std::mt19937_64 rng(source_mesh_seed);
+  for (std::size_t i = order.size() - 1; i > 0; --i)
+    std::swap(order[i], order[rng() % (i + 1)]);
+  order.resize(static_cast<std::size_t>(source_meshes));
+  std::sort(order.begin(), order.end());
+  return order;
+}
+
 TrainingData loadTrainingData(const TrainConfig& config) {
   const DatasetReader train_set = DatasetReader::open(config.dataset, "train");
   const DatasetReader val_set = DatasetReader::open(config.dataset, "val");
   if (train_set.samples().empty())
     throw std::runtime_error(config.dataset + ": no training views");
   TrainingData data;
+  for (const std::string& name :
+       chooseSourceMeshes(train_set.samples(), config.source_meshes, config.source_mesh_seed))
+    data.views_per_source_mesh[name] = 0;
   std::map<std::string, std::size_t> mesh_index;
   for (std::size_t i = 0; i < train_set.samples().size(); ++i) {
+    const auto chosen = data.views_per_source_mesh.find(train_set.samples()[i].source_mesh);
+    if (chosen == data.views_per_source_mesh.end())
+      continue;
+    ++chosen->second;
     data.partials.push_back(train_set.partial(i));
     const auto [it, inserted] =
         mesh_index.emplace(train_set.samples()[i].mesh_id, data.completes.size());

@@ -6,10 +6,13 @@
 #include <ATen/core/Tensor.h>
 
 #include <cstdint>
+#include <map>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "lidar_completion/core/point_cloud.h"
+#include "lidar_completion/sim/dataset.h"
 #include "lidar_completion/train/train_config.h"
 
 namespace lidar_completion {
@@ -38,10 +41,20 @@ struct TrainingData {
   std::vector<std::size_t> complete_of;  ///< per training view: its entry of `completes`
   std::vector<PointCloud> completes;     ///< per training mesh
   std::vector<PointCloud> val_partials, val_completes;
+  /// The source meshes trained on and the training views of each (variants included).
+  std::map<std::string, std::size_t> views_per_source_mesh;
 };
 
-/// Reads the training views and complete clouds and config.val_samples validation views spread
-/// over the validation meshes; throws when the set has no training views.
+/// The source meshes of the training views a run uses (sorted): all of them for
+/// source_meshes 0, else the first source_meshes of their names sorted, then shuffled by
+/// source_mesh_seed (std::mt19937_64, Fisher-Yates), so subsets nest. Throws
+/// std::invalid_argument naming the key when the split has fewer.
+std::vector<std::string> chooseSourceMeshes(const std::vector<DatasetSample>& train,
+                                            int source_meshes, std::uint64_t source_mesh_seed);
+
+/// Reads the training views (of the chosen source meshes) and their complete clouds and
+/// config.val_samples validation views spread over the validation meshes; throws when the set
+/// has no training views.
 TrainingData loadTrainingData(const TrainConfig& config);
 
 }  // namespace lidar_completion

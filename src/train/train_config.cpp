@@ -15,6 +15,8 @@ void TrainConfig::validate() const {
     fail("dataset is required");
   if (out_dir.empty())
     fail("out_dir is required");
+  if (source_meshes < 0)
+    fail("source_meshes must be >= 0 (0 = all), got " + std::to_string(source_meshes));
   network.validate();
   if (network.architecture == "torchscript")
     fail("a TorchScript model cannot be trained here");
@@ -73,6 +75,8 @@ const std::map<std::string, KeyReader>& trainKeys() {
   static const std::map<std::string, KeyReader> keys{
       {"dataset", field(&TrainConfig::dataset)},
       {"out_dir", field(&TrainConfig::out_dir)},
+      {"source_meshes", field(&TrainConfig::source_meshes)},
+      {"source_mesh_seed", field(&TrainConfig::source_mesh_seed)},
       {"loss", [](TrainConfig& c, const YAML::Node& v) { c.loss = lossSpecFromYaml(v); }},
       {"network",
        [](TrainConfig& c, const YAML::Node& v) { c.network = NetworkConfig::fromYaml(v); }},

@@ -327,6 +327,14 @@ LogHistory trimLogTo(const fs::path& path, long long step) {
   return history;
 }
 
+/// "source_mesh views" per line: the meshes a run trained on and their views, variants included.
+std::string meshViewLines(const TrainingData& data) {
+  std::string text;
+  for (const auto& [mesh, views] : data.views_per_source_mesh)
+    text += mesh + " " + std::to_string(views) + "\n";
+  return text;
+}
+
 std::ofstream openLog(const fs::path& out, long long start_step, bool lead) {
   if (!lead)
     return {};
@@ -378,6 +386,8 @@ TrainResult train(const TrainConfig& config, bool resume,
   if (lead)
     folder_lock.emplace(out.string(), FolderLock::Wait::kFail, "training run");
   const TrainingData data = loadTrainingData(config);
+  if (lead)  // what a data-scaling run saw (every source mesh when source_meshes is 0)
+    writeFileAtomically((out / "train_meshes.txt").string(), meshViewLines(data));
   TrainingRun run(config, data);
   run.setDataParallel(dp.get());
   const fs::path checkpoint = out / "checkpoint.pt";

@@ -13,6 +13,13 @@ namespace lidar_completion {
 
 struct TrainConfig {
   std::string dataset;  ///< folder made by `lidar_completion dataset`
+  /// Train on the views of this many of the training split's source meshes only (their
+  /// variants included); 0 = all. The meshes are the first of an order shuffled by
+  /// source_mesh_seed, so a smaller subset is part of every larger one: data-scaling runs.
+  /// Validation is unchanged. A spliced shape (dataset --aug-splice) counts for its first
+  /// parent; its second parent's part stays in whatever the subset.
+  int source_meshes = 0;
+  std::uint64_t source_mesh_seed = 1;
   std::string out_dir;  ///< model.pt/.yaml, checkpoint.pt, log.csv, histogram.csv, curves.png
   NetworkConfig network = NetworkConfig::online();
   LossSpec loss;  ///< default: landau, mean
