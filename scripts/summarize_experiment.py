@@ -19,15 +19,21 @@ finished seeds, one line per loss (gnuplot).
 With --compare A1,A2,... B1,B2,... it compares two configurations instead (eval folders, seed i
 of A paired with seed i of B; e.g. two data sets or an added loss term) with the same statistics.
 
+With --scaling PREFIX it summarises the data-scaling runs (scripts/data_scaling) instead:
+eval/scaling_m<N>_seed<s>/ per N source meshes, mean +- sd over seeds, each N paired against the
+largest, the least-squares change of test CD-L1 per doubling of N, and PREFIX.dat/.gp/.png.
+
 Usage: scripts/summarize_experiment.py [--runs runs] [--evals eval] [--backbone seeds512]
        [--reference cd_l1] [--boot 2000] [--curves docs/results/curves_experiment_seeds512]
        scripts/summarize_experiment.py --compare eval/A_seed1,eval/A_seed2 eval/B_seed1,eval/B_seed2
+       scripts/summarize_experiment.py --scaling docs/results/scaling/curve [--evals eval]
 Pure Python; the statistics are unit-tested in test/test_summarize_experiment.py.
 """
 import argparse
 import csv
 import glob
 import json
+import math
 import os
 import random
 import statistics
@@ -309,6 +315,83 @@ def compare_folders(a_folders, b_folders, boot):
                   f"{mesh_cells(r)} |")
 
 
+SCALING = [("test", "cd_l1_x1e3"), ("test", "cd_l2_x1e3"), ("test", "f1"),
+           ("kitti", "fidelity_x1e3"), ("kitti", "mmd_x1e3")]
+
+
+def read_scaling(evals_dir):
+    """{N: {seed: objects rows}} of the evaluated runs eval/scaling_m<N>_seed<s>/."""
+    out = {}
+    for result in glob.glob(os.path.join(evals_dir, "scaling_m*_seed*", "results.json")):
+        run = os.path.basename(os.path.dirname(result))
+        n, seed = run[len("scaling_m"):run.rindex("_seed")], run[run.rindex("_seed") + 5:]
+        if n.isdigit() and seed.isdigit():
+            out.setdefault(int(n), {})[int(seed)] = paired_stats.read_objects(os.path.dirname(result))
+    return out
+
+
+def rows_mean(rows, set_name, metric):
+    values = [float(r[metric]) for key, r in rows.items()
+              if key[0].startswith(set_name) and r.get(metric)]
+    return statistics.mean(values) if values else None
+
+
+def slope_per_doubling(points):
+    """Least-squares b of y = a + b log2(N) over (N, y) points: the change per doubling."""
+    xs = [math.log2(n) for n, _ in points]
+    ys = [y for _, y in points]
+    mx, my = statistics.mean(xs), statistics.mean(ys)
+    sxx = sum((x - mx) ** 2 for x in xs)
+    return sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sxx if sxx else float("nan")
+
+
+def print_scaling(runs, boot, prefix):
+    largest = max(runs)
+    print("| source meshes | seeds | " + " | ".join(f"{s} {m}" for s, m in SCALING) + " |")
+    print("|---" * (len(SCALING) + 2) + "|")
+    means = {}
+    for n in sorted(runs):
+        cells = []
+        for set_name, metric in SCALING:
+            values = [v for v in (rows_mean(r, set_name, metric) for r in runs[n].values())
+                      if v is not None]
+            cells.append(mean_sd(values))
+            if (set_name, metric) == ("test", "cd_l1_x1e3") and values:
+                means[n] = statistics.mean(values)
+        print(f"| {n} | {','.join(map(str, sorted(runs[n])))} | " + " | ".join(cells) + " |")
+    print(f"\ntest CD-L1 x1e3 per doubling of the source meshes (least squares over N): "
+          f"{slope_per_doubling(sorted(means.items())):+.3g}")
+    print(f"\nPaired against {largest} source meshes (B - A, seed i with seed i):\n")
+    print("| source meshes | metric | seeds | views | B - A | 95% CI | called | meshes: 95% CI "
+          "with meshes resampled | excludes 0 |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for n in sorted(set(runs) - {largest}):
+        for set_name, metric in SCALING:
+            r = paired_by_seed(runs[largest], runs[n], set_name, metric, boot)
+            if r:
+                print(f"| {n} | {set_name} {metric} | {','.join(map(str, r['seeds']))} | {r['n']} | "
+                      f"{r['diff']:+.4g} | [{r['ci_lo']:+.4g}, {r['ci_hi']:+.4g}] | "
+                      f"{'yes' if r['called'] else 'no'} | {mesh_cells(r)} |")
+    write_scaling_plot(means, prefix)
+
+
+def write_scaling_plot(means, prefix):
+    with open(prefix + ".dat", "w") as f:
+        f.write("# source_meshes test_cd_l1_x1e3 (mean over seeds)\n")
+        for n in sorted(means):
+            f.write(f"{n} {means[n]:.4f}\n")
+    with open(prefix + ".gp", "w") as f:
+        f.write(f"set terminal pngcairo size 900,600 noenhanced\nset output '{prefix}.png'\n"
+                "set logscale x 2\nset xlabel 'training source meshes'\n"
+                "set ylabel 'test CD-L1 x1e3 (all test views)'\n"
+                f"plot '{prefix}.dat' using 1:2 with linespoints title 'model, mean over seeds'\n")
+    try:
+        subprocess.run(["gnuplot", prefix + ".gp"], check=True)
+    except (OSError, subprocess.CalledProcessError) as e:
+        print(f"summarize_experiment.py: no picture ({e}); the data is in {prefix}.dat",
+              file=sys.stderr)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--runs", default="runs")
@@ -320,7 +403,17 @@ def main():
     ap.add_argument("--compare", nargs=2, metavar=("A", "B"),
                     help="two configurations instead of the loss runs: comma-separated eval "
                          "folders, one per seed, matched by position")
+    ap.add_argument("--scaling", metavar="PREFIX",
+                    help="the data-scaling runs (eval/scaling_m<N>_seed<s>) instead; the "
+                         "picture goes to PREFIX.png")
     args = ap.parse_args()
+    if args.scaling:
+        runs = read_scaling(args.evals)
+        if not runs:
+            sys.exit(f"summarize_experiment.py: no evaluated {args.evals}/scaling_m<N>_seed<s>/ "
+                     "(run scripts/data_scaling)")
+        print_scaling(runs, args.boot, args.scaling)
+        return
     if args.compare:
         compare_folders(*(side.split(",") for side in args.compare), args.boot)
         return

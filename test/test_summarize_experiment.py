@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
 """Unit test of scripts/summarize_experiment.py's statistics on synthetic numbers."""
+import math
 import os
 import random
 import re
@@ -149,6 +150,46 @@ class SummarizeExperiment(unittest.TestCase):
                                   ",".join(folders["b"])], capture_output=True, text=True)
             self.assertNotEqual(bad.returncode, 0)
             self.assertIn("as many B folders", bad.stderr)
+
+    def test_slope_per_doubling_of_an_exact_log_line(self):
+        points = [(n, 30.0 - 3.0 * math.log2(n)) for n in (4, 8, 16, 33)]
+        self.assertAlmostEqual(se.slope_per_doubling(points), -3.0)
+        self.assertTrue(math.isnan(se.slope_per_doubling([(8, 1.0)])))
+
+    def test_scaling_runs_are_read_and_paired_against_the_most_meshes(self):
+        # 4 meshes: +2 CD-L1 on every view of both seeds against 33; 8 meshes: +1.
+        script = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "scripts",
+                              "summarize_experiment.py")
+        rng = random.Random(3)
+        with tempfile.TemporaryDirectory() as root:
+            for seed in (1, 2):
+                values = [15 + rng.random() for _ in range(24)]
+                for n, shift in ((4, 2.0), (8, 1.0), (33, 0.0)):
+                    folder = os.path.join(root, f"scaling_m{n}_seed{seed}")
+                    os.makedirs(folder)
+                    with open(os.path.join(folder, "results.json"), "w") as f:
+                        f.write("{}")
+                    with open(os.path.join(folder, "objects.csv"), "w") as f:
+                        f.write("set,name,cd_l1_x1e3,f1\n")
+                        for i, v in enumerate(values):
+                            f.write(f"test,car{i % 3}/{i},{v + shift},0.3\n")
+            os.makedirs(os.path.join(root, "scaling_mx_seed1"))  # not a run: ignored
+            runs = se.read_scaling(root)
+            self.assertEqual(sorted(runs), [4, 8, 33])
+            self.assertEqual(sorted(runs[4]), [1, 2])
+            prefix = os.path.join(root, "curve")
+            out = subprocess.run([sys.executable, script, "--scaling", prefix, "--evals", root,
+                                  "--boot", "200"], capture_output=True, text=True,
+                                 check=True).stdout
+            self.assertIn("| 4 | test cd_l1_x1e3 | 1,2 | 24 | +2 | [+2, +2] | yes |", out)
+            self.assertIn("| 8 | test cd_l1_x1e3 | 1,2 | 24 | +1 | [+1, +1] | yes |", out)
+            self.assertNotIn("| 33 | test", out)
+            with open(prefix + ".dat") as f:
+                self.assertEqual(len(f.read().splitlines()), 4)  # header + 3 sizes
+            empty = subprocess.run([sys.executable, script, "--scaling", prefix, "--evals",
+                                    os.path.join(root, "none")], capture_output=True, text=True)
+            self.assertNotEqual(empty.returncode, 0)
+            self.assertIn("run scripts/data_scaling", empty.stderr)
 
     @unittest.skipUnless(os.environ.get("LIDAR_COMPLETION_CLI"), "LIDAR_COMPLETION_CLI not set")
     def test_loss_names_are_the_registry_names(self):
