@@ -45,10 +45,10 @@ struct TrainingData {
   std::map<std::string, std::size_t> views_per_source_mesh;
 };
 
-/// The source meshes of the training views a run uses (sorted): all of them for
-/// source_meshes 0, else the first source_meshes of their names sorted, then shuffled by
-/// source_mesh_seed (std::mt19937_64, Fisher-Yates), so subsets nest. Throws
-/// std::invalid_argument naming the key when the split has fewer.
+/// The source meshes a run trains on, sorted: every one of `train` for source_meshes 0; else
+/// their names, sorted and shuffled by source_mesh_seed (std::mt19937_64, Fisher-Yates), cut to
+/// the first source_meshes, so that subsets drawn with one seed nest. Throws
+/// std::invalid_argument naming the key when `train` has fewer.
 std::vector<std::string> chooseSourceMeshes(const std::vector<DatasetSample>& train,
                                             int source_meshes, std::uint64_t source_mesh_seed);
 
