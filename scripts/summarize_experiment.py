@@ -260,6 +260,15 @@ def print_tables(runs, reference, boot):
                       f"{r['p']:.2g} | {'yes' if r['called'] else 'no'} | {mesh_cells(r)} |")
 
 
+def render(prefix):
+    """PREFIX.png from PREFIX.gp; without gnuplot a message says where the data is."""
+    try:
+        subprocess.run(["gnuplot", prefix + ".gp"], check=True)
+    except (OSError, subprocess.CalledProcessError) as e:
+        print(f"summarize_experiment.py: no picture ({e}); the data is in {prefix}.dat",
+              file=sys.stderr)
+
+
 def write_curves(runs, prefix):
     """Validation CD-L1 x1e3 against step, mean over finished seeds, one column per loss."""
     losses = sorted(runs)
@@ -281,11 +290,7 @@ def write_curves(runs, prefix):
         f.write(f"set terminal pngcairo size 900,600 noenhanced\nset output '{prefix}.png'\n"
                 "set xlabel 'step'\nset ylabel 'validation CD-L1 x1e3'\nset key top right\n"
                 f"set datafile missing 'NaN'\nplot {plots}\n")
-    try:
-        subprocess.run(["gnuplot", prefix + ".gp"], check=True)
-    except (OSError, subprocess.CalledProcessError) as e:
-        print(f"summarize_experiment.py: no picture ({e}); the data is in {prefix}.dat",
-              file=sys.stderr)
+    render(prefix)
 
 
 COMPARE_METRICS = ["cd_l1_x1e3", "cd_l2_x1e3", "f1", "precision", "recall", "fidelity_x1e3",
@@ -385,11 +390,7 @@ def write_scaling_plot(means, prefix):
                 "set logscale x 2\nset xlabel 'training source meshes'\n"
                 "set ylabel 'test CD-L1 x1e3 (all test views)'\n"
                 f"plot '{prefix}.dat' using 1:2 with linespoints title 'model, mean over seeds'\n")
-    try:
-        subprocess.run(["gnuplot", prefix + ".gp"], check=True)
-    except (OSError, subprocess.CalledProcessError) as e:
-        print(f"summarize_experiment.py: no picture ({e}); the data is in {prefix}.dat",
-              file=sys.stderr)
+    render(prefix)
 
 
 def main():
