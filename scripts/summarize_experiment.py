@@ -12,7 +12,8 @@ Runs are runs/<backbone>_<loss>_seed<s>/ (log.csv) with their evaluations in eva
    a difference is called only when its interval excludes 0. A second interval resamples the
    objects' meshes as well (seeds, then meshes, then views within them; a view's mesh is its
    name before "/"): views of one mesh are not independent, so this one says whether a call
-   would survive other test cars. It is reported beside the call, not used for it.
+   would survive other test cars. It is reported beside the call, not used for it. Simulated
+   KITTI cars are resampled by track (--tracks: one physical car over successive frames).
 With --curves PREFIX it also writes PREFIX.dat/.gp/.png: validation CD-L1 against step, mean over
 finished seeds, one line per loss (gnuplot).
 
@@ -108,9 +109,31 @@ def mesh_bootstrap(diffs_by_seed, meshes, boot=2000, seed=1, level=0.95):
     return paired_stats.percentile_interval(means, level)
 
 
-def paired_by_seed(runs_a, runs_b, set_name, metric, boot=2000, seed=1):
+def load_tracks(folder):
+    """{car name: track} from a PCN KITTI folder's tracklets/ (tracklet_<i>.txt, one car name
+    per line): the simulated KITTI cars of one track are one physical car seen in successive
+    frames. {} when the folder is missing (KITTI rows then count as independent cars)."""
+    tracks = {}
+    for path in glob.glob(os.path.join(folder, "tracklet_*.txt")):
+        with open(path) as f:
+            for line in f:
+                if line.strip():
+                    tracks[line.strip()] = os.path.basename(path)[:-len(".txt")]
+    return tracks
+
+
+def view_group(key, tracks):
+    """What the second interval resamples a view with: a test view's source mesh, a KITTI car's
+    track (when `tracks` knows it), else the object itself."""
+    if key[0].startswith("kitti"):
+        return tracks.get(key[1], key[1])
+    return paired_stats.mesh_of(key[1])
+
+
+def paired_by_seed(runs_a, runs_b, set_name, metric, boot=2000, seed=1, tracks=None):
     """runs_x: {seed: objects rows} of two losses. The comparison over their common seeds and
-    the views every one of them evaluated, or None when there are none."""
+    the views every one of them evaluated, or None when there are none. The second interval
+    resamples the views' groups (view_group: meshes, KITTI tracks)."""
     common = sorted(set(runs_a) & set(runs_b))
     diffs = {}  # seed -> {view: B - A}
     for s in common:
@@ -124,8 +147,8 @@ def paired_by_seed(runs_a, runs_b, set_name, metric, boot=2000, seed=1):
     by_seed = {s: [diffs[s][v] for v in views] for s in common}
     view_means = [statistics.mean(by_seed[s][i] for s in common) for i in range(len(views))]
     lo, hi = hierarchical_bootstrap(by_seed, boot, seed)
-    meshes = [paired_stats.mesh_of(v[1]) for v in views]
-    # Every view its own mesh (KITTI cars): nothing to resample beyond the views.
+    meshes = [view_group(v, tracks or {}) for v in views]
+    # Every view its own group (KITTI cars without their tracks): nothing more to resample.
     mesh_lo, mesh_hi = (mesh_bootstrap(by_seed, meshes, boot, seed)
                         if len(set(meshes)) < len(views) else (float("nan"), float("nan")))
     _, p = paired_stats.wilcoxon_signed_rank(view_means)
@@ -136,7 +159,8 @@ def paired_by_seed(runs_a, runs_b, set_name, metric, boot=2000, seed=1):
 
 
 def mesh_cells(r):
-    """The mesh-resampled interval's cells; '-' where every view is its own object (KITTI)."""
+    """The group-resampled interval's cells; '-' where every view is its own group (KITTI cars
+    without their tracks)."""
     if r["meshes"] == r["n"]:
         return "- | -"
     return (f"{r['meshes']}: [{r['mesh_ci_lo']:+.4g}, {r['mesh_ci_hi']:+.4g}] | "
@@ -232,7 +256,7 @@ def loss_row(seeds):
             "last_val": mean_sd(vals), "seconds_per_step": mean_sd(sps)}
 
 
-def print_tables(runs, reference, boot):
+def print_tables(runs, reference, boot, tracks):
     print("| loss | seeds (finished) | steps | " + " | ".join(t[2] for t in TABLE) +
           " | last val CD-L1 x1e3 | s/step (logs) |")
     print("|---" * (len(TABLE) + 5) + "|")
@@ -244,8 +268,8 @@ def print_tables(runs, reference, boot):
         return
     print(f"\nPaired against {reference} (B - A over the seeds both have; intervals over seeds "
           "and views):\n")
-    print("| loss | metric | seeds | views | B - A | 95% CI | Wilcoxon p | called | meshes: 95% CI "
-          "with meshes resampled | excludes 0 |")
+    print("| loss | metric | seeds | views | B - A | 95% CI | Wilcoxon p | called | meshes or tracks: 95% CI "
+          "with them resampled | excludes 0 |")
     print("|---|---|---|---|---|---|---|---|---|---|")
     ref = {s: e["objects"] for s, e in runs[reference].items() if e["objects"]}
     for loss in sorted(runs):
@@ -253,7 +277,7 @@ def print_tables(runs, reference, boot):
             continue
         other = {s: e["objects"] for s, e in runs[loss].items() if e["objects"]}
         for set_name, metric in PAIRED:
-            r = paired_by_seed(ref, other, set_name, metric, boot)
+            r = paired_by_seed(ref, other, set_name, metric, boot, tracks=tracks)
             if r:
                 print(f"| {loss} | {set_name} {metric} | {','.join(map(str, r['seeds']))} | "
                       f"{r['n']} | {r['diff']:+.4g} | [{r['ci_lo']:+.4g}, {r['ci_hi']:+.4g}] | "
@@ -297,7 +321,7 @@ COMPARE_METRICS = ["cd_l1_x1e3", "cd_l2_x1e3", "f1", "precision", "recall", "fid
                    "mmd_x1e3"]
 
 
-def compare_folders(a_folders, b_folders, boot):
+def compare_folders(a_folders, b_folders, boot, tracks):
     """Two configurations over seeds, from eval folders matched by position (seed i of A with
     seed i of B): one row per set and metric present in both, B - A."""
     if not a_folders or len(a_folders) != len(b_folders):
@@ -305,12 +329,12 @@ def compare_folders(a_folders, b_folders, boot):
     runs_a = {i + 1: paired_stats.read_objects(f) for i, f in enumerate(a_folders)}
     runs_b = {i + 1: paired_stats.read_objects(f) for i, f in enumerate(b_folders)}
     sets = sorted({key[0] for rows in runs_a.values() for key in rows})
-    print("| set | metric | seeds | views | B - A | 95% CI | Wilcoxon p | called | meshes: 95% CI "
-          "with meshes resampled | excludes 0 |")
+    print("| set | metric | seeds | views | B - A | 95% CI | Wilcoxon p | called | meshes or tracks: 95% CI "
+          "with them resampled | excludes 0 |")
     print("|---|---|---|---|---|---|---|---|---|---|")
     for set_name in sets:
         for metric in COMPARE_METRICS:
-            r = paired_by_seed(runs_a, runs_b, set_name, metric, boot)
+            r = paired_by_seed(runs_a, runs_b, set_name, metric, boot, tracks=tracks)
             if not r:
                 continue
             # A set of a few views (the one real car) says nothing about the views' spread.
@@ -350,7 +374,7 @@ def slope_per_doubling(points):
     return sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sxx if sxx else float("nan")
 
 
-def print_scaling(runs, boot, prefix):
+def print_scaling(runs, boot, prefix, tracks):
     largest = max(runs)
     print("| source meshes | seeds | " + " | ".join(f"{s} {m}" for s, m in SCALING) + " |")
     print("|---" * (len(SCALING) + 2) + "|")
@@ -367,12 +391,12 @@ def print_scaling(runs, boot, prefix):
     print(f"\ntest CD-L1 x1e3 per doubling of the source meshes (least squares over N): "
           f"{slope_per_doubling(sorted(means.items())):+.3g}")
     print(f"\nPaired against {largest} source meshes (B - A, seed i with seed i):\n")
-    print("| source meshes | metric | seeds | views | B - A | 95% CI | called | meshes: 95% CI "
-          "with meshes resampled | excludes 0 |")
+    print("| source meshes | metric | seeds | views | B - A | 95% CI | called | meshes or tracks: 95% CI "
+          "with them resampled | excludes 0 |")
     print("|---|---|---|---|---|---|---|---|---|")
     for n in sorted(set(runs) - {largest}):
         for set_name, metric in SCALING:
-            r = paired_by_seed(runs[largest], runs[n], set_name, metric, boot)
+            r = paired_by_seed(runs[largest], runs[n], set_name, metric, boot, tracks=tracks)
             if r:
                 print(f"| {n} | {set_name} {metric} | {','.join(map(str, r['seeds']))} | {r['n']} | "
                       f"{r['diff']:+.4g} | [{r['ci_lo']:+.4g}, {r['ci_hi']:+.4g}] | "
@@ -407,21 +431,25 @@ def main():
     ap.add_argument("--scaling", metavar="PREFIX",
                     help="the data-scaling runs (eval/scaling_m<N>_seed<s>) instead; the "
                          "picture goes to PREFIX.png")
+    ap.add_argument("--tracks", default="data/kitti_sim/cars/tracklets",
+                    help="the simulated KITTI cars' tracklets folder: their rows are resampled "
+                         "by track in the second interval (missing: each car on its own)")
     args = ap.parse_args()
+    tracks = load_tracks(args.tracks)
     if args.scaling:
         runs = read_scaling(args.evals)
         if not runs:
             sys.exit(f"summarize_experiment.py: no evaluated {args.evals}/scaling_m<N>_seed<s>/ "
                      "(run scripts/data_scaling)")
-        print_scaling(runs, args.boot, args.scaling)
+        print_scaling(runs, args.boot, args.scaling, tracks)
         return
     if args.compare:
-        compare_folders(*(side.split(",") for side in args.compare), args.boot)
+        compare_folders(*(side.split(",") for side in args.compare), args.boot, tracks)
         return
     runs = read_runs(args.runs, args.evals, args.backbone)
     if not runs:
         sys.exit(f"summarize_experiment.py: no runs {args.runs}/{args.backbone}_<loss>_seed<s>/log.csv")
-    print_tables(runs, args.reference, args.boot)
+    print_tables(runs, args.reference, args.boot, tracks)
     if args.curves:
         write_curves(runs, args.curves)
 

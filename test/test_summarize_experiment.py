@@ -151,6 +151,31 @@ class SummarizeExperiment(unittest.TestCase):
             self.assertNotEqual(bad.returncode, 0)
             self.assertIn("as many B folders", bad.stderr)
 
+    def test_kitti_cars_of_one_track_are_resampled_together(self):
+        # Two tracks of 100 cars each: B - A is -1 on track 0 and +0.6 on track 1, so the mean
+        # difference (-0.2) is called over cars but not once the two tracks are resampled.
+        with tempfile.TemporaryDirectory() as root:
+            for t in (0, 1):
+                with open(os.path.join(root, f"tracklet_{t}.txt"), "w") as f:
+                    f.write("".join(f"frame_{i}_car_{t}\n" for i in range(100)))
+            tracks = se.load_tracks(root)
+        self.assertEqual(tracks["frame_3_car_1"], "tracklet_1")
+        self.assertEqual(se.view_group(("kitti:cars", "frame_3_car_1"), tracks), "tracklet_1")
+        self.assertEqual(se.view_group(("kitti:cars", "other"), tracks), "other")
+        self.assertEqual(se.view_group(("test", "fg_golf/7"), tracks), "fg_golf")
+        rng = random.Random(4)
+        a = {s: {("kitti:cars", f"frame_{i}_car_{t}"): {"mmd_x1e3": str(1 + rng.random())}
+                 for t in (0, 1) for i in range(100)} for s in (1, 2)}
+        b = {s: {k: {"mmd_x1e3": str(float(r["mmd_x1e3"]) + (-1.0 if k[1].endswith("_0") else 0.6))}
+                 for k, r in a[s].items()} for s in a}
+        r = se.paired_by_seed(a, b, "kitti", "mmd_x1e3", boot=300, tracks=tracks)
+        self.assertTrue(r["called"])
+        self.assertEqual(r["meshes"], 2)
+        self.assertFalse(r["survives_meshes"])
+        untracked = se.paired_by_seed(a, b, "kitti", "mmd_x1e3", boot=300)
+        self.assertEqual(untracked["meshes"], 200)
+        self.assertEqual(se.mesh_cells(untracked), "- | -")
+
     def test_slope_per_doubling_of_an_exact_log_line(self):
         points = [(n, 30.0 - 3.0 * math.log2(n)) for n in (4, 8, 16, 33)]
         self.assertAlmostEqual(se.slope_per_doubling(points), -3.0)
