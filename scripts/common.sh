@@ -26,6 +26,21 @@ lc_training_env() { export OPENBLAS_THREAD_TIMEOUT="${OPENBLAS_THREAD_TIMEOUT:-1
 
 lc_step() { printf '\n==> %s\n' "$*"; }
 
+# lc_config_value CONFIG KEY: a top-level whole-number key of a training config ("" if absent).
+lc_config_value() { sed -n "s/^$2: *\([0-9]*\).*/\1/p" "$1"; }
+
+# lc_scaled_decay CONFIG STEPS: the config's lr_decay_every scaled from its steps to STEPS (>= 1),
+# so a run of another budget keeps the base's schedule.
+lc_scaled_decay() {
+  local steps decay
+  steps="$(lc_config_value "$1" steps)"; decay="$(lc_config_value "$1" lr_decay_every)"
+  echo $(( $2 * decay / steps > 0 ? $2 * decay / steps : 1 ))
+}
+
+# lc_log_rows LOG OUT: what is committed of a training log.csv (its header, every 100th step
+# and every validation row).
+lc_log_rows() { awk -F, 'NR == 1 || $1 % 100 == 0 || ($8 + 0) > 0' "$1" > "$2"; }
+
 lc_setup() {
   lc_step "installing missing Debian packages (scripts/debian-packages.txt)"
   "$LC_ROOT/scripts/install-deps"

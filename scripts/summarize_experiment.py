@@ -51,6 +51,8 @@ TABLE = [("test", "cd_l1_x1e3", "test CD-L1 x1e3"), ("test", "cd_l2_x1e3", "test
          ("real", "fidelity_x1e3", "real Fidelity x1e3")]
 PAIRED = [("test", "cd_l1_x1e3"), ("test", "cd_l2_x1e3"), ("test", "f1"),
           ("kitti", "fidelity_x1e3"), ("kitti", "mmd_x1e3")]
+# The header cells of mesh_cells(): the interval with the views' groups resampled.
+GROUP_COLUMNS = "meshes or tracks: 95% CI with them resampled | excludes 0 |"
 
 
 def mean_sd(values):
@@ -268,8 +270,7 @@ def print_tables(runs, reference, boot, tracks):
         return
     print(f"\nPaired against {reference} (B - A over the seeds both have; intervals over seeds "
           "and views):\n")
-    print("| loss | metric | seeds | views | B - A | 95% CI | Wilcoxon p | called | meshes or tracks: 95% CI "
-          "with them resampled | excludes 0 |")
+    print("| loss | metric | seeds | views | B - A | 95% CI | Wilcoxon p | called | " + GROUP_COLUMNS)
     print("|---|---|---|---|---|---|---|---|---|---|")
     ref = {s: e["objects"] for s, e in runs[reference].items() if e["objects"]}
     for loss in sorted(runs):
@@ -329,8 +330,7 @@ def compare_folders(a_folders, b_folders, boot, tracks):
     runs_a = {i + 1: paired_stats.read_objects(f) for i, f in enumerate(a_folders)}
     runs_b = {i + 1: paired_stats.read_objects(f) for i, f in enumerate(b_folders)}
     sets = sorted({key[0] for rows in runs_a.values() for key in rows})
-    print("| set | metric | seeds | views | B - A | 95% CI | Wilcoxon p | called | meshes or tracks: 95% CI "
-          "with them resampled | excludes 0 |")
+    print("| set | metric | seeds | views | B - A | 95% CI | Wilcoxon p | called | " + GROUP_COLUMNS)
     print("|---|---|---|---|---|---|---|---|---|---|")
     for set_name in sets:
         for metric in COMPARE_METRICS:
@@ -342,10 +342,6 @@ def compare_folders(a_folders, b_folders, boot, tracks):
             print(f"| {set_name} | {metric} | {len(r['seeds'])} | {r['n']} | {r['diff']:+.4g} | "
                   f"[{r['ci_lo']:+.4g}, {r['ci_hi']:+.4g}] | {r['p']:.2g} | {called} | "
                   f"{mesh_cells(r)} |")
-
-
-SCALING = [("test", "cd_l1_x1e3"), ("test", "cd_l2_x1e3"), ("test", "f1"),
-           ("kitti", "fidelity_x1e3"), ("kitti", "mmd_x1e3")]
 
 
 def read_scaling(evals_dir):
@@ -376,12 +372,12 @@ def slope_per_doubling(points):
 
 def print_scaling(runs, boot, prefix, tracks):
     largest = max(runs)
-    print("| source meshes | seeds | " + " | ".join(f"{s} {m}" for s, m in SCALING) + " |")
-    print("|---" * (len(SCALING) + 2) + "|")
+    print("| source meshes | seeds | " + " | ".join(f"{s} {m}" for s, m in PAIRED) + " |")
+    print("|---" * (len(PAIRED) + 2) + "|")
     means = {}
     for n in sorted(runs):
         cells = []
-        for set_name, metric in SCALING:
+        for set_name, metric in PAIRED:
             values = [v for v in (rows_mean(r, set_name, metric) for r in runs[n].values())
                       if v is not None]
             cells.append(mean_sd(values))
@@ -391,11 +387,10 @@ def print_scaling(runs, boot, prefix, tracks):
     print(f"\ntest CD-L1 x1e3 per doubling of the source meshes (least squares over N): "
           f"{slope_per_doubling(sorted(means.items())):+.3g}")
     print(f"\nPaired against {largest} source meshes (B - A, seed i with seed i):\n")
-    print("| source meshes | metric | seeds | views | B - A | 95% CI | called | meshes or tracks: 95% CI "
-          "with them resampled | excludes 0 |")
+    print("| source meshes | metric | seeds | views | B - A | 95% CI | called | " + GROUP_COLUMNS)
     print("|---|---|---|---|---|---|---|---|---|")
     for n in sorted(set(runs) - {largest}):
-        for set_name, metric in SCALING:
+        for set_name, metric in PAIRED:
             r = paired_by_seed(runs[largest], runs[n], set_name, metric, boot, tracks=tracks)
             if r:
                 print(f"| {n} | {set_name} {metric} | {','.join(map(str, r['seeds']))} | {r['n']} | "
