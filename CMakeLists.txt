@@ -104,7 +104,8 @@ add_library(lidar_completion_model
   src/model/completer.cpp
   src/model/manifest.cpp
   src/model/networks.cpp
-  src/model/pipeline.cpp)
+  src/model/pipeline.cpp
+  src/model/segment_max.cpp)
 target_include_directories(lidar_completion_model SYSTEM PUBLIC ${TORCH_INCLUDE_DIRS})
 target_link_libraries(lidar_completion_model PUBLIC lidar_completion_tensor ${TORCH_LIBRARIES}
   PRIVATE yaml-cpp ${CMAKE_DL_LIBS})

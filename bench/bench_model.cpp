@@ -15,17 +15,20 @@ namespace lc = lidar_completion;
 namespace {
 
 /// Benchmark argument -> network: 0 online, 1 seeded (128 seeds of 4 x 4), 2 seeded with 512
-/// seeds of 2 x 2 (config/train/seeds512_landau.yaml).
+/// seeds of 2 x 2 (config/train/seeds512_landau.yaml), 3 the same with the folding twice as
+/// wide (config/train/seeds512w256_splice_landau_bf16.yaml).
 lc::NetworkConfig networkFor(std::int64_t architecture) {
   if (architecture == 0)
     return lc::NetworkConfig::online();
   lc::NetworkConfig c = lc::NetworkConfig::seeded();
-  if (architecture == 2) {
+  if (architecture >= 2) {
     c.coarse_points = 384;
     c.input_seeds = 64;
     c.grid_size = 2;
     c.grid_scale = 0.015;
   }
+  if (architecture == 3)
+    c.fold_hidden = 256;
   return c;
 }
 
@@ -178,8 +181,36 @@ void BM_Gemm(benchmark::State& state) {
                          benchmark::Counter::kIsRate);
 }
 
+/// The encoder's max-pool as training runs it, forward and backward: 16 objects of the
+/// inputSizes() point counts packed, 256 channels. impl 0: torch::segment_reduce("max") (the code
+/// before session 16), 1: lc::segmentMax; dtype 0 float32, 1 bfloat16.
+void BM_SegmentMax(benchmark::State& state) {
+  lc::tuneAllocatorForTorch();
+  lc::setComputeThreads(2);
+  const torch::Tensor lengths = torch::tensor(inputSizes(16), torch::kLong);
+  const auto dtype = state.range(1) == 0 ? torch::kFloat : torch::kBFloat16;
+  const torch::Tensor features =
+      torch::randn({lengths.sum().item<std::int64_t>(), 256}).to(dtype).requires_grad_(true);
+  for (auto _ : state) {
+    const torch::Tensor pooled = state.range(0) == 0
+                                     ? torch::segment_reduce(features, "max", lengths)
+                                     : lc::segmentMax(features, lengths);
+    pooled.sum().backward();
+    benchmark::DoNotOptimize(features.grad().data_ptr());
+  }
+  state.counters["points"] = static_cast<double>(features.size(0));
+}
+
 }  // namespace
 
+BENCHMARK(BM_SegmentMax)
+    ->Args({0, 0})
+    ->Args({1, 0})
+    ->Args({0, 1})
+    ->Args({1, 1})
+    ->ArgNames({"impl", "bf16"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(BM_Gemm)->Unit(benchmark::kMillisecond)->UseRealTime();
 // Untuned first: tuning is process-wide and cannot be undone.
 // Args: threads, allocator tuned (0/1), architecture (0 online, 1 seeded, 2 seeded 512 seeds).
@@ -191,6 +222,8 @@ BENCHMARK(BM_OnlineModel)
     ->Args({2, 1, 1})
     ->Args({1, 1, 2})
     ->Args({2, 1, 2})
+    ->Args({1, 1, 3})
+    ->Args({2, 1, 3})
     ->ArgNames({"threads", "tuned", "arch"})
     ->Iterations(1000)
     ->Unit(benchmark::kMillisecond)
@@ -200,6 +233,7 @@ BENCHMARK(BM_TenCarScan)
     ->Arg(0)
     ->Arg(1)
     ->Arg(2)
+    ->Arg(3)
     ->ArgName("arch")
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

@@ -2,7 +2,8 @@
 // backward, optimiser), for today's path and the alternatives, measured in one process run
 // after the other. Usage:
 //   bench_train --config config/train/X.yaml --dataset DIR [--steps 40] [--warmup 5]
-//               [--paths packed,padded] [--threads 2] [--no-tune-allocator]
+//               [--paths packed,padded] [--matmul-dtypes float32,bfloat16] [--threads 2]
+//               [--no-tune-allocator]
 // The allocator setting and OPENBLAS_THREAD_TIMEOUT are process-wide, so compare them across
 // invocations (scripts/bench_train).
 #include <CLI/CLI.hpp>
@@ -28,7 +29,7 @@ double median(std::vector<double> v) {
 }
 
 struct PathResult {
-  std::string path;
+  std::string path, matmul_dtype;
   std::vector<lc::StepTimes> steps;
 };
 
@@ -37,7 +38,7 @@ PathResult runPath(lc::TrainConfig config, const std::string& path, int warmup) 
   config.out_dir = (std::filesystem::temp_directory_path() / ("bench_train_" + path)).string();
   std::filesystem::remove_all(config.out_dir);
   config.val_every = config.checkpoint_every = config.steps + 1;  // time steps, not validation
-  PathResult r{path, {}};
+  PathResult r{path, config.training_matmul_dtype, {}};
   lc::train(config, false, [&](const lc::TrainProgress& p) {
     if (p.step > warmup)
       r.steps.push_back(p.times);
@@ -59,9 +60,9 @@ void print(const PathResult& r, bool tuned, int threads) {
   // OpenBLAS reads its spin timeout when it loads, so the row names what this process had.
   const char* timeout = std::getenv("OPENBLAS_THREAD_TIMEOUT");
   const std::string blas = timeout ? std::string("2^") + timeout : "default (2^28)";
-  std::printf("| %s | %s | %s | %d | %zu | **%.3f** | %.3f | %.3f | %.3f | %.3f | %.3f |\n",
-              r.path.c_str(), tuned ? "tuned" : "glibc default", blas.c_str(), threads,
-              r.steps.size(), median(total), med(&lc::StepTimes::data),
+  std::printf("| %s | %s | %s | %s | %d | %zu | **%.3f** | %.3f | %.3f | %.3f | %.3f | %.3f |\n",
+              r.path.c_str(), r.matmul_dtype.c_str(), tuned ? "tuned" : "glibc default",
+              blas.c_str(), threads, r.steps.size(), median(total), med(&lc::StepTimes::data),
               med(&lc::StepTimes::forward), med(&lc::StepTimes::loss),
               med(&lc::StepTimes::backward), med(&lc::StepTimes::optimizer));
 }
@@ -70,7 +71,7 @@ void print(const PathResult& r, bool tuned, int threads) {
 
 int main(int argc, char** argv) {
   CLI::App app("Training-step benchmark with a per-phase breakdown");
-  std::string config_path, dataset, paths = "padded,packed";
+  std::string config_path, dataset, paths = "padded,packed", dtypes;
   long long steps = 40;
   int warmup = 5, threads = 2;
   bool no_tune = false;
@@ -79,6 +80,9 @@ int main(int argc, char** argv) {
   app.add_option("--steps", steps, "Steps per path (default 40)");
   app.add_option("--warmup", warmup, "Steps not counted (default 5)");
   app.add_option("--paths", paths, "Comma-separated: padded, packed (default padded,packed)");
+  app.add_option("--matmul-dtypes", dtypes,
+                 "Comma-separated training_matmul_dtype values, each run after the other "
+                 "(default: the config's)");
   app.add_option("--threads", threads, "libtorch threads (default 2)");
   app.add_flag("--no-tune-allocator", no_tune, "glibc's default malloc behaviour");
   CLI11_PARSE(app, argc, argv);
@@ -90,14 +94,20 @@ int main(int argc, char** argv) {
     config.num_threads = threads;
     config.tune_allocator = !no_tune;
     std::printf(
-        "| inputs | allocator | OpenBLAS spin | threads | steps timed | median s/step | data | "
-        "forward | loss | backward | optimiser |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
-    std::stringstream list(paths);
-    for (std::string path; std::getline(list, path, ',');) {
-      if (path != "packed" && path != "padded")
-        throw std::invalid_argument("unknown path '" + path + "'");
-      print(runPath(config, path, warmup), !no_tune, threads);
-      std::fflush(stdout);
+        "| inputs | matmul | allocator | OpenBLAS spin | threads | steps timed | median s/step | "
+        "data | forward | loss | backward | optimiser |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    std::stringstream dtype_list(dtypes.empty() ? config.training_matmul_dtype : dtypes);
+    for (std::string dtype; std::getline(dtype_list, dtype, ',');) {
+      config.training_matmul_dtype = dtype;
+      config.validate();
+      std::stringstream list(paths);
+      for (std::string path; std::getline(list, path, ',');) {
+        if (path != "packed" && path != "padded")
+          throw std::invalid_argument("unknown path '" + path + "'");
+        print(runPath(config, path, warmup), !no_tune, threads);
+        std::fflush(stdout);
+      }
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_train: %s\n", e.what());

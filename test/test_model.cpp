@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include "lidar_completion/core/io.h"
 #include "lidar_completion/core/metrics.h"
@@ -94,6 +95,88 @@ TEST(Networks, PackedEncoderEqualsThePaddedOne) {
     for (std::size_t i = 0; i < a.size(); ++i)
       EXPECT_TRUE(torch::allclose(a[i], b[i], 1e-4, 1e-5)) << i;
   }
+}
+
+// segmentMax against libtorch's segment_reduce (values) and against max(dim) on the padded
+// batch (gradients, routed to the row that holds each maximum), in float, double and bfloat16.
+TEST(Networks, SegmentMaxEqualsSegmentReduceAndThePaddedMax) {
+  torch::manual_seed(6);
+  const std::vector<std::int64_t> n{5, 1, 300, 70};
+  const torch::Tensor lengths = torch::tensor(n, torch::kLong);
+  for (const auto dtype : {torch::kFloat, torch::kDouble, torch::kBFloat16}) {
+    SCOPED_TRACE(c10::toString(dtype));
+    const torch::Tensor features = torch::randn({376, 130}).to(dtype).requires_grad_(true);
+    const torch::Tensor ours = segmentMax(features, lengths);
+    EXPECT_TRUE(torch::equal(ours, torch::segment_reduce(features.detach(), "max", lengths)));
+    const torch::Tensor weight = torch::randn({4, 130}).to(dtype);
+    (ours * weight).sum().backward();
+    // The padded reference: each element's rows, padded with -inf, max over dim 1.
+    const torch::Tensor reference = features.detach().clone().requires_grad_(true);
+    std::vector<torch::Tensor> maxima;
+    std::int64_t offset = 0;
+    for (const std::int64_t rows : n) {
+      maxima.push_back(std::get<0>(reference.narrow(0, offset, rows).max(0)));
+      offset += rows;
+    }
+    (torch::stack(maxima) * weight).sum().backward();
+    EXPECT_TRUE(torch::equal(features.grad(), reference.grad()));
+  }
+  // NaN wins, as in torch.max; malformed lengths are errors.
+  torch::Tensor with_nan = torch::zeros({3, 2});
+  with_nan[1][0] = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_TRUE(
+      std::isnan(segmentMax(with_nan, torch::tensor({3}, torch::kLong))[0][0].item<float>()));
+  EXPECT_THROW(segmentMax(with_nan, torch::tensor({2}, torch::kLong)), c10::Error);
+  EXPECT_THROW(segmentMax(with_nan, torch::tensor({3, 0}, torch::kLong)), c10::Error);
+}
+
+// bfloat16 training products: close to float32 in training mode (outputs and gradients), and
+// float32 exactly in eval mode, so validation and the node see the float32 network.
+TEST(Networks, BFloat16TrainingProductsStayCloseAndEvalIsFloat32) {
+  torch::manual_seed(8);
+  for (const NetworkConfig& config : {NetworkConfig::seeded(), NetworkConfig::foldingnet()}) {
+    SCOPED_TRACE(config.architecture);
+    NetworkConfig small = config;
+    if (small.architecture == "foldingnet")
+      small.grid_size = 16;
+    CompletionNet reference(small), lowered(small);
+    lowered->setTrainingMatmulDtype(torch::kBFloat16);
+    {
+      torch::NoGradGuard no_grad;
+      const auto a = reference->parameters(), b = lowered->parameters();
+      for (std::size_t i = 0; i < a.size(); ++i)
+        b[i].copy_(a[i]);
+    }
+    const torch::Tensor packed = torch::rand({777, 3}) - 0.5;  // 777 rows: padded to 800 inside
+    const torch::Tensor lengths = torch::tensor({500, 277}, torch::kLong);
+    auto run = [&](CompletionNet& net) {
+      net->zero_grad();
+      const NetworkOutput out = net->forwardPacked(packed, lengths);
+      (out.fine.square().sum() + out.coarse.sum()).backward();
+      return out;
+    };
+    const NetworkOutput fa = run(reference), fb = run(lowered);
+    EXPECT_EQ(fb.fine.scalar_type(), torch::kFloat);
+    const double scale = fa.fine.abs().max().item<double>();
+    EXPECT_LT((fa.fine - fb.fine).abs().max().item<double>(), 0.02 * scale);
+    EXPECT_FALSE(torch::equal(fa.fine, fb.fine)) << "bfloat16 did not take effect";
+    // Gradients: the encoder's within 20% (max-pooling rounded features can pick another of
+    // the nearly maximal rows), everything after the max-pool within 10% (3-6% measured).
+    const auto ga = reference->named_parameters(), gb = lowered->named_parameters();
+    for (const auto& item : ga) {
+      const torch::Tensor a = item.value().grad(), b = gb[item.key()].grad();
+      const bool encoder = item.key().rfind("e1", 0) == 0 || item.key().rfind("e2", 0) == 0;
+      EXPECT_LT((a - b).norm().item<double>(), (encoder ? 0.2 : 0.1) * a.norm().item<double>())
+          << item.key();
+    }
+    reference->eval();
+    lowered->eval();
+    torch::NoGradGuard no_grad;
+    EXPECT_TRUE(torch::equal(reference->forwardPacked(packed, lengths).fine,
+                             lowered->forwardPacked(packed, lengths).fine));
+  }
+  CompletionNet net(NetworkConfig::online());
+  EXPECT_THROW(net->setTrainingMatmulDtype(torch::kHalf), c10::Error);
 }
 
 // Seeded: the observed seeds are input points, the mirrored ones their images across the

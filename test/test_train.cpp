@@ -10,6 +10,7 @@
 #include "lidar_completion/core/gnuplot.h"
 #include "lidar_completion/losses/distillation.h"
 #include "lidar_completion/model/manifest.h"
+#include "lidar_completion/model/network_io.h"
 #include "lidar_completion/sim/dataset.h"
 #include "lidar_completion/train/evaluator.h"
 #include "lidar_completion/train/trainer.h"
@@ -261,6 +262,31 @@ TEST(Trainer, PackedAndPaddedInputsGiveTheSameRun) {
   }
 }
 
+// bfloat16 products train the same network: each step's loss within 5% of float32's over a
+// short run, and the saved model is float32 (its manifest and weights load as any other).
+TEST(Trainer, BFloat16ProductsTrainLikeFloat32) {
+  const fs::path a = freshRunDir("lc_train_f32_");
+  const fs::path b = freshRunDir("lc_train_bf16_");
+  TrainConfig f32 = smallConfig(a.string());
+  f32.network.architecture = "seeded";
+  f32.network.input_seeds = 8;
+  f32.steps = 15;
+  TrainConfig bf16 = f32;
+  bf16.out_dir = b.string();
+  bf16.training_matmul_dtype = "bfloat16";
+  train(f32, false);
+  const TrainResult r = train(bf16, false);
+  expectSameLosses(a / "log.csv", b / "log.csv", 15, 0.05);
+  const auto la = losses(a / "log.csv"), lb = losses(b / "log.csv");
+  EXPECT_NE(la, lb) << "bfloat16 did not take effect";
+  ModelManifest manifest;
+  const CompletionNet saved = loadNetwork(r.model_path, manifest);
+  for (const auto& p : saved->parameters())
+    EXPECT_EQ(p.scalar_type(), torch::kFloat);
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
 // An augmented data set trains: variants' complete clouds are found through the index.
 TEST(Trainer, TrainsOnAnAugmentedSet) {
   const fs::path data = freshRunDir("lc_train_aug_ds_");
@@ -400,6 +426,8 @@ TEST(Trainer, NanStopsWithAClearMessageAndBadConfigsAreRejected) {
   expectConfigError("aux_weight: -1\n", "aux_weight must be finite and >= 0");
   expectConfigError("source_meshes: -2\n", "source_meshes must be >= 0");
   expectConfigError("source_meshes: many\n", "source_meshes");
+  expectConfigError("training_matmul_dtype: float16\n",
+                    "training_matmul_dtype must be float32 or bfloat16, got 'float16'");
   expectConfigError("aux_loss: {name: nope}\naux_weight: 0.5\n", "aux_loss");
   expectConfigError("aux_loss: {name: dcd, params: {beta: 1}}\n", "aux_loss");
   // Every shipped config parses.

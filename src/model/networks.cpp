@@ -34,6 +34,17 @@ torch::Tensor farthestSeedRows(const torch::Tensor& packed, const torch::Tensor&
   return rows;
 }
 
+/// The row count a bfloat16 product is padded to. oneDNN JIT-compiles a kernel per matrix
+/// shape, and packed encoder inputs change their row count every step: padded up to a multiple
+/// of max(256, 2^floor(log2 rows) / 8), at most 12.5% more rows, the shapes recur (8 per
+/// octave) and its kernel cache hits. (docs/BENCHMARKS.md)
+std::int64_t recurringRowCount(std::int64_t rows) {
+  const int octave = 63 - __builtin_clzll(static_cast<std::uint64_t>(rows));  // 2^octave <= rows
+  const std::int64_t granule =
+      std::max<std::int64_t>(256, std::int64_t{1} << std::max(0, octave - 3));
+  return (rows + granule - 1) / granule * granule;
+}
+
 }  // namespace
 
 torch::Tensor packPoints(const torch::Tensor& points, const torch::Tensor& lengths) {
@@ -103,13 +114,11 @@ Encoding CompletionNetImpl::encodePacked(const torch::Tensor& packed,
   // Every real point is a row of a large matrix product [P, C] x [C, D]; no padding.
   const torch::Tensor segment =
       torch::repeat_interleave(torch::arange(lengths.size(0), lengths.options()), lengths);
-  auto segmentMax = [&](const torch::Tensor& f) {
-    return torch::segment_reduce(f, "max", lengths);
-  };
-  const torch::Tensor f1 = e1b(torch::relu(e1a(packed)));  // [P, C1]
-  const torch::Tensor g1 = segmentMax(f1);                 // [B, C1]
-  const torch::Tensor f2 = e2b(torch::relu(e2a(torch::cat({f1, g1.index_select(0, segment)}, -1))));
-  return {segmentMax(f2), f2};  // [B, G], [P, G]
+  const torch::Tensor f1 = project(e1b, torch::relu(e1a(packed)));  // [P, C1]
+  const torch::Tensor g1 = segmentMax(f1, lengths);                 // [B, C1]
+  const torch::Tensor f2 =
+      project(e2b, torch::relu(project(e2a, torch::cat({f1, g1.index_select(0, segment)}, -1))));
+  return {segmentMax(f2, lengths).to(torch::kFloat), f2};  // [B, G], [P, G]
 }
 
 torch::Tensor CompletionNetImpl::encodePadded(const torch::Tensor& points,
@@ -133,7 +142,36 @@ torch::Tensor CompletionNetImpl::encodePadded(const torch::Tensor& points,
 
 torch::Tensor CompletionNetImpl::foldTail(const torch::Tensor& hidden, torch::nn::Linear& second,
                                           torch::nn::Linear& third) {
-  return third(torch::relu(second(torch::relu(hidden))));
+  return project(third, torch::relu(project(second, torch::relu(hidden)))).to(torch::kFloat);
+}
+
+void CompletionNetImpl::setTrainingMatmulDtype(torch::ScalarType dtype) {
+  TORCH_CHECK(dtype == torch::kFloat || dtype == torch::kBFloat16,
+              "training matmul dtype must be float32 or bfloat16");
+  training_matmul_dtype_ = dtype;
+}
+
+torch::ScalarType CompletionNetImpl::matmulDtype() const {
+  return is_training() ? training_matmul_dtype_ : torch::kFloat;
+}
+
+torch::Tensor CompletionNetImpl::lowered(const torch::Tensor& x) const {
+  return x.to(matmulDtype());
+}
+
+torch::Tensor CompletionNetImpl::project(torch::nn::Linear& layer, const torch::Tensor& x) const {
+  const torch::ScalarType dtype = matmulDtype();
+  if (dtype == torch::kFloat)
+    return layer(x);
+  const std::int64_t rows = std::max<std::int64_t>(1, x.numel() / x.size(-1));
+  const std::int64_t padded = recurringRowCount(rows);
+  torch::Tensor flat = x.reshape({rows, x.size(-1)}).to(dtype);
+  if (padded != rows)
+    flat = torch::constant_pad_nd(flat, {0, 0, 0, padded - rows});
+  const torch::Tensor bias = layer->bias.defined() ? layer->bias.to(dtype) : torch::Tensor();
+  std::vector<std::int64_t> shape = x.sizes().vec();
+  shape.back() = layer->weight.size(0);
+  return torch::linear(flat, layer->weight.to(dtype), bias).narrow(0, 0, rows).view(shape);
 }
 
 NetworkOutput CompletionNetImpl::forward(const torch::Tensor& points,
@@ -167,8 +205,8 @@ NetworkOutput CompletionNetImpl::forwardPacked(const torch::Tensor& packed,
     per_seed = per_seed + seed_part;
   const std::int64_t m = seed_points.size(1);
   const torch::Tensor hidden =
-      per_seed.unsqueeze(2) + grid_part.view({1, 1, s2, -1});  // [B, M, S2, H]
-  const torch::Tensor offsets = foldTail(hidden, f2, f3);      // [B, M, S2, 3]
+      lowered(per_seed).unsqueeze(2) + lowered(grid_part).view({1, 1, s2, -1});  // [B, M, S2, H]
+  const torch::Tensor offsets = foldTail(hidden, f2, f3);                        // [B, M, S2, 3]
   NetworkOutput out;
   out.coarse = seed_points;
   out.fine = (offsets + seed_points.unsqueeze(2)).reshape({batch, m * s2, 3});
@@ -223,7 +261,8 @@ std::pair<torch::Tensor, torch::Tensor> CompletionNetImpl::seeds(const Encoding&
   const torch::Tensor observed =
       packed.index_select(0, rows).view({batch, c.input_seeds, 3}).detach();
   const torch::Tensor local =
-      f1_local(encoding.point_features.index_select(0, rows)).view({batch, c.input_seeds, -1});
+      f1_local(encoding.point_features.index_select(0, rows).to(torch::kFloat))
+          .view({batch, c.input_seeds, -1});
   std::vector<torch::Tensor> points{predicted, observed};
   std::vector<torch::Tensor> parts{seed_kind_[0].expand({batch, c.coarse_points, -1}),
                                    local + seed_kind_[1]};
@@ -240,9 +279,11 @@ NetworkOutput CompletionNetImpl::decodeFolding(const Encoding& encoding) {
   const torch::Tensor grid_part = f1_grid(grid_);                // [S2, H]
   const torch::Tensor global_part = f1_global(encoding.global);  // [B, H]
   NetworkOutput out;
-  const torch::Tensor h1 = grid_part.unsqueeze(0) + global_part.unsqueeze(1);  // [B, S2, H]
-  out.coarse = foldTail(h1, f2, f3);                                           // [B, S2, 3]
-  const torch::Tensor h2 = g1_point(out.coarse) + g1_global(encoding.global).unsqueeze(1);
+  const torch::Tensor h1 =
+      lowered(grid_part).unsqueeze(0) + lowered(global_part).unsqueeze(1);  // [B, S2, H]
+  out.coarse = foldTail(h1, f2, f3);                                        // [B, S2, 3]
+  const torch::Tensor h2 =
+      lowered(g1_point(out.coarse)) + lowered(g1_global(encoding.global)).unsqueeze(1);
   out.fine = foldTail(h2, g2, g3);
   return out;
 }

@@ -43,6 +43,8 @@ void TrainConfig::validate() const {
     fail("val_samples must be >= 1");
   if (num_threads < 1)
     fail("num_threads must be >= 1");
+  if (training_matmul_dtype != "float32" && training_matmul_dtype != "bfloat16")
+    fail("training_matmul_dtype must be float32 or bfloat16, got '" + training_matmul_dtype + "'");
   if (stop_after < 0)
     fail("stop_after must be >= 0");
   if (!(partial_weight >= 0) || !(loss_scale > 0))
@@ -101,7 +103,8 @@ const std::map<std::string, KeyReader>& trainKeys() {
       {"seed", field(&TrainConfig::seed)},
       {"num_threads", field(&TrainConfig::num_threads)},
       {"packed_inputs", field(&TrainConfig::packed_inputs)},
-      {"tune_allocator", field(&TrainConfig::tune_allocator)}};
+      {"tune_allocator", field(&TrainConfig::tune_allocator)},
+      {"training_matmul_dtype", field(&TrainConfig::training_matmul_dtype)}};
   return keys;
 }
 

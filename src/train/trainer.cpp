@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -80,6 +81,8 @@ class TrainingRun {
         loss_(makeLoss(config.loss)),
         aux_loss_(config.aux_weight > 0 ? makeLoss(config.aux_loss) : nullptr) {
     chamfer_.nearest_neighbor.num_threads = config.num_threads;
+    net_->setTrainingMatmulDtype(config.training_matmul_dtype == "bfloat16" ? torch::kBFloat16
+                                                                            : torch::kFloat);
   }
 
   StepTimes step(long long step, TrainProgress& p);
@@ -378,6 +381,11 @@ TrainResult train(const TrainConfig& config, bool resume,
   if (config.tune_allocator)
     tuneAllocatorForTorch();
   setComputeThreads(config.num_threads);
+  if (config.training_matmul_dtype == "bfloat16" && !__builtin_cpu_supports("avx512bf16")) {
+    std::fprintf(stderr,
+                 "train: warning: training_matmul_dtype bfloat16 on a CPU without AVX512-BF16: "
+                 "its products are emulated and may be slower than float32\n");
+  }
   torch::manual_seed(config.seed);
   const fs::path out(config.out_dir);
   fs::create_directories(out);

@@ -25,6 +25,13 @@ struct Encoding {
 /// The real points of a padded batch, packed: [P, 3] in element order.
 torch::Tensor packPoints(const torch::Tensor& points, const torch::Tensor& lengths);
 
+/// Per element, the max over its rows of packed features [P, C] (lengths [B], each >= 1,
+/// summing to P): [B, C], float, double or bfloat16. The gradient goes to the first row holding
+/// each maximum, as max(dim)'s does on a padded batch. Elements and channel blocks run in
+/// parallel; torch::segment_reduce("max") gave the same values at 5-10x the time (its CPU
+/// kernel is serial), docs/BENCHMARKS.md.
+torch::Tensor segmentMax(const torch::Tensor& features, const torch::Tensor& lengths);
+
 class CompletionNetImpl : public torch::nn::Module {
  public:
   explicit CompletionNetImpl(const NetworkConfig& config);
@@ -39,6 +46,12 @@ class CompletionNetImpl : public torch::nn::Module {
   torch::Tensor encodePadded(const torch::Tensor& points, const torch::Tensor& lengths);
   const NetworkConfig& config() const { return config_; }
   std::int64_t parameterCount() const;
+  /// The dtype of the large matrix products (encoder stages 1b-2b, the foldings' hidden
+  /// layers) while the module is in training mode: float32 (the default) or bfloat16 (inputs
+  /// and weights rounded to bfloat16, products by oneDNN; parameters, gradients' accumulation,
+  /// the coarse stage, the seeds and every output coordinate stay float32). In eval mode every
+  /// product is float32, so validation, evaluation and the node see the float32 network.
+  void setTrainingMatmulDtype(torch::ScalarType dtype);
 
  private:
   /// One folding MLP: hidden = relu(part_a + part_b + ...) computed by the caller, then
@@ -50,7 +63,12 @@ class CompletionNetImpl : public torch::nn::Module {
                                                 const torch::Tensor& packed,
                                                 const torch::Tensor& lengths);
 
+  torch::ScalarType matmulDtype() const;
+  /// layer(x) in matmulDtype(): the result stays in it (bfloat16 activations between layers).
+  torch::Tensor project(torch::nn::Linear& layer, const torch::Tensor& x) const;
+  torch::Tensor lowered(const torch::Tensor& x) const;  ///< x in matmulDtype()
   NetworkConfig config_;
+  torch::ScalarType training_matmul_dtype_ = torch::kFloat;
   torch::nn::Linear e1a{nullptr}, e1b{nullptr}, e2a{nullptr}, e2b{nullptr};
   torch::nn::Linear c1{nullptr}, c2{nullptr}, c3{nullptr};
   // Folding 1: its first layer is split by input part (grid, coarse point, global feature), so

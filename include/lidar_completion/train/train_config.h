@@ -61,6 +61,11 @@ struct TrainConfig {
   bool packed_inputs = true;
   /// glibc keeps freed tensor buffers (tuneAllocatorForTorch); off only for the benchmark.
   bool tune_allocator = true;
+  /// float32 | bfloat16: the dtype of the network's large matrix products during training
+  /// steps (CompletionNetImpl::setTrainingMatmulDtype). bfloat16 needs a CPU with AVX512-BF16
+  /// to be fast (1.6x per step on the project's EPYC, docs/BENCHMARKS.md); parameters, Adam's
+  /// state, the loss, validation and the saved model stay float32.
+  std::string training_matmul_dtype = "float32";
 
   /// Reads config/train/NAME.yaml (keys as the fields; `network:` and `loss:` as maps). Throws
   /// std::invalid_argument naming a bad key or value.
