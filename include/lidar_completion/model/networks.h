@@ -28,8 +28,8 @@ torch::Tensor packPoints(const torch::Tensor& points, const torch::Tensor& lengt
 /// Per element, the max over its rows of packed features [P, C] (lengths [B], each >= 1,
 /// summing to P): [B, C], float, double or bfloat16. The gradient goes to the first row holding
 /// each maximum, as max(dim)'s does on a padded batch. Elements and channel blocks run in
-/// parallel; torch::segment_reduce("max") gave the same values at 5-10x the time (its CPU
-/// kernel is serial), docs/BENCHMARKS.md.
+/// parallel; torch::segment_reduce("max") gives the same values in 3.8x (float32) to 6.3x
+/// (bfloat16) the time, forward and backward (its CPU kernel is serial; docs/BENCHMARKS.md).
 torch::Tensor segmentMax(const torch::Tensor& features, const torch::Tensor& lengths);
 
 class CompletionNetImpl : public torch::nn::Module {
@@ -46,11 +46,13 @@ class CompletionNetImpl : public torch::nn::Module {
   torch::Tensor encodePadded(const torch::Tensor& points, const torch::Tensor& lengths);
   const NetworkConfig& config() const { return config_; }
   std::int64_t parameterCount() const;
-  /// The dtype of the large matrix products (encoder stages 1b-2b, the foldings' hidden
-  /// layers) while the module is in training mode: float32 (the default) or bfloat16 (inputs
-  /// and weights rounded to bfloat16, products by oneDNN; parameters, gradients' accumulation,
-  /// the coarse stage, the seeds and every output coordinate stay float32). In eval mode every
-  /// product is float32, so validation, evaluation and the node see the float32 network.
+  /// The dtype of the large matrix products (encoder layers e1b, e2a, e2b; the foldings' layers
+  /// after the first) while the module is in training mode: float32 (the default) or bfloat16
+  /// (inputs and weights rounded to bfloat16, products by oneDNN, activations between them in
+  /// bfloat16). Parameters and their gradients, the first layers on coordinates, the coarse
+  /// stage and the seeds stay float32; the folding's offsets leave bfloat16 before they are
+  /// added to the seeds. In eval mode every product is float32, so validation, evaluation and
+  /// the node see the float32 network.
   void setTrainingMatmulDtype(torch::ScalarType dtype);
 
  private:
