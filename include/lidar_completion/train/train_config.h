@@ -63,7 +63,7 @@ struct TrainConfig {
   bool tune_allocator = true;
   /// float32 | bfloat16: the dtype of the network's large matrix products during training
   /// steps (CompletionNetImpl::setTrainingMatmulDtype). bfloat16 needs a CPU with AVX512-BF16
-  /// to be fast (1.6x per step on the project's EPYC, docs/BENCHMARKS.md); parameters, Adam's
+  /// to be fast (1.7x per step on the project's EPYC, docs/BENCHMARKS.md); parameters, Adam's
   /// state, the loss, validation and the saved model stay float32.
   std::string training_matmul_dtype = "float32";
 
