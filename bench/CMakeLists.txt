@@ -14,6 +14,7 @@ target_compile_options(bench_sim PRIVATE ${LC_WARNINGS})
 add_executable(bench_model bench_model.cpp)
 target_link_libraries(bench_model PRIVATE lidar_completion_model benchmark::benchmark)
 target_compile_options(bench_model PRIVATE ${LC_WARNINGS})
+target_compile_definitions(bench_model PRIVATE LC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(bench_mmd bench_mmd.cpp)
 target_link_libraries(bench_mmd PRIVATE lidar_completion_sim lidar_completion_model CLI11::CLI11)

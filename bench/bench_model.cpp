@@ -5,6 +5,7 @@
 #include <torch/torch.h>
 
 #include <algorithm>
+#include <chrono>
 #include <random>
 
 #include "lidar_completion/model/completer.h"
@@ -201,8 +202,56 @@ void BM_SegmentMax(benchmark::State& state) {
   state.counters["points"] = static_cast<double>(features.size(0));
 }
 
+/// A scan-like input of n points: the near side and the front of a car-sized box (canonical frame:
+/// length 1 along x, up y, 0.4 wide) with 2 mm of noise, as a sensor sees two faces of a car.
+lc::PointCloud scanLikeInput(std::int64_t n, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  std::normal_distribution<double> noise(0, 0.002);
+  lc::PointCloud cloud;
+  for (std::int64_t i = 0; i < n; ++i) {
+    const double a = u(rng), b = 0.3 * u(rng);                        // along the face, up the face
+    cloud.emplace_back(i % 4 == 0 ? Eigen::Vector3d(0.5, b, 0.4 * a)  // the front
+                                  : Eigen::Vector3d(a, b, -0.2));     // the near side
+    cloud.back() += Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+  }
+  return cloud;
+}
+
+/// The shipped model through Completer (what the node runs per object): radius 0 (the network's
+/// points) against the default surface projection, on scan-like inputs of the inputSizes() point
+/// counts; arg: radius in thousandths of the car length.
+void BM_ShippedCompleter(benchmark::State& state) {
+  lc::CompleterConfig config;
+  config.model_path = std::string(LC_SOURCE_DIR) + "/models/online_landau.pt";
+  config.num_threads = 2;
+  config.surface_projection.radius = static_cast<double>(state.range(0)) / 1000.0;
+  const auto completer = lc::Completer::load(config);
+  std::mt19937_64 rng(3);
+  std::vector<lc::PointCloud> inputs;
+  for (auto n : inputSizes(256))
+    inputs.push_back(scanLikeInput(n, rng));
+  std::vector<double> ms;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(completer->complete(inputs[i++ % inputs.size()]).data());
+    ms.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  }
+  std::sort(ms.begin(), ms.end());
+  state.counters["p50_ms"] = ms[ms.size() / 2];
+  state.counters["p99_ms"] = ms[std::min(ms.size() - 1, ms.size() * 99 / 100)];
+}
+
 }  // namespace
 
+BENCHMARK(BM_ShippedCompleter)
+    ->Arg(0)
+    ->Arg(50)
+    ->ArgName("radius_x1e3")
+    ->Iterations(1000)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(BM_SegmentMax)
     ->Args({0, 0})
     ->Args({1, 0})

@@ -77,13 +77,15 @@ lc_datasets() {
 }
 
 # lc_evaluate MODEL OUT [THREADS]: the evaluation of every run in docs/RESULTS.md (the first 200
-# test views, 200 simulated KITTI cars, the real PCN car when ../shared has it).
+# test views, 200 simulated KITTI cars, the real PCN car when ../shared has it). Both evaluations
+# measure the network's own points (--surface-projection 0), as every earlier row of RESULTS does,
+# so that runs stay comparable; LC_SURFACE_PROJECTION=0.05 measures what the node publishes.
 lc_evaluate() {
   local tool="$LC_BUILD/devel/lib/lidar_completion/lidar_completion"
   local real=()
   [ -f "$LC_ROOT/../shared/data/real/pcn_demo_car.pcd" ] && real=(--real "$LC_ROOT/../shared/data/real/pcn_demo_car.pcd")
   "$tool" eval --model "$1" --data data/cars --limit 200 --kitti data/kitti_sim/cars "${real[@]}" \
-    --out "$2" --threads "${3:-2}"
+    --out "$2" --threads "${3:-2}" --surface-projection "${LC_SURFACE_PROJECTION:-0}"
 }
 
 # lc_evaluate_all MODEL OUT [THREADS]: every test view (576, the 9 unseen cars) and every
@@ -92,5 +94,6 @@ lc_evaluate() {
 # are not the protocol's (with the road): keep OUT apart from lc_evaluate's folders.
 lc_evaluate_all() {
   "$LC_BUILD/devel/lib/lidar_completion/lidar_completion" eval --model "$1" --data data/cars \
-    --kitti data/kitti_sim/clear005/cars --out "$2" --threads "${3:-2}"
+    --kitti data/kitti_sim/clear005/cars --out "$2" --threads "${3:-2}" \
+    --surface-projection "${LC_SURFACE_PROJECTION:-0}"
 }

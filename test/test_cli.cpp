@@ -163,6 +163,29 @@ TEST(Cli, CompleteOneObjectAndAFolder) {
   EXPECT_GT(canonical.extent().x(), 0.7);
   EXPECT_LT(canonical.extent().x(), 1.3);
   EXPECT_LT(canonical.center().norm(), 0.3);
+  // The surface projection: a radius out of [0, 1] is refused by name; 0 gives the network's
+  // own points, which differ from the default's only where the scan is.
+  r = run("complete --model " + kModel + " --in " + kCar6 + " --surface-projection 2");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(stderrText().find("--surface-projection"), std::string::npos) << stderrText();
+  const fs::path raw_out = fs::temp_directory_path() / "lc_cli_complete_raw.pcd";
+  ASSERT_EQ(run("complete --model " + kModel + " --in " + kCar6 + " --out " + raw_out.string() +
+                " --canonical --box-yaw 2.0857 --box-center -37.01,-65.23,-6.21 --box-size "
+                "5.66,5.04,1.56 --surface-projection 0")
+                .code,
+            0)
+      << stderrText();
+  const lidar_completion::PointCloud projected = lidar_completion::loadPointCloud(out.string()),
+                                     network = lidar_completion::loadPointCloud(raw_out.string());
+  ASSERT_EQ(projected.size(), network.size());
+  std::size_t moved = 0;
+  for (std::size_t i = 0; i < network.size(); ++i) {
+    const double d = (projected[i] - network[i]).norm();
+    moved += d > 1e-6;
+    EXPECT_LT(d, 0.05) << "a point moved further than the projection radius";
+  }
+  EXPECT_GT(moved, 0u);
+  EXPECT_LT(moved, network.size()) << "the unseen side stays as the network put it";
   // Kept measured points: the network's 2,048 points, then the input's, marked by `measured`.
   r = run("complete --model " + kModel + " --in " + kCar6 + " --out " + out.string() +
           " --threads 1 --keep-measured");

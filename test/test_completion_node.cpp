@@ -204,6 +204,8 @@ TEST(Completion, ParametersOfTheWrongTypeOrOutOfRangeAreRefusedByName) {
                                 {"mmd_refresh", XmlRpc::XmlRpcValue("sometimes")},
                                 {"mmd_budget_ms", XmlRpc::XmlRpcValue(-5.0)},
                                 {"max_mmd_age", XmlRpc::XmlRpcValue("old")},
+                                {"surface_projection_radius", XmlRpc::XmlRpcValue(-0.1)},
+                                {"surface_projection_radius", XmlRpc::XmlRpcValue("far")},
                                 {"classes", XmlRpc::XmlRpcValue("Car")}};
   for (std::size_t k = 0; k < cases.size(); ++k) {
     const Case& c = cases[k];

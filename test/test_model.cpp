@@ -305,7 +305,7 @@ TEST(ModelFiles, SaveLoadRoundTripGivesIdenticalOutputs) {
   manifest.metrics = {{"val_cd_l1_x1e3", 12.5}};
   const std::string path = (dir / "m.pt").string();
   saveNetwork(net, manifest, path);
-  const auto completer = Completer::load({path, 1, true});
+  const auto completer = Completer::load({path, 1, true, {}});
   EXPECT_EQ(completer->manifest().loss_name, "landau");
   EXPECT_EQ(completer->manifest().network.outputPoints(), 2048);
   std::mt19937 rng(test::testSeed(4));
@@ -332,7 +332,7 @@ TEST(ModelFiles, SaveLoadRoundTripGivesIdenticalOutputs) {
 
 void expectModelError(const std::string& path, const std::string& fragment) {
   try {
-    Completer::load({path, 1, false});
+    Completer::load({path, 1, false, {}});
     ADD_FAILURE() << "no error for " << path;
   } catch (const ModelError& e) {
     EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
@@ -411,7 +411,7 @@ TEST(TorchScript, AModuleMadeHereLoadsBehindTheSameInterface) {
   manifest.weights_file = "user.ts";
   manifest.weights_sha256 = sha256OfFile(path);
   manifest.save(manifestPathFor(path));
-  const auto completer = Completer::load({path, 1, false});
+  const auto completer = Completer::load({path, 1, false, {}});
   const PointCloud input{{0, 0, 0}, {1, 0, 0}};
   const PointCloud out = completer->complete(input);
   ASSERT_EQ(out.size(), 4u);
@@ -426,7 +426,7 @@ TEST(TorchScript, AModuleMadeHereLoadsBehindTheSameInterface) {
 
 TEST(ShippedModel, LoadsAndCompletesTheRealScanIntoACarSizedCloud) {
   const std::string model = std::string(LC_SOURCE_DIR) + "/models/online_landau.pt";
-  const auto completer = Completer::load({model, 2, true});
+  const auto completer = Completer::load({model, 2, true, {}});
   EXPECT_EQ(completer->manifest().loss_name, "landau");
   EXPECT_EQ(completer->manifest().network.architecture, "seeded");
   EXPECT_GE(completer->manifest().steps, 20000);

@@ -27,7 +27,7 @@ std::unique_ptr<Completer> randomOnlineModel(const std::string& name) {
   const std::string path = (tempDir() / (name + ".pt")).string();
   const ModelManifest defaults;
   saveNetwork(net, defaults, path);
-  return Completer::load({path, 1, true});
+  return Completer::load({path, 1, true, {}});
 }
 
 TEST(Pipeline, CompletesInTheSensorFrameAndMeasuresQuality) {

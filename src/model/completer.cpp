@@ -43,7 +43,7 @@ class NativeCompleter : public Completer {
     net_ = loadNetwork(path, manifest_);
     net_->eval();
   }
-  PointCloud complete(const PointCloud& input) override {
+  PointCloud completeWithNetwork(const PointCloud& input) override {
     c10::InferenceMode guard;
     return fromOutput(net_->forward(toInput(input, manifest_.network.max_input_points)).fine);
   }
@@ -69,7 +69,7 @@ class TorchScriptCompleter : public Completer {
     }
     module_.eval();
   }
-  PointCloud complete(const PointCloud& input) override {
+  PointCloud completeWithNetwork(const PointCloud& input) override {
     c10::InferenceMode guard;
     const torch::jit::IValue out =
         module_.forward({toInput(input, manifest_.network.max_input_points)});
@@ -94,6 +94,14 @@ void CompleterConfig::validate() const {
     throw std::invalid_argument("completer: model_path is empty");
   if (num_threads < 1)
     throw std::invalid_argument("completer: num_threads must be >= 1");
+  surface_projection.validate();
+}
+
+PointCloud Completer::complete(const PointCloud& canonical_input) {
+  const PointCloud network_points = completeWithNetwork(canonical_input);
+  if (!surface_projection_.enabled())
+    return network_points;
+  return projectOntoMeasuredSurface(network_points, canonical_input, surface_projection_);
 }
 
 void tuneAllocatorForTorch() {
@@ -183,9 +191,13 @@ std::unique_ptr<Completer> Completer::load(const CompleterConfig& config) {
     tuneAllocatorForTorch();
   setComputeThreads(config.num_threads);
   try {
+    std::unique_ptr<Completer> completer;
     if (fs::path(config.model_path).extension() == ".ts")
-      return std::make_unique<TorchScriptCompleter>(config.model_path);
-    return std::make_unique<NativeCompleter>(config.model_path);
+      completer = std::make_unique<TorchScriptCompleter>(config.model_path);
+    else
+      completer = std::make_unique<NativeCompleter>(config.model_path);
+    completer->surface_projection_ = config.surface_projection;
+    return completer;
   } catch (const ModelError&) {
     throw;
   } catch (const std::exception& e) {

@@ -119,6 +119,11 @@ void CompletionNodeConfig::validate() const {
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(std::string("~") + e.what());
   }
+  try {
+    surface_projection.validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("~surface_projection_radius: ") + e.what());
+  }
 }
 
 CompletionNodeConfig CompletionNodeConfig::fromParameters(const ros::NodeHandle& pnh) {
@@ -159,6 +164,8 @@ CompletionNodeConfig CompletionNodeConfig::fromParameters(const ros::NodeHandle&
   c.pipeline.keep_measured_points =
       readParam(pnh, "keep_measured_points", c.pipeline.keep_measured_points);
   c.classes = readParam(pnh, "classes", c.classes);
+  c.surface_projection.radius =
+      readParam(pnh, "surface_projection_radius", c.surface_projection.radius);
   // Clouds far larger than an object are rejected before conversion, by the same limit.
   c.cloud_limits.max_points = c.pipeline.max_points;
   c.validate();
@@ -177,6 +184,7 @@ CompletionNode::CompletionNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   cc.model_path = config_.model_path;
   // Objects run side by side, each inference on its share of the threads.
   cc.num_threads = std::max(1, config_.num_threads / config_.parallel_objects);
+  cc.surface_projection = config_.surface_projection;
   std::shared_ptr<const ReferenceBank> bank;
   if (!config_.bank_dir.empty()) {
     ReferenceBankConfig bank_config;

@@ -267,6 +267,7 @@ void writeResults(const EvalConfig& config, const EvalResult& result, const Eval
   nlohmann::json j;
   j["model"] = config.model_path;
   j["seconds"] = result.seconds;
+  j["surface_projection_radius"] = config.surface_projection.radius;
   for (const auto& [name, m] : result.sets) {
     j["sets"][name]["samples"] = m.samples;
     j["sets"][name]["mean"] = m.mean;
@@ -291,6 +292,7 @@ EvalResult evaluate(const EvalConfig& config) {
   CompleterConfig cc;
   cc.model_path = config.model_path;
   cc.num_threads = config.num_threads;
+  cc.surface_projection = config.surface_projection;
   ctx.completer = Completer::load(cc);
   ctx.nn.num_threads = config.num_threads;
   EvalResult result;

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "lidar_completion/core/point_cloud.h"
+#include "lidar_completion/core/surface_projection.h"
 #include "lidar_completion/model/manifest.h"
 
 namespace lidar_completion {
@@ -16,6 +17,10 @@ struct CompleterConfig {
   /// glibc malloc tuned for small-batch inference (mmap/trim thresholds, top pad; process-wide):
   /// without it every activation tensor pays page faults (docs/BENCHMARKS.md).
   bool tune_allocator = true;
+  /// The network's points near the measured surface are projected onto it after the forward
+  /// pass (core/surface_projection.h; radius in the canonical frame). radius 0: the network's own
+  /// points, as the trainer's validation sees them.
+  SurfaceProjectionConfig surface_projection;
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
 };
@@ -29,15 +34,22 @@ class Completer {
   static std::unique_ptr<Completer> load(const CompleterConfig& config);
 
   /// input: the object's points in the canonical frame (>= 1 point, finite). Inputs larger than
-  /// the manifest's max_input_points are subsampled uniformly (fixed seed, so the same input
-  /// gives the same output). Returns network().outputPoints() points in the canonical frame.
-  /// Thread-safe: concurrent calls run concurrently (the network is read-only in inference
-  /// mode; each call uses the process-wide libtorch thread count).
-  virtual PointCloud complete(const PointCloud& canonical_input) = 0;
+  /// the manifest's max_input_points are subsampled uniformly for the network (fixed seed, so
+  /// the same input gives the same output); the surface projection uses all of them. Returns
+  /// network().outputPoints() points in the canonical frame. Thread-safe: concurrent calls run
+  /// concurrently (the network is read-only in inference mode; each call uses the process-wide
+  /// libtorch thread count).
+  PointCloud complete(const PointCloud& canonical_input);
   const ModelManifest& manifest() const { return manifest_; }
+  const SurfaceProjectionConfig& surfaceProjection() const { return surface_projection_; }
 
  protected:
+  /// The network's own output for a checked, canonical input.
+  virtual PointCloud completeWithNetwork(const PointCloud& canonical_input) = 0;
   ModelManifest manifest_;
+
+ private:
+  SurfaceProjectionConfig surface_projection_;
 };
 
 /// Keeps freed tensor buffers in glibc's heap instead of returning them to the OS (mmap/munmap

@@ -35,6 +35,7 @@
 #include <thread>
 
 #include "lidar_completion/core/parallel.h"
+#include "lidar_completion/core/surface_projection.h"
 #include "lidar_completion/model/pipeline.h"
 #include "lidar_completion/ros/cloud_conversion.h"
 #include "lidar_completion/ros/subscriber_drops.h"
@@ -61,6 +62,9 @@ struct CompletionNodeConfig {
   /// The cluster segmenter names clusters below its vehicle score "Unknown".
   std::vector<std::string> classes{"Car"};
   PipelineConfig pipeline;  ///< mmd_refresh defaults to budget in the node
+  /// ~surface_projection_radius: the network's points near the measured surface are projected
+  /// onto it (core/surface_projection.h); 0 publishes the network's own points.
+  SurfaceProjectionConfig surface_projection;
   CloudLimits cloud_limits;
   /// Reads ~parameters; throws std::invalid_argument naming the bad one.
   static CompletionNodeConfig fromParameters(const ros::NodeHandle& pnh);

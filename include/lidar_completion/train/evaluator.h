@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "lidar_completion/core/point_cloud.h"
+#include "lidar_completion/core/surface_projection.h"
 
 namespace lidar_completion {
 
@@ -24,6 +25,8 @@ struct EvalConfig {
   double tau = 0.01;
   int limit = 0;  ///< at most this many samples per set (0 = all)
   int num_threads = 2;
+  /// Applied to every completion (model/completer.h); radius 0 measures the network's own points.
+  SurfaceProjectionConfig surface_projection;
 };
 
 struct SetMetrics {

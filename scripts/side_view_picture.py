@@ -1,0 +1,133 @@
+#!/usr/bin/env python3
+"""Side views of chosen test views: the input, the network's own points, the completion with the
+surface projection (the node's default), and the truth, one row per view (docs/RESULTS.md,
+"Projecting onto the measured surface").
+
+Usage: scripts/side_view_picture.py --out PNG [--model M] [--data DIR] [--radius R]
+                                    [--densest-side N | MESH/VIEW ...]
+--densest-side N picks the N test views with the most points low on both wheel positions (the
+views whose input shows the wheels), at most one per mesh. Needs the built tool and gnuplot.
+"""
+import argparse
+import glob
+import os
+import struct
+import subprocess
+import sys
+import tempfile
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+TOOL = os.path.join(ROOT, "build/devel/lib/lidar_completion/lidar_completion")
+
+
+def read_pcd(path):
+    """x y z of a binary or ascii PCD with float x y z as its first three fields."""
+    with open(path, "rb") as f:
+        fields, count, data = [], 0, ""
+        while True:
+            line = f.readline()
+            if not line:
+                sys.exit(f"{path}: no DATA line")
+            words = line.decode().split()
+            if words and words[0] == "FIELDS":
+                fields = words[1:]
+            elif words and words[0] == "POINTS":
+                count = int(words[1])
+            elif words and words[0] == "DATA":
+                data = words[1]
+                break
+        if fields[:3] != ["x", "y", "z"]:
+            sys.exit(f"{path}: fields {fields}, expected x y z first")
+        if data == "ascii":
+            return [tuple(map(float, f.readline().split()[:3])) for _ in range(count)]
+        size = 4 * len(fields)
+        raw = f.read(size * count)
+        return [struct.unpack_from("3f", raw, size * i) for i in range(count)]
+
+
+def write_pcd(path, points):
+    with open(path, "w") as f:
+        f.write("VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n")
+        f.write(f"WIDTH {len(points)}\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\n")
+        f.write(f"POINTS {len(points)}\nDATA ascii\n")
+        for p in points:
+            f.write("%.7g %.7g %.7g\n" % p)
+
+
+def densest_side_views(data, n):
+    """Views with the most points low (canonical y < -0.08) over both wheel positions."""
+    scored = []
+    for path in glob.glob(os.path.join(data, "test/partial/*/*.pcd")):
+        low = [p for p in read_pcd(path) if p[1] < -0.08]
+        front = sum(1 for p in low if 0.2 < p[0] < 0.45)
+        rear = sum(1 for p in low if -0.45 < p[0] < -0.2)
+        mesh = os.path.basename(os.path.dirname(path))
+        scored.append((min(front, rear), mesh, os.path.splitext(os.path.basename(path))[0]))
+    picked, meshes = [], set()
+    for _, mesh, view in sorted(scored, reverse=True):
+        if mesh not in meshes:
+            picked.append(f"{mesh}/{view}")
+            meshes.add(mesh)
+        if len(picked) == n:
+            break
+    return picked
+
+
+def complete(model, partial, complete_cloud, radius, tmp):
+    """The tool's completion of a canonical partial view, back in the canonical frame. The view is
+    handed over as a sensor-frame cloud (z up) in a box of length 1 at the origin, so the tool's
+    canonical frame is the data set's."""
+    across = [p[2] for p in complete_cloud]  # the canonical frame: x length, y up, z across
+    up = [p[1] for p in complete_cloud]
+    sensor = os.path.join(tmp, "in.pcd")
+    write_pcd(sensor, [(p[0], -p[2], p[1]) for p in partial])
+    out = os.path.join(tmp, f"out_{radius}.pcd")
+    subprocess.run([TOOL, "complete", "--model", model, "--in", sensor, "--out", out,
+                    "--box-center", "0,0,0", "--box-size",
+                    f"1,{max(across) - min(across)},{max(up) - min(up)}", "--box-yaw", "0", "--canonical",
+                    "--threads", "2", "--surface-projection", str(radius)],
+                   check=True, stdout=subprocess.DEVNULL)
+    return read_pcd(out)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("views", nargs="*", help="MESH/VIEW of the test split")
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--model", default=os.path.join(ROOT, "models/online_landau.pt"))
+    ap.add_argument("--data", default=os.path.join(ROOT, "data/cars"))
+    ap.add_argument("--radius", type=float, default=0.05)
+    ap.add_argument("--densest-side", type=int, default=0)
+    a = ap.parse_args()
+    views = a.views or densest_side_views(a.data, a.densest_side or 4)
+    titles = ["input", "network's points", f"projected (radius {a.radius})", "ground truth"]
+    colours = ["red", "blue", "blue", "black"]
+    with tempfile.TemporaryDirectory() as tmp:
+        gp = [f"set terminal pngcairo size 2000,{300 * len(views)}", f"set output '{a.out}'",
+              f"set multiplot layout {len(views)},4", "set size ratio -1", "unset key",
+              "set xrange [-0.6:0.6]", "set yrange [-0.3:0.3]"]
+        for row, view in enumerate(views):
+            mesh, number = view.split("/")
+            partial = read_pcd(os.path.join(a.data, f"test/partial/{mesh}/{number}.pcd"))
+            truth = read_pcd(os.path.join(a.data, f"test/complete/{mesh}.pcd"))
+            clouds = [partial, complete(a.model, partial, truth, 0, tmp),
+                      complete(a.model, partial, truth, a.radius, tmp), truth]
+            dat = os.path.join(tmp, f"row{row}.dat")
+            with open(dat, "w") as f:
+                for cloud in clouds:
+                    f.writelines("%g %g\n" % (p[0], p[1]) for p in cloud)
+                    f.write("\n\n")
+            for k in range(4):
+                label = f"{mesh}/{number}, {len(partial)} pts: " if k == 0 else ""
+                gp.append(f"set title \"{label}{titles[k]} (side)\" noenhanced")
+                gp.append(f"plot '{dat}' index {k} using 1:2 with dots lc rgb '{colours[k]}'")
+        gp.append("unset multiplot")
+        script = os.path.join(tmp, "picture.gp")
+        with open(script, "w") as f:
+            f.write("\n".join(gp) + "\n")
+        subprocess.run(["gnuplot", script], check=True)
+    print(a.out)
+
+
+if __name__ == "__main__":
+    main()

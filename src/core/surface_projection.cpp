@@ -1,0 +1,95 @@
+#include "lidar_completion/core/surface_projection.h"
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "lidar_completion/core/nearest_neighbor.h"
+
+namespace lidar_completion {
+namespace {
+
+/// The weighted spread across the neighbourhood's main direction, relative to the spread along it,
+/// below which the neighbours are a line (chosen on the validation split with the radius).
+constexpr double kMinPlaneSpread = 0.05;
+
+/// p projected onto the weighted plane of `neighbors` (indices into measured); p itself when they
+/// lie along a line.
+Eigen::Vector3d projectOntoLocalPlane(const Eigen::Vector3d& p, const PointCloud& measured,
+                                      const std::vector<std::int64_t>& neighbors,
+                                      const std::vector<double>& squared_distances,
+                                      double inverse_scale) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  double weight_sum = 0;
+  std::vector<double> weights(neighbors.size());
+  for (std::size_t j = 0; j < neighbors.size(); ++j) {
+    weights[j] = std::exp(-squared_distances[j] * inverse_scale);
+    mean += weights[j] * measured[static_cast<std::size_t>(neighbors[j])];
+    weight_sum += weights[j];
+  }
+  mean /= weight_sum;
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  for (std::size_t j = 0; j < neighbors.size(); ++j) {
+    const Eigen::Vector3d d = measured[static_cast<std::size_t>(neighbors[j])] - mean;
+    covariance += weights[j] * d * d.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
+  solver.computeDirect(covariance);  // closed form for 3 x 3: a fifth of the iterative cost
+  // Neighbours along one scan line fix no plane (any normal across the line fits): left alone.
+  if (solver.eigenvalues()(1) < kMinPlaneSpread * solver.eigenvalues()(2))
+    return p;
+  const Eigen::Vector3d normal = solver.eigenvectors().col(0);  // least variance
+  return p - (p - mean).dot(normal) * normal;
+}
+
+}  // namespace
+
+void SurfaceProjectionConfig::validate() const {
+  if (!std::isfinite(radius) || radius < 0 || radius > 1)
+    throw std::invalid_argument("surface_projection radius must be in [0, 1] (0 = off), got " +
+                                std::to_string(radius));
+  if (min_neighbors < 3)
+    throw std::invalid_argument("surface_projection min_neighbors must be >= 3, got " +
+                                std::to_string(min_neighbors));
+  if (max_neighbors < min_neighbors)
+    throw std::invalid_argument("surface_projection max_neighbors (" +
+                                std::to_string(max_neighbors) + ") must be >= min_neighbors (" +
+                                std::to_string(min_neighbors) + ")");
+}
+
+PointCloud projectOntoMeasuredSurface(const PointCloud& completion, const PointCloud& measured,
+                                      const SurfaceProjectionConfig& config) {
+  config.validate();
+  requireFiniteNonEmpty(view(completion), "surface projection: completion");
+  requireFiniteNonEmpty(view(measured), "surface projection: measured points");
+  PointCloud out = completion;
+  if (!config.enabled() || measured.size() < config.min_neighbors)
+    return out;
+  const KdTree<double> tree(view(measured));
+  const double squared_radius = config.radius * config.radius;
+  const double inverse_scale = 4.0 / squared_radius;
+  std::vector<std::int64_t> neighbors;
+  std::vector<double> squared_distances;
+  for (Eigen::Vector3d& p : out) {
+    std::int64_t nearest = 0;
+    double nearest_squared = 0;
+    tree.nearest(p.data(), &nearest, &nearest_squared);  // most of the unseen side ends here
+    if (nearest_squared > squared_radius)
+      continue;
+    tree.nearestK(p.data(), config.max_neighbors, neighbors, squared_distances);
+    std::size_t in_reach = 0;  // nearest first: the ones within the radius lead
+    while (in_reach < neighbors.size() && squared_distances[in_reach] <= squared_radius)
+      ++in_reach;
+    if (in_reach < config.min_neighbors)
+      continue;
+    neighbors.resize(in_reach);
+    squared_distances.resize(in_reach);
+    p = projectOntoLocalPlane(p, measured, neighbors, squared_distances, inverse_scale);
+  }
+  return out;
+}
+
+}  // namespace lidar_completion
