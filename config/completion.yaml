@@ -21,5 +21,6 @@ mmd_budget_ms: 25.0         # (0-1000) mmd_refresh budget: wall time per input m
 max_mmd_age: 2.0            # (0-3600 s) /diagnostics counts published objects whose MMD value is older than this, or missing, as stale
 keep_measured_points: false # true: the published cloud is the completion, then the object's measured points, with a FLOAT32 field `measured` (1 measured, 0 network); Fidelity/MMD stay on the completion's points
 surface_projection_radius: 0.05 # (0-1, canonical frame: car length 1) the network's points with >= 5 measured points within this radius are projected onto the measured surface (a weighted local plane); 0 = the network's own points (docs/RESULTS.md, "Projecting onto the measured surface")
+surface_projection_mirror: true # the scan mirrored in the box's plane of symmetry counts as measured too (cars are left-right symmetric); false when boxes are fitted to one-sided clusters and may sit off the car's centre
 withhold_low_quality: false # true: flagged objects are not published on `completed` (still on completed_objects)
 classes: [Car]              # object classes completed (exact names); objects of other classes (the cluster segmenter's Unknown, KITTI's Pedestrian, ...) are skipped and counted (skipped_class, /diagnostics); [] = every class

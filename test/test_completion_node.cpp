@@ -206,6 +206,7 @@ TEST(Completion, ParametersOfTheWrongTypeOrOutOfRangeAreRefusedByName) {
                                 {"max_mmd_age", XmlRpc::XmlRpcValue("old")},
                                 {"surface_projection_radius", XmlRpc::XmlRpcValue(-0.1)},
                                 {"surface_projection_radius", XmlRpc::XmlRpcValue("far")},
+                                {"surface_projection_mirror", XmlRpc::XmlRpcValue(0.5)},
                                 {"classes", XmlRpc::XmlRpcValue("Car")}};
   for (std::size_t k = 0; k < cases.size(); ++k) {
     const Case& c = cases[k];

@@ -143,3 +143,19 @@ TEST(SurfaceProjection, LeavesPointsAloneWhereTheMeasuredPointsAreOneScanLine) {
       lc::projectOntoMeasuredSurface(completion, two_lines, lc::SurfaceProjectionConfig{})[0].z(),
       0.0, 1e-9);
 }
+
+TEST(SurfaceProjection, TheMirroredScanStandsInForTheUnseenSide) {
+  lc::PointCloud near_side = planeGrid(20, 0.005);  // the seen side at z = -0.2
+  for (auto& p : near_side)
+    p = Eigen::Vector3d(p.x(), p.y(), -0.2);
+  const lc::PointCloud completion{{0.01, 0.02, 0.21}, {0.01, 0.02, -0.19}};  // far and near side
+  lc::SurfaceProjectionConfig config;
+  ASSERT_TRUE(config.mirror);  // the default
+  const lc::PointCloud mirrored = lc::projectOntoMeasuredSurface(completion, near_side, config);
+  EXPECT_NEAR(mirrored[0].z(), 0.2, 1e-9);
+  EXPECT_NEAR(mirrored[1].z(), -0.2, 1e-9);
+  config.mirror = false;
+  const lc::PointCloud seen_only = lc::projectOntoMeasuredSurface(completion, near_side, config);
+  EXPECT_EQ(seen_only[0], completion[0]);
+  EXPECT_NEAR(seen_only[1].z(), -0.2, 1e-9);
+}

@@ -16,9 +16,9 @@ namespace {
 /// below which the neighbours are a line (chosen on the validation split with the radius).
 constexpr double kMinPlaneSpread = 0.05;
 
-/// p projected onto the weighted plane of `neighbors` (indices into measured); p itself when they
+/// p projected onto the weighted plane of `neighbors` (indices into surface); p itself when they
 /// lie along a line.
-Eigen::Vector3d projectOntoLocalPlane(const Eigen::Vector3d& p, const PointCloud& measured,
+Eigen::Vector3d projectOntoLocalPlane(const Eigen::Vector3d& p, const PointCloud& surface,
                                       const std::vector<std::int64_t>& neighbors,
                                       const std::vector<double>& squared_distances,
                                       double inverse_scale) {
@@ -27,13 +27,13 @@ Eigen::Vector3d projectOntoLocalPlane(const Eigen::Vector3d& p, const PointCloud
   std::vector<double> weights(neighbors.size());
   for (std::size_t j = 0; j < neighbors.size(); ++j) {
     weights[j] = std::exp(-squared_distances[j] * inverse_scale);
-    mean += weights[j] * measured[static_cast<std::size_t>(neighbors[j])];
+    mean += weights[j] * surface[static_cast<std::size_t>(neighbors[j])];
     weight_sum += weights[j];
   }
   mean /= weight_sum;
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
   for (std::size_t j = 0; j < neighbors.size(); ++j) {
-    const Eigen::Vector3d d = measured[static_cast<std::size_t>(neighbors[j])] - mean;
+    const Eigen::Vector3d d = surface[static_cast<std::size_t>(neighbors[j])] - mean;
     covariance += weights[j] * d * d.transpose();
   }
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
@@ -68,7 +68,13 @@ PointCloud projectOntoMeasuredSurface(const PointCloud& completion, const PointC
   PointCloud out = completion;
   if (!config.enabled() || measured.size() < config.min_neighbors)
     return out;
-  const KdTree<double> tree(view(measured));
+  PointCloud surface = measured;
+  if (config.mirror) {
+    surface.reserve(2 * measured.size());
+    for (const Eigen::Vector3d& q : measured)
+      surface.emplace_back(q.x(), q.y(), -q.z());
+  }
+  const KdTree<double> tree(view(surface));
   const double squared_radius = config.radius * config.radius;
   const double inverse_scale = 4.0 / squared_radius;
   std::vector<std::int64_t> neighbors;
@@ -87,7 +93,7 @@ PointCloud projectOntoMeasuredSurface(const PointCloud& completion, const PointC
       continue;
     neighbors.resize(in_reach);
     squared_distances.resize(in_reach);
-    p = projectOntoLocalPlane(p, measured, neighbors, squared_distances, inverse_scale);
+    p = projectOntoLocalPlane(p, surface, neighbors, squared_distances, inverse_scale);
   }
   return out;
 }

@@ -166,6 +166,8 @@ CompletionNodeConfig CompletionNodeConfig::fromParameters(const ros::NodeHandle&
   c.classes = readParam(pnh, "classes", c.classes);
   c.surface_projection.radius =
       readParam(pnh, "surface_projection_radius", c.surface_projection.radius);
+  c.surface_projection.mirror =
+      readParam(pnh, "surface_projection_mirror", c.surface_projection.mirror);
   // Clouds far larger than an object are rejected before conversion, by the same limit.
   c.cloud_limits.max_points = c.pipeline.max_points;
   c.validate();

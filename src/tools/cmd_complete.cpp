@@ -25,6 +25,7 @@ struct CompleteOptions {
   bool keep_measured = false;
   int threads = 2;
   double surface_projection = SurfaceProjectionConfig{}.radius;
+  bool surface_mirror = SurfaceProjectionConfig{}.mirror;
 };
 
 /// PCD, PLY or a KITTI velodyne .bin (x y z of float32 x, y, z, reflectance).
@@ -87,6 +88,7 @@ CompletionPipeline makePipeline(const CompleteOptions& o) {
   cc.model_path = o.model;
   cc.num_threads = o.threads;
   cc.surface_projection.radius = o.surface_projection;
+  cc.surface_projection.mirror = o.surface_mirror;
   std::shared_ptr<const ReferenceBank> bank;
   if (!o.bank.empty()) {
     ReferenceBankConfig bc;
@@ -181,6 +183,9 @@ Command addCompleteCommand(CLI::App& app) {
                   "Radius (canonical frame, car length 1) within which the network's points are "
                   "projected onto the measured surface (default 0.05; 0: the network's own points)")
       ->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--surface-mirror", o->surface_mirror,
+                  "Project onto the scan mirrored in the car's plane of symmetry too (default "
+                  "true)");
   return [o]() {
     std::error_code ec;
     if (fs::is_directory(o->in, ec))

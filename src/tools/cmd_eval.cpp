@@ -31,6 +31,9 @@ Command addEvalCommand(CLI::App& app) {
                   "Radius (canonical frame, car length 1) within which the network's points are "
                   "projected onto the measured surface (default 0.05; 0: the network's own points)")
       ->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--surface-mirror", opt->surface_projection.mirror,
+                  "Project onto the scan mirrored in the car's plane of symmetry too (default "
+                  "true)");
   return [opt]() {
     if (opt->dataset.empty() && opt->kitti_sets.empty() && opt->real_scans.empty()) {
       throw UserError("nothing to evaluate: give --data, --kitti or --real");

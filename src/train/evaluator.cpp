@@ -268,6 +268,7 @@ void writeResults(const EvalConfig& config, const EvalResult& result, const Eval
   j["model"] = config.model_path;
   j["seconds"] = result.seconds;
   j["surface_projection_radius"] = config.surface_projection.radius;
+  j["surface_projection_mirror"] = config.surface_projection.mirror;
   for (const auto& [name, m] : result.sets) {
     j["sets"][name]["samples"] = m.samples;
     j["sets"][name]["mean"] = m.mean;

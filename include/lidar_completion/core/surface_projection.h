@@ -10,8 +10,11 @@
 /// projection). Neighbours that lie along a line (one scan line: the spread across it under 5%
 /// of the spread along it) fix no plane, and the point is left alone. It moves p along the surface
 /// normal only, so the network's spacing along the surface (its coverage) is kept while its offset
-/// from the seen surface is removed. docs/RESULTS.md ("Projecting onto the measured surface") chose
-/// the defaults on the validation split.
+/// from the seen surface is removed. With `mirror`, the measured points reflected in z = 0 count as
+/// measured too: in the canonical car frame that is the car's plane of left-right symmetry, so the
+/// seen side stands in for the unseen one (it needs a box centred on the car, as the network's
+/// mirrored seeds do). docs/RESULTS.md ("Projecting onto the measured surface") chose the defaults
+/// on the validation split.
 #include <cstddef>
 
 #include "lidar_completion/core/point_cloud.h"
@@ -24,6 +27,9 @@ struct SurfaceProjectionConfig {
   double radius = 0.05;
   std::size_t min_neighbors = 5;   ///< fewer measured points in reach: the point is left alone
   std::size_t max_neighbors = 32;  ///< nearest measured points used per point (bounds the cost)
+  /// Also project onto the measured points mirrored in z = 0 (canonical frame: the car's plane of
+  /// symmetry).
+  bool mirror = true;
 
   bool enabled() const { return radius > 0; }
   /// Throws std::invalid_argument naming the field: radius finite in [0, 1], min_neighbors >= 3

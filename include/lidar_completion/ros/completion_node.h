@@ -64,6 +64,7 @@ struct CompletionNodeConfig {
   PipelineConfig pipeline;  ///< mmd_refresh defaults to budget in the node
   /// ~surface_projection_radius: the network's points near the measured surface are projected
   /// onto it (core/surface_projection.h); 0 publishes the network's own points.
+  /// ~surface_projection_mirror: the mirrored scan stands in for the unseen side.
   SurfaceProjectionConfig surface_projection;
   CloudLimits cloud_limits;
   /// Reads ~parameters; throws std::invalid_argument naming the bad one.
