@@ -12,8 +12,9 @@
 namespace lidar_completion {
 namespace {
 
-/// The weighted spread across the neighbourhood's main direction, relative to the spread along it,
-/// below which the neighbours are a line (chosen on the validation split with the radius).
+/// The neighbourhood's weighted variance across its main direction (second eigenvalue), relative
+/// to the variance along it (largest), below which the neighbours are a line (set on the
+/// validation split with the radius).
 constexpr double kMinPlaneSpread = 0.05;
 
 /// p projected onto the weighted plane of `neighbors` (indices into surface); p itself when they
@@ -82,7 +83,7 @@ PointCloud projectOntoMeasuredSurface(const PointCloud& completion, const PointC
   for (Eigen::Vector3d& p : out) {
     std::int64_t nearest = 0;
     double nearest_squared = 0;
-    tree.nearest(p.data(), &nearest, &nearest_squared);  // most of the unseen side ends here
+    tree.nearest(p.data(), &nearest, &nearest_squared);  // points out of reach end here
     if (nearest_squared > squared_radius)
       continue;
     tree.nearestK(p.data(), config.max_neighbors, neighbors, squared_distances);

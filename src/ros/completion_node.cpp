@@ -203,12 +203,15 @@ CompletionNode::CompletionNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   gate_ = config_.pipeline;
   withhold_low_quality_ = config_.withhold_low_quality;
   mmd_budget_ms_ = config_.mmd_budget_ms;
-  ROS_INFO("completion: model %s (%s, %d points out), bank %s, target frame '%s'",
-           config_.model_path.c_str(),
-           pipeline_->completer().manifest().network.architecture.c_str(),
-           pipeline_->completer().manifest().network.outputPoints(),
-           config_.bank_dir.empty() ? "none (no MMD)" : config_.bank_dir.c_str(),
-           config_.target_frame.c_str());
+  const SurfaceProjectionConfig& projection = pipeline_->completer().surfaceProjection();
+  ROS_INFO(
+      "completion: model %s (%s, %d points out), surface projection %s (radius %g%s), bank "
+      "%s, target frame '%s'",
+      config_.model_path.c_str(), pipeline_->completer().manifest().network.architecture.c_str(),
+      pipeline_->completer().manifest().network.outputPoints(), projection.enabled() ? "on" : "off",
+      projection.radius, projection.mirror ? ", mirrored scan" : "",
+      config_.bank_dir.empty() ? "none (no MMD)" : config_.bank_dir.c_str(),
+      config_.target_frame.c_str());
   completed_pub_ = nh.advertise<sensor_msgs::PointCloud2>("completed", 10);
   objects_pub_ = nh.advertise<lidar_completion::CompletedObjectArray>("completed_objects", 10);
   diagnostics_pub_ =

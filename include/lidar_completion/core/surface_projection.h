@@ -1,20 +1,20 @@
 #pragma once
 /// Test-time refinement of a completion with the measured points it was made from: where the
-/// sensor saw the surface, the network's points are moved onto it; where it did not (the unseen
-/// side), they stay where the network put them. The point count and the points' order are kept.
+/// sensor saw the surface (or its mirror image, below), the network's points are moved onto it;
+/// elsewhere they stay where the network put them. The point count and the points' order are kept.
 ///
 /// Each completion point p with at least min_neighbors measured points among its max_neighbors
 /// nearest within `radius` is projected onto the plane fitted to those points with Gaussian
 /// weights w = exp(-4 |q - p|^2 / radius^2): p' = p - ((p - m) . n) n, with m the weighted mean
 /// and n the direction of least weighted variance (a first-order moving-least-squares
-/// projection). Neighbours that lie along a line (one scan line: the spread across it under 5%
-/// of the spread along it) fix no plane, and the point is left alone. It moves p along the surface
-/// normal only, so the network's spacing along the surface (its coverage) is kept while its offset
-/// from the seen surface is removed. With `mirror`, the measured points reflected in z = 0 count as
-/// measured too: in the canonical car frame that is the car's plane of left-right symmetry, so the
-/// seen side stands in for the unseen one (it needs a box centred on the car, as the network's
-/// mirrored seeds do). docs/RESULTS.md ("Projecting onto the measured surface") chose the defaults
-/// on the validation split.
+/// projection). Neighbours that lie along a line (one scan line: the variance across it under
+/// 5% of the variance along it) fix no plane, and the point is left alone. It moves p along the
+/// surface normal only, so the network's spacing along the surface (its coverage) is kept while its
+/// offset from the seen surface is removed. With `mirror`, the measured points reflected in z = 0
+/// count as measured too: in the canonical car frame that is the car's plane of left-right
+/// symmetry, so the seen side stands in for the unseen one (it needs a box centred on the car, as
+/// the network's mirrored seeds do). docs/RESULTS.md ("Projecting onto the measured surface") chose
+/// the defaults on the validation split.
 #include <cstddef>
 
 #include "lidar_completion/core/point_cloud.h"
