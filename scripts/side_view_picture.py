@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Side views of chosen test views: the input, the network's own points, the completion with the
-surface projection (the node's default), and the truth, one row per view (docs/RESULTS.md,
+surface projection (the default of `complete` and `eval`), and the truth, one row per view (docs/RESULTS.md,
 "Projecting onto the measured surface").
 
 Usage: scripts/side_view_picture.py --out PNG [--model M] [--data DIR] [--radius R]
@@ -11,47 +11,15 @@ views whose input shows the wheels), at most one per mesh. Needs the built tool 
 import argparse
 import glob
 import os
-import struct
 import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from nearest_training_car import read_pcd, write_pcd  # noqa: E402  the package's binary PCDs
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 TOOL = os.path.join(ROOT, "build/devel/lib/lidar_completion/lidar_completion")
-
-
-def read_pcd(path):
-    """x y z of a binary or ascii PCD with float x y z as its first three fields."""
-    with open(path, "rb") as f:
-        fields, count, data = [], 0, ""
-        while True:
-            line = f.readline()
-            if not line:
-                sys.exit(f"{path}: no DATA line")
-            words = line.decode().split()
-            if words and words[0] == "FIELDS":
-                fields = words[1:]
-            elif words and words[0] == "POINTS":
-                count = int(words[1])
-            elif words and words[0] == "DATA":
-                data = words[1]
-                break
-        if fields[:3] != ["x", "y", "z"]:
-            sys.exit(f"{path}: fields {fields}, expected x y z first")
-        if data == "ascii":
-            return [tuple(map(float, f.readline().split()[:3])) for _ in range(count)]
-        size = 4 * len(fields)
-        raw = f.read(size * count)
-        return [struct.unpack_from("3f", raw, size * i) for i in range(count)]
-
-
-def write_pcd(path, points):
-    with open(path, "w") as f:
-        f.write("VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n")
-        f.write(f"WIDTH {len(points)}\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\n")
-        f.write(f"POINTS {len(points)}\nDATA ascii\n")
-        for p in points:
-            f.write("%.7g %.7g %.7g\n" % p)
 
 
 def densest_side_views(data, n):

@@ -69,12 +69,14 @@ PointCloud projectOntoMeasuredSurface(const PointCloud& completion, const PointC
   PointCloud out = completion;
   if (!config.enabled() || measured.size() < config.min_neighbors)
     return out;
-  PointCloud surface = measured;
+  PointCloud with_mirror;  // the measured points and their mirror images; unused without mirror
   if (config.mirror) {
-    surface.reserve(2 * measured.size());
+    with_mirror = measured;
+    with_mirror.reserve(2 * measured.size());
     for (const Eigen::Vector3d& q : measured)
-      surface.emplace_back(q.x(), q.y(), -q.z());
+      with_mirror.emplace_back(q.x(), q.y(), -q.z());
   }
+  const PointCloud& surface = config.mirror ? with_mirror : measured;
   const KdTree<double> tree(view(surface));
   const double squared_radius = config.radius * config.radius;
   const double inverse_scale = 4.0 / squared_radius;

@@ -24,8 +24,7 @@ struct CompleteOptions {
   bool canonical = false;
   bool keep_measured = false;
   int threads = 2;
-  double surface_projection = SurfaceProjectionConfig{}.radius;
-  bool surface_mirror = SurfaceProjectionConfig{}.mirror;
+  SurfaceProjectionConfig surface_projection;
 };
 
 /// PCD, PLY or a KITTI velodyne .bin (x y z of float32 x, y, z, reflectance).
@@ -87,8 +86,7 @@ CompletionPipeline makePipeline(const CompleteOptions& o) {
   CompleterConfig cc;
   cc.model_path = o.model;
   cc.num_threads = o.threads;
-  cc.surface_projection.radius = o.surface_projection;
-  cc.surface_projection.mirror = o.surface_mirror;
+  cc.surface_projection = o.surface_projection;
   std::shared_ptr<const ReferenceBank> bank;
   if (!o.bank.empty()) {
     ReferenceBankConfig bc;
@@ -179,13 +177,7 @@ Command addCompleteCommand(CLI::App& app) {
                 "Append the measured points to the completion, marked by a `measured` field (1 "
                 "measured, 0 network); Fidelity and MMD stay on the network's points");
   cmd->add_option("--threads", o->threads, "Threads (default 2)")->check(CLI::Range(1, 64));
-  cmd->add_option("--surface-projection", o->surface_projection,
-                  "Radius (canonical frame, car length 1) within which the network's points are "
-                  "projected onto the measured surface (default 0.05; 0: the network's own points)")
-      ->check(CLI::Range(0.0, 1.0));
-  cmd->add_option("--surface-mirror", o->surface_mirror,
-                  "Project onto the scan mirrored in the car's plane of symmetry too (default "
-                  "true)");
+  addSurfaceProjectionOptions(cmd, o->surface_projection);
   return [o]() {
     std::error_code ec;
     if (fs::is_directory(o->in, ec))

@@ -27,13 +27,7 @@ Command addEvalCommand(CLI::App& app) {
   cmd->add_option("--out", opt->out_dir, "Write results.json, results.md and grid.png here");
   cmd->add_option("--limit", opt->limit, "At most this many samples per set");
   cmd->add_option("--threads", opt->num_threads, "Threads (default 2)");
-  cmd->add_option("--surface-projection", opt->surface_projection.radius,
-                  "Radius (canonical frame, car length 1) within which the network's points are "
-                  "projected onto the measured surface (default 0.05; 0: the network's own points)")
-      ->check(CLI::Range(0.0, 1.0));
-  cmd->add_option("--surface-mirror", opt->surface_projection.mirror,
-                  "Project onto the scan mirrored in the car's plane of symmetry too (default "
-                  "true)");
+  addSurfaceProjectionOptions(cmd, opt->surface_projection);
   return [opt]() {
     if (opt->dataset.empty() && opt->kitti_sets.empty() && opt->real_scans.empty()) {
       throw UserError("nothing to evaluate: give --data, --kitti or --real");

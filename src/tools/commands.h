@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "lidar_completion/core/surface_projection.h"
+
 namespace lidar_completion::tools {
 
 /// Exit codes shared by every subcommand.
@@ -23,6 +25,17 @@ class UserError : public std::runtime_error {
 };
 
 using Command = std::function<int()>;
+
+/// --surface-projection and --surface-mirror (`complete`, `eval`): core/surface_projection.h.
+inline void addSurfaceProjectionOptions(CLI::App* cmd, SurfaceProjectionConfig& config) {
+  cmd->add_option("--surface-projection", config.radius,
+                  "Radius (canonical frame, car length 1) within which the network's points are "
+                  "projected onto the measured surface (default 0.05; 0: the network's own points)")
+      ->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--surface-mirror", config.mirror,
+                  "Project onto the scan mirrored in the car's plane of symmetry too (default "
+                  "true)");
+}
 
 Command addLossCommand(CLI::App& app);
 Command addMetricsCommand(CLI::App& app);
