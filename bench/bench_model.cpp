@@ -243,6 +243,37 @@ void BM_ShippedCompleter(benchmark::State& state) {
   state.counters["p99_ms"] = ms[std::min(ms.size() - 1, ms.size() * 99 / 100)];
 }
 
+/// The surface projection alone (core/surface_projection.h), on the shipped model's own points
+/// for the scan-like inputs of BM_ShippedCompleter, one thread (as each of the node's two objects
+/// at a time); arg: the mirror off or on.
+void BM_SurfaceProjection(benchmark::State& state) {
+  lc::CompleterConfig config;
+  config.model_path = std::string(LC_SOURCE_DIR) + "/models/online_landau.pt";
+  config.surface_projection.radius = 0;
+  const auto completer = lc::Completer::load(config);
+  lc::SurfaceProjectionConfig projection;
+  projection.mirror = state.range(0) != 0;
+  std::mt19937_64 rng(3);
+  std::vector<lc::PointCloud> inputs, completions;
+  for (auto n : inputSizes(256)) {
+    inputs.push_back(scanLikeInput(n, rng));
+    completions.push_back(completer->complete(inputs.back()));
+  }
+  std::vector<double> ms;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const std::size_t k = i++ % inputs.size();
+    const auto t0 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(
+        lc::projectOntoMeasuredSurface(completions[k], inputs[k], projection).data());
+    ms.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  }
+  std::sort(ms.begin(), ms.end());
+  state.counters["p50_ms"] = ms[ms.size() / 2];
+  state.counters["p99_ms"] = ms[std::min(ms.size() - 1, ms.size() * 99 / 100)];
+}
+
 }  // namespace
 
 BENCHMARK(BM_ShippedCompleter)
@@ -250,6 +281,13 @@ BENCHMARK(BM_ShippedCompleter)
     ->Arg(50)
     ->ArgName("radius_x1e3")
     ->Iterations(1000)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_SurfaceProjection)
+    ->Arg(0)
+    ->Arg(1)
+    ->ArgName("mirror")
+    ->Iterations(1024)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK(BM_SegmentMax)

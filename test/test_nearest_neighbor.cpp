@@ -219,6 +219,38 @@ TEST(KdTree, NearestKAreTheKClosestInOrder) {
   EXPECT_EQ(index.size(), r.size());
 }
 
+TEST(KdTree, BoundedNearestKAreTheClosestWithinTheBound) {
+  std::mt19937 rng(testSeed(13));
+  const PointCloud r = randomCloud(rng, 2000), q = randomCloud(rng, 60, 1.5);
+  const KdTree<double> tree(view(r));
+  std::vector<std::int64_t> index;
+  std::vector<double> squared;
+  for (const double bound : {0.0, 0.01, 0.05, 0.3, 10.0}) {
+    for (const auto& query : q) {
+      std::vector<double> within;
+      for (const auto& p : r)
+        if ((p - query).squaredNorm() <= bound)
+          within.push_back((p - query).squaredNorm());
+      std::sort(within.begin(), within.end());
+      within.resize(std::min<std::size_t>(within.size(), 16));
+      tree.nearestK(query.data(), 16, index, squared, bound);
+      ASSERT_EQ(squared.size(), within.size()) << bound;
+      ASSERT_EQ(index.size(), within.size());
+      for (std::size_t n = 0; n < within.size(); ++n) {
+        EXPECT_NEAR(squared[n], within[n], 1e-12) << bound << " " << n;
+        EXPECT_NEAR((r[static_cast<std::size_t>(index[n])] - query).squaredNorm(), squared[n], 1e-12);
+      }
+    }
+  }
+  // A point exactly at the bound is inside it (the bound is inclusive, as `<=` above).
+  const PointCloud grid = {{0, 0, 0}, {1, 0, 0}, {0, 2, 0}, {0, 0, 3}};
+  const KdTree<double> grid_tree(view(grid));
+  const double origin[3] = {0, 0, 0};
+  grid_tree.nearestK(origin, 4, index, squared, 4.0);
+  EXPECT_EQ(index, (std::vector<std::int64_t>{0, 1, 2}));
+  EXPECT_EQ(squared, (std::vector<double>{0, 1, 4}));
+}
+
 TEST(KdTree, MatchesExhaustiveSearch) {
   std::mt19937 rng(testSeed(11));
   const PointCloud r = randomCloud(rng, 4000), q = randomCloud(rng, 300, 1.5);

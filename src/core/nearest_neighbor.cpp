@@ -55,6 +55,42 @@ void bruteForce(CloudView<Scalar> query, std::size_t begin, std::size_t end,
   }
 }
 
+/// nanoflann's result-set interface for the k nearest points at most `bound` away (squared),
+/// nearest first. Unlike nanoflann's KNNResultSet it prunes by the bound before k points are
+/// found; among equal distances the point found first stays first, as there.
+template <typename Scalar>
+class BoundedNearestK {
+ public:
+  BoundedNearestK(std::size_t k, Scalar bound, std::uint32_t* indices, Scalar* squared)
+      : k_(k), indices_(indices), squared_(squared) {
+    // nanoflann keeps a point when its distance is below worstDist(): the next value up keeps
+    // the points exactly at the bound.
+    bound_ = std::nextafter(bound, std::numeric_limits<Scalar>::infinity());
+  }
+  std::size_t size() const { return count_; }
+  bool full() const { return count_ == k_; }
+  Scalar worstDist() const { return full() ? squared_[k_ - 1] : bound_; }
+  bool addPoint(Scalar squared, std::uint32_t index) {
+    // nanoflann reads worstDist() once per leaf, so a point may arrive that is no longer closer.
+    if (full() && !(squared < squared_[k_ - 1]))
+      return true;
+    std::size_t i = full() ? k_ - 1 : count_++;  // full: the farthest kept point drops out
+    for (; i > 0 && squared_[i - 1] > squared; --i) {
+      squared_[i] = squared_[i - 1];
+      indices_[i] = indices_[i - 1];
+    }
+    squared_[i] = squared;
+    indices_[i] = index;
+    return true;  // the search goes on
+  }
+
+ private:
+  std::size_t k_, count_ = 0;
+  Scalar bound_;
+  std::uint32_t* indices_;
+  Scalar* squared_;
+};
+
 /// A reference set prepared for searching: a tree, or nothing when brute force is cheaper.
 template <typename Scalar>
 struct SearchTarget {
@@ -252,13 +288,14 @@ void KdTree<Scalar>::nearest(const Scalar* query, std::int64_t* index,
 template <typename Scalar>
 void KdTree<Scalar>::nearestK(const Scalar* query, std::size_t k,
                               std::vector<std::int64_t>& indices,
-                              std::vector<Scalar>& squared_distances) const {
+                              std::vector<Scalar>& squared_distances,
+                              Scalar max_squared_distance) const {
   k = std::min(k, size());
   std::vector<std::uint32_t> found(k);
   squared_distances.resize(k);
-  nanoflann::KNNResultSet<Scalar, std::uint32_t> result(k);
-  result.init(found.data(), squared_distances.data());
-  impl_->tree.findNeighbors(result, query, nanoflann::SearchParams());
+  BoundedNearestK<Scalar> result(k, max_squared_distance, found.data(), squared_distances.data());
+  if (k > 0)
+    impl_->tree.findNeighbors(result, query, nanoflann::SearchParams());
   k = result.size();
   indices.assign(found.begin(), found.begin() + static_cast<std::ptrdiff_t>(k));
   squared_distances.resize(k);

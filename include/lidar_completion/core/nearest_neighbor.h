@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -101,9 +102,12 @@ class KdTree {
   /// Nearest reference point of `query` (3 values): its index and squared distance.
   void nearest(const Scalar* query, std::int64_t* index, Scalar* squared_distance) const;
   /// The min(k, size()) reference points nearest to `query`, nearest first: indices and squared
-  /// distances (both resized).
+  /// distances (both resized). With max_squared_distance, only points at most that far (squared)
+  /// are returned, and the search prunes by it from the start: a neighbourhood query (the k
+  /// nearest within a radius) costs a fraction of the unbounded one.
   void nearestK(const Scalar* query, std::size_t k, std::vector<std::int64_t>& indices,
-                std::vector<Scalar>& squared_distances) const;
+                std::vector<Scalar>& squared_distances,
+                Scalar max_squared_distance = std::numeric_limits<Scalar>::infinity()) const;
   /// Indices of all reference points within `radius` of `query` (unsorted).
   void withinRadius(const Scalar* query, Scalar radius, std::vector<std::int64_t>& indices) const;
   std::size_t size() const;
