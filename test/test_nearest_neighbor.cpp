@@ -238,7 +238,8 @@ TEST(KdTree, BoundedNearestKAreTheClosestWithinTheBound) {
       ASSERT_EQ(index.size(), within.size());
       for (std::size_t n = 0; n < within.size(); ++n) {
         EXPECT_NEAR(squared[n], within[n], 1e-12) << bound << " " << n;
-        EXPECT_NEAR((r[static_cast<std::size_t>(index[n])] - query).squaredNorm(), squared[n], 1e-12);
+        EXPECT_NEAR((r[static_cast<std::size_t>(index[n])] - query).squaredNorm(), squared[n],
+                    1e-12);
       }
     }
   }
