@@ -245,7 +245,8 @@ void BM_ShippedCompleter(benchmark::State& state) {
 
 /// The surface projection alone (core/surface_projection.h), on the shipped model's own points
 /// for the scan-like inputs of BM_ShippedCompleter, one thread (as each of the node's two objects
-/// at a time); arg: the mirror off or on.
+/// at a time); args: the mirror off or on, and the input's point count (0: the inputSizes()
+/// counts, up to 2,048; the projection uses every input point, and close cars have 5,000-30,000).
 void BM_SurfaceProjection(benchmark::State& state) {
   lc::CompleterConfig config;
   config.model_path = std::string(LC_SOURCE_DIR) + "/models/online_landau.pt";
@@ -256,7 +257,7 @@ void BM_SurfaceProjection(benchmark::State& state) {
   std::mt19937_64 rng(3);
   std::vector<lc::PointCloud> inputs, completions;
   for (auto n : inputSizes(256)) {
-    inputs.push_back(scanLikeInput(n, rng));
+    inputs.push_back(scanLikeInput(state.range(1) > 0 ? state.range(1) : n, rng));
     completions.push_back(completer->complete(inputs.back()));
   }
   std::vector<double> ms;
@@ -284,10 +285,12 @@ BENCHMARK(BM_ShippedCompleter)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK(BM_SurfaceProjection)
-    ->Arg(0)
-    ->Arg(1)
-    ->ArgName("mirror")
-    ->Iterations(1024)
+    ->Args({0, 0})
+    ->Args({1, 0})
+    ->Args({1, 8192})
+    ->Args({1, 32768})
+    ->ArgNames({"mirror", "points"})
+    ->Iterations(256)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK(BM_SegmentMax)

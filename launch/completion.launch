@@ -11,8 +11,10 @@
   <arg name="parallel_objects" default="2"/>
   <!-- exact MMD values: every completion, per track within a budget per message, or off (the gate's yes/no is always on with a bank) -->
   <arg name="mmd_refresh" default="budget"/>
-  <!-- 0.05: the network's points near the measured surface (and its mirror image) projected onto it (docs/RESULTS.md; ~2.6 ms more per object, too much for every sweep at 10 Hz on 2 cores); 0 = the network's own points -->
-  <arg name="surface_projection_radius" default="0.0"/>
+  <!-- 0.05: the network's points near the measured surface (and its mirror image) projected onto it (docs/RESULTS.md; ~1 ms more per object, every sweep kept at 10 Hz on 2 cores); 0 = the network's own points -->
+  <arg name="surface_projection_radius" default="0.05"/>
+  <!-- scans with more points are thinned to this many for the projection (0: all) -->
+  <arg name="surface_projection_max_points" default="4096"/>
   <arg name="manager" default="lidar_completion_manager"/>
   <arg name="start_manager" default="true"/>
 
@@ -30,6 +32,7 @@
     <param name="parallel_objects" value="$(arg parallel_objects)"/>
     <param name="mmd_refresh" value="$(arg mmd_refresh)"/>
     <param name="surface_projection_radius" value="$(arg surface_projection_radius)"/>
+    <param name="surface_projection_max_points" value="$(arg surface_projection_max_points)"/>
     <remap from="objects" to="$(arg input)"/>
     <remap from="points" to="$(arg points)"/>
   </node>

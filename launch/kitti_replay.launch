@@ -18,7 +18,8 @@
   <arg name="parallel_objects" default="2"/>
   <!-- exact MMD values: every completion, per track within a budget per message, or off (the gate's yes/no is always on with a bank) -->
   <arg name="mmd_refresh" default="budget"/>
-  <arg name="surface_projection_radius" default="0.0"/>
+  <arg name="surface_projection_radius" default="0.05"/>
+  <arg name="surface_projection_max_points" default="4096"/>
   <!-- true: everything stops when the bag ends (headless replay); rostests set false. -->
   <arg name="stop_at_end" default="true"/>
   <!-- true: the bag plays in a loop (soak tests); the clock jumps back at each restart. -->
@@ -45,6 +46,7 @@
     <arg name="parallel_objects" value="$(arg parallel_objects)"/>
     <arg name="mmd_refresh" value="$(arg mmd_refresh)"/>
     <arg name="surface_projection_radius" value="$(arg surface_projection_radius)"/>
+    <arg name="surface_projection_max_points" value="$(arg surface_projection_max_points)"/>
     <arg name="start_manager" value="false"/>
   </include>
   <node if="$(eval record != '')" pkg="rosbag" type="record" name="record"

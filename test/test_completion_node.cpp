@@ -207,6 +207,9 @@ TEST(Completion, ParametersOfTheWrongTypeOrOutOfRangeAreRefusedByName) {
                                 {"surface_projection_radius", XmlRpc::XmlRpcValue(-0.1)},
                                 {"surface_projection_radius", XmlRpc::XmlRpcValue("far")},
                                 {"surface_projection_mirror", XmlRpc::XmlRpcValue(0.5)},
+                                {"surface_projection_max_points", XmlRpc::XmlRpcValue(-1)},
+                                {"surface_projection_max_points", XmlRpc::XmlRpcValue(3)},
+                                {"surface_projection_max_points", XmlRpc::XmlRpcValue("many")},
                                 {"classes", XmlRpc::XmlRpcValue("Car")}};
   for (std::size_t k = 0; k < cases.size(); ++k) {
     const Case& c = cases[k];

@@ -115,6 +115,39 @@ TEST(SurfaceProjection, RejectsBadConfigsNamingTheField) {
   c = {};
   c.max_neighbors = 4;
   expectThrowNaming(c, "max_neighbors");
+  c = {};
+  c.max_measured_points = 3;
+  expectThrowNaming(c, "max_measured_points");
+  c.max_measured_points = 0;  // all of them
+  EXPECT_NO_THROW(c.validate());
+}
+
+TEST(SurfaceProjection, ThinsLargeScansTheSameWayEachTime) {
+  // A curved surface, so that which measured points are kept changes the result.
+  const lc::PointCloud measured = spherePoints(40000, 5);  // ~30 points per neighbourhood
+  lc::PointCloud completion;
+  for (const Eigen::Vector3d& p : spherePoints(300, 6))
+    completion.push_back(1.02 * p);  // 0.02 off the surface, within the radius
+  lc::SurfaceProjectionConfig thinned;
+  thinned.max_measured_points = 12000;  // ~9 points per neighbourhood
+  lc::SurfaceProjectionConfig all = thinned;
+  all.max_measured_points = 0;
+  const lc::PointCloud a = lc::projectOntoMeasuredSurface(completion, measured, thinned);
+  const lc::PointCloud b = lc::projectOntoMeasuredSurface(completion, measured, thinned);
+  const lc::PointCloud c = lc::projectOntoMeasuredSurface(completion, measured, all);
+  EXPECT_EQ(a, b);  // a fixed seed: the same input gives the same output
+  EXPECT_NE(a, c);  // and it did thin
+  std::size_t on_surface_thinned = 0, on_surface_all = 0;  // a few lack 5 neighbours when thinned
+  for (std::size_t i = 0; i < completion.size(); ++i) {
+    on_surface_thinned += std::abs(a[i].norm() - 1.0) < 0.005;
+    on_surface_all += std::abs(c[i].norm() - 1.0) < 0.005;
+  }
+  EXPECT_GE(on_surface_thinned, 290u);
+  EXPECT_EQ(on_surface_all, completion.size());
+  // A scan under the limit is used whole.
+  const lc::PointCloud small = spherePoints(8000, 7);
+  EXPECT_EQ(lc::projectOntoMeasuredSurface(completion, small, thinned),
+            lc::projectOntoMeasuredSurface(completion, small, all));
 }
 
 TEST(SurfaceProjection, RejectsEmptyAndNonFiniteClouds) {

@@ -3,11 +3,13 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <cstdint>
+#include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "lidar_completion/core/nearest_neighbor.h"
+#include "lidar_completion/core/sampling.h"
 
 namespace lidar_completion {
 namespace {
@@ -55,6 +57,10 @@ void SurfaceProjectionConfig::validate() const {
   if (min_neighbors < 3)
     throw std::invalid_argument("surface_projection min_neighbors must be >= 3, got " +
                                 std::to_string(min_neighbors));
+  if (max_measured_points != 0 && max_measured_points < min_neighbors)
+    throw std::invalid_argument(
+        "surface_projection max_measured_points (" + std::to_string(max_measured_points) +
+        ") must be 0 (all) or >= min_neighbors (" + std::to_string(min_neighbors) + ")");
   if (max_neighbors < min_neighbors)
     throw std::invalid_argument("surface_projection max_neighbors (" +
                                 std::to_string(max_neighbors) + ") must be >= min_neighbors (" +
@@ -69,14 +75,23 @@ PointCloud projectOntoMeasuredSurface(const PointCloud& completion, const PointC
   PointCloud out = completion;
   if (!config.enabled() || measured.size() < config.min_neighbors)
     return out;
-  PointCloud with_mirror;  // the measured points and their mirror images; unused without mirror
-  if (config.mirror) {
-    with_mirror = measured;
-    with_mirror.reserve(2 * measured.size());
-    for (const Eigen::Vector3d& q : measured)
-      with_mirror.emplace_back(q.x(), q.y(), -q.z());
+  PointCloud thinned;  // the measured points thinned and/or with their mirror images
+  const bool thin = config.max_measured_points > 0 && measured.size() > config.max_measured_points;
+  if (thin) {
+    std::mt19937_64 rng(0x5eed);  // fixed: the same input always gives the same output
+    thinned = randomSubset(measured, config.max_measured_points, rng);
+  } else if (config.mirror) {
+    thinned = measured;
   }
-  const PointCloud& surface = config.mirror ? with_mirror : measured;
+  if (config.mirror) {
+    const std::size_t seen = thinned.size();
+    thinned.reserve(2 * seen);
+    for (std::size_t i = 0; i < seen; ++i) {
+      const Eigen::Vector3d q = thinned[i];
+      thinned.emplace_back(q.x(), q.y(), -q.z());
+    }
+  }
+  const PointCloud& surface = thin || config.mirror ? thinned : measured;
   const KdTree<double> tree(view(surface));
   const double squared_radius = config.radius * config.radius;
   const double inverse_scale = 4.0 / squared_radius;

@@ -119,6 +119,11 @@ void CompletionNodeConfig::validate() const {
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(std::string("~") + e.what());
   }
+  const std::size_t projection_points = surface_projection.max_measured_points;
+  if (projection_points != 0 && projection_points < surface_projection.min_neighbors)
+    throw std::invalid_argument("~surface_projection_max_points must be 0 (all) or >= " +
+                                std::to_string(surface_projection.min_neighbors) + ", got " +
+                                std::to_string(projection_points));
   try {
     surface_projection.validate();
   } catch (const std::invalid_argument& e) {
@@ -168,6 +173,13 @@ CompletionNodeConfig CompletionNodeConfig::fromParameters(const ros::NodeHandle&
       readParam(pnh, "surface_projection_radius", c.surface_projection.radius);
   c.surface_projection.mirror =
       readParam(pnh, "surface_projection_mirror", c.surface_projection.mirror);
+  const int projection_points =
+      readParam(pnh, "surface_projection_max_points",
+                static_cast<int>(c.surface_projection.max_measured_points));
+  if (projection_points < 0)
+    throw std::invalid_argument("~surface_projection_max_points must be >= 0 (0: all), got " +
+                                std::to_string(projection_points));
+  c.surface_projection.max_measured_points = static_cast<std::size_t>(projection_points);
   // Clouds far larger than an object are rejected before conversion, by the same limit.
   c.cloud_limits.max_points = c.pipeline.max_points;
   c.validate();
@@ -205,11 +217,11 @@ CompletionNode::CompletionNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   mmd_budget_ms_ = config_.mmd_budget_ms;
   const SurfaceProjectionConfig& projection = pipeline_->completer().surfaceProjection();
   ROS_INFO(
-      "completion: model %s (%s, %d points out), surface projection %s (radius %g%s), bank "
-      "%s, target frame '%s'",
+      "completion: model %s (%s, %d points out), surface projection %s (radius %g%s, at most "
+      "%zu measured points), bank %s, target frame '%s'",
       config_.model_path.c_str(), pipeline_->completer().manifest().network.architecture.c_str(),
       pipeline_->completer().manifest().network.outputPoints(), projection.enabled() ? "on" : "off",
-      projection.radius, projection.mirror ? ", mirrored scan" : "",
+      projection.radius, projection.mirror ? ", mirrored scan" : "", projection.max_measured_points,
       config_.bank_dir.empty() ? "none (no MMD)" : config_.bank_dir.c_str(),
       config_.target_frame.c_str());
   completed_pub_ = nh.advertise<sensor_msgs::PointCloud2>("completed", 10);

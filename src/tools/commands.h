@@ -35,6 +35,9 @@ inline void addSurfaceProjectionOptions(CLI::App* cmd, SurfaceProjectionConfig& 
   cmd->add_option("--surface-mirror", config.mirror,
                   "Project onto the scan mirrored in the car's plane of symmetry too (default "
                   "true)");
+  cmd->add_option("--surface-max-points", config.max_measured_points,
+                  "Measured points the projection uses at most: larger scans are thinned "
+                  "uniformly, fixed seed (default 4096; 0: all)");
 }
 
 Command addLossCommand(CLI::App& app);

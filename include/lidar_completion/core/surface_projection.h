@@ -27,13 +27,19 @@ struct SurfaceProjectionConfig {
   double radius = 0.05;
   std::size_t min_neighbors = 5;   ///< fewer measured points in reach: the point is left alone
   std::size_t max_neighbors = 32;  ///< nearest measured points used per point (bounds the cost)
+  /// A scan with more measured points is thinned to this many (drawn uniformly, fixed seed, so
+  /// the same input gives the same output) before the search tree is built: a close car has
+  /// 5,000-30,000 points and the tree over them (and their mirror image) costs more than the
+  /// queries. 0: all of them.
+  std::size_t max_measured_points = 4096;
   /// Also project onto the measured points mirrored in z = 0 (canonical frame: the car's plane of
   /// symmetry).
   bool mirror = true;
 
   bool enabled() const { return radius > 0; }
   /// Throws std::invalid_argument naming the field: radius finite in [0, 1], min_neighbors >= 3
-  /// (a plane needs three points), max_neighbors >= min_neighbors.
+  /// (a plane needs three points), max_neighbors >= min_neighbors, max_measured_points 0 or
+  /// >= min_neighbors.
   void validate() const;
 };
 

@@ -63,14 +63,11 @@ struct CompletionNodeConfig {
   std::vector<std::string> classes{"Car"};
   PipelineConfig pipeline;  ///< mmd_refresh defaults to budget in the node
   /// ~surface_projection_radius: the network's points near the measured surface are projected
-  /// onto it (core/surface_projection.h); 0, the node's default, publishes the network's own
-  /// points: the projection's ~2.6 ms per object does not fit every sweep at 10 Hz on 2 cores.
-  /// ~surface_projection_mirror: the mirrored scan stands in for the unseen side.
-  SurfaceProjectionConfig surface_projection = [] {
-    SurfaceProjectionConfig off;
-    off.radius = 0;
-    return off;
-  }();
+  /// onto it (core/surface_projection.h; 0 publishes the network's own points);
+  /// ~surface_projection_mirror: the mirrored scan stands in for the unseen side;
+  /// ~surface_projection_max_points: larger scans are thinned to this many for it (0: all).
+  /// The defaults are the core's: on, and it keeps every sweep of the 10 Hz replay.
+  SurfaceProjectionConfig surface_projection;
   CloudLimits cloud_limits;
   /// Reads ~parameters; throws std::invalid_argument naming the bad one.
   static CompletionNodeConfig fromParameters(const ros::NodeHandle& pnh);
