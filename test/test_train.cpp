@@ -6,12 +6,15 @@
 #include <set>
 #include <sstream>
 
+#include "lidar_completion/core/canonical_frame.h"
 #include "lidar_completion/core/folder_lock.h"
 #include "lidar_completion/core/gnuplot.h"
+#include "lidar_completion/core/io.h"
 #include "lidar_completion/losses/distillation.h"
 #include "lidar_completion/model/manifest.h"
 #include "lidar_completion/model/network_io.h"
 #include "lidar_completion/sim/dataset.h"
+#include "lidar_completion/sim/kitti.h"
 #include "lidar_completion/train/evaluator.h"
 #include "lidar_completion/train/trainer.h"
 #include "test_util.h"
@@ -486,6 +489,60 @@ TEST(Evaluator, WritesPerObjectRowsAndAPicture) {
   }
   fs::remove_all(run);
   fs::remove_all(out);
+}
+
+/// A PCN KITTI layout folder at `dir` with `cars` cars of 80 points on the near side of a
+/// 4 x 1.8 x 1.5 m box 10 m ahead, one tracklet.
+void writeKittiLayout(const fs::path& dir, int cars) {
+  fs::create_directories(dir / "cars");
+  fs::create_directories(dir / "bboxes");
+  fs::create_directories(dir / "tracklets");
+  OrientedBox box;
+  box.center = {10, 0, -1};
+  box.length = 4;
+  box.width = 1.8;
+  box.height = 1.5;
+  std::ofstream tracklet(dir / "tracklets" / "tracklet_0.txt");
+  for (int i = 0; i < cars; ++i) {
+    const std::string id = "frame_" + std::to_string(i) + "_car_0";
+    PointCloud side;
+    for (int k = 0; k < 80; ++k)
+      side.emplace_back(8 + 0.05 * k, -0.9, -1.7 + 0.015 * (k % 40));
+    savePointCloud((dir / "cars" / (id + ".pcd")).string(), side);
+    writeBoxCorners((dir / "bboxes" / (id + ".txt")).string(), box.corners());
+    tracklet << id << "\n";
+  }
+}
+
+// Two --kitti folders with the same name (kitti_sim/cars, kitti_sim/clear005/cars) stay two sets;
+// the same folder twice is refused.
+TEST(Evaluator, KittiFoldersOfTheSameNameStayApart) {
+  const fs::path root = fs::temp_directory_path() / ("lc_eval_kitti_" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  writeKittiLayout(root / "sim" / "cars", 2);
+  writeKittiLayout(root / "sim" / "clear" / "cars", 3);
+  TrainConfig config = smallConfig((root / "run").string());
+  config.steps = 2;
+  EvalConfig ec;
+  ec.model_path = train(config, false).model_path;
+  ec.kitti_sets = {(root / "sim" / "cars").string(), (root / "sim" / "clear" / "cars/").string()};
+  ec.out_dir = (root / "out").string();
+  const EvalResult r = evaluate(ec);
+  ASSERT_EQ(r.sets.count("kitti:sim/cars"), 1u);
+  ASSERT_EQ(r.sets.count("kitti:clear/cars"), 1u);
+  EXPECT_EQ(r.sets.at("kitti:sim/cars").samples, 2u);
+  EXPECT_EQ(r.sets.at("kitti:clear/cars").samples, 3u);
+  ec.kitti_sets = {(root / "sim" / "cars").string()};  // alone: the plain name, as before
+  EXPECT_EQ(evaluate(ec).sets.count("kitti:cars"), 1u);
+  ec.kitti_sets = {(root / "sim" / "cars").string(),
+                   (root / "sim" / ".." / "sim" / "cars").string()};
+  try {
+    evaluate(ec);
+    ADD_FAILURE() << "the same folder twice was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("given twice"), std::string::npos) << e.what();
+  }
+  fs::remove_all(root);
 }
 
 TEST(Evaluator, ConsistencyOnHandMadeTracks) {

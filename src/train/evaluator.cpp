@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iomanip>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 
 #include "lidar_completion/core/gnuplot.h"
@@ -221,9 +222,40 @@ SetMetrics evaluateSplit(EvalContext& ctx) {
   return ctx.summarize(first);
 }
 
-SetMetrics evaluateKittiSet(EvalContext& ctx, const std::string& dir) {
+/// "kitti:<folder>" per --kitti folder; where two folders share a name (kitti_sim/cars and
+/// kitti_sim/clear005/cars), their parents' names are added until the names differ, so that no two
+/// sets merge. Throws std::invalid_argument for the same folder given twice.
+std::vector<std::string> kittiSetNames(const std::vector<std::string>& dirs) {
+  std::vector<fs::path> paths;
+  for (const auto& d : dirs) {
+    fs::path p = fs::weakly_canonical(fs::path(d));
+    if (p.filename().empty())  // "cars/": its name is the folder's
+      p = p.parent_path();
+    paths.push_back(p);
+  }
+  for (std::size_t i = 0; i < paths.size(); ++i)
+    for (std::size_t j = i + 1; j < paths.size(); ++j)
+      if (paths[i] == paths[j])
+        throw std::invalid_argument("eval: --kitti " + dirs[j] + " is given twice");
+  std::vector<std::string> names(paths.size());
+  for (std::size_t depth = 1;; ++depth) {  // ends: distinct paths differ within their length
+    for (std::size_t i = 0; i < paths.size(); ++i) {
+      std::vector<std::string> parts;
+      for (const auto& part : paths[i])
+        parts.push_back(part.string());
+      const std::size_t keep = std::min(depth, parts.size() - 1);  // parts[0] is the root "/"
+      fs::path tail;
+      for (std::size_t k = parts.size() - keep; k < parts.size(); ++k)
+        tail /= parts[k];
+      names[i] = "kitti:" + tail.string();
+    }
+    if (std::set<std::string>(names.begin(), names.end()).size() == names.size())
+      return names;
+  }
+}
+
+SetMetrics evaluateKittiSet(EvalContext& ctx, const std::string& dir, const std::string& name) {
   const KittiCarSet set = KittiCarSet::open(dir);
-  const std::string name = "kitti:" + fs::path(dir).filename().string();
   std::map<std::string, PointCloud> completion_by_id;
   const std::size_t n = ctx.limit(set.cars.size()), first = ctx.rows.size();
   for (std::size_t i = 0; i < n; ++i) {
@@ -281,6 +313,7 @@ void writeResults(const EvalConfig& config, const EvalResult& result, const Eval
   for (const auto& [set, examples] : ctx.examples) {
     std::string file = set == config.split ? "grid" : "grid_" + set;
     std::replace(file.begin(), file.end(), ':', '_');
+    std::replace(file.begin(), file.end(), '/', '_');  // kitti:clear005/cars
     writeGrid(config.out_dir, examples, file);
   }
 }
@@ -308,8 +341,9 @@ EvalResult evaluate(const EvalConfig& config) {
   }
   if (!config.dataset.empty())
     result.sets[config.split] = evaluateSplit(ctx);
-  for (const auto& dir : config.kitti_sets)
-    result.sets["kitti:" + fs::path(dir).filename().string()] = evaluateKittiSet(ctx, dir);
+  const std::vector<std::string> kitti_names = kittiSetNames(config.kitti_sets);
+  for (std::size_t i = 0; i < config.kitti_sets.size(); ++i)
+    result.sets[kitti_names[i]] = evaluateKittiSet(ctx, config.kitti_sets[i], kitti_names[i]);
   if (!config.real_scans.empty()) {
     const std::size_t first = ctx.rows.size();
     for (const auto& path : config.real_scans) {
