@@ -32,6 +32,7 @@ training:
   seed: 1
   batch_size: 16
   world_size: 1
+  matmul_dtype: float32
 metrics:
   seconds_per_step: 0.16343986999999999
   val_cd_l1_x1e3_best: 16.185111316706752

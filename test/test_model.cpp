@@ -387,6 +387,8 @@ TEST(ModelFiles, BadFilesAndManifestsAreClearErrors) {
                                "architecture 'pointr' is unknown");
   expectEditedManifestRejected("wrong", "architecture: online", "architecture: foldingnet",
                                "do not fit the 'foldingnet' network");
+  expectEditedManifestRejected("dtype", "split: train", "split: train\n  matmul_dtype: float16",
+                               "training.matmul_dtype must be float32 or bfloat16, got 'float16'");
   std::ofstream(dir / "garbage.yaml") << "network: [unclosed";
   std::ofstream(dir / "garbage.pt") << "x";
   expectModelError((dir / "garbage.pt").string(), "malformed manifest");

@@ -286,6 +286,8 @@ TEST(Trainer, BFloat16ProductsTrainLikeFloat32) {
   const CompletionNet saved = loadNetwork(r.model_path, manifest);
   for (const auto& p : saved->parameters())
     EXPECT_EQ(p.scalar_type(), torch::kFloat);
+  EXPECT_EQ(manifest.training_matmul_dtype, "bfloat16");  // how it was trained is recorded
+  EXPECT_EQ(ModelManifest::load((a / "model.yaml").string()).training_matmul_dtype, "float32");
   fs::remove_all(a);
   fs::remove_all(b);
 }

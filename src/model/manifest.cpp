@@ -258,6 +258,8 @@ ModelManifest ModelManifest::load(const std::string& path) {
         m.batch_size = t["batch_size"].as<long long>();
       if (t["world_size"])
         m.world_size = t["world_size"].as<int>();
+      if (t["matmul_dtype"])
+        m.training_matmul_dtype = t["matmul_dtype"].as<std::string>();
     }
     if (const auto metrics = root["metrics"]) {
       for (const auto& kv : metrics)
@@ -271,6 +273,10 @@ ModelManifest ModelManifest::load(const std::string& path) {
   } catch (const std::invalid_argument& e) {
     throw ModelError(path + ": " + e.what());
   }
+  if (!m.training_matmul_dtype.empty() && m.training_matmul_dtype != "float32" &&
+      m.training_matmul_dtype != "bfloat16")
+    throw ModelError(path + ": training.matmul_dtype must be float32 or bfloat16, got '" +
+                     m.training_matmul_dtype + "'");
   if (m.frame != "pcn_canonical")
     throw ModelError(path + ": frame '" + m.frame + "' is not supported (pcn_canonical)");
   return m;
@@ -303,6 +309,8 @@ void ModelManifest::save(const std::string& path) const {
     y << YAML::Key << "batch_size" << YAML::Value << batch_size;
     y << YAML::Key << "world_size" << YAML::Value << world_size;
   }
+  if (!training_matmul_dtype.empty())
+    y << YAML::Key << "matmul_dtype" << YAML::Value << training_matmul_dtype;
   y << YAML::EndMap;
   y << YAML::Key << "metrics" << YAML::Value << YAML::BeginMap;
   for (const auto& [k, v] : metrics)

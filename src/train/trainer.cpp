@@ -360,6 +360,7 @@ void saveModel(const TrainConfig& config, const TrainProgress& p, TrainResult& r
   manifest.seed = static_cast<long long>(config.seed);
   manifest.batch_size = config.batch_size;
   manifest.world_size = world_size;
+  manifest.training_matmul_dtype = config.training_matmul_dtype;
   if (result.best_val_cd_l1 >= 0)
     manifest.metrics["val_cd_l1_x1e3_best"] = 1e3 * result.best_val_cd_l1;
   manifest.metrics["val_cd_l1_x1e3_final"] = 1e3 * p.val_cd_l1;

@@ -94,6 +94,9 @@ struct ModelManifest {
   long long seed = 0;
   long long batch_size = 0;  ///< the global batch (all ranks together); 0 = not recorded
   int world_size = 1;        ///< ranks that trained it (data parallel)
+  /// The products' type in training (float32 or bfloat16; the weights are float32 either way);
+  /// empty: not recorded (manifests before session 18).
+  std::string training_matmul_dtype;
   std::map<std::string, double> metrics;  ///< e.g. val_cd_l1_x1e3
 
   /// The newest format this build reads.
