@@ -167,14 +167,15 @@ TEST(SurfaceProjection, LeavesPointsAloneWhereTheMeasuredPointsAreOneScanLine) {
   for (int i = -20; i <= 20; ++i)
     line.emplace_back(0.002 * i, 0, 0);
   const lc::PointCloud completion{{0.01, 0.01, 0.01}};
-  EXPECT_EQ(lc::projectOntoMeasuredSurface(completion, line, lc::SurfaceProjectionConfig{})[0],
-            completion[0]);
+  // The seen side only: these lines lie in z = 0, where the mirror image of every point is the
+  // point itself, and the duplicates would fill the 16 neighbours from the nearer line alone.
+  lc::SurfaceProjectionConfig seen_side;
+  seen_side.mirror = false;
+  EXPECT_EQ(lc::projectOntoMeasuredSurface(completion, line, seen_side)[0], completion[0]);
   lc::PointCloud two_lines = line;  // a second line 1 cm away makes it a plane (z = 0)
   for (const auto& p : line)
     two_lines.emplace_back(p.x(), 0.01, 0);
-  EXPECT_NEAR(
-      lc::projectOntoMeasuredSurface(completion, two_lines, lc::SurfaceProjectionConfig{})[0].z(),
-      0.0, 1e-9);
+  EXPECT_NEAR(lc::projectOntoMeasuredSurface(completion, two_lines, seen_side)[0].z(), 0.0, 1e-9);
 }
 
 TEST(SurfaceProjection, TheMirroredScanStandsInForTheUnseenSide) {

@@ -25,8 +25,9 @@ struct SurfaceProjectionConfig {
   /// Neighbourhood radius in the cloud's units: the canonical car frame, length 1, so 0.05 is 5%
   /// of the car's length (22 cm on a 4.5 m car). 0 turns the projection off.
   double radius = 0.05;
-  std::size_t min_neighbors = 5;   ///< fewer measured points in reach: the point is left alone
-  std::size_t max_neighbors = 32;  ///< nearest measured points used per point (bounds the cost)
+  std::size_t min_neighbors = 5;  ///< fewer measured points in reach: the point is left alone
+  /// nearest measured points used per point (bounds the cost; 16 and 32 are level on validation)
+  std::size_t max_neighbors = 16;
   /// A scan with more measured points is thinned to this many (drawn uniformly, fixed seed, so
   /// the same input gives the same output) before the search tree is built: a close car has
   /// 5,000-30,000 points and the tree over them (and their mirror image) costs more than the
