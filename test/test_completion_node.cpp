@@ -20,6 +20,7 @@
 #include <mutex>
 #include <random>
 
+#include "lidar_completion/model/pipeline.h"
 #include "lidar_completion/ros/cloud_conversion.h"
 #include "lidar_completion/ros/completion_node.h"
 #include "lidar_completion/ros/segmenters.h"
@@ -33,6 +34,50 @@ std::string mode() {
   std::string m;
   ros::NodeHandle("~").param<std::string>("mode", m, "replay");
   return m;
+}
+
+/// The node projects onto the measured surface by default: each published completion of one
+/// sweep is what a CompletionPipeline with the node's default settings makes of the same input
+/// (the network is deterministic at one thread, as each of the node's objects runs), and differs
+/// from the network's own points. `offset`: target frame minus sensor frame (a translation here).
+void expectTheDefaultSurfaceProjection(const std::string& model,
+                                       const lidar_completion::SegmentedObjectArray& in,
+                                       const lidar_completion::CompletedObjectArray& out,
+                                       const Eigen::Vector3d& offset) {
+  const CompletionNodeConfig defaults;
+  ASSERT_TRUE(defaults.surface_projection.enabled());
+  CompleterConfig projected_config;
+  projected_config.model_path = model;
+  projected_config.surface_projection = defaults.surface_projection;
+  CompleterConfig raw_config = projected_config;
+  raw_config.surface_projection.radius = 0;
+  CompletionPipeline projected(Completer::load(projected_config), nullptr, defaults.pipeline);
+  CompletionPipeline raw(Completer::load(raw_config), nullptr, defaults.pipeline);
+  std::size_t compared = 0, moved = 0, points = 0;
+  for (const auto& o : out.objects) {
+    const auto input = std::find_if(in.objects.begin(), in.objects.end(),
+                                    [&](const auto& i) { return i.track_id == o.track_id; });
+    ASSERT_NE(input, in.objects.end());
+    PointCloud measured, published;
+    ASSERT_TRUE(fromMessage(input->cloud, measured, nullptr).ok());
+    ASSERT_TRUE(fromMessage(o.cloud, published, nullptr).ok());
+    const OrientedBox box = boxFromMessage(input->box_pose, input->box_size);
+    const ObjectResult mine = projected.process(measured, box, -1, 0.0);
+    const ObjectResult network = raw.process(measured, box, -1, 0.0);
+    ASSERT_EQ(mine.completed.size(), published.size());
+    double worst = 0;
+    for (std::size_t k = 0; k < published.size(); ++k) {
+      worst = std::max(worst, (mine.completed[k] + offset - published[k]).norm());
+      moved += (network.completed[k] - mine.completed[k]).norm() > 1e-3;  // metres
+    }
+    EXPECT_LT(worst, 1e-3) << "track " << o.track_id << ": not the default projection's output";
+    points += published.size();
+    ++compared;
+  }
+  EXPECT_GT(compared, 0u);
+  EXPECT_GT(moved * 10, points) << "the projection moved under 10% of the points by 1 mm";
+  std::cout << "default surface projection: " << compared << " objects match, " << moved << " of "
+            << points << " points moved by more than 1 mm from the network's" << std::endl;
 }
 
 TEST(Completion, ReplayEveryObjectInGivesOneCompletionOut) {
@@ -162,6 +207,15 @@ TEST(Completion, ReplayEveryObjectInGivesOneCompletionOut) {
     }
   }
   EXPECT_GE(checked, static_cast<std::size_t>(frames) * 3 / 4) << "stamps seen on all three topics";
+  std::string model;
+  pnh.param<std::string>("model", model, "");
+  ASSERT_FALSE(model.empty()) << "the test needs ~model, the node's model";
+  for (const auto& [t, out] : outputs) {  // the first sweep with completions and its input
+    if (inputs.count(t) && !out->objects.empty()) {
+      expectTheDefaultSurfaceProjection(model, *inputs[t], *out, {0.81, -0.32, 0.80});
+      break;
+    }
+  }
   EXPECT_GT(completed, static_cast<std::size_t>(frames));
   EXPECT_GT(with_consistency, completed / 2) << "Consistency is computed for tracks seen before";
   EXPECT_GT(settled, 0u) << "no track was seen for 1.5 s: the age check did not run";
