@@ -265,6 +265,31 @@ TEST(Trainer, PackedAndPaddedInputsGiveTheSameRun) {
   }
 }
 
+// Decoupled weight decay shrinks the weights: the same run with it ends with smaller weights than
+// without, and the losses of its first step (before any decay acts on the output) are the same.
+TEST(Trainer, WeightDecayShrinksTheWeights) {
+  const fs::path a = freshRunDir("lc_train_wd0_");
+  const fs::path b = freshRunDir("lc_train_wd_");
+  TrainConfig plain = smallConfig(a.string());
+  plain.steps = 6;
+  TrainConfig decayed = plain;
+  decayed.out_dir = b.string();
+  decayed.weight_decay = 50;  // 5% per step at learning rate 1e-3: large, to be seen in 6 steps
+  const auto squaredNorm = [](const TrainResult& r) {
+    ModelManifest manifest;
+    double sum = 0;
+    for (const auto& p : loadNetwork(r.model_path, manifest)->parameters())
+      sum += p.pow(2).sum().item<double>();
+    return sum;
+  };
+  const double without = squaredNorm(train(plain, false));
+  const double with = squaredNorm(train(decayed, false));
+  EXPECT_LT(with, 0.8 * without);
+  EXPECT_EQ(losses(a / "log.csv").front(), losses(b / "log.csv").front());
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
 // bfloat16 products train the same network: each step's loss within 5% of float32's over a
 // short run, and the saved model is float32 (its manifest and weights load as any other).
 TEST(Trainer, BFloat16ProductsTrainLikeFloat32) {
@@ -429,6 +454,9 @@ TEST(Trainer, NanStopsWithAClearMessageAndBadConfigsAreRejected) {
   expectConfigError("repulsion_weight: -0.5\n", "repulsion_weight must be finite and >= 0");
   expectConfigError("repulsion_radius: 0\n", "repulsion_radius must be in (0, 1]");
   expectConfigError("aux_weight: -1\n", "aux_weight must be finite and >= 0");
+  expectConfigError("weight_decay: -0.1\n", "weight_decay must be finite, >= 0");
+  expectConfigError("weight_decay: .nan\n", "weight_decay must be finite, >= 0");
+  expectConfigError("weight_decay: 5000\n", "below 1 / learning_rate");
   expectConfigError("source_meshes: -2\n", "source_meshes must be >= 0");
   expectConfigError("source_meshes: many\n", "source_meshes");
   expectConfigError("training_matmul_dtype: float16\n",

@@ -33,6 +33,9 @@ void TrainConfig::validate() const {
     fail("lr_decay must be in (0, 1]");
   if (lr_decay_every < 1)
     fail("lr_decay_every must be >= 1");
+  if (!(weight_decay >= 0 && weight_decay * learning_rate < 1))
+    fail("weight_decay must be finite, >= 0 and below 1 / learning_rate, got " +
+         std::to_string(weight_decay));
   if (gt_points < 1)
     fail("gt_points must be >= 1");
   if (coarse_gt_points < 0 || coarse_gt_points > gt_points)
@@ -95,6 +98,7 @@ const std::map<std::string, KeyReader>& trainKeys() {
       {"lr_decay", field(&TrainConfig::lr_decay)},
       {"lr_decay_every", field(&TrainConfig::lr_decay_every)},
       {"min_learning_rate", field(&TrainConfig::min_learning_rate)},
+      {"weight_decay", field(&TrainConfig::weight_decay)},
       {"gt_points", field(&TrainConfig::gt_points)},
       {"coarse_gt_points", field(&TrainConfig::coarse_gt_points)},
       {"val_every", field(&TrainConfig::val_every)},

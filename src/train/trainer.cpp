@@ -192,6 +192,11 @@ StepTimes TrainingRun::step(long long step, TrainProgress& p) {
     dp_->averageGradients(net_->parameters(), losses, step);
     t.allreduce = seconds(clock);
   }
+  if (config_.weight_decay > 0) {  // decoupled, as AdamW: before the step, not in the gradient
+    torch::NoGradGuard no_grad;
+    for (auto& parameter : net_->parameters())
+      parameter.mul_(1.0 - lr * config_.weight_decay);
+  }
   optimizer_.step();
   t.optimizer = seconds(clock);
   p.loss = losses[0];

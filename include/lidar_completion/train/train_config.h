@@ -45,6 +45,9 @@ struct TrainConfig {
   double lr_decay = 0.7;           ///< multiply the rate by this ...
   long long lr_decay_every = 500;  ///< ... every this many steps
   double min_learning_rate = 1e-5;
+  /// Decoupled weight decay (AdamW's): every weight shrinks by learning_rate x weight_decay
+  /// before each Adam step, against fitting the few source shapes too closely. 0: plain Adam.
+  double weight_decay = 0.0;
   int gt_points = 4096;  ///< random subset of the complete cloud per sample and step
   /// Ground-truth points the coarse stage is compared with (the first of the gt_points subset);
   /// 0 = as many as the coarse stage has points (PCN's coarse term).
