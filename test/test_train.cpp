@@ -562,6 +562,11 @@ TEST(Evaluator, KittiFoldersOfTheSameNameStayApart) {
   ASSERT_EQ(r.sets.count("kitti:clear/cars"), 1u);
   EXPECT_EQ(r.sets.at("kitti:sim/cars").samples, 2u);
   EXPECT_EQ(r.sets.at("kitti:clear/cars").samples, 3u);
+  writeKittiLayout(root / "sim" / "other", 1);  // a third folder's name is unique: kept short
+  ec.kitti_sets.push_back((root / "sim" / "other").string());
+  const EvalResult three = evaluate(ec);
+  EXPECT_EQ(three.sets.count("kitti:sim/cars"), 1u);
+  EXPECT_EQ(three.sets.count("kitti:other"), 1u);
   ec.kitti_sets = {(root / "sim" / "cars").string()};  // alone: the plain name, as before
   EXPECT_EQ(evaluate(ec).sets.count("kitti:cars"), 1u);
   ec.kitti_sets = {(root / "sim" / "cars").string(),

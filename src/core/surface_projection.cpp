@@ -99,7 +99,7 @@ PointCloud projectOntoMeasuredSurface(const PointCloud& completion, const PointC
   std::vector<double> squared_distances, weights;
   for (Eigen::Vector3d& p : out) {
     // Bounded by the radius, the search ends early for points out of reach and prunes the
-    // rest by it (a third of the cost of a nearest-point test and an unbounded search).
+    // rest by it (2.5x cheaper than a nearest-point test and an unbounded search).
     tree.nearestK(p.data(), config.max_neighbors, neighbors, squared_distances, squared_radius);
     if (neighbors.size() < config.min_neighbors)
       continue;

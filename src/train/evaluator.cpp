@@ -7,7 +7,6 @@
 #include <fstream>
 #include <iomanip>
 #include <nlohmann/json.hpp>
-#include <set>
 #include <sstream>
 
 #include "lidar_completion/core/gnuplot.h"
@@ -222,36 +221,45 @@ SetMetrics evaluateSplit(EvalContext& ctx) {
   return ctx.summarize(first);
 }
 
-/// "kitti:<folder>" per --kitti folder; where two folders share a name (kitti_sim/cars and
-/// kitti_sim/clear005/cars), their parents' names are added until the names differ, so that no two
-/// sets merge. Throws std::invalid_argument for the same folder given twice.
+/// The last `depth` components of an absolute path ("clear005/cars"), or all of it when it has no
+/// more.
+std::string pathTail(const fs::path& path, std::size_t depth) {
+  std::vector<fs::path> parts(path.begin(), path.end());  // parts[0] is the root "/"
+  if (depth + 1 >= parts.size())
+    return path.string();
+  fs::path tail;
+  for (std::size_t k = parts.size() - depth; k < parts.size(); ++k)
+    tail /= parts[k];
+  return tail.string();
+}
+
+/// "kitti:<folder>" per --kitti folder; a folder whose name another one shares gets its parents'
+/// names until it differs (kitti:cars and kitti:clear005/cars stay two sets). Throws
+/// std::invalid_argument for the same folder given twice.
 std::vector<std::string> kittiSetNames(const std::vector<std::string>& dirs) {
   std::vector<fs::path> paths;
   for (const auto& d : dirs) {
-    fs::path p = fs::weakly_canonical(fs::path(d));
+    fs::path p = fs::weakly_canonical(fs::absolute(fs::path(d)));
     if (p.filename().empty())  // "cars/": its name is the folder's
       p = p.parent_path();
+    if (std::find(paths.begin(), paths.end(), p) != paths.end())
+      throw std::invalid_argument("eval: --kitti " + d + " is given twice");
     paths.push_back(p);
   }
-  for (std::size_t i = 0; i < paths.size(); ++i)
-    for (std::size_t j = i + 1; j < paths.size(); ++j)
-      if (paths[i] == paths[j])
-        throw std::invalid_argument("eval: --kitti " + dirs[j] + " is given twice");
-  std::vector<std::string> names(paths.size());
-  for (std::size_t depth = 1;; ++depth) {  // ends: distinct paths differ within their length
-    for (std::size_t i = 0; i < paths.size(); ++i) {
-      std::vector<std::string> parts;
-      for (const auto& part : paths[i])
-        parts.push_back(part.string());
-      const std::size_t keep = std::min(depth, parts.size() - 1);  // parts[0] is the root "/"
-      fs::path tail;
-      for (std::size_t k = parts.size() - keep; k < parts.size(); ++k)
-        tail /= parts[k];
-      names[i] = "kitti:" + tail.string();
-    }
-    if (std::set<std::string>(names.begin(), names.end()).size() == names.size())
-      return names;
+  std::vector<std::string> names;
+  for (std::size_t i = 0; i < paths.size(); ++i) {
+    std::size_t depth = 1;  // ends: distinct absolute paths differ at their full length
+    const auto clashes = [&] {
+      for (std::size_t j = 0; j < paths.size(); ++j)
+        if (j != i && pathTail(paths[j], depth) == pathTail(paths[i], depth))
+          return true;
+      return false;
+    };
+    while (clashes())
+      ++depth;
+    names.push_back("kitti:" + pathTail(paths[i], depth));
   }
+  return names;
 }
 
 SetMetrics evaluateKittiSet(EvalContext& ctx, const std::string& dir, const std::string& name) {
