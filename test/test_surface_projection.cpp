@@ -124,12 +124,12 @@ TEST(SurfaceProjection, RejectsBadConfigsNamingTheField) {
 
 TEST(SurfaceProjection, ThinsLargeScansTheSameWayEachTime) {
   // A curved surface, so that which measured points are kept changes the result.
-  const lc::PointCloud measured = spherePoints(40000, 5);  // ~30 points per neighbourhood
+  const lc::PointCloud measured = spherePoints(40000, 5);  // ~25 points within the radius
   lc::PointCloud completion;
   for (const Eigen::Vector3d& p : spherePoints(300, 6))
     completion.push_back(1.02 * p);  // 0.02 off the surface, within the radius
   lc::SurfaceProjectionConfig thinned;
-  thinned.max_measured_points = 12000;  // ~9 points per neighbourhood
+  thinned.max_measured_points = 12000;  // ~7.5 within the radius
   lc::SurfaceProjectionConfig all = thinned;
   all.max_measured_points = 0;
   const lc::PointCloud a = lc::projectOntoMeasuredSurface(completion, measured, thinned);
