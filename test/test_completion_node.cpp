@@ -236,6 +236,55 @@ sensor_msgs::PointCloud2 validCloud(int n = 300) {
   return toMessage(points, h);
 }
 
+/// Two faces of a 4.4 x 1.8 x 1.4 m box 12 m ahead, as a sensor sees a car from its side and
+/// front: the side at y = 1.1, the front at x = 14.2 (velo_link).
+sensor_msgs::PointCloud2 sideAndFront(int n = 600) {
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  PointCloud points;
+  for (int i = 0; i < n; ++i) {
+    if (i % 4 == 0)
+      points.push_back({14.2, 2 + 1.8 * u(rng), -1.0 + 1.4 * u(rng)});
+    else
+      points.push_back({12 + 4.4 * u(rng), 1.1, -1.0 + 1.4 * u(rng)});
+  }
+  std_msgs::Header h;
+  h.frame_id = "velo_link";
+  h.stamp = ros::Time::now();
+  return toMessage(points, h);
+}
+
+/// Points of a published cloud (base_link: velo_link + 0.81, -0.32, 0.80) on the side face.
+std::size_t pointsOnTheSide(const sensor_msgs::PointCloud2& completed) {
+  PointCloud points;
+  if (!fromMessage(completed, points, nullptr).ok())
+    return 0;
+  std::size_t on_side = 0;
+  for (const auto& p : points)
+    on_side += std::abs(p.y() - (1.1 - 0.32)) < 1e-4;
+  return on_side;
+}
+
+/// surface_projection_radius reconfigured: 0 publishes the network's own points, none of which
+/// lies exactly on the measured side; 0.05 projects those near it onto it.
+template <typename Reconfigure, typename Send>
+void expectProjectionReconfigured(Reconfigure& reconfigure, Send& sendAndWait, std::mutex& m,
+                                  const sensor_msgs::PointCloud2& last_completed) {
+  const auto onSideAt = [&](double radius) {
+    reconfigure({{"surface_projection_radius", radius}}, {});
+    const Quality q = sendAndWait(sideAndFront());
+    EXPECT_EQ(q.status, Quality::STATUS_OK) << q.status_text;
+    ros::WallDuration(0.5).sleep();
+    std::lock_guard<std::mutex> l(m);
+    return pointsOnTheSide(last_completed);
+  };
+  const std::size_t raw = onSideAt(0.0), projected = onSideAt(0.05);
+  std::cout << "points on the measured side: " << raw << " (radius 0), " << projected
+            << " (radius 0.05)" << std::endl;
+  EXPECT_LT(raw, 20u);
+  EXPECT_GT(projected, 200u);
+}
+
 // Parameters of the wrong type or out of range stop the node at start with the parameter's name
 // (roscpp's param() alone would fall back to the default without a word). Read through the
 // node's own config reader from a scratch namespace of the real parameter server.
@@ -565,6 +614,7 @@ TEST(Completion, BadInputGivesAnErrorDiagnosticAndTheNodeGoesOn) {
   }
   expectMeasuredPointsKept(reconfigure, sendAndWait, m, last_completed);
   reconfigure({}, {{"keep_measured_points", false}});
+  expectProjectionReconfigured(reconfigure, sendAndWait, m, last_completed);
   expectMessageBudgetReported(nh, m, received, skipped_class);
   spinner.stop();
 }

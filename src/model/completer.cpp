@@ -104,6 +104,11 @@ PointCloud Completer::complete(const PointCloud& canonical_input) {
   return projectOntoMeasuredSurface(network_points, canonical_input, surface_projection_);
 }
 
+void Completer::setSurfaceProjection(const SurfaceProjectionConfig& config) {
+  config.validate();
+  surface_projection_ = config;
+}
+
 void tuneAllocatorForTorch() {
   static std::once_flag once;
   std::call_once(once, [] {

@@ -213,6 +213,7 @@ CompletionNode::CompletionNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   pipeline_ = std::make_unique<CompletionPipeline>(Completer::load(cc), bank, config_.pipeline);
   object_pool_ = std::make_unique<WorkerPool>(config_.parallel_objects);
   gate_ = config_.pipeline;
+  projection_ = config_.surface_projection;
   withhold_low_quality_ = config_.withhold_low_quality;
   mmd_budget_ms_ = config_.mmd_budget_ms;
   const SurfaceProjectionConfig& projection = pipeline_->completer().surfaceProjection();
@@ -285,10 +286,14 @@ void CompletionNode::reconfigure(lidar_completion::CompletionConfig& update, uin
     update.compute_mmd = false;
   }
   PipelineConfig next;
+  SurfaceProjectionConfig next_projection;
   {
     std::lock_guard<std::mutex> lock(gate_mutex_);
     next = gate_;
+    next_projection = projection_;
   }
+  next_projection.radius = update.surface_projection_radius;
+  next_projection.mirror = update.surface_projection_mirror;
   next.max_fidelity = update.max_fidelity;
   next.max_mmd = update.max_mmd;
   next.compute_mmd = update.compute_mmd;
@@ -296,6 +301,7 @@ void CompletionNode::reconfigure(lidar_completion::CompletionConfig& update, uin
   try {
     next.mmd_refresh = parseMmdRefresh(update.mmd_refresh);
     next.validate();
+    next_projection.validate();
   } catch (const std::invalid_argument& e) {  // the server's ranges should prevent this
     ROS_ERROR("completion: reconfigure refused: %s", e.what());
     std::lock_guard<std::mutex> lock(gate_mutex_);
@@ -306,18 +312,23 @@ void CompletionNode::reconfigure(lidar_completion::CompletionConfig& update, uin
     update.keep_measured_points = gate_.keep_measured_points;
     update.mmd_refresh = mmdRefreshName(gate_.mmd_refresh);
     update.mmd_budget_ms = mmd_budget_ms_;
+    update.surface_projection_radius = projection_.radius;
+    update.surface_projection_mirror = projection_.mirror;
     return;
   }
   std::lock_guard<std::mutex> lock(gate_mutex_);
   gate_ = next;
+  projection_ = next_projection;
   withhold_low_quality_ = update.withhold_low_quality;
   mmd_budget_ms_ = update.mmd_budget_ms;
   ROS_INFO(
       "completion: quality gate max_fidelity %g, max_mmd %g, compute_mmd %s, mmd_refresh %s, "
-      "mmd_budget_ms %g, withhold_low_quality %s, keep_measured_points %s",
+      "mmd_budget_ms %g, withhold_low_quality %s, keep_measured_points %s, "
+      "surface_projection_radius %g, surface_projection_mirror %s",
       next.max_fidelity, next.max_mmd, next.compute_mmd ? "true" : "false",
       mmdRefreshName(next.mmd_refresh), update.mmd_budget_ms,
-      update.withhold_low_quality ? "true" : "false", next.keep_measured_points ? "true" : "false");
+      update.withhold_low_quality ? "true" : "false", next.keep_measured_points ? "true" : "false",
+      next_projection.radius, next_projection.mirror ? "true" : "false");
 }
 
 void CompletionNode::enqueue(Job job) {
@@ -368,6 +379,7 @@ CompletionNode::Settings CompletionNode::applySettings() {
   pipeline_->setQualityGate(gate_.max_fidelity, gate_.max_mmd, gate_.compute_mmd);
   pipeline_->setKeepMeasuredPoints(gate_.keep_measured_points);
   pipeline_->setMmdRefresh(gate_.mmd_refresh);
+  pipeline_->setSurfaceProjection(projection_);  // validated when reconfigured
   return {gate_, withhold_low_quality_, mmd_budget_ms_};
 }
 

@@ -42,6 +42,9 @@ class Completer {
   PointCloud complete(const PointCloud& canonical_input);
   const ModelManifest& manifest() const { return manifest_; }
   const SurfaceProjectionConfig& surfaceProjection() const { return surface_projection_; }
+  /// Changes the projection of later complete() calls (validated first: std::invalid_argument
+  /// naming the field, and nothing changes). Not while a complete() call runs.
+  void setSurfaceProjection(const SurfaceProjectionConfig& config);
 
  protected:
   /// The network's own output for a checked, canonical input.

@@ -132,6 +132,11 @@ class CompletionPipeline {
   void setMmdRefresh(MmdRefresh refresh);
   /// Not while a process() call runs (PipelineConfig::keep_measured_points).
   void setKeepMeasuredPoints(bool keep);
+  /// Not while a process() call runs (Completer::setSurfaceProjection: validated, throws
+  /// std::invalid_argument).
+  void setSurfaceProjection(const SurfaceProjectionConfig& config) {
+    completer_->setSurfaceProjection(config);
+  }
 
  private:
   std::unique_ptr<Completer> completer_;

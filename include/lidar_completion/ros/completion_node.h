@@ -161,9 +161,11 @@ class CompletionNode {
   std::unique_ptr<dynamic_reconfigure::Server<lidar_completion::CompletionConfig>>
       reconfigure_server_;
 
-  // The quality gate as last reconfigured; the worker takes it at the start of each message.
+  // The quality gate and the surface projection as last reconfigured; the worker takes them at
+  // the start of each message.
   std::mutex gate_mutex_;
   PipelineConfig gate_;
+  SurfaceProjectionConfig projection_;
   bool withhold_low_quality_ = false;
   double mmd_budget_ms_ = 0;
 
