@@ -426,6 +426,36 @@ TEST(TorchScript, AModuleMadeHereLoadsBehindTheSameInterface) {
   expectModelError((dir / "user_native.pt").string(), "TorchScript model");
 }
 
+// The surface projection can change between calls (the node's dynamic_reconfigure): radius 0
+// gives the network's own points, the default puts many of them on the measured side, and a bad
+// setting is refused and changes nothing.
+TEST(ShippedModel, SurfaceProjectionChangesBetweenCalls) {
+  const auto completer =
+      Completer::load({std::string(LC_SOURCE_DIR) + "/models/online_landau.pt", 1, true, {}});
+  std::mt19937 rng(test::testSeed(9));
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  PointCloud side;  // the near side of a car-sized box in the canonical frame (z = -0.2)
+  for (int i = 0; i < 400; ++i)
+    side.emplace_back(u(rng), 0.3 * u(rng), -0.2);
+  const auto onSide = [](const PointCloud& cloud) {
+    return std::count_if(cloud.begin(), cloud.end(),
+                         [](const Eigen::Vector3d& p) { return std::abs(p.z() + 0.2) < 1e-9; });
+  };
+  const PointCloud projected = completer->complete(side);
+  SurfaceProjectionConfig off;
+  off.radius = 0;
+  completer->setSurfaceProjection(off);
+  const PointCloud network = completer->complete(side);
+  EXPECT_EQ(onSide(network), 0);
+  EXPECT_GT(onSide(projected), 100);
+  SurfaceProjectionConfig bad;
+  bad.radius = -1;
+  EXPECT_THROW(completer->setSurfaceProjection(bad), std::invalid_argument);
+  EXPECT_EQ(completer->surfaceProjection().radius, 0.0) << "a refused setting changed it";
+  completer->setSurfaceProjection(SurfaceProjectionConfig{});
+  EXPECT_EQ(completer->complete(side), projected);
+}
+
 TEST(ShippedModel, LoadsAndCompletesTheRealScanIntoACarSizedCloud) {
   const std::string model = std::string(LC_SOURCE_DIR) + "/models/online_landau.pt";
   const auto completer = Completer::load({model, 2, true, {}});
