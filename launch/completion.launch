@@ -11,7 +11,7 @@
   <arg name="parallel_objects" default="2"/>
   <!-- exact MMD values: every completion, per track within a budget per message, or off (the gate's yes/no is always on with a bank) -->
   <arg name="mmd_refresh" default="budget"/>
-  <!-- 0.05: the network's points near the measured surface (and its mirror image) projected onto it (docs/RESULTS.md; ~1 ms more per object, every sweep kept at 10 Hz on 2 cores); 0 = the network's own points -->
+  <!-- 0.05: the network's points near the measured surface (and its mirror image) projected onto it (docs/RESULTS.md; ~1 ms more per object; at 10 Hz with ~18 cars a sweep on 2 cores every sweep kept in four of five replays); 0 = the network's own points -->
   <arg name="surface_projection_radius" default="0.05"/>
   <!-- scans with more points are thinned to this many for the projection (0: all) -->
   <arg name="surface_projection_max_points" default="4096"/>

@@ -66,7 +66,7 @@ struct CompletionNodeConfig {
   /// onto it (core/surface_projection.h; 0 publishes the network's own points);
   /// ~surface_projection_mirror: the mirrored scan stands in for the unseen side;
   /// ~surface_projection_max_points: larger scans are thinned to this many for it (0: all).
-  /// The defaults are the core's: on, and it keeps every sweep of the 10 Hz replay.
+  /// The defaults are the core's: on (the 10 Hz replay kept every sweep in four of five runs).
   SurfaceProjectionConfig surface_projection;
   CloudLimits cloud_limits;
   /// Reads ~parameters; throws std::invalid_argument naming the bad one.
