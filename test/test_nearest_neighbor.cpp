@@ -196,6 +196,20 @@ TEST(NearestNeighbor, InvalidConfigIsRejected) {
   EXPECT_GE(config.resolvedThreads(), 1);
 }
 
+/// The squared distances from `query` to the points of `r` at most `bound` (squared) away,
+/// nearest first, at most `k` of them: what KdTree::nearestK must return, by exhaustive search.
+std::vector<double> exhaustiveNearestK(const PointCloud& r, const Eigen::Vector3d& query,
+                                       std::size_t k,
+                                       double bound = std::numeric_limits<double>::infinity()) {
+  std::vector<double> within;
+  for (const auto& p : r)
+    if ((p - query).squaredNorm() <= bound)
+      within.push_back((p - query).squaredNorm());
+  std::sort(within.begin(), within.end());
+  within.resize(std::min(within.size(), k));
+  return within;
+}
+
 TEST(KdTree, NearestKAreTheKClosestInOrder) {
   std::mt19937 rng(testSeed(12));
   const PointCloud r = randomCloud(rng, 500), q = randomCloud(rng, 40, 1.5);
@@ -203,10 +217,7 @@ TEST(KdTree, NearestKAreTheKClosestInOrder) {
   std::vector<std::int64_t> index;
   std::vector<double> squared;
   for (const auto& query : q) {
-    std::vector<double> all;
-    for (const auto& p : r)
-      all.push_back((p - query).squaredNorm());
-    std::sort(all.begin(), all.end());
+    const std::vector<double> all = exhaustiveNearestK(r, query, 7);
     tree.nearestK(query.data(), 7, index, squared);
     ASSERT_EQ(index.size(), 7u);
     ASSERT_EQ(squared.size(), 7u);
@@ -227,12 +238,7 @@ TEST(KdTree, BoundedNearestKAreTheClosestWithinTheBound) {
   std::vector<double> squared;
   for (const double bound : {0.0, 0.01, 0.05, 0.3, 10.0}) {
     for (const auto& query : q) {
-      std::vector<double> within;
-      for (const auto& p : r)
-        if ((p - query).squaredNorm() <= bound)
-          within.push_back((p - query).squaredNorm());
-      std::sort(within.begin(), within.end());
-      within.resize(std::min<std::size_t>(within.size(), 16));
+      const std::vector<double> within = exhaustiveNearestK(r, query, 16, bound);
       tree.nearestK(query.data(), 16, index, squared, bound);
       ASSERT_EQ(squared.size(), within.size()) << bound;
       ASSERT_EQ(index.size(), within.size());

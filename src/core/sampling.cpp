@@ -61,4 +61,9 @@ PointCloud randomSubset(const PointCloud& cloud, std::size_t max_points, std::mt
   return out;
 }
 
+PointCloud fixedSubset(const PointCloud& cloud, std::size_t max_points) {
+  std::mt19937_64 rng(0x5eed);
+  return randomSubset(cloud, max_points, rng);
+}
+
 }  // namespace lidar_completion

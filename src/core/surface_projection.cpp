@@ -3,7 +3,6 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <cstdint>
-#include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -78,8 +77,7 @@ PointCloud projectOntoMeasuredSurface(const PointCloud& completion, const PointC
   PointCloud thinned;  // the measured points thinned and/or with their mirror images
   const bool thin = config.max_measured_points > 0 && measured.size() > config.max_measured_points;
   if (thin) {
-    std::mt19937_64 rng(0x5eed);  // fixed: the same input always gives the same output
-    thinned = randomSubset(measured, config.max_measured_points, rng);
+    thinned = fixedSubset(measured, config.max_measured_points);
   } else if (config.mirror) {
     thinned = measured;
   }

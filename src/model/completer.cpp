@@ -6,7 +6,6 @@
 
 #include <filesystem>
 #include <mutex>
-#include <random>
 #include <stdexcept>
 
 #include "lidar_completion/core/sampling.h"
@@ -26,8 +25,7 @@ std::string libtorchVersion() {
 
 torch::Tensor toInput(const PointCloud& cloud, int max_points) {
   requireFiniteNonEmpty(view(cloud), "completion input");
-  std::mt19937_64 rng(0x5eed);  // fixed: the same input always gives the same output
-  return cloudToTensor(randomSubset(cloud, static_cast<std::size_t>(max_points), rng),
+  return cloudToTensor(fixedSubset(cloud, static_cast<std::size_t>(max_points)),
                        /*single_precision=*/true);
 }
 
@@ -201,7 +199,7 @@ std::unique_ptr<Completer> Completer::load(const CompleterConfig& config) {
       completer = std::make_unique<TorchScriptCompleter>(config.model_path);
     else
       completer = std::make_unique<NativeCompleter>(config.model_path);
-    completer->surface_projection_ = config.surface_projection;
+    completer->setSurfaceProjection(config.surface_projection);
     return completer;
   } catch (const ModelError&) {
     throw;

@@ -204,6 +204,10 @@ void NetworkConfig::toYaml(YAML::Emitter& y) const {
   y << YAML::Key << "output_points" << YAML::Value << outputPoints();
 }
 
+bool isTrainingMatmulDtype(const std::string& name) {
+  return name == "float32" || name == "bfloat16";
+}
+
 std::string manifestPathFor(const std::string& model_path) {
   std::filesystem::path p(model_path);
   p.replace_extension(".yaml");
@@ -273,8 +277,7 @@ ModelManifest ModelManifest::load(const std::string& path) {
   } catch (const std::invalid_argument& e) {
     throw ModelError(path + ": " + e.what());
   }
-  if (!m.training_matmul_dtype.empty() && m.training_matmul_dtype != "float32" &&
-      m.training_matmul_dtype != "bfloat16")
+  if (!m.training_matmul_dtype.empty() && !isTrainingMatmulDtype(m.training_matmul_dtype))
     throw ModelError(path + ": training.matmul_dtype must be float32 or bfloat16, got '" +
                      m.training_matmul_dtype + "'");
   if (m.frame != "pcn_canonical")

@@ -119,15 +119,14 @@ void CompletionNodeConfig::validate() const {
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(std::string("~") + e.what());
   }
-  const std::size_t projection_points = surface_projection.max_measured_points;
-  if (projection_points != 0 && projection_points < surface_projection.min_neighbors)
-    throw std::invalid_argument("~surface_projection_max_points must be 0 (all) or >= " +
-                                std::to_string(surface_projection.min_neighbors) + ", got " +
-                                std::to_string(projection_points));
   try {
     surface_projection.validate();
   } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(std::string("~surface_projection_radius: ") + e.what());
+    // The core names its field; of those, the node sets radius and max_measured_points.
+    const bool points = std::string(e.what()).find("max_measured_points") != std::string::npos;
+    throw std::invalid_argument(
+        std::string(points ? "~surface_projection_max_points: " : "~surface_projection_radius: ") +
+        e.what());
   }
 }
 

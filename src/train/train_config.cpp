@@ -46,7 +46,7 @@ void TrainConfig::validate() const {
     fail("val_samples must be >= 1");
   if (num_threads < 1)
     fail("num_threads must be >= 1");
-  if (training_matmul_dtype != "float32" && training_matmul_dtype != "bfloat16")
+  if (!isTrainingMatmulDtype(training_matmul_dtype))
     fail("training_matmul_dtype must be float32 or bfloat16, got '" + training_matmul_dtype + "'");
   if (stop_after < 0)
     fail("stop_after must be >= 0");

@@ -20,4 +20,8 @@ std::vector<std::int64_t> farthestPointSample(CloudView<Scalar> cloud, std::size
 /// (a fixed seed, so the same input gives the same output) alike.
 PointCloud randomSubset(const PointCloud& cloud, std::size_t max_points, std::mt19937_64& rng);
 
+/// randomSubset under a fixed seed: inference's subsample (the network's input, the surface
+/// projection's measured points), so that the same input always gives the same output.
+PointCloud fixedSubset(const PointCloud& cloud, std::size_t max_points);
+
 }  // namespace lidar_completion

@@ -107,6 +107,10 @@ struct ModelManifest {
   void save(const std::string& path) const;
 };
 
+/// Whether `name` is a type training's products may use: float32 or bfloat16
+/// (TrainConfig::training_matmul_dtype and the manifest's record of it).
+bool isTrainingMatmulDtype(const std::string& name);
+
 /// The manifest path beside a model file (models/x.pt -> models/x.yaml) and back.
 std::string manifestPathFor(const std::string& model_path);
 
