@@ -74,7 +74,8 @@ add_library(lidar_completion_core
   src/core/sampling.cpp
   src/core/segmentation.cpp
   src/core/sha256.cpp
-  src/core/surface_projection.cpp)
+  src/core/surface_projection.cpp
+  src/core/vehicle_box.cpp)
 target_include_directories(lidar_completion_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_include_directories(lidar_completion_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIR})

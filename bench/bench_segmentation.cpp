@@ -3,7 +3,8 @@
 // test; docs/BENCHMARKS.md). Usage: bench_segmentation [--source flightgear] [--frames 10]
 //        [--seed 5] [--catalogue config/meshes.yaml]
 // Prints one JSON object: per stage the median ms of ours and PCL's, the ratio, and how many of
-// PCL's clusters are exactly ours.
+// PCL's clusters are exactly ours; and the whole segmenter with whole-vehicle boxes (the default)
+// against the smallest boxes.
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
@@ -55,7 +56,9 @@ int main(int argc, char** argv) {
                                "/config/sensors/hdl64e_s2.1_calibration.json"),
       drive_config);
   const lc::ClusterSegmenterConfig config;
-  std::vector<double> ground_ours, ground_pcl, cluster_ours, cluster_pcl, full_ours;
+  lc::ClusterSegmenterConfig smallest_boxes = config;  // the segmenter before session 19
+  smallest_boxes.vehicle_boxes = false;
+  std::vector<double> ground_ours, ground_pcl, cluster_ours, cluster_pcl, full_ours, full_smallest;
   std::size_t pcl_clusters = 0, identical = 0, points = 0;
   double worst_angle_deg = 0;
   for (std::size_t k = 0; k < drive.frameCount(); ++k) {
@@ -64,6 +67,9 @@ int main(int argc, char** argv) {
     auto t0 = std::chrono::steady_clock::now();
     const lc::ClusterSegmentation ours = lc::segmentByClusters(sweep, config);
     full_ours.push_back(msSince(t0));
+    t0 = std::chrono::steady_clock::now();
+    lc::segmentByClusters(sweep, smallest_boxes);
+    full_smallest.push_back(msSince(t0));
     lc::ClusterSegmentation ground;
     t0 = std::chrono::steady_clock::now();
     lc::fitGround(sweep, config, ground);
@@ -98,6 +104,9 @@ int main(int argc, char** argv) {
             << ", \"pcl\": " << median(cluster_pcl)
             << ", \"pcl_over_ours\": " << median(cluster_pcl) / median(cluster_ours)
             << ", \"pcl_clusters\": " << pcl_clusters << ", \"identical\": " << identical << "}"
-            << ", \"segment_by_clusters_ms\": " << median(full_ours) << "}\n";
+            << ", \"segment_by_clusters_ms\": " << median(full_ours)
+            << ", \"segment_by_clusters_smallest_boxes_ms\": " << median(full_smallest)
+            << ", \"vehicle_boxes_over_smallest\": " << median(full_ours) / median(full_smallest)
+            << "}\n";
   return 0;
 }

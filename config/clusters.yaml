@@ -17,4 +17,12 @@ max_width: 3.5
 min_height: 0.4
 max_height_box: 3.5
 min_vehicle_score: 0.5       # clusters scoring lower are published as class Unknown, the others as Car (core/segmentation.h: VehicleScoreConfig)
+vehicle_boxes: true          # a Car's box is its whole-vehicle box (core/vehicle_box.h), grown into the side the sensor (at the cloud frame's origin) cannot see; false: the smallest box around its points
+vehicle_box:
+  prior_length: 4.4          # a vehicle seen shorter than min_seen_length is grown to this (m)
+  prior_width: 1.95          # ... narrower than min_seen_width to this (the training cars' median)
+  min_seen_length: 3.6
+  min_seen_width: 1.6
+  max_end_view_length: 2.4   # a cluster at most this long is seen end-on: its length runs along the line of sight
+  min_end_face_width: 1.3    # a short length is grown away from the sensor when this much width is seen, else about its middle
 max_points: 500000           # sweeps with more points are rejected as malformed

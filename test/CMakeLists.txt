@@ -41,6 +41,7 @@ set(LC_TEST_LIBS lidar_completion_sim nlohmann_json::nlohmann_json)
 lc_add_gtest(test_sim test_sim.cpp)
 set(LC_TEST_LIBS lidar_completion_sim lidar_completion_pcl)
 lc_add_gtest(test_segmentation test_segmentation.cpp)
+lc_add_gtest(test_vehicle_box test_vehicle_box.cpp)
 
 set(LC_TEST_LIBS lidar_completion_rosbag)
 lc_add_gtest(test_drive_bag test_drive_bag.cpp)
@@ -107,6 +108,11 @@ add_test(NAME test_summarize_experiment
 add_test(NAME test_nearest_training_car
   COMMAND ${CMAKE_COMMAND} -E env LIDAR_COMPLETION_CLI=$<TARGET_FILE:lidar_completion_cli>
           /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_nearest_training_car.py)
+
+# What the cluster boxes cost the completion (segment-eval --model, scripts/box_cost.py).
+add_test(NAME test_box_cost
+  COMMAND ${CMAKE_COMMAND} -E env LIDAR_COMPLETION_CLI=$<TARGET_FILE:lidar_completion_cli>
+          /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_box_cost.py)
 
 # Every C++ file follows .clang-format (scripts/check_format --fix formats them).
 add_test(NAME test_format COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_format)

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <set>
 
 #include "lidar_completion/core/nearest_neighbor.h"
@@ -239,6 +240,54 @@ TEST(ClusterSegmenter, KeepsCarsAndNotClutterOnASimulatedDrive) {
     hedges += s.truth == "hedge" && s.evidence.distance < 30;
   EXPECT_GT(hedges, 10u);
   EXPECT_LT(hedges_called_cars, hedges / 3);
+}
+
+/// The 75th percentile of the xy distances of the car segments' box centres from their cars'
+/// true centres: a quarter of the cars are seen from one side or in part.
+double centreErrorP75(const DriveSimulator& drive, bool vehicle_boxes) {
+  ClusterSegmenterConfig segmenter;
+  segmenter.vehicle_boxes = vehicle_boxes;
+  std::vector<double> errors;
+  evaluateClusterSegmenter(drive, 0, drive.frameCount(), segmenter, {},
+                           [&](const DriveFrame& frame, const ClusterSegmentation& segmentation,
+                               const std::vector<SegmentRecord>& added) {
+                             for (const auto& r : added) {
+                               if (r.truth != "car" || !r.vehicle)
+                                 continue;
+                               const BoxError e = boxError(
+                                   segmentation.segments[static_cast<std::size_t>(r.segment)].box,
+                                   frame.objects[static_cast<std::size_t>(r.car)].box);
+                               errors.push_back(std::hypot(e.along, e.across));
+                             }
+                           });
+  EXPECT_GT(errors.size(), 60u);
+  std::sort(errors.begin(), errors.end());
+  std::printf("centre errors (m): p50 %.3f p75 %.3f p90 %.3f mean %.3f\n",
+              errors[errors.size() / 2], errors[errors.size() * 3 / 4],
+              errors[errors.size() * 9 / 10],
+              std::accumulate(errors.begin(), errors.end(), 0.0) / errors.size());
+  return errors[errors.size() * 3 / 4];
+}
+
+TEST(ClusterSegmenter, VehicleBoxesAreCloserToTheCarsThanTheSmallestBoxes) {
+  // The smallest box around a one-sided view sits on the seen flank; the whole-vehicle box is
+  // grown into the hidden side (core/vehicle_box.h). The reviewed library's figures are in
+  // docs/DATA.md; opencity's toy cars here.
+  const DriveSimulator drive = clutteredDrive(6, 3);
+  const double tight = centreErrorP75(drive, false);
+  const double whole = centreErrorP75(drive, true);
+  EXPECT_LT(whole, 0.8 * tight);
+}
+
+TEST(ClusterSegmenter, VehicleBoxSettingsAreValidatedByName) {
+  ClusterSegmenterConfig config;
+  config.vehicle_box.prior_width = 0;
+  try {
+    config.validate();
+    ADD_FAILURE() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("prior_width"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

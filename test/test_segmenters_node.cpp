@@ -92,14 +92,15 @@ TEST(Segmenters, TrackCropAndClustersOnAReplayedDrive) {
         ASSERT_GE(p.z(), box.center.z() - box.height / 2 + clearance - 1e-3);
       }
       EXPECT_EQ(object.object_class, by_id[object.track_id]->object_class);
-      // Near, well-seen cars must be found by the clusters too, as cars (box centre within 1 m).
+      // Near, well-seen cars must be found by the clusters too, as cars, their whole-vehicle box
+      // centred within 0.5 m (1 m before session 19's vehicle boxes; docs/DATA.md).
       if (std::hypot(box.center.x(), box.center.y()) < 20 && points.size() > 200 &&
           r.clusters.count(t)) {
         ++near_tracks;
         for (const auto& c : r.clusters[t]->objects) {
           const OrientedBox cb = boxFromMessage(c.box_pose, c.box_size);
           if (c.object_class == "Car" &&
-              std::hypot(cb.center.x() - box.center.x(), cb.center.y() - box.center.y()) < 1.0) {
+              std::hypot(cb.center.x() - box.center.x(), cb.center.y() - box.center.y()) < 0.5) {
             ++near_found;
             break;
           }
@@ -122,6 +123,26 @@ TEST(Segmenters, TrackCropAndClustersOnAReplayedDrive) {
       EXPECT_GT(c.cloud.width, 0u);
     }
   }
+}
+
+TEST(Segmenters, BadVehicleBoxParametersAreRefusedByName) {
+  ros::NodeHandle nh;
+  auto refusal = [&](const std::string& key, const auto& value) {
+    const std::string ns = "/bad_clusters_" + std::to_string(std::rand());
+    ros::param::set(ns + "/" + key, value);
+    try {
+      ClusterSegmenter segmenter(nh, ros::NodeHandle(ns));
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(refusal("vehicle_box/prior_length", -1.0).find("prior_length"), std::string::npos);
+  EXPECT_NE(refusal("vehicle_box/min_seen_width", 3.0).find("min_seen_width"), std::string::npos);
+  EXPECT_NE(refusal("vehicle_box/max_end_view_length", 0.0).find("max_end_view_length"),
+            std::string::npos);
+  EXPECT_NE(refusal("vehicle_boxes", std::string("yes")).find("~vehicle_boxes"), std::string::npos);
+  EXPECT_EQ(refusal("vehicle_boxes", false), "accepted");
 }
 
 }  // namespace

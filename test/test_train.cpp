@@ -18,6 +18,8 @@
 #include "lidar_completion/train/evaluator.h"
 #include "lidar_completion/train/trainer.h"
 #include "test_util.h"
+// White-box: the box noise's draws (private to the train layer).
+#include "../src/train/batching.h"
 
 namespace lidar_completion {
 namespace {
@@ -290,6 +292,59 @@ TEST(Trainer, WeightDecayShrinksTheWeights) {
   fs::remove_all(b);
 }
 
+TEST(BoxNoise, ADrawIsTheSimilarityAFittedBoxMakes) {
+  const PointCloud cloud{{0.5, 0.1, 0.2}, {-0.4, 0.3, -0.1}, {0.1, -0.2, 0.05}};
+  std::mt19937_64 rng(3);
+  TrainConfig config;
+  EXPECT_FALSE(config.boxNoise());
+  const BoxNoiseDraw none = BoxNoiseDraw::sample(config, rng);
+  for (std::size_t i = 0; i < cloud.size(); ++i)
+    EXPECT_LT((none.apply(cloud)[i] - cloud[i]).norm(), 1e-12);
+  config.box_flip_probability = 1;  // front and back swapped: x and z change sign, up stays
+  const PointCloud flipped = BoxNoiseDraw::sample(config, rng).apply(cloud);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    EXPECT_NEAR(flipped[i].x(), -cloud[i].x(), 1e-12);
+    EXPECT_NEAR(flipped[i].y(), cloud[i].y(), 1e-12);
+    EXPECT_NEAR(flipped[i].z(), -cloud[i].z(), 1e-12);
+  }
+  config.box_flip_probability = 0.3;
+  config.box_noise_along = 0.04;
+  config.box_noise_across = 0.01;
+  config.box_noise_log_scale = 0.05;
+  config.box_noise_yaw_deg = 2;
+  double along = 0, along_sq = 0, flips = 0;
+  const int draws = 4000;
+  for (int k = 0; k < draws; ++k) {
+    const BoxNoiseDraw d = BoxNoiseDraw::sample(config, rng);
+    along += d.along;
+    along_sq += d.along * d.along;
+    flips += std::fabs(std::remainder(d.yaw, 2 * M_PI)) > M_PI / 2;
+    // A similarity: every distance scales by d.scale, and the up coordinate only scales.
+    const PointCloud moved = d.apply(cloud);
+    EXPECT_NEAR((moved[0] - moved[1]).norm(), d.scale * (cloud[0] - cloud[1]).norm(), 1e-12);
+    EXPECT_NEAR(moved[2].y(), d.scale * cloud[2].y(), 1e-12);
+  }
+  EXPECT_NEAR(along / draws, 0, 0.003);
+  EXPECT_NEAR(std::sqrt(along_sq / draws), 0.04, 0.002);
+  EXPECT_NEAR(flips / draws, 0.3, 0.03);
+}
+
+TEST(Trainer, BoxNoiseMovesTheTrainingViewsAndOnlyThem) {
+  const fs::path a = freshRunDir("lc_train_nonoise_");
+  const fs::path b = freshRunDir("lc_train_noise_");
+  TrainConfig exact = smallConfig(a.string());
+  exact.steps = 3;
+  TrainConfig noisy = exact;
+  noisy.out_dir = b.string();
+  noisy.box_noise_along = 0.05;
+  noisy.box_flip_probability = 0.5;
+  train(exact, false);
+  train(noisy, false);
+  EXPECT_NE(losses(a / "log.csv").front(), losses(b / "log.csv").front());
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
 // bfloat16 products train the same network: each step's loss within 5% of float32's over a
 // short run, and the saved model is float32 (its manifest and weights load as any other).
 TEST(Trainer, BFloat16ProductsTrainLikeFloat32) {
@@ -457,6 +512,10 @@ TEST(Trainer, NanStopsWithAClearMessageAndBadConfigsAreRejected) {
   expectConfigError("weight_decay: -0.1\n", "weight_decay must be finite, >= 0");
   expectConfigError("weight_decay: .nan\n", "weight_decay must be finite, >= 0");
   expectConfigError("weight_decay: 5000\n", "below 1 / learning_rate");
+  expectConfigError("box_noise_along: -0.1\n", "box_noise_along must be in [0, 0.5");
+  expectConfigError("box_noise_yaw_deg: 90\n", "box_noise_yaw_deg must be in [0, 45");
+  expectConfigError("box_flip_probability: 1.5\n", "box_flip_probability must be in [0, 1");
+  expectConfigError("box_noise_log_scale: .nan\n", "box_noise_log_scale");
   expectConfigError("source_meshes: -2\n", "source_meshes must be >= 0");
   expectConfigError("source_meshes: many\n", "source_meshes");
   expectConfigError("training_matmul_dtype: float16\n",

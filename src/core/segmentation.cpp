@@ -141,6 +141,7 @@ void ClusterSegmenterConfig::validate() const {
   if (!(min_vehicle_score >= 0 && min_vehicle_score <= 1))
     throw std::invalid_argument("cluster segmenter: min_vehicle_score must be in [0, 1]");
   score.validate();
+  vehicle_box.validate();
 }
 
 void fitGround(const PointCloud& sweep, const ClusterSegmenterConfig& config,
@@ -207,6 +208,15 @@ OrientedBox groundedBox(const PointCloud& points, const ClusterSegmentation& res
     box.height += bottom - ground_z;
     box.center.z() -= (bottom - ground_z) / 2;
   }
+  return box;
+}
+
+/// fitVehicleBox from the sensor at the origin, with the grounded box's height and bottom.
+OrientedBox wholeVehicleBox(const PointCloud& points, const OrientedBox& grounded,
+                            const VehicleBoxConfig& config) {
+  OrientedBox box = fitVehicleBox(points, Eigen::Vector2d::Zero(), config);
+  box.center.z() = grounded.center.z();
+  box.height = grounded.height;
   return box;
 }
 
@@ -299,6 +309,8 @@ void clusterInto(const PointCloud& kept, const std::vector<std::int64_t>& kept_i
     s.evidence = describeCluster(points, box, heightPlane(result, config));
     s.vehicle_score = vehicleScore(s.evidence, config.score);
     s.vehicle = s.vehicle_score >= config.min_vehicle_score;
+    if (s.vehicle && config.vehicle_boxes)
+      s.box = wholeVehicleBox(points, box, config.vehicle_box);
     for (auto id : ids)
       s.indices.push_back(kept_index[static_cast<std::size_t>(id)]);
     std::sort(s.indices.begin(), s.indices.end());

@@ -120,6 +120,14 @@ ClusterSegmenter::ClusterSegmenter(ros::NodeHandle nh, ros::NodeHandle pnh) {
   c.max_height_box = readParam(pnh, "max_height_box", c.max_height_box);
   c.split_levels = readParam(pnh, "split_levels", c.split_levels);
   c.min_vehicle_score = readParam(pnh, "min_vehicle_score", c.min_vehicle_score);
+  c.vehicle_boxes = readParam(pnh, "vehicle_boxes", c.vehicle_boxes);
+  VehicleBoxConfig& v = c.vehicle_box;
+  v.prior_length = readParam(pnh, "vehicle_box/prior_length", v.prior_length);
+  v.prior_width = readParam(pnh, "vehicle_box/prior_width", v.prior_width);
+  v.min_seen_length = readParam(pnh, "vehicle_box/min_seen_length", v.min_seen_length);
+  v.min_seen_width = readParam(pnh, "vehicle_box/min_seen_width", v.min_seen_width);
+  v.max_end_view_length = readParam(pnh, "vehicle_box/max_end_view_length", v.max_end_view_length);
+  v.min_end_face_width = readParam(pnh, "vehicle_box/min_end_face_width", v.min_end_face_width);
   const int max_points = readParam(pnh, "max_points", 500000);
   if (max_points < 1)
     throw std::invalid_argument("~max_points must be >= 1");

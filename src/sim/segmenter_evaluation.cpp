@@ -50,6 +50,22 @@ std::string clutterAt(const DriveSimulator& drive, const Eigen::Vector3d& sensor
 
 }  // namespace
 
+BoxError boxError(const OrientedBox& fitted, const OrientedBox& truth) {
+  BoxError e;
+  const Eigen::Vector2d axis(std::cos(truth.yaw), std::sin(truth.yaw));
+  const Eigen::Vector2d normal(-axis.y(), axis.x());
+  const Eigen::Vector2d offset = (fitted.center - truth.center).head<2>();
+  e.along = offset.dot(axis);
+  // Positive away from the sensor (at the origin): the side a one-sided view cannot see.
+  const double away = truth.center.head<2>().dot(normal) >= 0 ? 1.0 : -1.0;
+  e.across = away * offset.dot(normal);
+  e.yaw_deg = std::fabs(std::remainder(fitted.yaw - truth.yaw, M_PI)) * 180 / M_PI;
+  e.reversed = std::fabs(std::remainder(fitted.yaw - truth.yaw, 2 * M_PI)) > M_PI / 2;
+  e.length = fitted.length - truth.length;
+  e.width = fitted.width - truth.width;
+  return e;
+}
+
 void SegmenterEvaluationConfig::validate() const {
   if (band_edges.size() < 2 || !std::is_sorted(band_edges.begin(), band_edges.end()) ||
       band_edges.front() < 0) {
@@ -88,7 +104,8 @@ void scoreSegmentation(const DriveSimulator& drive, const DriveFrame& frame,
   const std::vector<Segment> near_box =
       segmentByBoxes(frame.sweep.points, boxes, BoxCrop{config.match_margin, 0.0});
   std::vector<bool> found(cars.size(), false), claimed(cars.size(), false);
-  for (const Segment& s : segmentation.segments) {
+  for (std::size_t k = 0; k < segmentation.segments.size(); ++k) {
+    const Segment& s = segmentation.segments[k];
     std::vector<std::size_t> inside(cars.size(), 0);
     for (std::size_t c = 0; c < cars.size(); ++c)
       inside[c] = sharedIndices(s.indices, near_box[c].indices);
@@ -100,8 +117,11 @@ void scoreSegmentation(const DriveSimulator& drive, const DriveFrame& frame,
                                              : "car";
     claimed[car] = claimed[car] || on_car;
     SegmentRecord record{frame.index, truth, s.evidence, s.vehicle_score, s.vehicle};
+    record.segment = static_cast<int>(k);
+    record.car = on_car ? static_cast<int>(car) : -1;
     out.segments.push_back(record);
-    const int band = bandOf(config, xyDistance(s.box.center));
+    // By the smallest box's centre: a vehicle's whole box is grown away from the sensor.
+    const int band = bandOf(config, s.evidence.distance);
     if (band < 0)
       continue;
     SegmenterBand& b = out.bands[static_cast<std::size_t>(band)];
@@ -130,7 +150,9 @@ void scoreSegmentation(const DriveSimulator& drive, const DriveFrame& frame,
         points.push_back(frame.sweep.points[static_cast<std::size_t>(i)]);
       const ClusterEvidence e =
           describeCluster(points, fitOrientedBox(points), segmentation.ground_plane);
-      out.segments.push_back({frame.index, "missed_car", e, vehicleScore(e), false});
+      SegmentRecord missed{frame.index, "missed_car", e, vehicleScore(e), false};
+      missed.car = static_cast<int>(c);
+      out.segments.push_back(missed);
     }
   }
 }
@@ -138,7 +160,8 @@ void scoreSegmentation(const DriveSimulator& drive, const DriveFrame& frame,
 SegmenterEvaluation evaluateClusterSegmenter(const DriveSimulator& drive, std::size_t first,
                                              std::size_t count,
                                              const ClusterSegmenterConfig& segmenter,
-                                             const SegmenterEvaluationConfig& config) {
+                                             const SegmenterEvaluationConfig& config,
+                                             const SegmentedFrameVisitor& visit) {
   config.validate();
   segmenter.validate();
   if (first + count > drive.frameCount())
@@ -148,8 +171,15 @@ SegmenterEvaluation evaluateClusterSegmenter(const DriveSimulator& drive, std::s
     out.bands.push_back({config.band_edges[b], config.band_edges[b + 1]});
   for (std::size_t k = first; k < first + count; ++k) {
     const DriveFrame frame = drive.frame(k);
-    scoreSegmentation(drive, frame, segmentByClusters(frame.sweep.points, segmenter), config, out);
+    const ClusterSegmentation segmentation = segmentByClusters(frame.sweep.points, segmenter);
+    const std::size_t before = out.segments.size();
+    scoreSegmentation(drive, frame, segmentation, config, out);
     ++out.frames;
+    if (visit) {
+      const std::vector<SegmentRecord> added(
+          out.segments.begin() + static_cast<std::ptrdiff_t>(before), out.segments.end());
+      visit(frame, segmentation, added);
+    }
   }
   out.total = {config.band_edges.front(), config.band_edges.back()};
   for (const auto& b : out.bands)

@@ -1,16 +1,78 @@
 // lidar_completion segment-eval: car precision and recall of the cluster segmenter on a
-// simulated drive with street clutter, per distance band.
+// simulated drive with street clutter, per distance band; with --model, what the fitted boxes
+// cost the completion against the cars' true boxes.
 #include <fstream>
 #include <iostream>
+#include <map>
 
 #include "commands.h"
 #include "json_output.h"
 #include "library_options.h"
+#include "lidar_completion/core/metrics.h"
+#include "lidar_completion/model/completer.h"
+#include "lidar_completion/sim/scene.h"
 #include "lidar_completion/sim/segmenter_evaluation.h"
 #include "progress.h"
 
 namespace lidar_completion::tools {
 namespace {
+
+/// A car segment's box error and, with a model, its completion's CD-L1 x1e3 against the true car
+/// (sensor frame, divided by the true length as the canonical frame does) from the fitted box and
+/// from the true box.
+struct CarBoxRecord {
+  BoxError error;
+  double cd_l1_fitted = -1, cd_l1_true = -1;
+  double cd_l1_reversed = -1;  ///< from the true box turned by 180 degrees: the heading's cost
+  double f1_fitted = -1, f1_true = -1;
+};
+
+PointCloud completeInBox(Completer& completer, const PointCloud& points, const OrientedBox& box) {
+  const CanonicalFrame frame = CanonicalFrame::fromBox(box);
+  return frame.fromCanonical(completer.complete(frame.toCanonical(points)));
+}
+
+/// CD-L1 x1e3 and F1@1% in the true box's canonical frame.
+ChamferMetrics scoreAgainst(const PointCloud& completion, const PointCloud& truth,
+                            const OrientedBox& true_box) {
+  const CanonicalFrame frame = CanonicalFrame::fromBox(true_box);
+  return chamferMetrics(frame.toCanonical(completion), frame.toCanonical(truth));
+}
+
+/// Box errors (and completions, with a completer) of one frame's car segments, keyed by the
+/// index of their record in `records`.
+void measureCarBoxes(const DriveFrame& frame, const ClusterSegmentation& segmentation,
+                     const std::vector<SegmentRecord>& added, std::size_t first_record,
+                     Completer* completer, std::map<std::size_t, CarBoxRecord>& out) {
+  for (std::size_t r = 0; r < added.size(); ++r) {
+    const SegmentRecord& record = added[r];
+    if (record.truth != "car")
+      continue;
+    const Segment& segment = segmentation.segments[static_cast<std::size_t>(record.segment)];
+    const SceneObject& car = frame.objects[static_cast<std::size_t>(record.car)];
+    CarBoxRecord box_record;
+    box_record.error = boxError(segment.box, car.box);
+    if (completer) {
+      PointCloud points;
+      for (auto i : segment.indices)
+        points.push_back(frame.sweep.points[static_cast<std::size_t>(i)]);
+      const PointCloud truth = completeInSensorFrame(car, 16384, 7);
+      const ChamferMetrics fitted =
+          scoreAgainst(completeInBox(*completer, points, segment.box), truth, car.box);
+      const ChamferMetrics given =
+          scoreAgainst(completeInBox(*completer, points, car.box), truth, car.box);
+      OrientedBox reversed = car.box;
+      reversed.yaw += M_PI;
+      box_record.cd_l1_reversed =
+          scoreAgainst(completeInBox(*completer, points, reversed), truth, car.box).cd_l1 * 1e3;
+      box_record.cd_l1_fitted = fitted.cd_l1 * 1e3;
+      box_record.cd_l1_true = given.cd_l1 * 1e3;
+      box_record.f1_fitted = fitted.f_score;
+      box_record.f1_true = given.f_score;
+    }
+    out[first_record + r] = box_record;
+  }
+}
 
 nlohmann::json bandJson(const SegmenterBand& b) {
   return {{"min_distance", b.min_distance},
@@ -24,18 +86,86 @@ nlohmann::json bandJson(const SegmenterBand& b) {
           {"recall", b.recall()}};
 }
 
-void writeRecords(const std::string& path, const std::vector<SegmentRecord>& records) {
+/// Every segment's evidence; car segments also their box error and completion scores (empty
+/// fields elsewhere, -1 where no model was given).
+void writeRecords(const std::string& path, const std::vector<SegmentRecord>& records,
+                  const std::map<std::size_t, CarBoxRecord>& boxes) {
   std::ofstream out(path);
   if (!out)
     throw UserError("cannot write " + path);
   out << "frame,truth,vehicle,score,distance,points,point_ratio,length,width,height,top_drop,"
-         "facing\n";
-  for (const auto& r : records) {
+         "facing,box_along,box_across,box_yaw_deg,box_reversed,box_length_error,box_width_error,"
+         "cd_l1_fitted_box,cd_l1_true_box,cd_l1_true_box_reversed,f1_fitted_box,f1_true_box\n";
+  for (std::size_t k = 0; k < records.size(); ++k) {
+    const SegmentRecord& r = records[k];
     const ClusterEvidence& e = r.evidence;
     out << r.frame << ',' << r.truth << ',' << r.vehicle << ',' << r.vehicle_score << ','
         << e.distance << ',' << e.points << ',' << e.point_ratio << ',' << e.length << ','
-        << e.width << ',' << e.height << ',' << e.top_drop << ',' << e.facing << '\n';
+        << e.width << ',' << e.height << ',' << e.top_drop << ',' << e.facing;
+    const auto box = boxes.find(k);
+    if (box == boxes.end()) {
+      out << ",,,,,,,,,,,\n";
+      continue;
+    }
+    const BoxError& b = box->second.error;
+    const CarBoxRecord& c = box->second;
+    out << ',' << b.along << ',' << b.across << ',' << b.yaw_deg << ',' << b.reversed << ','
+        << b.length << ',' << b.width << ',' << c.cd_l1_fitted << ',' << c.cd_l1_true << ','
+        << c.cd_l1_reversed << ',' << c.f1_fitted << ',' << c.f1_true << '\n';
   }
+}
+
+double median(std::vector<double> v) {
+  if (v.empty())
+    return 0;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
+}
+
+double mean(const std::vector<double>& v) {
+  double sum = 0;
+  for (double x : v)
+    sum += x;
+  return v.empty() ? 0 : sum / static_cast<double>(v.size());
+}
+
+/// Medians of the box errors (absolute) and the completions' means over the car segments called
+/// vehicles.
+nlohmann::json boxSummary(const std::vector<SegmentRecord>& records,
+                          const std::map<std::size_t, CarBoxRecord>& boxes, bool completed) {
+  std::vector<double> along, across, yaw, length, width, fitted, given, reversed, f1_fitted,
+      f1_given, heading_reversed;
+  for (const auto& [k, c] : boxes) {
+    if (!records[k].vehicle)
+      continue;
+    along.push_back(std::fabs(c.error.along));
+    across.push_back(c.error.across);
+    yaw.push_back(c.error.yaw_deg);
+    length.push_back(c.error.length);
+    width.push_back(c.error.width);
+    fitted.push_back(c.cd_l1_fitted);
+    given.push_back(c.cd_l1_true);
+    reversed.push_back(c.cd_l1_reversed);
+    heading_reversed.push_back(c.error.reversed);
+    f1_fitted.push_back(c.f1_fitted);
+    f1_given.push_back(c.f1_true);
+  }
+  nlohmann::json j = {{"car_segments", along.size()},
+                      {"median_abs_along_m", median(along)},
+                      {"median_across_m", median(across)},
+                      {"median_yaw_error_deg", median(yaw)},
+                      {"median_length_error_m", median(length)},
+                      {"median_width_error_m", median(width)},
+                      {"share_reversed", mean(heading_reversed)}};
+  if (completed) {
+    j["cd_l1_x1e3_fitted_box"] = mean(fitted);
+    j["cd_l1_x1e3_true_box"] = mean(given);
+    j["cd_l1_x1e3_true_box_reversed"] = mean(reversed);
+    j["f1_fitted_box"] = mean(f1_fitted);
+    j["f1_true_box"] = mean(f1_given);
+  }
+  return j;
 }
 
 }  // namespace
@@ -47,7 +177,10 @@ Command addSegmentEvalCommand(CLI::App& app) {
     SegmenterEvaluationConfig evaluation;
     std::size_t first = 0;
     bool no_clutter = false;
+    bool no_vehicle_boxes = false;
     std::string records;
+    std::string model;
+    SurfaceProjectionConfig surface_projection;
     std::string calibration =
         std::string(LC_PACKAGE_DIR) + "/config/sensors/hdl64e_s2.1_calibration.json";
   };
@@ -74,13 +207,35 @@ Command addSegmentEvalCommand(CLI::App& app) {
                   "Re-clusterings of a cluster too large for a vehicle (default 2; 0 = none)");
   cmd->add_option("--min-cluster-points", opt->segmenter.min_cluster_points,
                   "Smallest cluster (default 20)");
+  cmd->add_flag("--no-vehicle-boxes", opt->no_vehicle_boxes,
+                "Vehicles keep the smallest box around their points (the segmenter before "
+                "session 19)");
+  VehicleBoxConfig& vb = opt->segmenter.vehicle_box;
+  cmd->add_option("--prior-length", vb.prior_length,
+                  "Vehicle boxes: length a partly seen vehicle is grown to, m (default 4.4)");
+  cmd->add_option("--prior-width", vb.prior_width,
+                  "Vehicle boxes: width a partly seen vehicle is grown to, m (default 1.95)");
+  cmd->add_option("--min-seen-length", vb.min_seen_length,
+                  "Vehicle boxes: a shorter visible length is grown, m (default 3.6)");
+  cmd->add_option("--min-seen-width", vb.min_seen_width,
+                  "Vehicle boxes: a narrower visible width is grown, m (default 1.6)");
+  cmd->add_option("--max-end-view-length", vb.max_end_view_length,
+                  "Vehicle boxes: a cluster at most this long is seen end-on, m (default 2.4)");
+  cmd->add_option("--min-end-face-width", vb.min_end_face_width,
+                  "Vehicle boxes: a short length is grown away from the sensor when this much "
+                  "width is seen, m (default 1.3)");
   cmd->add_option("--records", opt->records,
                   "Also write every segment's evidence, score and truth to this CSV");
+  cmd->add_option("--model", opt->model,
+                  "Also complete each car's segment with its fitted box and with its true box "
+                  "and score both against the true car (CD-L1, F1)");
+  addSurfaceProjectionOptions(cmd, opt->surface_projection);
   cmd->add_option("--threads", opt->drive.lidar.num_threads, "Ray-casting threads (default 1)");
   cmd->add_option("--calibration", opt->calibration,
                   "LiDAR calibration JSON (default: HDL-64E S2.1)");
   return [opt]() {
     opt->drive.clutter = !opt->no_clutter;
+    opt->segmenter.vehicle_boxes = !opt->no_vehicle_boxes;
     opt->drive.frames += opt->first;
     const std::vector<LaserCalibration> lasers =
         validateAndLoadLasers(opt->drive, opt->calibration);
@@ -94,11 +249,25 @@ Command addSegmentEvalCommand(CLI::App& app) {
     std::vector<const LibraryMesh*> meshes;
     for (const auto& m : library.meshes())
       meshes.push_back(&m);
+    std::unique_ptr<Completer> completer;
+    if (!opt->model.empty()) {
+      CompleterConfig cc;
+      cc.model_path = opt->model;
+      cc.surface_projection = opt->surface_projection;
+      completer = Completer::load(cc);
+    }
     const DriveSimulator drive(meshes, lasers, opt->drive);
+    std::map<std::size_t, CarBoxRecord> boxes;
+    std::size_t records_before = 0;
     const SegmenterEvaluation result = evaluateClusterSegmenter(
-        drive, opt->first, opt->drive.frames - opt->first, opt->segmenter, opt->evaluation);
+        drive, opt->first, opt->drive.frames - opt->first, opt->segmenter, opt->evaluation,
+        [&](const DriveFrame& frame, const ClusterSegmentation& segmentation,
+            const std::vector<SegmentRecord>& added) {
+          measureCarBoxes(frame, segmentation, added, records_before, completer.get(), boxes);
+          records_before += added.size();
+        });
     if (!opt->records.empty())
-      writeRecords(opt->records, result.segments);
+      writeRecords(opt->records, result.segments, boxes);
     nlohmann::json bands = nlohmann::json::array();
     for (const auto& b : result.bands)
       bands.push_back(bandJson(b));
@@ -108,7 +277,8 @@ Command addSegmentEvalCommand(CLI::App& app) {
                {"meshes", meshes.size()},
                {"min_vehicle_score", opt->segmenter.min_vehicle_score},
                {"bands", bands},
-               {"total", bandJson(result.total)}});
+               {"total", bandJson(result.total)},
+               {"car_boxes", boxSummary(result.segments, boxes, completer != nullptr)}});
     return kOk;
   };
 }

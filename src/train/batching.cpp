@@ -3,6 +3,7 @@
 #include <torch/torch.h>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <set>
 #include <stdexcept>
@@ -52,6 +53,30 @@ Batch makeBatch(const std::vector<const PointCloud*>& partials,
     }
   }
   return batch;
+}
+
+BoxNoiseDraw BoxNoiseDraw::sample(const TrainConfig& config, std::mt19937_64& rng) {
+  std::normal_distribution<double> normal(0.0, 1.0);
+  BoxNoiseDraw d;
+  d.along = config.box_noise_along * normal(rng);
+  d.across = config.box_noise_across * normal(rng);
+  d.scale = std::exp(config.box_noise_log_scale * normal(rng));
+  d.yaw = config.box_noise_yaw_deg * M_PI / 180 * normal(rng);
+  if (std::uniform_real_distribution<double>(0, 1)(rng) < config.box_flip_probability)
+    d.yaw += M_PI;
+  return d;
+}
+
+PointCloud BoxNoiseDraw::apply(const PointCloud& cloud) const {
+  // A turn about the up axis (y) in the x-z plane, as a box's yaw turns the car on the ground.
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  PointCloud out;
+  out.reserve(cloud.size());
+  for (const auto& p : cloud) {
+    out.emplace_back(scale * (c * p.x() + s * p.z()) + along, scale * p.y(),
+                     scale * (-s * p.x() + c * p.z()) + across);
+  }
+  return out;
 }
 
 Batch shardOf(const Batch& batch, std::int64_t first, std::int64_t count) {

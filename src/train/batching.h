@@ -31,6 +31,14 @@ Batch makeBatch(const std::vector<const PointCloud*>& partials,
                 const std::vector<const PointCloud*>& completes, int max_input, int gt_points,
                 std::mt19937_64& rng, bool with_padded);
 
+/// One draw of TrainConfig's box noise: p' = scale R_up(yaw) p + (along, 0, across) in the
+/// canonical frame (x length, y up, z across), yaw including the 180-degree flip.
+struct BoxNoiseDraw {
+  double along = 0, across = 0, scale = 1, yaw = 0;
+  static BoxNoiseDraw sample(const TrainConfig& config, std::mt19937_64& rng);
+  PointCloud apply(const PointCloud& cloud) const;
+};
+
 /// Elements [first, first + count) of a batch: a rank's shard of the global batch, cut from the
 /// whole batch so that every element's random sampling is the one a single process would draw.
 Batch shardOf(const Batch& batch, std::int64_t first, std::int64_t count);

@@ -36,6 +36,16 @@ void TrainConfig::validate() const {
   if (!(weight_decay >= 0 && weight_decay * learning_rate < 1))
     fail("weight_decay must be finite, >= 0 and below 1 / learning_rate, got " +
          std::to_string(weight_decay));
+  auto sigma = [&](double v, double max, const char* key) {
+    if (!(v >= 0 && v <= max))
+      fail(std::string(key) + " must be in [0, " + std::to_string(max) + "], got " +
+           std::to_string(v));
+  };
+  sigma(box_noise_along, 0.5, "box_noise_along");
+  sigma(box_noise_across, 0.5, "box_noise_across");
+  sigma(box_noise_log_scale, 0.5, "box_noise_log_scale");
+  sigma(box_noise_yaw_deg, 45, "box_noise_yaw_deg");
+  sigma(box_flip_probability, 1, "box_flip_probability");
   if (gt_points < 1)
     fail("gt_points must be >= 1");
   if (coarse_gt_points < 0 || coarse_gt_points > gt_points)
@@ -99,6 +109,11 @@ const std::map<std::string, KeyReader>& trainKeys() {
       {"lr_decay_every", field(&TrainConfig::lr_decay_every)},
       {"min_learning_rate", field(&TrainConfig::min_learning_rate)},
       {"weight_decay", field(&TrainConfig::weight_decay)},
+      {"box_noise_along", field(&TrainConfig::box_noise_along)},
+      {"box_noise_across", field(&TrainConfig::box_noise_across)},
+      {"box_noise_log_scale", field(&TrainConfig::box_noise_log_scale)},
+      {"box_noise_yaw_deg", field(&TrainConfig::box_noise_yaw_deg)},
+      {"box_flip_probability", field(&TrainConfig::box_flip_probability)},
       {"gt_points", field(&TrainConfig::gt_points)},
       {"coarse_gt_points", field(&TrainConfig::coarse_gt_points)},
       {"val_every", field(&TrainConfig::val_every)},

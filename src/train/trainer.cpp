@@ -126,6 +126,20 @@ Batch TrainingRun::batchFor(long long step) {
     bp.push_back(&data_.partials[k]);
     bc.push_back(&data_.completes[data_.complete_of[k]]);
   }
+  // Box noise from a stream of its own: without it the batches are those of earlier versions.
+  std::vector<PointCloud> moved_partials, moved_completes;
+  if (config_.boxNoise()) {
+    std::mt19937_64 noise_rng(config_.seed * 1000033ull + static_cast<std::uint64_t>(step));
+    for (int b = 0; b < config_.batch_size; ++b) {
+      const BoxNoiseDraw draw = BoxNoiseDraw::sample(config_, noise_rng);
+      moved_partials.push_back(draw.apply(*bp[static_cast<std::size_t>(b)]));
+      moved_completes.push_back(draw.apply(*bc[static_cast<std::size_t>(b)]));
+    }
+    for (int b = 0; b < config_.batch_size; ++b) {
+      bp[static_cast<std::size_t>(b)] = &moved_partials[static_cast<std::size_t>(b)];
+      bc[static_cast<std::size_t>(b)] = &moved_completes[static_cast<std::size_t>(b)];
+    }
+  }
   const bool padded = !config_.packed_inputs || config_.composition == "sum";
   const Batch batch =
       makeBatch(bp, bc, config_.network.max_input_points, config_.gt_points, rng, padded);

@@ -8,6 +8,7 @@
 
 #include "lidar_completion/core/canonical_frame.h"
 #include "lidar_completion/core/point_cloud.h"
+#include "lidar_completion/core/vehicle_box.h"
 
 namespace lidar_completion {
 
@@ -53,6 +54,9 @@ ClusterEvidence describeCluster(const PointCloud& points, const OrientedBox& box
 
 struct Segment {
   std::vector<std::int64_t> indices;  ///< into the sweep, increasing
+  /// By boxes: the given box. By clusters: the smallest box around the points, stood on the
+  /// ground; for a vehicle with ClusterSegmenterConfig::vehicle_boxes, its whole box
+  /// (fitVehicleBox, stood on the ground).
   OrientedBox box;
   /// Cluster segmentation only: the evidence, its vehicle score and whether it passed
   /// min_vehicle_score (segments by boxes: -1 and true).
@@ -88,6 +92,11 @@ struct ClusterSegmenterConfig {
   // min_vehicle_score are vehicles, the others are kept with vehicle = false.
   VehicleScoreConfig score;
   double min_vehicle_score = 0.5;
+  /// Vehicles get the box of the whole vehicle, grown away from the sensor at the sweep frame's
+  /// origin (core/vehicle_box.h), instead of the smallest box around what is seen: the box the
+  /// completion canonicalises by. The evidence and score use the smallest box either way.
+  bool vehicle_boxes = true;
+  VehicleBoxConfig vehicle_box;
   void validate() const;
 };
 

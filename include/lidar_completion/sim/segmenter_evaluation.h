@@ -2,6 +2,7 @@
 /// Car precision and recall of the cluster segmenter (core/segmentation.h) on simulated drives,
 /// per distance band: the measurement behind its vehicle score (docs/DATA.md).
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -45,7 +46,21 @@ struct SegmentRecord {
   ClusterEvidence evidence;
   double vehicle_score = 0;
   bool vehicle = false;
+  /// The segment's index in its frame's segmentation, -1 for a missed car.
+  int segment = -1;
+  /// car and car_part: the index of the car in its frame's objects, else -1.
+  int car = -1;
 };
+
+/// How far a segment's fitted box is from its car's true box (sensor frame).
+struct BoxError {
+  double along = 0;    ///< centre offset along the true box's length (m)
+  double across = 0;   ///< centre offset across it, positive away from the sensor (m)
+  double yaw_deg = 0;  ///< heading error folded to [0, 90]: the fit's heading is ambiguous by 180
+  bool reversed = false;  ///< the fitted box's +x points to the car's rear (heading error > 90)
+  double length = 0, width = 0;  ///< fitted minus true extents (m)
+};
+BoxError boxError(const OrientedBox& fitted, const OrientedBox& truth);
 
 struct SegmenterEvaluation {
   std::vector<SegmenterBand> bands;
@@ -54,11 +69,16 @@ struct SegmenterEvaluation {
   std::size_t frames = 0;
 };
 
+/// Called with each scored frame, its segmentation and the records scoring added for it.
+using SegmentedFrameVisitor = std::function<void(const DriveFrame&, const ClusterSegmentation&,
+                                                 const std::vector<SegmentRecord>& added)>;
+
 /// Runs segmentByClusters on frames [first, first + count) of the drive and scores it.
 SegmenterEvaluation evaluateClusterSegmenter(const DriveSimulator& drive, std::size_t first,
                                              std::size_t count,
                                              const ClusterSegmenterConfig& segmenter,
-                                             const SegmenterEvaluationConfig& config = {});
+                                             const SegmenterEvaluationConfig& config = {},
+                                             const SegmentedFrameVisitor& visit = {});
 
 /// Scores one frame's segmentation (boxes in the frame's sensor frame) into `out`.
 void scoreSegmentation(const DriveSimulator& drive, const DriveFrame& frame,

@@ -48,6 +48,22 @@ struct TrainConfig {
   /// Decoupled weight decay (AdamW's): every weight shrinks by learning_rate x weight_decay
   /// before each Adam step, against fitting the few source shapes too closely. 0: plain Adam.
   double weight_decay = 0.0;
+  /// Box noise: each training view and its ground truth moved together by the error a box fitted
+  /// to a cluster makes (core/vehicle_box.h; the similarity from the true box's canonical frame
+  /// to the fitted box's), so that the network learns to place the car from its points rather
+  /// than from the box. Sigmas in the canonical frame (car length 1); all 0 = off (the default:
+  /// exact boxes, as tracklets give). Validation stays on exact boxes.
+  double box_noise_along = 0.0;      ///< centre offset along the length (x)
+  double box_noise_across = 0.0;     ///< centre offset across it (z)
+  double box_noise_log_scale = 0.0;  ///< log of the scale (the fitted length's error)
+  double box_noise_yaw_deg = 0.0;    ///< heading about the up axis, degrees
+  /// Probability of the heading turned by 180 degrees: a cluster's box does not know front from
+  /// back.
+  double box_flip_probability = 0.0;
+  bool boxNoise() const {
+    return box_noise_along > 0 || box_noise_across > 0 || box_noise_log_scale > 0 ||
+           box_noise_yaw_deg > 0 || box_flip_probability > 0;
+  }
   int gt_points = 4096;  ///< random subset of the complete cloud per sample and step
   /// Ground-truth points the coarse stage is compared with (the first of the gt_points subset);
   /// 0 = as many as the coarse stage has points (PCN's coarse term).

@@ -1,0 +1,163 @@
+#include "lidar_completion/core/vehicle_box.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace lidar_completion {
+namespace {
+
+constexpr double kDegree = M_PI / 180;
+
+std::vector<Eigen::Vector2d> groundProjection(const PointCloud& points, std::size_t at_most) {
+  const std::size_t step = std::max<std::size_t>(1, (points.size() + at_most - 1) / at_most);
+  std::vector<Eigen::Vector2d> xy;
+  xy.reserve(points.size() / step + 1);
+  for (std::size_t i = 0; i < points.size(); i += step)
+    xy.push_back(points[i].head<2>());
+  return xy;
+}
+
+/// Each point's distance to the edge of its axis's rectangle side the points lie closer to as a
+/// whole (the visible edge), for projections c onto one axis.
+std::vector<double> distanceToCloserEdge(const std::vector<double>& c) {
+  const auto [lo, hi] = std::minmax_element(c.begin(), c.end());
+  double to_lo = 0, to_hi = 0;
+  for (double v : c) {
+    to_lo += (v - *lo) * (v - *lo);
+    to_hi += (*hi - v) * (*hi - v);
+  }
+  std::vector<double> d(c.size());
+  for (std::size_t i = 0; i < c.size(); ++i)
+    d[i] = to_lo <= to_hi ? c[i] - *lo : *hi - c[i];
+  return d;
+}
+
+/// Zhang et al.'s closeness: sum over points of 1 / max(distance to the nearer visible edge, d0).
+double closeness(const std::vector<Eigen::Vector2d>& xy, double yaw) {
+  constexpr double kMinDistance = 0.01;  // metres: the paper's d0, so on-edge points do not blow up
+  const Eigen::Vector2d e1(std::cos(yaw), std::sin(yaw)), e2(-e1.y(), e1.x());
+  std::vector<double> c1(xy.size()), c2(xy.size());
+  for (std::size_t i = 0; i < xy.size(); ++i) {
+    c1[i] = xy[i].dot(e1);
+    c2[i] = xy[i].dot(e2);
+  }
+  const std::vector<double> d1 = distanceToCloserEdge(c1), d2 = distanceToCloserEdge(c2);
+  double score = 0;
+  for (std::size_t i = 0; i < xy.size(); ++i)
+    score += 1.0 / std::max(std::min(d1[i], d2[i]), kMinDistance);
+  return score;
+}
+
+/// One axis of the box: the visible interval of the points' projections and the sensor's.
+struct Extent {
+  double lo, hi, sensor;
+  double size() const { return hi - lo; }
+  /// Grows an extent shorter than min_seen to `prior`: away from the sensor (the hidden side)
+  /// when `away`, else about its middle.
+  void grow(double min_seen, double prior, bool away) {
+    if (size() >= min_seen)
+      return;
+    if (away && sensor <= lo) {
+      hi = lo + prior;
+    } else if (away && sensor >= hi) {
+      lo = hi - prior;
+    } else {  // no side is known to be hidden
+      const double mid = (lo + hi) / 2;
+      lo = mid - prior / 2;
+      hi = mid + prior / 2;
+    }
+  }
+};
+
+Extent extentAlong(const PointCloud& points, const Eigen::Vector2d& axis,
+                   const Eigen::Vector2d& sensor) {
+  Extent e{1e300, -1e300, sensor.dot(axis)};
+  for (const auto& p : points) {
+    const double v = p.head<2>().dot(axis);
+    e.lo = std::min(e.lo, v);
+    e.hi = std::max(e.hi, v);
+  }
+  return e;
+}
+
+}  // namespace
+
+void VehicleBoxConfig::validate() const {
+  auto positive = [](double v, const char* key) {
+    if (!(std::isfinite(v) && v > 0))
+      throw std::invalid_argument(std::string("vehicle box: ") + key +
+                                  " must be finite and > 0, got " + std::to_string(v));
+  };
+  positive(prior_length, "prior_length");
+  positive(prior_width, "prior_width");
+  positive(min_seen_length, "min_seen_length");
+  positive(min_seen_width, "min_seen_width");
+  positive(max_end_view_length, "max_end_view_length");
+  positive(min_end_face_width, "min_end_face_width");
+  if (min_seen_length > prior_length)
+    throw std::invalid_argument("vehicle box: min_seen_length must be <= prior_length");
+  if (min_seen_width > prior_width)
+    throw std::invalid_argument("vehicle box: min_seen_width must be <= prior_width");
+}
+
+double lShapeYaw(const PointCloud& points) {
+  requireFiniteNonEmpty(view(points), "L-shape fit input");
+  const std::vector<Eigen::Vector2d> xy = groundProjection(points, 2000);
+  double best_yaw = 0, best = -1;
+  auto consider = [&](double yaw) {
+    const double score = closeness(xy, yaw);
+    if (score > best) {
+      best = score;
+      best_yaw = yaw;
+    }
+  };
+  for (int i = 0; i < 90; ++i)
+    consider(i * kDegree);
+  const double coarse = best_yaw;
+  for (int i = -10; i <= 10; ++i)
+    consider(coarse + i * 0.1 * kDegree);
+  return std::fmod(best_yaw + M_PI, M_PI / 2);
+}
+
+OrientedBox fitVehicleBox(const PointCloud& points, const Eigen::Vector2d& sensor,
+                          const VehicleBoxConfig& config) {
+  config.validate();
+  double yaw = lShapeYaw(points);
+  Eigen::Vector2d along(std::cos(yaw), std::sin(yaw)), across(-along.y(), along.x());
+  Extent length = extentAlong(points, along, sensor), width = extentAlong(points, across, sensor);
+  const Eigen::Vector2d centre =
+      along * (length.lo + length.hi) / 2 + across * (width.lo + width.hi) / 2;
+  const Eigen::Vector2d sight = centre - sensor;
+  const bool end_view = std::max(length.size(), width.size()) <= config.max_end_view_length;
+  const bool swap = end_view ? std::fabs(sight.dot(across)) > std::fabs(sight.dot(along))
+                             : width.size() > length.size();
+  if (swap) {  // the length runs along `across`: turn the axes by +90 degrees
+    yaw += M_PI / 2;
+    along = Eigen::Vector2d(std::cos(yaw), std::sin(yaw));
+    across = Eigen::Vector2d(-along.y(), along.x());
+    length = extentAlong(points, along, sensor);
+    width = extentAlong(points, across, sensor);
+  }
+  // A short length ends at the sensor's side when the end face is seen (most of the width); a
+  // short stretch of flank may be any part of it, its ends hidden by what stands in front.
+  length.grow(config.min_seen_length, config.prior_length,
+              width.size() >= config.min_end_face_width);
+  width.grow(config.min_seen_width, config.prior_width, true);
+  const auto [low, high] = std::minmax_element(
+      points.begin(), points.end(),
+      [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return a.z() < b.z(); });
+  OrientedBox box;
+  const Eigen::Vector2d c =
+      along * (length.lo + length.hi) / 2 + across * (width.lo + width.hi) / 2;
+  box.center = Eigen::Vector3d(c.x(), c.y(), (low->z() + high->z()) / 2);
+  box.yaw = std::remainder(yaw, 2 * M_PI);
+  box.length = std::max(length.size(), 1e-3);
+  box.width = std::max(width.size(), 1e-3);
+  box.height = std::max(high->z() - low->z(), 1e-3);
+  return box;
+}
+
+}  // namespace lidar_completion

@@ -1,0 +1,141 @@
+// Tests of the whole-vehicle box (core/vehicle_box.h): the L-shape heading, which axis is the
+// length, and extents grown into the side the sensor cannot see.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "lidar_completion/core/vehicle_box.h"
+
+namespace lidar_completion {
+namespace {
+
+/// Points every 5 cm along the segment a-b (xy), at heights 0.2-1.4 m.
+void addWall(PointCloud& cloud, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const int steps = std::max(1, static_cast<int>((b - a).norm() / 0.05));
+  for (int i = 0; i <= steps; ++i) {
+    const Eigen::Vector2d p = a + (b - a) * i / steps;
+    for (int k = 0; k <= 4; ++k)
+      cloud.emplace_back(p.x(), p.y(), 0.2 + 0.3 * k);
+  }
+}
+
+/// Corner k of a length x width rectangle at `centre` turned by `yaw`: 0 = (+l/2, +w/2), then
+/// anticlockwise.
+Eigen::Vector2d corner(const Eigen::Vector2d& centre, double yaw, double length, double width,
+                       int k) {
+  const double sx[] = {1, -1, -1, 1}, sy[] = {1, 1, -1, -1};
+  const Eigen::Vector2d local(sx[k] * length / 2, sy[k] * width / 2);
+  return centre + Eigen::Vector2d(std::cos(yaw) * local.x() - std::sin(yaw) * local.y(),
+                                  std::sin(yaw) * local.x() + std::cos(yaw) * local.y());
+}
+
+double headingDifferenceDeg(double a, double b) {
+  return std::fabs(std::remainder(a - b, M_PI)) * 180 / M_PI;
+}
+
+TEST(VehicleBox, AnLShapeGivesItsHeadingAndItsWholeExtent) {
+  // A 4.5 x 1.8 m car 12 m away, turned 30 degrees: its two sides facing the sensor are seen.
+  const Eigen::Vector2d centre(12, 3);
+  const double yaw = 30 * M_PI / 180;
+  PointCloud cloud;
+  // The corner nearest the sensor, and the long and the short side meeting there.
+  int nearest = 0;
+  for (int k = 1; k < 4; ++k) {
+    if (corner(centre, yaw, 4.5, 1.8, k).norm() < corner(centre, yaw, 4.5, 1.8, nearest).norm())
+      nearest = k;
+  }
+  addWall(cloud, corner(centre, yaw, 4.5, 1.8, nearest),
+          corner(centre, yaw, 4.5, 1.8, (nearest + 1) % 4));
+  addWall(cloud, corner(centre, yaw, 4.5, 1.8, nearest),
+          corner(centre, yaw, 4.5, 1.8, (nearest + 3) % 4));
+  EXPECT_LT(headingDifferenceDeg(lShapeYaw(cloud), yaw), 0.5);
+  const OrientedBox box = fitVehicleBox(cloud, Eigen::Vector2d::Zero());
+  EXPECT_LT(headingDifferenceDeg(box.yaw, yaw), 0.5);
+  EXPECT_NEAR(box.length, 4.5, 0.05);  // seen whole: not grown to the prior
+  EXPECT_NEAR(box.width, 1.8, 0.05);
+  EXPECT_NEAR((box.center.head<2>() - centre).norm(), 0, 0.05);
+  EXPECT_NEAR(box.center.z(), 0.8, 1e-9);
+  EXPECT_NEAR(box.height, 1.2, 1e-9);
+}
+
+TEST(VehicleBox, AFlankSeenAloneIsGrownAwayFromTheSensor) {
+  // A car parked along x, 6 m to the left: only its right flank (y = 5.1) is seen.
+  PointCloud cloud;
+  addWall(cloud, {8, 5.1}, {12.5, 5.1});
+  const VehicleBoxConfig config;
+  const OrientedBox box = fitVehicleBox(cloud, Eigen::Vector2d::Zero(), config);
+  EXPECT_LT(headingDifferenceDeg(box.yaw, 0), 0.5);
+  EXPECT_NEAR(box.length, 4.5, 0.05);
+  EXPECT_NEAR(box.width, config.prior_width, 1e-9);
+  EXPECT_NEAR(box.center.y(), 5.1 + config.prior_width / 2, 1e-6);  // the far side is behind it
+  EXPECT_NEAR(box.center.x(), 10.25, 0.05);
+  // The same flank to the right of the sensor grows the other way.
+  PointCloud mirrored;
+  for (const auto& p : cloud)
+    mirrored.emplace_back(p.x(), -p.y(), p.z());
+  EXPECT_NEAR(fitVehicleBox(mirrored, Eigen::Vector2d::Zero(), config).center.y(),
+              -5.1 - config.prior_width / 2, 1e-6);
+  // Without growing (priors as small as what is seen) the box hugs the points.
+  VehicleBoxConfig tight;
+  tight.min_seen_width = tight.prior_width = 1e-3;
+  EXPECT_NEAR(fitVehicleBox(cloud, Eigen::Vector2d::Zero(), tight).center.y(), 5.1, 0.01);
+}
+
+TEST(VehicleBox, ARearSeenEndOnGetsItsLengthAlongTheLineOfSight) {
+  // The rear of a car 20 m straight ahead (it drives along x): a 1.8 m face across the sight.
+  PointCloud cloud;
+  addWall(cloud, {20, -0.9}, {20, 0.9});
+  addWall(cloud, {20, -0.9}, {20.3, -0.9});  // a little of the bumper's curve
+  const VehicleBoxConfig config;
+  const OrientedBox box = fitVehicleBox(cloud, Eigen::Vector2d::Zero(), config);
+  EXPECT_LT(headingDifferenceDeg(box.yaw, 0), 0.5);  // length along x, not across
+  EXPECT_NEAR(box.length, config.prior_length, 1e-9);
+  EXPECT_NEAR(box.center.x(), 20 + config.prior_length / 2, 1e-6);  // the car is beyond its rear
+  EXPECT_NEAR(box.width, 1.8, 0.01);  // most of a car's width is seen: kept
+  EXPECT_NEAR(box.center.y(), 0, 0.01);
+}
+
+TEST(VehicleBox, AShortStretchOfFlankIsGrownAboutItsMiddle) {
+  // 2 m of a flank 15 m ahead and 5 m to the left, the car's ends hidden by its neighbours: the
+  // visible part may be any part of the car, so the length grows both ways.
+  PointCloud cloud;
+  addWall(cloud, {14, 5}, {16, 5});
+  const VehicleBoxConfig config;
+  const OrientedBox box = fitVehicleBox(cloud, Eigen::Vector2d::Zero(), config);
+  EXPECT_LT(headingDifferenceDeg(box.yaw, 0), 0.5);
+  EXPECT_NEAR(box.length, config.prior_length, 1e-9);
+  EXPECT_NEAR(box.center.x(), 15, 0.01);
+  EXPECT_NEAR(box.center.y(), 5 + config.prior_width / 2, 1e-6);
+}
+
+TEST(VehicleBox, BadConfigAndInputAreRefusedByName) {
+  auto message = [](const VehicleBoxConfig& c) {
+    try {
+      c.validate();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  VehicleBoxConfig c;
+  EXPECT_EQ(message(c), "");
+  c.prior_length = std::nan("");
+  EXPECT_NE(message(c).find("prior_length"), std::string::npos);
+  c = {};
+  c.min_seen_width = 0;
+  EXPECT_NE(message(c).find("min_seen_width"), std::string::npos);
+  c = {};
+  c.min_seen_length = c.prior_length + 1;
+  EXPECT_NE(message(c).find("min_seen_length must be <= prior_length"), std::string::npos);
+  c = {};
+  c.min_end_face_width = -1;
+  EXPECT_NE(message(c).find("min_end_face_width"), std::string::npos);
+  EXPECT_THROW(fitVehicleBox({}, Eigen::Vector2d::Zero()), std::invalid_argument);
+  EXPECT_THROW(fitVehicleBox({{std::nan(""), 0, 0}}, Eigen::Vector2d::Zero()),
+               std::invalid_argument);
+  // One point still gets a usable box.
+  EXPECT_TRUE(fitVehicleBox({{10, 0, 0}}, Eigen::Vector2d::Zero()).usable());
+}
+
+}  // namespace
+}  // namespace lidar_completion
