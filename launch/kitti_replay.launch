@@ -9,7 +9,8 @@
   <arg name="min_points" default="1"/>
   <!-- tracks mode: the road under each box dropped below this height (m); empty = config/segmentation.yaml's -->
   <arg name="ground_clearance" default=""/>
-  <arg name="model" default="$(find lidar_completion)/models/online_landau.pt"/>
+  <!-- the model trained with box noise for the cluster segmenter's boxes, the shipped one for tracks -->
+  <arg name="model" default="$(eval find('lidar_completion') + '/models/' + ('online_landau_clusters.pt' if arg('segmentation') == 'clusters' else 'online_landau.pt'))"/>
   <arg name="bank" default=""/>
   <arg name="target_frame" default=""/>
   <arg name="record" default=""/>

@@ -4,7 +4,8 @@
 <launch>
   <arg name="points" default="/velodyne_points"/>
   <arg name="target_frame" default="base_link"/>
-  <arg name="model" default="$(find lidar_completion)/models/online_landau.pt"/>
+  <!-- trained with box noise for the cluster segmenter's boxes (docs/RESULTS.md, "The cluster path") -->
+  <arg name="model" default="$(find lidar_completion)/models/online_landau_clusters.pt"/>
   <arg name="bank" default=""/>
   <arg name="manager" default="perception_manager"/>
 

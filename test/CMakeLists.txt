@@ -78,6 +78,8 @@ target_link_libraries(test_completion_node PRIVATE lidar_completion_ros GTest::g
 add_dependencies(test_completion_node lc_test_data)
 add_rostest(completion.test ARGS bag:=${LC_TEST_BAG} bank:=${LC_TEST_BANK}/train/complete
   DEPENDENCIES test_completion_node lidar_completion_ros)
+add_rostest(completion_clusters.test ARGS bag:=${LC_TEST_BAG}
+  DEPENDENCIES test_completion_node lidar_completion_ros segmenter_node)
 add_rostest(completion_bad_input.test ARGS bank:=${LC_TEST_BANK}/train/complete
   DEPENDENCIES test_completion_node completion_node)
 add_rostest(completion_abuse.test ARGS bank:=${LC_TEST_BANK}/train/complete

@@ -1,11 +1,13 @@
-// rostest node for the completion nodelet/node: `mode` replay (end to end on a bag), bad_input or
-// abuse (a flood of valid and invalid messages).
+// rostest node for the completion nodelet/node: `mode` replay (end to end on a bag), clusters
+// (the same bag through the cluster segmenter, as robot.launch), bad_input or abuse (a flood of
+// valid and invalid messages).
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <dynamic_reconfigure/Reconfigure.h>
 #include <gtest/gtest.h>
 #include <lidar_completion/CompletedObjectArray.h>
 #include <lidar_completion/CompletionDiagnostics.h>
 #include <lidar_completion/SegmentedObjectArray.h>
+#include <lidar_completion/TrackedObjectArray.h>
 #include <ros/network.h>
 #include <ros/ros.h>
 #include <sensor_msgs/PointCloud2.h>
@@ -16,6 +18,7 @@
 #include <cstring>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <random>
@@ -288,6 +291,93 @@ void expectProjectionReconfigured(Reconfigure& reconfigure, Send& sendAndWait, s
 // Parameters of the wrong type or out of range stop the node at start with the parameter's name
 // (roscpp's param() alone would fall back to the default without a word). Read through the
 // node's own config reader from a scratch namespace of the real parameter server.
+// --- mode clusters (completion_clusters.test) ----------------------------------------------------
+
+/// xy distance from `p` (velo_link) to the nearest track box centre of the sweep.
+double distanceToNearestTrack(const lidar_completion::TrackedObjectArray& tracks,
+                              const Eigen::Vector3d& p) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& t : tracks.objects)
+    best = std::min(best, std::hypot(t.box_pose.position.x - p.x(), t.box_pose.position.y - p.y()));
+  return best;
+}
+
+TEST(Completion, ClustersTheCompletedCarsSitOnTheTrackedCars) {
+  if (mode() != "clusters")
+    GTEST_SKIP();
+  ros::NodeHandle nh, pnh("~");
+  int frames = 10;
+  pnh.param("frames", frames, frames);
+  std::mutex m;
+  std::map<double, lidar_completion::TrackedObjectArrayConstPtr> tracks;
+  std::map<double, lidar_completion::CompletedObjectArrayConstPtr> outputs;
+  auto s1 =
+      nh.subscribe<lidar_completion::TrackedObjectArray>("/kitti/tracks", 100, [&](const auto& x) {
+        std::lock_guard<std::mutex> l(m);
+        tracks[x->header.stamp.toSec()] = x;
+      });
+  auto s2 = nh.subscribe<lidar_completion::CompletedObjectArray>(
+      "/completed_objects", 100, [&](const auto& x) {
+        std::lock_guard<std::mutex> l(m);
+        outputs[x->header.stamp.toSec()] = x;
+      });
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(110);
+  while (ros::WallTime::now() < deadline) {
+    {
+      std::lock_guard<std::mutex> l(m);
+      if (static_cast<int>(outputs.size()) >= frames)
+        break;
+    }
+    ros::WallDuration(0.1).sleep();
+  }
+  spinner.stop();
+  std::lock_guard<std::mutex> l(m);
+  ASSERT_GE(static_cast<int>(outputs.size()), frames) << "completions of cluster objects missing";
+  // Each completed car's centroid and box centre (base_link = velo_link + (0.81, -0.32, 0.80))
+  // against the tracked cars of its sweep: near cars must sit on one. On this bag (opencity's
+  // four toy cars, mostly seen whole within 20 m) 0.88 of them do, 0.85 with vehicle_boxes:=false;
+  // what the boxes change on the reviewed library's cars is measured in docs/DATA.md.
+  const Eigen::Vector3d velo_in_base(0.81, -0.32, 0.80);
+  std::size_t near = 0, on_a_car = 0, box_on_a_car = 0, completed = 0;
+  for (const auto& [t, out] : outputs) {
+    if (!tracks.count(t))
+      continue;
+    for (const auto& o : out->objects) {
+      ++completed;
+      EXPECT_EQ(o.track_id, -1);
+      EXPECT_EQ(o.object_class, "Car");
+      EXPECT_EQ(o.cloud.width, 2048u);
+      PointCloud points;
+      ASSERT_TRUE(fromMessage(o.cloud, points, nullptr).ok());
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      for (const auto& p : points)
+        mean += p;
+      mean = mean / static_cast<double>(points.size()) - velo_in_base;
+      if (std::hypot(mean.x(), mean.y()) > 20)
+        continue;
+      ++near;
+      on_a_car += distanceToNearestTrack(*tracks[t], mean) < 0.6;
+      const Eigen::Vector3d box_centre =
+          Eigen::Vector3d(o.box_pose.position.x, o.box_pose.position.y, o.box_pose.position.z) -
+          velo_in_base;
+      box_on_a_car += distanceToNearestTrack(*tracks[t], box_centre) < 0.5;
+    }
+  }
+  ASSERT_GT(near, 20u);
+  const double share = static_cast<double>(on_a_car) / static_cast<double>(near);
+  const double box_share = static_cast<double>(box_on_a_car) / static_cast<double>(near);
+  std::printf(
+      "clusters: %zu cars completed, %zu within 20 m, %.2f of them centred within 0.6 m "
+      "of a tracked car, %.2f of their boxes within 0.5 m\n",
+      completed, near, share, box_share);
+  RecordProperty("share_on_a_car", std::to_string(share));
+  RecordProperty("box_share_on_a_car", std::to_string(box_share));
+  EXPECT_GE(share, 0.8) << "completions of cluster boxes off their cars";
+  EXPECT_GE(box_share, 0.8) << "the cluster segmenter's boxes off their cars";
+}
+
 TEST(Completion, ParametersOfTheWrongTypeOrOutOfRangeAreRefusedByName) {
   if (mode() != "bad_input")
     GTEST_SKIP();

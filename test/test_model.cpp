@@ -456,8 +456,12 @@ TEST(ShippedModel, SurfaceProjectionChangesBetweenCalls) {
   EXPECT_EQ(completer->complete(side), projected);
 }
 
-TEST(ShippedModel, LoadsAndCompletesTheRealScanIntoACarSizedCloud) {
-  const std::string model = std::string(LC_SOURCE_DIR) + "/models/online_landau.pt";
+/// Both shipped models: online_landau.pt (exact boxes: tracks) and online_landau_clusters.pt
+/// (trained with box noise for the cluster segmenter's boxes, launch/robot.launch).
+class ShippedModels : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(ShippedModels, LoadAndCompleteTheRealScanIntoACarSizedCloud) {
+  const std::string model = std::string(LC_SOURCE_DIR) + "/models/" + GetParam();
   const auto completer = Completer::load({model, 2, true, {}});
   EXPECT_EQ(completer->manifest().loss_name, "landau");
   EXPECT_EQ(completer->manifest().network.architecture, "seeded");
@@ -478,9 +482,22 @@ TEST(ShippedModel, LoadsAndCompletesTheRealScanIntoACarSizedCloud) {
   EXPECT_LT(box.extent().y(), 0.5);
   EXPECT_GT(box.extent().z(), 0.25);
   EXPECT_LT(box.extent().z(), 0.6);
-  // Fidelity bound: the goal for this car, 0.35e-3 (the shipped model: 0.14e-3; the
-  // paper's Landau-CD FoldingNet reaches 1.956e-3 on KITTI).
+  // Fidelity bound: the goal for this car, 0.35e-3 (online_landau: 0.14e-3, the
+  // clusters model 0.21e-3, both the network's own points; the paper's Landau-CD FoldingNet
+  // reaches 1.956e-3 on KITTI).
   EXPECT_LT(fidelity(input, out), 0.35e-3);
+}
+
+INSTANTIATE_TEST_SUITE_P(Shipped, ShippedModels,
+                         ::testing::Values("online_landau.pt", "online_landau_clusters.pt"));
+
+TEST(ShippedModel, TheClustersModelWasTrainedWithBoxNoise) {
+  // Its training config ships beside it; the manifest records the bfloat16 products.
+  const std::string root = std::string(LC_SOURCE_DIR) + "/models/online_landau_clusters";
+  const YAML::Node config = YAML::LoadFile(root + ".train.yaml");
+  EXPECT_GT(config["box_noise_along"].as<double>(), 0);
+  EXPECT_EQ(config["box_flip_probability"].as<double>(), 0.5);
+  EXPECT_EQ(ModelManifest::load(root + ".yaml").training_matmul_dtype, "bfloat16");
 }
 
 }  // namespace

@@ -1,0 +1,39 @@
+# lidar_completion model manifest: read before the weights are loaded
+format_version: 1
+network:
+  architecture: seeded
+  encoder1_hidden: 32
+  encoder1_out: 64
+  encoder2_hidden: 128
+  global_features: 256
+  coarse_points: 384
+  coarse_hidden: 512
+  grid_size: 2
+  fold_hidden: 128
+  max_input_points: 2048
+  input_seeds: 64
+  refine_neighbors: 0
+  refine_hidden: 64
+  grid_scale: 0.014999999999999999
+  mirror_seeds: true
+  output_points: 2048
+frame: pcn_canonical
+weights_file: online_landau_clusters.pt
+weights_sha256: e2edf0956c1093b85c4c5dce20756c6e3bded091c993083cd0137c64362929c5
+libtorch_version: 1.13.0
+training:
+  loss:
+    name: landau
+    params:
+      offset: mode
+  dataset: data/cars_splice
+  split: train
+  steps: 20000
+  seed: 1
+  batch_size: 16
+  world_size: 1
+  matmul_dtype: bfloat16
+metrics:
+  seconds_per_step: 0.077732983000000005
+  val_cd_l1_x1e3_best: 17.585677884601626
+  val_cd_l1_x1e3_final: 17.648184763321812
