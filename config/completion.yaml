@@ -25,3 +25,4 @@ surface_projection_mirror: true # the scan mirrored in the box's plane of symmet
 surface_projection_max_points: 4096 # (0, or >= 5) scans with more points are thinned to this many (uniformly, fixed seed) for the projection: the search tree over a close car's 5,000-30,000 points cost more than the projection itself (validation CD-L1 +0.002, not separable); 0 = all
 withhold_low_quality: false # true: flagged objects are not published on `completed` (still on completed_objects)
 classes: [Car]              # object classes completed (exact names); objects of other classes (the cluster segmenter's Unknown, KITTI's Pedestrian, ...) are skipped and counted (skipped_class, /diagnostics); [] = every class
+fit_vehicle_boxes: true     # an object given without a box (the `points` input) gets its whole-vehicle box, the sensor at the origin of its cloud's frame (core/vehicle_box.h); false: the smallest box around its points

@@ -139,6 +139,38 @@ PointCloud sideOfBox(std::mt19937& rng, const OrientedBox& box) {
 
 // The MMD gate for every object; exact values per mmd_refresh: every (in process), budget (per
 // track in refreshMmd, published with their age on the track's next object), off.
+TEST(Pipeline, AnObjectWithoutABoxGetsItsWholeVehicleBox) {
+  // The flank of a car parked 6 m to the left of the sensor (at the origin), seen alone.
+  PointCloud flank;
+  for (int i = 0; i <= 90; ++i) {
+    for (int k = 0; k < 5; ++k)
+      flank.emplace_back(8 + 0.05 * i, 5.1, -1.5 + 0.3 * k);
+  }
+  CompletionPipeline whole(randomOnlineModel("pipe_box"), nullptr, PipelineConfig{});
+  const ObjectResult r = whole.process(flank, std::nullopt, -1);
+  ASSERT_TRUE(r.completedOk()) << r.message;
+  const VehicleBoxConfig prior;
+  EXPECT_NEAR(r.box.width, prior.prior_width, 1e-9);
+  EXPECT_NEAR(r.box.center.y(), 5.1 + prior.prior_width / 2, 1e-6);  // grown away from the sensor
+  PipelineConfig smallest;
+  smallest.fit_vehicle_boxes = false;
+  CompletionPipeline tight(randomOnlineModel("pipe_box"), nullptr, smallest);
+  const ObjectResult t = tight.process(flank, std::nullopt, -1);
+  ASSERT_TRUE(t.completedOk()) << t.message;
+  EXPECT_NEAR(t.box.center.y(), 5.1, 0.01);  // the smallest box sits on the flank
+  // A given box is used as it is, and a bad vehicle-box setting is refused by name.
+  const ObjectResult given = whole.process(flank, t.box, -1);
+  EXPECT_NEAR(given.box.center.y(), t.box.center.y(), 1e-12);
+  PipelineConfig bad;
+  bad.vehicle_box.prior_width = -1;
+  try {
+    bad.validate();
+    ADD_FAILURE() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("prior_width"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Pipeline, MmdGateForEveryObjectAndExactValuesPerRefreshPolicy) {
   std::mt19937 rng(test::testSeed(12));
   std::vector<PointCloud> bank_clouds{test::randomCloud(rng, 500, 0.3),

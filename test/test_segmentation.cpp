@@ -279,6 +279,30 @@ TEST(ClusterSegmenter, VehicleBoxesAreCloserToTheCarsThanTheSmallestBoxes) {
   EXPECT_LT(whole, 0.8 * tight);
 }
 
+TEST(ClusterSegmenter, BoxErrorsAreMeasuredInTheTrueBoxsAxes) {
+  // A car 10 m to the left heading +x; the fit 0.3 m further left, 0.2 m ahead, turned by 180
+  // degrees and 2 degrees more, 0.5 m short.
+  OrientedBox truth;
+  truth.center = {0, 10, 0};
+  truth.length = 4.5;
+  truth.yaw = 0;
+  OrientedBox fitted = truth;
+  fitted.center += Eigen::Vector3d(0.2, 0.3, 0);
+  fitted.yaw = M_PI + 2 * M_PI / 180;
+  fitted.length = 4.0;
+  const BoxError e = boxError(fitted, truth);
+  EXPECT_NEAR(e.along, 0.2, 1e-12);
+  EXPECT_NEAR(e.across, 0.3, 1e-12);  // away from the sensor at the origin
+  EXPECT_NEAR(e.yaw_deg, 2, 1e-9);
+  EXPECT_TRUE(e.reversed);
+  EXPECT_NEAR(e.length, -0.5, 1e-12);
+  truth.center.y() = -10;  // the same offset now points towards the sensor
+  fitted.center = truth.center + Eigen::Vector3d(0.2, 0.3, 0);
+  EXPECT_NEAR(boxError(fitted, truth).across, -0.3, 1e-12);
+  fitted.yaw = 0;
+  EXPECT_FALSE(boxError(fitted, truth).reversed);
+}
+
 TEST(ClusterSegmenter, VehicleBoxSettingsAreValidatedByName) {
   ClusterSegmenterConfig config;
   config.vehicle_box.prior_width = 0;

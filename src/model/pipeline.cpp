@@ -17,6 +17,7 @@ void PipelineConfig::validate() const {
     throw std::invalid_argument("max_fidelity and max_mmd must be > 0");
   if (track_memory < 1)
     throw std::invalid_argument("track_memory must be >= 1");
+  vehicle_box.validate();
 }
 
 const char* statusName(ObjectStatus status) {
@@ -159,7 +160,10 @@ ObjectResult CompletionPipeline::process(const PointCloud& points,
   if (const auto problem = inputProblem(points))
     return fail(problem->first, problem->second);
   try {
-    r.box = given_box ? *given_box : fitOrientedBox(points);
+    r.box = given_box ? *given_box
+            : config_.fit_vehicle_boxes
+                ? fitVehicleBox(points, Eigen::Vector2d::Zero(), config_.vehicle_box)
+                : fitOrientedBox(points);
     if (!r.box.usable()) {
       return fail(ObjectStatus::bad_box, "the box has a zero or non-finite size or pose");
     }

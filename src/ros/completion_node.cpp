@@ -168,6 +168,7 @@ CompletionNodeConfig CompletionNodeConfig::fromParameters(const ros::NodeHandle&
   c.pipeline.keep_measured_points =
       readParam(pnh, "keep_measured_points", c.pipeline.keep_measured_points);
   c.classes = readParam(pnh, "classes", c.classes);
+  c.pipeline.fit_vehicle_boxes = readParam(pnh, "fit_vehicle_boxes", c.pipeline.fit_vehicle_boxes);
   c.surface_projection.radius =
       readParam(pnh, "surface_projection_radius", c.surface_projection.radius);
   c.surface_projection.mirror =

@@ -23,6 +23,7 @@ struct CompleteOptions {
   double box_yaw = 0;
   bool canonical = false;
   bool keep_measured = false;
+  bool smallest_box = false;
   int threads = 2;
   SurfaceProjectionConfig surface_projection;
 };
@@ -96,6 +97,7 @@ CompletionPipeline makePipeline(const CompleteOptions& o) {
   PipelineConfig pc;
   pc.max_points = 10'000'000;  // a user's file may be a dense scan: subsampled by the model
   pc.keep_measured_points = o.keep_measured;
+  pc.fit_vehicle_boxes = !o.smallest_box;
   return CompletionPipeline(Completer::load(cc), bank, pc);
 }
 
@@ -173,6 +175,9 @@ Command addCompleteCommand(CLI::App& app) {
   cmd->add_option("--bank", o->bank,
                   "MMD reference bank folder (complete clouds); no MMD without it");
   cmd->add_flag("--canonical", o->canonical, "Write the completion in the box's canonical frame");
+  cmd->add_flag("--smallest-box", o->smallest_box,
+                "Without a box: fit the smallest box around the points instead of the "
+                "whole-vehicle box (the sensor at the origin of the input's frame)");
   cmd->add_flag("--keep-measured", o->keep_measured,
                 "Append the measured points to the completion, marked by a `measured` field (1 "
                 "measured, 0 network); Fidelity and MMD stay on the network's points");

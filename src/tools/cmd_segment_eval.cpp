@@ -8,6 +8,7 @@
 #include "commands.h"
 #include "json_output.h"
 #include "library_options.h"
+#include "lidar_completion/core/latency_summary.h"
 #include "lidar_completion/core/metrics.h"
 #include "lidar_completion/model/completer.h"
 #include "lidar_completion/sim/scene.h"
@@ -115,23 +116,17 @@ void writeRecords(const std::string& path, const std::vector<SegmentRecord>& rec
   }
 }
 
-double median(std::vector<double> v) {
-  if (v.empty())
-    return 0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
+double median(const std::vector<double>& v) {
+  return summarize(v).p50;
 }
 
 double mean(const std::vector<double>& v) {
-  double sum = 0;
-  for (double x : v)
-    sum += x;
-  return v.empty() ? 0 : sum / static_cast<double>(v.size());
+  return summarize(v).mean;
 }
 
-/// Medians of the box errors (absolute) and the completions' means over the car segments called
-/// vehicles.
+/// Over the car segments called vehicles: medians of the box errors (the offset along the car
+/// absolute, the others signed), the share of reversed headings and, with a model, the
+/// completions' means.
 nlohmann::json boxSummary(const std::vector<SegmentRecord>& records,
                           const std::map<std::size_t, CarBoxRecord>& boxes, bool completed) {
   std::vector<double> along, across, yaw, length, width, fitted, given, reversed, f1_fitted,

@@ -17,6 +17,7 @@
 
 #include "lidar_completion/core/canonical_frame.h"
 #include "lidar_completion/core/metrics.h"
+#include "lidar_completion/core/vehicle_box.h"
 #include "lidar_completion/model/completer.h"
 
 namespace lidar_completion {
@@ -54,6 +55,12 @@ struct PipelineConfig {
   /// output alone.
   bool keep_measured_points = false;
   std::size_t track_memory = 256;  ///< tracks remembered for Consistency (oldest forgotten)
+  /// The box fitted to an object given without one: its whole-vehicle box (core/vehicle_box.h)
+  /// with the sensor at the origin of the points' frame (a LiDAR driver's frame), or with false
+  /// the smallest box around the points (before session 19; on the simulated drives it made
+  /// CD-L1 about twice as high, docs/DATA.md).
+  bool fit_vehicle_boxes = true;
+  VehicleBoxConfig vehicle_box;
   void validate() const;
 };
 
