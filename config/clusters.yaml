@@ -25,4 +25,6 @@ vehicle_box:
   min_seen_width: 1.6
   max_end_view_length: 2.4   # a cluster at most this long is seen end-on: its length runs along the line of sight
   min_end_face_width: 1.3    # a short length is grown away from the sensor when this much width is seen, else about its middle
+  seen_length_margin: 0.08   # added to a length seen whole (both ends): scans rarely hit the bumpers' extremes
+  seen_width_margin: 0.045   # added to a width seen whole, on the side away from the sensor
 max_points: 500000           # sweeps with more points are rejected as malformed

@@ -49,11 +49,20 @@ TEST(VehicleBox, AnLShapeGivesItsHeadingAndItsWholeExtent) {
   addWall(cloud, corner(centre, yaw, 4.5, 1.8, nearest),
           corner(centre, yaw, 4.5, 1.8, (nearest + 3) % 4));
   EXPECT_LT(headingDifferenceDeg(lShapeYaw(cloud), yaw), 0.5);
-  const OrientedBox box = fitVehicleBox(cloud, Eigen::Vector2d::Zero());
+  const VehicleBoxConfig config;
+  const OrientedBox box = fitVehicleBox(cloud, Eigen::Vector2d::Zero(), config);
   EXPECT_LT(headingDifferenceDeg(box.yaw, yaw), 0.5);
-  EXPECT_NEAR(box.length, 4.5, 0.05);  // seen whole: not grown to the prior
-  EXPECT_NEAR(box.width, 1.8, 0.05);
-  EXPECT_NEAR((box.center.head<2>() - centre).norm(), 0, 0.05);
+  // Seen whole: not grown to the prior, only by the margins for the extremes a scan misses (the
+  // width's on the far side).
+  EXPECT_NEAR(box.length, 4.5 + config.seen_length_margin, 0.05);
+  EXPECT_NEAR(box.width, 1.8 + config.seen_width_margin, 0.05);
+  EXPECT_NEAR((box.center.head<2>() - centre).norm(), config.seen_width_margin / 2, 0.05);
+  VehicleBoxConfig as_seen;
+  as_seen.seen_length_margin = as_seen.seen_width_margin = 0;
+  const OrientedBox exact = fitVehicleBox(cloud, Eigen::Vector2d::Zero(), as_seen);
+  EXPECT_NEAR(exact.length, 4.5, 0.05);
+  EXPECT_NEAR(exact.width, 1.8, 0.05);
+  EXPECT_NEAR((exact.center.head<2>() - centre).norm(), 0, 0.05);
   EXPECT_NEAR(box.center.z(), 0.8, 1e-9);
   EXPECT_NEAR(box.height, 1.2, 1e-9);
 }
@@ -65,7 +74,7 @@ TEST(VehicleBox, AFlankSeenAloneIsGrownAwayFromTheSensor) {
   const VehicleBoxConfig config;
   const OrientedBox box = fitVehicleBox(cloud, Eigen::Vector2d::Zero(), config);
   EXPECT_LT(headingDifferenceDeg(box.yaw, 0), 0.5);
-  EXPECT_NEAR(box.length, 4.5, 0.05);
+  EXPECT_NEAR(box.length, 4.5 + config.seen_length_margin, 0.05);  // both ends
   EXPECT_NEAR(box.width, config.prior_width, 1e-9);
   EXPECT_NEAR(box.center.y(), 5.1 + config.prior_width / 2, 1e-6);  // the far side is behind it
   EXPECT_NEAR(box.center.x(), 10.25, 0.05);
@@ -91,7 +100,8 @@ TEST(VehicleBox, ARearSeenEndOnGetsItsLengthAlongTheLineOfSight) {
   EXPECT_LT(headingDifferenceDeg(box.yaw, 0), 0.5);  // length along x, not across
   EXPECT_NEAR(box.length, config.prior_length, 1e-9);
   EXPECT_NEAR(box.center.x(), 20 + config.prior_length / 2, 1e-6);  // the car is beyond its rear
-  EXPECT_NEAR(box.width, 1.8, 0.01);  // most of a car's width is seen: kept
+  // Most of a car's width is seen: kept, with its margin on both sides (the sensor faces it).
+  EXPECT_NEAR(box.width, 1.8 + config.seen_width_margin, 0.01);
   EXPECT_NEAR(box.center.y(), 0, 0.01);
 }
 
@@ -127,6 +137,12 @@ TEST(VehicleBox, BadConfigAndInputAreRefusedByName) {
   c = {};
   c.min_seen_length = c.prior_length + 1;
   EXPECT_NE(message(c).find("min_seen_length must be <= prior_length"), std::string::npos);
+  c = {};
+  c.seen_length_margin = -0.1;
+  EXPECT_NE(message(c).find("seen_length_margin"), std::string::npos);
+  c = {};
+  c.seen_width_margin = 2;
+  EXPECT_NE(message(c).find("seen_width_margin"), std::string::npos);
   c = {};
   c.min_end_face_width = -1;
   EXPECT_NE(message(c).find("min_end_face_width"), std::string::npos);

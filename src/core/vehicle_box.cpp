@@ -55,11 +55,11 @@ double closeness(const std::vector<Eigen::Vector2d>& xy, double yaw) {
 struct Extent {
   double lo, hi, sensor;
   double size() const { return hi - lo; }
-  /// Grows an extent shorter than min_seen to `prior`: away from the sensor (the hidden side)
-  /// when `away`, else about its middle.
-  void grow(double min_seen, double prior, bool away) {
+  /// Grows an extent shorter than min_seen to `prior`, one seen whole by `margin`: away from the
+  /// sensor (the hidden side) when `away`, else about its middle.
+  void grow(double min_seen, double prior, double margin, bool away) {
     if (size() >= min_seen)
-      return;
+      prior = size() + margin;
     if (away && sensor <= lo) {
       hi = lo + prior;
     } else if (away && sensor >= hi) {
@@ -97,6 +97,13 @@ void VehicleBoxConfig::validate() const {
   positive(min_seen_width, "min_seen_width");
   positive(max_end_view_length, "max_end_view_length");
   positive(min_end_face_width, "min_end_face_width");
+  auto margin = [](double v, const char* key) {
+    if (!(v >= 0 && v < 1))
+      throw std::invalid_argument(std::string("vehicle box: ") + key + " must be in [0, 1), got " +
+                                  std::to_string(v));
+  };
+  margin(seen_length_margin, "seen_length_margin");
+  margin(seen_width_margin, "seen_width_margin");
   if (min_seen_length > prior_length)
     throw std::invalid_argument("vehicle box: min_seen_length must be <= prior_length");
   if (min_seen_width > prior_width)
@@ -143,9 +150,9 @@ OrientedBox fitVehicleBox(const PointCloud& points, const Eigen::Vector2d& senso
   }
   // A short length ends at the sensor's side when the end face is seen (most of the width); a
   // short stretch of flank may be any part of it, its ends hidden by what stands in front.
-  length.grow(config.min_seen_length, config.prior_length,
-              width.size() >= config.min_end_face_width);
-  width.grow(config.min_seen_width, config.prior_width, true);
+  length.grow(config.min_seen_length, config.prior_length, config.seen_length_margin,
+              width.size() >= config.min_end_face_width && length.size() < config.min_seen_length);
+  width.grow(config.min_seen_width, config.prior_width, config.seen_width_margin, true);
   const auto [low, high] = std::minmax_element(
       points.begin(), points.end(),
       [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return a.z() < b.z(); });

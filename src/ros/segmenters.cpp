@@ -128,6 +128,8 @@ ClusterSegmenter::ClusterSegmenter(ros::NodeHandle nh, ros::NodeHandle pnh) {
   v.min_seen_width = readParam(pnh, "vehicle_box/min_seen_width", v.min_seen_width);
   v.max_end_view_length = readParam(pnh, "vehicle_box/max_end_view_length", v.max_end_view_length);
   v.min_end_face_width = readParam(pnh, "vehicle_box/min_end_face_width", v.min_end_face_width);
+  v.seen_length_margin = readParam(pnh, "vehicle_box/seen_length_margin", v.seen_length_margin);
+  v.seen_width_margin = readParam(pnh, "vehicle_box/seen_width_margin", v.seen_width_margin);
   const int max_points = readParam(pnh, "max_points", 500000);
   if (max_points < 1)
     throw std::invalid_argument("~max_points must be >= 1");

@@ -219,6 +219,10 @@ Command addSegmentEvalCommand(CLI::App& app) {
   cmd->add_option("--min-end-face-width", vb.min_end_face_width,
                   "Vehicle boxes: a short length is grown away from the sensor when this much "
                   "width is seen, m (default 1.3)");
+  cmd->add_option("--seen-length-margin", vb.seen_length_margin,
+                  "Vehicle boxes: added to a length seen whole, m (default 0.08)");
+  cmd->add_option("--seen-width-margin", vb.seen_width_margin,
+                  "Vehicle boxes: added to a width seen whole, m (default 0.045)");
   cmd->add_option("--records", opt->records,
                   "Also write every segment's evidence, score and truth to this CSV");
   cmd->add_option("--model", opt->model,

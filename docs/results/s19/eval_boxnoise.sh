@@ -2,7 +2,10 @@
 # Session 19: the box-noise model (config/train/seeds512_splice_landau_boxnoise_bf16.yaml, trained
 # by scripts/long_run, which also writes its protocol and all-test evaluations) against the
 # shipped model: the validation split with exact boxes (the network's own points), and the
-# cluster path (whole-vehicle boxes) on the validation drive and the two held-out drives.
+# cluster path (whole-vehicle boxes) on the validation drive and the two held-out drives. First
+# run before the boxes' seen-extent margins (segment-eval --seen-length-margin 0
+# --seen-width-margin 0: the deciding row of docs/RESULTS.md, 25.28 -> 21.69); the committed
+# records are from the final boxes (box_cost_final.sh).
 cd "$(dirname "$0")/../../.."
 TOOL=build/devel/lib/lidar_completion/lidar_completion
 NEW=runs/seeds512_splice_landau_boxnoise_bf16_seed1/model.pt

@@ -31,8 +31,14 @@ struct VehicleBoxConfig {
   /// (the end face); otherwise about the middle of what is seen (a stretch of flank whose ends
   /// are hidden; m).
   double min_end_face_width = 1.3;
-  /// Throws std::invalid_argument naming the field: all finite and > 0,
-  /// min_seen_length <= prior_length, min_seen_width <= prior_width.
+  /// Added to a length and a width seen whole (not grown): a scan rarely hits the bumpers' and
+  /// mirrors' extremes, and on the tuning drive the seen extents fell short of the cars' by a
+  /// median 0.16 m and 0.09 m. Half of that is the default: the whole shortfall gave the same
+  /// CD-L1 and a lower F1 (m; the length on both ends, the width on the side away from the
+  /// sensor; docs/DATA.md). 0: the extents as seen.
+  double seen_length_margin = 0.08, seen_width_margin = 0.045;
+  /// Throws std::invalid_argument naming the field: all finite and > 0 (the margins >= 0 and
+  /// below 1 m), min_seen_length <= prior_length, min_seen_width <= prior_width.
   void validate() const;
 };
 
