@@ -19,7 +19,7 @@ network:
   output_points: 2048
 frame: pcn_canonical
 weights_file: online_landau_clusters.pt
-weights_sha256: e2edf0956c1093b85c4c5dce20756c6e3bded091c993083cd0137c64362929c5
+weights_sha256: c54c9ec1683874bcdea3c438813655e40f05e60eaa9789abfc785ce010d04103
 libtorch_version: 1.13.0
 training:
   loss:
@@ -34,6 +34,6 @@ training:
   world_size: 1
   matmul_dtype: bfloat16
 metrics:
-  seconds_per_step: 0.077732983000000005
-  val_cd_l1_x1e3_best: 17.585677884601626
-  val_cd_l1_x1e3_final: 17.648184763321812
+  seconds_per_step: 0.068352431000000005
+  val_cd_l1_x1e3_best: 18.336252793669559
+  val_cd_l1_x1e3_final: 18.336252793669559

@@ -483,7 +483,7 @@ TEST_P(ShippedModels, LoadAndCompleteTheRealScanIntoACarSizedCloud) {
   EXPECT_GT(box.extent().z(), 0.25);
   EXPECT_LT(box.extent().z(), 0.6);
   // Fidelity bound: the goal for this car, 0.35e-3 (online_landau: 0.14e-3, the
-  // clusters model 0.21e-3, both the network's own points; the paper's Landau-CD FoldingNet
+  // clusters model 0.18e-3, both the network's own points; the paper's Landau-CD FoldingNet
   // reaches 1.956e-3 on KITTI).
   EXPECT_LT(fidelity(input, out), 0.35e-3);
 }
