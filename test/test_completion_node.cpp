@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <limits>
 #include <map>
@@ -37,6 +38,19 @@ std::string mode() {
   std::string m;
   ros::NodeHandle("~").param<std::string>("mode", m, "replay");
   return m;
+}
+
+/// Polls `done` (under `m`, every 0.1 s of wall time) until it holds or `seconds` have passed.
+void waitFor(std::mutex& m, double seconds, const std::function<bool()>& done) {
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(seconds);
+  while (ros::WallTime::now() < deadline) {
+    {
+      std::lock_guard<std::mutex> l(m);
+      if (done())
+        return;
+    }
+    ros::WallDuration(0.1).sleep();
+  }
 }
 
 /// The node projects onto the measured surface by default: each published completion of one
@@ -118,15 +132,7 @@ TEST(Completion, ReplayEveryObjectInGivesOneCompletionOut) {
   });
   ros::AsyncSpinner spinner(2);
   spinner.start();
-  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(110);
-  while (ros::WallTime::now() < deadline) {
-    {
-      std::lock_guard<std::mutex> l(m);
-      if (static_cast<int>(outputs.size()) >= frames && saw_diagnostics)
-        break;
-    }
-    ros::WallDuration(0.1).sleep();
-  }
+  waitFor(m, 110, [&] { return static_cast<int>(outputs.size()) >= frames && saw_diagnostics; });
   ros::WallDuration(1.0).sleep();
   spinner.stop();
   std::lock_guard<std::mutex> l(m);
@@ -288,9 +294,6 @@ void expectProjectionReconfigured(Reconfigure& reconfigure, Send& sendAndWait, s
   EXPECT_GT(projected, 200u);
 }
 
-// Parameters of the wrong type or out of range stop the node at start with the parameter's name
-// (roscpp's param() alone would fall back to the default without a word). Read through the
-// node's own config reader from a scratch namespace of the real parameter server.
 // --- mode clusters (completion_clusters.test) ----------------------------------------------------
 
 /// xy distance from `p` (velo_link) to the nearest track box centre of the sweep.
@@ -323,15 +326,7 @@ TEST(Completion, ClustersTheCompletedCarsSitOnTheTrackedCars) {
       });
   ros::AsyncSpinner spinner(2);
   spinner.start();
-  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(110);
-  while (ros::WallTime::now() < deadline) {
-    {
-      std::lock_guard<std::mutex> l(m);
-      if (static_cast<int>(outputs.size()) >= frames)
-        break;
-    }
-    ros::WallDuration(0.1).sleep();
-  }
+  waitFor(m, 110, [&] { return static_cast<int>(outputs.size()) >= frames; });
   spinner.stop();
   std::lock_guard<std::mutex> l(m);
   ASSERT_GE(static_cast<int>(outputs.size()), frames) << "completions of cluster objects missing";
@@ -378,6 +373,9 @@ TEST(Completion, ClustersTheCompletedCarsSitOnTheTrackedCars) {
   EXPECT_GE(box_share, 0.8) << "the cluster segmenter's boxes off their cars";
 }
 
+// Parameters of the wrong type or out of range stop the node at start with the parameter's name
+// (roscpp's param() alone would fall back to the default without a word). Read through the
+// node's own config reader from a scratch namespace of the real parameter server.
 TEST(Completion, ParametersOfTheWrongTypeOrOutOfRangeAreRefusedByName) {
   if (mode() != "bad_input")
     GTEST_SKIP();

@@ -14,6 +14,7 @@
 #include "lidar_completion/sim/drive.h"
 #include "lidar_completion/sim/scene.h"
 #include "lidar_completion/sim/segmenter_evaluation.h"
+#include "test_util.h"
 
 namespace lidar_completion {
 namespace {
@@ -306,12 +307,8 @@ TEST(ClusterSegmenter, BoxErrorsAreMeasuredInTheTrueBoxsAxes) {
 TEST(ClusterSegmenter, VehicleBoxSettingsAreValidatedByName) {
   ClusterSegmenterConfig config;
   config.vehicle_box.prior_width = 0;
-  try {
-    config.validate();
-    ADD_FAILURE() << "accepted";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("prior_width"), std::string::npos) << e.what();
-  }
+  const std::string error = test::validationError(config);
+  EXPECT_NE(error.find("prior_width"), std::string::npos) << (error.empty() ? "accepted" : error);
 }
 
 }  // namespace

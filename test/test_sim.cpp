@@ -519,14 +519,7 @@ TEST(ShapeAugmentation, TheWarpsAreMonotoneAndTheExtentsExact) {
 }
 
 TEST(ShapeAugmentation, BadRangesNameTheKeyAndValue) {
-  auto message = [](ShapeAugmentationConfig c) {
-    try {
-      c.validate();
-    } catch (const std::invalid_argument& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
+  auto message = [](const ShapeAugmentationConfig& c) { return test::validationError(c); };
   ShapeAugmentationConfig c;
   c.max_overhang = 0.4;
   EXPECT_NE(message(c).find("max_overhang"), std::string::npos) << message(c);

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <random>
+#include <stdexcept>
 #include <string>
 
 #include "lidar_completion/core/point_cloud.h"
@@ -41,6 +42,17 @@ inline std::string realScan(const std::string& file) {
 }
 
 /// A folder of this test process under the system's temp folder (`prefix` + pid), created.
+/// What `config.validate()` throws (std::invalid_argument's message), or "" when it accepts.
+template <typename Config>
+std::string validationError(const Config& config) {
+  try {
+    config.validate();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
 inline std::filesystem::path tempDir(const std::string& prefix) {
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / (prefix + std::to_string(::getpid()));

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "lidar_completion/core/vehicle_box.h"
+#include "test_util.h"
 
 namespace lidar_completion {
 namespace {
@@ -119,14 +120,7 @@ TEST(VehicleBox, AShortStretchOfFlankIsGrownAboutItsMiddle) {
 }
 
 TEST(VehicleBox, BadConfigAndInputAreRefusedByName) {
-  auto message = [](const VehicleBoxConfig& c) {
-    try {
-      c.validate();
-    } catch (const std::invalid_argument& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
+  auto message = [](const VehicleBoxConfig& c) { return test::validationError(c); };
   VehicleBoxConfig c;
   EXPECT_EQ(message(c), "");
   c.prior_length = std::nan("");

@@ -33,12 +33,18 @@ PointCloud completeInBox(Completer& completer, const PointCloud& points, const O
   return frame.fromCanonical(completer.complete(frame.toCanonical(points)));
 }
 
-/// CD-L1 x1e3 and F1@1% in the true box's canonical frame.
-ChamferMetrics scoreAgainst(const PointCloud& completion, const PointCloud& truth,
-                            const OrientedBox& true_box) {
-  const CanonicalFrame frame = CanonicalFrame::fromBox(true_box);
-  return chamferMetrics(frame.toCanonical(completion), frame.toCanonical(truth));
-}
+/// The true car and a scorer of completions (sensor frame) against it, in its box's canonical
+/// frame: CD-L1 and F1@1% as `eval` scores them.
+struct TrueCar {
+  CanonicalFrame frame;
+  PointCloud canonical;  ///< the car's complete cloud
+  explicit TrueCar(const SceneObject& car)
+      : frame(CanonicalFrame::fromBox(car.box)),
+        canonical(frame.toCanonical(completeInSensorFrame(car, 16384, 7))) {}
+  ChamferMetrics score(const PointCloud& completion) const {
+    return chamferMetrics(frame.toCanonical(completion), canonical);
+  }
+};
 
 /// Box errors (and completions, with a completer) of one frame's car segments, keyed by the
 /// index of their record in `records`.
@@ -57,15 +63,13 @@ void measureCarBoxes(const DriveFrame& frame, const ClusterSegmentation& segment
       PointCloud points;
       for (auto i : segment.indices)
         points.push_back(frame.sweep.points[static_cast<std::size_t>(i)]);
-      const PointCloud truth = completeInSensorFrame(car, 16384, 7);
-      const ChamferMetrics fitted =
-          scoreAgainst(completeInBox(*completer, points, segment.box), truth, car.box);
-      const ChamferMetrics given =
-          scoreAgainst(completeInBox(*completer, points, car.box), truth, car.box);
+      const TrueCar truth(car);
+      const ChamferMetrics fitted = truth.score(completeInBox(*completer, points, segment.box));
+      const ChamferMetrics given = truth.score(completeInBox(*completer, points, car.box));
       OrientedBox reversed = car.box;
       reversed.yaw += M_PI;
       box_record.cd_l1_reversed =
-          scoreAgainst(completeInBox(*completer, points, reversed), truth, car.box).cd_l1 * 1e3;
+          truth.score(completeInBox(*completer, points, reversed)).cd_l1 * 1e3;
       box_record.cd_l1_fitted = fitted.cd_l1 * 1e3;
       box_record.cd_l1_true = given.cd_l1 * 1e3;
       box_record.f1_fitted = fitted.f_score;

@@ -130,14 +130,12 @@ Batch TrainingRun::batchFor(long long step) {
   std::vector<PointCloud> moved_partials, moved_completes;
   if (config_.boxNoise()) {
     std::mt19937_64 noise_rng(config_.seed * 1000033ull + static_cast<std::uint64_t>(step));
-    for (int b = 0; b < config_.batch_size; ++b) {
+    moved_partials.reserve(bp.size());  // no reallocation: bp and bc point into them
+    moved_completes.reserve(bc.size());
+    for (std::size_t b = 0; b < bp.size(); ++b) {
       const BoxNoiseDraw draw = BoxNoiseDraw::sample(config_, noise_rng);
-      moved_partials.push_back(draw.apply(*bp[static_cast<std::size_t>(b)]));
-      moved_completes.push_back(draw.apply(*bc[static_cast<std::size_t>(b)]));
-    }
-    for (int b = 0; b < config_.batch_size; ++b) {
-      bp[static_cast<std::size_t>(b)] = &moved_partials[static_cast<std::size_t>(b)];
-      bc[static_cast<std::size_t>(b)] = &moved_completes[static_cast<std::size_t>(b)];
+      bp[b] = &moved_partials.emplace_back(draw.apply(*bp[b]));
+      bc[b] = &moved_completes.emplace_back(draw.apply(*bc[b]));
     }
   }
   const bool padded = !config_.packed_inputs || config_.composition == "sum";
