@@ -125,7 +125,8 @@ add_library(lidar_completion_sim
   src/sim/mesh.cpp
   src/sim/mesh_library.cpp
   src/sim/scene.cpp
-  src/sim/segmenter_evaluation.cpp)
+  src/sim/segmenter_evaluation.cpp
+  src/sim/visible_surface.cpp)
 target_link_libraries(lidar_completion_sim PUBLIC lidar_completion_core
   PRIVATE embree assimp yaml-cpp nlohmann_json::nlohmann_json tinyxml2)
 target_compile_options(lidar_completion_sim PRIVATE ${LC_WARNINGS})

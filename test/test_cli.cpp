@@ -287,7 +287,17 @@ TEST(Cli, DatasetAndSimulateDriveOnTheSmallMeshPackage) {
   EXPECT_EQ(j["meshes"], 4);
   EXPECT_EQ(j["written"].get<int>() + j["failed"].get<int>(), 8);
   EXPECT_TRUE(fs::exists(ds / "index.json"));
+  EXPECT_TRUE(fs::exists(ds / "test" / "visible_complete" / "oc_renault8.pcd"));
   fs::remove_all(ds);
+  // The manifest with each mesh's hidden share: opencity's toy cars are closed shells.
+  const ToolRun m = run("meshes --source opencity --hidden-share");
+  ASSERT_EQ(m.code, 0) << stderrText();
+  const auto manifest = nlohmann::json::parse(m.out);
+  ASSERT_EQ(manifest.size(), 4u);
+  for (const auto& mesh : manifest) {
+    EXPECT_GE(mesh["hidden_share"].get<double>(), 0.0) << mesh["id"];
+    EXPECT_LT(mesh["hidden_share"].get<double>(), 0.05) << mesh["id"];
+  }
   const fs::path bag = fs::temp_directory_path() / "lc_cli_drive.bag";
   const ToolRun d =
       run("simulate-drive --out " + bag.string() + " --source opencity --split train --frames 3");

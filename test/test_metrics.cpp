@@ -14,6 +14,8 @@ TEST(Metrics, HandComputedChamferAndFScore) {
   const PointCloud pred{{0, 0, 0}}, gt{{1, 0, 0}, {0, 2, 0}};
   const ChamferMetrics m = chamferMetrics(pred, gt, 1.5);
   EXPECT_DOUBLE_EQ(m.cd_l1, 0.5 * (1.0 + 1.5));
+  EXPECT_DOUBLE_EQ(m.cd_l1_to_truth, 1.0);   // the one output point to its nearest truth point
+  EXPECT_DOUBLE_EQ(m.cd_l1_to_output, 1.5);  // (1 + 2) / 2 over the truth points
   EXPECT_DOUBLE_EQ(m.cd_l2, 1.0 + 2.5);
   EXPECT_DOUBLE_EQ(m.precision, 1.0);
   EXPECT_DOUBLE_EQ(m.recall, 0.5);

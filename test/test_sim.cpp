@@ -23,6 +23,7 @@
 #include "lidar_completion/core/nearest_neighbor.h"
 #include "lidar_completion/core/segmentation.h"
 #include "lidar_completion/sim/dataset.h"
+#include "lidar_completion/sim/visible_surface.h"
 #include "test_util.h"
 
 namespace lidar_completion {
@@ -411,6 +412,58 @@ TEST(BoxCrop, GroundClearanceDropsTheRoadAndKeepsTheCarOnASimulatedSweep) {
   }
 }
 
+// ---- the visible surface ------------------------------------------------------------------
+
+/// A closed 4 x 2 x 1.5 m box with a 1 m cube inside it (a car's shell and its seat).
+TriangleMesh shellWithInterior() {
+  TriangleMesh mesh = boxMesh({-2, -1, 0}, {2, 1, 1.5});
+  mesh.append(boxMesh({-0.5, -0.5, 0.25}, {0.5, 0.5, 1.25}));
+  return mesh;
+}
+
+TEST(VisibleSurface, DropsWhatIsInsideTheShell) {
+  const TriangleMesh mesh = shellWithInterior();
+  // Areas: the shell 2 (8 + 6 + 3) = 34 m^2, of it the floor 8; the cube 6. The default
+  // directions (down to 10 degrees below the horizon) graze the floor from outside.
+  EXPECT_NEAR(hiddenSurfaceShare(mesh, 20000, 1), 6.0 / 40.0, 0.015);
+  VisibleSurfaceConfig from_above;
+  from_above.min_elevation_deg = 0;  // no direction from below: the floor is hidden too
+  EXPECT_NEAR(hiddenSurfaceShare(mesh, 20000, 1, from_above), 14.0 / 40.0, 0.015);
+  const PointCloud visible = sampleVisibleSurface(mesh, 3000, 7);
+  ASSERT_EQ(visible.size(), 3000u);
+  std::size_t top = 0;
+  for (const Eigen::Vector3d& p : visible) {
+    EXPECT_FALSE(p.x() > -0.51 && p.x() < 0.51 && p.y() > -0.51 && p.y() < 0.51 && p.z() > 0.24 &&
+                 p.z() < 1.26)
+        << "a point of the interior cube: " << p.transpose();
+    top += p.z() > 1.5 - 1e-6;
+  }
+  // Uniform over the shell's 34 m^2: the top is 8 of them.
+  EXPECT_NEAR(static_cast<double>(top) / 3000.0, 8.0 / 34.0, 0.03);
+  EXPECT_EQ(sampleVisibleSurface(mesh, 500, 7), sampleVisibleSurface(mesh, 500, 7));
+  EXPECT_NE(sampleVisibleSurface(mesh, 500, 7), sampleVisibleSurface(mesh, 500, 8));
+}
+
+TEST(VisibleSurface, BadSettingsNameTheKeyAndValue) {
+  VisibleSurfaceConfig c;
+  c.directions = 4;
+  EXPECT_EQ(test::validationError(c), "visible_surface directions must be in [8, 100000], got 4");
+  c = {};
+  c.min_elevation_deg = 85;
+  EXPECT_NE(test::validationError(c).find("min_elevation_deg"), std::string::npos);
+  c = {};
+  c.tolerance = 0;
+  EXPECT_NE(test::validationError(c).find("tolerance"), std::string::npos);
+  EXPECT_EQ(parseCompleteSurface("visible", "k"), CompleteSurface::kVisible);
+  EXPECT_EQ(parseCompleteSurface("mesh", "k"), CompleteSurface::kMesh);
+  try {
+    parseCompleteSurface("hull", "complete_surface");
+    ADD_FAILURE() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "complete_surface must be mesh or visible, got 'hull'");
+  }
+}
+
 TEST(Dataset, DeterministicResumableAndReadable) {
   const MeshLibrary library = opencity();
   const auto lasers =
@@ -446,8 +499,28 @@ TEST(Dataset, DeterministicResumableAndReadable) {
     EXPECT_EQ(complete.size(), 1024u);
     EXPECT_EQ(ra.partial(i).size(), ra.samples()[i].points);
   }
-  // Other settings in the same folder are refused.
+  // The visible surface beside each complete cloud: as many points, another cloud, reproducible.
+  const DatasetReader va = DatasetReader::open(a.string(), "train", CompleteSurface::kVisible),
+                      vb = DatasetReader::open(b.string(), "train", CompleteSurface::kVisible);
+  ASSERT_EQ(va.samples().size(), ra.samples().size());
+  EXPECT_NE(va.samples()[0].complete_path, ra.samples()[0].complete_path);
+  EXPECT_NE(va.samples()[0].complete_path.find("/train/visible_complete/"), std::string::npos);
+  EXPECT_EQ(va.complete(0).size(), 1024u);
+  EXPECT_EQ(va.complete(0), vb.complete(0));
+  EXPECT_NE(va.complete(0), ra.complete(0));
+  // A folder made before the visible surface: the reader says what to run, and a rerun adds it.
+  fs::remove(va.samples()[0].complete_path);
+  try {
+    va.complete(0);
+    ADD_FAILURE() << "no error for a missing visible-surface cloud";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("run `lidar_completion dataset` again"), std::string::npos)
+        << e.what();
+  }
   config.out_dir = a.string();
+  EXPECT_EQ(buildDataset(library, lasers, config).written, 0u) << "no view is cast again";
+  EXPECT_EQ(va.complete(0), vb.complete(0));
+  // Other settings in the same folder are refused.
   config.seed = 99;
   EXPECT_THROW(buildDataset(library, lasers, config), std::runtime_error);
   EXPECT_THROW(DatasetReader::open("/nonexistent_dataset", "train"), std::runtime_error);

@@ -436,6 +436,37 @@ TEST(Trainer, TrainsOnASeededSubsetOfTheSourceMeshes) {
   fs::remove_all(out);
 }
 
+// complete_surface: visible trains and validates against the data set's visible_complete/
+// clouds (the same views, other ground truth), and the evaluator scores against them on request.
+TEST(Trainer, TheVisibleSurfaceIsTheGroundTruthWhenAsked) {
+  const fs::path out = test::tempDir("lc_train_visible_");
+  TrainConfig config = smallConfig(out.string());
+  const TrainingData mesh = loadTrainingData(config);
+  config.complete_surface = "visible";
+  const TrainingData visible = loadTrainingData(config);
+  EXPECT_EQ(visible.partials, mesh.partials);
+  ASSERT_EQ(visible.completes.size(), mesh.completes.size());
+  for (std::size_t i = 0; i < mesh.completes.size(); ++i)
+    EXPECT_NE(visible.completes[i], mesh.completes[i]);
+  const DatasetReader reader =
+      DatasetReader::open(config.dataset, "train", CompleteSurface::kVisible);
+  EXPECT_EQ(visible.completes[visible.complete_of[0]], reader.complete(0));
+  ASSERT_FALSE(visible.val_completes.empty());
+  EXPECT_NE(visible.val_completes[0], mesh.val_completes[0]);
+  config.steps = 2;
+  const TrainResult trained = train(config, false);
+  EvalConfig ec;
+  ec.model_path = trained.model_path;
+  ec.dataset = config.dataset;
+  ec.split = "val";
+  const double on_mesh = evaluate(ec).sets.at("val").mean.at("cd_l1_x1e3");
+  ec.complete_surface = "visible";
+  EXPECT_NE(evaluate(ec).sets.at("val").mean.at("cd_l1_x1e3"), on_mesh);
+  ec.complete_surface = "hull";
+  EXPECT_THROW(evaluate(ec), std::invalid_argument);
+  fs::remove_all(out);
+}
+
 /// A training config of `dataset`, `out_dir` and `keys` must be refused with `fragment` in the
 /// message.
 // An auxiliary loss (aux_loss, aux_weight) adds its weighted value on the fine output: at step 1
@@ -516,6 +547,8 @@ TEST(Trainer, NanStopsWithAClearMessageAndBadConfigsAreRejected) {
   expectConfigError("box_noise_yaw_deg: 90\n", "box_noise_yaw_deg must be in [0, 45");
   expectConfigError("box_flip_probability: 1.5\n", "box_flip_probability must be in [0, 1");
   expectConfigError("box_noise_log_scale: .nan\n", "box_noise_log_scale");
+  expectConfigError("complete_surface: hull\n",
+                    "complete_surface must be mesh or visible, got 'hull'");
   expectConfigError("source_meshes: -2\n", "source_meshes must be >= 0");
   expectConfigError("source_meshes: many\n", "source_meshes");
   expectConfigError("training_matmul_dtype: float16\n",
@@ -553,7 +586,7 @@ TEST(Evaluator, WritesPerObjectRowsAndAPicture) {
   std::getline(csv, header);
   EXPECT_EQ(header,
             "set,name,points_in,distance_m,fidelity_x1e3,mmd_x1e3,cd_l1_x1e3,cd_l2_x1e3,f1,"
-            "precision,recall");
+            "precision,recall,cd_l1_to_truth_x1e3,cd_l1_to_output_x1e3");
   std::size_t rows = 0;
   while (std::getline(csv, line)) {
     ++rows;
@@ -561,7 +594,7 @@ TEST(Evaluator, WritesPerObjectRowsAndAPicture) {
     std::stringstream ss(line);
     for (std::string f; std::getline(ss, f, ',');)
       fields.push_back(f);
-    fields.resize(11);
+    fields.resize(13);
     EXPECT_EQ(fields[0], "train");
     EXPECT_GT(std::stod(fields[2]), 0.0);
     EXPECT_GT(std::stod(fields[3]), 0.0) << "the view's distance";
@@ -571,6 +604,8 @@ TEST(Evaluator, WritesPerObjectRowsAndAPicture) {
     if (p + rc > 0) {
       EXPECT_NEAR(f1, 2 * p * rc / (p + rc), 1e-6) << "F1 from its precision and recall";
     }
+    EXPECT_NEAR(std::stod(fields[6]), 0.5 * (std::stod(fields[11]) + std::stod(fields[12])), 1e-4)
+        << "CD-L1 is the mean of its two directions";
   }
   EXPECT_EQ(rows, 5u);
   if (gnuplotAvailable()) {

@@ -26,7 +26,9 @@ ChamferMetrics chamferMetrics(const PointCloud& pred, const PointCloud& gt, doub
   }
   const double nx = static_cast<double>(pred.size()), ny = static_cast<double>(gt.size());
   ChamferMetrics m;
-  m.cd_l1 = 0.5 * (l1_x / nx + l1_y / ny);
+  m.cd_l1_to_truth = l1_x / nx;
+  m.cd_l1_to_output = l1_y / ny;
+  m.cd_l1 = 0.5 * (m.cd_l1_to_truth + m.cd_l1_to_output);
   m.cd_l2 = l2_x / nx + l2_y / ny;
   m.precision = static_cast<double>(hits_x) / nx;
   m.recall = static_cast<double>(hits_y) / ny;

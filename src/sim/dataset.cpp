@@ -156,6 +156,13 @@ std::string completePath(const LibraryMesh& mesh) {
          ".pcd";
 }
 
+/// The visible-surface cloud beside a complete cloud: <split>/F/<mesh>.pcd ->
+/// <split>/visible_F/<mesh>.pcd (complete/ and complete_variants/ alike).
+fs::path visibleCompletePath(const fs::path& complete) {
+  return complete.parent_path().parent_path() /
+         ("visible_" + complete.parent_path().filename().string()) / complete.filename();
+}
+
 /// The meshes to scan: the library's, then the variants of its training meshes.
 std::vector<LibraryMesh> makeVariants(const MeshLibrary& library, const DatasetConfig& config) {
   std::vector<LibraryMesh> variants;
@@ -292,11 +299,13 @@ DatasetSummary buildDataset(const MeshLibrary& library, const std::vector<LaserC
   // Complete clouds first (one per mesh or variant), then the views.
   parallelFor(meshes.size(), config.num_threads, [&](std::size_t m) {
     const LibraryMesh& mesh = *meshes[m];
-    const fs::path path = root / completePath(mesh);
-    fs::create_directories(path.parent_path());
-    if (!fs::exists(path)) {
-      savePointCloud(path.string(), completeCanonical(mesh, config.complete_points,
-                                                      mix(config.seed, hashString(mesh.entry.id))));
+    const fs::path path = root / completePath(mesh), visible = visibleCompletePath(path);
+    const std::uint64_t seed = mix(config.seed, hashString(mesh.entry.id));
+    for (const auto& [p, surface] :
+         {std::pair{path, CompleteSurface::kMesh}, std::pair{visible, CompleteSurface::kVisible}}) {
+      fs::create_directories(p.parent_path());
+      if (!fs::exists(p))  // a folder from before the visible surface gets it on a rerun
+        savePointCloud(p.string(), completeCanonical(mesh, config.complete_points, seed, surface));
     }
   });
   parallelFor(jobs.size(), config.num_threads, [&](std::size_t j) {
@@ -340,7 +349,8 @@ DatasetSummary buildDataset(const MeshLibrary& library, const std::vector<LaserC
   return summary;
 }
 
-DatasetReader DatasetReader::open(const std::string& directory, const std::string& split) {
+DatasetReader DatasetReader::open(const std::string& directory, const std::string& split,
+                                  CompleteSurface surface) {
   const fs::path index_path = fs::path(directory) / "index.json";
   std::ifstream in(index_path);
   if (!in)
@@ -352,6 +362,7 @@ DatasetReader DatasetReader::open(const std::string& directory, const std::strin
   }
   DatasetReader reader;
   reader.directory_ = directory;
+  reader.surface_ = surface;
   for (const auto& v : index["views"]) {
     if (v.value("split", "") != split)
       continue;
@@ -363,6 +374,8 @@ DatasetReader DatasetReader::open(const std::string& directory, const std::strin
     s.view = v.value("view", 0);
     s.partial_path = (fs::path(directory) / v.value("partial", "")).string();
     s.complete_path = (fs::path(directory) / v.value("complete", "")).string();
+    if (surface == CompleteSurface::kVisible)
+      s.complete_path = visibleCompletePath(s.complete_path).string();
     s.box_path = (fs::path(directory) / v.value("box", "")).string();
     s.points = v.value("points", std::size_t{0});
     s.distance = v.value("distance_m", 0.0);
@@ -375,7 +388,12 @@ PointCloud DatasetReader::partial(std::size_t i) const {
   return loadPointCloud(samples_.at(i).partial_path);
 }
 PointCloud DatasetReader::complete(std::size_t i) const {
-  return loadPointCloud(samples_.at(i).complete_path);
+  const std::string& path = samples_.at(i).complete_path;
+  if (surface_ == CompleteSurface::kVisible && !fs::exists(path))
+    throw std::runtime_error(path +
+                             ": no visible-surface cloud; run `lidar_completion dataset` "
+                             "again with this folder's options to add them");
+  return loadPointCloud(path);
 }
 
 }  // namespace lidar_completion

@@ -177,8 +177,11 @@ std::vector<ObjectObservation> observe(const Sweep& sweep,
   return out;
 }
 
-PointCloud completeCanonical(const LibraryMesh& mesh, std::size_t count, std::uint64_t seed) {
-  const PointCloud object_frame = sampleSurface(mesh.mesh, count, seed);
+PointCloud completeCanonical(const LibraryMesh& mesh, std::size_t count, std::uint64_t seed,
+                             CompleteSurface surface) {
+  const PointCloud object_frame = surface == CompleteSurface::kVisible
+                                      ? sampleVisibleSurface(mesh.mesh, count, seed)
+                                      : sampleSurface(mesh.mesh, count, seed);
   const CanonicalFrame frame = CanonicalFrame::fromBox(mesh.box);
   return frame.toCanonical(object_frame);
 }

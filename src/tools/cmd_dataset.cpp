@@ -42,13 +42,24 @@ void addAugmentationOptions(CLI::App* cmd, DatasetConfig& d) {
 }  // namespace
 
 Command addMeshesCommand(CLI::App& app) {
-  auto opt = std::make_shared<LibraryOptions>();
+  struct Options : LibraryOptions {
+    bool hidden_share = false;
+  };
+  auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
       "meshes", "Fetch and list the car mesh library (prints its manifest as JSON)");
   addLibraryOptions(cmd, *opt);
+  cmd->add_flag("--hidden-share", opt->hidden_share,
+                "Add each mesh's hidden_share: the part of its surface no viewpoint outside the "
+                "car sees (16,384 samples; sim/visible_surface.h)");
   return [opt]() {
     const MeshLibrary library = loadLibrary(*opt);
-    std::cout << library.manifestJson() << "\n";
+    nlohmann::json manifest = nlohmann::json::parse(library.manifestJson());
+    if (opt->hidden_share) {
+      for (std::size_t i = 0; i < manifest.size(); ++i)  // the manifest lists meshes() in order
+        manifest[i]["hidden_share"] = hiddenSurfaceShare(library.meshes()[i].mesh, 16384, 1);
+    }
+    std::cout << manifest.dump(2) << "\n";
     for (const auto& d : library.duplicates())
       std::cerr << "[meshes] dropped " << d << "\n";
     return kOk;

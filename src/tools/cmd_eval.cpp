@@ -19,6 +19,10 @@ Command addEvalCommand(CLI::App& app) {
       ->required();
   cmd->add_option("--data", opt->dataset, "Data set folder (lidar_completion dataset)");
   cmd->add_option("--split", opt->split, "Split to evaluate (default test: unseen meshes)");
+  cmd->add_option("--complete-surface", opt->complete_surface,
+                  "Ground truth of the split: mesh (every triangle, default) or visible (the "
+                  "surface a sensor outside the car could see)")
+      ->check(CLI::IsMember({"mesh", "visible"}));
   cmd->add_option("--kitti", opt->kitti_sets,
                   "PCN KITTI layout folder (kitti-cars output; repeatable)");
   cmd->add_option("--real", opt->real_scans,

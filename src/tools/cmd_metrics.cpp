@@ -31,10 +31,16 @@ Command addMetricsCommand(CLI::App& app) {
     const PointCloud pred = loadPointCloud(opt->pred);
     const PointCloud gt = loadPointCloud(opt->gt);
     const ChamferMetrics m = chamferMetrics(pred, gt, opt->tau, nn);
-    nlohmann::json out{{"cd_l1", m.cd_l1},           {"cd_l2", m.cd_l2},
-                       {"f_score", m.f_score},       {"precision", m.precision},
-                       {"recall", m.recall},         {"tau", opt->tau},
-                       {"pred_points", pred.size()}, {"gt_points", gt.size()}};
+    nlohmann::json out{{"cd_l1", m.cd_l1},
+                       {"cd_l1_to_truth", m.cd_l1_to_truth},
+                       {"cd_l1_to_output", m.cd_l1_to_output},
+                       {"cd_l2", m.cd_l2},
+                       {"f_score", m.f_score},
+                       {"precision", m.precision},
+                       {"recall", m.recall},
+                       {"tau", opt->tau},
+                       {"pred_points", pred.size()},
+                       {"gt_points", gt.size()}};
     if (!opt->input.empty()) {
       const PointCloud input = loadPointCloud(opt->input);
       out["fidelity"] = fidelity(input, pred, nn);

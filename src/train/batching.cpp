@@ -114,8 +114,9 @@ std::vector<std::string> chooseSourceMeshes(const std::vector<DatasetSample>& tr
 }
 
 TrainingData loadTrainingData(const TrainConfig& config) {
-  const DatasetReader train_set = DatasetReader::open(config.dataset, "train");
-  const DatasetReader val_set = DatasetReader::open(config.dataset, "val");
+  const CompleteSurface surface = parseCompleteSurface(config.complete_surface, "complete_surface");
+  const DatasetReader train_set = DatasetReader::open(config.dataset, "train", surface);
+  const DatasetReader val_set = DatasetReader::open(config.dataset, "val", surface);
   if (train_set.samples().empty())
     throw std::runtime_error(config.dataset + ": no training views");
   TrainingData data;

@@ -51,7 +51,8 @@ struct ObjectRow {
 
 const std::vector<std::string>& objectColumns() {
   static const std::vector<std::string> columns{
-      "fidelity_x1e3", "mmd_x1e3", "cd_l1_x1e3", "cd_l2_x1e3", "f1", "precision", "recall"};
+      "fidelity_x1e3", "mmd_x1e3", "cd_l1_x1e3",          "cd_l2_x1e3",          "f1",
+      "precision",     "recall",   "cd_l1_to_truth_x1e3", "cd_l1_to_output_x1e3"};
   return columns;
 }
 
@@ -194,7 +195,9 @@ struct EvalContext {
 
 SetMetrics evaluateSplit(EvalContext& ctx) {
   const EvalConfig& config = ctx.config;
-  const DatasetReader reader = DatasetReader::open(config.dataset, config.split);
+  const DatasetReader reader =
+      DatasetReader::open(config.dataset, config.split,
+                          parseCompleteSurface(config.complete_surface, "complete_surface"));
   if (reader.samples().empty())
     throw std::runtime_error(config.dataset + ": no views in split " + config.split);
   const std::size_t n = ctx.limit(reader.samples().size()), first = ctx.rows.size();
@@ -211,6 +214,8 @@ SetMetrics evaluateSplit(EvalContext& ctx) {
     metrics["f1"] = m.f_score;
     metrics["precision"] = m.precision;  // F1's parts: output near the truth, truth covered
     metrics["recall"] = m.recall;
+    metrics["cd_l1_to_truth_x1e3"] = 1e3 * m.cd_l1_to_truth;  // CD-L1's halves
+    metrics["cd_l1_to_output_x1e3"] = 1e3 * m.cd_l1_to_output;
   }
   for (std::size_t r : spreadOfPointCounts(ctx.rows, first, ctx.rows.size())) {
     const PointCloud partial = reader.partial(r - first);
@@ -307,6 +312,7 @@ void writeResults(const EvalConfig& config, const EvalResult& result, const Eval
   nlohmann::json j;
   j["model"] = config.model_path;
   j["seconds"] = result.seconds;
+  j["complete_surface"] = config.complete_surface;
   j["surface_projection_radius"] = config.surface_projection.radius;
   j["surface_projection_mirror"] = config.surface_projection.mirror;
   for (const auto& [name, m] : result.sets) {
@@ -330,6 +336,7 @@ void writeResults(const EvalConfig& config, const EvalResult& result, const Eval
 
 EvalResult evaluate(const EvalConfig& config) {
   const auto t0 = std::chrono::steady_clock::now();
+  parseCompleteSurface(config.complete_surface, "complete_surface");  // before the model loads
   EvalContext ctx(config);
   CompleterConfig cc;
   cc.model_path = config.model_path;

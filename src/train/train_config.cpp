@@ -46,6 +46,8 @@ void TrainConfig::validate() const {
   sigma(box_noise_log_scale, 0.5, "box_noise_log_scale");
   sigma(box_noise_yaw_deg, 45, "box_noise_yaw_deg");
   sigma(box_flip_probability, 1, "box_flip_probability");
+  if (complete_surface != "mesh" && complete_surface != "visible")
+    fail("complete_surface must be mesh or visible, got '" + complete_surface + "'");
   if (gt_points < 1)
     fail("gt_points must be >= 1");
   if (coarse_gt_points < 0 || coarse_gt_points > gt_points)
@@ -114,6 +116,7 @@ const std::map<std::string, KeyReader>& trainKeys() {
       {"box_noise_log_scale", field(&TrainConfig::box_noise_log_scale)},
       {"box_noise_yaw_deg", field(&TrainConfig::box_noise_yaw_deg)},
       {"box_flip_probability", field(&TrainConfig::box_flip_probability)},
+      {"complete_surface", field(&TrainConfig::complete_surface)},
       {"gt_points", field(&TrainConfig::gt_points)},
       {"coarse_gt_points", field(&TrainConfig::coarse_gt_points)},
       {"val_every", field(&TrainConfig::val_every)},

@@ -13,11 +13,13 @@
 namespace lidar_completion {
 
 struct ChamferMetrics {
-  double cd_l1 = 0;      ///< (mean_x d + mean_y d) / 2
-  double cd_l2 = 0;      ///< mean_x d^2 + mean_y d^2 (not halved)
-  double precision = 0;  ///< share of pred points with d < tau
-  double recall = 0;     ///< share of gt points with d < tau
-  double f_score = 0;    ///< 2PR / (P + R), 0 when P + R = 0
+  double cd_l1 = 0;            ///< (mean_x d + mean_y d) / 2
+  double cd_l1_to_truth = 0;   ///< mean_x d: how far the output lies off the truth (accuracy)
+  double cd_l1_to_output = 0;  ///< mean_y d: how far the truth lies from the output (coverage)
+  double cd_l2 = 0;            ///< mean_x d^2 + mean_y d^2 (not halved)
+  double precision = 0;        ///< share of pred points with d < tau
+  double recall = 0;           ///< share of gt points with d < tau
+  double f_score = 0;          ///< 2PR / (P + R), 0 when P + R = 0
 };
 
 /// CD-L1, CD-L2 and F-score@tau between a prediction and a ground truth (tau = 0.01 is "F1@1%"

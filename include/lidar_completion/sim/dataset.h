@@ -6,11 +6,14 @@
 ///   index.json                          seed, settings, meshes (manifest), views
 ///   views.jsonl                         one line per written view (the resume log)
 ///   <split>/complete/<mesh>.pcd         complete_points points, canonical frame
+///   <split>/visible_complete/<mesh>.pcd the same count on the visible surface only
+///                                       (sim/visible_surface.h)
 ///   <split>/partial/<mesh>/<view>.pcd   the partial view, canonical frame
 ///   <split>/boxes/<mesh>/<view>.txt     the box: 8 rows "x y z", sensor frame (PCN bboxes)
 /// With shape augmentation, each variant "<mesh>~aNN" of a training mesh is one more mesh of the
 /// train split: its views under partial/ and boxes/ as any mesh's, its complete cloud in
-/// train/complete_variants/ (so train/complete, the MMD bank, stays the unmodified meshes);
+/// train/complete_variants/ and train/visible_complete_variants/ (so train/complete, the MMD bank,
+/// stays the unmodified meshes);
 /// index.json lists the variants' sizes.
 
 #include <cstdint>
@@ -78,14 +81,19 @@ struct DatasetSample {
 /// or malformed index, and a PointCloudIoError on a bad cloud.
 class DatasetReader {
  public:
-  static DatasetReader open(const std::string& directory, const std::string& split);
+  /// surface: which complete cloud complete() returns (complete/ or visible_complete/).
+  static DatasetReader open(const std::string& directory, const std::string& split,
+                            CompleteSurface surface = CompleteSurface::kMesh);
   const std::vector<DatasetSample>& samples() const { return samples_; }
   PointCloud partial(std::size_t i) const;
+  /// Throws std::runtime_error naming the file and the fix when a folder made before the
+  /// visible surface lacks it.
   PointCloud complete(std::size_t i) const;
   const std::string& directory() const { return directory_; }
 
  private:
   std::string directory_;
+  CompleteSurface surface_ = CompleteSurface::kMesh;
   std::vector<DatasetSample> samples_;
 };
 

@@ -10,6 +10,7 @@
 #include "lidar_completion/core/canonical_frame.h"
 #include "lidar_completion/sim/lidar.h"
 #include "lidar_completion/sim/mesh_library.h"
+#include "lidar_completion/sim/visible_surface.h"
 
 namespace lidar_completion {
 
@@ -79,9 +80,11 @@ struct ObjectObservation {
 /// One observation per scene object (objects without points included, with empty clouds).
 std::vector<ObjectObservation> observe(const Sweep& sweep, const std::vector<SceneObject>& objects);
 
-/// The complete cloud of an object: `count` points uniform by area on its mesh, in the object's
-/// canonical frame (length 1 along +x, up +y).
-PointCloud completeCanonical(const LibraryMesh& mesh, std::size_t count, std::uint64_t seed);
+/// The complete cloud of an object: `count` points uniform by area on its mesh (every triangle,
+/// or the visible surface: sim/visible_surface.h), in the object's canonical frame (length 1
+/// along +x, up +y).
+PointCloud completeCanonical(const LibraryMesh& mesh, std::size_t count, std::uint64_t seed,
+                             CompleteSurface surface = CompleteSurface::kMesh);
 /// The same points placed where the object stands in the sensor frame (metres).
 PointCloud completeInSensorFrame(const SceneObject& object, std::size_t count, std::uint64_t seed);
 

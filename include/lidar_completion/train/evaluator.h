@@ -16,6 +16,9 @@ struct EvalConfig {
   std::string model_path;
   std::string dataset;  ///< `lidar_completion dataset` folder ("" = skip)
   std::string split = "test";
+  /// The split's ground truth: "mesh" (every triangle: complete/) or "visible" (the surface a
+  /// sensor outside the car could see: visible_complete/, sim/visible_surface.h).
+  std::string complete_surface = "mesh";
   std::vector<std::string> kitti_sets;  ///< PCN KITTI layout folders (kitti-cars output)
   std::vector<std::string> real_scans;  ///< clouds already in the canonical frame
   /// MMD reference bank: a folder of complete clouds; default <dataset>/train/complete (the

@@ -64,6 +64,10 @@ struct TrainConfig {
     return box_noise_along > 0 || box_noise_across > 0 || box_noise_log_scale > 0 ||
            box_noise_yaw_deg > 0 || box_flip_probability > 0;
   }
+  /// The ground truth: "mesh", every triangle of the source mesh (the complete/ folders), or
+  /// "visible", its surface that a sensor outside the car could see (visible_complete/;
+  /// sim/visible_surface.h). Training and its validation use the same.
+  std::string complete_surface = "mesh";
   int gt_points = 4096;  ///< random subset of the complete cloud per sample and step
   /// Ground-truth points the coarse stage is compared with (the first of the gt_points subset);
   /// 0 = as many as the coarse stage has points (PCN's coarse term).
