@@ -2,7 +2,7 @@
 # recipe (seeds512_splice_landau.yaml: network, Landau CD, spliced-shape data, 20,000 steps of
 # 16) with bfloat16 products, trained and validated against each shape's visible surface
 # (visible_complete/: the shell a sensor outside the car could see, sim/visible_surface.h)
-# instead of every triangle of its mesh, 11-36% of which lie inside 19 of the 33 training
+# instead of every triangle of its mesh, 11-37% of which lie inside 19 of the 33 training
 # meshes (seats, floors, engine bays) where no scan gives evidence.
 # Data: lidar_completion dataset --out data/cars_splice --views-per-mesh 64 --variants-per-mesh 31
 #       --views-per-variant 16 --seed 1 --threads 2 --aug-splice 0.5

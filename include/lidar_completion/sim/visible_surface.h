@@ -1,7 +1,7 @@
 #pragma once
 /// The part of a mesh's surface that some sensor outside the car could see. Source meshes model
 /// more than a LiDAR ever returns: seats, dashboards, engine bays, cabin floors and panels inside
-/// the body (11-36% of the surface of 19 of the 33 training meshes and of two of the 9 test
+/// the body (11-37% of the surface of 19 of the 33 training meshes and of two of the 9 test
 /// meshes; docs/DATA.md, "The visible surface"). A complete cloud sampled from every triangle puts
 /// that share of its points inside the car, where no scan can give evidence and where a grasp
 /// planner has no use for them; the visible surface is the shell a scan can show.
