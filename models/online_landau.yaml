@@ -19,7 +19,7 @@ network:
   output_points: 2048
 frame: pcn_canonical
 weights_file: online_landau.pt
-weights_sha256: 741745657067887917c2145db1d0426f108873ef0460a3ddbcd08a0db011cc24
+weights_sha256: 05f0d7a8c6c26fe3d02c906eab3d2a216890f13982cff8ce6ed967198a8f47b9
 libtorch_version: 1.13.0
 training:
   loss:
@@ -29,11 +29,11 @@ training:
   dataset: data/cars_splice
   split: train
   steps: 20000
-  seed: 1
+  seed: 2
   batch_size: 16
   world_size: 1
-  matmul_dtype: float32
+  matmul_dtype: bfloat16
 metrics:
-  seconds_per_step: 0.16343986999999999
-  val_cd_l1_x1e3_best: 16.185111316706752
-  val_cd_l1_x1e3_final: 16.243945373419674
+  seconds_per_step: 0.159365544
+  val_cd_l1_x1e3_best: 15.067369540465654
+  val_cd_l1_x1e3_final: 15.112779544908834

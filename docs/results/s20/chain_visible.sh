@@ -1,5 +1,6 @@
 #!/bin/bash
 # Session 20: the visible-surface ground truth, seeds 1 and 2 side by side at 1 thread each.
+# (Seed 2's config, runs/s20/..._seed2.yaml, is committed as docs/results/s20/seeds512_splice_landau_visible_bf16_seed2.yaml.)
 cd /work/main
 export OPENBLAS_THREAD_TIMEOUT=12 OMP_WAIT_POLICY=PASSIVE
 B=build/devel/lib/lidar_completion/lidar_completion
