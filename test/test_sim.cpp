@@ -480,6 +480,8 @@ TEST(Dataset, DeterministicResumableAndReadable) {
   const DatasetSummary first = buildDataset(library, lasers, config);
   EXPECT_EQ(first.written + first.failed, 12u);
   EXPECT_GE(first.written, 10u);
+  for (const auto& e : fs::directory_iterator(a))  // complete clouds are written aside, renamed
+    EXPECT_NE(e.path().filename().string().rfind(".part_", 0), 0u) << e.path();
   // Run again: everything is resumed, nothing rewritten.
   const DatasetSummary again = buildDataset(library, lasers, config);
   EXPECT_EQ(again.written, 0u);

@@ -304,8 +304,14 @@ DatasetSummary buildDataset(const MeshLibrary& library, const std::vector<LaserC
     for (const auto& [p, surface] :
          {std::pair{path, CompleteSurface::kMesh}, std::pair{visible, CompleteSurface::kVisible}}) {
       fs::create_directories(p.parent_path());
-      if (!fs::exists(p))  // a folder from before the visible surface gets it on a rerun
-        savePointCloud(p.string(), completeCanonical(mesh, config.complete_points, seed, surface));
+      if (fs::exists(p))  // a folder from before the visible surface gets it on a rerun
+        continue;
+      // Written aside (outside the folder, which is read whole as the MMD bank) and renamed: a
+      // run killed mid-write leaves no truncated cloud behind.
+      const fs::path part =
+          root / (".part_" + p.parent_path().filename().string() + "_" + p.filename().string());
+      savePointCloud(part.string(), completeCanonical(mesh, config.complete_points, seed, surface));
+      fs::rename(part, p);
     }
   });
   parallelFor(jobs.size(), config.num_threads, [&](std::size_t j) {
