@@ -46,6 +46,8 @@ void TrainConfig::validate() const {
   sigma(box_noise_log_scale, 0.5, "box_noise_log_scale");
   sigma(box_noise_yaw_deg, 45, "box_noise_yaw_deg");
   sigma(box_flip_probability, 1, "box_flip_probability");
+  // The same names as sim's parseCompleteSurface, checked here without the sim library (the
+  // fuzz target of the training YAML builds this file alone).
   if (complete_surface != "mesh" && complete_surface != "visible")
     fail("complete_surface must be mesh or visible, got '" + complete_surface + "'");
   if (gt_points < 1)
