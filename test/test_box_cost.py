@@ -41,6 +41,12 @@ class BoxCost(unittest.TestCase):
                 self.assertIn(key, j)
             self.assertGreater(j["cd_l1_x1e3_true_box"], 0)
             segment_eval(cli, tight, "--model", MODEL, "--no-vehicle-boxes")
+            # Against the cars' visible surfaces: the same segments, other scores.
+            visible = os.path.join(d, "visible.csv")
+            v = segment_eval(cli, visible, "--model", MODEL, "--complete-surface", "visible")
+            self.assertEqual(v["complete_surface"], "visible")
+            self.assertEqual(v["car_boxes"]["car_segments"], j["car_segments"])
+            self.assertNotEqual(v["car_boxes"]["cd_l1_x1e3_true_box"], j["cd_l1_x1e3_true_box"])
             with open(whole, newline="") as f:
                 cars = [r for r in csv.DictReader(f) if r["truth"] == "car"]
             self.assertTrue(cars)

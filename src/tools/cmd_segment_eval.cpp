@@ -33,14 +33,32 @@ PointCloud completeInBox(Completer& completer, const PointCloud& points, const O
   return frame.fromCanonical(completer.complete(frame.toCanonical(points)));
 }
 
+/// The cars' visible surfaces (canonical frame), cast once per mesh: `--complete-surface
+/// visible` scores against them.
+class VisibleTruths {
+ public:
+  const PointCloud& of(const LibraryMesh& mesh) {
+    auto it = clouds_.find(&mesh);
+    if (it == clouds_.end())
+      it = clouds_.emplace(&mesh, completeCanonical(mesh, 16384, 7, CompleteSurface::kVisible))
+               .first;
+    return it->second;
+  }
+
+ private:
+  std::map<const LibraryMesh*, PointCloud> clouds_;
+};
+
 /// The true car and a scorer of completions (sensor frame) against it, in its box's canonical
-/// frame: CD-L1 and F1@1% as `eval` scores them.
+/// frame: CD-L1 and F1@1% as `eval` scores them, against every triangle of its mesh or (with
+/// `visible`) its visible surface.
 struct TrueCar {
   CanonicalFrame frame;
   PointCloud canonical;  ///< the car's complete cloud
-  explicit TrueCar(const SceneObject& car)
+  TrueCar(const SceneObject& car, VisibleTruths* visible)
       : frame(CanonicalFrame::fromBox(car.box)),
-        canonical(frame.toCanonical(completeInSensorFrame(car, 16384, 7))) {}
+        canonical(visible ? visible->of(*car.mesh)
+                          : frame.toCanonical(completeInSensorFrame(car, 16384, 7))) {}
   ChamferMetrics score(const PointCloud& completion) const {
     return chamferMetrics(frame.toCanonical(completion), canonical);
   }
@@ -50,7 +68,8 @@ struct TrueCar {
 /// index of their record in `records`.
 void measureCarBoxes(const DriveFrame& frame, const ClusterSegmentation& segmentation,
                      const std::vector<SegmentRecord>& added, std::size_t first_record,
-                     Completer* completer, std::map<std::size_t, CarBoxRecord>& out) {
+                     Completer* completer, VisibleTruths* visible,
+                     std::map<std::size_t, CarBoxRecord>& out) {
   for (std::size_t r = 0; r < added.size(); ++r) {
     const SegmentRecord& record = added[r];
     if (record.truth != "car")
@@ -63,7 +82,7 @@ void measureCarBoxes(const DriveFrame& frame, const ClusterSegmentation& segment
       PointCloud points;
       for (auto i : segment.indices)
         points.push_back(frame.sweep.points[static_cast<std::size_t>(i)]);
-      const TrueCar truth(car);
+      const TrueCar truth(car, visible);
       const ChamferMetrics fitted = truth.score(completeInBox(*completer, points, segment.box));
       const ChamferMetrics given = truth.score(completeInBox(*completer, points, car.box));
       OrientedBox reversed = car.box;
@@ -179,6 +198,7 @@ Command addSegmentEvalCommand(CLI::App& app) {
     bool no_vehicle_boxes = false;
     std::string records;
     std::string model;
+    std::string complete_surface = "mesh";
     SurfaceProjectionConfig surface_projection;
     std::string calibration =
         std::string(LC_PACKAGE_DIR) + "/config/sensors/hdl64e_s2.1_calibration.json";
@@ -232,6 +252,10 @@ Command addSegmentEvalCommand(CLI::App& app) {
   cmd->add_option("--model", opt->model,
                   "Also complete each car's segment with its fitted box and with its true box "
                   "and score both against the true car (CD-L1, F1)");
+  cmd->add_option("--complete-surface", opt->complete_surface,
+                  "With --model: score against every triangle of the true car's mesh (mesh, "
+                  "default) or its visible surface (visible)")
+      ->check(CLI::IsMember({"mesh", "visible"}));
   addSurfaceProjectionOptions(cmd, opt->surface_projection);
   cmd->add_option("--threads", opt->drive.lidar.num_threads, "Ray-casting threads (default 1)");
   cmd->add_option("--calibration", opt->calibration,
@@ -261,12 +285,15 @@ Command addSegmentEvalCommand(CLI::App& app) {
     }
     const DriveSimulator drive(meshes, lasers, opt->drive);
     std::map<std::size_t, CarBoxRecord> boxes;
+    VisibleTruths visible_truths;
+    VisibleTruths* visible = opt->complete_surface == "visible" ? &visible_truths : nullptr;
     std::size_t records_before = 0;
     const SegmenterEvaluation result = evaluateClusterSegmenter(
         drive, opt->first, opt->drive.frames - opt->first, opt->segmenter, opt->evaluation,
         [&](const DriveFrame& frame, const ClusterSegmentation& segmentation,
             const std::vector<SegmentRecord>& added) {
-          measureCarBoxes(frame, segmentation, added, records_before, completer.get(), boxes);
+          measureCarBoxes(frame, segmentation, added, records_before, completer.get(), visible,
+                          boxes);
           records_before += added.size();
         });
     if (!opt->records.empty())
@@ -281,6 +308,7 @@ Command addSegmentEvalCommand(CLI::App& app) {
                {"min_vehicle_score", opt->segmenter.min_vehicle_score},
                {"bands", bands},
                {"total", bandJson(result.total)},
+               {"complete_surface", opt->complete_surface},
                {"car_boxes", boxSummary(result.segments, boxes, completer != nullptr)}});
     return kOk;
   };
