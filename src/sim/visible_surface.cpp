@@ -69,10 +69,6 @@ CompleteSurface parseCompleteSurface(const std::string& value, const std::string
   throw std::invalid_argument(key + " must be mesh or visible, got '" + value + "'");
 }
 
-const char* completeSurfaceName(CompleteSurface surface) {
-  return surface == CompleteSurface::kVisible ? "visible" : "mesh";
-}
-
 void VisibleSurfaceConfig::validate() const {
   if (directions < 8 || directions > 100000)
     throw std::invalid_argument("visible_surface directions must be in [8, 100000], got " +

@@ -33,32 +33,30 @@ PointCloud completeInBox(Completer& completer, const PointCloud& points, const O
   return frame.fromCanonical(completer.complete(frame.toCanonical(points)));
 }
 
-/// The cars' visible surfaces (canonical frame), cast once per mesh: `--complete-surface
-/// visible` scores against them.
-class VisibleTruths {
+/// The cars' complete clouds (canonical frame: every triangle or the visible surface), made
+/// once per mesh rather than once per car and sweep.
+class TrueClouds {
  public:
+  explicit TrueClouds(CompleteSurface surface) : surface_(surface) {}
   const PointCloud& of(const LibraryMesh& mesh) {
     auto it = clouds_.find(&mesh);
     if (it == clouds_.end())
-      it = clouds_.emplace(&mesh, completeCanonical(mesh, 16384, 7, CompleteSurface::kVisible))
-               .first;
+      it = clouds_.emplace(&mesh, completeCanonical(mesh, 16384, 7, surface_)).first;
     return it->second;
   }
 
  private:
+  CompleteSurface surface_;
   std::map<const LibraryMesh*, PointCloud> clouds_;
 };
 
 /// The true car and a scorer of completions (sensor frame) against it, in its box's canonical
-/// frame: CD-L1 and F1@1% as `eval` scores them, against every triangle of its mesh or (with
-/// `visible`) its visible surface.
+/// frame: CD-L1 and F1@1% as `eval` scores them.
 struct TrueCar {
   CanonicalFrame frame;
-  PointCloud canonical;  ///< the car's complete cloud
-  TrueCar(const SceneObject& car, VisibleTruths* visible)
-      : frame(CanonicalFrame::fromBox(car.box)),
-        canonical(visible ? visible->of(*car.mesh)
-                          : frame.toCanonical(completeInSensorFrame(car, 16384, 7))) {}
+  const PointCloud& canonical;  ///< the car's complete cloud
+  TrueCar(const SceneObject& car, TrueClouds& clouds)
+      : frame(CanonicalFrame::fromBox(car.box)), canonical(clouds.of(*car.mesh)) {}
   ChamferMetrics score(const PointCloud& completion) const {
     return chamferMetrics(frame.toCanonical(completion), canonical);
   }
@@ -68,7 +66,7 @@ struct TrueCar {
 /// index of their record in `records`.
 void measureCarBoxes(const DriveFrame& frame, const ClusterSegmentation& segmentation,
                      const std::vector<SegmentRecord>& added, std::size_t first_record,
-                     Completer* completer, VisibleTruths* visible,
+                     Completer* completer, TrueClouds& clouds,
                      std::map<std::size_t, CarBoxRecord>& out) {
   for (std::size_t r = 0; r < added.size(); ++r) {
     const SegmentRecord& record = added[r];
@@ -82,7 +80,7 @@ void measureCarBoxes(const DriveFrame& frame, const ClusterSegmentation& segment
       PointCloud points;
       for (auto i : segment.indices)
         points.push_back(frame.sweep.points[static_cast<std::size_t>(i)]);
-      const TrueCar truth(car, visible);
+      const TrueCar truth(car, clouds);
       const ChamferMetrics fitted = truth.score(completeInBox(*completer, points, segment.box));
       const ChamferMetrics given = truth.score(completeInBox(*completer, points, car.box));
       OrientedBox reversed = car.box;
@@ -285,14 +283,13 @@ Command addSegmentEvalCommand(CLI::App& app) {
     }
     const DriveSimulator drive(meshes, lasers, opt->drive);
     std::map<std::size_t, CarBoxRecord> boxes;
-    VisibleTruths visible_truths;
-    VisibleTruths* visible = opt->complete_surface == "visible" ? &visible_truths : nullptr;
+    TrueClouds true_clouds(parseCompleteSurface(opt->complete_surface, "--complete-surface"));
     std::size_t records_before = 0;
     const SegmenterEvaluation result = evaluateClusterSegmenter(
         drive, opt->first, opt->drive.frames - opt->first, opt->segmenter, opt->evaluation,
         [&](const DriveFrame& frame, const ClusterSegmentation& segmentation,
             const std::vector<SegmentRecord>& added) {
-          measureCarBoxes(frame, segmentation, added, records_before, completer.get(), visible,
+          measureCarBoxes(frame, segmentation, added, records_before, completer.get(), true_clouds,
                           boxes);
           records_before += added.size();
         });

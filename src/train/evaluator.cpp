@@ -158,8 +158,11 @@ namespace {
 /// What the sets of one evaluation share: the model, the bank, the per-object rows, the
 /// picture's examples.
 struct EvalContext {
-  explicit EvalContext(const EvalConfig& c) : config(c) {}
+  explicit EvalContext(const EvalConfig& c)
+      : config(c),  // the ground truth's name checked before the model loads
+        complete_surface(parseCompleteSurface(c.complete_surface, "complete_surface")) {}
   const EvalConfig& config;
+  const CompleteSurface complete_surface;
   std::unique_ptr<Completer> completer;
   std::unique_ptr<ReferenceBank> bank;
   NearestNeighborConfig nn;
@@ -196,8 +199,7 @@ struct EvalContext {
 SetMetrics evaluateSplit(EvalContext& ctx) {
   const EvalConfig& config = ctx.config;
   const DatasetReader reader =
-      DatasetReader::open(config.dataset, config.split,
-                          parseCompleteSurface(config.complete_surface, "complete_surface"));
+      DatasetReader::open(config.dataset, config.split, ctx.complete_surface);
   if (reader.samples().empty())
     throw std::runtime_error(config.dataset + ": no views in split " + config.split);
   const std::size_t n = ctx.limit(reader.samples().size()), first = ctx.rows.size();
@@ -336,7 +338,6 @@ void writeResults(const EvalConfig& config, const EvalResult& result, const Eval
 
 EvalResult evaluate(const EvalConfig& config) {
   const auto t0 = std::chrono::steady_clock::now();
-  parseCompleteSurface(config.complete_surface, "complete_surface");  // before the model loads
   EvalContext ctx(config);
   CompleterConfig cc;
   cc.model_path = config.model_path;

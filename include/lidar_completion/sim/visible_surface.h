@@ -27,7 +27,6 @@ namespace lidar_completion {
 enum class CompleteSurface { kMesh, kVisible };
 /// "mesh" or "visible"; anything else throws std::invalid_argument naming `key` and the value.
 CompleteSurface parseCompleteSurface(const std::string& value, const std::string& key);
-const char* completeSurfaceName(CompleteSurface surface);
 
 struct VisibleSurfaceConfig {
   /// Viewing directions on the whole sphere before the elevation cut (400: one every ~8 degrees).
