@@ -88,12 +88,12 @@ lc_evaluate() {
     --out "$2" --threads "${3:-2}" --surface-projection "${LC_SURFACE_PROJECTION:-0}"
 }
 
-# lc_evaluate_all MODEL OUT [THREADS]: every test view (576, the 9 unseen cars) and every
-# road-free simulated KITTI car (459; the track crop drops the road, as the node does), the
-# evaluation of the later sessions' comparisons. Its KITTI rows are also named kitti:cars but
+# lc_evaluate_all MODEL OUT [THREADS [EVAL OPTIONS...]]: every test view (576, the 9 unseen cars)
+# and every road-free simulated KITTI car (459; the track crop drops the road, as the node does),
+# the evaluation of the later sessions' comparisons. Its KITTI rows are also named kitti:cars but
 # are not the protocol's (with the road): keep OUT apart from lc_evaluate's folders.
 lc_evaluate_all() {
   "$LC_BUILD/devel/lib/lidar_completion/lidar_completion" eval --model "$1" --data data/cars \
     --kitti data/kitti_sim/clear005/cars --out "$2" --threads "${3:-2}" \
-    --surface-projection "${LC_SURFACE_PROJECTION:-0}"
+    --surface-projection "${LC_SURFACE_PROJECTION:-0}" "${@:4}"
 }

@@ -4,6 +4,7 @@ surface projection (the default of `complete` and `eval`), and the truth, one ro
 "Projecting onto the measured surface").
 
 Usage: scripts/side_view_picture.py --out PNG [--model M] [--data DIR] [--radius R]
+                                    [--complete-surface mesh|visible]
                                     [--densest-side N | MESH/VIEW ...]
 --densest-side N picks the N test views with the most points low on both wheel positions (the
 views whose input shows the wheels), at most one per mesh. Needs the built tool and gnuplot.
@@ -66,9 +67,13 @@ def main():
     ap.add_argument("--data", default=os.path.join(ROOT, "data/cars"))
     ap.add_argument("--radius", type=float, default=0.05)
     ap.add_argument("--densest-side", type=int, default=0)
+    ap.add_argument("--complete-surface", choices=["mesh", "visible"], default="mesh",
+                    help="the truth column: every triangle (default) or the visible surface")
     a = ap.parse_args()
     views = a.views or densest_side_views(a.data, a.densest_side or 4)
-    titles = ["input", "network's points", f"projected (radius {a.radius})", "ground truth"]
+    truth_folder = "visible_complete" if a.complete_surface == "visible" else "complete"
+    titles = ["input", "network's points", f"projected (radius {a.radius})",
+              "ground truth" + (" (visible surface)" if a.complete_surface == "visible" else "")]
     colours = ["red", "blue", "blue", "black"]
     with tempfile.TemporaryDirectory() as tmp:
         gp = [f"set terminal pngcairo size 2000,{300 * len(views)}", f"set output '{a.out}'",
@@ -77,7 +82,7 @@ def main():
         for row, view in enumerate(views):
             mesh, number = view.split("/")
             partial = read_pcd(os.path.join(a.data, f"test/partial/{mesh}/{number}.pcd"))
-            truth = read_pcd(os.path.join(a.data, f"test/complete/{mesh}.pcd"))
+            truth = read_pcd(os.path.join(a.data, f"test/{truth_folder}/{mesh}.pcd"))
             clouds = [partial, complete(a.model, partial, truth, 0, tmp),
                       complete(a.model, partial, truth, a.radius, tmp), truth]
             dat = os.path.join(tmp, f"row{row}.dat")
