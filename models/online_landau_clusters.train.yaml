@@ -1,12 +1,12 @@
-# Box noise twice as wide (session 19): config/train/seeds512_splice_landau_boxnoise_bf16.yaml
-# (the cluster path's model, models/online_landau_clusters.pt) with every sigma doubled (along
-# 0.07, across 0.028, log scale 0.1, yaw 2 degrees; the heading still a coin toss): the boxes'
-# errors have a heavy tail (the cars grown to the prior length lose 25 CD-L1), which the
-# measured sigmas leave out.
+# The cluster path's model against the visible surface (session 21, issue "Completion quality"):
+# config/train/seeds512_splice_landau_boxnoise2x_bf16.yaml (models/online_landau_clusters.pt:
+# box noise twice the measured sigmas, the heading a coin toss) trained and validated against
+# each shape's visible surface (visible_complete/, sim/visible_surface.h) instead of every
+# triangle, as the shipped exact-box model has been since session 20.
 # Data: lidar_completion dataset --out data/cars_splice --views-per-mesh 64 --variants-per-mesh 31
 #       --views-per-variant 16 --seed 1 --threads 2 --aug-splice 0.5
 dataset: data/cars_splice
-out_dir: runs/seeds512_splice_landau_boxnoise2x_bf16_seed1
+out_dir: runs/seeds512_splice_landau_boxnoise2x_visible_bf16_seed1
 network: {architecture: seeded, coarse_points: 384, input_seeds: 64, grid_size: 2, grid_scale: 0.015}
 loss: {name: landau}
 composition: pcn        # coarse + alpha * fine, PCN's alpha schedule
@@ -20,10 +20,11 @@ box_noise_across: 0.028
 box_noise_log_scale: 0.1
 box_noise_yaw_deg: 2.0
 box_flip_probability: 0.5
-gt_points: 4096         # random subset of the 16384-point complete cloud per sample and step
+complete_surface: visible
+gt_points: 4096         # random subset of the 16384-point visible-surface cloud per sample and step
 val_every: 1000
 val_samples: 128
 checkpoint_every: 500
 seed: 1
-num_threads: 2
+num_threads: 1
 training_matmul_dtype: bfloat16

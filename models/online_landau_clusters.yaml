@@ -19,7 +19,7 @@ network:
   output_points: 2048
 frame: pcn_canonical
 weights_file: online_landau_clusters.pt
-weights_sha256: c54c9ec1683874bcdea3c438813655e40f05e60eaa9789abfc785ce010d04103
+weights_sha256: 453ff98017b47a7018db57e6bec193eed2da41a018a18fa4298c08eee5e77390
 libtorch_version: 1.13.0
 training:
   loss:
@@ -34,6 +34,6 @@ training:
   world_size: 1
   matmul_dtype: bfloat16
 metrics:
-  seconds_per_step: 0.068352431000000005
-  val_cd_l1_x1e3_best: 18.336252793669559
-  val_cd_l1_x1e3_final: 18.336252793669559
+  seconds_per_step: 0.11773935199999999
+  val_cd_l1_x1e3_best: 17.850117280857297
+  val_cd_l1_x1e3_final: 17.915356096351914

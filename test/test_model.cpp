@@ -482,10 +482,18 @@ TEST_P(ShippedModels, LoadAndCompleteTheRealScanIntoACarSizedCloud) {
   EXPECT_LT(box.extent().y(), 0.5);
   EXPECT_GT(box.extent().z(), 0.25);
   EXPECT_LT(box.extent().z(), 0.6);
-  // Fidelity bound: the goal for this car, 0.35e-3 (online_landau: 0.14e-3, the
-  // clusters model 0.18e-3, both the network's own points; the paper's Landau-CD FoldingNet
+  // Fidelity bound: the goal for this car, 0.35e-3 (the model cards, models/*.eval.md:
+  // online_landau 0.105e-3, the clusters model 0.159e-3; the paper's Landau-CD FoldingNet
   // reaches 1.956e-3 on KITTI).
   EXPECT_LT(fidelity(input, out), 0.35e-3);
+}
+
+TEST_P(ShippedModels, WereTrainedAgainstTheVisibleSurface) {
+  // Since sessions 20 (online_landau) and 21 (online_landau_clusters): the truth is the shell a
+  // sensor outside the car could see, not the seats and floors inside the meshes.
+  const std::string model = std::string(LC_SOURCE_DIR) + "/models/" + GetParam();
+  const std::string config = model.substr(0, model.size() - 3) + ".train.yaml";
+  EXPECT_EQ(YAML::LoadFile(config)["complete_surface"].as<std::string>(), "visible") << config;
 }
 
 INSTANTIATE_TEST_SUITE_P(Shipped, ShippedModels,
