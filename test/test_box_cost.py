@@ -57,6 +57,15 @@ class BoxCost(unittest.TestCase):
             two = box_cost(tight, whole)
             self.assertEqual(two.returncode, 0, two.stderr)
             self.assertIn("| cd_l1: fitted box, A vs B |", two.stdout)
+            # --breakdown: every car segment in exactly one class of box failure.
+            split = box_cost(whole, "--breakdown")
+            self.assertEqual(split.returncode, 0, split.stderr)
+            rows = [line.split("|") for line in split.stdout.splitlines()
+                    if line.startswith("| ") and not line.startswith("| fitted box")]
+            n_called = sum(1 for r in cars if r["vehicle"] == "1")
+            self.assertEqual(sum(int(r[2]) for r in rows), n_called)
+            self.assertIn("share of the gap", split.stdout)
+            self.assertNotEqual(box_cost(tight, whole, "--breakdown").returncode, 0)
             # Records of another drive, or without completions, are refused with the reason.
             other = os.path.join(d, "other.csv")
             segment_eval(cli, other, "--model", MODEL, seed=4)
