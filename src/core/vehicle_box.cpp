@@ -194,6 +194,9 @@ void VehicleBoxConfig::validate() const {
     throw std::invalid_argument("vehicle box: hidden_end_window must be in [0, 5), got " +
                                 std::to_string(hidden_end_window));
   positive(hidden_end_gap, "hidden_end_gap");
+  if (!(along_sight_facing >= 0 && along_sight_facing <= 1))
+    throw std::invalid_argument("vehicle box: along_sight_facing must be in [0, 1], got " +
+                                std::to_string(along_sight_facing));
   if (min_seen_length > prior_length)
     throw std::invalid_argument("vehicle box: min_seen_length must be <= prior_length");
   if (min_seen_width > prior_width)
@@ -250,12 +253,16 @@ OrientedBox fitVehicleBoxWith(const PointCloud& points, const Eigen::Vector2d& s
     length = extentAlong(points, along, sensor);
     width = extentAlong(points, across, sensor);
   }
-  // A short length ends at the sensor's side when the end face is seen (most of the width); a
-  // short stretch of flank may be any part of it, its ends hidden by what stands in front: it
-  // grows from the end the sweep shows unhidden, else about its middle.
+  // A short length ends at the sensor's side when the end face is seen (most of the width) or
+  // when it runs along the line of sight (its near end hides the rest); a short stretch of flank
+  // may be any part of it, its ends hidden by what stands in front: it grows from the end the
+  // sweep shows unhidden, else about its middle.
   const bool short_length = length.size() < config.min_seen_length;
   int length_side = 0;
-  if (short_length && width.size() >= config.min_end_face_width)
+  // |sin| of the angle between the length axis and the line of sight to the cluster's centre.
+  const bool along_sight = std::fabs(along.x() * sight.y() - along.y() * sight.x()) <
+                           config.along_sight_facing * sight.norm();
+  if (short_length && (width.size() >= config.min_end_face_width || along_sight))
     length_side = length.awayFromSensor();
   else if (short_length && occlusion && config.hidden_end_window > 0)
     length_side = hiddenEnd(points, along, *occlusion, config);

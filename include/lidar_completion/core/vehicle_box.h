@@ -42,8 +42,13 @@ struct VehicleBoxConfig {
   /// unless the sweep shows which end is hidden (fitVehicleBox with an OcclusionMap): a return at
   /// least hidden_end_gap nearer than that end, within hidden_end_window of azimuth beyond it
   /// (metres at the end's range). The length is then grown from the other end, the one seen.
-  /// 0 window: always about the middle (before session 21).
-  double hidden_end_window = 1.0, hidden_end_gap = 0.5;
+  /// 0 window (the default: it did not lower CD-L1 on the validation drive, docs/DATA.md): always
+  /// about the middle.
+  double hidden_end_window = 0.0, hidden_end_gap = 0.5;
+  /// A short length whose axis runs this close to the line of sight (|sin| of the angle between
+  /// them below it) is grown away from the sensor whatever width is seen: its near end hides the
+  /// rest. 0: only with the end face seen (min_end_face_width).
+  double along_sight_facing = 0.5;
   /// Throws std::invalid_argument naming the field: all finite and > 0 (the margins and the
   /// hidden-end window >= 0 and below 1 m, resp. 5 m; the gap > 0), min_seen_length <=
   /// prior_length, min_seen_width <= prior_width.
