@@ -27,7 +27,4 @@ vehicle_box:
   min_end_face_width: 1.3    # a short length is grown away from the sensor when this much width is seen, else about its middle
   seen_length_margin: 0.08   # added to a length seen whole (both ends): scans rarely hit the bumpers' extremes
   seen_width_margin: 0.045   # added to a width seen whole, on the side away from the sensor
-  hidden_end_window: 0.0     # a short flank grows from its unhidden end when a return at least hidden_end_gap nearer lies within this much azimuth (m at its range) beyond the other end; 0 (measured no better): about its middle
-  hidden_end_gap: 0.5
-  along_sight_facing: 0.5    # a short length whose axis is this close to the line of sight (|sin|) grows away from the sensor: its near end hides the rest
 max_points: 500000           # sweeps with more points are rejected as malformed

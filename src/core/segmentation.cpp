@@ -211,11 +211,10 @@ OrientedBox groundedBox(const PointCloud& points, const ClusterSegmentation& res
   return box;
 }
 
-/// fitVehicleBox from the sensor at the origin (the sweep's occlusions in `occlusion`), with the
-/// grounded box's height and bottom.
+/// fitVehicleBox from the sensor at the origin, with the grounded box's height and bottom.
 OrientedBox wholeVehicleBox(const PointCloud& points, const OrientedBox& grounded,
-                            const OcclusionMap& occlusion, const VehicleBoxConfig& config) {
-  OrientedBox box = fitVehicleBox(points, occlusion, config);
+                            const VehicleBoxConfig& config) {
+  OrientedBox box = fitVehicleBox(points, Eigen::Vector2d::Zero(), config);
   box.center.z() = grounded.center.z();
   box.height = grounded.height;
   return box;
@@ -276,8 +275,7 @@ std::vector<std::vector<std::int64_t>> cutAtLowestTop(const PointCloud& kept,
 /// cut at the lowest point of its top (cutAtLowestTop), each half clustered again.
 void clusterInto(const PointCloud& kept, const std::vector<std::int64_t>& kept_index,
                  const std::vector<std::int64_t>& members, double tolerance, int splits_left,
-                 bool flat, const ClusterSegmenterConfig& config, const OcclusionMap& occlusion,
-                 ClusterSegmentation& result) {
+                 bool flat, const ClusterSegmenterConfig& config, ClusterSegmentation& result) {
   PointCloud cloud;
   for (auto m : members) {
     cloud.push_back(kept[static_cast<std::size_t>(m)]);
@@ -294,14 +292,13 @@ void clusterInto(const PointCloud& kept, const std::vector<std::int64_t>& kept_i
     }
     const OrientedBox box = groundedBox(points, result);
     if (tooLarge(box, config) && splits_left > 0) {
-      clusterInto(kept, kept_index, ids, 0.6 * tolerance, splits_left - 1, true, config, occlusion,
-                  result);
+      clusterInto(kept, kept_index, ids, 0.6 * tolerance, splits_left - 1, true, config, result);
       continue;
     }
     if (box.length > config.max_length && config.split_levels > 0) {
       const auto halves = cutAtLowestTop(kept, ids, box, heightPlane(result, config), config);
       for (const auto& half : halves)
-        clusterInto(kept, kept_index, half, tolerance, 0, true, config, occlusion, result);
+        clusterInto(kept, kept_index, half, tolerance, 0, true, config, result);
       if (!halves.empty())
         continue;
     }
@@ -313,7 +310,7 @@ void clusterInto(const PointCloud& kept, const std::vector<std::int64_t>& kept_i
     s.vehicle_score = vehicleScore(s.evidence, config.score);
     s.vehicle = s.vehicle_score >= config.min_vehicle_score;
     if (s.vehicle && config.vehicle_boxes)
-      s.box = wholeVehicleBox(points, box, occlusion, config.vehicle_box);
+      s.box = wholeVehicleBox(points, box, config.vehicle_box);
     for (auto id : ids)
       s.indices.push_back(kept_index[static_cast<std::size_t>(id)]);
     std::sort(s.indices.begin(), s.indices.end());
@@ -357,10 +354,8 @@ ClusterSegmentation segmentByClusters(const PointCloud& sweep,
   std::vector<std::int64_t> all(kept.size());
   for (std::size_t k = 0; k < all.size(); ++k)
     all[k] = static_cast<std::int64_t>(k);
-  // What stands in front of what, for the vehicle boxes' hidden ends (every non-ground return).
-  const OcclusionMap occlusion(kept, Eigen::Vector2d::Zero());
   clusterInto(kept, kept_index, all, config.cluster_tolerance, config.split_levels, false, config,
-              occlusion, result);
+              result);
   return result;
 }
 

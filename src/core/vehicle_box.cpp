@@ -55,24 +55,21 @@ double closeness(const std::vector<Eigen::Vector2d>& xy, double yaw) {
 struct Extent {
   double lo, hi, sensor;
   double size() const { return hi - lo; }
-  /// Grows an extent shorter than min_seen to `prior`, one seen whole by `margin`: towards hi
-  /// (side > 0: lo is an end that was seen), towards lo (side < 0) or about its middle (0: no
-  /// side is known to be hidden).
-  void grow(double min_seen, double prior, double margin, int side) {
+  /// Grows an extent shorter than min_seen to `prior`, one seen whole by `margin`: away from the
+  /// sensor (the hidden side) when `away`, else about its middle.
+  void grow(double min_seen, double prior, double margin, bool away) {
     if (size() >= min_seen)
       prior = size() + margin;
-    if (side > 0) {
+    if (away && sensor <= lo) {
       hi = lo + prior;
-    } else if (side < 0) {
+    } else if (away && sensor >= hi) {
       lo = hi - prior;
-    } else {
+    } else {  // no side is known to be hidden
       const double mid = (lo + hi) / 2;
       lo = mid - prior / 2;
       hi = mid + prior / 2;
     }
   }
-  /// The side away from the sensor (+1 hi, -1 lo); 0 when the sensor lies within the extent.
-  int awayFromSensor() const { return sensor <= lo ? 1 : sensor >= hi ? -1 : 0; }
 };
 
 Extent extentAlong(const PointCloud& points, const Eigen::Vector2d& axis,
@@ -86,90 +83,7 @@ Extent extentAlong(const PointCloud& points, const Eigen::Vector2d& axis,
   return e;
 }
 
-/// Which end of a short flank is hidden behind a nearer return in `map`: +1 its end along +axis,
-/// -1 the other, 0 neither, both, or a flank seen too nearly along its length to tell.
-int hiddenEnd(const PointCloud& points, const Eigen::Vector2d& axis, const OcclusionMap& map,
-              const VehicleBoxConfig& config) {
-  const Eigen::Vector2d sensor = map.sensor();
-  Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
-  for (const auto& p : points)
-    centroid += p.head<2>();
-  centroid /= static_cast<double>(points.size());
-  const Eigen::Vector2d sight = centroid - sensor;
-  constexpr double kMinFacing = 0.3;  // |sin| of flank to line of sight: its ends apart in azimuth
-  if (sight.norm() < 1e-6 ||
-      std::fabs(axis.x() * sight.y() - axis.y() * sight.x()) < kMinFacing * sight.norm())
-    return 0;
-  // The flank's angular extremes, relative to its centroid's azimuth: the ends the sensor saw.
-  const double centre = std::atan2(sight.y(), sight.x());
-  double min_rel = std::numeric_limits<double>::infinity(), max_rel = -min_rel;
-  Eigen::Vector2d min_end = centroid, max_end = centroid;
-  for (const auto& p : points) {
-    const Eigen::Vector2d d = p.head<2>() - sensor;
-    const double rel = std::remainder(std::atan2(d.y(), d.x()) - centre, 2 * M_PI);
-    if (rel < min_rel) {
-      min_rel = rel;
-      min_end = p.head<2>();
-    }
-    if (rel > max_rel) {
-      max_rel = rel;
-      max_end = p.head<2>();
-    }
-  }
-  auto hidden = [&](const Eigen::Vector2d& end, double rel, double outward) {
-    const double range = (end - sensor).norm();
-    const double reach = config.hidden_end_window / std::max(range, 1.0);
-    return map.nearestRange(centre + rel, centre + rel + outward * reach) <
-           range - config.hidden_end_gap;
-  };
-  const bool min_hidden = hidden(min_end, min_rel, -1), max_hidden = hidden(max_end, max_rel, 1);
-  if (min_hidden == max_hidden)
-    return 0;
-  const Eigen::Vector2d& end = min_hidden ? min_end : max_end;
-  const Eigen::Vector2d& seen = min_hidden ? max_end : min_end;
-  return end.dot(axis) > seen.dot(axis) ? 1 : -1;
-}
-
-OrientedBox fitVehicleBoxWith(const PointCloud& points, const Eigen::Vector2d& sensor,
-                              const OcclusionMap* occlusion, const VehicleBoxConfig& config);
-
 }  // namespace
-
-OcclusionMap::OcclusionMap(const PointCloud& points, const Eigen::Vector2d& sensor, double bin_deg)
-    : sensor_(sensor), bin_(bin_deg * kDegree) {
-  if (!(bin_deg > 0 && bin_deg <= 10))
-    throw std::invalid_argument("occlusion map: bin_deg must be in (0, 10], got " +
-                                std::to_string(bin_deg));
-  nearest_.assign(static_cast<std::size_t>(std::ceil(2 * M_PI / bin_)),
-                  std::numeric_limits<float>::infinity());
-  for (const auto& p : points) {
-    if (!p.allFinite())
-      continue;
-    const Eigen::Vector2d d = p.head<2>() - sensor_;
-    float& nearest = nearest_[binOf(std::atan2(d.y(), d.x()))];
-    nearest = std::min(nearest, static_cast<float>(d.norm()));
-  }
-}
-
-std::size_t OcclusionMap::binOf(double azimuth) const {
-  double a = std::fmod(azimuth, 2 * M_PI);
-  if (a < 0)
-    a += 2 * M_PI;
-  return std::min(nearest_.size() - 1, static_cast<std::size_t>(a / bin_));
-}
-
-double OcclusionMap::nearestRange(double from, double to) const {
-  const double delta = std::remainder(to - from, 2 * M_PI);
-  const auto steps = static_cast<std::size_t>(std::ceil(std::fabs(delta) / bin_));
-  const std::size_t n = nearest_.size();
-  std::size_t b = binOf(from);
-  double nearest = nearest_[b];
-  for (std::size_t k = 0; k < steps && k < n; ++k) {
-    b = delta >= 0 ? (b + 1) % n : (b + n - 1) % n;
-    nearest = std::min(nearest, static_cast<double>(nearest_[b]));
-  }
-  return nearest;
-}
 
 void VehicleBoxConfig::validate() const {
   auto positive = [](double v, const char* key) {
@@ -190,13 +104,6 @@ void VehicleBoxConfig::validate() const {
   };
   margin(seen_length_margin, "seen_length_margin");
   margin(seen_width_margin, "seen_width_margin");
-  if (!(hidden_end_window >= 0 && hidden_end_window < 5))
-    throw std::invalid_argument("vehicle box: hidden_end_window must be in [0, 5), got " +
-                                std::to_string(hidden_end_window));
-  positive(hidden_end_gap, "hidden_end_gap");
-  if (!(along_sight_facing >= 0 && along_sight_facing <= 1))
-    throw std::invalid_argument("vehicle box: along_sight_facing must be in [0, 1], got " +
-                                std::to_string(along_sight_facing));
   if (min_seen_length > prior_length)
     throw std::invalid_argument("vehicle box: min_seen_length must be <= prior_length");
   if (min_seen_width > prior_width)
@@ -224,18 +131,6 @@ double lShapeYaw(const PointCloud& points) {
 
 OrientedBox fitVehicleBox(const PointCloud& points, const Eigen::Vector2d& sensor,
                           const VehicleBoxConfig& config) {
-  return fitVehicleBoxWith(points, sensor, nullptr, config);
-}
-
-OrientedBox fitVehicleBox(const PointCloud& points, const OcclusionMap& occlusion,
-                          const VehicleBoxConfig& config) {
-  return fitVehicleBoxWith(points, occlusion.sensor(), &occlusion, config);
-}
-
-namespace {
-
-OrientedBox fitVehicleBoxWith(const PointCloud& points, const Eigen::Vector2d& sensor,
-                              const OcclusionMap* occlusion, const VehicleBoxConfig& config) {
   config.validate();
   double yaw = lShapeYaw(points);
   Eigen::Vector2d along(std::cos(yaw), std::sin(yaw)), across(-along.y(), along.x());
@@ -253,22 +148,11 @@ OrientedBox fitVehicleBoxWith(const PointCloud& points, const Eigen::Vector2d& s
     length = extentAlong(points, along, sensor);
     width = extentAlong(points, across, sensor);
   }
-  // A short length ends at the sensor's side when the end face is seen (most of the width) or
-  // when it runs along the line of sight (its near end hides the rest); a short stretch of flank
-  // may be any part of it, its ends hidden by what stands in front: it grows from the end the
-  // sweep shows unhidden, else about its middle.
-  const bool short_length = length.size() < config.min_seen_length;
-  int length_side = 0;
-  // |sin| of the angle between the length axis and the line of sight to the cluster's centre.
-  const bool along_sight = std::fabs(along.x() * sight.y() - along.y() * sight.x()) <
-                           config.along_sight_facing * sight.norm();
-  if (short_length && (width.size() >= config.min_end_face_width || along_sight))
-    length_side = length.awayFromSensor();
-  else if (short_length && occlusion && config.hidden_end_window > 0)
-    length_side = hiddenEnd(points, along, *occlusion, config);
-  length.grow(config.min_seen_length, config.prior_length, config.seen_length_margin, length_side);
-  width.grow(config.min_seen_width, config.prior_width, config.seen_width_margin,
-             width.awayFromSensor());
+  // A short length ends at the sensor's side when the end face is seen (most of the width); a
+  // short stretch of flank may be any part of it, its ends hidden by what stands in front.
+  length.grow(config.min_seen_length, config.prior_length, config.seen_length_margin,
+              width.size() >= config.min_end_face_width && length.size() < config.min_seen_length);
+  width.grow(config.min_seen_width, config.prior_width, config.seen_width_margin, true);
   const auto [low, high] = std::minmax_element(
       points.begin(), points.end(),
       [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return a.z() < b.z(); });
@@ -282,7 +166,5 @@ OrientedBox fitVehicleBoxWith(const PointCloud& points, const Eigen::Vector2d& s
   box.height = std::max(high->z() - low->z(), 1e-3);
   return box;
 }
-
-}  // namespace
 
 }  // namespace lidar_completion

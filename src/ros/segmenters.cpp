@@ -130,9 +130,6 @@ ClusterSegmenter::ClusterSegmenter(ros::NodeHandle nh, ros::NodeHandle pnh) {
   v.min_end_face_width = readParam(pnh, "vehicle_box/min_end_face_width", v.min_end_face_width);
   v.seen_length_margin = readParam(pnh, "vehicle_box/seen_length_margin", v.seen_length_margin);
   v.seen_width_margin = readParam(pnh, "vehicle_box/seen_width_margin", v.seen_width_margin);
-  v.hidden_end_window = readParam(pnh, "vehicle_box/hidden_end_window", v.hidden_end_window);
-  v.hidden_end_gap = readParam(pnh, "vehicle_box/hidden_end_gap", v.hidden_end_gap);
-  v.along_sight_facing = readParam(pnh, "vehicle_box/along_sight_facing", v.along_sight_facing);
   const int max_points = readParam(pnh, "max_points", 500000);
   if (max_points < 1)
     throw std::invalid_argument("~max_points must be >= 1");

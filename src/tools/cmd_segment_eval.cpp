@@ -245,15 +245,6 @@ Command addSegmentEvalCommand(CLI::App& app) {
                   "Vehicle boxes: added to a length seen whole, m (default 0.08)");
   cmd->add_option("--seen-width-margin", vb.seen_width_margin,
                   "Vehicle boxes: added to a width seen whole, m (default 0.045)");
-  cmd->add_option("--hidden-end-window", vb.hidden_end_window,
-                  "Vehicle boxes: a short flank grows from its unhidden end when a nearer return "
-                  "lies within this much azimuth beyond the other, m at its range (default 0: "
-                  "about the middle)");
-  cmd->add_option("--hidden-end-gap", vb.hidden_end_gap,
-                  "Vehicle boxes: how much nearer that return must be, m (default 0.5)");
-  cmd->add_option("--along-sight-facing", vb.along_sight_facing,
-                  "Vehicle boxes: a short length whose axis is this close to the line of sight "
-                  "(|sin|) grows away from the sensor (default 0.5; 0: only with an end face)");
   cmd->add_option("--records", opt->records,
                   "Also write every segment's evidence, score and truth to this CSV");
   cmd->add_option("--model", opt->model,

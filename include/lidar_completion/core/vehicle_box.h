@@ -9,7 +9,6 @@
 /// into the side it cannot see.
 
 #include <Eigen/Core>
-#include <vector>
 
 #include "lidar_completion/core/canonical_frame.h"
 #include "lidar_completion/core/point_cloud.h"
@@ -38,40 +37,9 @@ struct VehicleBoxConfig {
   /// CD-L1 and a lower F1 (m; the length on both ends, the width on the side away from the
   /// sensor; docs/DATA.md). 0: the extents as seen.
   double seen_length_margin = 0.08, seen_width_margin = 0.045;
-  /// A flank seen shorter than min_seen_length, without its end face, is grown about its middle
-  /// unless the sweep shows which end is hidden (fitVehicleBox with an OcclusionMap): a return at
-  /// least hidden_end_gap nearer than that end, within hidden_end_window of azimuth beyond it
-  /// (metres at the end's range). The length is then grown from the other end, the one seen.
-  /// 0 window (the default: it did not lower CD-L1 on the validation drive, docs/DATA.md): always
-  /// about the middle.
-  double hidden_end_window = 0.0, hidden_end_gap = 0.5;
-  /// A short length whose axis runs this close to the line of sight (|sin| of the angle between
-  /// them below it) is grown away from the sensor whatever width is seen: its near end hides the
-  /// rest. 0: only with the end face seen (min_end_face_width).
-  double along_sight_facing = 0.5;
-  /// Throws std::invalid_argument naming the field: all finite and > 0 (the margins and the
-  /// hidden-end window >= 0 and below 1 m, resp. 5 m; the gap > 0), min_seen_length <=
-  /// prior_length, min_seen_width <= prior_width.
+  /// Throws std::invalid_argument naming the field: all finite and > 0 (the margins >= 0 and
+  /// below 1 m), min_seen_length <= prior_length, min_seen_width <= prior_width.
   void validate() const;
-};
-
-/// The nearest return in each azimuth bin of a sweep's non-ground points, as the sensor sees them
-/// (horizontal range from the sensor's xy): what may hide the part of a vehicle beyond the end of
-/// what was seen.
-class OcclusionMap {
- public:
-  /// Non-finite points are skipped. bin_deg in (0, 10].
-  OcclusionMap(const PointCloud& points, const Eigen::Vector2d& sensor, double bin_deg = 0.2);
-  /// The nearest range (m) of the returns with azimuth from `from` to `to` (radians, either
-  /// order, the shorter way round; bins touched count whole); infinity when there are none.
-  double nearestRange(double from, double to) const;
-  const Eigen::Vector2d& sensor() const { return sensor_; }
-
- private:
-  Eigen::Vector2d sensor_;
-  double bin_;
-  std::vector<float> nearest_;
-  std::size_t binOf(double azimuth) const;
 };
 
 /// The heading (radians, in [0, pi/2)) of the rectangle whose edges the points lie closest to
@@ -88,11 +56,6 @@ double lShapeYaw(const PointCloud& points);
 /// about the middle of what is seen; both about the middle when the sensor faces that middle.
 /// Height and vertical centre as fitOrientedBox's. The heading stays ambiguous by 180 degrees.
 OrientedBox fitVehicleBox(const PointCloud& points, const Eigen::Vector2d& sensor,
-                          const VehicleBoxConfig& config = {});
-/// The same, with the sweep around the vehicle (the map's sensor is the sensor): a short flank
-/// whose one end is hidden behind a nearer return is grown from its other end
-/// (VehicleBoxConfig::hidden_end_window).
-OrientedBox fitVehicleBox(const PointCloud& points, const OcclusionMap& occlusion,
                           const VehicleBoxConfig& config = {});
 
 }  // namespace lidar_completion
