@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Reproduce with the CLI built at commit a33faa8: its options (--hidden-end-window, --along-sight-facing) were
-# reverted in 076ce9a by their rules.
+# Reproduce with the CLI built at commit a33faa8 (along_sight_facing, default 0.5); the option
+# was reverted in 076ce9a by its rule.
 # Session 21: a short length along the line of sight grown away from the sensor (the default
 # along_sight_facing 0.5) against the session-19 rule (--along-sight-facing 0), the shipped
 # clusters model, against the visible surfaces; the validation drive decides (docs/DATA.md).

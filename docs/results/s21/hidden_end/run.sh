@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Reproduce with the CLI built at commit a33faa8: its options (--hidden-end-window, --along-sight-facing) were
-# reverted in 076ce9a by their rules.
+# Reproduce with the CLI built at commit a50c8dd (where hidden_end_window defaults to 1.0); the
+# option was reverted in 076ce9a by its rule.
 # Session 21: growing a short flank from its unhidden end (the default hidden_end_window 1.0 m)
 # against about its middle (--hidden-end-window 0), the shipped clusters model, against the
 # visible surfaces; the validation drive decides (docs/DATA.md), the held-out drives reported.
