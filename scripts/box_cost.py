@@ -74,13 +74,14 @@ def breakdown(rows):
              f"{len(rows)} car segments", "",
              "| fitted box | segments | share of segments | share of the gap | mean gap | "
              "median distance (m) | median points |", "|---|---|---|---|---|---|---|"]
-    for name, members in sorted(classes.items(), key=lambda kv: -sum(g for g, _, _ in kv[1])):
+    class_gap = {name: sum(g for g, _, _ in members) for name, members in classes.items()}
+    for name, members in sorted(classes.items(), key=lambda kv: -class_gap[kv[0]]):
         n = len(members)
         dist = sorted(d for _, d, _ in members)[n // 2]
         pts = sorted(p for _, _, p in members)[n // 2]
-        share = sum(g for g, _, _ in members) / total if total else float("nan")
+        share = class_gap[name] / total if total else float("nan")
         lines.append(f"| {name} | {n} | {n / len(rows):.1%} | {share:.1%} | "
-                     f"{sum(g for g, _, _ in members) / n:.2f} | {dist:.1f} | {pts} |")
+                     f"{class_gap[name] / n:.2f} | {dist:.1f} | {pts} |")
     return "\n".join(lines)
 
 

@@ -45,7 +45,8 @@ def densest_side_views(data, n):
 def complete(model, partial, complete_cloud, radius, tmp):
     """The tool's completion of a canonical partial view, back in the canonical frame. The view is
     handed over as a sensor-frame cloud (z up) in a box of length 1 at the origin, so the tool's
-    canonical frame is the data set's."""
+    canonical frame is the data set's; the box's width and height are the extents of
+    `complete_cloud`, the mesh's every-triangle cloud (its box)."""
     across = [p[2] for p in complete_cloud]  # the canonical frame: x length, y up, z across
     up = [p[1] for p in complete_cloud]
     sensor = os.path.join(tmp, "in.pcd")
@@ -82,9 +83,11 @@ def main():
         for row, view in enumerate(views):
             mesh, number = view.split("/")
             partial = read_pcd(os.path.join(a.data, f"test/partial/{mesh}/{number}.pcd"))
-            truth = read_pcd(os.path.join(a.data, f"test/{truth_folder}/{mesh}.pcd"))
-            clouds = [partial, complete(a.model, partial, truth, 0, tmp),
-                      complete(a.model, partial, truth, a.radius, tmp), truth]
+            box_cloud = read_pcd(os.path.join(a.data, f"test/complete/{mesh}.pcd"))
+            truth = (box_cloud if truth_folder == "complete" else
+                     read_pcd(os.path.join(a.data, f"test/{truth_folder}/{mesh}.pcd")))
+            clouds = [partial, complete(a.model, partial, box_cloud, 0, tmp),
+                      complete(a.model, partial, box_cloud, a.radius, tmp), truth]
             dat = os.path.join(tmp, f"row{row}.dat")
             with open(dat, "w") as f:
                 for cloud in clouds:
