@@ -35,11 +35,41 @@ sources:
     up: +y
     scale: 8.0   # toy-scale models: a Buick of 0.59 units is 4.7 m long
     front: +length   # low-poly boxes: front and back are hard to tell apart
+  # Sweet Home 3D's additional furniture (session 22): its catalogues are zip archives (.sh3f)
+  # whose models come in mixed units, so every entry gives its length (the catalogue's `depth`).
+  # Opt-in: not in the default data set or MMD bank (`--source all` or the source's name).
+  sh3d_scopia:
+    package: sweethome3d-furniture
+    licence: CC-BY-3.0 (Scopia Visual Interfaces Systems, s.l.)
+    root: usr/share/sweethome3d/furniture
+    archive: Scopia.sh3f
+    up: +y
+    front: +length
+    opt_in: true
+  sh3d_katorlegaz:
+    package: sweethome3d-furniture
+    licence: CC-BY-3.0-US (Andrew Kator and Jennifer Legaz)
+    root: usr/share/sweethome3d/furniture
+    archive: KatorLegaz.sh3f
+    up: +y
+    front: +length
+    opt_in: true
+  sh3d_blendswap:
+    package: sweethome3d-furniture
+    licence: CC-BY-3.0 (BlendSwap contributor Ruff)
+    root: usr/share/sweethome3d/furniture
+    archive: BlendSwap-CC-BY.sh3f
+    up: +y
+    front: +length
+    opt_in: true
 
 # Excluded after review: flightgear buses, trucks, fire engines, ambulances and airport vehicles
 # longer than 6.6 m (not cars); torcs car1-ow1 (open-wheel racer) and buggy (dune buggy);
 # trigger-rally-data (three rally bodies stored without wheels, in inconsistent units: a scan of
-# them would not look like a car); opencity fire and truck (not cars).
+# them would not look like a car); opencity fire and truck (not cars); sweethome3d-furniture's
+# buses, trucks, fork lift, scooters and toy car, its Peugeot 308 CC (a convertible with the roof
+# down: an open cabin no parked KITTI car shows), Concept Sedan 01 v2 (01 v1 with other wheels)
+# and Concept Sedan 02 Sport (02 with another bumper).
 #
 # split: fixed by mesh, never by view, so test figures are on cars the network never saw
 # (train 70%, val 10%, test 20%, each class represented in train and test).
@@ -96,3 +126,15 @@ meshes:
   - {id: oc_clio, source: opencity, file: clior/clior.ac, class: car, split: train}
   - {id: oc_police, source: opencity, file: police/police.ac, class: car, split: val}
   - {id: oc_renault8, source: opencity, file: renault8-sport/renault8-sport.ac, class: car, split: test}
+  # sweethome3d-furniture (opt-in, session 22): every one a training mesh, so that the test and
+  # validation meshes (and every figure measured on them) stay those of sessions 1-21.
+  - {id: sh_seat_leon, source: sh3d_scopia, file: scopia/seat_leon/seat_leon.obj, class: car, split: train, length_m: 4.195}
+  - {id: sh_renault_scenic, source: sh3d_scopia, file: scopia/renault-scenic/renault-scenic.obj, class: van, split: train, length_m: 4.262}
+  - {id: sh_suv, source: sh3d_scopia, file: scopia/suv/suv.obj, class: suv, split: train, length_m: 4.631}
+  - {id: sh_chevrolet, source: sh3d_scopia, file: scopia/chevrolet/chevrolet.obj, class: car, split: train, length_m: 4.457}
+  - {id: sh_van, source: sh3d_scopia, file: scopia/van/van.obj, class: van, split: train, length_m: 5.958}
+  - {id: sh_smart, source: sh3d_scopia, file: scopia/smart-car/smart-car.obj, class: car, split: train, length_m: 2.528}
+  - {id: sh_concept_sedan_01, source: sh3d_katorlegaz, file: katorlegaz/concept-sedan-01v1/concept-sedan-01v1.obj, class: car, split: train, length_m: 4.711}
+  - {id: sh_concept_sedan_02, source: sh3d_katorlegaz, file: katorlegaz/concept-sedan-02/concept-sedan-02.obj, class: car, split: train, length_m: 4.398}
+  - {id: sh_vw_new_beetle, source: sh3d_katorlegaz, file: katorlegaz/VW-new-beetle/VW-new-beetle.obj, class: car, split: train, length_m: 4.091}
+  - {id: sh_ford_focus, source: sh3d_blendswap, file: blendswap-cc-by/fordFocus/fordFocus.obj, class: car, split: train, length_m: 4.358}

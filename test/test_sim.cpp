@@ -325,6 +325,84 @@ TEST(MeshLibraryTest, CatalogueIsReviewedAndSplitByMesh) {
   }
 }
 
+/// Writes `mesh` as a Wavefront OBJ (the format of Sweet Home 3D's catalogues).
+void writeObj(const TriangleMesh& mesh, const fs::path& path) {
+  fs::create_directories(path.parent_path());
+  std::ofstream out(path);
+  for (const auto& v : mesh.vertices)
+    out << "v " << v.x() << " " << v.y() << " " << v.z() << "\n";
+  for (const auto& t : mesh.triangles)
+    out << "f " << t[0] + 1 << " " << t[1] + 1 << " " << t[2] + 1 << "\n";
+}
+
+TEST(MeshLibraryTest, ArchiveSourcesAreOptInUnzippedAndScaledToTheirLength) {
+  // A zip catalogue "installed" under /tmp: a car-sized body in centimetres (y up, length along
+  // file z) with a cabin block at the file's -z end, which the entry calls its front.
+  const fs::path dir = fs::temp_directory_path() / "lc_archive_source";
+  fs::remove_all(dir);
+  TriangleMesh body = boxMesh({-90, 0, -230}, {90, 60, 230});
+  body.append(boxMesh({-80, 60, -200}, {80, 140, -20}));
+  writeObj(body, dir / "models/car/car.obj");
+  const std::string zip = "cd " + (dir / "models").string() + " && python3 -m zipfile -c " +
+                          (dir / "cat.sh3f").string() + " car";
+  ASSERT_EQ(std::system(zip.c_str()), 0) << zip;
+  const std::string root = dir.string().substr(1);  // relative to "/", as a package's root
+  const fs::path catalogue = dir / "meshes.yaml";
+  auto writeCatalogue = [&](const std::string& entry) {
+    std::ofstream(catalogue) << "sources:\n  zipped: {package: none-such, licence: CC0, root: " +
+                                    root +
+                                    ", archive: cat.sh3f, up: +y, opt_in: true}\n"
+                                    "meshes:\n  - {id: c, source: zipped, class: car, "
+                                    "split: train, " +
+                                    entry + "}\n";
+  };
+  writeCatalogue("file: car/car.obj, length_m: 4.5, front: -length");
+  MeshLibraryConfig config;
+  config.catalogue = catalogue.string();
+  config.cache_dir = (dir / "cache").string();
+  config.allow_download = false;
+  // Opt-in: the default selection leaves it out.
+  EXPECT_THROW(MeshLibrary::load(config), MeshError);
+  config.sources = {"all"};
+  const MeshLibrary library = MeshLibrary::load(config);
+  ASSERT_EQ(library.meshes().size(), 1u);
+  const LibraryMesh& m = library.meshes()[0];
+  EXPECT_NEAR(m.box.length, 4.5, 1e-4);
+  EXPECT_NEAR(m.box.width, 4.5 * 180 / 460, 1e-4);  // scaled uniformly
+  EXPECT_NEAR(m.box.height, 4.5 * 140 / 460, 1e-4);
+  EXPECT_TRUE(fs::exists(dir / "cache/meshes/zipped/unzipped/car/car.obj"));
+  // The cabin was at the file's front (-z): it ends up ahead of the middle, at +x.
+  double cabin_x = 0;
+  int cabin = 0;
+  for (const auto& v : m.mesh.vertices) {
+    if (v.z() > 0.5 * m.box.height - 1e-3) {
+      cabin_x += v.x();
+      ++cabin;
+    }
+  }
+  ASSERT_GT(cabin, 0);
+  EXPECT_GT(cabin_x / cabin, 0.3);
+  EXPECT_NE(nlohmann::json::parse(library.manifestJson())[0]["file"].get<std::string>().find(
+                "cat.sh3f:car/car.obj"),
+            std::string::npos);
+  // A member the archive lacks, and out-of-range keys, are errors that name what is wrong.
+  auto loadError = [&](const std::string& entry) {
+    writeCatalogue(entry);
+    try {
+      MeshLibrary::load(config);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(loadError("file: car/none.obj").find("none.obj"), std::string::npos);
+  EXPECT_NE(loadError("file: car/car.obj, length_m: 45").find("length_m must be in [1, 10]"),
+            std::string::npos);
+  EXPECT_NE(loadError("file: car/car.obj, front: +x").find("front must be +length or -length"),
+            std::string::npos);
+  fs::remove_all(dir);
+}
+
 TEST(MeshLibraryTest, OpencityCarsLoadIntoTheObjectFrame) {
   const MeshLibrary library = opencity();
   ASSERT_EQ(library.meshes().size(), 4u);

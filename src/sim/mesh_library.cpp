@@ -29,8 +29,9 @@ void run(const std::string& command, const std::string& what) {
 }
 
 /// The folder that holds `root/file` for a source: the installed package, or the cache.
-fs::path sourceRoot(const MeshSource& s, const std::string& cache,
-                    const std::vector<std::string>& files, bool allow_download, std::ostream* log) {
+fs::path packageRoot(const MeshSource& s, const std::string& cache,
+                     const std::vector<std::string>& files, bool allow_download,
+                     std::ostream* log) {
   const fs::path installed = fs::path("/") / s.root;
   bool all_installed = true;
   for (const auto& f : files)
@@ -81,6 +82,49 @@ fs::path sourceRoot(const MeshSource& s, const std::string& cache,
   return extracted / s.root;
 }
 
+/// The folder that holds the entries' files: the package's root, or for an archive source the
+/// cache folder its members are unzipped into (each with its whole folder: materials, textures).
+fs::path sourceRoot(const MeshSource& s, const std::string& cache,
+                    const std::vector<std::string>& files, bool allow_download, std::ostream* log) {
+  if (s.archive.empty())
+    return packageRoot(s, cache, files, allow_download, log);
+  const fs::path unzipped = fs::path(cache) / "meshes" / s.name / "unzipped";
+  if (std::all_of(files.begin(), files.end(),
+                  [&](const std::string& f) { return fs::exists(unzipped / f); })) {
+    return unzipped;
+  }
+  const fs::path archive = packageRoot(s, cache, {s.archive}, allow_download, log) / s.archive;
+  if (log)
+    *log << "[meshes] unzipping " << files.size() << " meshes of " << s.archive << "\n";
+  std::string members;
+  for (const auto& f : files)
+    members += " " + shellQuote(fs::path(f).parent_path().string() + "/*");
+  fs::create_directories(unzipped);
+  run("unzip -o -q " + shellQuote(archive.string()) + members + " -d " +
+          shellQuote(unzipped.string()),
+      "unzipping meshes from " + archive.string() + " (is unzip installed?)");
+  for (const auto& f : files) {
+    if (!fs::exists(unzipped / f))
+      throw MeshError(s.archive + " holds no member " + f);
+  }
+  return unzipped;
+}
+
+/// The mesh in the object frame, in metres: scaled to the entry's length when it names one.
+TriangleMesh objectFrameMesh(const MeshEntry& e, const MeshSource& s, const std::string& path) {
+  const bool front_negative = e.front == 0 ? s.front_negative : e.front < 0;
+  TriangleMesh mesh =
+      toObjectFrame(loadMesh(path), s.up, e.length_m > 0 ? 1.0 : s.scale, front_negative);
+  if (e.length_m > 0) {
+    const double length = mesh.bounds().extent().x();
+    if (!(length > 0))
+      throw MeshError(path + ": the mesh has no length to scale to " + std::to_string(e.length_m));
+    for (auto& v : mesh.vertices)
+      v *= static_cast<float>(e.length_m / length);
+  }
+  return mesh;
+}
+
 Eigen::Vector3d axisVector(const std::string& up) {
   if (up.size() != 2 || (up[0] != '+' && up[0] != '-') || up[1] < 'x' || up[1] > 'z') {
     throw std::runtime_error("up axis must be one of +x -x +y -y +z -z, got '" + up + "'");
@@ -95,6 +139,14 @@ std::string requireString(const YAML::Node& node, const char* key, const std::st
     throw std::runtime_error(where + ": missing '" + key + "'");
   }
   return node[key].as<std::string>();
+}
+
+/// +1 for "+length", -1 for "-length".
+int parseFront(const YAML::Node& node, const std::string& where) {
+  const std::string front = node.as<std::string>();
+  if (front != "+length" && front != "-length")
+    throw std::runtime_error(where + ": front must be +length or -length, got '" + front + "'");
+  return front == "-length" ? -1 : 1;
 }
 
 }  // namespace
@@ -167,12 +219,12 @@ void MeshLibrary::readCatalogue(const std::string& path, std::vector<MeshSource>
       s.up = kv.second["up"].as<std::string>();
     if (kv.second["scale"])
       s.scale = kv.second["scale"].as<double>();
-    if (kv.second["front"]) {
-      const std::string front = kv.second["front"].as<std::string>();
-      if (front != "+length" && front != "-length")
-        throw std::runtime_error(where + ": front must be +length or -length");
-      s.front_negative = front == "-length";
-    }
+    if (kv.second["front"])
+      s.front_negative = parseFront(kv.second["front"], where) < 0;
+    if (kv.second["archive"])
+      s.archive = requireString(kv.second, "archive", where);
+    if (kv.second["opt_in"])
+      s.opt_in = kv.second["opt_in"].as<bool>();
     axisVector(s.up);
     sources.push_back(s);
   }
@@ -186,6 +238,14 @@ void MeshLibrary::readCatalogue(const std::string& path, std::vector<MeshSource>
                 requireString(n, "split", where)};
     if (!ids.insert(e.id).second)
       throw std::runtime_error(where + ": duplicate id");
+    if (n["length_m"]) {
+      e.length_m = n["length_m"].as<double>();
+      if (!(e.length_m >= 1.0 && e.length_m <= 10.0))
+        throw std::runtime_error(where + ": length_m must be in [1, 10] metres, got " +
+                                 n["length_m"].as<std::string>());
+    }
+    if (n["front"])
+      e.front = parseFront(n["front"], where);
     if (std::none_of(sources.begin(), sources.end(),
                      [&](const auto& s) { return s.name == e.source; })) {
       throw std::runtime_error(where + ": unknown source '" + e.source + "'");
@@ -209,13 +269,20 @@ MeshLibrary MeshLibrary::load(const MeshLibraryConfig& config, std::ostream* log
   auto wanted = [](const std::vector<std::string>& list, const std::string& v) {
     return list.empty() || std::find(list.begin(), list.end(), v) != list.end();
   };
+  const bool all_sources =
+      std::find(config.sources.begin(), config.sources.end(), "all") != config.sources.end();
+  auto wantedSource = [&](const MeshSource& s) {
+    if (all_sources)
+      return true;
+    return config.sources.empty() ? !s.opt_in : wanted(config.sources, s.name);
+  };
   for (const auto& name : config.sources) {
-    if (std::none_of(sources.begin(), sources.end(),
-                     [&](const auto& s) { return s.name == name; })) {
+    if (name != "all" && std::none_of(sources.begin(), sources.end(),
+                                      [&](const auto& s) { return s.name == name; })) {
       std::string valid;
       for (const auto& s : sources)
         valid += (valid.empty() ? "" : ", ") + s.name;
-      throw MeshError("unknown mesh source '" + name + "' (valid: " + valid + ")");
+      throw MeshError("unknown mesh source '" + name + "' (valid: " + valid + ", all)");
     }
   }
   const std::string cache =
@@ -223,7 +290,7 @@ MeshLibrary MeshLibrary::load(const MeshLibraryConfig& config, std::ostream* log
   MeshLibrary library;
   std::map<std::uint64_t, std::string> seen;
   for (const auto& source : sources) {
-    if (!wanted(config.sources, source.name))
+    if (!wantedSource(source))
       continue;
     std::vector<const MeshEntry*> members;
     std::vector<std::string> files;
@@ -241,7 +308,7 @@ MeshLibrary MeshLibrary::load(const MeshLibraryConfig& config, std::ostream* log
       m.entry = *e;
       m.source = source;
       m.path = (root / e->file).string();
-      m.mesh = toObjectFrame(loadMesh(m.path), source.up, source.scale, source.front_negative);
+      m.mesh = objectFrameMesh(*e, source, m.path);
       const Eigen::Vector3d extent = m.mesh.bounds().extent();
       m.box.length = extent.x();
       m.box.width = extent.y();
@@ -276,17 +343,19 @@ std::string MeshLibrary::manifestJson() const {
   for (const auto& m : meshes_) {
     char hash[17];
     std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(m.geometry_hash));
-    out.push_back({{"id", m.entry.id},
-                   {"class", m.entry.object_class},
-                   {"split", m.entry.split},
-                   {"package", m.source.package},
-                   {"licence", m.source.licence},
-                   {"file", m.source.root + "/" + m.entry.file},
-                   {"length_m", m.box.length},
-                   {"width_m", m.box.width},
-                   {"height_m", m.box.height},
-                   {"triangles", m.mesh.triangles.size()},
-                   {"geometry_hash", hash}});
+    out.push_back(
+        {{"id", m.entry.id},
+         {"class", m.entry.object_class},
+         {"split", m.entry.split},
+         {"package", m.source.package},
+         {"licence", m.source.licence},
+         {"file", m.source.root + "/" + (m.source.archive.empty() ? "" : m.source.archive + ":") +
+                      m.entry.file},
+         {"length_m", m.box.length},
+         {"width_m", m.box.width},
+         {"height_m", m.box.height},
+         {"triangles", m.mesh.triangles.size()},
+         {"geometry_hash", hash}});
   }
   return out.dump(2);
 }

@@ -18,10 +18,22 @@ struct MeshSource {
   double scale = 1.0;     ///< metres per mesh unit
   /// Whether the front of the vehicle is at the negative end of its length axis in the file.
   bool front_negative = false;
+  /// A zip archive under `root` (e.g. a Sweet Home 3D catalogue, .sh3f) that holds the meshes:
+  /// entries' `file` paths are then members of it, extracted (with their folder) into the cache.
+  std::string archive;
+  /// Not in the default selection (MeshLibraryConfig::sources empty): only loaded when named, or
+  /// with the source "all". Keeps the default data set and MMD bank what they were before the
+  /// source was added.
+  bool opt_in = false;
 };
 
 struct MeshEntry {
   std::string id, source, file, object_class, split;
+  /// The vehicle's length in metres; when > 0 the mesh is scaled to it (uniformly) instead of
+  /// by the source's `scale`, for sources whose files come in mixed units.
+  double length_m = 0.0;
+  /// Overrides the source's front: 0 inherit, +1 front at +length, -1 front at -length.
+  int front = 0;
 };
 
 /// One mesh ready for simulation: metres, object frame (x along the length, z up, origin at the
@@ -43,7 +55,7 @@ struct MeshLibraryConfig {
   /// Where packages are downloaded and extracted; default $LIDAR_COMPLETION_CACHE or
   /// ~/.cache/lidar_completion.
   std::string cache_dir;
-  /// Only these sources (empty: all).
+  /// Only these sources (empty: every source not marked opt_in; "all": every source).
   std::vector<std::string> sources;
   /// Only these splits (empty: all).
   std::vector<std::string> splits;
