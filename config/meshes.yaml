@@ -126,15 +126,18 @@ meshes:
   - {id: oc_clio, source: opencity, file: clior/clior.ac, class: car, split: train}
   - {id: oc_police, source: opencity, file: police/police.ac, class: car, split: val}
   - {id: oc_renault8, source: opencity, file: renault8-sport/renault8-sport.ac, class: car, split: test}
-  # sweethome3d-furniture (opt-in, session 22): every one a training mesh, so that the test and
-  # validation meshes (and every figure measured on them) stay those of sessions 1-21.
-  - {id: sh_seat_leon, source: sh3d_scopia, file: scopia/seat_leon/seat_leon.obj, class: car, split: train, length_m: 4.195}
-  - {id: sh_renault_scenic, source: sh3d_scopia, file: scopia/renault-scenic/renault-scenic.obj, class: van, split: train, length_m: 4.262}
-  - {id: sh_suv, source: sh3d_scopia, file: scopia/suv/suv.obj, class: suv, split: train, length_m: 4.631}
-  - {id: sh_chevrolet, source: sh3d_scopia, file: scopia/chevrolet/chevrolet.obj, class: car, split: train, length_m: 4.457}
-  - {id: sh_van, source: sh3d_scopia, file: scopia/van/van.obj, class: van, split: train, length_m: 5.958}
-  - {id: sh_smart, source: sh3d_scopia, file: scopia/smart-car/smart-car.obj, class: car, split: train, length_m: 2.528}
-  - {id: sh_concept_sedan_01, source: sh3d_katorlegaz, file: katorlegaz/concept-sedan-01v1/concept-sedan-01v1.obj, class: car, split: train, length_m: 4.711}
-  - {id: sh_concept_sedan_02, source: sh3d_katorlegaz, file: katorlegaz/concept-sedan-02/concept-sedan-02.obj, class: car, split: train, length_m: 4.398}
-  - {id: sh_vw_new_beetle, source: sh3d_katorlegaz, file: katorlegaz/VW-new-beetle/VW-new-beetle.obj, class: car, split: train, length_m: 4.091}
-  - {id: sh_ford_focus, source: sh3d_blendswap, file: blendswap-cc-by/fordFocus/fordFocus.obj, class: car, split: train, length_m: 4.358}
+  # sweethome3d-furniture (opt-in, session 22): a second validation family, unseen by every
+  # shipped model. Session 22 trained on them first (commit 36d4725: all ten in train) and they
+  # did not help on these validation and test cars (docs/RESULTS.md), so they now serve to
+  # choose models on 14 validation meshes instead of 4 (`--source all --split val`). The test
+  # meshes stay those of sessions 1-21, so the goal figures stay comparable.
+  - {id: sh_seat_leon, source: sh3d_scopia, file: scopia/seat_leon/seat_leon.obj, class: car, split: val, length_m: 4.195}
+  - {id: sh_renault_scenic, source: sh3d_scopia, file: scopia/renault-scenic/renault-scenic.obj, class: van, split: val, length_m: 4.262}
+  - {id: sh_suv, source: sh3d_scopia, file: scopia/suv/suv.obj, class: suv, split: val, length_m: 4.631}
+  - {id: sh_chevrolet, source: sh3d_scopia, file: scopia/chevrolet/chevrolet.obj, class: car, split: val, length_m: 4.457}
+  - {id: sh_van, source: sh3d_scopia, file: scopia/van/van.obj, class: van, split: val, length_m: 5.958}
+  - {id: sh_smart, source: sh3d_scopia, file: scopia/smart-car/smart-car.obj, class: car, split: val, length_m: 2.528}
+  - {id: sh_concept_sedan_01, source: sh3d_katorlegaz, file: katorlegaz/concept-sedan-01v1/concept-sedan-01v1.obj, class: car, split: val, length_m: 4.711}
+  - {id: sh_concept_sedan_02, source: sh3d_katorlegaz, file: katorlegaz/concept-sedan-02/concept-sedan-02.obj, class: car, split: val, length_m: 4.398}
+  - {id: sh_vw_new_beetle, source: sh3d_katorlegaz, file: katorlegaz/VW-new-beetle/VW-new-beetle.obj, class: car, split: val, length_m: 4.091}
+  - {id: sh_ford_focus, source: sh3d_blendswap, file: blendswap-cc-by/fordFocus/fordFocus.obj, class: car, split: val, length_m: 4.358}
