@@ -19,7 +19,7 @@ network:
   output_points: 2048
 frame: pcn_canonical
 weights_file: online_landau_clusters.pt
-weights_sha256: 453ff98017b47a7018db57e6bec193eed2da41a018a18fa4298c08eee5e77390
+weights_sha256: e8b1562319ea7e1539c4360e222d9038c0b6be1c0ba96f29240ec713a1b49643
 libtorch_version: 1.13.0
 training:
   loss:
@@ -34,6 +34,6 @@ training:
   world_size: 1
   matmul_dtype: bfloat16
 metrics:
-  seconds_per_step: 0.11773935199999999
-  val_cd_l1_x1e3_best: 17.850117280857297
-  val_cd_l1_x1e3_final: 17.915356096351914
+  seconds_per_step: 0.10618543900000001
+  val_cd_l1_x1e3_best: 18.461198211492245
+  val_cd_l1_x1e3_final: 18.571287482412508

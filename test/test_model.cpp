@@ -483,7 +483,7 @@ TEST_P(ShippedModels, LoadAndCompleteTheRealScanIntoACarSizedCloud) {
   EXPECT_GT(box.extent().z(), 0.25);
   EXPECT_LT(box.extent().z(), 0.6);
   // Fidelity bound: the goal for this car, 0.35e-3 (the model cards, models/*.eval.md:
-  // online_landau 0.105e-3, the clusters model 0.159e-3; the paper's Landau-CD FoldingNet
+  // online_landau 0.105e-3, the clusters model 0.155e-3; the paper's Landau-CD FoldingNet
   // reaches 1.956e-3 on KITTI).
   EXPECT_LT(fidelity(input, out), 0.35e-3);
 }
