@@ -398,6 +398,8 @@ TEST(MeshLibraryTest, ArchiveSourcesAreOptInUnzippedAndScaledToTheirLength) {
   EXPECT_NE(loadError("file: car/none.obj").find("none.obj"), std::string::npos);
   EXPECT_NE(loadError("file: car/car.obj, length_m: 45").find("length_m must be in [1, 10]"),
             std::string::npos);
+  EXPECT_NE(loadError("file: car/car.obj, length_m: four").find("length_m must be in [1, 10]"),
+            std::string::npos);
   EXPECT_NE(loadError("file: car/car.obj, front: +x").find("front must be +length or -length"),
             std::string::npos);
   fs::remove_all(dir);

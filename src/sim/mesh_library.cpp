@@ -97,8 +97,10 @@ fs::path sourceRoot(const MeshSource& s, const std::string& cache,
   if (log)
     *log << "[meshes] unzipping " << files.size() << " meshes of " << s.archive << "\n";
   std::string members;
-  for (const auto& f : files)
-    members += " " + shellQuote(fs::path(f).parent_path().string() + "/*");
+  for (const auto& f : files) {
+    const std::string folder = fs::path(f).parent_path().string();
+    members += " " + shellQuote(folder.empty() ? f : folder + "/*");
+  }
   fs::create_directories(unzipped);
   run("unzip -o -q " + shellQuote(archive.string()) + members + " -d " +
           shellQuote(unzipped.string()),
@@ -223,8 +225,14 @@ void MeshLibrary::readCatalogue(const std::string& path, std::vector<MeshSource>
       s.front_negative = parseFront(kv.second["front"], where) < 0;
     if (kv.second["archive"])
       s.archive = requireString(kv.second, "archive", where);
-    if (kv.second["opt_in"])
-      s.opt_in = kv.second["opt_in"].as<bool>();
+    if (kv.second["opt_in"]) {
+      const YAML::Node opt_in = kv.second["opt_in"];
+      if (!opt_in.IsScalar() ||
+          (opt_in.as<std::string>() != "true" && opt_in.as<std::string>() != "false")) {
+        throw std::runtime_error(where + ": opt_in must be true or false");
+      }
+      s.opt_in = opt_in.as<std::string>() == "true";
+    }
     axisVector(s.up);
     sources.push_back(s);
   }
@@ -239,7 +247,7 @@ void MeshLibrary::readCatalogue(const std::string& path, std::vector<MeshSource>
     if (!ids.insert(e.id).second)
       throw std::runtime_error(where + ": duplicate id");
     if (n["length_m"]) {
-      e.length_m = n["length_m"].as<double>();
+      e.length_m = n["length_m"].as<double>(-1.0);  // not a number: out of range below
       if (!(e.length_m >= 1.0 && e.length_m <= 10.0))
         throw std::runtime_error(where + ": length_m must be in [1, 10] metres, got " +
                                  n["length_m"].as<std::string>());
