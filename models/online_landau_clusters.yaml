@@ -19,7 +19,7 @@ network:
   output_points: 2048
 frame: pcn_canonical
 weights_file: online_landau_clusters.pt
-weights_sha256: e8b1562319ea7e1539c4360e222d9038c0b6be1c0ba96f29240ec713a1b49643
+weights_sha256: 69fbbe3e07febef2b6cebac3c839c29da75185e89ce6679b561264380c7868a1
 libtorch_version: 1.13.0
 training:
   loss:
@@ -34,6 +34,6 @@ training:
   world_size: 1
   matmul_dtype: bfloat16
 metrics:
-  seconds_per_step: 0.10618543900000001
-  val_cd_l1_x1e3_best: 18.461198211492245
-  val_cd_l1_x1e3_final: 18.571287482412508
+  seconds_per_step: 0.076543677000000004
+  val_cd_l1_x1e3_best: 18.968446815443656
+  val_cd_l1_x1e3_final: 19.075752464359034

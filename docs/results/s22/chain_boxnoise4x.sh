@@ -22,8 +22,10 @@ run() {  # NAME SEED [options]
 run b4_val14_s7 7 --source all --split val & run b4_val14_s8 8 --source all --split val; wait
 run b4_val14_s9 9 --source all --split val & run b4_val14_s10 10 --source all --split val; wait
 run b4_s3_visible 3 & run b4_s4_visible 4; wait
-head -1 $R/records_b4_val14_s7.csv > /tmp/val14_b4.csv
-for seed in 7 8 9 10; do tail -n +2 $R/records_b4_val14_s$seed.csv >> /tmp/val14_b4.csv; done
+for key in b3 b4; do  # the four drives pooled (b3's records: eval_clusters_val14.sh)
+  head -1 $R/records_${key}_val14_s7.csv > /tmp/val14_$key.csv
+  for seed in 7 8 9 10; do tail -n +2 $R/records_${key}_val14_s$seed.csv >> /tmp/val14_$key.csv; done
+done
 python3 scripts/box_cost.py /tmp/val14_b3.csv /tmp/val14_b4.csv
 for s in 3 4; do
   python3 scripts/box_cost.py docs/results/s21/records_b3_s${s}_visible.csv $R/records_b4_s${s}_visible.csv
