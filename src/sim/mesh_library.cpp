@@ -28,21 +28,20 @@ void run(const std::string& command, const std::string& what) {
     throw std::runtime_error(what + " failed: " + command);
 }
 
+bool allExist(const fs::path& folder, const std::vector<std::string>& files) {
+  return std::all_of(files.begin(), files.end(),
+                     [&](const std::string& f) { return fs::exists(folder / f); });
+}
+
 /// The folder that holds `root/file` for a source: the installed package, or the cache.
 fs::path packageRoot(const MeshSource& s, const std::string& cache,
                      const std::vector<std::string>& files, bool allow_download,
                      std::ostream* log) {
   const fs::path installed = fs::path("/") / s.root;
-  bool all_installed = true;
-  for (const auto& f : files)
-    all_installed = all_installed && fs::exists(installed / f);
-  if (all_installed)
+  if (allExist(installed, files))
     return installed;
   const fs::path extracted = fs::path(cache) / "meshes" / s.name;
-  bool all_cached = true;
-  for (const auto& f : files)
-    all_cached = all_cached && fs::exists(extracted / s.root / f);
-  if (all_cached)
+  if (allExist(extracted / s.root, files))
     return extracted / s.root;
   if (!allow_download) {
     throw std::runtime_error("meshes of source '" + s.name + "' are missing: install " + s.package +
@@ -89,10 +88,8 @@ fs::path sourceRoot(const MeshSource& s, const std::string& cache,
   if (s.archive.empty())
     return packageRoot(s, cache, files, allow_download, log);
   const fs::path unzipped = fs::path(cache) / "meshes" / s.name / "unzipped";
-  if (std::all_of(files.begin(), files.end(),
-                  [&](const std::string& f) { return fs::exists(unzipped / f); })) {
+  if (allExist(unzipped, files))
     return unzipped;
-  }
   const fs::path archive = packageRoot(s, cache, {s.archive}, allow_download, log) / s.archive;
   if (log)
     *log << "[meshes] unzipping " << files.size() << " meshes of " << s.archive << "\n";
