@@ -224,6 +224,35 @@ TEST(Networks, RefinementStartsAsTheIdentity) {
   EXPECT_GT(b->parameterCount(), a->parameterCount());
 }
 
+// box_input: the box term starts at zero (the network without it), then the box changes the
+// completion; a missing or mis-shaped box is refused, and each element reads its own row.
+TEST(Networks, BoxInputStartsAsTheNetworkWithoutItAndThenReadsTheBox) {
+  torch::manual_seed(8);
+  NetworkConfig plain = NetworkConfig::seeded();
+  NetworkConfig boxed = plain;
+  boxed.box_input = true;
+  CompletionNet a(plain), b(boxed);
+  torch::NoGradGuard no_grad;
+  for (const auto& p : a->named_parameters())
+    b->named_parameters()[p.key()].copy_(p.value());
+  const torch::Tensor x = torch::rand({2, 120, 3}) - 0.5;
+  const torch::Tensor box = torch::tensor({0.40f, 0.35f, 0.30f, 0.45f}).view({2, 2});
+  EXPECT_TRUE(torch::allclose(a->forward(x).fine, b->forward(x, {}, box).fine));
+  EXPECT_EQ(b->parameterCount() - a->parameterCount(), 2 * 64 + 64 + 64 * 256 + 256);
+  b->named_parameters()["b2.weight"].normal_(0, 0.1);
+  const torch::Tensor wide = b->forward(x, {}, box).fine;
+  const torch::Tensor narrow = b->forward(x, {}, box * 0.8).fine;
+  EXPECT_GT((wide - narrow).abs().max().item<float>(), 1e-4);
+  // Each element reads its own row: element 0 alone gives element 0 of the batch.
+  const torch::Tensor first = b->forward(x.narrow(0, 0, 1), {}, box.narrow(0, 0, 1)).fine;
+  EXPECT_TRUE(torch::allclose(first[0], wide[0], 1e-5, 1e-5));
+  EXPECT_THROW(b->forward(x), c10::Error);
+  EXPECT_THROW(b->forward(x, {}, torch::ones({1, 2})), c10::Error);
+  EXPECT_THROW(b->forward(x, {}, torch::ones({2, 3})), c10::Error);
+  // A network without it ignores a box.
+  EXPECT_TRUE(torch::equal(a->forward(x).fine, a->forward(x, {}, box).fine));
+}
+
 TEST(Networks, ConfigKeysAreReadOnceAndCheckedByName) {
   const YAML::Node node =
       YAML::Load("{architecture: seeded, input_seeds: 16, mirror_seeds: false}");
@@ -237,6 +266,14 @@ TEST(Networks, ConfigKeysAreReadOnceAndCheckedByName) {
   const NetworkConfig back = NetworkConfig::fromYaml(YAML::Load(out.c_str()));
   EXPECT_EQ(back.input_seeds, 16);
   EXPECT_FALSE(back.mirror_seeds);
+  EXPECT_FALSE(back.box_input);  // the default, and every manifest written before the key
+  EXPECT_TRUE(
+      NetworkConfig::fromYaml(YAML::Load("{architecture: seeded, box_input: true}")).box_input);
+  EXPECT_THROW(NetworkConfig::fromYaml(YAML::Load("{architecture: seeded, box_input: maybe}")),
+               std::invalid_argument);
+  EXPECT_THROW(NetworkConfig::fromYaml(YAML::Load("{architecture: torchscript, box_input: true}"))
+                   .validate(),
+               std::invalid_argument);
   try {
     NetworkConfig::fromYaml(YAML::Load("{architecture: seeded, seeds: 3}"));
     ADD_FAILURE() << "an unknown key must be refused";
@@ -328,6 +365,36 @@ TEST(ModelFiles, SaveLoadRoundTripGivesIdenticalOutputs) {
   const PointCloud big = test::randomCloud(rng, 5000, 0.4);
   EXPECT_EQ(completer->complete(big), completer->complete(big));
   EXPECT_THROW(completer->complete({}), InvalidInput);
+}
+
+// A box_input model file: the manifest keeps the key, the completer passes the box, and without
+// a box it tells the network the input's own extents.
+TEST(ModelFiles, ABoxInputModelIsToldTheBoxOrTheInputsOwnExtents) {
+  torch::manual_seed(5);
+  const fs::path dir = tempDir();
+  NetworkConfig config = NetworkConfig::seeded();
+  config.box_input = true;
+  CompletionNet net(config);
+  {
+    torch::NoGradGuard no_grad;
+    net->named_parameters()["b2.weight"].normal_(0, 0.1);
+  }
+  const std::string path = (dir / "boxed.pt").string();
+  saveNetwork(net, ModelManifest{}, path);
+  const auto completer = Completer::load({path, 1, true, {}});
+  ASSERT_TRUE(completer->manifest().network.box_input);
+  std::mt19937 rng(test::testSeed(6));
+  const PointCloud input = test::randomCloud(rng, 200, 0.15);
+  const BoxProportions car{0.40, 0.35};
+  const PointCloud told = completer->complete(input, car);
+  EXPECT_EQ(told, completer->complete(input, car));
+  EXPECT_NE(told, completer->complete(input, BoxProportions{0.30, 0.45}));
+  EXPECT_EQ(completer->complete(input),
+            completer->complete(input, BoxProportions::ofCanonicalPoints(input)));
+  for (const BoxProportions bad :
+       {BoxProportions{0, 0.3}, BoxProportions{0.4, std::nan("")}, BoxProportions{-0.4, 0.3}}) {
+    EXPECT_THROW(completer->complete(input, bad), InvalidInput);
+  }
 }
 
 void expectModelError(const std::string& path, const std::string& fragment) {

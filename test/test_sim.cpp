@@ -63,6 +63,19 @@ TEST(CanonicalFrame, RoundTripAndPcnConventions) {
   for (auto& c : flat)
     c = corners[0];
   EXPECT_THROW(CanonicalFrame::fromCorners(flat), InvalidInput);
+  // The proportions a box_input network is told: width and height over the length.
+  const BoxProportions p = BoxProportions::ofCorners(corners);
+  EXPECT_NEAR(p.width, 1.8 / 4.5, 1e-12);
+  EXPECT_NEAR(p.height, 1.5 / 4.5, 1e-12);
+  EXPECT_TRUE(p.usable());
+  EXPECT_THROW(BoxProportions::ofCorners(flat), InvalidInput);
+  // Without a box: the canonical points' extents (width mirrored about z = 0), never 0.
+  const BoxProportions own = BoxProportions::ofCanonicalPoints({{0, -0.1, 0.05}, {0.3, 0.2, 0.15}});
+  EXPECT_NEAR(own.width, 0.3, 1e-12);
+  EXPECT_NEAR(own.height, 0.3, 1e-12);
+  EXPECT_NEAR(BoxProportions::ofCanonicalPoints({{0, 0, 0}}).width, 1e-3, 1e-15);
+  EXPECT_THROW(BoxProportions::ofCanonicalPoints({}), InvalidInput);
+  EXPECT_FALSE((BoxProportions{0.4, std::nan("")}).usable());
 }
 
 TEST(CanonicalFrame, BoxContainmentAndCrop) {
@@ -580,6 +593,11 @@ TEST(Dataset, DeterministicResumableAndReadable) {
     const PointCloud complete = ra.complete(i);
     EXPECT_EQ(complete.size(), 1024u);
     EXPECT_EQ(ra.partial(i).size(), ra.samples()[i].points);
+    // The view's box is the mesh's own: its proportions are the complete cloud's extents.
+    const BoxProportions box = ra.boxProportions(i);
+    const AxisAlignedBox extent = boundingBox(complete);
+    EXPECT_NEAR(box.width, extent.extent().z(), 0.02) << ra.samples()[i].box_path;
+    EXPECT_NEAR(box.height, extent.extent().y(), 0.02) << ra.samples()[i].box_path;
   }
   // The visible surface beside each complete cloud: as many points, another cloud, reproducible.
   const DatasetReader va = DatasetReader::open(a.string(), "train", CompleteSurface::kVisible),

@@ -11,6 +11,7 @@
 #include "lidar_completion/core/gnuplot.h"
 #include "lidar_completion/core/io.h"
 #include "lidar_completion/losses/distillation.h"
+#include "lidar_completion/model/completer.h"
 #include "lidar_completion/model/manifest.h"
 #include "lidar_completion/model/network_io.h"
 #include "lidar_completion/sim/dataset.h"
@@ -467,6 +468,34 @@ TEST(Trainer, TheVisibleSurfaceIsTheGroundTruthWhenAsked) {
   fs::remove_all(out);
 }
 
+// A box_input network trains on each view's box (with the proportions' noise) and leaves the
+// zero start: the saved model completes differently for different boxes, and eval passes them.
+TEST(Trainer, ABoxInputNetworkLearnsFromEachViewsBox) {
+  const fs::path out = test::tempDir("lc_train_boxinput_");
+  TrainConfig config = smallConfig(out.string());
+  config.network.box_input = true;
+  config.box_proportion_noise = 0.02;
+  config.steps = 4;
+  const TrainingData data = loadTrainingData(config);
+  ASSERT_EQ(data.boxes.size(), data.partials.size());
+  ASSERT_EQ(data.val_boxes.size(), data.val_partials.size());
+  const DatasetReader reader = DatasetReader::open(config.dataset, "train");
+  EXPECT_EQ(data.boxes[0].width, reader.boxProportions(0).width);
+  EXPECT_GT(data.boxes[0].height, 0.2);
+  const TrainResult trained = train(config, false);
+  const auto completer = Completer::load({trained.model_path, 1, true, {}});
+  ASSERT_TRUE(completer->manifest().network.box_input);
+  const PointCloud partial = reader.partial(0);
+  EXPECT_NE(completer->complete(partial, BoxProportions{0.35, 0.30}),
+            completer->complete(partial, BoxProportions{0.45, 0.40}));
+  EvalConfig ec;
+  ec.model_path = trained.model_path;
+  ec.dataset = config.dataset;
+  ec.split = "val";
+  EXPECT_GT(evaluate(ec).sets.at("val").mean.at("cd_l1_x1e3"), 0);
+  fs::remove_all(out);
+}
+
 /// A training config of `dataset`, `out_dir` and `keys` must be refused with `fragment` in the
 /// message.
 // An auxiliary loss (aux_loss, aux_weight) adds its weighted value on the fine output: at step 1
@@ -546,6 +575,7 @@ TEST(Trainer, NanStopsWithAClearMessageAndBadConfigsAreRejected) {
   expectConfigError("box_noise_along: -0.1\n", "box_noise_along must be in [0, 0.5");
   expectConfigError("box_noise_yaw_deg: 90\n", "box_noise_yaw_deg must be in [0, 45");
   expectConfigError("box_flip_probability: 1.5\n", "box_flip_probability must be in [0, 1");
+  expectConfigError("box_proportion_noise: 0.9\n", "box_proportion_noise must be in [0, 0.5");
   expectConfigError("box_noise_log_scale: .nan\n", "box_noise_log_scale");
   expectConfigError("complete_surface: hull\n",
                     "complete_surface must be mesh or visible, got 'hull'");

@@ -55,6 +55,31 @@ OrientedBox OrientedBox::fromCorners(const BoxCorners& b) {
   return box;
 }
 
+bool BoxProportions::usable() const {
+  return std::isfinite(width) && std::isfinite(height) && width > 0 && height > 0;
+}
+
+BoxProportions BoxProportions::of(const OrientedBox& box) {
+  return {box.width / box.length, box.height / box.length};
+}
+
+BoxProportions BoxProportions::ofCorners(const BoxCorners& corners) {
+  return of(OrientedBox::fromCorners(corners));
+}
+
+BoxProportions BoxProportions::ofCanonicalPoints(const PointCloud& canonical) {
+  if (canonical.empty())
+    throw InvalidInput("box proportions: no points");
+  double y_min = canonical[0].y(), y_max = y_min, z_max = 0;
+  for (const auto& p : canonical) {
+    y_min = std::min(y_min, p.y());
+    y_max = std::max(y_max, p.y());
+    z_max = std::max(z_max, std::abs(p.z()));
+  }
+  constexpr double kSmallest = 1e-3;
+  return {std::max(kSmallest, 2 * z_max), std::max(kSmallest, y_max - y_min)};
+}
+
 namespace {
 
 struct Rectangle {

@@ -41,9 +41,12 @@ class NativeCompleter : public Completer {
     net_ = loadNetwork(path, manifest_);
     net_->eval();
   }
-  PointCloud completeWithNetwork(const PointCloud& input) override {
+  PointCloud completeWithNetwork(const PointCloud& input, const BoxProportions& box) override {
     c10::InferenceMode guard;
-    return fromOutput(net_->forward(toInput(input, manifest_.network.max_input_points)).fine);
+    const torch::Tensor proportions =
+        torch::tensor({static_cast<float>(box.width), static_cast<float>(box.height)}).view({1, 2});
+    return fromOutput(
+        net_->forward(toInput(input, manifest_.network.max_input_points), {}, proportions).fine);
   }
 
  private:
@@ -67,8 +70,8 @@ class TorchScriptCompleter : public Completer {
     }
     module_.eval();
   }
-  PointCloud completeWithNetwork(const PointCloud& input) override {
-    c10::InferenceMode guard;
+  PointCloud completeWithNetwork(const PointCloud& input, const BoxProportions&) override {
+    c10::InferenceMode guard;  // points only: the manifest check refuses box_input here
     const torch::jit::IValue out =
         module_.forward({toInput(input, manifest_.network.max_input_points)});
     // forward may return the completion, or a tuple/list whose last entry is the finest stage.
@@ -95,8 +98,18 @@ void CompleterConfig::validate() const {
   surface_projection.validate();
 }
 
-PointCloud Completer::complete(const PointCloud& canonical_input) {
-  const PointCloud network_points = completeWithNetwork(canonical_input);
+PointCloud Completer::complete(const PointCloud& canonical_input,
+                               const std::optional<BoxProportions>& box) {
+  requireFiniteNonEmpty(view(canonical_input), "completion input");
+  BoxProportions proportions;  // read by box_input networks only
+  if (manifest_.network.box_input)
+    proportions = box ? *box : BoxProportions::ofCanonicalPoints(canonical_input);
+  if (manifest_.network.box_input && !proportions.usable()) {
+    throw InvalidInput("completion: the box proportions must be finite and > 0, got width " +
+                       std::to_string(proportions.width) + ", height " +
+                       std::to_string(proportions.height));
+  }
+  const PointCloud network_points = completeWithNetwork(canonical_input, proportions);
   if (!surface_projection_.enabled())
     return network_points;
   return projectOntoMeasuredSurface(network_points, canonical_input, surface_projection_);

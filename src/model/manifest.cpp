@@ -59,6 +59,11 @@ void NetworkConfig::validate() const {
   if (architecture != "seeded" && refine_neighbors != 0) {
     throw std::invalid_argument("network.refine_neighbors is for the seeded architecture only");
   }
+  if (box_input && architecture == "torchscript") {
+    throw std::invalid_argument(
+        "network.box_input is for the native architectures: a TorchScript module takes points "
+        "only");
+  }
   if (architecture != "seeded" && input_seeds != 0) {
     throw std::invalid_argument("network.input_seeds is for the seeded architecture only, got " +
                                 std::to_string(input_seeds) + " with " + architecture);
@@ -174,6 +179,10 @@ NetworkConfig NetworkConfig::fromYaml(const YAML::Node& node) {
         c.mirror_seeds = kv.second.as<bool>();
         continue;
       }
+      if (key == "box_input") {
+        c.box_input = kv.second.as<bool>();
+        continue;
+      }
       bool known = false;
       for (const auto& [name, field] : intKeys()) {
         if (key == name)
@@ -201,6 +210,7 @@ void NetworkConfig::toYaml(YAML::Emitter& y) const {
   y << YAML::Key << "grid_scale" << YAML::Value << grid_scale;
   if (architecture == "seeded")
     y << YAML::Key << "mirror_seeds" << YAML::Value << mirror_seeds;
+  y << YAML::Key << "box_input" << YAML::Value << box_input;
   y << YAML::Key << "output_points" << YAML::Value << outputPoints();
 }
 

@@ -45,6 +45,11 @@ std::int64_t recurringRowCount(std::int64_t rows) {
   return (rows + granule - 1) / granule * granule;
 }
 
+// box_input: the proportions are centred on a typical car's and scaled to about unit spread
+// (the meshes' widths and heights over length lie in 0.23-0.48) before the first layer.
+constexpr int kBoxHidden = 64;
+constexpr double kBoxCentre = 0.38, kBoxSpread = 0.05;
+
 }  // namespace
 
 torch::Tensor packPoints(const torch::Tensor& points, const torch::Tensor& lengths) {
@@ -96,6 +101,14 @@ CompletionNetImpl::CompletionNetImpl(const NetworkConfig& config) : config_(conf
     torch::NoGradGuard no_grad;
     r4->weight.zero_();
     r4->bias.zero_();
+  }
+  if (c.box_input) {
+    b1 = register_module("b1", linear(2, kBoxHidden));
+    b2 = register_module("b2", linear(kBoxHidden, c.global_features));
+    // Start as the network without the box: the term grows from zero.
+    torch::NoGradGuard no_grad;
+    b2->weight.zero_();
+    b2->bias.zero_();
   }
   const auto side = torch::linspace(-c.grid_scale, c.grid_scale, c.grid_size);
   const auto mesh = torch::meshgrid({side, side}, "ij");
@@ -174,26 +187,39 @@ torch::Tensor CompletionNetImpl::project(torch::nn::Linear& layer, const torch::
   return torch::linear(flat, layer->weight.to(dtype), bias).narrow(0, 0, rows).view(shape);
 }
 
-NetworkOutput CompletionNetImpl::forward(const torch::Tensor& points,
-                                         const torch::Tensor& lengths) {
+NetworkOutput CompletionNetImpl::forward(const torch::Tensor& points, const torch::Tensor& lengths,
+                                         const torch::Tensor& box) {
   TORCH_CHECK(points.dim() == 3 && points.size(2) == 3, "points must be [B, N, 3], got ",
               points.sizes());
   TORCH_CHECK(points.size(1) >= 1, "points: need at least one point");
   const torch::Tensor n = lengths.defined()
                               ? lengths.to(torch::kLong)
                               : torch::full({points.size(0)}, points.size(1), torch::kLong);
-  return forwardPacked(packPoints(points, lengths.defined() ? n : torch::Tensor()), n);
+  return forwardPacked(packPoints(points, lengths.defined() ? n : torch::Tensor()), n, box);
+}
+
+torch::Tensor CompletionNetImpl::boxFeature(const torch::Tensor& box) {
+  return b2(torch::relu(b1((box.to(torch::kFloat) - kBoxCentre) / kBoxSpread)));  // [B, G]
 }
 
 NetworkOutput CompletionNetImpl::forwardPacked(const torch::Tensor& packed,
-                                               const torch::Tensor& lengths) {
+                                               const torch::Tensor& lengths,
+                                               const torch::Tensor& box) {
   TORCH_CHECK(packed.dim() == 2 && packed.size(1) == 3, "packed points must be [P, 3], got ",
               packed.sizes());
   TORCH_CHECK(lengths.dim() == 1 && lengths.size(0) >= 1, "lengths must be [B] with B >= 1");
   TORCH_CHECK(lengths.min().item<std::int64_t>() >= 1, "every element needs at least one point");
   TORCH_CHECK(lengths.sum().item<std::int64_t>() == packed.size(0),
               "lengths must sum to the packed rows");
-  const Encoding encoding = encodePacked(packed, lengths);
+  Encoding encoding = encodePacked(packed, lengths);
+  if (config_.box_input) {
+    TORCH_CHECK(
+        box.defined() && box.dim() == 2 && box.size(0) == lengths.size(0) && box.size(1) == 2,
+        "a box_input network needs the box proportions [B, 2] (width, height over "
+        "length) for B = ",
+        lengths.size(0));
+    encoding.global = encoding.global + boxFeature(box);
+  }
   if (config_.architecture == "foldingnet")
     return decodeFolding(encoding);
   const std::int64_t batch = lengths.size(0), s2 = grid_.size(0);

@@ -176,7 +176,7 @@ ObjectResult CompletionPipeline::process(const PointCloud& points,
     frame = CanonicalFrame::fromBox(r.box);
     canonical = frame.toCanonical(points);
     const auto inference_start = std::chrono::steady_clock::now();
-    completion = completer_->complete(canonical);
+    completion = completer_->complete(canonical, BoxProportions::of(r.box));
     r.inference_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() -
                                                                inference_start)
                          .count();

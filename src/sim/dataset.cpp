@@ -402,4 +402,13 @@ PointCloud DatasetReader::complete(std::size_t i) const {
   return loadPointCloud(path);
 }
 
+BoxProportions DatasetReader::boxProportions(std::size_t i) const {
+  const std::string& path = samples_.at(i).box_path;
+  try {
+    return BoxProportions::ofCorners(readBoxCorners(path));
+  } catch (const InvalidInput& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  }
+}
+
 }  // namespace lidar_completion

@@ -30,7 +30,8 @@ struct CarBoxRecord {
 
 PointCloud completeInBox(Completer& completer, const PointCloud& points, const OrientedBox& box) {
   const CanonicalFrame frame = CanonicalFrame::fromBox(box);
-  return frame.fromCanonical(completer.complete(frame.toCanonical(points)));
+  return frame.fromCanonical(
+      completer.complete(frame.toCanonical(points), BoxProportions::of(box)));
 }
 
 /// The cars' complete clouds (canonical frame: every triangle or the visible surface), made

@@ -16,7 +16,7 @@ namespace lidar_completion {
 
 Batch makeBatch(const std::vector<const PointCloud*>& partials,
                 const std::vector<const PointCloud*>& completes, int max_input, int gt_points,
-                std::mt19937_64& rng, bool with_padded) {
+                std::mt19937_64& rng, bool with_padded, const std::vector<BoxProportions>& boxes) {
   const auto b = static_cast<std::int64_t>(partials.size());
   std::vector<PointCloud> inputs;
   std::int64_t total = 0, longest = 1;
@@ -52,7 +52,19 @@ Batch makeBatch(const std::vector<const PointCloud*>& partials,
         g[3 * k + c] = static_cast<float>(q[c]);
     }
   }
+  if (!boxes.empty())
+    batch.box = boxTensor(boxes);
   return batch;
+}
+
+at::Tensor boxTensor(const std::vector<BoxProportions>& boxes) {
+  torch::Tensor t = torch::empty({static_cast<std::int64_t>(boxes.size()), 2});
+  float* out = t.data_ptr<float>();
+  for (const BoxProportions& b : boxes) {
+    *out++ = static_cast<float>(b.width);
+    *out++ = static_cast<float>(b.height);
+  }
+  return t;
 }
 
 BoxNoiseDraw BoxNoiseDraw::sample(const TrainConfig& config, std::mt19937_64& rng) {
@@ -89,6 +101,8 @@ Batch shardOf(const Batch& batch, std::int64_t first, std::int64_t count) {
   shard.gt = batch.gt.narrow(0, first, count).clone();
   if (batch.padded.defined())
     shard.padded = batch.padded.narrow(0, first, count).clone();
+  if (batch.box.defined())
+    shard.box = batch.box.narrow(0, first, count).clone();
   return shard;
 }
 
@@ -130,6 +144,7 @@ TrainingData loadTrainingData(const TrainConfig& config) {
       continue;
     ++chosen->second;
     data.partials.push_back(train_set.partial(i));
+    data.boxes.push_back(train_set.boxProportions(i));
     const auto [it, inserted] =
         mesh_index.emplace(train_set.samples()[i].mesh_id, data.completes.size());
     if (inserted)
@@ -145,6 +160,7 @@ TrainingData loadTrainingData(const TrainConfig& config) {
   for (std::size_t k = 0; k < take; ++k) {
     const std::size_t i = k * n_val / take;
     data.val_partials.push_back(val_set.partial(i));
+    data.val_boxes.push_back(val_set.boxProportions(i));
     auto& c = val_complete[val_set.samples()[i].mesh_id];
     if (c.empty())
       c = val_set.complete(i);

@@ -22,14 +22,20 @@ struct Batch {
   at::Tensor lengths;  ///< [B] int64, points per element (sum P)
   at::Tensor padded;   ///< [B, N, 3] the same points zero-padded (only when asked for)
   at::Tensor gt;       ///< [B, gt_points, 3] random subsets of the complete clouds
+  at::Tensor box;      ///< [B, 2] float32 box proportions (width, height); only when given
 };
 
 /// Partial inputs packed (no padding reaches the network or the losses), optionally also as a
 /// padded batch with lengths; ground truth as random subsets of the complete clouds (gt_points
 /// each, repeated cyclically when a cloud has fewer). Every input keeps at most max_input points.
+/// `boxes`: per element its box proportions (empty: no Batch::box).
 Batch makeBatch(const std::vector<const PointCloud*>& partials,
                 const std::vector<const PointCloud*>& completes, int max_input, int gt_points,
-                std::mt19937_64& rng, bool with_padded);
+                std::mt19937_64& rng, bool with_padded,
+                const std::vector<BoxProportions>& boxes = {});
+
+/// The proportions as a [B, 2] float32 tensor (width, height).
+at::Tensor boxTensor(const std::vector<BoxProportions>& boxes);
 
 /// One draw of TrainConfig's box noise: p' = scale R_up(yaw) p + (along, 0, across) in the
 /// canonical frame (x length, y up, z across), yaw including the 180-degree flip.
@@ -46,9 +52,11 @@ Batch shardOf(const Batch& batch, std::int64_t first, std::int64_t count);
 /// Every cloud of the run in memory, each complete cloud once (per mesh or variant).
 struct TrainingData {
   std::vector<PointCloud> partials;      ///< per training view
+  std::vector<BoxProportions> boxes;     ///< per training view: its box's proportions
   std::vector<std::size_t> complete_of;  ///< per training view: its entry of `completes`
   std::vector<PointCloud> completes;     ///< per training mesh
   std::vector<PointCloud> val_partials, val_completes;
+  std::vector<BoxProportions> val_boxes;
   /// The source meshes trained on and the training views of each (variants included).
   std::map<std::string, std::size_t> views_per_source_mesh;
 };

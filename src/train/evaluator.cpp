@@ -175,8 +175,9 @@ struct EvalContext {
                : available;
   }
   /// Completes `partial`, measures Fidelity (and MMD with `use_bank`), appends the row.
-  PointCloud completeAndMeasure(const PointCloud& partial, ObjectRow row, bool use_bank) {
-    const PointCloud out = completer->complete(partial);
+  PointCloud completeAndMeasure(const PointCloud& partial, const std::optional<BoxProportions>& box,
+                                ObjectRow row, bool use_bank) {
+    const PointCloud out = completer->complete(partial, box);
     row.points_in = partial.size();
     row.metrics["fidelity_x1e3"] = 1e3 * fidelity(partial, out, nn);
     if (use_bank && bank)
@@ -207,8 +208,8 @@ SetMetrics evaluateSplit(EvalContext& ctx) {
     const DatasetSample& s = reader.samples()[i];
     const PointCloud partial = reader.partial(i), gt = reader.complete(i);
     const PointCloud out = ctx.completeAndMeasure(
-        partial, {config.split, s.mesh_id + "/" + std::to_string(s.view), 0, s.distance, {}},
-        false);
+        partial, reader.boxProportions(i),
+        {config.split, s.mesh_id + "/" + std::to_string(s.view), 0, s.distance, {}}, false);
     const ChamferMetrics m = chamferMetrics(out, gt, config.tau, ctx.nn);
     auto& metrics = ctx.rows.back().metrics;
     metrics["cd_l1_x1e3"] = 1e3 * m.cd_l1;
@@ -221,9 +222,10 @@ SetMetrics evaluateSplit(EvalContext& ctx) {
   }
   for (std::size_t r : spreadOfPointCounts(ctx.rows, first, ctx.rows.size())) {
     const PointCloud partial = reader.partial(r - first);
-    ctx.examples[config.split].push_back({std::to_string(partial.size()) + " pts", partial,
-                                          ctx.completer->complete(partial),
-                                          reader.complete(r - first)});
+    ctx.examples[config.split].push_back(
+        {std::to_string(partial.size()) + " pts", partial,
+         ctx.completer->complete(partial, reader.boxProportions(r - first)),
+         reader.complete(r - first)});
   }
   return ctx.summarize(first);
 }
@@ -278,8 +280,8 @@ SetMetrics evaluateKittiSet(EvalContext& ctx, const std::string& dir, const std:
     const CanonicalFrame frame = CanonicalFrame::fromCorners(car.corners);
     const PointCloud partial = frame.toCanonical(set.cloud(i));
     const double distance = std::hypot(frame.center().x(), frame.center().y());
-    completion_by_id[car.id] =
-        ctx.completeAndMeasure(partial, {name, car.id, 0, distance, {}}, true);
+    completion_by_id[car.id] = ctx.completeAndMeasure(
+        partial, BoxProportions::ofCorners(car.corners), {name, car.id, 0, distance, {}}, true);
   }
   std::vector<std::vector<PointCloud>> tracks;
   std::size_t pairs = 0;
@@ -365,7 +367,8 @@ EvalResult evaluate(const EvalConfig& config) {
     for (const auto& path : config.real_scans) {
       const PointCloud partial = loadPointCloud(path);
       const PointCloud out = ctx.completeAndMeasure(
-          partial, {"real", fs::path(path).stem().string(), 0, std::nan(""), {}}, true);
+          partial, std::nullopt, {"real", fs::path(path).stem().string(), 0, std::nan(""), {}},
+          true);
       ctx.examples["real"].push_back({fs::path(path).stem().string(), partial, out, {}});
     }
     result.sets["real"] = ctx.summarize(first);

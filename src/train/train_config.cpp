@@ -46,6 +46,7 @@ void TrainConfig::validate() const {
   sigma(box_noise_log_scale, 0.5, "box_noise_log_scale");
   sigma(box_noise_yaw_deg, 45, "box_noise_yaw_deg");
   sigma(box_flip_probability, 1, "box_flip_probability");
+  sigma(box_proportion_noise, 0.5, "box_proportion_noise");
   // The same names as sim's parseCompleteSurface, checked here without the sim library (the
   // fuzz target of the training YAML builds this file alone).
   if (complete_surface != "mesh" && complete_surface != "visible")
@@ -118,6 +119,7 @@ const std::map<std::string, KeyReader>& trainKeys() {
       {"box_noise_log_scale", field(&TrainConfig::box_noise_log_scale)},
       {"box_noise_yaw_deg", field(&TrainConfig::box_noise_yaw_deg)},
       {"box_flip_probability", field(&TrainConfig::box_flip_probability)},
+      {"box_proportion_noise", field(&TrainConfig::box_proportion_noise)},
       {"complete_surface", field(&TrainConfig::complete_surface)},
       {"gt_points", field(&TrainConfig::gt_points)},
       {"coarse_gt_points", field(&TrainConfig::coarse_gt_points)},

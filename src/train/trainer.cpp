@@ -101,8 +101,8 @@ class TrainingRun {
  private:
   NetworkOutput forward(const Batch& batch) {
     if (config_.packed_inputs)
-      return net_->forwardPacked(batch.packed, batch.lengths);
-    return net_->forward(batch.padded, batch.lengths);
+      return net_->forwardPacked(batch.packed, batch.lengths, batch.box);
+    return net_->forward(batch.padded, batch.lengths, batch.box);
   }
   Batch batchFor(long long step);
 
@@ -120,11 +120,22 @@ Batch TrainingRun::batchFor(long long step) {
   // The batch depends only on (seed, step): a resumed run sees the same batches.
   std::mt19937_64 rng(config_.seed * 1000003ull + static_cast<std::uint64_t>(step));
   std::vector<const PointCloud*> bp, bc;
+  std::vector<BoxProportions> boxes;
   for (int b = 0; b < config_.batch_size; ++b) {
     const std::size_t k =
         std::uniform_int_distribution<std::size_t>(0, data_.partials.size() - 1)(rng);
     bp.push_back(&data_.partials[k]);
     bc.push_back(&data_.completes[data_.complete_of[k]]);
+    boxes.push_back(data_.boxes[k]);
+  }
+  if (config_.network.box_input && config_.box_proportion_noise > 0) {
+    // A stream of its own too, so that the other draws stay those of a run without it.
+    std::mt19937_64 box_rng(config_.seed * 1000037ull + static_cast<std::uint64_t>(step));
+    std::normal_distribution<double> normal(0.0, config_.box_proportion_noise);
+    for (BoxProportions& box : boxes) {
+      box.width *= std::exp(normal(box_rng));
+      box.height *= std::exp(normal(box_rng));
+    }
   }
   // Box noise from a stream of its own: without it the batches are those of earlier versions.
   std::vector<PointCloud> moved_partials, moved_completes;
@@ -140,7 +151,8 @@ Batch TrainingRun::batchFor(long long step) {
   }
   const bool padded = !config_.packed_inputs || config_.composition == "sum";
   const Batch batch =
-      makeBatch(bp, bc, config_.network.max_input_points, config_.gt_points, rng, padded);
+      makeBatch(bp, bc, config_.network.max_input_points, config_.gt_points, rng, padded,
+                config_.network.box_input ? boxes : std::vector<BoxProportions>{});
   if (!dp_)
     return batch;
   const std::int64_t per_rank = config_.batch_size / dp_->worldSize();
@@ -228,8 +240,9 @@ double TrainingRun::validate() {
     const PointCloud input = randomSubset(
         data_.val_partials[i], static_cast<std::size_t>(config_.network.max_input_points), rng);
     const torch::Tensor x = cloudToTensor(input, /*single_precision=*/true);
-    sum += chamferMetrics(tensorToCloud(net_->forward(x).fine[0]), data_.val_completes[i], 0.01,
-                          chamfer_.nearest_neighbor)
+    const torch::Tensor box = boxTensor({data_.val_boxes[i]});
+    sum += chamferMetrics(tensorToCloud(net_->forward(x, {}, box).fine[0]), data_.val_completes[i],
+                          0.01, chamfer_.nearest_neighbor)
                .cd_l1;
   }
   net_->train();
@@ -248,8 +261,9 @@ void TrainingRun::writeHistogram(const fs::path& path) {
     const PointCloud& complete = data_.completes[data_.complete_of[i]];
     std::mt19937_64 rng(i);
     const Batch one = makeBatch({&data_.partials[i]}, {&complete}, config_.network.max_input_points,
-                                config_.gt_points, rng, false);
-    const PointCloud pred = tensorToCloud(net_->forwardPacked(one.packed, one.lengths).fine[0]);
+                                config_.gt_points, rng, false, {data_.boxes[i]});
+    const PointCloud pred =
+        tensorToCloud(net_->forwardPacked(one.packed, one.lengths, one.box).fine[0]);
     const auto nn = bidirectionalNearestNeighbors(pred, complete, chamfer_.nearest_neighbor);
     histogram.addSquared(nn.x_to_y_squared);
     histogram.addSquared(nn.y_to_x_squared);

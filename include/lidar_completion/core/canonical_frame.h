@@ -32,6 +32,23 @@ struct OrientedBox {
   static OrientedBox fromCorners(const BoxCorners& corners);
 };
 
+/// A box's width and height divided by its length: the extents of the box in the canonical
+/// frame (across, z, and up, y; the length is 1). A box-input network (NetworkConfig::box_input)
+/// is told them, since a sparse scan shows neither the far side nor the roof. Tight boxes give
+/// the car's own proportions (the meshes: width 0.30-0.48, height 0.23-0.48).
+struct BoxProportions {
+  double width = 0, height = 0;
+  /// Both finite and > 0.
+  bool usable() const;
+  static BoxProportions of(const OrientedBox& box);
+  /// Throws InvalidInput on degenerate or non-finite corners (OrientedBox::fromCorners).
+  static BoxProportions ofCorners(const BoxCorners& corners);
+  /// Without a box: the canonical points' own extents (height their y range, width twice their
+  /// largest |z|, as the car is symmetric about z = 0), each at least 1e-3. Throws InvalidInput
+  /// on an empty cloud.
+  static BoxProportions ofCanonicalPoints(const PointCloud& canonical);
+};
+
 /// An upright box around a cluster: the yaw of the smallest-area rectangle enclosing the points
 /// in the xy plane (searched over [0, 90) degrees in 1 degree steps, then refined to 0.05
 /// degrees), z from the lowest to the highest point. The box's x axis is its longer side; the

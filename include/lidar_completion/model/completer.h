@@ -3,8 +3,10 @@
 /// network (native libtorch or TorchScript) behind one interface; no torch header here.
 
 #include <memory>
+#include <optional>
 #include <string>
 
+#include "lidar_completion/core/canonical_frame.h"
 #include "lidar_completion/core/point_cloud.h"
 #include "lidar_completion/core/surface_projection.h"
 #include "lidar_completion/model/manifest.h"
@@ -38,8 +40,12 @@ class Completer {
   /// the same input gives the same output); the surface projection uses all of them. Returns
   /// network().outputPoints() points in the canonical frame. Thread-safe: concurrent calls run
   /// concurrently (the network is read-only in inference mode; each call uses the process-wide
-  /// libtorch thread count).
-  PointCloud complete(const PointCloud& canonical_input);
+  /// libtorch thread count). `box`: the proportions of the box the input was canonicalised by,
+  /// for a box_input network (others ignore it); without it such a network is told the input's
+  /// own extents (BoxProportions::ofCanonicalPoints), a lower bound of the car's. Throws
+  /// InvalidInput on an empty or non-finite input or unusable proportions.
+  PointCloud complete(const PointCloud& canonical_input,
+                      const std::optional<BoxProportions>& box = std::nullopt);
   const ModelManifest& manifest() const { return manifest_; }
   const SurfaceProjectionConfig& surfaceProjection() const { return surface_projection_; }
   /// Changes the projection of later complete() calls (validated first: std::invalid_argument
@@ -48,7 +54,8 @@ class Completer {
 
  protected:
   /// The network's own output for a checked, canonical input.
-  virtual PointCloud completeWithNetwork(const PointCloud& canonical_input) = 0;
+  virtual PointCloud completeWithNetwork(const PointCloud& canonical_input,
+                                         const BoxProportions& box) = 0;
   ModelManifest manifest_;
 
  private:

@@ -47,6 +47,11 @@ struct NetworkConfig {
   /// to it (max-pooled), with the global feature. 0 = off.
   int refine_neighbors = 0;
   int refine_hidden = 64;  ///< width of the refinement MLPs
+  /// The box's proportions (core/canonical_frame.h BoxProportions: width and height over length)
+  /// as a second input, added to the global feature through a small MLP: the box tells the car's
+  /// width and height, which a sparse scan does not show. Not for torchscript. Off by default
+  /// (and in every manifest written before it existed).
+  bool box_input = false;
 
   /// Seeds of the folding: coarse_points (+ input_seeds, x2 with mirror_seeds, for seeded).
   int seedCount() const;

@@ -4,7 +4,8 @@
 /// Shapes: points [B, N, 3] float32 in the canonical frame, lengths int64 [B] (optional: real
 /// points per element of a padded batch); packed points [P, 3] with lengths [B] summing to P
 /// (element b's points are rows offset_b .. offset_b + lengths[b]); coarse [B, M, 3];
-/// fine [B, K, 3].
+/// fine [B, K, 3]; box proportions [B, 2] float32 (width, height over length: BoxProportions),
+/// read by box_input networks and ignored by the others.
 #include <torch/torch.h>
 
 #include "lidar_completion/model/manifest.h"
@@ -36,9 +37,12 @@ class CompletionNetImpl : public torch::nn::Module {
  public:
   explicit CompletionNetImpl(const NetworkConfig& config);
   /// Padded input (lengths optional: all points real); packs it and runs forwardPacked.
-  NetworkOutput forward(const torch::Tensor& points, const torch::Tensor& lengths = {});
-  /// Ragged input without padding: packed [P, 3], lengths [B] (every length >= 1).
-  NetworkOutput forwardPacked(const torch::Tensor& packed, const torch::Tensor& lengths);
+  NetworkOutput forward(const torch::Tensor& points, const torch::Tensor& lengths = {},
+                        const torch::Tensor& box = {});
+  /// Ragged input without padding: packed [P, 3], lengths [B] (every length >= 1). `box` [B, 2]
+  /// must be given to a box_input network.
+  NetworkOutput forwardPacked(const torch::Tensor& packed, const torch::Tensor& lengths,
+                              const torch::Tensor& box = {});
   /// The PointNet encoder on packed points, max-pooled per element (segment max).
   Encoding encodePacked(const torch::Tensor& packed, const torch::Tensor& lengths);
   /// The same encoder on a padded batch with masked max-pooling: the reference the packed path
@@ -87,6 +91,9 @@ class CompletionNetImpl : public torch::nn::Module {
   torch::nn::Linear r1{nullptr}, r2{nullptr}, r3_local{nullptr}, r3_global{nullptr}, r4{nullptr};
   torch::Tensor refine(const torch::Tensor& fine, const Encoding& encoding,
                        const torch::Tensor& packed, const torch::Tensor& lengths);
+  // box_input: the box's proportions -> a term of the global feature (b1, b2).
+  torch::nn::Linear b1{nullptr}, b2{nullptr};
+  torch::Tensor boxFeature(const torch::Tensor& box);
   torch::Tensor seed_kind_;  // [3, H], a parameter
   torch::Tensor grid_;       // [S^2, 2], a buffer
 };

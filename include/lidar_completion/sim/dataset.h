@@ -89,6 +89,9 @@ class DatasetReader {
   /// Throws std::runtime_error naming the file and the fix when a folder made before the
   /// visible surface lacks it.
   PointCloud complete(std::size_t i) const;
+  /// The proportions of view i's box (boxes/<mesh>/<view>.txt): the canonical frame's width and
+  /// height. Throws std::runtime_error naming the file when it is missing or malformed.
+  BoxProportions boxProportions(std::size_t i) const;
   const std::string& directory() const { return directory_; }
 
  private:

@@ -64,6 +64,10 @@ struct TrainConfig {
     return box_noise_along > 0 || box_noise_across > 0 || box_noise_log_scale > 0 ||
            box_noise_yaw_deg > 0 || box_flip_probability > 0;
   }
+  /// A box_input network (NetworkConfig::box_input) is told each view's box proportions with
+  /// this log-normal error on width and height, each drawn on its own (a sigma: 0.02 is a 2%
+  /// error), as a labelled box is a little looser or tighter than the car. 0 = the exact box.
+  double box_proportion_noise = 0.0;
   /// The ground truth: "mesh", every triangle of the source mesh (the complete/ folders), or
   /// "visible", its surface that a sensor outside the car could see (visible_complete/;
   /// sim/visible_surface.h). Training and its validation use the same.
