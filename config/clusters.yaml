@@ -27,4 +27,6 @@ vehicle_box:
   min_end_face_width: 1.3    # a short length is grown away from the sensor when this much width is seen, else about its middle
   seen_length_margin: 0.08   # added to a length seen whole (both ends): scans rarely hit the bumpers' extremes
   seen_width_margin: 0.045   # added to a width seen whole, on the side away from the sensor
+  heading_band: 0.5          # the heading is fitted to the lowest half of the cluster's height (the body; cabins are inset)
+  heading_min_distance: 0.1  # the L-shape closeness criterion's d0 (m): a far car's returns scatter about its outline
 max_points: 500000           # sweeps with more points are rejected as malformed

@@ -49,7 +49,8 @@ TEST(VehicleBox, AnLShapeGivesItsHeadingAndItsWholeExtent) {
           corner(centre, yaw, 4.5, 1.8, (nearest + 1) % 4));
   addWall(cloud, corner(centre, yaw, 4.5, 1.8, nearest),
           corner(centre, yaw, 4.5, 1.8, (nearest + 3) % 4));
-  EXPECT_LT(headingDifferenceDeg(lShapeYaw(cloud), yaw), 0.5);
+  EXPECT_LT(headingDifferenceDeg(lShapeYaw(cloud, 0.01), yaw), 0.5);
+  EXPECT_LT(headingDifferenceDeg(lShapeYaw(cloud, 0.1), yaw), 0.5);
   const VehicleBoxConfig config;
   const OrientedBox box = fitVehicleBox(cloud, Eigen::Vector2d::Zero(), config);
   EXPECT_LT(headingDifferenceDeg(box.yaw, yaw), 0.5);
@@ -119,6 +120,39 @@ TEST(VehicleBox, AShortStretchOfFlankIsGrownAboutItsMiddle) {
   EXPECT_NEAR(box.center.y(), 5 + config.prior_width / 2, 1e-6);
 }
 
+// heading_band: the heading from the body's lower band only. Returns above the body that line
+// up along other directions (here a dense corner of the cabin, turned by 45 degrees) pull the
+// fit over every point; the band leaves them out. Fewer than 10 points in the band: all.
+TEST(VehicleBox, TheHeadingBandFitsTheLowerBodyOnly) {
+  const Eigen::Vector2d centre(15, -2);
+  const double yaw = 20 * M_PI / 180;
+  PointCloud body;
+  addWall(body, corner(centre, yaw, 4.5, 1.8, 2), corner(centre, yaw, 4.5, 1.8, 3));
+  addWall(body, corner(centre, yaw, 4.5, 1.8, 2), corner(centre, yaw, 4.5, 1.8, 1));
+  PointCloud cloud;
+  for (const auto& p : body) {
+    if (p.z() < 0.9)
+      cloud.push_back(p);
+  }
+  const double turned = yaw + M_PI / 4;
+  for (const Eigen::Vector2d& dir : {Eigen::Vector2d(std::cos(turned), std::sin(turned)),
+                                     Eigen::Vector2d(-std::sin(turned), std::cos(turned))}) {
+    for (int i = 0; i <= 120; ++i) {
+      for (double z : {1.30, 1.35, 1.40, 1.45, 1.50})
+        cloud.emplace_back(centre.x() + 0.01 * i * dir.x(), centre.y() + 0.01 * i * dir.y(), z);
+    }
+  }
+  VehicleBoxConfig all, band;
+  all.heading_band = 1;
+  const double from_all = headingDifferenceDeg(fitVehicleBox(cloud, {0, 0}, all).yaw, yaw);
+  const double from_band = headingDifferenceDeg(fitVehicleBox(cloud, {0, 0}, band).yaw, yaw);
+  EXPECT_LT(from_band, 1.0);
+  EXPECT_GT(from_all, from_band);
+  // Too few points in the band: the fit uses every point (and stays usable).
+  PointCloud sparse{{10, 0, 0}, {10.5, 0.1, 1.2}, {11, 0.2, 1.5}};
+  EXPECT_TRUE(fitVehicleBox(sparse, {0, 0}, band).usable());
+}
+
 TEST(VehicleBox, BadConfigAndInputAreRefusedByName) {
   auto message = [](const VehicleBoxConfig& c) { return test::validationError(c); };
   VehicleBoxConfig c;
@@ -140,6 +174,16 @@ TEST(VehicleBox, BadConfigAndInputAreRefusedByName) {
   c = {};
   c.min_end_face_width = -1;
   EXPECT_NE(message(c).find("min_end_face_width"), std::string::npos);
+  for (double band : {0.0, 1.5, std::nan("")}) {
+    c = {};
+    c.heading_band = band;
+    EXPECT_NE(message(c).find("heading_band must be in (0, 1]"), std::string::npos) << band;
+  }
+  for (double d0 : {0.0, 1.0, -0.01}) {
+    c = {};
+    c.heading_min_distance = d0;
+    EXPECT_NE(message(c).find("heading_min_distance must be in (0, 1)"), std::string::npos) << d0;
+  }
   EXPECT_THROW(fitVehicleBox({}, Eigen::Vector2d::Zero()), std::invalid_argument);
   EXPECT_THROW(fitVehicleBox({{std::nan(""), 0, 0}}, Eigen::Vector2d::Zero()),
                std::invalid_argument);

@@ -36,8 +36,8 @@ std::vector<double> distanceToCloserEdge(const std::vector<double>& c) {
 }
 
 /// Zhang et al.'s closeness: sum over points of 1 / max(distance to the nearer visible edge, d0).
-double closeness(const std::vector<Eigen::Vector2d>& xy, double yaw) {
-  constexpr double kMinDistance = 0.01;  // metres: the paper's d0, so on-edge points do not blow up
+/// min_distance: the paper's d0 (m), so that on-edge points do not blow up.
+double closeness(const std::vector<Eigen::Vector2d>& xy, double yaw, double min_distance) {
   const Eigen::Vector2d e1(std::cos(yaw), std::sin(yaw)), e2(-e1.y(), e1.x());
   std::vector<double> c1(xy.size()), c2(xy.size());
   for (std::size_t i = 0; i < xy.size(); ++i) {
@@ -47,7 +47,7 @@ double closeness(const std::vector<Eigen::Vector2d>& xy, double yaw) {
   const std::vector<double> d1 = distanceToCloserEdge(c1), d2 = distanceToCloserEdge(c2);
   double score = 0;
   for (std::size_t i = 0; i < xy.size(); ++i)
-    score += 1.0 / std::max(std::min(d1[i], d2[i]), kMinDistance);
+    score += 1.0 / std::max(std::min(d1[i], d2[i]), min_distance);
   return score;
 }
 
@@ -83,6 +83,23 @@ Extent extentAlong(const PointCloud& points, const Eigen::Vector2d& axis,
   return e;
 }
 
+/// The points in the lowest `band` of the cloud's height, or all of them when fewer than 10 are.
+PointCloud lowestBand(const PointCloud& points, double band) {
+  if (band >= 1)
+    return points;
+  const auto [low, high] = std::minmax_element(
+      points.begin(), points.end(),
+      [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return a.z() < b.z(); });
+  const double top = low->z() + band * (high->z() - low->z());
+  PointCloud kept;
+  for (const auto& p : points) {
+    if (p.z() <= top)
+      kept.push_back(p);
+  }
+  constexpr std::size_t kFewest = 10;
+  return kept.size() >= kFewest ? kept : points;
+}
+
 }  // namespace
 
 void VehicleBoxConfig::validate() const {
@@ -108,31 +125,43 @@ void VehicleBoxConfig::validate() const {
     throw std::invalid_argument("vehicle box: min_seen_length must be <= prior_length");
   if (min_seen_width > prior_width)
     throw std::invalid_argument("vehicle box: min_seen_width must be <= prior_width");
+  if (!(heading_min_distance > 0 && heading_min_distance < 1))
+    throw std::invalid_argument("vehicle box: heading_min_distance must be in (0, 1), got " +
+                                std::to_string(heading_min_distance));
+  if (!(heading_band > 0 && heading_band <= 1))
+    throw std::invalid_argument("vehicle box: heading_band must be in (0, 1], got " +
+                                std::to_string(heading_band));
 }
 
-double lShapeYaw(const PointCloud& points) {
+double lShapeYaw(const PointCloud& points, double min_distance) {
   requireFiniteNonEmpty(view(points), "L-shape fit input");
   const std::vector<Eigen::Vector2d> xy = groundProjection(points, 2000);
-  double best_yaw = 0, best = -1;
-  auto consider = [&](double yaw) {
-    const double score = closeness(xy, yaw);
-    if (score > best) {
-      best = score;
-      best_yaw = yaw;
+  // The best heading of `count` steps from `first`; ties keep the earliest, and `start` (scored
+  // first) wins ties against all of them.
+  auto best = [&](double start, double first, double step, int count, double d0) {
+    double best_yaw = start, best_score = closeness(xy, start, d0);
+    for (int i = 0; i < count; ++i) {
+      const double yaw = first + i * step, score = closeness(xy, yaw, d0);
+      if (score > best_score) {
+        best_score = score;
+        best_yaw = yaw;
+      }
     }
+    return best_yaw;
   };
-  for (int i = 0; i < 90; ++i)
-    consider(i * kDegree);
-  const double coarse = best_yaw;
-  for (int i = -10; i <= 10; ++i)
-    consider(coarse + i * 0.1 * kDegree);
-  return std::fmod(best_yaw + M_PI, M_PI / 2);
+  const double coarse = best(0, kDegree, kDegree, 89, min_distance);
+  // Refined with the paper's d0: a larger one scores every heading within a degree or two of a
+  // dense car's alike (each point within d0 of its edge), so it only picks the neighbourhood.
+  constexpr double kRefineMinDistance = 0.01;
+  const double fine = best(coarse, coarse - 2 * kDegree, 0.1 * kDegree, 41, kRefineMinDistance);
+  return std::fmod(fine + 2 * M_PI, M_PI / 2);
 }
 
 OrientedBox fitVehicleBox(const PointCloud& points, const Eigen::Vector2d& sensor,
                           const VehicleBoxConfig& config) {
   config.validate();
-  double yaw = lShapeYaw(points);
+  requireFiniteNonEmpty(view(points), "vehicle box input");
+  double yaw = lShapeYaw(lowestBand(points, config.heading_band), config.heading_min_distance);
   Eigen::Vector2d along(std::cos(yaw), std::sin(yaw)), across(-along.y(), along.x());
   Extent length = extentAlong(points, along, sensor), width = extentAlong(points, across, sensor);
   const Eigen::Vector2d centre =

@@ -130,6 +130,9 @@ ClusterSegmenter::ClusterSegmenter(ros::NodeHandle nh, ros::NodeHandle pnh) {
   v.min_end_face_width = readParam(pnh, "vehicle_box/min_end_face_width", v.min_end_face_width);
   v.seen_length_margin = readParam(pnh, "vehicle_box/seen_length_margin", v.seen_length_margin);
   v.seen_width_margin = readParam(pnh, "vehicle_box/seen_width_margin", v.seen_width_margin);
+  v.heading_band = readParam(pnh, "vehicle_box/heading_band", v.heading_band);
+  v.heading_min_distance =
+      readParam(pnh, "vehicle_box/heading_min_distance", v.heading_min_distance);
   const int max_points = readParam(pnh, "max_points", 500000);
   if (max_points < 1)
     throw std::invalid_argument("~max_points must be >= 1");

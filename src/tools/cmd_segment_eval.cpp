@@ -237,6 +237,11 @@ Command addSegmentEvalCommand(CLI::App& app) {
                   "Vehicle boxes: a shorter visible length is grown, m (default 3.6)");
   cmd->add_option("--min-seen-width", vb.min_seen_width,
                   "Vehicle boxes: a narrower visible width is grown, m (default 1.6)");
+  cmd->add_option("--heading-band", vb.heading_band,
+                  "Vehicle boxes: the heading is fitted to the lowest this share of a cluster's "
+                  "height (default 0.5; 1: every point)");
+  cmd->add_option("--heading-min-distance", vb.heading_min_distance,
+                  "Vehicle boxes: the L-shape closeness criterion's d0, m (default 0.1)");
   cmd->add_option("--max-end-view-length", vb.max_end_view_length,
                   "Vehicle boxes: a cluster at most this long is seen end-on, m (default 2.4)");
   cmd->add_option("--min-end-face-width", vb.min_end_face_width,

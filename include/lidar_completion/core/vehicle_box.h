@@ -37,24 +37,39 @@ struct VehicleBoxConfig {
   /// CD-L1 and a lower F1 (m; the length on both ends, the width on the side away from the
   /// sensor; docs/DATA.md). 0: the extents as seen.
   double seen_length_margin = 0.08, seen_width_margin = 0.045;
+  /// The heading is fitted to the points in the lowest `heading_band` of the cluster's height
+  /// (the body at bumper and door height, whose outline is the box's: cabins, windscreens and
+  /// roofs are inset and slanted), or to every point when fewer than 10 lie there. 1: every
+  /// point. In (0, 1].
+  double heading_band = 0.5;
+  /// The closeness criterion's d0 (m): distances to the nearer edge below it count as it. Zhang
+  /// et al.'s 0.01 m suits a 2D scanner's few-centimetre noise; a far car's few returns scatter
+  /// more about its outline. In (0, 1). With heading_band 0.5, chosen on the drives past the 14
+  /// validation meshes: -0.84 CD-L1, headings more than 10 degrees off 10.2% -> 4.7% of the
+  /// vehicles (1 and 0.01: the first fit; docs/DATA.md).
+  double heading_min_distance = 0.1;
   /// Throws std::invalid_argument naming the field: all finite and > 0 (the margins >= 0 and
-  /// below 1 m), min_seen_length <= prior_length, min_seen_width <= prior_width.
+  /// below 1 m), min_seen_length <= prior_length, min_seen_width <= prior_width, heading_band in
+  /// (0, 1], heading_min_distance in (0, 1).
   void validate() const;
 };
 
 /// The heading (radians, in [0, pi/2)) of the rectangle whose edges the points lie closest to
 /// in the xy plane: the closeness criterion of L-shape fitting (Zhang et al., "Efficient L-Shape
-/// Fitting for Vehicle Detection Using Laser Scanners", IV 2017), 1 degree steps refined to 0.1.
-/// Points are subsampled to at most 2,000 (every k-th). Throws InvalidInput on an empty or
-/// non-finite cloud.
-double lShapeYaw(const PointCloud& points);
+/// Fitting for Vehicle Detection Using Laser Scanners", IV 2017): 1 degree steps with the
+/// criterion's d0 = `min_distance` (m; the paper's 0.01, VehicleBoxConfig's 0.1), then 0.1
+/// degree steps within 2 degrees of the best with the paper's 0.01. Points are subsampled to at
+/// most 2,000 (every k-th). Throws InvalidInput on an empty or non-finite cloud.
+double lShapeYaw(const PointCloud& points, double min_distance);
 
 /// The box of a vehicle of which `points` were seen from a sensor at `sensor` (xy, same frame):
-/// heading from lShapeYaw, length axis the longer visible side unless the cluster is seen
+/// heading from lShapeYaw on the lowest heading_band of the points (d0 heading_min_distance),
+/// length axis the longer visible side unless the cluster is seen
 /// end-on, and a length or width shorter than min_seen_* grown to prior_*: the width away from
 /// the sensor, the length away from it when the end face is seen (min_end_face_width), else
 /// about the middle of what is seen; both about the middle when the sensor faces that middle.
 /// Height and vertical centre as fitOrientedBox's. The heading stays ambiguous by 180 degrees.
+/// Throws InvalidInput on an empty or non-finite cloud and std::invalid_argument on a bad config.
 OrientedBox fitVehicleBox(const PointCloud& points, const Eigen::Vector2d& sensor,
                           const VehicleBoxConfig& config = {});
 

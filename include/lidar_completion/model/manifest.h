@@ -50,7 +50,8 @@ struct NetworkConfig {
   /// The box's proportions (core/canonical_frame.h BoxProportions: width and height over length)
   /// as a second input, added to the global feature through a small MLP: the box tells the car's
   /// width and height, which a sparse scan does not show. Not for torchscript. Off by default
-  /// (and in every manifest written before it existed).
+  /// (and in every manifest written before it existed). On the simulated cars it made unseen
+  /// cars worse: the proportions name the training car (docs/RESULTS.md, session 23).
   bool box_input = false;
 
   /// Seeds of the folding: coarse_points (+ input_seeds, x2 with mirror_seeds, for seeded).
