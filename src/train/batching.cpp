@@ -144,7 +144,8 @@ TrainingData loadTrainingData(const TrainConfig& config) {
       continue;
     ++chosen->second;
     data.partials.push_back(train_set.partial(i));
-    data.boxes.push_back(train_set.boxProportions(i));
+    if (config.network.box_input)  // the others read no box file
+      data.boxes.push_back(train_set.boxProportions(i));
     const auto [it, inserted] =
         mesh_index.emplace(train_set.samples()[i].mesh_id, data.completes.size());
     if (inserted)
@@ -160,7 +161,8 @@ TrainingData loadTrainingData(const TrainConfig& config) {
   for (std::size_t k = 0; k < take; ++k) {
     const std::size_t i = k * n_val / take;
     data.val_partials.push_back(val_set.partial(i));
-    data.val_boxes.push_back(val_set.boxProportions(i));
+    if (config.network.box_input)
+      data.val_boxes.push_back(val_set.boxProportions(i));
     auto& c = val_complete[val_set.samples()[i].mesh_id];
     if (c.empty())
       c = val_set.complete(i);

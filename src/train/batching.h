@@ -52,11 +52,11 @@ Batch shardOf(const Batch& batch, std::int64_t first, std::int64_t count);
 /// Every cloud of the run in memory, each complete cloud once (per mesh or variant).
 struct TrainingData {
   std::vector<PointCloud> partials;      ///< per training view
-  std::vector<BoxProportions> boxes;     ///< per training view: its box's proportions
+  std::vector<BoxProportions> boxes;     ///< per training view: its box's (box_input only)
   std::vector<std::size_t> complete_of;  ///< per training view: its entry of `completes`
   std::vector<PointCloud> completes;     ///< per training mesh
   std::vector<PointCloud> val_partials, val_completes;
-  std::vector<BoxProportions> val_boxes;
+  std::vector<BoxProportions> val_boxes;  ///< box_input only
   /// The source meshes trained on and the training views of each (variants included).
   std::map<std::string, std::size_t> views_per_source_mesh;
 };

@@ -174,6 +174,14 @@ struct EvalContext {
                ? std::min<std::size_t>(available, static_cast<std::size_t>(config.limit))
                : available;
   }
+  /// `proportions()` for a box_input model; nothing for the others, which do not read a box (so
+  /// that their evaluation reads no box file).
+  template <class Proportions>
+  std::optional<BoxProportions> boxFor(Proportions&& proportions) const {
+    if (!completer->manifest().network.box_input)
+      return std::nullopt;
+    return proportions();
+  }
   /// Completes `partial`, measures Fidelity (and MMD with `use_bank`), appends the row.
   PointCloud completeAndMeasure(const PointCloud& partial, const std::optional<BoxProportions>& box,
                                 ObjectRow row, bool use_bank) {
@@ -208,7 +216,7 @@ SetMetrics evaluateSplit(EvalContext& ctx) {
     const DatasetSample& s = reader.samples()[i];
     const PointCloud partial = reader.partial(i), gt = reader.complete(i);
     const PointCloud out = ctx.completeAndMeasure(
-        partial, reader.boxProportions(i),
+        partial, ctx.boxFor([&] { return reader.boxProportions(i); }),
         {config.split, s.mesh_id + "/" + std::to_string(s.view), 0, s.distance, {}}, false);
     const ChamferMetrics m = chamferMetrics(out, gt, config.tau, ctx.nn);
     auto& metrics = ctx.rows.back().metrics;
@@ -222,10 +230,10 @@ SetMetrics evaluateSplit(EvalContext& ctx) {
   }
   for (std::size_t r : spreadOfPointCounts(ctx.rows, first, ctx.rows.size())) {
     const PointCloud partial = reader.partial(r - first);
-    ctx.examples[config.split].push_back(
-        {std::to_string(partial.size()) + " pts", partial,
-         ctx.completer->complete(partial, reader.boxProportions(r - first)),
-         reader.complete(r - first)});
+    const auto box = ctx.boxFor([&] { return reader.boxProportions(r - first); });
+    ctx.examples[config.split].push_back({std::to_string(partial.size()) + " pts", partial,
+                                          ctx.completer->complete(partial, box),
+                                          reader.complete(r - first)});
   }
   return ctx.summarize(first);
 }
@@ -281,7 +289,8 @@ SetMetrics evaluateKittiSet(EvalContext& ctx, const std::string& dir, const std:
     const PointCloud partial = frame.toCanonical(set.cloud(i));
     const double distance = std::hypot(frame.center().x(), frame.center().y());
     completion_by_id[car.id] = ctx.completeAndMeasure(
-        partial, BoxProportions::ofCorners(car.corners), {name, car.id, 0, distance, {}}, true);
+        partial, ctx.boxFor([&] { return BoxProportions::ofCorners(car.corners); }),
+        {name, car.id, 0, distance, {}}, true);
   }
   std::vector<std::vector<PointCloud>> tracks;
   std::size_t pairs = 0;

@@ -126,9 +126,10 @@ Batch TrainingRun::batchFor(long long step) {
         std::uniform_int_distribution<std::size_t>(0, data_.partials.size() - 1)(rng);
     bp.push_back(&data_.partials[k]);
     bc.push_back(&data_.completes[data_.complete_of[k]]);
-    boxes.push_back(data_.boxes[k]);
+    if (config_.network.box_input)
+      boxes.push_back(data_.boxes[k]);
   }
-  if (config_.network.box_input && config_.box_proportion_noise > 0) {
+  if (config_.box_proportion_noise > 0) {  // boxes is empty without box_input
     // A stream of its own too, so that the other draws stay those of a run without it.
     std::mt19937_64 box_rng(config_.seed * 1000037ull + static_cast<std::uint64_t>(step));
     std::normal_distribution<double> normal(0.0, config_.box_proportion_noise);
@@ -151,8 +152,7 @@ Batch TrainingRun::batchFor(long long step) {
   }
   const bool padded = !config_.packed_inputs || config_.composition == "sum";
   const Batch batch =
-      makeBatch(bp, bc, config_.network.max_input_points, config_.gt_points, rng, padded,
-                config_.network.box_input ? boxes : std::vector<BoxProportions>{});
+      makeBatch(bp, bc, config_.network.max_input_points, config_.gt_points, rng, padded, boxes);
   if (!dp_)
     return batch;
   const std::int64_t per_rank = config_.batch_size / dp_->worldSize();
@@ -240,7 +240,8 @@ double TrainingRun::validate() {
     const PointCloud input = randomSubset(
         data_.val_partials[i], static_cast<std::size_t>(config_.network.max_input_points), rng);
     const torch::Tensor x = cloudToTensor(input, /*single_precision=*/true);
-    const torch::Tensor box = boxTensor({data_.val_boxes[i]});
+    const torch::Tensor box =
+        config_.network.box_input ? boxTensor({data_.val_boxes[i]}) : torch::Tensor();
     sum += chamferMetrics(tensorToCloud(net_->forward(x, {}, box).fine[0]), data_.val_completes[i],
                           0.01, chamfer_.nearest_neighbor)
                .cd_l1;
@@ -260,8 +261,11 @@ void TrainingRun::writeHistogram(const fs::path& path) {
     const std::size_t i = v * data_.partials.size() / views;  // spread over meshes and variants
     const PointCloud& complete = data_.completes[data_.complete_of[i]];
     std::mt19937_64 rng(i);
-    const Batch one = makeBatch({&data_.partials[i]}, {&complete}, config_.network.max_input_points,
-                                config_.gt_points, rng, false, {data_.boxes[i]});
+    const Batch one =
+        makeBatch({&data_.partials[i]}, {&complete}, config_.network.max_input_points,
+                  config_.gt_points, rng, false,
+                  config_.network.box_input ? std::vector<BoxProportions>{data_.boxes[i]}
+                                            : std::vector<BoxProportions>{});
     const PointCloud pred =
         tensorToCloud(net_->forwardPacked(one.packed, one.lengths, one.box).fine[0]);
     const auto nn = bidirectionalNearestNeighbors(pred, complete, chamfer_.nearest_neighbor);
