@@ -7,6 +7,8 @@
 #include <random>
 #include <stdexcept>
 
+#include "lidar_completion/core/hashing.h"
+
 namespace lidar_completion {
 namespace {
 
@@ -32,17 +34,7 @@ double upperWeight(double t) {
 }
 
 std::uint64_t mixSeed(std::uint64_t a, std::uint64_t b) {
-  std::uint64_t z = (a + 0x9E3779B97F4A7C15ull) ^ (b * 0xBF58476D1CE4E5B9ull);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
-
-std::uint64_t hashId(const std::string& id) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : id)
-    h = (h ^ c) * 1099511628211ull;
-  return h;
+  return splitmix64Mix((a + 0x9E3779B97F4A7C15ull) ^ (b * 0xBF58476D1CE4E5B9ull));
 }
 
 /// `mesh` moved and scaled per axis so that its bounding box becomes `target`.
@@ -233,7 +225,7 @@ LibraryMesh makeVariant(const LibraryMesh& source, const ShapeAugmentationConfig
                         const std::vector<const LibraryMesh*>& partners) {
   if (variant < 1)
     throw std::invalid_argument("makeVariant: variant numbers start at 1");
-  const std::uint64_t variant_seed = mixSeed(mixSeed(seed, hashId(source.entry.id)), variant);
+  const std::uint64_t variant_seed = mixSeed(mixSeed(seed, fnv1a(source.entry.id)), variant);
   LibraryMesh out = source;
   double cut_u = 0;
   bool source_is_front = true;

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "lidar_completion/core/folder_lock.h"
+#include "lidar_completion/core/hashing.h"
 #include "lidar_completion/core/io.h"
 #include "lidar_completion/core/parallel.h"
 #include "lidar_completion/sim/kitti.h"
@@ -23,17 +24,8 @@ namespace {
 namespace fs = std::filesystem;
 
 std::uint64_t mix(std::uint64_t a, std::uint64_t b) {
-  std::uint64_t z = a * 0x9E3779B97F4A7C15ull ^ (b + 0x7F4A7C159E3779B9ull + (a << 6) + (a >> 2));
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
-
-std::uint64_t hashString(const std::string& s) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : s)
-    h = (h ^ c) * 1099511628211ull;
-  return h;
+  return splitmix64Mix(a * 0x9E3779B97F4A7C15ull ^
+                       (b + 0x7F4A7C159E3779B9ull + (a << 6) + (a >> 2)));
 }
 
 std::string viewName(std::size_t view) {
@@ -182,7 +174,7 @@ std::optional<nlohmann::json> simulateView(const LibraryMesh& mesh, std::size_t 
                                            const LidarSimulator& simulator,
                                            const DatasetConfig& config, const fs::path& root) {
   for (std::size_t attempt = 0; attempt < config.max_attempts; ++attempt) {
-    const std::uint64_t seed = mix(mix(mix(config.seed, hashString(mesh.entry.id)), view), attempt);
+    const std::uint64_t seed = mix(mix(mix(config.seed, fnv1a(mesh.entry.id)), view), attempt);
     std::mt19937_64 rng(seed);
     std::uniform_real_distribution<double> unit(0.0, 1.0);
     StreetScene scene(config.lidar.mount_height);
@@ -300,7 +292,7 @@ DatasetSummary buildDataset(const MeshLibrary& library, const std::vector<LaserC
   parallelFor(meshes.size(), config.num_threads, [&](std::size_t m) {
     const LibraryMesh& mesh = *meshes[m];
     const fs::path path = root / completePath(mesh), visible = visibleCompletePath(path);
-    const std::uint64_t seed = mix(config.seed, hashString(mesh.entry.id));
+    const std::uint64_t seed = mix(config.seed, fnv1a(mesh.entry.id));
     for (const auto& [p, surface] :
          {std::pair{path, CompleteSurface::kMesh}, std::pair{visible, CompleteSurface::kVisible}}) {
       fs::create_directories(p.parent_path());

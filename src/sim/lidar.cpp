@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "lidar_completion/core/hashing.h"
 #include "lidar_completion/core/parallel.h"
 
 namespace lidar_completion {
@@ -15,10 +16,7 @@ namespace {
 
 /// A uniform number in (0, 1] from a counter (splitmix64 of seed and key).
 double unitUniform(std::uint64_t seed, std::uint64_t key) {
-  std::uint64_t z = seed * 0x9E3779B97F4A7C15ull + key + 0x632BE59BD9B4E019ull;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  z ^= z >> 31;
+  const std::uint64_t z = splitmix64Mix(seed * 0x9E3779B97F4A7C15ull + key + 0x632BE59BD9B4E019ull);
   return (static_cast<double>(z >> 11) + 1.0) * (1.0 / 9007199254740992.0);
 }
 

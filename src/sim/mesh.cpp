@@ -9,6 +9,8 @@
 #include <filesystem>
 #include <random>
 
+#include "lidar_completion/core/hashing.h"
+
 namespace lidar_completion {
 
 double TriangleMesh::area() const {
@@ -57,17 +59,17 @@ std::uint64_t TriangleMesh::geometryHash(double resolution) const {
     const Eigen::Vector3d c = (vertices[t[0]].cast<double>() + vertices[t[1]].cast<double>() +
                                vertices[t[2]].cast<double>()) /
                               3;
-    std::uint64_t h = 1469598103934665603ull;
+    std::uint64_t h = kFnv1aOffset;
     for (int k = 0; k < 3; ++k) {
       const auto q = static_cast<std::int64_t>(std::llround(c[k] / resolution));
-      h = (h ^ static_cast<std::uint64_t>(q)) * 1099511628211ull;
+      h = fnv1aStep(h, static_cast<std::uint64_t>(q));
     }
     keys.push_back(h);
   }
   std::sort(keys.begin(), keys.end());
-  std::uint64_t h = 1469598103934665603ull ^ keys.size();
+  std::uint64_t h = kFnv1aOffset ^ keys.size();
   for (auto k : keys)
-    h = (h ^ k) * 1099511628211ull;
+    h = fnv1aStep(h, k);
   return h;
 }
 

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "lidar_completion/core/hashing.h"
 #include "lidar_completion/sim/lidar.h"
 
 namespace lidar_completion {
@@ -53,10 +54,7 @@ class VisibilityTest {
 };
 
 std::uint64_t batchSeed(std::uint64_t seed, std::size_t batch) {
-  std::uint64_t z = seed + 0x9e3779b97f4a7c15ULL * (batch + 1);  // splitmix64
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
+  return splitmix64Mix(seed + 0x9e3779b97f4a7c15ULL * (batch + 1));
 }
 
 }  // namespace
