@@ -68,16 +68,10 @@ BoxProportions BoxProportions::ofCorners(const BoxCorners& corners) {
 }
 
 BoxProportions BoxProportions::ofCanonicalPoints(const PointCloud& canonical) {
-  if (canonical.empty())
-    throw InvalidInput("box proportions: no points");
-  double y_min = canonical[0].y(), y_max = y_min, z_max = 0;
-  for (const auto& p : canonical) {
-    y_min = std::min(y_min, p.y());
-    y_max = std::max(y_max, p.y());
-    z_max = std::max(z_max, std::abs(p.z()));
-  }
+  const AxisAlignedBox extent = boundingBox(canonical);  // InvalidInput when empty
+  const double z_max = std::max(std::abs(extent.min.z()), std::abs(extent.max.z()));
   constexpr double kSmallest = 1e-3;
-  return {std::max(kSmallest, 2 * z_max), std::max(kSmallest, y_max - y_min)};
+  return {std::max(kSmallest, 2 * z_max), std::max(kSmallest, extent.extent().y())};
 }
 
 namespace {

@@ -83,14 +83,12 @@ Extent extentAlong(const PointCloud& points, const Eigen::Vector2d& axis,
   return e;
 }
 
-/// The points in the lowest `band` of the cloud's height, or all of them when fewer than 10 are.
-PointCloud lowestBand(const PointCloud& points, double band) {
+/// The points in the lowest `band` of the height from z_low to z_high (the cloud's), or all of
+/// them when fewer than 10 are.
+PointCloud lowestBand(const PointCloud& points, double z_low, double z_high, double band) {
   if (band >= 1)
     return points;
-  const auto [low, high] = std::minmax_element(
-      points.begin(), points.end(),
-      [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return a.z() < b.z(); });
-  const double top = low->z() + band * (high->z() - low->z());
+  const double top = z_low + band * (z_high - z_low);
   PointCloud kept;
   for (const auto& p : points) {
     if (p.z() <= top)
@@ -161,7 +159,11 @@ OrientedBox fitVehicleBox(const PointCloud& points, const Eigen::Vector2d& senso
                           const VehicleBoxConfig& config) {
   config.validate();
   requireFiniteNonEmpty(view(points), "vehicle box input");
-  double yaw = lShapeYaw(lowestBand(points, config.heading_band), config.heading_min_distance);
+  const auto [low, high] = std::minmax_element(
+      points.begin(), points.end(),
+      [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return a.z() < b.z(); });
+  double yaw = lShapeYaw(lowestBand(points, low->z(), high->z(), config.heading_band),
+                         config.heading_min_distance);
   Eigen::Vector2d along(std::cos(yaw), std::sin(yaw)), across(-along.y(), along.x());
   Extent length = extentAlong(points, along, sensor), width = extentAlong(points, across, sensor);
   const Eigen::Vector2d centre =
@@ -182,9 +184,6 @@ OrientedBox fitVehicleBox(const PointCloud& points, const Eigen::Vector2d& senso
   length.grow(config.min_seen_length, config.prior_length, config.seen_length_margin,
               width.size() >= config.min_end_face_width && length.size() < config.min_seen_length);
   width.grow(config.min_seen_width, config.prior_width, config.seen_width_margin, true);
-  const auto [low, high] = std::minmax_element(
-      points.begin(), points.end(),
-      [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return a.z() < b.z(); });
   OrientedBox box;
   const Eigen::Vector2d c =
       along * (length.lo + length.hi) / 2 + across * (width.lo + width.hi) / 2;

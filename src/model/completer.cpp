@@ -23,8 +23,8 @@ std::string libtorchVersion() {
          std::to_string(TORCH_VERSION_PATCH);
 }
 
+/// `cloud` was checked by Completer::complete (finite, not empty).
 torch::Tensor toInput(const PointCloud& cloud, int max_points) {
-  requireFiniteNonEmpty(view(cloud), "completion input");
   return cloudToTensor(fixedSubset(cloud, static_cast<std::size_t>(max_points)),
                        /*single_precision=*/true);
 }
