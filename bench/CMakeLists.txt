@@ -33,3 +33,14 @@ target_link_libraries(bench_segmentation PRIVATE lidar_completion_sim lidar_comp
   CLI11::CLI11)
 target_compile_definitions(bench_segmentation PRIVATE LC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(bench_segmentation PRIVATE ${LC_WARNINGS})
+
+# An experiment's probe, not a benchmark: the global feature fitted at test time (session 24,
+# docs/RESULTS.md, "Fitting the global feature at test time").
+add_executable(test_time_fit_probe test_time_fit_probe.cpp)
+target_link_libraries(test_time_fit_probe PRIVATE lidar_completion_losses lidar_completion_model
+  lidar_completion_sim CLI11::CLI11)
+target_compile_options(test_time_fit_probe PRIVATE ${LC_WARNINGS})
+
+add_executable(bench_bf16_products bench_bf16_products.cpp)
+target_link_libraries(bench_bf16_products PRIVATE lidar_completion_model)
+target_compile_options(bench_bf16_products PRIVATE ${LC_WARNINGS})

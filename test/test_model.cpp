@@ -132,7 +132,26 @@ TEST(Networks, SegmentMaxEqualsSegmentReduceAndThePaddedMax) {
 
 // bfloat16 training products: close to float32 in training mode (outputs and gradients), and
 // float32 exactly in eval mode, so validation and the node see the float32 network.
+// The probe says what a long bfloat16 product measures: within 1% of float64 where products
+// accumulate in float32, and far off (a stalled running sum) where they do not.
+TEST(Networks, TheBFloat16ProbeAgreesWithALongProduct) {
+  torch::manual_seed(3);
+  const torch::Tensor a = torch::rand({32, 16384}), b = torch::rand({16384, 32});
+  const torch::Tensor exact = torch::mm(a.to(torch::kDouble), b.to(torch::kDouble));
+  const torch::Tensor low = torch::mm(a.to(torch::kBFloat16), b.to(torch::kBFloat16));
+  const double error = ((low.to(torch::kDouble) - exact).norm() / exact.norm()).item<double>();
+  if (bfloat16ProductsAccumulateInFloat())
+    EXPECT_LT(error, 0.01);
+  else
+    EXPECT_GT(error, 0.05);
+}
+
 TEST(Networks, BFloat16TrainingProductsStayCloseAndEvalIsFloat32) {
+  if (!bfloat16ProductsAccumulateInFloat()) {
+    // The trainer does not use them here (Trainer.BFloat16ProductsTrainLikeFloat32 checks the
+    // fallback); TheBFloat16ProbeAgreesWithALongProduct checks the probe on this CPU.
+    GTEST_SKIP() << "this CPU's bfloat16 products accumulate in bfloat16 (no AVX-512)";
+  }
   torch::manual_seed(8);
   for (const NetworkConfig& config : {NetworkConfig::seeded(), NetworkConfig::foldingnet()}) {
     SCOPED_TRACE(config.architecture);
@@ -253,6 +272,38 @@ TEST(Networks, BoxInputStartsAsTheNetworkWithoutItAndThenReadsTheBox) {
   EXPECT_TRUE(torch::equal(a->forward(x).fine, a->forward(x, {}, box).fine));
 }
 
+// The mirror encoder's global feature is the encoder's on the input with its mirror image, so
+// a car seen from its left and the same car seen from its right get the same feature; each
+// element of a ragged batch reads only its own points.
+TEST(Networks, TheMirrorEncoderCannotTellWhichSideWasSeen) {
+  torch::manual_seed(9);
+  NetworkConfig config = NetworkConfig::seeded();
+  config.mirror_encoder = true;
+  CompletionNet net(config);
+  torch::NoGradGuard no_grad;
+  const torch::Tensor a = torch::rand({70, 3}) - 0.5, b = torch::rand({40, 3}) - 0.5;
+  const torch::Tensor flip = torch::tensor({1.0f, 1.0f, -1.0f});
+  const torch::Tensor packed = torch::cat({a, b}), lengths = torch::tensor({70, 40}, torch::kLong);
+  const Encoding mirrored = net->encodeWithMirror(packed, lengths);
+  const Encoding flipped = net->encodeWithMirror(torch::cat({a * flip, b}), lengths);
+  EXPECT_TRUE(torch::allclose(mirrored.global, flipped.global, 1e-6, 1e-6));
+  const Encoding plain = net->encodePacked(packed, lengths);
+  EXPECT_GT((mirrored.global - plain.global).abs().max().item<float>(), 1e-4);
+  // Element 1 alone, encoded with its mirror image appended by hand.
+  const Encoding b_alone =
+      net->encodePacked(torch::cat({b, b * flip}), torch::tensor({80}, torch::kLong));
+  EXPECT_TRUE(torch::allclose(mirrored.global[1], b_alone.global[0], 1e-6, 1e-6));
+  ASSERT_EQ(mirrored.point_features.size(0), 110);
+  EXPECT_TRUE(torch::allclose(mirrored.point_features.narrow(0, 70, 40),
+                              b_alone.point_features.narrow(0, 0, 40), 1e-6, 1e-6));
+  // forward uses it: the completion of the batch is that of each element alone.
+  const torch::Tensor fine = net->forwardPacked(packed, lengths).fine;
+  EXPECT_TRUE(torch::allclose(fine[1], net->forward(b.unsqueeze(0)).fine[0], 1e-5, 1e-5));
+  config.mirror_encoder = false;
+  CompletionNet without(config);
+  EXPECT_EQ(net->parameterCount(), without->parameterCount());
+}
+
 TEST(Networks, ConfigKeysAreReadOnceAndCheckedByName) {
   const YAML::Node node =
       YAML::Load("{architecture: seeded, input_seeds: 16, mirror_seeds: false}");
@@ -274,6 +325,13 @@ TEST(Networks, ConfigKeysAreReadOnceAndCheckedByName) {
   EXPECT_THROW(NetworkConfig::fromYaml(YAML::Load("{architecture: torchscript, box_input: true}"))
                    .validate(),
                std::invalid_argument);
+  EXPECT_FALSE(back.mirror_encoder);  // the default, and every manifest written before the key
+  EXPECT_TRUE(NetworkConfig::fromYaml(YAML::Load("{architecture: seeded, mirror_encoder: true}"))
+                  .mirror_encoder);
+  EXPECT_THROW(
+      NetworkConfig::fromYaml(YAML::Load("{architecture: torchscript, mirror_encoder: true}"))
+          .validate(),
+      std::invalid_argument);
   try {
     NetworkConfig::fromYaml(YAML::Load("{architecture: seeded, seeds: 3}"));
     ADD_FAILURE() << "an unknown key must be refused";

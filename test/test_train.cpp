@@ -362,12 +362,19 @@ TEST(Trainer, BFloat16ProductsTrainLikeFloat32) {
   const TrainResult r = train(bf16, false);
   expectSameLosses(a / "log.csv", b / "log.csv", 15, 0.05);
   const auto la = losses(a / "log.csv"), lb = losses(b / "log.csv");
-  EXPECT_NE(la, lb) << "bfloat16 did not take effect";
+  // Where bfloat16 products would accumulate in bfloat16 (AVX2 CPUs), the run falls back to
+  // float32 products: the same losses, and the manifest says so.
+  const bool native = bfloat16ProductsAccumulateInFloat();
+  if (native)
+    EXPECT_NE(la, lb) << "bfloat16 did not take effect";
+  else
+    EXPECT_EQ(la, lb) << "the fallback to float32 products did not take effect";
   ModelManifest manifest;
   const CompletionNet saved = loadNetwork(r.model_path, manifest);
   for (const auto& p : saved->parameters())
     EXPECT_EQ(p.scalar_type(), torch::kFloat);
-  EXPECT_EQ(manifest.training_matmul_dtype, "bfloat16");  // how it was trained is recorded
+  // How it was trained is recorded.
+  EXPECT_EQ(manifest.training_matmul_dtype, native ? "bfloat16" : "float32");
   EXPECT_EQ(ModelManifest::load((a / "model.yaml").string()).training_matmul_dtype, "float32");
   fs::remove_all(a);
   fs::remove_all(b);

@@ -64,6 +64,11 @@ void NetworkConfig::validate() const {
         "network.box_input is for the native architectures: a TorchScript module takes points "
         "only");
   }
+  if (mirror_encoder && architecture == "torchscript") {
+    throw std::invalid_argument(
+        "network.mirror_encoder is for the native architectures: a TorchScript module brings "
+        "its own encoder");
+  }
   if (architecture != "seeded" && input_seeds != 0) {
     throw std::invalid_argument("network.input_seeds is for the seeded architecture only, got " +
                                 std::to_string(input_seeds) + " with " + architecture);
@@ -183,6 +188,10 @@ NetworkConfig NetworkConfig::fromYaml(const YAML::Node& node) {
         c.box_input = kv.second.as<bool>();
         continue;
       }
+      if (key == "mirror_encoder") {
+        c.mirror_encoder = kv.second.as<bool>();
+        continue;
+      }
       bool known = false;
       for (const auto& [name, field] : intKeys()) {
         if (key == name)
@@ -211,6 +220,7 @@ void NetworkConfig::toYaml(YAML::Emitter& y) const {
   if (architecture == "seeded")
     y << YAML::Key << "mirror_seeds" << YAML::Value << mirror_seeds;
   y << YAML::Key << "box_input" << YAML::Value << box_input;
+  y << YAML::Key << "mirror_encoder" << YAML::Value << mirror_encoder;
   y << YAML::Key << "output_points" << YAML::Value << outputPoints();
 }
 

@@ -134,6 +134,25 @@ Encoding CompletionNetImpl::encodePacked(const torch::Tensor& packed,
   return {segmentMax(f2, lengths).to(torch::kFloat), f2};  // [B, G], [P, G]
 }
 
+Encoding CompletionNetImpl::encodeWithMirror(const torch::Tensor& packed,
+                                             const torch::Tensor& lengths) {
+  // Element b's rows, then their mirror images: each element stays one contiguous segment.
+  const std::int64_t rows = packed.size(0);
+  const torch::Tensor offsets = lengths.cumsum(0) - lengths;  // [B]
+  const torch::Tensor element =
+      torch::repeat_interleave(torch::arange(lengths.size(0), lengths.options()), lengths);
+  const torch::Tensor own_rows = torch::arange(rows, lengths.options()) +
+                                 offsets.index_select(0, element);  // in the doubled packing
+  const torch::Tensor mirror_rows = own_rows + lengths.index_select(0, element);
+  const torch::Tensor flip = torch::tensor({1.0f, 1.0f, -1.0f}, packed.options());
+  torch::Tensor doubled = torch::empty({2 * rows, 3}, packed.options());
+  doubled.index_copy_(0, own_rows, packed.detach());
+  doubled.index_copy_(0, mirror_rows, packed.detach() * flip);
+  Encoding encoding = encodePacked(doubled, lengths * 2);
+  encoding.point_features = encoding.point_features.index_select(0, own_rows);
+  return encoding;
+}
+
 torch::Tensor CompletionNetImpl::encodePadded(const torch::Tensor& points,
                                               const torch::Tensor& lengths) {
   torch::Tensor mask;  // [B, N, 1] true on real points; undefined when every point is real
@@ -156,6 +175,25 @@ torch::Tensor CompletionNetImpl::encodePadded(const torch::Tensor& points,
 torch::Tensor CompletionNetImpl::foldTail(const torch::Tensor& hidden, torch::nn::Linear& second,
                                           torch::nn::Linear& third) {
   return project(third, torch::relu(project(second, torch::relu(hidden)))).to(torch::kFloat);
+}
+
+bool bfloat16ProductsAccumulateInFloat() {
+  static const bool accumulates_in_float = [] {
+    torch::NoGradGuard no_grad;
+    // Fixed values in [0, 1), no random draw; large enough for libtorch to route the product
+    // as the network's (oneDNN where it can). Rounding the inputs alone costs ~0.3%; a
+    // bfloat16 running sum stalls and loses most of it (a sum of ones in blocks would not).
+    const torch::Tensor a =
+        (torch::arange(64 * 8192, torch::kLong) * 7919 % 1000).to(torch::kFloat).view({64, 8192}) /
+        1000.0;
+    // Both operands row-major ([64, K] x [K, 64]): the layout whose fallback sums in bfloat16
+    // (with the second operand transposed the fallback sums in float32).
+    const torch::Tensor b = a.t().contiguous();
+    const torch::Tensor exact = torch::mm(a, b);
+    const torch::Tensor low = torch::mm(a.to(torch::kBFloat16), b.to(torch::kBFloat16));
+    return ((low.to(torch::kFloat) - exact).norm() / exact.norm()).item<double>() < 0.01;
+  }();
+  return accumulates_in_float;
 }
 
 void CompletionNetImpl::setTrainingMatmulDtype(torch::ScalarType dtype) {
@@ -211,7 +249,8 @@ NetworkOutput CompletionNetImpl::forwardPacked(const torch::Tensor& packed,
   TORCH_CHECK(lengths.min().item<std::int64_t>() >= 1, "every element needs at least one point");
   TORCH_CHECK(lengths.sum().item<std::int64_t>() == packed.size(0),
               "lengths must sum to the packed rows");
-  Encoding encoding = encodePacked(packed, lengths);
+  Encoding encoding =
+      config_.mirror_encoder ? encodeWithMirror(packed, lengths) : encodePacked(packed, lengths);
   if (config_.box_input) {
     TORCH_CHECK(
         box.defined() && box.dim() == 2 && box.size(0) == lengths.size(0) && box.size(1) == 2,
@@ -220,6 +259,11 @@ NetworkOutput CompletionNetImpl::forwardPacked(const torch::Tensor& packed,
         lengths.size(0));
     encoding.global = encoding.global + boxFeature(box);
   }
+  return decodePacked(encoding, packed, lengths);
+}
+
+NetworkOutput CompletionNetImpl::decodePacked(const Encoding& encoding, const torch::Tensor& packed,
+                                              const torch::Tensor& lengths) {
   if (config_.architecture == "foldingnet")
     return decodeFolding(encoding);
   const std::int64_t batch = lengths.size(0), s2 = grid_.size(0);

@@ -407,21 +407,34 @@ void saveModel(const TrainConfig& config, const TrainProgress& p, TrainResult& r
 
 }  // namespace
 
-TrainResult train(const TrainConfig& config, bool resume,
+namespace {
+
+/// The products' dtype this CPU can honour: bfloat16 only where its products accumulate in
+/// float32; otherwise float32 with a warning, and the manifest records float32.
+TrainConfig withUsableMatmulDtype(TrainConfig config) {
+  if (config.training_matmul_dtype == "bfloat16" && !bfloat16ProductsAccumulateInFloat()) {
+    std::fprintf(stderr,
+                 "train: warning: training_matmul_dtype bfloat16, but this CPU's bfloat16 "
+                 "products accumulate in bfloat16 (no AVX-512: 7-18%% off on long sums, and slower "
+                 "than float32); training with float32 products\n");
+    config.training_matmul_dtype = "float32";
+  }
+  return config;
+}
+
+}  // namespace
+
+TrainResult train(const TrainConfig& requested, bool resume,
                   const std::function<void(const TrainProgress&)>& progress,
                   const DistributedConfig& distributed) {
-  config.validate();
+  requested.validate();
+  const TrainConfig config = withUsableMatmulDtype(requested);
   const auto t0 = std::chrono::steady_clock::now();
   const std::unique_ptr<DataParallel> dp = joinDataParallel(config, distributed);
   const bool lead = !dp || dp->rank() == 0;  // writes the log, checkpoints and the model
   if (config.tune_allocator)
     tuneAllocatorForTorch();
   setComputeThreads(config.num_threads);
-  if (config.training_matmul_dtype == "bfloat16" && !__builtin_cpu_supports("avx512bf16")) {
-    std::fprintf(stderr,
-                 "train: warning: training_matmul_dtype bfloat16 on a CPU without AVX512-BF16: "
-                 "its products are emulated and may be slower than float32\n");
-  }
   torch::manual_seed(config.seed);
   const fs::path out(config.out_dir);
   fs::create_directories(out);

@@ -53,6 +53,11 @@ struct NetworkConfig {
   /// (and in every manifest written before it existed). On the simulated cars it made unseen
   /// cars worse: the proportions name the training car (docs/RESULTS.md, session 23).
   bool box_input = false;
+  /// The encoder reads the input and its mirror image (canonical z -> -z) as one cloud, so the
+  /// global feature does not depend on which side of the car was seen; the per-point features
+  /// stay those of the input's own points. Not for torchscript. Off by default (and in every
+  /// manifest written before it existed).
+  bool mirror_encoder = false;
 
   /// Seeds of the folding: coarse_points (+ input_seeds, x2 with mirror_seeds, for seeded).
   int seedCount() const;

@@ -33,6 +33,13 @@ torch::Tensor packPoints(const torch::Tensor& points, const torch::Tensor& lengt
 /// (bfloat16) the time, forward and backward (its CPU kernel is serial; docs/BENCHMARKS.md).
 torch::Tensor segmentMax(const torch::Tensor& features, const torch::Tensor& lengths);
 
+/// Whether this CPU's bfloat16 matrix products accumulate in float32, as oneDNN's do on AVX-512
+/// CPUs. Elsewhere (AVX2 only) libtorch 1.13 falls back to products that accumulate in bfloat16:
+/// a long sum stalls, products over 4k-32k rows lose 7-18% (measured in session 24) and run
+/// 5-13x slower than float32. Probed once per process by one such product against float32's;
+/// the trainer falls back to float32 products where it is false.
+bool bfloat16ProductsAccumulateInFloat();
+
 class CompletionNetImpl : public torch::nn::Module {
  public:
   explicit CompletionNetImpl(const NetworkConfig& config);
@@ -43,8 +50,16 @@ class CompletionNetImpl : public torch::nn::Module {
   /// must be given to a box_input network.
   NetworkOutput forwardPacked(const torch::Tensor& packed, const torch::Tensor& lengths,
                               const torch::Tensor& box = {});
+  /// The decoder alone: the completion of an encoding (its global feature already holds the box
+  /// term of a box_input network) and the packed input it came from (the seeded network's
+  /// observed seeds). forwardPacked = encodePacked, then decodePacked.
+  NetworkOutput decodePacked(const Encoding& encoding, const torch::Tensor& packed,
+                             const torch::Tensor& lengths);
   /// The PointNet encoder on packed points, max-pooled per element (segment max).
   Encoding encodePacked(const torch::Tensor& packed, const torch::Tensor& lengths);
+  /// encodePacked on each element's points and their mirror images (canonical z -> -z) as one
+  /// cloud (NetworkConfig::mirror_encoder); point_features [P, G] are the input rows' own.
+  Encoding encodeWithMirror(const torch::Tensor& packed, const torch::Tensor& lengths);
   /// The same encoder on a padded batch with masked max-pooling: the reference the packed path
   /// is tested against (it spends its work on padding, so training does not use it).
   torch::Tensor encodePadded(const torch::Tensor& points, const torch::Tensor& lengths);

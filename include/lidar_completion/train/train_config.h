@@ -91,7 +91,9 @@ struct TrainConfig {
   /// float32 | bfloat16: the dtype of the network's large matrix products during training
   /// steps (CompletionNetImpl::setTrainingMatmulDtype). bfloat16 needs a CPU with AVX512-BF16
   /// to be fast (1.7x per step on the project's EPYC, docs/BENCHMARKS.md); parameters, Adam's
-  /// state, the loss, validation and the saved model stay float32.
+  /// state, the loss, validation and the saved model stay float32. On a CPU whose bfloat16
+  /// products accumulate in bfloat16 (AVX2 only: bfloat16ProductsAccumulateInFloat) training
+  /// warns and uses float32, and the manifest records float32.
   std::string training_matmul_dtype = "float32";
 
   /// Reads config/train/NAME.yaml (keys as the fields; `network:` and `loss:` as maps). Throws
