@@ -15,6 +15,7 @@
 #include <sstream>
 #include <vector>
 
+#include "lidar_completion/model/networks.h"
 #include "lidar_completion/train/trainer.h"
 
 namespace lc = lidar_completion;
@@ -38,7 +39,10 @@ PathResult runPath(lc::TrainConfig config, const std::string& path, int warmup) 
   config.out_dir = (std::filesystem::temp_directory_path() / ("bench_train_" + path)).string();
   std::filesystem::remove_all(config.out_dir);
   config.val_every = config.checkpoint_every = config.steps + 1;  // time steps, not validation
-  PathResult r{path, config.training_matmul_dtype, {}};
+  // The trainer uses float32 products where bfloat16 ones would sum in bfloat16: say so.
+  const bool fallback =
+      config.training_matmul_dtype == "bfloat16" && !lc::bfloat16ProductsAccumulateInFloat();
+  PathResult r{path, fallback ? "float32 (bfloat16 asked)" : config.training_matmul_dtype, {}};
   lc::train(config, false, [&](const lc::TrainProgress& p) {
     if (p.step > warmup)
       r.steps.push_back(p.times);

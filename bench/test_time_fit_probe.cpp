@@ -20,28 +20,84 @@ namespace lc = lidar_completion;
 
 namespace {
 
+struct FitOptions {
+  std::string mode = "partial";  ///< oracle: the whole truth; partial: the input and its mirror
+  int steps = 30;
+  double lr = 1e-2;
+  double anchor = 0.0;          ///< lambda of |g - g0|^2 / |g0|^2
+  double reverse_weight = 0.0;  ///< partial: weight of the completion -> target term
+};
+
 torch::Tensor meanDistance(const lc::NearestPairs& p, bool reverse) {
   const torch::Tensor sq = reverse ? p.gt_to_pred_squared : p.pred_to_gt_squared;
   return sq.sqrt().mean();
 }
 
+/// What the global feature is fitted to: [1, M, 3].
+torch::Tensor fitTarget(const FitOptions& o, const torch::Tensor& input,
+                        const lc::PointCloud& truth) {
+  if (o.mode == "oracle")
+    return lc::cloudToTensor(lc::fixedSubset(truth, 4096), true);
+  const torch::Tensor flip = torch::tensor({1.0f, 1.0f, -1.0f});  // canonical z is lateral
+  return torch::cat({input, input * flip}, 0).unsqueeze(0);
+}
+
+/// The completion [1, K, 3] after fitting the global feature of `enc` to `target` by Adam; the
+/// weights and the per-point features stay fixed.
+torch::Tensor fitGlobalFeature(lc::CompletionNet& net, const lc::Encoding& enc,
+                               const torch::Tensor& input, const torch::Tensor& lengths,
+                               const torch::Tensor& target, const FitOptions& o) {
+  const torch::Tensor g0 = enc.global.detach();
+  torch::Tensor g = g0.clone().requires_grad_(true);
+  torch::optim::Adam adam({g}, torch::optim::AdamOptions(o.lr));
+  lc::ChamferOptions chamfer;
+  chamfer.both_directions = o.mode == "oracle" || o.reverse_weight > 0;
+  const double reverse_weight = o.mode == "oracle" ? 1.0 : o.reverse_weight;
+  for (int s = 0; s < o.steps; ++s) {
+    const torch::Tensor fine = net->decodePacked({g, enc.point_features}, input, lengths).fine;
+    const lc::NearestPairs pairs = lc::nearestPairs(target, fine, chamfer);
+    torch::Tensor loss = meanDistance(pairs, false);
+    if (chamfer.both_directions)
+      loss = loss + reverse_weight * meanDistance(pairs, true);
+    if (o.anchor > 0)
+      loss = loss + o.anchor * (g - g0).pow(2).sum() / g0.pow(2).sum();
+    adam.zero_grad();
+    loss.backward();
+    adam.step();
+  }
+  torch::NoGradGuard no_grad;
+  return net->decodePacked({g.detach(), enc.point_features}, input, lengths).fine;
+}
+
+struct Scores {
+  lc::ChamferMetrics raw, projected;
+};
+
+Scores score(const torch::Tensor& fine, const lc::PointCloud& partial,
+             const lc::PointCloud& truth) {
+  lc::SurfaceProjectionConfig projection;  // the node's default radius, 0.05
+  const lc::PointCloud cloud = lc::tensorToCloud(fine);
+  return {lc::chamferMetrics(cloud, truth),
+          lc::chamferMetrics(lc::projectOntoMeasuredSurface(cloud, partial, projection), truth)};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"test-time fitting probe"};
-  std::string model, data, split = "val", mode = "partial", csv;
-  int limit = 64, steps = 30, stride = 1;
-  double lr = 1e-2, lambda = 0.0, reverse_weight = 0.0;
+  CLI::App app{"test-time fit of the global feature: a probe"};
+  std::string model, data, split = "val", csv;
+  int limit = 64, stride = 1;
+  FitOptions o;
   app.add_option("--model", model)->required();
   app.add_option("--data", data)->required();
   app.add_option("--split", split);
-  app.add_option("--mode", mode);
-  app.add_option("--limit", limit);
-  app.add_option("--stride", stride);
-  app.add_option("--steps", steps);
-  app.add_option("--lr", lr);
-  app.add_option("--lambda", lambda);
-  app.add_option("--reverse-weight", reverse_weight);
+  app.add_option("--mode", o.mode)->check(CLI::IsMember({"oracle", "partial"}));
+  app.add_option("--limit", limit)->check(CLI::PositiveNumber);
+  app.add_option("--stride", stride)->check(CLI::PositiveNumber);
+  app.add_option("--steps", o.steps)->check(CLI::NonNegativeNumber);
+  app.add_option("--lr", o.lr)->check(CLI::PositiveNumber);
+  app.add_option("--lambda", o.anchor)->check(CLI::NonNegativeNumber);
+  app.add_option("--reverse-weight", o.reverse_weight)->check(CLI::NonNegativeNumber);
   app.add_option("--csv", csv);
   CLI11_PARSE(app, argc, argv);
   torch::manual_seed(1);
@@ -53,74 +109,40 @@ int main(int argc, char** argv) {
     p.requires_grad_(false);
   const auto reader = lc::DatasetReader::open(data, split, lc::CompleteSurface::kVisible);
   std::FILE* out = csv.empty() ? nullptr : std::fopen(csv.c_str(), "w");
+  if (!csv.empty() && !out) {
+    std::fprintf(stderr, "cannot write %s\n", csv.c_str());
+    return 1;
+  }
   if (out)
     std::fprintf(out, "i,mesh,points,base_cd,base_proj_cd,fit_cd,fit_proj_cd,base_f1,fit_f1\n");
-  lc::SurfaceProjectionConfig projection;
-  projection.radius = 0.05;
   double sum_base = 0, sum_fit = 0, sum_base_p = 0, sum_fit_p = 0;
   int n = 0;
-  for (std::size_t i = 0; i < reader.samples().size() && n < limit; i += stride) {
+  for (std::size_t i = 0; i < reader.samples().size() && n < limit; i += stride, ++n) {
     const lc::PointCloud partial = reader.partial(i), truth = reader.complete(i);
     const torch::Tensor input =
         lc::cloudToTensor(lc::fixedSubset(partial, 2048), true).squeeze(0);  // [N, 3]
     const torch::Tensor lengths = torch::tensor({input.size(0)}, torch::kLong);
     lc::Encoding enc = net->encodePacked(input, lengths);
-    enc.global = enc.global.detach();
-    enc.point_features = enc.point_features.detach();
-    const torch::Tensor g0 = enc.global.clone();
-    const torch::Tensor base = net->decodePacked(enc, input, lengths).fine.detach();
-    torch::Tensor target;
-    if (mode == "oracle") {
-      target = lc::cloudToTensor(lc::fixedSubset(truth, 4096), true);  // [1, M, 3]
-    } else {
-      const torch::Tensor flip = torch::tensor({1.0f, 1.0f, -1.0f});
-      target = torch::cat({input, input * flip}, 0).unsqueeze(0);
-    }
-    torch::Tensor g = g0.clone().requires_grad_(true);
-    torch::optim::Adam opt({g}, torch::optim::AdamOptions(lr));
-    for (int s = 0; s < steps; ++s) {
-      lc::Encoding e{g, enc.point_features};
-      const torch::Tensor fine = net->decodePacked(e, input, lengths).fine;
-      lc::ChamferOptions options;
-      options.both_directions = mode == "oracle" || reverse_weight > 0;
-      const lc::NearestPairs pairs = lc::nearestPairs(target, fine, options);
-      torch::Tensor loss = meanDistance(pairs, false);
-      if (mode == "oracle")
-        loss = loss + meanDistance(pairs, true);
-      else if (reverse_weight > 0)
-        loss = loss + reverse_weight * meanDistance(pairs, true);
-      if (lambda > 0)
-        loss = loss + lambda * (g - g0).pow(2).sum() / g0.pow(2).sum();
-      opt.zero_grad();
-      loss.backward();
-      opt.step();
-    }
-    torch::Tensor fitted;
-    {
-      torch::NoGradGuard no_grad;
-      lc::Encoding e{g.detach(), enc.point_features};
-      fitted = net->decodePacked(e, input, lengths).fine;
-    }
-    const lc::PointCloud base_cloud = lc::tensorToCloud(base),
-                         fit_cloud = lc::tensorToCloud(fitted);
-    const auto mb = lc::chamferMetrics(base_cloud, truth),
-               mf = lc::chamferMetrics(fit_cloud, truth);
-    const auto mbp =
-        lc::chamferMetrics(lc::projectOntoMeasuredSurface(base_cloud, partial, projection), truth);
-    const auto mfp =
-        lc::chamferMetrics(lc::projectOntoMeasuredSurface(fit_cloud, partial, projection), truth);
-    sum_base += mb.cd_l1;
-    sum_fit += mf.cd_l1;
-    sum_base_p += mbp.cd_l1;
-    sum_fit_p += mfp.cd_l1;
-    ++n;
+    enc = {enc.global.detach(), enc.point_features.detach()};
+    const Scores base = score(net->decodePacked(enc, input, lengths).fine.detach(), partial, truth);
+    const Scores fit = score(
+        fitGlobalFeature(net, enc, input, lengths, fitTarget(o, input, truth), o), partial, truth);
+    sum_base += base.raw.cd_l1;
+    sum_fit += fit.raw.cd_l1;
+    sum_base_p += base.projected.cd_l1;
+    sum_fit_p += fit.projected.cd_l1;
     if (out)
       std::fprintf(out, "%zu,%s,%zu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n", i,
-                   reader.samples()[i].mesh_id.c_str(), partial.size(), mb.cd_l1 * 1e3,
-                   mbp.cd_l1 * 1e3, mf.cd_l1 * 1e3, mfp.cd_l1 * 1e3, mbp.f_score, mfp.f_score);
+                   reader.samples()[i].mesh_id.c_str(), partial.size(), base.raw.cd_l1 * 1e3,
+                   base.projected.cd_l1 * 1e3, fit.raw.cd_l1 * 1e3, fit.projected.cd_l1 * 1e3,
+                   base.projected.f_score, fit.projected.f_score);
   }
   if (out)
     std::fclose(out);
+  if (n == 0) {
+    std::fprintf(stderr, "no views in %s (split %s)\n", data.c_str(), split.c_str());
+    return 1;
+  }
   std::printf("n %d base %.3f fit %.3f | projected base %.3f fit %.3f\n", n, sum_base / n * 1e3,
               sum_fit / n * 1e3, sum_base_p / n * 1e3, sum_fit_p / n * 1e3);
   return 0;
