@@ -36,8 +36,8 @@ torch::Tensor segmentMax(const torch::Tensor& features, const torch::Tensor& len
 /// Whether this CPU's bfloat16 matrix products accumulate in float32, as oneDNN's do on AVX-512
 /// CPUs. Elsewhere (AVX2 only) libtorch 1.13 falls back to products that accumulate in bfloat16:
 /// a long sum stalls, products over 4k-32k rows lose 7-18% and run 12-17x slower than float32
-/// (measured in session 24, docs/BENCHMARKS.md). Probed once per process by one such product against float32's;
-/// the trainer falls back to float32 products where it is false.
+/// (measured in session 24, docs/BENCHMARKS.md). Probed once per process by one such product
+/// against float32's; the trainer falls back to float32 products where it is false.
 bool bfloat16ProductsAccumulateInFloat();
 
 class CompletionNetImpl : public torch::nn::Module {
