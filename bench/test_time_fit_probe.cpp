@@ -47,7 +47,7 @@ torch::Tensor fitTarget(const FitOptions& o, const torch::Tensor& input,
 torch::Tensor fitGlobalFeature(lc::CompletionNet& net, const lc::Encoding& enc,
                                const torch::Tensor& input, const torch::Tensor& lengths,
                                const torch::Tensor& target, const FitOptions& o) {
-  const torch::Tensor g0 = enc.global.detach();
+  const torch::Tensor g0 = enc.global;  // detached by the caller
   torch::Tensor g = g0.clone().requires_grad_(true);
   torch::optim::Adam adam({g}, torch::optim::AdamOptions(o.lr));
   lc::ChamferOptions chamfer;

@@ -11,6 +11,11 @@ torch::nn::Linear linear(int in, int out, bool bias = true) {
   return torch::nn::Linear(torch::nn::LinearOptions(in, out).bias(bias));
 }
 
+/// Points [..., 3] mirrored across the car's length-up plane: canonical z (lateral) -> -z.
+torch::Tensor mirrored(const torch::Tensor& points) {
+  return points * torch::tensor({1.0f, 1.0f, -1.0f}, points.options());
+}
+
 /// Per element, `count` rows of the packed points chosen by farthest point sampling (all rows,
 /// repeated cyclically, when the element has fewer): int64 [B * count] indices into packed.
 torch::Tensor farthestSeedRows(const torch::Tensor& packed, const torch::Tensor& lengths,
@@ -144,10 +149,9 @@ Encoding CompletionNetImpl::encodeWithMirror(const torch::Tensor& packed,
   const torch::Tensor own_rows = torch::arange(rows, lengths.options()) +
                                  offsets.index_select(0, element);  // in the doubled packing
   const torch::Tensor mirror_rows = own_rows + lengths.index_select(0, element);
-  const torch::Tensor flip = torch::tensor({1.0f, 1.0f, -1.0f}, packed.options());
   torch::Tensor doubled = torch::empty({2 * rows, 3}, packed.options());
   doubled.index_copy_(0, own_rows, packed.detach());
-  doubled.index_copy_(0, mirror_rows, packed.detach() * flip);
+  doubled.index_copy_(0, mirror_rows, mirrored(packed.detach()));
   Encoding encoding = encodePacked(doubled, lengths * 2);
   encoding.point_features = encoding.point_features.index_select(0, own_rows);
   return encoding;
@@ -337,9 +341,7 @@ std::pair<torch::Tensor, torch::Tensor> CompletionNetImpl::seeds(const Encoding&
   std::vector<torch::Tensor> parts{seed_kind_[0].expand({batch, c.coarse_points, -1}),
                                    local + seed_kind_[1]};
   if (c.mirror_seeds) {
-    const torch::Tensor flip =
-        torch::tensor({1.0f, 1.0f, -1.0f}, observed.options());  // canonical z is lateral
-    points.push_back(observed * flip);
+    points.push_back(mirrored(observed));
     parts.push_back(local + seed_kind_[2]);
   }
   return {torch::cat(points, 1), torch::cat(parts, 1)};

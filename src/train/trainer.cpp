@@ -405,10 +405,6 @@ void saveModel(const TrainConfig& config, const TrainProgress& p, TrainResult& r
   writeCurves(out);
 }
 
-}  // namespace
-
-namespace {
-
 /// The products' dtype this CPU can honour: bfloat16 only where its products accumulate in
 /// float32; otherwise float32 with a warning, and the manifest records float32.
 TrainConfig withUsableMatmulDtype(TrainConfig config) {
