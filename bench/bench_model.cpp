@@ -6,7 +6,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <random>
+#include <string>
 
 #include "lidar_completion/model/completer.h"
 #include "lidar_completion/model/networks.h"
@@ -17,7 +19,9 @@ namespace {
 
 /// Benchmark argument -> network: 0 online, 1 seeded (128 seeds of 4 x 4), 2 seeded with 512
 /// seeds of 2 x 2 (config/train/seeds512_landau.yaml), 3 the same with the folding twice as
-/// wide (config/train/seeds512w256_splice_landau_bf16.yaml).
+/// wide (config/train/seeds512w256_splice_landau_bf16.yaml), 4 arch 2 with the mirror encoder
+/// (the shipped model since session 25), 5 arch 4 with the encoder twice as wide
+/// (config/train/seeds512_splice_landau_visible_mirrorenc_bigenc.yaml).
 lc::NetworkConfig networkFor(std::int64_t architecture) {
   if (architecture == 0)
     return lc::NetworkConfig::online();
@@ -30,7 +34,22 @@ lc::NetworkConfig networkFor(std::int64_t architecture) {
   }
   if (architecture == 3)
     c.fold_hidden = 256;
+  c.mirror_encoder = architecture >= 4;
+  if (architecture == 5) {
+    c.encoder1_hidden = 64;
+    c.encoder1_out = 128;
+    c.encoder2_hidden = 256;
+    c.global_features = 512;
+  }
   return c;
+}
+
+/// The model BM_ShippedCompleter and BM_SurfaceProjection load: models/online_landau.pt, or the
+/// file named by LC_BENCH_MODEL (to time an earlier model in the same session).
+std::string benchModelPath() {
+  const char* path = std::getenv("LC_BENCH_MODEL");
+  return path != nullptr && *path != '\0' ? std::string(path)
+                                          : std::string(LC_SOURCE_DIR) + "/models/online_landau.pt";
 }
 
 /// Points per car of simulated drive views (docs/DATA.md): log-uniform between 20 and 2,048,
@@ -222,7 +241,7 @@ lc::PointCloud scanLikeInput(std::int64_t n, std::mt19937_64& rng) {
 /// counts; arg: radius in thousandths of the car length.
 void BM_ShippedCompleter(benchmark::State& state) {
   lc::CompleterConfig config;
-  config.model_path = std::string(LC_SOURCE_DIR) + "/models/online_landau.pt";
+  config.model_path = benchModelPath();
   config.num_threads = 2;
   config.surface_projection.radius = static_cast<double>(state.range(0)) / 1000.0;
   const auto completer = lc::Completer::load(config);
@@ -243,13 +262,30 @@ void BM_ShippedCompleter(benchmark::State& state) {
   state.counters["p99_ms"] = ms[std::min(ms.size() - 1, ms.size() * 99 / 100)];
 }
 
+/// A scan of ten cars through the shipped Completer, one after the other, as the node completes
+/// a sweep's objects when they arrive one at a time: the network (with the manifest's input cap)
+/// and the default surface projection, 2 threads; the same ten point counts as BM_TenCarScan.
+void BM_ShippedTenCarScan(benchmark::State& state) {
+  lc::CompleterConfig config;
+  config.model_path = benchModelPath();
+  config.num_threads = 2;
+  const auto completer = lc::Completer::load(config);
+  std::mt19937_64 rng(3);
+  std::vector<lc::PointCloud> inputs;
+  for (auto n : inputSizes(10))
+    inputs.push_back(scanLikeInput(n, rng));
+  for (auto _ : state)
+    for (const auto& input : inputs)
+      benchmark::DoNotOptimize(completer->complete(input).data());
+}
+
 /// The surface projection alone (core/surface_projection.h), on the shipped model's own points
 /// for the scan-like inputs of BM_ShippedCompleter, one thread (as each of the node's two objects
 /// at a time); args: the mirror off or on, and the input's point count (0: the inputSizes()
 /// counts, up to 2,048; the projection uses every input point, and close cars have 5,000-30,000).
 void BM_SurfaceProjection(benchmark::State& state) {
   lc::CompleterConfig config;
-  config.model_path = std::string(LC_SOURCE_DIR) + "/models/online_landau.pt";
+  config.model_path = benchModelPath();
   config.surface_projection.radius = 0;
   const auto completer = lc::Completer::load(config);
   lc::SurfaceProjectionConfig projection;
@@ -284,6 +320,7 @@ BENCHMARK(BM_ShippedCompleter)
     ->Iterations(1000)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+BENCHMARK(BM_ShippedTenCarScan)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_SurfaceProjection)
     ->Args({0, 0})
     ->Args({1, 0})
@@ -303,7 +340,7 @@ BENCHMARK(BM_SegmentMax)
     ->UseRealTime();
 BENCHMARK(BM_Gemm)->Unit(benchmark::kMillisecond)->UseRealTime();
 // Untuned first: tuning is process-wide and cannot be undone.
-// Args: threads, allocator tuned (0/1), architecture (0 online, 1 seeded, 2 seeded 512 seeds).
+// Args: threads, allocator tuned (0/1), architecture (networkFor).
 BENCHMARK(BM_OnlineModel)
     ->Args({2, 0, 0})
     ->Args({1, 1, 0})
@@ -314,6 +351,10 @@ BENCHMARK(BM_OnlineModel)
     ->Args({2, 1, 2})
     ->Args({1, 1, 3})
     ->Args({2, 1, 3})
+    ->Args({1, 1, 4})
+    ->Args({2, 1, 4})
+    ->Args({1, 1, 5})
+    ->Args({2, 1, 5})
     ->ArgNames({"threads", "tuned", "arch"})
     ->Iterations(1000)
     ->Unit(benchmark::kMillisecond)
@@ -324,6 +365,8 @@ BENCHMARK(BM_TenCarScan)
     ->Arg(1)
     ->Arg(2)
     ->Arg(3)
+    ->Arg(4)
+    ->Arg(5)
     ->ArgName("arch")
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

@@ -1,14 +1,14 @@
-# The visible surface as ground truth (session 20, issue "Completion quality"): the shipped
-# recipe (seeds512_splice_landau.yaml: network, Landau CD, spliced-shape data, 20,000 steps of
-# 16) with bfloat16 products, trained and validated against each shape's visible surface
-# (visible_complete/: the shell a sensor outside the car could see, sim/visible_surface.h)
-# instead of every triangle of its mesh, 11-37% of which lie inside 19 of the 33 training
-# meshes (seats, floors, engine bays) where no scan gives evidence.
+# The mirror encoder (session 24, issue "Completion quality"): the shipped recipe
+# (seeds512_splice_landau_visible_bf16.yaml) with the encoder reading the input and its mirror
+# image as one cloud (network.mirror_encoder), so its global feature does not depend on which
+# side of the car was seen. float32 products: this session's CPU (AVX2, no AVX-512) has no
+# bfloat16 products that accumulate in float (docs/BENCHMARKS.md, session 24).
 # Data: lidar_completion dataset --out data/cars_splice --views-per-mesh 64 --variants-per-mesh 31
 #       --views-per-variant 16 --seed 1 --threads 2 --aug-splice 0.5
 dataset: data/cars_splice
-out_dir: runs/seeds512_splice_landau_visible_bf16_seed2
-network: {architecture: seeded, coarse_points: 384, input_seeds: 64, grid_size: 2, grid_scale: 0.015}
+out_dir: runs/seeds512_splice_landau_visible_mirrorenc_seed2
+network: {architecture: seeded, coarse_points: 384, input_seeds: 64, grid_size: 2, grid_scale: 0.015,
+          mirror_encoder: true}
 loss: {name: landau}
 composition: pcn        # coarse + alpha * fine, PCN's alpha schedule
 batch_size: 16
@@ -23,4 +23,4 @@ val_samples: 128
 checkpoint_every: 500
 seed: 2
 num_threads: 1
-training_matmul_dtype: bfloat16
+training_matmul_dtype: float32

@@ -16,10 +16,12 @@ network:
   refine_hidden: 64
   grid_scale: 0.014999999999999999
   mirror_seeds: true
+  box_input: false
+  mirror_encoder: true
   output_points: 2048
 frame: pcn_canonical
 weights_file: online_landau.pt
-weights_sha256: 05f0d7a8c6c26fe3d02c906eab3d2a216890f13982cff8ce6ed967198a8f47b9
+weights_sha256: 951880b37dd7f2134b4603a59b791f9d95277e51ffff7746b61db9b3a96dac11
 libtorch_version: 1.13.0
 training:
   loss:
@@ -32,8 +34,8 @@ training:
   seed: 2
   batch_size: 16
   world_size: 1
-  matmul_dtype: bfloat16
+  matmul_dtype: float32
 metrics:
-  seconds_per_step: 0.159365544
-  val_cd_l1_x1e3_best: 15.067369540465654
-  val_cd_l1_x1e3_final: 15.112779544908834
+  seconds_per_step: 0.54564227100000007
+  val_cd_l1_x1e3_best: 15.082717718869837
+  val_cd_l1_x1e3_final: 15.1310929023723

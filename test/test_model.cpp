@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <limits>
 
 #include "lidar_completion/core/io.h"
@@ -623,6 +624,34 @@ TEST_P(ShippedModels, WereTrainedAgainstTheVisibleSurface) {
 
 INSTANTIATE_TEST_SUITE_P(Shipped, ShippedModels,
                          ::testing::Values("online_landau.pt", "online_landau_clusters.pt"));
+
+// Since session 25 the tracks model's encoder reads its input with its mirror image
+// (network.mirror_encoder): a car seen from its left and from its right is completed alike. The
+// clusters model (no mirror encoder) is the contrast that shows the check can fail.
+TEST(ShippedModel, TheTracksModelCompletesEitherSideAlike) {
+  const std::string models = std::string(LC_SOURCE_DIR) + "/models/";
+  SurfaceProjectionConfig off;  // the network's own points: the projection would mirror too
+  off.radius = 0;
+  std::mt19937 rng(test::testSeed(11));
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  PointCloud left, right;  // one side of a car-sized box and its mirror image (canonical z -> -z)
+  for (int i = 0; i < 400; ++i) {
+    const Eigen::Vector3d p(u(rng), 0.3 * u(rng), -0.2 + 0.02 * u(rng));
+    left.push_back(p);
+    right.emplace_back(p.x(), p.y(), -p.z());
+  }
+  const auto sideGap = [&](Completer& completer) {
+    return chamferMetrics(completer.complete(left), completer.complete(right)).cd_l1;
+  };
+  const auto tracks = Completer::load({models + "online_landau.pt", 1, true, off});
+  const auto clusters = Completer::load({models + "online_landau_clusters.pt", 1, true, off});
+  EXPECT_TRUE(tracks->manifest().network.mirror_encoder);
+  EXPECT_FALSE(clusters->manifest().network.mirror_encoder);
+  const double tracks_gap = sideGap(*tracks), clusters_gap = sideGap(*clusters);
+  std::cout << "CD-L1 between the completions of either side: tracks model " << tracks_gap
+            << ", clusters model " << clusters_gap << "\n";
+  EXPECT_LT(tracks_gap, 0.5 * clusters_gap);
+}
 
 TEST(ShippedModel, TheClustersModelWasTrainedWithBoxNoise) {
   // Its training config ships beside it; the manifest records the bfloat16 products.
