@@ -305,6 +305,38 @@ TEST(Networks, TheMirrorEncoderCannotTellWhichSideWasSeen) {
   EXPECT_EQ(net->parameterCount(), without->parameterCount());
 }
 
+// canonical_side: a car seen from its right is completed as the mirror image of the same car
+// seen from its left (exactly: the network sees the same input), each element of a batch on its
+// own, and gradients flow through the flips; without it the two completions differ.
+TEST(Networks, TheCanonicalSideCompletesEitherSideAsMirrorImages) {
+  torch::manual_seed(10);
+  NetworkConfig config = NetworkConfig::seeded();
+  config.canonical_side = true;
+  CompletionNet net(config);
+  const torch::Tensor flip = torch::tensor({1.0f, 1.0f, -1.0f});
+  torch::Tensor left = torch::rand({60, 3}) - 0.5;
+  left.select(1, 2).sub_(0.3);  // mostly at z < 0
+  const torch::Tensor other = torch::rand({25, 3}) - 0.5;
+  const torch::Tensor lengths = torch::tensor({60, 25}, torch::kLong);
+  const NetworkOutput seen_left = net->forwardPacked(torch::cat({left, other}), lengths);
+  const NetworkOutput seen_right = net->forwardPacked(torch::cat({left * flip, other}), lengths);
+  EXPECT_TRUE(torch::allclose(seen_right.fine[0], seen_left.fine[0] * flip, 1e-5, 1e-6));
+  EXPECT_TRUE(torch::allclose(seen_right.coarse[0], seen_left.coarse[0] * flip, 1e-5, 1e-6));
+  EXPECT_TRUE(torch::allclose(seen_right.fine[1], seen_left.fine[1], 1e-5, 1e-6));
+  EXPECT_TRUE(
+      torch::allclose(seen_left.fine[0], net->forward(left.unsqueeze(0)).fine[0], 1e-5, 1e-6));
+  seen_right.fine.square().sum().backward();
+  for (const auto& p : net->parameters())
+    ASSERT_TRUE(p.grad().defined() && torch::isfinite(p.grad()).all().item<bool>());
+  config.canonical_side = false;
+  torch::manual_seed(10);
+  CompletionNet plain(config);
+  torch::NoGradGuard no_grad;
+  const torch::Tensor a = plain->forward((left * flip).unsqueeze(0)).fine[0];
+  const torch::Tensor b = plain->forward(left.unsqueeze(0)).fine[0] * flip;
+  EXPECT_GT((a - b).abs().max().item<float>(), 1e-3);
+}
+
 TEST(Networks, ConfigKeysAreReadOnceAndCheckedByName) {
   const YAML::Node node =
       YAML::Load("{architecture: seeded, input_seeds: 16, mirror_seeds: false}");
@@ -331,6 +363,15 @@ TEST(Networks, ConfigKeysAreReadOnceAndCheckedByName) {
                   .mirror_encoder);
   EXPECT_THROW(
       NetworkConfig::fromYaml(YAML::Load("{architecture: torchscript, mirror_encoder: true}"))
+          .validate(),
+      std::invalid_argument);
+  EXPECT_FALSE(back.canonical_side);  // the default, and every manifest written before the key
+  EXPECT_TRUE(NetworkConfig::fromYaml(YAML::Load("{architecture: seeded, canonical_side: true}"))
+                  .canonical_side);
+  EXPECT_THROW(NetworkConfig::fromYaml(YAML::Load("{architecture: seeded, canonical_side: 2}")),
+               std::invalid_argument);
+  EXPECT_THROW(
+      NetworkConfig::fromYaml(YAML::Load("{architecture: torchscript, canonical_side: true}"))
           .validate(),
       std::invalid_argument);
   try {

@@ -69,6 +69,11 @@ void NetworkConfig::validate() const {
         "network.mirror_encoder is for the native architectures: a TorchScript module brings "
         "its own encoder");
   }
+  if (canonical_side && architecture == "torchscript") {
+    throw std::invalid_argument(
+        "network.canonical_side is for the native architectures: a TorchScript module takes the "
+        "points as they are");
+  }
   if (architecture != "seeded" && input_seeds != 0) {
     throw std::invalid_argument("network.input_seeds is for the seeded architecture only, got " +
                                 std::to_string(input_seeds) + " with " + architecture);
@@ -192,6 +197,10 @@ NetworkConfig NetworkConfig::fromYaml(const YAML::Node& node) {
         c.mirror_encoder = kv.second.as<bool>();
         continue;
       }
+      if (key == "canonical_side") {
+        c.canonical_side = kv.second.as<bool>();
+        continue;
+      }
       bool known = false;
       for (const auto& [name, field] : intKeys()) {
         if (key == name)
@@ -221,6 +230,7 @@ void NetworkConfig::toYaml(YAML::Emitter& y) const {
     y << YAML::Key << "mirror_seeds" << YAML::Value << mirror_seeds;
   y << YAML::Key << "box_input" << YAML::Value << box_input;
   y << YAML::Key << "mirror_encoder" << YAML::Value << mirror_encoder;
+  y << YAML::Key << "canonical_side" << YAML::Value << canonical_side;
   y << YAML::Key << "output_points" << YAML::Value << outputPoints();
 }
 

@@ -16,6 +16,16 @@ torch::Tensor mirrored(const torch::Tensor& points) {
   return points * torch::tensor({1.0f, 1.0f, -1.0f}, points.options());
 }
 
+/// points [N0, ..., 3] with z multiplied by sign [N0] (+1 or -1 per leading row), broadcast over
+/// the dimensions between.
+torch::Tensor withZScaled(const torch::Tensor& points, const torch::Tensor& sign) {
+  torch::Tensor s = sign.to(points.scalar_type());
+  while (s.dim() < points.dim() - 1)
+    s = s.unsqueeze(-1);
+  const torch::Tensor one = torch::ones_like(s);
+  return points * torch::stack({one, one, s}, -1);
+}
+
 /// Per element, `count` rows of the packed points chosen by farthest point sampling (all rows,
 /// repeated cyclically, when the element has fewer): int64 [B * count] indices into packed.
 torch::Tensor farthestSeedRows(const torch::Tensor& packed, const torch::Tensor& lengths,
@@ -253,6 +263,26 @@ NetworkOutput CompletionNetImpl::forwardPacked(const torch::Tensor& packed,
   TORCH_CHECK(lengths.min().item<std::int64_t>() >= 1, "every element needs at least one point");
   TORCH_CHECK(lengths.sum().item<std::int64_t>() == packed.size(0),
               "lengths must sum to the packed rows");
+  if (!config_.canonical_side)
+    return encodeAndDecode(packed, lengths, box);
+  // Each element mirrored, where needed, so that its points lie mostly at z < 0; its completion
+  // mirrored back. The flips are constants of the input (no gradient through them).
+  const torch::Tensor segment =
+      torch::repeat_interleave(torch::arange(lengths.size(0), lengths.options()), lengths);
+  const torch::Tensor z_sum =
+      torch::zeros({lengths.size(0)}, packed.options()).index_add(0, segment, packed.select(1, 2));
+  const torch::Tensor flips =
+      torch::where(z_sum > 0, -1.0, 1.0).to(packed.scalar_type()).detach();  // [B]
+  NetworkOutput out =
+      encodeAndDecode(withZScaled(packed, flips.index_select(0, segment)), lengths, box);
+  out.coarse = withZScaled(out.coarse, flips);
+  out.fine = withZScaled(out.fine, flips);
+  return out;
+}
+
+NetworkOutput CompletionNetImpl::encodeAndDecode(const torch::Tensor& packed,
+                                                 const torch::Tensor& lengths,
+                                                 const torch::Tensor& box) {
   Encoding encoding =
       config_.mirror_encoder ? encodeWithMirror(packed, lengths) : encodePacked(packed, lengths);
   if (config_.box_input) {

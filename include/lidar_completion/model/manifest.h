@@ -58,6 +58,12 @@ struct NetworkConfig {
   /// stay those of the input's own points. Not for torchscript. Off by default (and in every
   /// manifest written before it existed).
   bool mirror_encoder = false;
+  /// Each input is mirrored (canonical z -> -z) when its points lie mostly at z > 0 (the sum of
+  /// their z is positive), and its completion is mirrored back: the network only ever sees a car
+  /// from its z < 0 side, at no cost, so a car seen from its left and from its right is
+  /// completed as mirror images of each other. Not for torchscript. Off by default (and in
+  /// every manifest written before it existed).
+  bool canonical_side = false;
 
   /// Seeds of the folding: coarse_points (+ input_seeds, x2 with mirror_seeds, for seeded).
   int seedCount() const;

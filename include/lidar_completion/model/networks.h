@@ -47,7 +47,8 @@ class CompletionNetImpl : public torch::nn::Module {
   NetworkOutput forward(const torch::Tensor& points, const torch::Tensor& lengths = {},
                         const torch::Tensor& box = {});
   /// Ragged input without padding: packed [P, 3], lengths [B] (every length >= 1). `box` [B, 2]
-  /// must be given to a box_input network.
+  /// must be given to a box_input network. With NetworkConfig::canonical_side each element is
+  /// mirrored (z -> -z) when the sum of its z is positive, and its outputs are mirrored back.
   NetworkOutput forwardPacked(const torch::Tensor& packed, const torch::Tensor& lengths,
                               const torch::Tensor& box = {});
   /// The decoder alone: the completion of an encoding (its global feature already holds the box
@@ -75,6 +76,9 @@ class CompletionNetImpl : public torch::nn::Module {
   void setTrainingMatmulDtype(torch::ScalarType dtype);
 
  private:
+  /// forwardPacked without NetworkConfig::canonical_side's flips: encoder, box term, decoder.
+  NetworkOutput encodeAndDecode(const torch::Tensor& packed, const torch::Tensor& lengths,
+                                const torch::Tensor& box);
   /// One folding MLP: hidden = relu(part_a + part_b + ...) computed by the caller, then
   /// relu(F2) and F3.
   torch::Tensor foldTail(const torch::Tensor& hidden, torch::nn::Linear& f2, torch::nn::Linear& f3);
