@@ -1,12 +1,12 @@
 #!/usr/bin/env python3
-"""Side views of chosen test views: the input, the network's own points, the completion with the
+"""Side views of chosen views (the test split unless --split): the input, the network's own points, the completion with the
 surface projection (the default of `complete` and `eval`), and the truth, one row per view (docs/RESULTS.md,
 "Projecting onto the measured surface").
 
 Usage: scripts/side_view_picture.py --out PNG [--model M] [--data DIR] [--radius R]
-                                    [--complete-surface mesh|visible]
+                                    [--complete-surface mesh|visible] [--split test|val|train]
                                     [--densest-side N | MESH/VIEW ...]
---densest-side N picks the N test views with the most points low on both wheel positions (the
+--densest-side N picks the N views with the most points low on both wheel positions (the
 views whose input shows the wheels), at most one per mesh. Needs the built tool and gnuplot.
 """
 import argparse
@@ -23,10 +23,10 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 TOOL = os.path.join(ROOT, "build/devel/lib/lidar_completion/lidar_completion")
 
 
-def densest_side_views(data, n):
+def densest_side_views(data, split, n):
     """Views with the most points low (canonical y < -0.08) over both wheel positions."""
     scored = []
-    for path in glob.glob(os.path.join(data, "test/partial/*/*.pcd")):
+    for path in glob.glob(os.path.join(data, split, "partial/*/*.pcd")):
         low = [p for p in read_pcd(path) if p[1] < -0.08]
         front = sum(1 for p in low if 0.2 < p[0] < 0.45)
         rear = sum(1 for p in low if -0.45 < p[0] < -0.2)
@@ -62,7 +62,10 @@ def complete(model, partial, complete_cloud, radius, tmp):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("views", nargs="*", help="MESH/VIEW of the test split")
+    ap.add_argument("views", nargs="*", help="MESH/VIEW of the split")
+    ap.add_argument("--split", default="test", choices=["test", "val", "train"],
+                    help="the data set's split the views come from (train: does the model draw "
+                         "what it was trained on?)")
     ap.add_argument("--out", required=True)
     ap.add_argument("--model", default=os.path.join(ROOT, "models/online_landau.pt"))
     ap.add_argument("--data", default=os.path.join(ROOT, "data/cars"))
@@ -71,7 +74,7 @@ def main():
     ap.add_argument("--complete-surface", choices=["mesh", "visible"], default="mesh",
                     help="the truth column: every triangle (default) or the visible surface")
     a = ap.parse_args()
-    views = a.views or densest_side_views(a.data, a.densest_side or 4)
+    views = a.views or densest_side_views(a.data, a.split, a.densest_side or 4)
     truth_folder = "visible_complete" if a.complete_surface == "visible" else "complete"
     titles = ["input", "network's points", f"projected (radius {a.radius})",
               "ground truth" + (" (visible surface)" if a.complete_surface == "visible" else "")]
@@ -82,10 +85,10 @@ def main():
               "set xrange [-0.6:0.6]", "set yrange [-0.3:0.3]"]
         for row, view in enumerate(views):
             mesh, number = view.split("/")
-            partial = read_pcd(os.path.join(a.data, f"test/partial/{mesh}/{number}.pcd"))
-            box_cloud = read_pcd(os.path.join(a.data, f"test/complete/{mesh}.pcd"))
+            partial = read_pcd(os.path.join(a.data, f"{a.split}/partial/{mesh}/{number}.pcd"))
+            box_cloud = read_pcd(os.path.join(a.data, f"{a.split}/complete/{mesh}.pcd"))
             truth = (box_cloud if truth_folder == "complete" else
-                     read_pcd(os.path.join(a.data, f"test/{truth_folder}/{mesh}.pcd")))
+                     read_pcd(os.path.join(a.data, f"{a.split}/{truth_folder}/{mesh}.pcd")))
             clouds = [partial, complete(a.model, partial, box_cloud, 0, tmp),
                       complete(a.model, partial, box_cloud, a.radius, tmp), truth]
             dat = os.path.join(tmp, f"row{row}.dat")
