@@ -16,6 +16,11 @@ torch::Tensor mirrored(const torch::Tensor& points) {
   return points * torch::tensor({1.0f, 1.0f, -1.0f}, points.options());
 }
 
+/// The element of each packed row: int64 [P] for lengths [B] (element b repeated lengths[b] times).
+torch::Tensor rowElements(const torch::Tensor& lengths) {
+  return torch::repeat_interleave(torch::arange(lengths.size(0), lengths.options()), lengths);
+}
+
 /// points [N0, ..., 3] with z multiplied by sign [N0] (+1 or -1 per leading row), broadcast over
 /// the dimensions between.
 torch::Tensor withZScaled(const torch::Tensor& points, const torch::Tensor& sign) {
@@ -140,8 +145,7 @@ std::int64_t CompletionNetImpl::parameterCount() const {
 Encoding CompletionNetImpl::encodePacked(const torch::Tensor& packed,
                                          const torch::Tensor& lengths) {
   // Every real point is a row of a large matrix product [P, C] x [C, D]; no padding.
-  const torch::Tensor segment =
-      torch::repeat_interleave(torch::arange(lengths.size(0), lengths.options()), lengths);
+  const torch::Tensor segment = rowElements(lengths);
   const torch::Tensor f1 = project(e1b, torch::relu(e1a(packed)));  // [P, C1]
   const torch::Tensor g1 = segmentMax(f1, lengths);                 // [B, C1]
   const torch::Tensor f2 =
@@ -154,8 +158,7 @@ Encoding CompletionNetImpl::encodeWithMirror(const torch::Tensor& packed,
   // Element b's rows, then their mirror images: each element stays one contiguous segment.
   const std::int64_t rows = packed.size(0);
   const torch::Tensor offsets = lengths.cumsum(0) - lengths;  // [B]
-  const torch::Tensor element =
-      torch::repeat_interleave(torch::arange(lengths.size(0), lengths.options()), lengths);
+  const torch::Tensor element = rowElements(lengths);
   const torch::Tensor own_rows = torch::arange(rows, lengths.options()) +
                                  offsets.index_select(0, element);  // in the doubled packing
   const torch::Tensor mirror_rows = own_rows + lengths.index_select(0, element);
@@ -267,8 +270,7 @@ NetworkOutput CompletionNetImpl::forwardPacked(const torch::Tensor& packed,
     return encodeAndDecode(packed, lengths, box);
   // Each element mirrored, where needed, so that its points lie mostly at z < 0; its completion
   // mirrored back. The flips are constants of the input (no gradient through them).
-  const torch::Tensor segment =
-      torch::repeat_interleave(torch::arange(lengths.size(0), lengths.options()), lengths);
+  const torch::Tensor segment = rowElements(lengths);
   const torch::Tensor z_sum =
       torch::zeros({lengths.size(0)}, packed.options()).index_add(0, segment, packed.select(1, 2));
   const torch::Tensor flips =
