@@ -5,11 +5,16 @@ surface projection (the default of `complete` and `eval`), and the truth, one ro
 
 Usage: scripts/side_view_picture.py --out PNG [--model M] [--data DIR] [--radius R]
                                     [--complete-surface mesh|visible] [--split test|val|train]
+                                    [--truth-points N] [--near-half]
                                     [--densest-side N | MESH/VIEW ...]
 --densest-side N picks the N views with the most points low on both wheel positions (the
-views whose input shows the wheels), at most one per mesh. Needs the built tool and gnuplot.
+views whose input shows the wheels), at most one per mesh. --truth-points N draws a random
+N-point subset of the truth (the output's density: 2,048 for the node), --near-half only the
+points on the input's side of the car (canonical z of the input's sign), so the far side's wheels
+do not blur the near side's. Needs the built tool and gnuplot.
 """
 import argparse
+import random
 import glob
 import os
 import subprocess
@@ -73,11 +78,19 @@ def main():
     ap.add_argument("--densest-side", type=int, default=0)
     ap.add_argument("--complete-surface", choices=["mesh", "visible"], default="mesh",
                     help="the truth column: every triangle (default) or the visible surface")
+    ap.add_argument("--truth-points", type=int, default=0,
+                    help="draw a random subset of this many truth points (0: all)")
+    ap.add_argument("--near-half", action="store_true",
+                    help="draw only the points on the input's side of the car")
     a = ap.parse_args()
+    if a.truth_points < 0:
+        sys.exit("side_view_picture.py: --truth-points must be >= 0")
     views = a.views or densest_side_views(a.data, a.split, a.densest_side or 4)
     truth_folder = "visible_complete" if a.complete_surface == "visible" else "complete"
     titles = ["input", "network's points", f"projected (radius {a.radius})",
-              "ground truth" + (" (visible surface)" if a.complete_surface == "visible" else "")]
+              "ground truth" + (" (visible surface)" if a.complete_surface == "visible" else "")
+              + (f", {a.truth_points} pts" if a.truth_points else "")
+              + (", near half" if a.near_half else "")]
     colours = ["red", "blue", "blue", "black"]
     with tempfile.TemporaryDirectory() as tmp:
         gp = [f"set terminal pngcairo size 2000,{300 * len(views)}", f"set output '{a.out}'",
@@ -89,8 +102,13 @@ def main():
             box_cloud = read_pcd(os.path.join(a.data, f"{a.split}/complete/{mesh}.pcd"))
             truth = (box_cloud if truth_folder == "complete" else
                      read_pcd(os.path.join(a.data, f"{a.split}/{truth_folder}/{mesh}.pcd")))
+            if a.truth_points and a.truth_points < len(truth):
+                truth = random.Random(row).sample(truth, a.truth_points)
             clouds = [partial, complete(a.model, partial, box_cloud, 0, tmp),
                       complete(a.model, partial, box_cloud, a.radius, tmp), truth]
+            if a.near_half:
+                side = 1 if sum(p[2] for p in partial) > 0 else -1
+                clouds = [[p for p in c if p[2] * side > 0] for c in clouds]
             dat = os.path.join(tmp, f"row{row}.dat")
             with open(dat, "w") as f:
                 for cloud in clouds:

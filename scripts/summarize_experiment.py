@@ -319,7 +319,7 @@ def write_curves(runs, prefix):
 
 
 COMPARE_METRICS = ["cd_l1_x1e3", "cd_l2_x1e3", "f1", "precision", "recall", "fidelity_x1e3",
-                   "mmd_x1e3"]
+                   "mmd_x1e3", "kept", "low_kept", "low_recall", "low_precision"]  # absent from older rows: skipped
 
 
 def compare_folders(a_folders, b_folders, boot, tracks):

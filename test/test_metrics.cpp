@@ -1,6 +1,8 @@
 // Metrics (CD-L1, CD-L2, F1, Fidelity) on hand-made cases and against brute force.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "lidar_completion/core/metrics.h"
 #include "test_util.h"
 
@@ -48,6 +50,29 @@ TEST(Metrics, BadInputIsAClearError) {
   EXPECT_THROW(chamferMetrics(nan, ok), InvalidInput);
   EXPECT_THROW(fidelity(ok, nan), InvalidInput);
   EXPECT_THROW(chamferMetrics(ok, ok, 0.0), InvalidInput);
+}
+
+TEST(Metrics, TheLowBandIsTheTruthsLowestPointsAndItsCoverageCountsThem) {
+  // A car side in the canonical frame (y up): wheels at y in [0, 0.1], the body above.
+  const PointCloud gt{{-0.3, 0.02, 0}, {0.3, 0.05, 0}, {0.3, 0.1, 0}, {0, 0.2, 0}, {0, 0.3, 0}};
+  EXPECT_DOUBLE_EQ(lowBandTop(gt, 0.1), 0.12);  // lowest y 0.02
+  const PointCloud low = pointsBelow(gt, lowBandTop(gt, 0.1));
+  ASSERT_EQ(low.size(), 3u);
+  // A body without wheels covers none of the band; one wheel covers two of its three points.
+  EXPECT_EQ(coverage(PointCloud{{0, 0.2, 0}, {0, 0.3, 0}}, low, 0.01), 0.0);
+  EXPECT_DOUBLE_EQ(coverage(PointCloud{{0.3, 0.051, 0}, {0.3, 0.099, 0}}, low, 0.01), 2.0 / 3.0);
+  EXPECT_EQ(coveredPoints(PointCloud{{0.3, 0.051, 0}}, low, 0.01),
+            (std::vector<bool>{false, true, false}));
+  EXPECT_EQ(coverage(PointCloud{{0, 0, 0}}, PointCloud{}, 0.01), 0.0);
+  // What a completion keeps of what the input shows: of the two points shown, one is kept.
+  const std::vector<bool> shown{true, true, false}, drawn{true, false, true};
+  EXPECT_DOUBLE_EQ(keptShare(shown, drawn), 0.5);
+  EXPECT_TRUE(std::isnan(keptShare({false, false}, {true, true})));  // nothing shown
+  EXPECT_THROW(keptShare(shown, {true}), InvalidInput);
+  EXPECT_THROW(lowBandTop(PointCloud{}), InvalidInput);
+  EXPECT_THROW(lowBandTop(gt, 0.0), InvalidInput);
+  EXPECT_THROW(coverage(PointCloud{}, low), InvalidInput);
+  EXPECT_THROW(coverage(gt, low, -1.0), InvalidInput);
 }
 
 }  // namespace

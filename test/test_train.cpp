@@ -623,7 +623,8 @@ TEST(Evaluator, WritesPerObjectRowsAndAPicture) {
   std::getline(csv, header);
   EXPECT_EQ(header,
             "set,name,points_in,distance_m,fidelity_x1e3,mmd_x1e3,cd_l1_x1e3,cd_l2_x1e3,f1,"
-            "precision,recall,cd_l1_to_truth_x1e3,cd_l1_to_output_x1e3");
+            "precision,recall,cd_l1_to_truth_x1e3,cd_l1_to_output_x1e3,low_recall,"
+            "low_recall_input,kept,low_kept,low_precision");
   std::size_t rows = 0;
   while (std::getline(csv, line)) {
     ++rows;
@@ -631,7 +632,7 @@ TEST(Evaluator, WritesPerObjectRowsAndAPicture) {
     std::stringstream ss(line);
     for (std::string f; std::getline(ss, f, ',');)
       fields.push_back(f);
-    fields.resize(13);
+    fields.resize(18);
     EXPECT_EQ(fields[0], "train");
     EXPECT_GT(std::stod(fields[2]), 0.0);
     EXPECT_GT(std::stod(fields[3]), 0.0) << "the view's distance";
@@ -643,6 +644,20 @@ TEST(Evaluator, WritesPerObjectRowsAndAPicture) {
     }
     EXPECT_NEAR(std::stod(fields[6]), 0.5 * (std::stod(fields[11]) + std::stod(fields[12])), 1e-4)
         << "CD-L1 is the mean of its two directions";
+    // The low band's shares (low_recall, low_recall_input, kept, low_kept, low_precision):
+    // within [0, 1] where present; kept is present when the input covers some of the truth,
+    // low_kept exactly when it covers some of the band.
+    for (int k = 13; k <= 17; ++k) {
+      if (fields[k].empty())
+        continue;
+      EXPECT_GE(std::stod(fields[k]), 0.0) << k;
+      EXPECT_LE(std::stod(fields[k]), 1.0) << k;
+    }
+    ASSERT_FALSE(fields[13].empty());
+    ASSERT_FALSE(fields[14].empty());
+    EXPECT_FALSE(fields[15].empty()) << "the input covers some of the truth";
+    EXPECT_EQ(fields[16].empty(), std::stod(fields[14]) == 0.0)
+        << "low_kept exactly when the input covers some of the band";
   }
   EXPECT_EQ(rows, 5u);
   if (gnuplotAvailable()) {

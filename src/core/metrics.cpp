@@ -1,6 +1,7 @@
 #include "lidar_completion/core/metrics.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace lidar_completion {
@@ -35,6 +36,63 @@ ChamferMetrics chamferMetrics(const PointCloud& pred, const PointCloud& gt, doub
   m.f_score =
       m.precision + m.recall > 0 ? 2.0 * m.precision * m.recall / (m.precision + m.recall) : 0.0;
   return m;
+}
+
+double lowBandTop(const PointCloud& gt, double band) {
+  requireFiniteNonEmpty(view(gt), "ground truth");
+  if (!(band > 0.0))
+    throw InvalidInput("low band height must be > 0");
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const auto& p : gt)
+    lowest = std::min(lowest, p.y());
+  return lowest + band;
+}
+
+PointCloud pointsBelow(const PointCloud& cloud, double top) {
+  PointCloud below;
+  for (const auto& p : cloud)
+    if (p.y() <= top)
+      below.push_back(p);
+  return below;
+}
+
+std::vector<bool> coveredPoints(const PointCloud& cloud, const PointCloud& gt, double tau,
+                                const NearestNeighborConfig& config) {
+  requireFiniteNonEmpty(view(cloud), "covering cloud");
+  if (!(tau > 0.0))
+    throw InvalidInput("coverage threshold tau must be > 0");
+  std::vector<bool> covered(gt.size());
+  if (gt.empty())
+    return covered;
+  std::vector<std::int64_t> index(gt.size());
+  std::vector<double> squared(gt.size());
+  nearestNeighbors(view(gt), view(cloud), index.data(), squared.data(), config);
+  for (std::size_t k = 0; k < gt.size(); ++k)
+    covered[k] = squared[k] < tau * tau;
+  return covered;
+}
+
+double coverage(const PointCloud& cloud, const PointCloud& gt, double tau,
+                const NearestNeighborConfig& config) {
+  return trueShare(coveredPoints(cloud, gt, tau, config));
+}
+
+double trueShare(const std::vector<bool>& mask) {
+  if (mask.empty())
+    return 0.0;
+  return static_cast<double>(std::count(mask.begin(), mask.end(), true)) /
+         static_cast<double>(mask.size());
+}
+
+double keptShare(const std::vector<bool>& shown, const std::vector<bool>& kept) {
+  if (shown.size() != kept.size())
+    throw InvalidInput("keptShare: masks of different sizes");
+  std::size_t seen = 0, both = 0;
+  for (std::size_t k = 0; k < shown.size(); ++k) {
+    seen += shown[k];
+    both += shown[k] && kept[k];
+  }
+  return seen ? static_cast<double>(both) / static_cast<double>(seen) : std::nan("");
 }
 
 double fidelity(const PointCloud& input, const PointCloud& output,

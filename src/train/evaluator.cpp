@@ -50,9 +50,21 @@ struct ObjectRow {
 };
 
 const std::vector<std::string>& objectColumns() {
-  static const std::vector<std::string> columns{
-      "fidelity_x1e3", "mmd_x1e3", "cd_l1_x1e3",          "cd_l2_x1e3",          "f1",
-      "precision",     "recall",   "cd_l1_to_truth_x1e3", "cd_l1_to_output_x1e3"};
+  // The split's columns, then the low band's (addLowBandMetrics).
+  static const std::vector<std::string> columns{"fidelity_x1e3",
+                                                "mmd_x1e3",
+                                                "cd_l1_x1e3",
+                                                "cd_l2_x1e3",
+                                                "f1",
+                                                "precision",
+                                                "recall",
+                                                "cd_l1_to_truth_x1e3",
+                                                "cd_l1_to_output_x1e3",
+                                                "low_recall",
+                                                "low_recall_input",
+                                                "kept",
+                                                "low_kept",
+                                                "low_precision"};
   return columns;
 }
 
@@ -205,6 +217,34 @@ struct EvalContext {
   }
 };
 
+/// Where the wheels are judged, the truth's lowest band (metrics.h lowBandTop): low_recall and
+/// low_recall_input are the shares of the band's truth within tau of the output and of the input;
+/// kept and low_kept the shares of the truth the input covers (all of it, the band's) that the
+/// output covers too (absent when the input covers none); low_precision the share of the
+/// output's points in the band within tau of the truth (absent when it has none there): a
+/// completion that draws the body side over the wheel arches keeps what it is shown there but
+/// loses precision.
+void addLowBandMetrics(std::map<std::string, double>& metrics, const PointCloud& partial,
+                       const PointCloud& out, const PointCloud& gt, double tau,
+                       const NearestNeighborConfig& nn) {
+  const auto kept = [&](const char* name, const PointCloud& truth) {
+    const std::vector<bool> shown = coveredPoints(partial, truth, tau, nn);
+    const std::vector<bool> drawn = coveredPoints(out, truth, tau, nn);
+    const double share = keptShare(shown, drawn);
+    if (std::isfinite(share))
+      metrics[name] = share;
+    return std::pair{shown, drawn};
+  };
+  const double top = lowBandTop(gt);
+  kept("kept", gt);
+  const auto [shown, drawn] = kept("low_kept", pointsBelow(gt, top));
+  metrics["low_recall"] = trueShare(drawn);
+  metrics["low_recall_input"] = trueShare(shown);
+  const PointCloud low_out = pointsBelow(out, top);
+  if (!low_out.empty())
+    metrics["low_precision"] = coverage(gt, low_out, tau, nn);
+}
+
 SetMetrics evaluateSplit(EvalContext& ctx) {
   const EvalConfig& config = ctx.config;
   const DatasetReader reader =
@@ -227,6 +267,7 @@ SetMetrics evaluateSplit(EvalContext& ctx) {
     metrics["recall"] = m.recall;
     metrics["cd_l1_to_truth_x1e3"] = 1e3 * m.cd_l1_to_truth;  // CD-L1's halves
     metrics["cd_l1_to_output_x1e3"] = 1e3 * m.cd_l1_to_output;
+    addLowBandMetrics(metrics, partial, out, gt, config.tau, ctx.nn);
   }
   for (std::size_t r : spreadOfPointCounts(ctx.rows, first, ctx.rows.size())) {
     const PointCloud partial = reader.partial(r - first);

@@ -27,6 +27,32 @@ struct ChamferMetrics {
 ChamferMetrics chamferMetrics(const PointCloud& pred, const PointCloud& gt, double tau = 0.01,
                               const NearestNeighborConfig& config = {});
 
+/// The top of the truth's lowest band: the canonical y (up) of its lowest point plus `band`. In the
+/// canonical frame (length 1) band = 0.1 is about 45 cm of a 4.5 m car: the wheels below the
+/// sills, the sills and the bumpers' lower edges, where the wheels are judged. Throws InvalidInput
+/// on an empty or non-finite cloud or a band <= 0.
+double lowBandTop(const PointCloud& gt, double band = 0.1);
+
+/// The points of `cloud` whose canonical y is at most `top`.
+PointCloud pointsBelow(const PointCloud& cloud, double top);
+
+/// Per point of `gt`: whether a point of `cloud` lies within `tau` of it. Throws InvalidInput on
+/// an empty or non-finite `cloud` or a tau <= 0.
+std::vector<bool> coveredPoints(const PointCloud& cloud, const PointCloud& gt, double tau = 0.01,
+                                const NearestNeighborConfig& config = {});
+
+/// Share of `gt`'s points that have a point of `cloud` within `tau` (F-score's recall of `gt`
+/// by `cloud`). 0 for an empty `gt`; throws as coveredPoints.
+double coverage(const PointCloud& cloud, const PointCloud& gt, double tau = 0.01,
+                const NearestNeighborConfig& config = {});
+
+/// Share of true entries of a mask; 0 for an empty one.
+double trueShare(const std::vector<bool>& mask);
+
+/// Of the points `shown` marks (the truth the input covers), the share `kept` marks too (the truth
+/// the completion covers): what a completion keeps of what was seen. NaN when none is shown.
+double keptShare(const std::vector<bool>& shown, const std::vector<bool>& kept);
+
 /// Fidelity: mean over input points of the squared distance to the nearest output point.
 double fidelity(const PointCloud& input, const PointCloud& output,
                 const NearestNeighborConfig& config = {});
