@@ -14,9 +14,9 @@ points on the input's side of the car (canonical z of the input's sign), so the 
 do not blur the near side's. Needs the built tool and gnuplot.
 """
 import argparse
-import random
 import glob
 import os
+import random
 import subprocess
 import sys
 import tempfile

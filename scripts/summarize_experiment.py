@@ -318,8 +318,9 @@ def write_curves(runs, prefix):
     render(prefix)
 
 
+# The low band's columns (session 26) are absent from older rows: those comparisons are skipped.
 COMPARE_METRICS = ["cd_l1_x1e3", "cd_l2_x1e3", "f1", "precision", "recall", "fidelity_x1e3",
-                   "mmd_x1e3", "kept", "low_kept", "low_recall", "low_precision"]  # absent from older rows: skipped
+                   "mmd_x1e3", "kept", "low_kept", "low_recall", "low_precision"]
 
 
 def compare_folders(a_folders, b_folders, boot, tracks):

@@ -1,4 +1,5 @@
-// Metrics (CD-L1, CD-L2, F1, Fidelity) on hand-made cases and against brute force.
+// Metrics (CD-L1, CD-L2, F1, Fidelity, the low band's coverage) on hand-made cases and against
+// brute force.
 #include <gtest/gtest.h>
 
 #include <cmath>
