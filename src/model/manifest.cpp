@@ -169,6 +169,16 @@ const std::vector<std::pair<const char*, int NetworkConfig::*>>& intKeys() {
   return keys;
 }
 
+/// The boolean keys, in the order toYaml writes them (mirror_seeds for seeded only).
+const std::vector<std::pair<const char*, bool NetworkConfig::*>>& boolKeys() {
+  static const std::vector<std::pair<const char*, bool NetworkConfig::*>> keys{
+      {"mirror_seeds", &NetworkConfig::mirror_seeds},
+      {"box_input", &NetworkConfig::box_input},
+      {"mirror_encoder", &NetworkConfig::mirror_encoder},
+      {"canonical_side", &NetworkConfig::canonical_side}};
+  return keys;
+}
+
 }  // namespace
 
 NetworkConfig NetworkConfig::fromYaml(const YAML::Node& node) {
@@ -185,26 +195,14 @@ NetworkConfig NetworkConfig::fromYaml(const YAML::Node& node) {
         c.grid_scale = kv.second.as<double>();
         continue;
       }
-      if (key == "mirror_seeds") {
-        c.mirror_seeds = kv.second.as<bool>();
-        continue;
-      }
-      if (key == "box_input") {
-        c.box_input = kv.second.as<bool>();
-        continue;
-      }
-      if (key == "mirror_encoder") {
-        c.mirror_encoder = kv.second.as<bool>();
-        continue;
-      }
-      if (key == "canonical_side") {
-        c.canonical_side = kv.second.as<bool>();
-        continue;
-      }
       bool known = false;
       for (const auto& [name, field] : intKeys()) {
         if (key == name)
           c.*field = kv.second.as<int>(), known = true;
+      }
+      for (const auto& [name, field] : boolKeys()) {
+        if (key == name)
+          c.*field = kv.second.as<bool>(), known = true;
       }
       if (!known)
         throw std::invalid_argument("network: unknown key '" + key + "'");
@@ -226,11 +224,11 @@ void NetworkConfig::toYaml(YAML::Emitter& y) const {
     y << YAML::Key << name << YAML::Value << this->*field;
   }
   y << YAML::Key << "grid_scale" << YAML::Value << grid_scale;
-  if (architecture == "seeded")
-    y << YAML::Key << "mirror_seeds" << YAML::Value << mirror_seeds;
-  y << YAML::Key << "box_input" << YAML::Value << box_input;
-  y << YAML::Key << "mirror_encoder" << YAML::Value << mirror_encoder;
-  y << YAML::Key << "canonical_side" << YAML::Value << canonical_side;
+  for (const auto& [name, field] : boolKeys()) {
+    if (field == &NetworkConfig::mirror_seeds && architecture != "seeded")
+      continue;
+    y << YAML::Key << name << YAML::Value << this->*field;
+  }
   y << YAML::Key << "output_points" << YAML::Value << outputPoints();
 }
 
