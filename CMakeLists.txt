@@ -135,7 +135,7 @@ target_compile_options(lidar_completion_sim PRIVATE ${LC_WARNINGS})
 add_library(lidar_completion_train src/train/batching.cpp src/train/checkpoint.cpp
   src/train/data_parallel.cpp src/train/evaluator.cpp
   src/train/train_config.cpp
-  src/train/trainer.cpp)
+  src/train/trainer.cpp src/train/weight_average.cpp)
 target_link_libraries(lidar_completion_train PUBLIC lidar_completion_losses lidar_completion_model lidar_completion_sim
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
 target_compile_options(lidar_completion_train PRIVATE ${LC_WARNINGS})

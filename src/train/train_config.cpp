@@ -36,6 +36,14 @@ void TrainConfig::validate() const {
   if (!(weight_decay >= 0 && weight_decay * learning_rate < 1))
     fail("weight_decay must be finite, >= 0 and below 1 / learning_rate, got " +
          std::to_string(weight_decay));
+  if (average_from_step < 0 || average_from_step >= steps)
+    fail("average_from_step must be in [0, steps) (0 = no weight averaging), got " +
+         std::to_string(average_from_step));
+  if (average_every < 1)
+    fail("average_every must be >= 1, got " + std::to_string(average_every));
+  if (!(average_learning_rate >= 0) || !std::isfinite(average_learning_rate))
+    fail("average_learning_rate must be finite and >= 0 (0 = the schedule's), got " +
+         std::to_string(average_learning_rate));
   auto sigma = [&](double v, double max, const char* key) {
     if (!(v >= 0 && v <= max))
       fail(std::string(key) + " must be in [0, " + std::to_string(max) + "], got " +
@@ -114,6 +122,9 @@ const std::map<std::string, KeyReader>& trainKeys() {
       {"lr_decay_every", field(&TrainConfig::lr_decay_every)},
       {"min_learning_rate", field(&TrainConfig::min_learning_rate)},
       {"weight_decay", field(&TrainConfig::weight_decay)},
+      {"average_from_step", field(&TrainConfig::average_from_step)},
+      {"average_every", field(&TrainConfig::average_every)},
+      {"average_learning_rate", field(&TrainConfig::average_learning_rate)},
       {"box_noise_along", field(&TrainConfig::box_noise_along)},
       {"box_noise_across", field(&TrainConfig::box_noise_across)},
       {"box_noise_log_scale", field(&TrainConfig::box_noise_log_scale)},

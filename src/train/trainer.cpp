@@ -44,6 +44,8 @@ double alphaAt(long long step, long long steps) {
 }
 
 double learningRateAt(const TrainConfig& c, long long step) {
+  if (c.averagesWeights() && step >= c.average_from_step && c.average_learning_rate > 0)
+    return c.average_learning_rate;
   return std::max(
       c.min_learning_rate,
       c.learning_rate * std::pow(c.lr_decay, static_cast<double>(step / c.lr_decay_every)));
@@ -86,12 +88,32 @@ class TrainingRun {
   }
 
   StepTimes step(long long step, TrainProgress& p);
+  /// Mean CD-L1 over the validation views: of the weight average when there is one.
   double validate();
+  double validateCurrentWeights();
   void saveCheckpoint(const fs::path& path, long long step) {
-    lidar_completion::saveCheckpoint(path, step, *net_, optimizer_);
+    lidar_completion::saveCheckpoint(path, step, *net_, optimizer_, average_);
   }
   long long loadCheckpoint(const fs::path& path) {
-    return lidar_completion::loadCheckpoint(path, *net_, optimizer_);
+    return lidar_completion::loadCheckpoint(path, *net_, optimizer_, average_);
+  }
+  /// After the optimiser's step that ends step `done` (1-based): a snapshot when it is one of
+  /// the averaging's steps.
+  void averageWeights(long long done) {
+    if (config_.averagesWeights() && done > config_.average_from_step &&
+        (done - config_.average_from_step) % config_.average_every == 0)
+      average_.add(net_->parameters());
+  }
+  /// The saved model's weights: the mean of the snapshots where there are any. Swaps them in
+  /// for good (the run is over).
+  /// A run without averaging saves its last weights even where its checkpoint holds an average
+  /// (a run continued with it, resumed at its last step without it: the last iterate).
+  void useAveragedWeights() {
+    if (config_.averagesWeights() && average_.count() > 0)
+      average_.swapInto(net_->parameters());
+  }
+  long long averagedSnapshots() const {
+    return config_.averagesWeights() ? average_.count() : 0;
   }
   void writeHistogram(const fs::path& path);
   CompletionNet& net() { return net_; }
@@ -114,6 +136,7 @@ class TrainingRun {
   std::shared_ptr<const ChamferLoss> aux_loss_;  ///< null when aux_weight is 0
   ChamferOptions chamfer_;
   DataParallel* dp_ = nullptr;
+  WeightAverage average_;  ///< empty unless TrainConfig::averagesWeights
 };
 
 Batch TrainingRun::batchFor(long long step) {
@@ -232,6 +255,17 @@ StepTimes TrainingRun::step(long long step, TrainProgress& p) {
 }
 
 double TrainingRun::validate() {
+  // With a weight average, the mean is what is validated (and what the run will save).
+  const bool averaged = config_.averagesWeights() && average_.count() > 0;
+  if (averaged)
+    average_.swapInto(net_->parameters());
+  const double value = validateCurrentWeights();
+  if (averaged)
+    average_.swapInto(net_->parameters());
+  return value;
+}
+
+double TrainingRun::validateCurrentWeights() {
   net_->eval();
   torch::NoGradGuard no_grad;
   double sum = 0;
@@ -386,6 +420,7 @@ std::ofstream openLog(const fs::path& out, long long start_step, bool lead) {
 void saveModel(const TrainConfig& config, const TrainProgress& p, TrainResult& result,
                TrainingRun& run, int world_size) {
   const fs::path out(config.out_dir);
+  run.useAveragedWeights();  // the model, its histogram and its manifest are the mean's
   run.writeHistogram(out / "histogram.csv");
   ModelManifest manifest;
   manifest.loss_name = config.loss.name;
@@ -400,6 +435,8 @@ void saveModel(const TrainConfig& config, const TrainProgress& p, TrainResult& r
     manifest.metrics["val_cd_l1_x1e3_best"] = 1e3 * result.best_val_cd_l1;
   manifest.metrics["val_cd_l1_x1e3_final"] = 1e3 * p.val_cd_l1;
   manifest.metrics["seconds_per_step"] = p.seconds_per_step;
+  if (run.averagedSnapshots() > 0)
+    manifest.metrics["averaged_snapshots"] = static_cast<double>(run.averagedSnapshots());
   result.model_path = (out / "model.pt").string();
   saveNetwork(run.net(), manifest, result.model_path);
   writeCurves(out);
@@ -459,6 +496,7 @@ TrainResult train(const TrainConfig& requested, bool resume,
       config.stop_after > 0 ? std::min(config.stop_after, config.steps) : config.steps;
   for (long long step = start_step; step < last_step; ++step) {
     const StepTimes t = run.step(step, p);
+    run.averageWeights(step + 1);
     p.step = step + 1;
     p.seconds_per_step = t.total();
     p.times = t;

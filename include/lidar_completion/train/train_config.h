@@ -48,6 +48,15 @@ struct TrainConfig {
   /// Decoupled weight decay (AdamW's): every weight shrinks by learning_rate x weight_decay
   /// before each Adam step, against fitting the few source shapes too closely. 0: plain Adam.
   double weight_decay = 0.0;
+  /// Weight averaging (stochastic weight averaging): from this step on, every `average_every`
+  /// steps the parameters are added to a running mean, and validation and the saved model use
+  /// the mean; 0 = off (the default: every shipped model trained without it). A finished run
+  /// can be continued with it: its checkpoint, `--resume` and `steps` past the checkpoint's.
+  long long average_from_step = 0;
+  long long average_every = 100;
+  /// The constant learning rate from average_from_step on; 0 = the schedule's.
+  double average_learning_rate = 0.0;
+  bool averagesWeights() const { return average_from_step > 0; }
   /// Box noise: each training view and its ground truth moved together by the error a box fitted
   /// to a cluster makes (core/vehicle_box.h; the similarity from the true box's canonical frame
   /// to the fitted box's), so that the network learns to place the car from its points rather
