@@ -19,8 +19,11 @@
 #include "lidar_completion/train/evaluator.h"
 #include "lidar_completion/train/trainer.h"
 #include "test_util.h"
-// White-box: the box noise's draws (private to the train layer).
+// White-box: the box noise's draws, checkpoints and the weight average (private to the train
+// layer).
 #include "../src/train/batching.h"
+#include "../src/train/checkpoint.h"
+#include "../src/train/weight_average.h"
 
 namespace lidar_completion {
 namespace {
@@ -289,6 +292,92 @@ TEST(Trainer, WeightDecayShrinksTheWeights) {
   const double with = squaredNorm(train(decayed, false));
   EXPECT_LT(with, 0.8 * without);
   EXPECT_EQ(losses(a / "log.csv").front(), losses(b / "log.csv").front());
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+TEST(WeightAverage, IsTheMeanOfItsSnapshotsAndSwapsBack) {
+  torch::Tensor w = torch::full({2, 3}, 1.0f);
+  torch::Tensor b = torch::full({3}, -2.0f);
+  const std::vector<torch::Tensor> parameters{w, b};
+  WeightAverage average;
+  EXPECT_THROW(average.swapInto(parameters), std::logic_error);  // nothing to swap in yet
+  for (float value : {1.0f, 2.0f, 6.0f}) {
+    w.fill_(value);
+    b.fill_(-value);
+    average.add(parameters);
+  }
+  EXPECT_EQ(average.count(), 3);
+  average.swapInto(parameters);
+  EXPECT_TRUE(torch::allclose(w, torch::full({2, 3}, 3.0f)));
+  EXPECT_TRUE(torch::allclose(b, torch::full({3}, -3.0f)));
+  EXPECT_EQ(w.scalar_type(), torch::kFloat);  // the parameters keep their dtype
+  average.swapInto(parameters);               // back: the last snapshot's values
+  EXPECT_TRUE(torch::allclose(w, torch::full({2, 3}, 6.0f)));
+  EXPECT_THROW(average.add({w}), std::logic_error);  // another network's parameters
+}
+
+/// The parameters of the network in a training checkpoint.
+std::vector<torch::Tensor> checkpointParameters(const TrainConfig& config, const fs::path& file) {
+  CompletionNet net(config.network);
+  torch::optim::Adam optimizer(net->parameters(), torch::optim::AdamOptions(1e-3));
+  WeightAverage ignored;
+  loadCheckpoint(file, *net, optimizer, ignored);
+  std::vector<torch::Tensor> out;
+  for (const auto& p : net->parameters())
+    out.push_back(p.detach().clone());
+  return out;
+}
+
+// Weight averaging: snapshots every average_every steps after average_from_step at the constant
+// rate; the saved model is the snapshots' mean, the same when the run is interrupted and resumed
+// (the mean lives in the checkpoint); resumed without averaging, the run saves its last weights.
+TEST(Trainer, TheSavedModelIsTheMeanOfTheSnapshotsAndSurvivesAResume) {
+  const fs::path a = freshRunDir("lc_train_swa_a_");
+  const fs::path b = freshRunDir("lc_train_swa_b_");
+  TrainConfig config = smallConfig(a.string());
+  config.steps = 30;
+  config.checkpoint_every = 5;
+  config.average_from_step = 10;
+  config.average_every = 5;
+  config.average_learning_rate = 5e-4;
+  TrainConfig interrupted = config;
+  interrupted.out_dir = b.string();
+  std::vector<std::vector<torch::Tensor>> snapshots;  // the weights at steps 15, 20, 25, 30
+  for (long long stop : {15, 20, 25, 30}) {
+    interrupted.stop_after = stop;
+    train(interrupted, stop > 15);
+    snapshots.push_back(checkpointParameters(config, b / "checkpoint.pt"));
+  }
+  interrupted.stop_after = 0;
+  train(interrupted, true);  // a finished run resumed at its last step saves its model
+  train(config, false);      // the same run without interruption
+  const auto learning_rates = logColumn(a / "log.csv", 5);
+  EXPECT_NEAR(learning_rates[9], 3e-3, 1e-9);  // step 10: the schedule's
+  EXPECT_NEAR(learning_rates[10], 5e-4, 1e-12);
+  for (const fs::path& run : {a, b}) {
+    SCOPED_TRACE(run.string());
+    ModelManifest manifest;
+    const auto saved = loadNetwork((run / "model.pt").string(), manifest)->parameters();
+    EXPECT_EQ(manifest.metrics.at("averaged_snapshots"), 4.0);
+    ASSERT_EQ(saved.size(), snapshots[0].size());
+    for (std::size_t i = 0; i < saved.size(); ++i) {
+      const torch::Tensor mean =
+          (snapshots[0][i] + snapshots[1][i] + snapshots[2][i] + snapshots[3][i]) / 4;
+      // b's own snapshots; a is the same run uninterrupted (threads: the losses within 1e-4)
+      const double tolerance = run == b ? 1e-5 : 1e-3;
+      EXPECT_TRUE(torch::allclose(saved[i], mean, tolerance, 1e-2 * tolerance))
+          << "parameter " << i;
+    }
+    EXPECT_FALSE(torch::allclose(saved[0], snapshots[3][0])) << "the mean is not the last";
+  }
+  TrainConfig last = interrupted;
+  last.average_from_step = 0;  // the control: the same checkpoint, its last weights
+  train(last, true);
+  ModelManifest manifest;
+  const auto saved = loadNetwork((b / "model.pt").string(), manifest)->parameters();
+  EXPECT_EQ(manifest.metrics.count("averaged_snapshots"), 0u);
+  EXPECT_TRUE(torch::allclose(saved[0], snapshots[3][0], 1e-6, 1e-8));
   fs::remove_all(a);
   fs::remove_all(b);
 }
@@ -586,6 +675,12 @@ TEST(Trainer, NanStopsWithAClearMessageAndBadConfigsAreRejected) {
   expectConfigError("box_noise_log_scale: .nan\n", "box_noise_log_scale");
   expectConfigError("complete_surface: hull\n",
                     "complete_surface must be mesh or visible, got 'hull'");
+  expectConfigError("average_from_step: 5000\n", "average_from_step must be in [0, steps)");
+  expectConfigError("average_from_step: -1\n", "average_from_step must be in [0, steps)");
+  expectConfigError("average_every: 0\n", "average_every must be >= 1");
+  expectConfigError("average_learning_rate: -1e-4\n", "average_learning_rate must be finite");
+  expectConfigError("average_learning_rate: .inf\n", "average_learning_rate must be finite");
+  expectConfigError("average_every: often\n", "average_every");
   expectConfigError("source_meshes: -2\n", "source_meshes must be >= 0");
   expectConfigError("source_meshes: many\n", "source_meshes");
   expectConfigError("training_matmul_dtype: float16\n",

@@ -112,9 +112,7 @@ class TrainingRun {
     if (config_.averagesWeights() && average_.count() > 0)
       average_.swapInto(net_->parameters());
   }
-  long long averagedSnapshots() const {
-    return config_.averagesWeights() ? average_.count() : 0;
-  }
+  long long averagedSnapshots() const { return config_.averagesWeights() ? average_.count() : 0; }
   void writeHistogram(const fs::path& path);
   CompletionNet& net() { return net_; }
   /// Data parallel: this run is one rank of `dp` (null: a single process).
