@@ -279,6 +279,21 @@ void BM_ShippedTenCarScan(benchmark::State& state) {
       benchmark::DoNotOptimize(completer->complete(input).data());
 }
 
+/// The same ten cars through the same Completer in one completeBatch call: one packed forward
+/// pass for all ten, then each one's projection.
+void BM_ShippedTenCarScanBatched(benchmark::State& state) {
+  lc::CompleterConfig config;
+  config.model_path = benchModelPath();
+  config.num_threads = 2;
+  const auto completer = lc::Completer::load(config);
+  std::mt19937_64 rng(3);
+  std::vector<lc::PointCloud> inputs;
+  for (auto n : inputSizes(10))
+    inputs.push_back(scanLikeInput(n, rng));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(completer->completeBatch(inputs).data());
+}
+
 /// The surface projection alone (core/surface_projection.h), on the shipped model's own points
 /// for the scan-like inputs of BM_ShippedCompleter, one thread (as each of the node's two objects
 /// at a time); args: the mirror off or on, and the input's point count (0: the inputSizes()
@@ -321,6 +336,7 @@ BENCHMARK(BM_ShippedCompleter)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK(BM_ShippedTenCarScan)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ShippedTenCarScanBatched)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_SurfaceProjection)
     ->Args({0, 0})
     ->Args({1, 0})
@@ -374,6 +390,7 @@ BENCHMARK(BM_TenCarScanBatched)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_TenCarScanPacked)
     ->Arg(0)
     ->Arg(2)
+    ->Arg(4)
     ->ArgName("arch")
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

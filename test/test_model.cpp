@@ -494,7 +494,15 @@ TEST(ModelFiles, ABoxInputModelIsToldTheBoxOrTheInputsOwnExtents) {
   for (const BoxProportions bad :
        {BoxProportions{0, 0.3}, BoxProportions{0.4, std::nan("")}, BoxProportions{-0.4, 0.3}}) {
     EXPECT_THROW(completer->complete(input, bad), InvalidInput);
+    EXPECT_THROW(completer->completeBatch({input, input}, {car, bad}), InvalidInput);
   }
+  // In a batch each object is told its own box (or, without one, its own extents).
+  const std::vector<PointCloud> batch =
+      completer->completeBatch({input, input}, {car, std::nullopt});
+  ASSERT_EQ(batch.size(), 2u);
+  test::expectCloudsNear(batch[0], told, 1e-5);
+  test::expectCloudsNear(batch[1], completer->complete(input), 1e-5);
+  EXPECT_THROW(completer->completeBatch({input, input}, {car}), std::invalid_argument);
 }
 
 void expectModelError(const std::string& path, const std::string& fragment) {
@@ -586,6 +594,12 @@ TEST(TorchScript, AModuleMadeHereLoadsBehindTheSameInterface) {
   ASSERT_EQ(out.size(), 4u);
   EXPECT_NEAR(out[0].x(), 0.25, 1e-6);
   EXPECT_NEAR(out[1].x(), 0.75, 1e-6);
+  // A batch is completed one by one through the module.
+  const PointCloud other{{0, 0, 0}, {0, 2, 0}, {0, 4, 0}};
+  const std::vector<PointCloud> batch = completer->completeBatch({input, other});
+  ASSERT_EQ(batch.size(), 2u);
+  EXPECT_EQ(batch[0], out);
+  EXPECT_EQ(batch[1], completer->complete(other));
   // The same file named as a native model is refused by its manifest.
   fs::copy_file(path, dir / "user_native.pt", fs::copy_options::overwrite_existing);
   manifest.weights_file = "user_native.pt";
@@ -653,6 +667,32 @@ TEST_P(ShippedModels, LoadAndCompleteTheRealScanIntoACarSizedCloud) {
   // online_landau 0.105e-3, the clusters model 0.155e-3; the paper's Landau-CD FoldingNet
   // reaches 1.956e-3 on KITTI).
   EXPECT_LT(fidelity(input, out), 0.35e-3);
+}
+
+// A sweep's objects in one forward pass give each object's own completion (the node's batched
+// path): the same points within float rounding, projection included, whatever the objects'
+// sizes (one of them over the manifest's input cap) and their order.
+TEST_P(ShippedModels, ABatchCompletesEachObjectAsAloneWouldWithinRounding) {
+  const auto completer =
+      Completer::load({std::string(LC_SOURCE_DIR) + "/models/" + GetParam(), 1, true, {}});
+  std::mt19937 rng(test::testSeed(12));
+  std::vector<PointCloud> inputs;
+  for (const int n : {40, 300, 1200, 3000, 7})
+    inputs.push_back(test::randomCloud(rng, n, 0.2));
+  const std::vector<PointCloud> batch = completer->completeBatch(inputs);
+  ASSERT_EQ(batch.size(), inputs.size());
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    SCOPED_TRACE(i);
+    test::expectCloudsNear(batch[i], completer->complete(inputs[i]), 1e-4);
+  }
+  const std::vector<PointCloud> reversed =
+      completer->completeBatch({inputs.rbegin(), inputs.rend()});
+  test::expectCloudsNear(reversed.front(), batch.back(), 1e-4);
+  EXPECT_TRUE(completer->completeBatch({}).empty());
+  // A bad input anywhere in the batch: the error names it, and nothing is completed.
+  inputs[2][5].x() = std::nan("");
+  EXPECT_THROW(completer->completeBatch(inputs), InvalidInput);
+  EXPECT_THROW(completer->completeBatch({inputs[0], PointCloud{}}), InvalidInput);
 }
 
 TEST_P(ShippedModels, WereTrainedAgainstTheVisibleSurface) {

@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <filesystem>
 #include <random>
@@ -27,6 +28,15 @@ inline PointCloud randomCloud(std::mt19937& rng, std::size_t n, double scale = 1
   for (auto& p : cloud)
     p = {u(rng), u(rng), u(rng)};
   return cloud;
+}
+
+/// Two clouds of the same size, point by point within `tolerance` (each coordinate).
+inline void expectCloudsNear(const PointCloud& a, const PointCloud& b, double tolerance) {
+  ASSERT_EQ(a.size(), b.size());
+  double worst = 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    worst = std::max(worst, (a[i] - b[i]).cwiseAbs().maxCoeff());
+  EXPECT_LE(worst, tolerance) << "the largest coordinate difference of " << a.size() << " points";
 }
 
 /// A real scan by file name: the repository's test/data/real/ first, then the shared data folder

@@ -29,6 +29,16 @@ torch::Tensor toInput(const PointCloud& cloud, int max_points) {
                        /*single_precision=*/true);
 }
 
+/// The boxes' proportions as the network's [B, 2] float32 input.
+torch::Tensor proportionsTensor(const std::vector<BoxProportions>& boxes) {
+  std::vector<float> values;
+  for (const BoxProportions& box : boxes) {
+    values.push_back(static_cast<float>(box.width));
+    values.push_back(static_cast<float>(box.height));
+  }
+  return torch::tensor(values).view({static_cast<std::int64_t>(boxes.size()), 2});
+}
+
 PointCloud fromOutput(const torch::Tensor& fine) {
   TORCH_CHECK(fine.dim() == 3 && fine.size(0) == 1 && fine.size(2) == 3,
               "the network output must be [1, K, 3], got ", fine.sizes());
@@ -43,10 +53,27 @@ class NativeCompleter : public Completer {
   }
   PointCloud completeWithNetwork(const PointCloud& input, const BoxProportions& box) override {
     c10::InferenceMode guard;
-    const torch::Tensor proportions =
-        torch::tensor({static_cast<float>(box.width), static_cast<float>(box.height)}).view({1, 2});
-    return fromOutput(
-        net_->forward(toInput(input, manifest_.network.max_input_points), {}, proportions).fine);
+    return fromOutput(net_->forward(toInput(input, manifest_.network.max_input_points), {},
+                                    proportionsTensor({box}))
+                          .fine);
+  }
+  /// All inputs packed into one forwardPacked call: [P, 3] with lengths [B].
+  std::vector<PointCloud> completeBatchWithNetwork(
+      const std::vector<PointCloud>& inputs, const std::vector<BoxProportions>& boxes) override {
+    c10::InferenceMode guard;
+    std::vector<torch::Tensor> parts;
+    std::vector<std::int64_t> lengths;
+    for (const PointCloud& input : inputs) {
+      parts.push_back(toInput(input, manifest_.network.max_input_points)[0]);
+      lengths.push_back(parts.back().size(0));
+    }
+    const torch::Tensor fine =
+        net_->forwardPacked(torch::cat(parts), torch::tensor(lengths), proportionsTensor(boxes))
+            .fine;
+    std::vector<PointCloud> out;
+    for (std::int64_t b = 0; b < fine.size(0); ++b)
+      out.push_back(fromOutput(fine.narrow(0, b, 1)));
+    return out;
   }
 
  private:
@@ -98,8 +125,8 @@ void CompleterConfig::validate() const {
   surface_projection.validate();
 }
 
-PointCloud Completer::complete(const PointCloud& canonical_input,
-                               const std::optional<BoxProportions>& box) {
+BoxProportions Completer::checkedProportions(const PointCloud& canonical_input,
+                                             const std::optional<BoxProportions>& box) const {
   requireFiniteNonEmpty(view(canonical_input), "completion input");
   BoxProportions proportions;  // read by box_input networks only
   if (manifest_.network.box_input)
@@ -109,10 +136,50 @@ PointCloud Completer::complete(const PointCloud& canonical_input,
                        std::to_string(proportions.width) + ", height " +
                        std::to_string(proportions.height));
   }
-  const PointCloud network_points = completeWithNetwork(canonical_input, proportions);
+  return proportions;
+}
+
+PointCloud Completer::projected(PointCloud network_points,
+                                const PointCloud& canonical_input) const {
   if (!surface_projection_.enabled())
     return network_points;
   return projectOntoMeasuredSurface(network_points, canonical_input, surface_projection_);
+}
+
+PointCloud Completer::complete(const PointCloud& canonical_input,
+                               const std::optional<BoxProportions>& box) {
+  const BoxProportions proportions = checkedProportions(canonical_input, box);
+  return projected(completeWithNetwork(canonical_input, proportions), canonical_input);
+}
+
+std::vector<PointCloud> Completer::completeBatch(
+    const std::vector<PointCloud>& canonical_inputs,
+    const std::vector<std::optional<BoxProportions>>& boxes) {
+  if (!boxes.empty() && boxes.size() != canonical_inputs.size()) {
+    throw std::invalid_argument("completeBatch: " + std::to_string(boxes.size()) + " boxes for " +
+                                std::to_string(canonical_inputs.size()) + " inputs");
+  }
+  std::vector<BoxProportions> proportions;
+  for (std::size_t i = 0; i < canonical_inputs.size(); ++i)
+    proportions.push_back(
+        checkedProportions(canonical_inputs[i], boxes.empty() ? std::nullopt : boxes[i]));
+  if (canonical_inputs.empty())
+    return {};
+  std::vector<PointCloud> out = completeBatchWithNetwork(canonical_inputs, proportions);
+  if (out.size() != canonical_inputs.size())
+    throw ModelError("the network completed " + std::to_string(out.size()) + " of " +
+                     std::to_string(canonical_inputs.size()) + " objects");
+  for (std::size_t i = 0; i < out.size(); ++i)
+    out[i] = projected(std::move(out[i]), canonical_inputs[i]);
+  return out;
+}
+
+std::vector<PointCloud> Completer::completeBatchWithNetwork(
+    const std::vector<PointCloud>& canonical_inputs, const std::vector<BoxProportions>& boxes) {
+  std::vector<PointCloud> out;
+  for (std::size_t i = 0; i < canonical_inputs.size(); ++i)
+    out.push_back(completeWithNetwork(canonical_inputs[i], boxes[i]));
+  return out;
 }
 
 void Completer::setSurfaceProjection(const SurfaceProjectionConfig& config) {

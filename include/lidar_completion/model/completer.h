@@ -46,6 +46,16 @@ class Completer {
   /// InvalidInput on an empty or non-finite input or unusable proportions.
   PointCloud complete(const PointCloud& canonical_input,
                       const std::optional<BoxProportions>& box = std::nullopt);
+  /// Several objects at once, as complete() on each: a native network completes them in one
+  /// forward pass on their points packed together (no padding), which spends less per object
+  /// than one pass each (docs/BENCHMARKS.md, "A sweep's objects in one forward pass"); a
+  /// TorchScript model completes them one by one. Each completion equals complete()'s within
+  /// float rounding (the products are blocked differently). `boxes`: empty, or one per input.
+  /// Checks every input first and throws as complete() does for the first bad one, completing
+  /// none. Thread-safe as complete().
+  std::vector<PointCloud> completeBatch(
+      const std::vector<PointCloud>& canonical_inputs,
+      const std::vector<std::optional<BoxProportions>>& boxes = {});
   const ModelManifest& manifest() const { return manifest_; }
   const SurfaceProjectionConfig& surfaceProjection() const { return surface_projection_; }
   /// Changes the projection of later complete() calls (validated first: std::invalid_argument
@@ -56,9 +66,17 @@ class Completer {
   /// The network's own output for a checked, canonical input.
   virtual PointCloud completeWithNetwork(const PointCloud& canonical_input,
                                          const BoxProportions& box) = 0;
+  /// The network's own outputs for checked inputs (boxes: one per input); by default one
+  /// completeWithNetwork call each.
+  virtual std::vector<PointCloud> completeBatchWithNetwork(
+      const std::vector<PointCloud>& canonical_inputs, const std::vector<BoxProportions>& boxes);
   ModelManifest manifest_;
 
  private:
+  /// Checks one input (InvalidInput) and returns the proportions its network is told.
+  BoxProportions checkedProportions(const PointCloud& canonical_input,
+                                    const std::optional<BoxProportions>& box) const;
+  PointCloud projected(PointCloud network_points, const PointCloud& canonical_input) const;
   SurfaceProjectionConfig surface_projection_;
 };
 
