@@ -144,59 +144,69 @@ void CompletionPipeline::measureQuality(const PointCloud& canonical, const Point
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
-ObjectResult CompletionPipeline::process(const PointCloud& points,
-                                         const std::optional<OrientedBox>& given_box,
-                                         std::int64_t track_id, double stamp_s) {
-  const auto start = std::chrono::steady_clock::now();
-  ObjectResult r;
-  r.points_in = points.size();
-  auto fail = [&](ObjectStatus s, const std::string& m) {
-    r.status = s;
-    r.message = m;
-    r.latency_ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    return r;
-  };
-  if (const auto problem = inputProblem(points))
-    return fail(problem->first, problem->second);
+namespace {
+
+double millisecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+      .count();
+}
+
+}  // namespace
+
+CompletionPipeline::Prepared CompletionPipeline::prepare(const PointCloud& points,
+                                                         const std::optional<OrientedBox>& box) {
+  Prepared p;
+  p.start = std::chrono::steady_clock::now();
+  p.r.points_in = points.size();
+  if (const auto problem = inputProblem(points)) {
+    fail(&p, problem->first, problem->second);
+    return p;
+  }
   try {
-    r.box = given_box ? *given_box
-            : config_.fit_vehicle_boxes
-                ? fitVehicleBox(points, Eigen::Vector2d::Zero(), config_.vehicle_box)
-                : fitOrientedBox(points);
-    if (!r.box.usable()) {
-      return fail(ObjectStatus::bad_box, "the box has a zero or non-finite size or pose");
+    p.r.box = box ? *box
+              : config_.fit_vehicle_boxes
+                  ? fitVehicleBox(points, Eigen::Vector2d::Zero(), config_.vehicle_box)
+                  : fitOrientedBox(points);
+    if (!p.r.box.usable()) {
+      fail(&p, ObjectStatus::bad_box, "the box has a zero or non-finite size or pose");
+      return p;
     }
   } catch (const std::exception& e) {
-    return fail(ObjectStatus::bad_box, e.what());
+    fail(&p, ObjectStatus::bad_box, e.what());
+    return p;
   }
-  CanonicalFrame frame;
-  PointCloud canonical, completion;
   try {
-    frame = CanonicalFrame::fromBox(r.box);
-    canonical = frame.toCanonical(points);
-    const auto inference_start = std::chrono::steady_clock::now();
-    completion = completer_->complete(canonical, BoxProportions::of(r.box));
-    r.inference_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() -
-                                                               inference_start)
-                         .count();
+    p.frame = CanonicalFrame::fromBox(p.r.box);
+    p.canonical = p.frame.toCanonical(points);
   } catch (const std::exception& e) {
-    return fail(ObjectStatus::inference_error, e.what());
+    fail(&p, ObjectStatus::inference_error, e.what());
   }
+  return p;
+}
+
+void CompletionPipeline::fail(Prepared* p, ObjectStatus status, const std::string& message) {
+  p->failed = true;
+  p->r.status = status;
+  p->r.message = message;
+  p->r.completed.clear();
+  p->r.latency_ms = millisecondsSince(p->start);
+}
+
+void CompletionPipeline::finish(Prepared* p, const PointCloud& points, const PointCloud& completion,
+                                std::int64_t track_id, double stamp_s) {
+  ObjectResult& r = p->r;
   // A non-finite completion (an absurd box scale, say) is never published as ok.
-  for (const auto& p : completion) {
-    if (!p.allFinite())
-      return fail(ObjectStatus::inference_error,
+  for (const auto& q : completion) {
+    if (!q.allFinite())
+      return fail(p, ObjectStatus::inference_error,
                   "the network output is not finite (check the box)");
   }
-  measureQuality(canonical, completion, track_id, stamp_s, &r);
-  r.completed = frame.fromCanonical(completion);
-  for (const auto& p : r.completed) {
-    if (!p.allFinite()) {
-      r.completed.clear();
-      return fail(ObjectStatus::inference_error,
+  measureQuality(p->canonical, completion, track_id, stamp_s, &r);
+  r.completed = p->frame.fromCanonical(completion);
+  for (const auto& q : r.completed) {
+    if (!q.allFinite())
+      return fail(p, ObjectStatus::inference_error,
                   "the completion overflows in the sensor frame (check the box and points)");
-    }
   }
   r.points_out = r.completed.size();
   if (config_.keep_measured_points) {
@@ -208,9 +218,71 @@ ObjectResult CompletionPipeline::process(const PointCloud& points,
   r.message = low ? "quality gate: fidelity " + std::to_string(r.fidelity) + ", mmd " +
                         mmdGateName(r.mmd_gate) + " " + std::to_string(config_.max_mmd)
                   : "ok";
-  r.latency_ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  return r;
+  r.latency_ms = millisecondsSince(p->start);
+}
+
+ObjectResult CompletionPipeline::process(const PointCloud& points,
+                                         const std::optional<OrientedBox>& box,
+                                         std::int64_t track_id, double stamp_s) {
+  Prepared p = prepare(points, box);
+  if (p.failed)
+    return p.r;
+  PointCloud completion;
+  try {
+    const auto inference_start = std::chrono::steady_clock::now();
+    completion = completer_->complete(p.canonical, BoxProportions::of(p.r.box));
+    p.r.inference_ms = millisecondsSince(inference_start);
+  } catch (const std::exception& e) {
+    fail(&p, ObjectStatus::inference_error, e.what());
+    return p.r;
+  }
+  finish(&p, points, completion, track_id, stamp_s);
+  return p.r;
+}
+
+std::vector<ObjectResult> CompletionPipeline::processBatch(const std::vector<ObjectInput>& objects,
+                                                           double stamp_s) {
+  std::vector<Prepared> prepared;
+  std::vector<std::size_t> good;  // objects whose points and boxes passed
+  for (std::size_t i = 0; i < objects.size(); ++i) {
+    prepared.push_back(prepare(*objects[i].points, objects[i].box));
+    if (!prepared.back().failed)
+      good.push_back(i);
+  }
+  std::vector<PointCloud> canonical;
+  std::vector<std::optional<BoxProportions>> boxes;
+  for (const std::size_t i : good) {
+    canonical.push_back(prepared[i].canonical);
+    boxes.push_back(BoxProportions::of(prepared[i].r.box));
+  }
+  std::vector<PointCloud> completions;
+  const auto inference_start = std::chrono::steady_clock::now();
+  try {
+    completions = completer_->completeBatch(canonical, boxes);
+  } catch (const std::exception&) {
+    completions.clear();  // each alone below, so that one object's failure stays its own
+  }
+  const double shared_ms =
+      millisecondsSince(inference_start) / std::max<std::size_t>(1, good.size());
+  for (std::size_t g = 0; g < good.size(); ++g) {
+    Prepared& p = prepared[good[g]];
+    const ObjectInput& object = objects[good[g]];
+    PointCloud completion;
+    try {
+      const auto alone_start = std::chrono::steady_clock::now();
+      completion = completions.empty() ? completer_->complete(p.canonical, boxes[g])
+                                       : std::move(completions[g]);
+      p.r.inference_ms = completions.empty() ? millisecondsSince(alone_start) : shared_ms;
+    } catch (const std::exception& e) {
+      fail(&p, ObjectStatus::inference_error, e.what());
+      continue;
+    }
+    finish(&p, *object.points, completion, object.track_id, stamp_s);
+  }
+  std::vector<ObjectResult> results;
+  for (Prepared& p : prepared)
+    results.push_back(std::move(p.r));
+  return results;
 }
 
 std::pair<MmdGate, double> CompletionPipeline::gateMmd(const PointCloud& completion) const {

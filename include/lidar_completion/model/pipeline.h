@@ -100,6 +100,13 @@ struct ObjectResult {
   }
 };
 
+/// One object of CompletionPipeline::processBatch: what process() takes.
+struct ObjectInput {
+  const PointCloud* points = nullptr;  ///< sensor frame; the caller keeps it alive
+  std::optional<OrientedBox> box;
+  std::int64_t track_id = -1;
+};
+
 class CompletionPipeline {
  public:
   /// `bank` may be null (MMD not computed).
@@ -113,6 +120,16 @@ class CompletionPipeline {
   /// for one track at once would race for its previous completion.
   ObjectResult process(const PointCloud& points, const std::optional<OrientedBox>& box,
                        std::int64_t track_id, double stamp_s = 0);
+
+  /// Several objects as process() on each, in order, their networks' passes in one
+  /// (Completer::completeBatch: less time per object than one pass each). Each result is what
+  /// process() gives that object within float rounding; inference_ms is the batch's pass shared
+  /// equally. Objects with bad points or boxes fail as in process() and leave the others to the
+  /// batch; if the batched pass throws, each object is completed alone, so that a failure is
+  /// only its own object's. Objects of one track are measured in their order. Thread-safe as
+  /// process().
+  std::vector<ObjectResult> processBatch(const std::vector<ObjectInput>& objects,
+                                         double stamp_s = 0);
 
   struct MmdRefreshReport {
     std::size_t refreshed = 0;  ///< exact values computed
@@ -163,6 +180,20 @@ class CompletionPipeline {
   /// Returns the track's latest exact MMD value and its stamp (-1 when none).
   std::pair<double, double> rememberTrack(std::int64_t track_id, const PointCloud& completion,
                                           double stamp_s, double exact_mmd, double* consistency);
+  /// An object between its checks and its completion.
+  struct Prepared {
+    ObjectResult r;
+    CanonicalFrame frame;
+    PointCloud canonical;
+    std::chrono::steady_clock::time_point start;
+    bool failed = false;
+  };
+  /// The points checked, the box given or fitted, the points in its canonical frame; or failed.
+  Prepared prepare(const PointCloud& points, const std::optional<OrientedBox>& box);
+  /// The completion checked, measured and mapped to the sensor frame: r's final state.
+  void finish(Prepared* p, const PointCloud& points, const PointCloud& completion,
+              std::int64_t track_id, double stamp_s);
+  static void fail(Prepared* p, ObjectStatus status, const std::string& message);
   /// What is wrong with an object's points before any work, if anything.
   std::optional<std::pair<ObjectStatus, std::string>> inputProblem(const PointCloud& points) const;
   /// Fidelity, the MMD gate and value, Consistency (and the track remembered) into r.
