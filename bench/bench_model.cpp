@@ -264,11 +264,12 @@ void BM_ShippedCompleter(benchmark::State& state) {
 
 /// A scan of ten cars through the shipped Completer, one after the other, as the node completes
 /// a sweep's objects when they arrive one at a time: the network (with the manifest's input cap)
-/// and the default surface projection, 2 threads; the same ten point counts as BM_TenCarScan.
+/// and the default surface projection; arg: threads (2: the budget; 1: each of the
+/// node's two objects or batches at a time); the same ten point counts as BM_TenCarScan.
 void BM_ShippedTenCarScan(benchmark::State& state) {
   lc::CompleterConfig config;
   config.model_path = benchModelPath();
-  config.num_threads = 2;
+  config.num_threads = static_cast<int>(state.range(0));
   const auto completer = lc::Completer::load(config);
   std::mt19937_64 rng(3);
   std::vector<lc::PointCloud> inputs;
@@ -280,11 +281,11 @@ void BM_ShippedTenCarScan(benchmark::State& state) {
 }
 
 /// The same ten cars through the same Completer in one completeBatch call: one packed forward
-/// pass for all ten, then each one's projection.
+/// pass for all ten, then each one's projection; arg: threads.
 void BM_ShippedTenCarScanBatched(benchmark::State& state) {
   lc::CompleterConfig config;
   config.model_path = benchModelPath();
-  config.num_threads = 2;
+  config.num_threads = static_cast<int>(state.range(0));
   const auto completer = lc::Completer::load(config);
   std::mt19937_64 rng(3);
   std::vector<lc::PointCloud> inputs;
@@ -335,8 +336,18 @@ BENCHMARK(BM_ShippedCompleter)
     ->Iterations(1000)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
-BENCHMARK(BM_ShippedTenCarScan)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_ShippedTenCarScanBatched)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ShippedTenCarScan)
+    ->Arg(2)
+    ->Arg(1)
+    ->ArgName("threads")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_ShippedTenCarScanBatched)
+    ->Arg(2)
+    ->Arg(1)
+    ->ArgName("threads")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(BM_SurfaceProjection)
     ->Args({0, 0})
     ->Args({1, 0})

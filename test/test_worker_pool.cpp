@@ -65,8 +65,9 @@ TEST(BalancedGroups, SplitsByWeightAndKeepsEachGroupInOrder) {
   }
   std::sort(all.begin(), all.end());
   EXPECT_EQ(all, (std::vector<std::size_t>{0, 1, 2, 3, 4, 5}));
-  // 900 alone against 300 + 300 + 250 + 100 + 50 = 1,000.
-  EXPECT_EQ(groups[0], (std::vector<std::size_t>{1}));
+  // Largest first to the lightest: 900 + 50 against 300 + 300 + 250 + 100, 950 each.
+  EXPECT_EQ(groups[0], (std::vector<std::size_t>{1, 5}));
+  EXPECT_EQ(groups[1], (std::vector<std::size_t>{0, 2, 3, 4}));
   EXPECT_EQ(balancedGroups({5, 5}, 8).size(), 2u);  // no empty groups
   EXPECT_EQ(balancedGroups({5, 5, 5}, 1), (std::vector<std::vector<std::size_t>>{{0, 1, 2}}));
   EXPECT_TRUE(balancedGroups({}, 2).empty());
