@@ -6,7 +6,6 @@ model_path: ""              # NAME.pt or NAME.ts with NAME.yaml beside it (launc
 bank_dir: ""                # folder of complete reference clouds for MMD; "" = no MMD
 num_threads: 2              # threads for one message (1-64): each inference gets num_threads / parallel_objects (at least 1; libtorch's and OpenBLAS's pools, setComputeThreads), an MMD search running alone all of them
 parallel_objects: 2         # objects of one message completed at the same time (1-64); their outputs are published together, in input order
-batch_objects: true         # true: the objects of a message in parallel_objects batches of about equal points, one network pass per batch (each object's completion as alone within float rounding); false: one pass per object
 queue_size: 2               # (1-10000) input messages waiting for the worker; newest wins, drops are counted
 target_frame: ""            # publish completions in this frame (tf2); "" = the input frame
 tf_timeout: 0.1             # seconds to wait for the transform into target_frame (0-10)

@@ -9,8 +9,6 @@
   <arg name="threads" default="2"/>
   <arg name="queue_size" default="2"/>
   <arg name="parallel_objects" default="2"/>
-  <!-- true: the objects of a message in parallel_objects batches, one network pass each (less time per object); false: one pass per object -->
-  <arg name="batch_objects" default="true"/>
   <!-- exact MMD values: every completion, per track within a budget per message, or off (the gate's yes/no is always on with a bank) -->
   <arg name="mmd_refresh" default="budget"/>
   <!-- 0.05: the network's points near the measured surface (and its mirror image) projected onto it (docs/RESULTS.md; ~1 ms more per object; at 10 Hz with ~18 cars a sweep on 2 cores every sweep kept in four of five replays); 0 = the network's own points -->
@@ -32,7 +30,6 @@
     <param name="num_threads" value="$(arg threads)"/>
     <param name="queue_size" value="$(arg queue_size)"/>
     <param name="parallel_objects" value="$(arg parallel_objects)"/>
-    <param name="batch_objects" value="$(arg batch_objects)"/>
     <param name="mmd_refresh" value="$(arg mmd_refresh)"/>
     <param name="surface_projection_radius" value="$(arg surface_projection_radius)"/>
     <param name="surface_projection_max_points" value="$(arg surface_projection_max_points)"/>

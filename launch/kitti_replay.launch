@@ -17,7 +17,6 @@
   <arg name="rviz" default="false"/>
   <arg name="queue_size" default="2"/>
   <arg name="parallel_objects" default="2"/>
-  <arg name="batch_objects" default="true"/>
   <!-- exact MMD values: every completion, per track within a budget per message, or off (the gate's yes/no is always on with a bank) -->
   <arg name="mmd_refresh" default="budget"/>
   <arg name="surface_projection_radius" default="0.05"/>
@@ -46,7 +45,6 @@
     <arg name="target_frame" value="$(arg target_frame)"/>
     <arg name="queue_size" value="$(arg queue_size)"/>
     <arg name="parallel_objects" value="$(arg parallel_objects)"/>
-    <arg name="batch_objects" value="$(arg batch_objects)"/>
     <arg name="mmd_refresh" value="$(arg mmd_refresh)"/>
     <arg name="surface_projection_radius" value="$(arg surface_projection_radius)"/>
     <arg name="surface_projection_max_points" value="$(arg surface_projection_max_points)"/>

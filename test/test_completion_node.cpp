@@ -402,7 +402,6 @@ TEST(Completion, ParametersOfTheWrongTypeOrOutOfRangeAreRefusedByName) {
                                 {"surface_projection_max_points", XmlRpc::XmlRpcValue(3)},
                                 {"surface_projection_max_points", XmlRpc::XmlRpcValue("many")},
                                 {"fit_vehicle_boxes", XmlRpc::XmlRpcValue("yes")},
-                                {"batch_objects", XmlRpc::XmlRpcValue("yes")},
                                 {"classes", XmlRpc::XmlRpcValue("Car")}};
   for (std::size_t k = 0; k < cases.size(); ++k) {
     const Case& c = cases[k];

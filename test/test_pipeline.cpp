@@ -274,47 +274,6 @@ TEST(Pipeline, DueTracksKeepFreshValuesUnderLoad) {
   EXPECT_LE(worst_age, 2.0 + 1e-9);
 }
 
-// A batch gives each object what process() gives it (the network's pass shared), bad objects
-// fail alone with their own status, and objects of one track are measured in their order.
-TEST(Pipeline, ABatchGivesEachObjectItsOwnResult) {
-  std::mt19937 rng(test::testSeed(11));
-  auto bank =
-      std::make_shared<ReferenceBank>(std::vector<PointCloud>{test::randomCloud(rng, 400, 0.3)});
-  CompletionPipeline alone(randomOnlineModel("alone"), bank, PipelineConfig{});
-  CompletionPipeline batched(randomOnlineModel("batched"), bank, PipelineConfig{});
-  const OrientedBox box = carBox();
-  std::vector<PointCloud> points{sideOfBox(rng, box), sideOfBox(rng, box), {}, sideOfBox(rng, box)};
-  points[3].resize(120);
-  PointCloud nan = points[0];
-  nan[7].z() = std::nan("");
-  points.push_back(nan);
-  const std::vector<std::int64_t> tracks{4, 5, 6, 4, 7};  // track 4 twice: in order
-  OrientedBox flat = box;
-  flat.width = 0;
-  std::vector<ObjectInput> objects;
-  for (std::size_t k = 0; k < points.size(); ++k)
-    objects.push_back({&points[k], k == 1 ? flat : box, tracks[k]});
-  objects.push_back({&points[0], std::nullopt, -1});  // a fitted box
-  const std::vector<ObjectResult> got = batched.processBatch(objects, 1.0);
-  ASSERT_EQ(got.size(), objects.size());
-  EXPECT_EQ(got[1].status, ObjectStatus::bad_box);
-  EXPECT_EQ(got[2].status, ObjectStatus::too_few_points);
-  EXPECT_EQ(got[4].status, ObjectStatus::non_finite);
-  for (const std::size_t k : {0u, 3u, 5u}) {
-    SCOPED_TRACE(k);
-    const ObjectResult expected =
-        alone.process(*objects[k].points, objects[k].box, objects[k].track_id, 1.0);
-    ASSERT_TRUE(got[k].completedOk()) << got[k].message;
-    test::expectCloudsNear(got[k].completed, expected.completed, 1e-4);
-    EXPECT_NEAR(got[k].fidelity, expected.fidelity, 1e-4 * expected.fidelity + 1e-9);
-    EXPECT_NEAR(got[k].consistency, expected.consistency, 1e-4 * std::abs(expected.consistency));
-    EXPECT_GT(got[k].inference_ms, 0.0);
-  }
-  EXPECT_EQ(got[0].consistency, -1.0);  // track 4's first object ...
-  EXPECT_GT(got[3].consistency, 0.0);   // ... and its second, against the first
-  EXPECT_TRUE(batched.processBatch({}).empty());
-}
-
 TEST(Pipeline, ObjectsOfDifferentTracksAtOnceGiveTheSequentialResults) {
   std::mt19937 rng(test::testSeed(10));
   std::vector<PointCloud> bank_clouds;

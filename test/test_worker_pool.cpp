@@ -2,7 +2,6 @@
 // rethrown, concurrent runs.
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <atomic>
 #include <stdexcept>
 #include <thread>
@@ -51,27 +50,6 @@ TEST(WorkerPool, ConcurrentRunsFromTwoThreadsBothComplete) {
   other.join();
   EXPECT_EQ(a.load(), 200u * 16u);
   EXPECT_EQ(b.load(), 200u * 16u);
-}
-
-// The node's batches: groups of about equal points, each in input order, every item once.
-TEST(BalancedGroups, SplitsByWeightAndKeepsEachGroupInOrder) {
-  const std::vector<std::size_t> weights{100, 900, 300, 300, 250, 50};
-  const auto groups = balancedGroups(weights, 2);
-  ASSERT_EQ(groups.size(), 2u);
-  std::vector<std::size_t> all;
-  for (const auto& group : groups) {
-    EXPECT_TRUE(std::is_sorted(group.begin(), group.end()));
-    all.insert(all.end(), group.begin(), group.end());
-  }
-  std::sort(all.begin(), all.end());
-  EXPECT_EQ(all, (std::vector<std::size_t>{0, 1, 2, 3, 4, 5}));
-  // Largest first to the lightest: 900 + 50 against 300 + 300 + 250 + 100, 950 each.
-  EXPECT_EQ(groups[0], (std::vector<std::size_t>{1, 5}));
-  EXPECT_EQ(groups[1], (std::vector<std::size_t>{0, 2, 3, 4}));
-  EXPECT_EQ(balancedGroups({5, 5}, 8).size(), 2u);  // no empty groups
-  EXPECT_EQ(balancedGroups({5, 5, 5}, 1), (std::vector<std::vector<std::size_t>>{{0, 1, 2}}));
-  EXPECT_TRUE(balancedGroups({}, 2).empty());
-  EXPECT_THROW(balancedGroups({1}, 0), std::invalid_argument);
 }
 
 }  // namespace

@@ -4,8 +4,6 @@
 #include <atomic>
 #include <exception>
 #include <mutex>
-#include <numeric>
-#include <stdexcept>
 #include <thread>
 #include <vector>
 
@@ -121,27 +119,6 @@ void WorkerPool::run(std::size_t count, const std::function<void(std::size_t)>& 
     lock.unlock();
     std::rethrow_exception(error);
   }
-}
-
-std::vector<std::vector<std::size_t>> balancedGroups(const std::vector<std::size_t>& weights,
-                                                     std::size_t groups) {
-  if (groups < 1)
-    throw std::invalid_argument("balancedGroups: groups must be >= 1");
-  std::vector<std::size_t> order(weights.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::size_t a, std::size_t b) { return weights[a] > weights[b]; });
-  std::vector<std::vector<std::size_t>> out(std::min(groups, weights.size()));
-  std::vector<std::size_t> load(out.size(), 0);
-  for (const std::size_t item : order) {
-    const auto lightest =
-        static_cast<std::size_t>(std::min_element(load.begin(), load.end()) - load.begin());
-    out[lightest].push_back(item);
-    load[lightest] += weights[item];
-  }
-  for (auto& group : out)
-    std::sort(group.begin(), group.end());
-  return out;
 }
 
 }  // namespace lidar_completion

@@ -240,51 +240,6 @@ ObjectResult CompletionPipeline::process(const PointCloud& points,
   return p.r;
 }
 
-std::vector<ObjectResult> CompletionPipeline::processBatch(const std::vector<ObjectInput>& objects,
-                                                           double stamp_s) {
-  std::vector<Prepared> prepared;
-  std::vector<std::size_t> good;  // objects whose points and boxes passed
-  for (std::size_t i = 0; i < objects.size(); ++i) {
-    prepared.push_back(prepare(*objects[i].points, objects[i].box));
-    if (!prepared.back().failed)
-      good.push_back(i);
-  }
-  std::vector<PointCloud> canonical;
-  std::vector<std::optional<BoxProportions>> boxes;
-  for (const std::size_t i : good) {
-    canonical.push_back(prepared[i].canonical);
-    boxes.push_back(BoxProportions::of(prepared[i].r.box));
-  }
-  std::vector<PointCloud> completions;
-  const auto inference_start = std::chrono::steady_clock::now();
-  try {
-    completions = completer_->completeBatch(canonical, boxes);
-  } catch (const std::exception&) {
-    completions.clear();  // each alone below, so that one object's failure stays its own
-  }
-  const double shared_ms =
-      millisecondsSince(inference_start) / std::max<std::size_t>(1, good.size());
-  for (std::size_t g = 0; g < good.size(); ++g) {
-    Prepared& p = prepared[good[g]];
-    const ObjectInput& object = objects[good[g]];
-    PointCloud completion;
-    try {
-      const auto alone_start = std::chrono::steady_clock::now();
-      completion = completions.empty() ? completer_->complete(p.canonical, boxes[g])
-                                       : std::move(completions[g]);
-      p.r.inference_ms = completions.empty() ? millisecondsSince(alone_start) : shared_ms;
-    } catch (const std::exception& e) {
-      fail(&p, ObjectStatus::inference_error, e.what());
-      continue;
-    }
-    finish(&p, *object.points, completion, object.track_id, stamp_s);
-  }
-  std::vector<ObjectResult> results;
-  for (Prepared& p : prepared)
-    results.push_back(std::move(p.r));
-  return results;
-}
-
 std::pair<MmdGate, double> CompletionPipeline::gateMmd(const PointCloud& completion) const {
   if (!config_.compute_mmd || !bank_)
     return {MmdGate::not_checked, -1.0};

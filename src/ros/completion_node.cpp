@@ -137,7 +137,6 @@ CompletionNodeConfig CompletionNodeConfig::fromParameters(const ros::NodeHandle&
   c.num_threads = readParam(pnh, "num_threads", c.num_threads);
   c.queue_size = readParam(pnh, "queue_size", c.queue_size);
   c.parallel_objects = readParam(pnh, "parallel_objects", c.parallel_objects);
-  c.batch_objects = readParam(pnh, "batch_objects", c.batch_objects);
   c.target_frame = readParam<std::string>(pnh, "target_frame", "");
   c.tf_timeout = readParam(pnh, "tf_timeout", c.tf_timeout);
   c.withhold_low_quality = readParam(pnh, "withhold_low_quality", c.withhold_low_quality);
@@ -465,24 +464,7 @@ void CompletionNode::completeRunnable(const std::vector<Input>& inputs,
     if (inputs[k].track_id >= 0 && !tracks.insert(inputs[k].track_id).second)
       repeated_track = true;
   }
-  if (config_.batch_objects) {
-    // Groups of about equal points, each one batch; a repeated track keeps one group, in order.
-    std::vector<std::size_t> points;
-    for (const std::size_t k : runnable)
-      points.push_back((*slots)[k].points.size());
-    const auto groups = balancedGroups(
-        points, repeated_track ? 1 : static_cast<std::size_t>(config_.parallel_objects));
-    object_pool_->run(groups.size(), [&](std::size_t g) {
-      std::vector<ObjectInput> objects;
-      for (const std::size_t r : groups[g]) {
-        const std::size_t k = runnable[r];
-        objects.push_back({&(*slots)[k].points, inputs[k].box, inputs[k].track_id});
-      }
-      std::vector<ObjectResult> results = pipeline_->processBatch(objects, stamp_s);
-      for (std::size_t i = 0; i < results.size(); ++i)
-        (*slots)[runnable[groups[g][i]]].result = std::move(results[i]);
-    });
-  } else if (repeated_track) {
+  if (repeated_track) {
     for (std::size_t r = 0; r < runnable.size(); ++r)
       complete(r);
   } else {

@@ -14,12 +14,6 @@ namespace lidar_completion {
 /// task throws is rethrown here after all threads have stopped.
 void parallelFor(std::size_t count, int num_threads, const std::function<void(std::size_t)>& task);
 
-/// Items [0, weights.size()) in min(groups, items) groups of about equal total weight: largest
-/// first, each to the lightest group so far (within the largest item of the best split). Each
-/// group lists its items in increasing order; groups >= 1.
-std::vector<std::vector<std::size_t>> balancedGroups(const std::vector<std::size_t>& weights,
-                                                     std::size_t groups);
-
 /// parallelFor on threads that stay: for work that runs many short parallel steps per call (the
 /// MMD search runs about seven per object, and starting a thread costs 30-50 us on the target
 /// machines). One `run` at a time: a call made while another is running (from another thread)

@@ -100,13 +100,6 @@ struct ObjectResult {
   }
 };
 
-/// One object of CompletionPipeline::processBatch: what process() takes.
-struct ObjectInput {
-  const PointCloud* points = nullptr;  ///< sensor frame; the caller keeps it alive
-  std::optional<OrientedBox> box;
-  std::int64_t track_id = -1;
-};
-
 class CompletionPipeline {
  public:
   /// `bank` may be null (MMD not computed).
@@ -120,16 +113,6 @@ class CompletionPipeline {
   /// for one track at once would race for its previous completion.
   ObjectResult process(const PointCloud& points, const std::optional<OrientedBox>& box,
                        std::int64_t track_id, double stamp_s = 0);
-
-  /// Several objects as process() on each, in order, their networks' passes in one
-  /// (Completer::completeBatch: less time per object than one pass each). Each result is what
-  /// process() gives that object within float rounding; inference_ms is the batch's pass shared
-  /// equally. Objects with bad points or boxes fail as in process() and leave the others to the
-  /// batch; if the batched pass throws, each object is completed alone, so that a failure is
-  /// only its own object's. Objects of one track are measured in their order. Thread-safe as
-  /// process().
-  std::vector<ObjectResult> processBatch(const std::vector<ObjectInput>& objects,
-                                         double stamp_s = 0);
 
   struct MmdRefreshReport {
     std::size_t refreshed = 0;  ///< exact values computed

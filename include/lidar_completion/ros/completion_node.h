@@ -46,10 +46,7 @@ struct CompletionNodeConfig {
   std::string model_path;  ///< required
   std::string bank_dir;    ///< MMD bank folder; "" = MMD not computed
   int num_threads = 2;  ///< threads for one message (libtorch: num_threads / parallel_objects each)
-  int parallel_objects = 2;  ///< objects of one message completed at the same time
-  /// The objects of one message split into parallel_objects groups, each group's network pass
-  /// one packed batch (CompletionPipeline::processBatch); false: one pass per object.
-  bool batch_objects = true;
+  int parallel_objects = 2;           ///< objects of one message completed at the same time
   int queue_size = 2;                 ///< input messages waiting for the worker (newest wins)
   std::string target_frame;           ///< "" = publish in the input frame
   double tf_timeout = 0.1;            ///< seconds to wait for a transform
@@ -119,8 +116,7 @@ class CompletionNode {
   std::vector<std::size_t> admit(const std::vector<Input>& inputs, const std::string& tf_error,
                                  const std_msgs::Header& header, std::vector<Slot>* slots,
                                  std::map<std::string, std::size_t>* errors);
-  /// The runnable slots through the pipeline, parallel_objects at a time (batch_objects: in
-  /// parallel_objects batches).
+  /// The runnable slots through the pipeline, parallel_objects at a time.
   void completeRunnable(const std::vector<Input>& inputs, const std::vector<std::size_t>& runnable,
                         double stamp_s, std::vector<Slot>* slots);
   /// One completed object's message (the cloud in the output frame, the box, the quality).
