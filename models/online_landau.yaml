@@ -18,10 +18,11 @@ network:
   mirror_seeds: true
   box_input: false
   mirror_encoder: true
+  canonical_side: false
   output_points: 2048
 frame: pcn_canonical
 weights_file: online_landau.pt
-weights_sha256: 951880b37dd7f2134b4603a59b791f9d95277e51ffff7746b61db9b3a96dac11
+weights_sha256: 6460d97856a69f67148c8bb604fee3728daf93e484d760740802595c7f95d131
 libtorch_version: 1.13.0
 training:
   loss:
@@ -30,12 +31,13 @@ training:
       offset: mode
   dataset: data/cars_splice
   split: train
-  steps: 20000
+  steps: 24000
   seed: 2
   batch_size: 16
   world_size: 1
   matmul_dtype: float32
 metrics:
-  seconds_per_step: 0.54564227100000007
-  val_cd_l1_x1e3_best: 15.082717718869837
-  val_cd_l1_x1e3_final: 15.1310929023723
+  averaged_snapshots: 40
+  seconds_per_step: 0.230451607
+  val_cd_l1_x1e3_best: 15.082718
+  val_cd_l1_x1e3_final: 15.128697057091554
