@@ -58,8 +58,9 @@ int main(int argc, char** argv) {
   const lc::ClusterSegmenterConfig config;
   lc::ClusterSegmenterConfig smallest_boxes = config;  // the segmenter before session 19
   smallest_boxes.vehicle_boxes = false;
-  std::vector<double> ground_ours, ground_pcl, cluster_ours, cluster_pcl, full_ours, full_smallest;
-  std::size_t pcl_clusters = 0, identical = 0, points = 0;
+  std::vector<double> ground_ours, ground_pcl, cluster_ours, cluster_pcl, full_ours, full_smallest,
+      cluster_search;
+  std::size_t pcl_clusters = 0, identical = 0, points = 0, same_as_search = 0;
   double worst_angle_deg = 0;
   for (std::size_t k = 0; k < drive.frameCount(); ++k) {
     const lc::PointCloud sweep = drive.frame(k).sweep.points;
@@ -86,6 +87,11 @@ int main(int argc, char** argv) {
     const auto mine = lc::euclideanClusters(above, config.cluster_tolerance,
                                             config.min_cluster_points, config.max_cluster_points);
     cluster_ours.push_back(msSince(t0));
+    t0 = std::chrono::steady_clock::now();  // the radius search it replaced (session 27)
+    const auto by_search = lc::euclideanClustersByRadiusSearch(
+        above, config.cluster_tolerance, config.min_cluster_points, config.max_cluster_points);
+    cluster_search.push_back(msSince(t0));
+    same_as_search += by_search == mine;
     t0 = std::chrono::steady_clock::now();
     const auto theirs = lc::pclEuclideanClusters(above, config);
     cluster_pcl.push_back(msSince(t0));
@@ -103,7 +109,10 @@ int main(int argc, char** argv) {
             << ", \"clusters_ms\": {\"ours\": " << median(cluster_ours)
             << ", \"pcl\": " << median(cluster_pcl)
             << ", \"pcl_over_ours\": " << median(cluster_pcl) / median(cluster_ours)
-            << ", \"pcl_clusters\": " << pcl_clusters << ", \"identical\": " << identical << "}"
+            << ", \"pcl_clusters\": " << pcl_clusters << ", \"identical\": " << identical
+            << ", \"radius_search\": " << median(cluster_search)
+            << ", \"radius_search_over_ours\": " << median(cluster_search) / median(cluster_ours)
+            << ", \"sweeps_identical_to_radius_search\": " << same_as_search << "}"
             << ", \"segment_by_clusters_ms\": " << median(full_ours)
             << ", \"segment_by_clusters_smallest_boxes_ms\": " << median(full_smallest)
             << ", \"vehicle_boxes_over_smallest\": " << median(full_ours) / median(full_smallest)

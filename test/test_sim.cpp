@@ -209,6 +209,33 @@ TEST(Clustering, SeparatesAndDropsBySize) {
   EXPECT_THROW(euclideanClusters(cloud, 0.0), InvalidInput);
 }
 
+// The cell clustering gives the radius search's clusters exactly, in the same order: random
+// clouds whose pairs sit at every distance around the tolerance, equal-size ties, points on cell
+// borders, a tolerance too small for the cloud's extent (the fallback), non-finite input.
+TEST(Clustering, CellsGiveTheRadiusSearchsClustersExactly) {
+  std::mt19937 rng(test::testSeed(21));
+  for (const double tolerance : {0.05, 0.3, 0.5, 1.7}) {
+    for (const std::size_t n : {1u, 2u, 200u, 3000u}) {
+      SCOPED_TRACE("tolerance " + std::to_string(tolerance) + ", " + std::to_string(n) + " points");
+      PointCloud cloud = test::randomCloud(rng, n, 4.0);
+      for (std::size_t i = 0; i + 1 < n; i += 7)  // pairs just inside and just outside
+        cloud[i + 1] = cloud[i] + Eigen::Vector3d(tolerance * (i % 2 ? 0.999999 : 1.000001), 0, 0);
+      for (std::size_t i = 3; i < n; i += 11)  // on cell borders
+        cloud[i].x() = tolerance / std::sqrt(3.0) * (1 - 1e-6) * static_cast<double>(i % 5);
+      for (const std::size_t min_size : {1u, 3u})
+        EXPECT_EQ(euclideanClusters(cloud, tolerance, min_size, 500),
+                  euclideanClustersByRadiusSearch(cloud, tolerance, min_size, 500));
+    }
+  }
+  const PointCloud ties{{0, 0, 0}, {5, 0, 0}, {0.1, 0, 0}, {5.1, 0, 0}, {9, 9, 9}};
+  EXPECT_EQ(euclideanClusters(ties, 0.2),
+            (std::vector<std::vector<std::int64_t>>{{0, 2}, {1, 3}, {4}}));
+  const PointCloud far{{-3e5, 0, 0}, {-3e5 + 0.5e-6, 0, 0}, {3e5, 0, 0}};
+  EXPECT_EQ(euclideanClusters(far, 1e-6), euclideanClustersByRadiusSearch(far, 1e-6));
+  EXPECT_EQ(euclideanClusters(far, 1e-6).size(), 2u);
+  EXPECT_THROW(euclideanClusters({{0, 0, 0}, {std::nan(""), 0, 0}}, 0.5), InvalidInput);
+}
+
 // ---- ray casting --------------------------------------------------------------------------
 
 TEST(RayScene, AnalyticPlaneAndBoxHits) {

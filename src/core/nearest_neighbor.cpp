@@ -5,6 +5,7 @@
 #include <limits>
 #include <memory>
 #include <nanoflann.hpp>
+#include <numeric>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -318,9 +319,10 @@ std::size_t KdTree<Scalar>::size() const {
   return impl_->adaptor.cloud.size;
 }
 
-std::vector<std::vector<std::int64_t>> euclideanClusters(const PointCloud& cloud, double tolerance,
-                                                         std::size_t min_size,
-                                                         std::size_t max_size) {
+std::vector<std::vector<std::int64_t>> euclideanClustersByRadiusSearch(const PointCloud& cloud,
+                                                                       double tolerance,
+                                                                       std::size_t min_size,
+                                                                       std::size_t max_size) {
   if (!(tolerance > 0))
     throw InvalidInput("euclidean clustering: tolerance must be > 0");
   std::vector<std::vector<std::int64_t>> clusters;
@@ -353,6 +355,144 @@ std::vector<std::vector<std::int64_t>> euclideanClusters(const PointCloud& cloud
   std::stable_sort(clusters.begin(), clusters.end(),
                    [](const auto& a, const auto& b) { return a.size() > b.size(); });
   return clusters;
+}
+
+namespace {
+
+/// Union-find over cells, with path halving.
+struct DisjointSets {
+  std::vector<std::uint32_t> parent;
+  explicit DisjointSets(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
+  std::uint32_t find(std::uint32_t x) {
+    while (parent[x] != x)
+      x = parent[x] = parent[parent[x]];
+    return x;
+  }
+  void unite(std::uint32_t a, std::uint32_t b) { parent[find(a)] = find(b); }
+};
+
+/// The points of a cloud sorted into cubic cells of side tolerance / sqrt(3) (shrunk by 1e-6,
+/// so that two points of one cell are closer than the tolerance whatever the rounding): keys
+/// pack three biased 21-bit cell coordinates, so a neighbour's key is the key plus a constant.
+struct CellGrid {
+  static constexpr std::int64_t kBias = std::int64_t{1} << 20;
+  std::vector<std::int64_t> keys;    ///< one per non-empty cell, increasing
+  std::vector<std::uint32_t> first;  ///< cell c's points are order[first[c] .. first[c + 1])
+  std::vector<std::uint32_t> order;  ///< point indices, cell by cell
+  static std::int64_t offset(int dx, int dy, int dz) {
+    return (static_cast<std::int64_t>(dx) << 42) + (static_cast<std::int64_t>(dy) << 21) + dz;
+  }
+  /// False when a cell coordinate does not fit 21 bits (a tiny tolerance on a large cloud).
+  bool build(const PointCloud& cloud, double side) {
+    std::vector<std::pair<std::int64_t, std::uint32_t>> keyed(cloud.size());
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+      std::int64_t key = 0;
+      for (int axis = 0; axis < 3; ++axis) {
+        const double cell = std::floor(cloud[i][axis] / side);
+        if (!(std::abs(cell) < static_cast<double>(kBias - 3)))
+          return false;
+        key = (key << 21) + static_cast<std::int64_t>(cell) + kBias;
+      }
+      keyed[i] = {key, static_cast<std::uint32_t>(i)};
+    }
+    std::sort(keyed.begin(), keyed.end());
+    for (std::size_t i = 0; i < keyed.size(); ++i) {
+      if (i == 0 || keyed[i].first != keyed[i - 1].first) {
+        keys.push_back(keyed[i].first);
+        first.push_back(static_cast<std::uint32_t>(i));
+      }
+      order.push_back(keyed[i].second);
+    }
+    first.push_back(static_cast<std::uint32_t>(keyed.size()));
+    return true;
+  }
+  /// The cell holding `key`, or -1.
+  std::int64_t find(std::int64_t key) const {
+    const auto it = std::lower_bound(keys.begin(), keys.end(), key);
+    return it != keys.end() && *it == key ? it - keys.begin() : -1;
+  }
+};
+
+/// Whether some point of cell a and some point of cell b are closer than the tolerance.
+bool cellsTouch(const PointCloud& cloud, const CellGrid& grid, std::size_t a, std::size_t b,
+                double squared_tolerance) {
+  for (std::uint32_t i = grid.first[a]; i < grid.first[a + 1]; ++i) {
+    const Eigen::Vector3d& p = cloud[grid.order[i]];
+    for (std::uint32_t j = grid.first[b]; j < grid.first[b + 1]; ++j) {
+      const Eigen::Vector3d& q = cloud[grid.order[j]];
+      const double dx = p[0] - q[0], dy = p[1] - q[1], dz = p[2] - q[2];
+      if (dx * dx + dy * dy + dz * dz < squared_tolerance)
+        return true;
+    }
+  }
+  return false;
+}
+
+/// The clusters of the components, as euclideanClustersByRadiusSearch orders them: indices
+/// increasing within a cluster, clusters by size (largest first), ties by their first index.
+std::vector<std::vector<std::int64_t>> clustersOf(const CellGrid& grid, DisjointSets& sets,
+                                                  std::size_t points, std::size_t min_size,
+                                                  std::size_t max_size) {
+  std::vector<std::int64_t> component_of_point(points);
+  for (std::size_t c = 0; c + 1 < grid.first.size(); ++c) {
+    const std::uint32_t root = sets.find(static_cast<std::uint32_t>(c));
+    for (std::uint32_t i = grid.first[c]; i < grid.first[c + 1]; ++i)
+      component_of_point[grid.order[i]] = root;
+  }
+  std::vector<std::int64_t> cluster_of_root(grid.keys.size(), -1);
+  std::vector<std::vector<std::int64_t>> clusters;  // in the order of their first point
+  for (std::size_t i = 0; i < points; ++i) {
+    std::int64_t& cluster = cluster_of_root[static_cast<std::size_t>(component_of_point[i])];
+    if (cluster < 0) {
+      cluster = static_cast<std::int64_t>(clusters.size());
+      clusters.emplace_back();
+    }
+    clusters[static_cast<std::size_t>(cluster)].push_back(static_cast<std::int64_t>(i));
+  }
+  clusters.erase(
+      std::remove_if(clusters.begin(), clusters.end(),
+                     [&](const auto& c) { return c.size() < min_size || c.size() > max_size; }),
+      clusters.end());
+  std::stable_sort(clusters.begin(), clusters.end(),
+                   [](const auto& a, const auto& b) { return a.size() > b.size(); });
+  return clusters;
+}
+
+}  // namespace
+
+std::vector<std::vector<std::int64_t>> euclideanClusters(const PointCloud& cloud, double tolerance,
+                                                         std::size_t min_size,
+                                                         std::size_t max_size) {
+  if (!(tolerance > 0))
+    throw InvalidInput("euclidean clustering: tolerance must be > 0");
+  if (cloud.empty())
+    return {};
+  requireFiniteNonEmpty(view(cloud), "clustering input");
+  CellGrid grid;
+  if (cloud.size() > std::numeric_limits<std::uint32_t>::max() / 2 ||
+      !grid.build(cloud, tolerance / std::sqrt(3.0) * (1 - 1e-6)))
+    return euclideanClustersByRadiusSearch(cloud, tolerance, min_size, max_size);
+  // Points closer than the tolerance lie at most two cells apart on each axis: each cell is
+  // joined to the later half of its 5 x 5 x 5 neighbourhood where a pair of points touches.
+  std::vector<std::int64_t> offsets;
+  for (int dx = -2; dx <= 2; ++dx)
+    for (int dy = -2; dy <= 2; ++dy)
+      for (int dz = -2; dz <= 2; ++dz)
+        if (CellGrid::offset(dx, dy, dz) > 0)
+          offsets.push_back(CellGrid::offset(dx, dy, dz));
+  DisjointSets sets(grid.keys.size());
+  const double squared_tolerance = tolerance * tolerance;
+  for (std::size_t a = 0; a < grid.keys.size(); ++a) {
+    for (const std::int64_t offset : offsets) {
+      const std::int64_t b = grid.find(grid.keys[a] + offset);
+      if (b < 0 ||
+          sets.find(static_cast<std::uint32_t>(a)) == sets.find(static_cast<std::uint32_t>(b)))
+        continue;
+      if (cellsTouch(cloud, grid, a, static_cast<std::size_t>(b), squared_tolerance))
+        sets.unite(static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(b));
+    }
+  }
+  return clustersOf(grid, sets, cloud.size(), min_size, max_size);
 }
 
 #define LC_INSTANTIATE(S)                                                                      \

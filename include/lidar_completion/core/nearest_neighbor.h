@@ -119,8 +119,17 @@ class KdTree {
 
 /// Euclidean clustering (as PCL's EuclideanClusterExtraction): connected components of the graph
 /// linking points closer than `tolerance`; clusters outside [min_size, max_size] are dropped.
-/// Clusters are sorted by size, largest first; each lists point indices in increasing order.
+/// Clusters are sorted by size, largest first (ties: by their first point); each lists point
+/// indices in increasing order. Cells of side tolerance / sqrt(3) hold points that are all
+/// linked, so only pairs of neighbouring cells not yet joined are searched (docs/BENCHMARKS.md,
+/// "Cluster segmenter"); a tolerance too small for the cloud's extent falls back to the search
+/// below. Throws InvalidInput on a tolerance <= 0 or a non-finite point.
 std::vector<std::vector<std::int64_t>> euclideanClusters(
+    const PointCloud& cloud, double tolerance, std::size_t min_size = 1,
+    std::size_t max_size = static_cast<std::size_t>(-1));
+/// The same clusters by a radius search from every point (a k-d tree breadth-first search, the
+/// implementation before session 27): the reference the cell version is tested against.
+std::vector<std::vector<std::int64_t>> euclideanClustersByRadiusSearch(
     const PointCloud& cloud, double tolerance, std::size_t min_size = 1,
     std::size_t max_size = static_cast<std::size_t>(-1));
 
