@@ -332,7 +332,9 @@ TEST(Completion, ClustersTheCompletedCarsSitOnTheTrackedCars) {
   ASSERT_GE(static_cast<int>(outputs.size()), frames) << "completions of cluster objects missing";
   // Each completed car's centroid and box centre (base_link = velo_link + (0.81, -0.32, 0.80))
   // against the tracked cars of its sweep: near cars must sit on one. On this bag (opencity's
-  // four toy cars, mostly seen whole within 20 m) 0.88 of them do, 0.85 with vehicle_boxes:=false;
+  // four toy cars, mostly seen whole within 20 m) 0.90 of them do and 0.89 of their boxes over
+  // all 30 sweeps (frames 30: since session 27 the segmenter keeps up with the bag, and the
+  // first 10 sweeps alone give 0.78-0.80; before, it segmented every third sweep of the loop);
   // what the boxes change on the reviewed library's cars is measured in docs/DATA.md.
   const Eigen::Vector3d velo_in_base(0.81, -0.32, 0.80);
   std::size_t near = 0, on_a_car = 0, box_on_a_car = 0, completed = 0;

@@ -90,7 +90,6 @@ class TrainingRun {
   StepTimes step(long long step, TrainProgress& p);
   /// Mean CD-L1 over the validation views: of the weight average when there is one.
   double validate();
-  double validateCurrentWeights();
   void saveCheckpoint(const fs::path& path, long long step) {
     lidar_completion::saveCheckpoint(path, step, *net_, optimizer_, average_);
   }
@@ -104,10 +103,10 @@ class TrainingRun {
         (done - config_.average_from_step) % config_.average_every == 0)
       average_.add(net_->parameters());
   }
-  /// The saved model's weights: the mean of the snapshots where there are any. Swaps them in
-  /// for good (the run is over).
-  /// A run without averaging saves its last weights even where its checkpoint holds an average
-  /// (a run continued with it, resumed at its last step without it: the last iterate).
+  /// The saved model's weights: the mean of the snapshots where the run averages and has any,
+  /// swapped in for good (the run is over). A run without averaging keeps its last weights even
+  /// where its checkpoint holds a mean (the last iterate of a continued run; the mean stays in
+  /// the checkpoint).
   void useAveragedWeights() {
     if (config_.averagesWeights() && average_.count() > 0)
       average_.swapInto(net_->parameters());
@@ -119,6 +118,7 @@ class TrainingRun {
   void setDataParallel(DataParallel* dp) { dp_ = dp; }
 
  private:
+  double validateCurrentWeights();
   NetworkOutput forward(const Batch& batch) {
     if (config_.packed_inputs)
       return net_->forwardPacked(batch.packed, batch.lengths, batch.box);
