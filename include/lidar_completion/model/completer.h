@@ -47,9 +47,10 @@ class Completer {
   PointCloud complete(const PointCloud& canonical_input,
                       const std::optional<BoxProportions>& box = std::nullopt);
   /// Several objects at once, as complete() on each: a native network completes them in one
-  /// forward pass on their points packed together (no padding), which spends less per object
-  /// than one pass each (docs/BENCHMARKS.md, "A sweep's objects in one forward pass"); a
-  /// TorchScript model completes them one by one. Each completion equals complete()'s within
+  /// forward pass on their points packed together (no padding): ten cars in 0.84-0.98 of the
+  /// time of one pass each on 2 threads, level on 1 (docs/BENCHMARKS.md, "A sweep's objects in
+  /// one forward pass"; the node keeps one pass per object); a TorchScript model completes them
+  /// one by one. Each completion equals complete()'s within
   /// float rounding (the products are blocked differently). `boxes`: empty, or one per input.
   /// Checks every input first and throws as complete() does for the first bad one, completing
   /// none. Thread-safe as complete().
