@@ -227,19 +227,24 @@ struct EvalContext {
 void addLowBandMetrics(std::map<std::string, double>& metrics, const PointCloud& partial,
                        const PointCloud& out, const PointCloud& gt, double tau,
                        const NearestNeighborConfig& nn) {
-  const auto kept = [&](const char* name, const PointCloud& truth) {
-    const std::vector<bool> shown = coveredPoints(partial, truth, tau, nn);
-    const std::vector<bool> drawn = coveredPoints(out, truth, tau, nn);
-    const double share = keptShare(shown, drawn);
+  // One search of the whole truth for each mask; the band's masks are their rows in the band.
+  const std::vector<bool> shown = coveredPoints(partial, gt, tau, nn);
+  const std::vector<bool> drawn = coveredPoints(out, gt, tau, nn);
+  const double top = lowBandTop(gt);
+  std::vector<bool> band_shown, band_drawn;
+  for (std::size_t k = 0; k < gt.size(); ++k) {
+    if (gt[k].y() <= top) {  // pointsBelow's test
+      band_shown.push_back(shown[k]);
+      band_drawn.push_back(drawn[k]);
+    }
+  }
+  for (const auto& [name, share] : {std::pair{"kept", keptShare(shown, drawn)},
+                                    std::pair{"low_kept", keptShare(band_shown, band_drawn)}}) {
     if (std::isfinite(share))
       metrics[name] = share;
-    return std::pair{shown, drawn};
-  };
-  const double top = lowBandTop(gt);
-  kept("kept", gt);
-  const auto [shown, drawn] = kept("low_kept", pointsBelow(gt, top));
-  metrics["low_recall"] = trueShare(drawn);
-  metrics["low_recall_input"] = trueShare(shown);
+  }
+  metrics["low_recall"] = trueShare(band_drawn);
+  metrics["low_recall_input"] = trueShare(band_shown);
   const PointCloud low_out = pointsBelow(out, top);
   if (!low_out.empty())
     metrics["low_precision"] = coverage(gt, low_out, tau, nn);
