@@ -262,37 +262,39 @@ void BM_ShippedCompleter(benchmark::State& state) {
   state.counters["p99_ms"] = ms[std::min(ms.size() - 1, ms.size() * 99 / 100)];
 }
 
+/// The shipped Completer on `threads` threads (default projection) and ten scan-like cars of the
+/// inputSizes() point counts: the input of both ten-car scans through the Completer.
+struct ShippedTenCars {
+  std::unique_ptr<lc::Completer> completer;
+  std::vector<lc::PointCloud> inputs;
+  explicit ShippedTenCars(int threads) {
+    lc::CompleterConfig config;
+    config.model_path = benchModelPath();
+    config.num_threads = threads;
+    completer = lc::Completer::load(config);
+    std::mt19937_64 rng(3);
+    for (auto n : inputSizes(10))
+      inputs.push_back(scanLikeInput(n, rng));
+  }
+};
+
 /// A scan of ten cars through the shipped Completer, one after the other, as the node completes
 /// a sweep's objects when they arrive one at a time: the network (with the manifest's input cap)
 /// and the default surface projection; arg: threads (2: the budget; 1: each of the
 /// node's two objects or batches at a time); the same ten point counts as BM_TenCarScan.
 void BM_ShippedTenCarScan(benchmark::State& state) {
-  lc::CompleterConfig config;
-  config.model_path = benchModelPath();
-  config.num_threads = static_cast<int>(state.range(0));
-  const auto completer = lc::Completer::load(config);
-  std::mt19937_64 rng(3);
-  std::vector<lc::PointCloud> inputs;
-  for (auto n : inputSizes(10))
-    inputs.push_back(scanLikeInput(n, rng));
+  const ShippedTenCars cars(static_cast<int>(state.range(0)));
   for (auto _ : state)
-    for (const auto& input : inputs)
-      benchmark::DoNotOptimize(completer->complete(input).data());
+    for (const auto& input : cars.inputs)
+      benchmark::DoNotOptimize(cars.completer->complete(input).data());
 }
 
 /// The same ten cars through the same Completer in one completeBatch call: one packed forward
 /// pass for all ten, then each one's projection; arg: threads.
 void BM_ShippedTenCarScanBatched(benchmark::State& state) {
-  lc::CompleterConfig config;
-  config.model_path = benchModelPath();
-  config.num_threads = static_cast<int>(state.range(0));
-  const auto completer = lc::Completer::load(config);
-  std::mt19937_64 rng(3);
-  std::vector<lc::PointCloud> inputs;
-  for (auto n : inputSizes(10))
-    inputs.push_back(scanLikeInput(n, rng));
+  const ShippedTenCars cars(static_cast<int>(state.range(0)));
   for (auto _ : state)
-    benchmark::DoNotOptimize(completer->completeBatch(inputs).data());
+    benchmark::DoNotOptimize(cars.completer->completeBatch(cars.inputs).data());
 }
 
 /// The surface projection alone (core/surface_projection.h), on the shipped model's own points
