@@ -383,6 +383,7 @@ TEST(MeshLibraryTest, ArchiveSourcesAreOptInUnzippedAndScaledToTheirLength) {
   TriangleMesh body = boxMesh({-90, 0, -230}, {90, 60, 230});
   body.append(boxMesh({-80, 60, -200}, {80, 140, -20}));
   writeObj(body, dir / "models/car/car.obj");
+  writeObj(boxMesh({-100, 0, -250}, {100, 150, 250}), dir / "models/car/van.obj");
   const std::string zip = "cd " + (dir / "models").string() + " && python3 -m zipfile -c " +
                           (dir / "cat.sh3f").string() + " car";
   ASSERT_EQ(std::system(zip.c_str()), 0) << zip;
@@ -425,6 +426,13 @@ TEST(MeshLibraryTest, ArchiveSourcesAreOptInUnzippedAndScaledToTheirLength) {
   EXPECT_NE(nlohmann::json::parse(library.manifestJson())[0]["file"].get<std::string>().find(
                 "cat.sh3f:car/car.obj"),
             std::string::npos);
+  // Two meshes in one archive folder: one unzip pattern for the folder (a repeated pattern
+  // made unzip fail).
+  fs::remove_all(dir / "cache/meshes/zipped/unzipped");
+  writeCatalogue(
+      "file: car/car.obj, length_m: 4.5}\n  - {id: v, source: zipped, class: van, "
+      "split: train, file: car/van.obj, length_m: 5.0");
+  EXPECT_EQ(MeshLibrary::load(config).meshes().size(), 2u);
   // A member the archive lacks, and out-of-range keys, are errors that name what is wrong.
   auto loadError = [&](const std::string& entry) {
     writeCatalogue(entry);

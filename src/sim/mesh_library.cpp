@@ -93,11 +93,15 @@ fs::path sourceRoot(const MeshSource& s, const std::string& cache,
   const fs::path archive = packageRoot(s, cache, {s.archive}, allow_download, log) / s.archive;
   if (log)
     *log << "[meshes] unzipping " << files.size() << " meshes of " << s.archive << "\n";
-  std::string members;
+  // One pattern per folder: unzip fails on a pattern that repeats (two meshes in one folder).
+  std::set<std::string> patterns;
   for (const auto& f : files) {
     const std::string folder = fs::path(f).parent_path().string();
-    members += " " + shellQuote(folder.empty() ? f : folder + "/*");
+    patterns.insert(folder.empty() ? f : folder + "/*");
   }
+  std::string members;
+  for (const auto& p : patterns)
+    members += " " + shellQuote(p);
   fs::create_directories(unzipped);
   run("unzip -o -q " + shellQuote(archive.string()) + members + " -d " +
           shellQuote(unzipped.string()),
