@@ -62,6 +62,17 @@ sources:
     up: +y
     front: +length
     opt_in: true
+  # UFO: Alien Invasion's civilian vehicles (session 28): Quake II MD2 models inside a zip (.pk3),
+  # in inconsistent units (a golf of 89 units, a saloon of 170), so every entry gives its length;
+  # wheels are a second file for some (`parts`). Low-poly: 113-940 triangles. Opt-in.
+  ufoai:
+    package: ufoai-data
+    licence: GPL-2+ (ufo_van1 GPL-2; the package's debian/copyright)
+    root: usr/share/games/ufoai/base
+    archive: 0models.pk3
+    up: +z
+    front: +length
+    opt_in: true
 
 # Excluded after review: flightgear buses, trucks, fire engines, ambulances and airport vehicles
 # longer than 6.6 m (not cars); torcs car1-ow1 (open-wheel racer) and buggy (dune buggy);
@@ -69,7 +80,10 @@ sources:
 # them would not look like a car); opencity fire and truck (not cars); sweethome3d-furniture's
 # buses, trucks, fork lift, scooters and toy car, its Peugeot 308 CC (a convertible with the roof
 # down: an open cabin no parked KITTI car shows), Concept Sedan 01 v2 (01 v1 with other wheels)
-# and Concept Sedan 02 Sport (02 with another bumper).
+# and Concept Sedan 02 Sport (02 with another bumper); ufoai-data's military vehicles (hummer,
+# jeep, puma, buggy), its crashed cars and trailer, and the golf, transporter, van3 and landy,
+# whose width would be 2.1-2.6 m at a car's length (caricature proportions), car2 (a shell
+# without an underbody, with a separate interior) and van2 (a pickup whose arches hold no wheels).
 #
 # split: fixed by mesh, never by view, so test figures are on cars the network never saw
 # (train 70%, val 10%, test 20%, each class represented in train and test).
@@ -141,3 +155,10 @@ meshes:
   - {id: sh_concept_sedan_02, source: sh3d_katorlegaz, file: katorlegaz/concept-sedan-02/concept-sedan-02.obj, class: car, split: val, length_m: 4.398}
   - {id: sh_vw_new_beetle, source: sh3d_katorlegaz, file: katorlegaz/VW-new-beetle/VW-new-beetle.obj, class: car, split: val, length_m: 4.091}
   - {id: sh_ford_focus, source: sh3d_blendswap, file: blendswap-cc-by/fordFocus/fordFocus.obj, class: car, split: val, length_m: 4.358}
+  # ufoai (opt-in, session 28): lengths chosen so that width and height are a car's; front
+  # judged on side views (bonnet, windscreen rake, rear face: docs/results/s28/ufoai_meshes.png)
+  - {id: ufo_car3, source: ufoai, file: models/objects/cars/car3/car3.md2, class: car, split: train, length_m: 4.3}
+  - {id: ufo_car4, source: ufoai, file: models/objects/cars/car4/car.md2, class: car, split: train, length_m: 4.6}
+  - {id: ufo_policecar, source: ufoai, file: models/objects/cars/policecar/policecar.md2, class: car, split: train, length_m: 4.3}
+  - {id: ufo_van1, source: ufoai, file: models/objects/cars/van/van1.md2, parts: [models/objects/cars/van/van1t.md2], class: van, split: train, length_m: 4.7}
+  - {id: ufo_4x4, source: ufoai, file: models/objects/cars/4x4/4x4.md2, parts: [models/objects/cars/4x4/4x4_t.md2], class: suv, split: train, length_m: 4.3, front: -length}

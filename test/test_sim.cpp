@@ -384,6 +384,7 @@ TEST(MeshLibraryTest, ArchiveSourcesAreOptInUnzippedAndScaledToTheirLength) {
   body.append(boxMesh({-80, 60, -200}, {80, 140, -20}));
   writeObj(body, dir / "models/car/car.obj");
   writeObj(boxMesh({-100, 0, -250}, {100, 150, 250}), dir / "models/car/van.obj");
+  writeObj(boxMesh({-100, -30, -200}, {100, 0, 200}), dir / "models/car/wheels.obj");
   const std::string zip = "cd " + (dir / "models").string() + " && python3 -m zipfile -c " +
                           (dir / "cat.sh3f").string() + " car";
   ASSERT_EQ(std::system(zip.c_str()), 0) << zip;
@@ -427,12 +428,15 @@ TEST(MeshLibraryTest, ArchiveSourcesAreOptInUnzippedAndScaledToTheirLength) {
                 "cat.sh3f:car/car.obj"),
             std::string::npos);
   // Two meshes in one archive folder: one unzip pattern for the folder (a repeated pattern
-  // made unzip fail).
+  // made unzip fail). The van's wheels are a second file (`parts`), appended in the file frame.
   fs::remove_all(dir / "cache/meshes/zipped/unzipped");
   writeCatalogue(
       "file: car/car.obj, length_m: 4.5}\n  - {id: v, source: zipped, class: van, "
-      "split: train, file: car/van.obj, length_m: 5.0");
-  EXPECT_EQ(MeshLibrary::load(config).meshes().size(), 2u);
+      "split: train, file: car/van.obj, parts: [car/wheels.obj], length_m: 5.0");
+  const MeshLibrary two = MeshLibrary::load(config);
+  ASSERT_EQ(two.meshes().size(), 2u);
+  EXPECT_NEAR(two.meshes()[1].box.height, 5.0 * 180 / 500, 1e-4);
+  EXPECT_NE(two.manifestJson().find("car/wheels.obj"), std::string::npos);
   // A member the archive lacks, and out-of-range keys, are errors that name what is wrong.
   auto loadError = [&](const std::string& entry) {
     writeCatalogue(entry);
@@ -444,6 +448,12 @@ TEST(MeshLibraryTest, ArchiveSourcesAreOptInUnzippedAndScaledToTheirLength) {
     return std::string("no error");
   };
   EXPECT_NE(loadError("file: car/none.obj").find("none.obj"), std::string::npos);
+  EXPECT_NE(loadError("file: car/car.obj, parts: [car/none.obj]").find("none.obj"),
+            std::string::npos);
+  EXPECT_NE(loadError("file: car/car.obj, parts: car/van.obj").find("parts must be a non-empty"),
+            std::string::npos);
+  EXPECT_NE(loadError("file: car/car.obj, parts: []").find("parts must be a non-empty"),
+            std::string::npos);
   EXPECT_NE(loadError("file: car/car.obj, length_m: 45").find("length_m must be in [1, 10]"),
             std::string::npos);
   EXPECT_NE(loadError("file: car/car.obj, length_m: four").find("length_m must be in [1, 10]"),
@@ -477,6 +487,71 @@ TEST(MeshLibraryTest, OpencityCarsLoadIntoTheObjectFrame) {
   const AxisAlignedBox cb = boundingBox(complete);
   EXPECT_NEAR(cb.extent().x(), 1.0, 0.02);
   EXPECT_THROW(loadMesh("/nonexistent.ac"), MeshError);
+}
+
+/// An MD2 file of `mesh` (one frame, no OpenGL commands: the frames end the file, as in UFO:AI).
+std::string md2Bytes(const TriangleMesh& mesh, float scale, const Eigen::Vector3f& translate) {
+  const std::int32_t vertices = static_cast<std::int32_t>(mesh.vertices.size()),
+                     triangles = static_cast<std::int32_t>(mesh.triangles.size());
+  const std::int32_t frame_size = 40 + 4 * vertices, triangles_at = 68,
+                     frames_at = triangles_at + 12 * triangles, end = frames_at + frame_size;
+  const std::int32_t header[16] = {8, 64, 64, frame_size,   0,         vertices, 0,  triangles, 0,
+                                   1, 68, 68, triangles_at, frames_at, 0,        end};
+  std::string out = "IDP2";
+  auto put = [&out](const void* data, std::size_t n) {
+    out.append(static_cast<const char*>(data), n);
+  };
+  put(header, sizeof(header));
+  for (const auto& t : mesh.triangles) {
+    const std::uint16_t index[6] = {static_cast<std::uint16_t>(t[0]),
+                                    static_cast<std::uint16_t>(t[1]),
+                                    static_cast<std::uint16_t>(t[2]),
+                                    0,
+                                    0,
+                                    0};
+    put(index, sizeof(index));
+  }
+  const float frame[6] = {scale, scale, scale, translate.x(), translate.y(), translate.z()};
+  put(frame, sizeof(frame));
+  out.append(16, '\0');  // the frame's name
+  for (const auto& v : mesh.vertices) {
+    for (int k = 0; k < 3; ++k)
+      out.push_back(static_cast<char>(std::lround((v[k] - translate[k]) / scale)));
+    out.push_back(0);  // normal index
+  }
+  return out;
+}
+
+TEST(MeshLibraryTest, Md2FilesLoadTheirFirstFrameAndBadOnesNameTheFile) {
+  const fs::path dir = fs::temp_directory_path() / "lc_md2";
+  fs::create_directories(dir);
+  const TriangleMesh box = boxMesh({-40, -20, 0}, {40, 20, 30});
+  const std::string good = md2Bytes(box, 0.5f, {-40, -20, 0});
+  auto write = [&](const std::string& name, const std::string& bytes) {
+    std::ofstream(dir / name, std::ios::binary) << bytes;
+    return (dir / name).string();
+  };
+  const TriangleMesh loaded = loadMesh(write("box.MD2", good));
+  ASSERT_EQ(loaded.triangles, box.triangles);
+  ASSERT_EQ(loaded.vertices.size(), box.vertices.size());
+  for (std::size_t i = 0; i < box.vertices.size(); ++i)
+    EXPECT_LT((loaded.vertices[i] - box.vertices[i]).norm(), 1e-5) << i;
+  auto error = [&](const std::string& name, const std::string& bytes) {
+    try {
+      loadMesh(write(name, bytes));
+    } catch (const MeshError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(error("cut.md2", good.substr(0, good.size() - 3)).find("cut.md2: bad MD2 file"),
+            std::string::npos);
+  EXPECT_NE(error("head.md2", good.substr(0, 40)).find("head.md2: bad MD2 file"),
+            std::string::npos);
+  std::string bad_index = good;
+  bad_index[68] = static_cast<char>(200);  // the first triangle's first vertex
+  EXPECT_NE(error("index.md2", bad_index).find("names a vertex past 8"), std::string::npos);
+  fs::remove_all(dir);
 }
 
 TEST(Scene, PointsPerCarFallWithDistanceLikeKitti) {

@@ -6,7 +6,10 @@
 #include <algorithm>
 #include <assimp/Importer.hpp>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <random>
 
 #include "lidar_completion/core/hashing.h"
@@ -73,10 +76,63 @@ std::uint64_t TriangleMesh::geometryHash(double resolution) const {
   return h;
 }
 
+namespace {
+
+/// Quake II's MD2 (UFO:AI's vehicles), first frame. Read here because assimp 5.2 rejects a file
+/// whose frames end it (its header check uses >= on the last block; UFO:AI's files carry no
+/// OpenGL commands after the frames).
+TriangleMesh readMd2(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  constexpr std::size_t kHeaderBytes = 68, kTriangleBytes = 12, kFrameHeaderBytes = 40;
+  auto fail = [&](const std::string& why) {
+    return MeshError(path + ": bad MD2 file (" + why + ")");
+  };
+  if (bytes.size() < kHeaderBytes || bytes.compare(0, 4, "IDP2") != 0)
+    throw fail("no IDP2 header");
+  std::int32_t h[16];
+  std::memcpy(h, bytes.data() + 4, sizeof(h));
+  const std::int64_t vertex_count = h[5], triangle_count = h[7], frame_count = h[9];
+  const std::int64_t triangles_at = h[12], frames_at = h[13];
+  auto fits = [&](std::int64_t at, std::int64_t size) {
+    return at >= 0 && size >= 0 && at + size <= static_cast<std::int64_t>(bytes.size());
+  };
+  if (h[0] != 8 || vertex_count <= 0 || triangle_count <= 0 || frame_count <= 0 ||
+      !fits(triangles_at, triangle_count * kTriangleBytes) ||
+      !fits(frames_at, kFrameHeaderBytes + 4 * vertex_count))
+    throw fail("version, counts or offsets out of the file");
+  float scale_translate[6];
+  std::memcpy(scale_translate, bytes.data() + frames_at, sizeof(scale_translate));
+  TriangleMesh mesh;
+  const auto* packed =
+      reinterpret_cast<const unsigned char*>(bytes.data() + frames_at + kFrameHeaderBytes);
+  for (std::int64_t v = 0; v < vertex_count; ++v) {
+    Eigen::Vector3f p;
+    for (int k = 0; k < 3; ++k)
+      p[k] = packed[4 * v + k] * scale_translate[k] + scale_translate[3 + k];
+    mesh.vertices.push_back(p);
+  }
+  for (std::int64_t t = 0; t < triangle_count; ++t) {
+    std::uint16_t index[3];
+    std::memcpy(index, bytes.data() + triangles_at + t * kTriangleBytes, sizeof(index));
+    if (index[0] >= vertex_count || index[1] >= vertex_count || index[2] >= vertex_count)
+      throw fail("triangle " + std::to_string(t) + " names a vertex past " +
+                 std::to_string(vertex_count));
+    mesh.triangles.push_back({index[0], index[1], index[2]});
+  }
+  return mesh;
+}
+
+}  // namespace
+
 TriangleMesh loadMesh(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
     throw MeshError(path + ": no such mesh file");
+  std::string extension = std::filesystem::path(path).extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(), ::tolower);
+  if (extension == ".md2")
+    return readMd2(path);
   Assimp::Importer importer;
   const aiScene* scene =
       importer.ReadFile(path, aiProcess_Triangulate | aiProcess_PreTransformVertices |

@@ -114,10 +114,14 @@ fs::path sourceRoot(const MeshSource& s, const std::string& cache,
 }
 
 /// The mesh in the object frame, in metres: scaled to the entry's length when it names one.
-TriangleMesh objectFrameMesh(const MeshEntry& e, const MeshSource& s, const std::string& path) {
+TriangleMesh objectFrameMesh(const MeshEntry& e, const MeshSource& s, const fs::path& root) {
   const bool front_negative = e.front == 0 ? s.front_negative : e.front < 0;
+  const std::string path = (root / e.file).string();
+  TriangleMesh file_mesh = loadMesh(path);
+  for (const auto& part : e.parts)
+    file_mesh.append(loadMesh((root / part).string()));
   TriangleMesh mesh =
-      toObjectFrame(loadMesh(path), s.up, e.length_m > 0 ? 1.0 : s.scale, front_negative);
+      toObjectFrame(file_mesh, s.up, e.length_m > 0 ? 1.0 : s.scale, front_negative);
   if (e.length_m > 0) {
     const double length = mesh.bounds().extent().x();
     if (!(length > 0))
@@ -255,6 +259,16 @@ void MeshLibrary::readCatalogue(const std::string& path, std::vector<MeshSource>
     }
     if (n["front"])
       e.front = parseFront(n["front"], where);
+    if (n["parts"]) {
+      const YAML::Node parts = n["parts"];
+      for (std::size_t k = 0; parts.IsSequence() && k < parts.size(); ++k) {
+        if (!parts[k].IsScalar() || parts[k].as<std::string>().empty())
+          break;
+        e.parts.push_back(parts[k].as<std::string>());
+      }
+      if (!parts.IsSequence() || e.parts.size() != parts.size() || e.parts.empty())
+        throw std::runtime_error(where + ": parts must be a non-empty list of files");
+    }
     if (std::none_of(sources.begin(), sources.end(),
                      [&](const auto& s) { return s.name == e.source; })) {
       throw std::runtime_error(where + ": unknown source '" + e.source + "'");
@@ -307,6 +321,7 @@ MeshLibrary MeshLibrary::load(const MeshLibraryConfig& config, std::ostream* log
       if (e.source == source.name && wanted(config.splits, e.split)) {
         members.push_back(&e);
         files.push_back(e.file);
+        files.insert(files.end(), e.parts.begin(), e.parts.end());
       }
     }
     if (members.empty())
@@ -317,7 +332,7 @@ MeshLibrary MeshLibrary::load(const MeshLibraryConfig& config, std::ostream* log
       m.entry = *e;
       m.source = source;
       m.path = (root / e->file).string();
-      m.mesh = objectFrameMesh(*e, source, m.path);
+      m.mesh = objectFrameMesh(*e, source, root);
       const Eigen::Vector3d extent = m.mesh.bounds().extent();
       m.box.length = extent.x();
       m.box.width = extent.y();
@@ -365,6 +380,8 @@ std::string MeshLibrary::manifestJson() const {
          {"height_m", m.box.height},
          {"triangles", m.mesh.triangles.size()},
          {"geometry_hash", hash}});
+    if (!m.entry.parts.empty())  // only then, so that older manifests stay byte-identical
+      out.back()["parts"] = m.entry.parts;
   }
   return out.dump(2);
 }

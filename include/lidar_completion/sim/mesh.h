@@ -1,6 +1,6 @@
 #pragma once
-/// Triangle meshes: loading (assimp: AC3D .ac/.acc, OBJ, PLY, STL, glTF, ...), transforms and
-/// area-weighted surface sampling.
+/// Triangle meshes: loading (assimp: AC3D .ac/.acc, OBJ, PLY, STL, glTF, ...; Quake II MD2 read
+/// here), transforms and area-weighted surface sampling.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>

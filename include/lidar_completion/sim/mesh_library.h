@@ -34,6 +34,9 @@ struct MeshEntry {
   double length_m = 0.0;
   /// Overrides the source's front: 0 inherit, +1 front at +length, -1 front at -length.
   int front = 0;
+  /// Further files of the same vehicle in the same file frame, appended to `file`'s mesh
+  /// (UFO:AI keeps a car's wheels in a second file).
+  std::vector<std::string> parts;
 };
 
 /// One mesh ready for simulation: metres, object frame (x along the length, z up, origin at the
