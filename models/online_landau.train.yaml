@@ -1,15 +1,12 @@
-# Weight averaging (session 27, issue "Completion quality"): the shipped mirror-encoder run
-# (seeds512_splice_landau_visible_mirrorenc.yaml, 20,000 steps) continued from its step-20,000
-# checkpoint for 4,000 steps at a constant learning rate of 1e-4 (2.5x the schedule's last),
-# its parameters averaged every 100 steps (40 snapshots); the saved model is their mean
-# (stochastic weight averaging). Rule: docs/results/s27/weight_average_rule.md. Run:
-#   mkdir -p runs/seeds512_splice_landau_visible_mirrorenc_swa_seed2 && cp
-#     runs/seeds512_splice_landau_visible_mirrorenc_seed2/{checkpoint.pt,log.csv} there, then
-#   lidar_completion train --config THIS --resume   (docs/results/s27/chain_swa.sh: both seeds)
-# Data: lidar_completion dataset --out data/cars_splice --views-per-mesh 64 --variants-per-mesh 31
-#       --views-per-variant 16 --seed 1 --threads 2 --aug-splice 0.5
-dataset: data/cars_splice
-out_dir: runs/seeds512_splice_landau_visible_mirrorenc_swa_seed2
+# Session 28: session 27's weight-averaging recipe (the mirror-encoder runs continued from their
+# step-20,000 checkpoints for 4,000 steps at 1e-4, 40 snapshots averaged) on a training set with
+# UFO:AI's five reviewed cars added to the 33 source meshes (38; config/meshes.yaml, source ufoai).
+# Rule: docs/results/s28/ufoai_rule.md. Run: docs/results/s28/chain_ufo.sh (both seeds).
+# Data: lidar_completion dataset --out data/cars_splice_ufo --source flightgear torcs opencity ufoai
+#       --views-per-mesh 64 --variants-per-mesh 31 --views-per-variant 16 --seed 1 --threads 2
+#       --aug-splice 0.5
+dataset: data/cars_splice_ufo
+out_dir: runs/seeds512_splice_landau_visible_mirrorenc_swa_ufo_seed2
 network: {architecture: seeded, coarse_points: 384, input_seeds: 64, grid_size: 2, grid_scale: 0.015,
           mirror_encoder: true}
 loss: {name: landau}

@@ -22,14 +22,14 @@ network:
   output_points: 2048
 frame: pcn_canonical
 weights_file: online_landau.pt
-weights_sha256: 6460d97856a69f67148c8bb604fee3728daf93e484d760740802595c7f95d131
+weights_sha256: b8da35eb2fcb201d16206543ca0d610723c8650010e56c66c55c72990a7bbea9
 libtorch_version: 1.13.0
 training:
   loss:
     name: landau
     params:
       offset: mode
-  dataset: data/cars_splice
+  dataset: data/cars_splice_ufo
   split: train
   steps: 24000
   seed: 2
@@ -38,6 +38,6 @@ training:
   matmul_dtype: float32
 metrics:
   averaged_snapshots: 40
-  seconds_per_step: 0.230451607
-  val_cd_l1_x1e3_best: 15.082718
-  val_cd_l1_x1e3_final: 15.128697057091554
+  seconds_per_step: 0.24639008400000001
+  val_cd_l1_x1e3_best: 15.024932294812951
+  val_cd_l1_x1e3_final: 15.024932294812951
