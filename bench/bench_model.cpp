@@ -7,9 +7,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
+#include <filesystem>
 #include <random>
 #include <string>
 
+#include "lidar_completion/core/io.h"
+#include "lidar_completion/core/metrics.h"
+#include "lidar_completion/core/reference_bank.h"
 #include "lidar_completion/model/completer.h"
 #include "lidar_completion/model/networks.h"
 
@@ -329,8 +333,72 @@ void BM_SurfaceProjection(benchmark::State& state) {
   state.counters["p99_ms"] = ms[std::min(ms.size() - 1, ms.size() * 99 / 100)];
 }
 
+/// The per-object quality metrics of CompletionPipeline::measureQuality on the shipped model's
+/// completions (projected, as the node publishes) of real test views (`data/cars/test/partial`,
+/// the first 8 views of each test mesh; `LC_BENCH_DATA` for another data set), against the
+/// node's MMD bank (the data set's `train/complete`, 33 x 16,384 points; search on 2 threads, as
+/// the node's): arg 0 Fidelity, 1 the MMD gate (within 0.01, the default max_mmd), 2 Consistency
+/// (CD-L1 to the completion of the same view with 5 mm of noise: the track's previous sweep),
+/// 3 all three. Skipped when the data set is missing.
+void BM_ObjectMetrics(benchmark::State& state) {
+  namespace fs = std::filesystem;
+  const char* env = std::getenv("LC_BENCH_DATA");
+  const fs::path data =
+      env != nullptr && *env != '\0' ? fs::path(env) : fs::path(LC_SOURCE_DIR) / "data/cars";
+  if (!fs::is_directory(data / "test/partial") || !fs::is_directory(data / "train/complete")) {
+    state.SkipWithError(("no data set at " + data.string()).c_str());
+    return;
+  }
+  lc::CompleterConfig config;
+  config.model_path = benchModelPath();
+  config.num_threads = 1;  // each of the node's two objects at a time
+  const auto completer = lc::Completer::load(config);
+  lc::ReferenceBankConfig bank_config;
+  bank_config.num_threads = bank_config.search_threads = 2;
+  const auto bank =
+      lc::ReferenceBank::loadDirectory((data / "train/complete").string(), bank_config);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> noise(0, 0.005);
+  std::vector<lc::PointCloud> inputs, completions, previous;
+  std::vector<fs::path> meshes;
+  for (const auto& e : fs::directory_iterator(data / "test/partial"))
+    meshes.push_back(e.path());
+  std::sort(meshes.begin(), meshes.end());
+  for (const auto& mesh : meshes) {
+    for (int v = 0; v < 8; ++v) {
+      char name[16];
+      std::snprintf(name, sizeof name, "%03d.pcd", v);
+      inputs.push_back(lc::loadPointCloud((mesh / name).string()));
+      completions.push_back(completer->complete(inputs.back()));
+      lc::PointCloud jittered = inputs.back();
+      for (auto& p : jittered)
+        p += Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+      previous.push_back(completer->complete(jittered));
+    }
+  }
+  const int part = static_cast<int>(state.range(0));
+  std::vector<double> ms;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const std::size_t k = i++ % inputs.size();
+    const auto t0 = std::chrono::steady_clock::now();
+    if (part == 0 || part == 3)
+      benchmark::DoNotOptimize(lc::fidelity(inputs[k], completions[k]));
+    if (part == 1 || part == 3)
+      benchmark::DoNotOptimize(bank.within(completions[k], 0.01));
+    if (part == 2 || part == 3)
+      benchmark::DoNotOptimize(lc::chamferMetrics(previous[k], completions[k]).cd_l1);
+    ms.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  }
+  std::sort(ms.begin(), ms.end());
+  state.counters["p50_ms"] = ms[ms.size() / 2];
+  state.counters["p99_ms"] = ms[std::min(ms.size() - 1, ms.size() * 99 / 100)];
+}
+
 }  // namespace
 
+BENCHMARK(BM_ObjectMetrics)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ShippedCompleter)
     ->Arg(0)
     ->Arg(50)
