@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <memory>
 #include <random>
 #include <string>
 
@@ -339,7 +340,9 @@ void BM_SurfaceProjection(benchmark::State& state) {
 /// node's MMD bank (the data set's `train/complete`, 33 x 16,384 points; search on 2 threads, as
 /// the node's): arg 0 Fidelity, 1 the MMD gate (within 0.01, the default max_mmd), 2 Consistency
 /// (CD-L1 to the completion of the same view with 5 mm of noise: the track's previous sweep),
-/// 3 all three. Skipped when the data set is missing.
+/// 3 all three with each building its own trees (the node before session 28), 4 all three as the
+/// node runs them since: the completion indexed once (IndexedCloud), the previous one's tree kept
+/// from its sweep. Skipped when the data set is missing.
 void BM_ObjectMetrics(benchmark::State& state) {
   namespace fs = std::filesystem;
   const char* env = std::getenv("LC_BENCH_DATA");
@@ -360,6 +363,7 @@ void BM_ObjectMetrics(benchmark::State& state) {
   std::mt19937_64 rng(5);
   std::normal_distribution<double> noise(0, 0.005);
   std::vector<lc::PointCloud> inputs, completions, previous;
+  std::vector<std::unique_ptr<const lc::IndexedCloud>> previous_indexed;
   std::vector<fs::path> meshes;
   for (const auto& e : fs::directory_iterator(data / "test/partial"))
     meshes.push_back(e.path());
@@ -374,6 +378,7 @@ void BM_ObjectMetrics(benchmark::State& state) {
       for (auto& p : jittered)
         p += Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
       previous.push_back(completer->complete(jittered));
+      previous_indexed.push_back(std::make_unique<const lc::IndexedCloud>(previous.back()));
     }
   }
   const int part = static_cast<int>(state.range(0));
@@ -388,6 +393,12 @@ void BM_ObjectMetrics(benchmark::State& state) {
       benchmark::DoNotOptimize(bank.within(completions[k], 0.01));
     if (part == 2 || part == 3)
       benchmark::DoNotOptimize(lc::chamferMetrics(previous[k], completions[k]).cd_l1);
+    if (part == 4) {
+      const lc::IndexedCloud indexed(completions[k]);
+      benchmark::DoNotOptimize(lc::fidelity(inputs[k], indexed));
+      benchmark::DoNotOptimize(bank.within(indexed, 0.01));
+      benchmark::DoNotOptimize(lc::chamferL1(*previous_indexed[k], indexed));
+    }
     ms.push_back(
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
   }
@@ -398,7 +409,7 @@ void BM_ObjectMetrics(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_ObjectMetrics)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ObjectMetrics)->DenseRange(0, 4)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ShippedCompleter)
     ->Arg(0)
     ->Arg(50)

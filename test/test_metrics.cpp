@@ -53,6 +53,25 @@ TEST(Metrics, BadInputIsAClearError) {
   EXPECT_THROW(chamferMetrics(ok, ok, 0.0), InvalidInput);
 }
 
+TEST(Metrics, IndexedCloudsGiveTheSameFidelityAndCdL1) {
+  // The node indexes each completion once (IndexedCloud) for Fidelity, the MMD gate and
+  // Consistency: the same values as the pairwise functions, to the last bit, for clouds above
+  // and below the brute-force size.
+  std::mt19937 rng(testSeed(17));
+  for (const std::size_t n : {2048u, 20u}) {
+    const PointCloud x = randomCloud(rng, n), y = randomCloud(rng, 2048),
+                     input = randomCloud(rng, 300);
+    const IndexedCloud ix(x), iy(y);
+    EXPECT_EQ(chamferL1(ix, iy), chamferMetrics(x, y).cd_l1) << n;
+    EXPECT_EQ(chamferL1(iy, ix), chamferMetrics(y, x).cd_l1) << n;
+    EXPECT_EQ(fidelity(input, ix), fidelity(input, x)) << n;
+  }
+  const PointCloud ok{{0, 0, 0}}, nan{{0, std::nan(""), 0}};
+  EXPECT_THROW(IndexedCloud(PointCloud{}), InvalidInput);
+  EXPECT_THROW(fidelity(nan, IndexedCloud(ok)), InvalidInput);
+  EXPECT_THROW(chamferL1(IndexedCloud(ok), IndexedCloud(nan)), InvalidInput);
+}
+
 TEST(Metrics, TheLowBandIsTheTruthsLowestPointsAndItsCoverageCountsThem) {
   // A car side in the canonical frame (y up): wheels at y in [0, 0.1], the body above.
   const PointCloud gt{{-0.3, 0.02, 0}, {0.3, 0.05, 0}, {0.3, 0.1, 0}, {0, 0.2, 0}, {0, 0.3, 0}};

@@ -60,6 +60,18 @@ TEST(Pipeline, CompletesInTheSensorFrameAndMeasuresQuality) {
   EXPECT_LT((mean / 2048.0 - box.center).norm(), 3.0);
   const ObjectResult second = pipeline.process(points, box, 7);
   EXPECT_NEAR(second.consistency, 0.0, 1e-12);  // same input, same output
+  // Fidelity and Consistency as the pairwise metrics give them in the canonical frame (the
+  // pipeline indexes each completion once and keeps the track's tree for its next sweep).
+  PointCloud moved = points;
+  for (auto& p : moved)
+    p += Eigen::Vector3d(0.02, -0.01, 0.0);
+  const ObjectResult third = pipeline.process(moved, box, 7);
+  const CanonicalFrame frame = CanonicalFrame::fromBox(box);
+  const PointCloud before = frame.toCanonical(second.completed),
+                   after = frame.toCanonical(third.completed);
+  EXPECT_GT(third.consistency, 0.0);
+  EXPECT_NEAR(third.consistency, chamferMetrics(before, after).cd_l1, 1e-9);
+  EXPECT_NEAR(third.fidelity, fidelity(frame.toCanonical(moved), after), 1e-9);
   // Kept measured points: appended after the network's points and marked; the diagnostics are
   // those of the network's points alone.
   PipelineConfig keep;

@@ -47,6 +47,11 @@ void expectGateAnswersLikeBruteForce(const ReferenceBank& bank, const ReferenceB
       ReferenceBank::Match match{-1, clouds.size()};
       const bool yes = b->within(completion, t, &match);
       EXPECT_EQ(yes, best <= t);
+      // The node's overload (the completion indexed once) answers alike, with the same match.
+      ReferenceBank::Match indexed_match{-1, clouds.size()};
+      EXPECT_EQ(b->within(IndexedCloud(completion), t, &indexed_match), yes);
+      EXPECT_EQ(indexed_match.index, match.index);
+      EXPECT_EQ(indexed_match.cd_l2, match.cd_l2);
       if (!yes) {
         EXPECT_EQ(match.index, clouds.size()) << "match untouched on a no";
         continue;

@@ -108,6 +108,39 @@ double fidelity(const PointCloud& input, const PointCloud& output,
   return sum / static_cast<double>(input.size());
 }
 
+double fidelity(const PointCloud& input, const IndexedCloud& output) {
+  requireFiniteNonEmpty(view(input), "input");
+  requireFiniteNonEmpty(view(output.points), "output");
+  std::int64_t index;
+  double d2, sum = 0;
+  for (const auto& p : input) {
+    output.tree.nearest(p.data(), &index, &d2);
+    sum += d2;
+  }
+  return sum / static_cast<double>(input.size());
+}
+
+namespace {
+
+/// Mean over `from`'s points of the distance to the nearest point of `to`.
+double meanDistance(const PointCloud& from, const IndexedCloud& to) {
+  std::int64_t index;
+  double d2, sum = 0;
+  for (const auto& p : from) {
+    to.tree.nearest(p.data(), &index, &d2);
+    sum += std::sqrt(d2);
+  }
+  return sum / static_cast<double>(from.size());
+}
+
+}  // namespace
+
+double chamferL1(const IndexedCloud& x, const IndexedCloud& y) {
+  requireFiniteNonEmpty(view(x.points), "prediction");
+  requireFiniteNonEmpty(view(y.points), "ground truth");
+  return 0.5 * (meanDistance(x.points, y) + meanDistance(y.points, x));
+}
+
 double minimumMatchingDistance(const std::vector<PointCloud>& completions,
                                const ReferenceBank& bank) {
   if (completions.empty())

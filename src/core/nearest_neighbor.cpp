@@ -508,4 +508,6 @@ LC_INSTANTIATE(float)
 LC_INSTANTIATE(double)
 #undef LC_INSTANTIATE
 
+IndexedCloud::IndexedCloud(PointCloud cloud) : points(std::move(cloud)), tree(view(points)) {}
+
 }  // namespace lidar_completion

@@ -413,16 +413,30 @@ ReferenceBank::Match ReferenceBank::closest(const PointCloud& completion, BankSe
   return this->search(completion, search, stats, std::numeric_limits<double>::infinity());
 }
 
-bool ReferenceBank::within(const PointCloud& completion, double threshold, Match* match,
-                           SearchStats* stats, bool quick_bound) const {
+namespace {
+
+void checkWithin(const PointCloud& completion, double threshold) {
   if (!(threshold >= 0) || !std::isfinite(threshold))
     throw InvalidInput("ReferenceBank::within: the threshold must be finite and >= 0");
   requireFiniteNonEmpty(view(completion), "completion");
+}
+
+}  // namespace
+
+bool ReferenceBank::within(const PointCloud& completion, double threshold, Match* match,
+                           SearchStats* stats, bool quick_bound) const {
+  checkWithin(completion, threshold);  // before the tree: its errors name less
+  return within(IndexedCloud(completion), threshold, match, stats, quick_bound);
+}
+
+bool ReferenceBank::within(const IndexedCloud& completion, double threshold, Match* match,
+                           SearchStats* stats, bool quick_bound) const {
+  checkWithin(completion.points, threshold);
   SearchStats quick;
   Match found = quick_bound ? quickUpperBound(completion, threshold, &quick)
                             : Match{threshold, clouds_.size()};
   if (found.index >= clouds_.size()) {  // not proven by the quick bound: the full search
-    found = search(completion, BankSearch::pruned, stats, threshold);
+    found = search(completion.points, BankSearch::pruned, stats, threshold);
     if (stats) {
       stats->quick_bounds = quick.quick_bounds;
       stats->exact_queries += quick.exact_queries;
@@ -437,8 +451,9 @@ bool ReferenceBank::within(const PointCloud& completion, double threshold, Match
   return true;
 }
 
-ReferenceBank::Match ReferenceBank::quickUpperBound(const PointCloud& completion, double threshold,
+ReferenceBank::Match ReferenceBank::quickUpperBound(const IndexedCloud& indexed, double threshold,
                                                     SearchStats* stats) const {
+  const PointCloud& completion = indexed.points;
   // Completion -> bank for every cloud from each point's nearest node:
   // d(q, B) <= d_B(node) + |q - node| (the stored field is rounded down: scaled up first).
   const Index& index = *index_;
@@ -460,7 +475,7 @@ ReferenceBank::Match ReferenceBank::quickUpperBound(const PointCloud& completion
             [&](std::size_t a, std::size_t b) { return to_bank[a] < to_bank[b]; });
   // Bank -> completion for the most promising clouds, per fine node of the cloud:
   // sum_b (D + e_b)^2 = count D^2 + 2 D sum e_b + sum e_b^2 with D = d(node, Q) exact.
-  const KdTree<double> tree(view(completion));
+  const KdTree<double>& tree = indexed.tree;
   const double inv_n = 1.0 / static_cast<double>(n);
   constexpr std::size_t kTries = 2;
   for (std::size_t r = 0; r < std::min(kTries, banks); ++r) {

@@ -127,14 +127,17 @@ std::optional<std::pair<ObjectStatus, std::string>> CompletionPipeline::inputPro
 void CompletionPipeline::measureQuality(const PointCloud& canonical, const PointCloud& completion,
                                         std::int64_t track_id, double stamp_s, ObjectResult* r) {
   const auto start = std::chrono::steady_clock::now();
-  r->fidelity = fidelity(canonical, completion);
+  // One tree over the completion for Fidelity, the gate and Consistency (and the track's next
+  // Consistency): three builds fewer per object than each metric building its own.
+  const auto indexed = std::make_shared<const IndexedCloud>(completion);
+  r->fidelity = fidelity(canonical, *indexed);
   double exact_mmd = -1;
-  std::tie(r->mmd_gate, exact_mmd) = gateMmd(completion);
+  std::tie(r->mmd_gate, exact_mmd) = gateMmd(*indexed);
   r->mmd = exact_mmd;
   r->mmd_age_s = exact_mmd >= 0 ? 0.0 : -1.0;
   if (track_id >= 0) {
     const auto [track_mmd, track_mmd_stamp] =
-        rememberTrack(track_id, completion, stamp_s, exact_mmd, &r->consistency);
+        rememberTrack(track_id, indexed, stamp_s, exact_mmd, &r->consistency);
     if (exact_mmd < 0 && track_mmd >= 0) {  // the track's latest exact value (budget refresh)
       r->mmd = track_mmd;
       r->mmd_age_s = std::max(0.0, stamp_s - track_mmd_stamp);
@@ -240,21 +243,20 @@ ObjectResult CompletionPipeline::process(const PointCloud& points,
   return p.r;
 }
 
-std::pair<MmdGate, double> CompletionPipeline::gateMmd(const PointCloud& completion) const {
+std::pair<MmdGate, double> CompletionPipeline::gateMmd(const IndexedCloud& completion) const {
   if (!config_.compute_mmd || !bank_)
     return {MmdGate::not_checked, -1.0};
   if (config_.mmd_refresh == MmdRefresh::every) {
-    const double exact = bank_->closest(completion).cd_l2;
+    const double exact = bank_->closest(completion.points).cd_l2;
     return {exact <= config_.max_mmd ? MmdGate::within : MmdGate::exceeded, exact};
   }
   return {bank_->within(completion, config_.max_mmd) ? MmdGate::within : MmdGate::exceeded, -1.0};
 }
 
-std::pair<double, double> CompletionPipeline::rememberTrack(std::int64_t track_id,
-                                                            const PointCloud& completion,
-                                                            double stamp_s, double exact_mmd,
-                                                            double* consistency) {
-  std::shared_ptr<const PointCloud> previous;
+std::pair<double, double> CompletionPipeline::rememberTrack(
+    std::int64_t track_id, std::shared_ptr<const IndexedCloud> completion, double stamp_s,
+    double exact_mmd, double* consistency) {
+  std::shared_ptr<const IndexedCloud> previous;
   {
     std::lock_guard<std::mutex> lock(tracks_mutex_);
     const auto it = tracks_.find(track_id);
@@ -262,14 +264,14 @@ std::pair<double, double> CompletionPipeline::rememberTrack(std::int64_t track_i
       previous = it->second.completion;
   }
   if (previous)  // outside the lock: other tracks go on meanwhile
-    *consistency = chamferMetrics(*previous, completion).cd_l1;
+    *consistency = chamferL1(*previous, *completion);
   std::lock_guard<std::mutex> lock(tracks_mutex_);
   const bool known = tracks_.count(track_id) > 0;
   Track& track = tracks_[track_id];
   if (!known)
     track.first_stamp_s = stamp_s;
   track.last_use = ++counter_;
-  track.completion = std::make_shared<const PointCloud>(completion);
+  track.completion = std::move(completion);
   track.stamp_s = stamp_s;
   track.measured = exact_mmd >= 0;
   if (exact_mmd >= 0) {
@@ -326,7 +328,7 @@ CompletionPipeline::MmdRefreshReport CompletionPipeline::refreshMmd(
   const bool active = bank_ && config_.compute_mmd && config_.mmd_refresh == MmdRefresh::budget;
   while (active) {
     std::int64_t id = 0;
-    std::shared_ptr<const PointCloud> completion;
+    std::shared_ptr<const IndexedCloud> completion;
     double stamp = 0;
     bool due = false;
     {
@@ -340,7 +342,7 @@ CompletionPipeline::MmdRefreshReport CompletionPipeline::refreshMmd(
     // Due tracks come first, so once the pick is not due, no other is.
     if (!due && (elapsedMs() >= budget_ms || (interrupt && interrupt())))
       break;
-    const double exact = bank_->closest(*completion).cd_l2;
+    const double exact = bank_->closest(completion->points).cd_l2;
     ++report.refreshed;
     report.due += due ? 1 : 0;
     std::lock_guard<std::mutex> lock(tracks_mutex_);

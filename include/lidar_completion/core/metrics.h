@@ -57,6 +57,14 @@ double keptShare(const std::vector<bool>& shown, const std::vector<bool>& kept);
 double fidelity(const PointCloud& input, const PointCloud& output,
                 const NearestNeighborConfig& config = {});
 
+/// Fidelity against an output indexed once: fidelity(input, output.points) without a tree build.
+double fidelity(const PointCloud& input, const IndexedCloud& output);
+
+/// CD-L1 of two indexed clouds: chamferMetrics(x.points, y.points).cd_l1 (summed in the same
+/// order, so the same value) without building their trees. Throws InvalidInput on a non-finite
+/// cloud.
+double chamferL1(const IndexedCloud& x, const IndexedCloud& y);
+
 /// MMD: mean over completions of the CD-L2 to the closest bank cloud.
 double minimumMatchingDistance(const std::vector<PointCloud>& completions,
                                const ReferenceBank& bank);

@@ -117,6 +117,19 @@ class KdTree {
   std::unique_ptr<Impl> impl_;
 };
 
+/// A cloud with its KD-tree (leaf 16, as the pairwise searches build theirs), built once for
+/// metrics that query the same cloud several times: the node measures each completion's
+/// Fidelity, MMD gate and Consistency against one tree and keeps a track's last one for the next
+/// sweep's Consistency. Neither copied nor moved (the tree points into `points`); share it by
+/// pointer. Throws InvalidInput on an empty cloud.
+struct IndexedCloud {
+  explicit IndexedCloud(PointCloud cloud);
+  IndexedCloud(const IndexedCloud&) = delete;
+  IndexedCloud& operator=(const IndexedCloud&) = delete;
+  const PointCloud points;
+  const KdTree<double> tree;  ///< over `points`
+};
+
 /// Euclidean clustering (as PCL's EuclideanClusterExtraction): connected components of the graph
 /// linking points closer than `tolerance`; clusters outside [min_size, max_size] are dropped.
 /// Clusters are sorted by size, largest first (ties: by their first point); each lists point

@@ -99,6 +99,10 @@ class ReferenceBank {
   /// `quick_bound` false skips the quick upper bound (the pruned search alone: for benchmarks).
   bool within(const PointCloud& completion, double threshold, Match* match = nullptr,
               SearchStats* stats = nullptr, bool quick_bound = true) const;
+  /// The same question for a completion indexed once (the node's Fidelity and Consistency share
+  /// the tree): the quick bound's queries use its tree instead of building one.
+  bool within(const IndexedCloud& completion, double threshold, Match* match = nullptr,
+              SearchStats* stats = nullptr, bool quick_bound = true) const;
 
   std::size_t size() const { return clouds_.size(); }
   /// Bank cloud i: the same points as given, reordered along the bank grid (for locality).
@@ -120,7 +124,7 @@ class ReferenceBank {
                    double threshold) const;
   class PrunedSearch;  ///< pruned: the lower-bound stages and the exact candidates
   /// within's first try: an upper bound <= threshold for some cloud (index = size() if none).
-  Match quickUpperBound(const PointCloud& completion, double threshold, SearchStats* stats) const;
+  Match quickUpperBound(const IndexedCloud& completion, double threshold, SearchStats* stats) const;
   std::vector<PointCloud> clouds_;
   std::vector<std::string> names_;
   std::vector<KdTree<double>> trees_;

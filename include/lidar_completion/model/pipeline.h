@@ -153,15 +153,17 @@ class CompletionPipeline {
   /// MMD values) and its latest exact MMD value.
   struct Track {
     std::uint64_t last_use = 0;
-    std::shared_ptr<const PointCloud> completion;  ///< canonical; shared: readers copy no points
-    double stamp_s = 0;                            ///< of that completion's input
-    double first_stamp_s = 0;                      ///< of the track's first completion
-    bool measured = false;                         ///< its exact MMD is computed
+    /// Canonical, with its tree for the next sweep's Consistency; shared: readers copy no points.
+    std::shared_ptr<const IndexedCloud> completion;
+    double stamp_s = 0;                ///< of that completion's input
+    double first_stamp_s = 0;          ///< of the track's first completion
+    bool measured = false;             ///< its exact MMD is computed
     double mmd = -1, mmd_stamp_s = 0;  ///< the latest exact value, and its completion's stamp
   };
   /// Consistency with the track's previous completion; remembers this one (oldest forgotten).
   /// Returns the track's latest exact MMD value and its stamp (-1 when none).
-  std::pair<double, double> rememberTrack(std::int64_t track_id, const PointCloud& completion,
+  std::pair<double, double> rememberTrack(std::int64_t track_id,
+                                          std::shared_ptr<const IndexedCloud> completion,
                                           double stamp_s, double exact_mmd, double* consistency);
   /// An object between its checks and its completion.
   struct Prepared {
@@ -183,7 +185,7 @@ class CompletionPipeline {
   void measureQuality(const PointCloud& canonical, const PointCloud& completion,
                       std::int64_t track_id, double stamp_s, ObjectResult* r);
   /// The gate's decision and, with MmdRefresh::every, the exact value (else -1).
-  std::pair<MmdGate, double> gateMmd(const PointCloud& completion) const;
+  std::pair<MmdGate, double> gateMmd(const IndexedCloud& completion) const;
   /// The track refreshMmd measures next (none: nullptr) and whether it is due; under
   /// tracks_mutex_.
   const Track* nextToRefresh(double due_age_s, std::int64_t* id, bool* due) const;
