@@ -20,7 +20,6 @@
 #include "lidar_completion/core/parse_number.h"
 
 namespace lidar_completion {
-namespace {
 
 std::string lowerExtension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
@@ -28,6 +27,8 @@ std::string lowerExtension(const std::string& path) {
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return ext;
 }
+
+namespace {
 
 std::string readWholeFile(const std::string& path) {
   std::error_code ec;

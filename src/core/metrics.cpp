@@ -108,37 +108,32 @@ double fidelity(const PointCloud& input, const PointCloud& output,
   return sum / static_cast<double>(input.size());
 }
 
-double fidelity(const PointCloud& input, const IndexedCloud& output) {
-  requireFiniteNonEmpty(view(input), "input");
-  requireFiniteNonEmpty(view(output.points), "output");
-  std::int64_t index;
-  double d2, sum = 0;
-  for (const auto& p : input) {
-    output.tree.nearest(p.data(), &index, &d2);
-    sum += d2;
-  }
-  return sum / static_cast<double>(input.size());
-}
-
 namespace {
 
-/// Mean over `from`'s points of the distance to the nearest point of `to`.
-double meanDistance(const PointCloud& from, const IndexedCloud& to) {
+/// Mean over `from`'s points of the squared distance to the nearest point of `to` (`squared`),
+/// or of the distance, summed in `from`'s order as the pairwise metrics sum.
+double meanNearest(const PointCloud& from, const IndexedCloud& to, bool squared) {
   std::int64_t index;
   double d2, sum = 0;
   for (const auto& p : from) {
     to.tree.nearest(p.data(), &index, &d2);
-    sum += std::sqrt(d2);
+    sum += squared ? d2 : std::sqrt(d2);
   }
   return sum / static_cast<double>(from.size());
 }
 
 }  // namespace
 
+double fidelity(const PointCloud& input, const IndexedCloud& output) {
+  requireFiniteNonEmpty(view(input), "input");
+  requireFiniteNonEmpty(view(output.points), "output");
+  return meanNearest(input, output, /*squared=*/true);
+}
+
 double chamferL1(const IndexedCloud& x, const IndexedCloud& y) {
   requireFiniteNonEmpty(view(x.points), "prediction");
   requireFiniteNonEmpty(view(y.points), "ground truth");
-  return 0.5 * (meanDistance(x.points, y) + meanDistance(y.points, x));
+  return 0.5 * (meanNearest(x.points, y, false) + meanNearest(y.points, x, false));
 }
 
 double minimumMatchingDistance(const std::vector<PointCloud>& completions,

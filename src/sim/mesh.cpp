@@ -13,6 +13,7 @@
 #include <random>
 
 #include "lidar_completion/core/hashing.h"
+#include "lidar_completion/core/io.h"
 
 namespace lidar_completion {
 
@@ -129,9 +130,7 @@ TriangleMesh loadMesh(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
     throw MeshError(path + ": no such mesh file");
-  std::string extension = std::filesystem::path(path).extension().string();
-  std::transform(extension.begin(), extension.end(), extension.begin(), ::tolower);
-  if (extension == ".md2")
+  if (lowerExtension(path) == ".md2")
     return readMd2(path);
   Assimp::Importer importer;
   const aiScene* scene =

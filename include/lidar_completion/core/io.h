@@ -15,6 +15,10 @@ class PointCloudIoError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A path's extension in lower case, with its dot (".pcd"; "" without one): how loaders choose
+/// the format.
+std::string lowerExtension(const std::string& path);
+
 /// Reads x, y, z (FLOAT32 or FLOAT64 fields) of every point. Points whose coordinates are all
 /// exactly zero are kept (use dropZeroPadding for loaders that pad). Throws PointCloudIoError when
 /// the file is missing, unreadable, malformed, of an unknown extension, or has no x/y/z fields.
