@@ -116,6 +116,11 @@ add_test(NAME test_box_cost
   COMMAND ${CMAKE_COMMAND} -E env LIDAR_COMPLETION_CLI=$<TARGET_FILE:lidar_completion_cli>
           /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_box_cost.py)
 
+# The evaluation sets of the shipping rules (scripts/eval_sets), on a one-view-per-mesh set.
+add_test(NAME test_eval_sets
+  COMMAND ${CMAKE_COMMAND} -E env LIDAR_COMPLETION_CLI=$<TARGET_FILE:lidar_completion_cli>
+          /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_eval_sets.py)
+
 # Every C++ file follows .clang-format (scripts/check_format --fix formats them).
 add_test(NAME test_format COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_format)
 
