@@ -5,13 +5,15 @@ surface projection (the default of `complete` and `eval`), and the truth, one ro
 
 Usage: scripts/side_view_picture.py --out PNG [--model M] [--data DIR] [--radius R]
                                     [--complete-surface mesh|visible] [--split test|val|train]
-                                    [--truth-points N] [--near-half]
+                                    [--truth-points N] [--near-half] [--before OLD_MODEL]
                                     [--densest-side N | MESH/VIEW ...]
 --densest-side N picks the N views with the most points low on both wheel positions (the
 views whose input shows the wheels), at most one per mesh. --truth-points N draws a random
 N-point subset of the truth (the output's density: 2,048 for the node), --near-half only the
 points on the input's side of the car (canonical z of the input's sign), so the far side's wheels
-do not blur the near side's. Needs the built tool and gnuplot.
+do not blur the near side's. --before OLD_MODEL replaces the network's-points column with
+OLD_MODEL's completion (projected with the same radius): the old model beside the new one on the
+same views. Needs the built tool and gnuplot.
 """
 import argparse
 import glob
@@ -82,12 +84,20 @@ def main():
                     help="draw a random subset of this many truth points (0: all)")
     ap.add_argument("--near-half", action="store_true",
                     help="draw only the points on the input's side of the car")
+    ap.add_argument("--before", metavar="OLD_MODEL",
+                    help="draw OLD_MODEL's projected completion in the second column")
     a = ap.parse_args()
     if a.truth_points < 0:
         sys.exit("side_view_picture.py: --truth-points must be >= 0")
+    for model in [a.model] + ([a.before] if a.before else []):
+        if not os.path.isfile(model):
+            sys.exit(f"side_view_picture.py: no model file {model!r}")
     views = a.views or densest_side_views(a.data, a.split, a.densest_side or 4)
     truth_folder = "visible_complete" if a.complete_surface == "visible" else "complete"
-    titles = ["input", "network's points", f"projected (radius {a.radius})",
+    second = (f"before: {os.path.basename(os.path.dirname(os.path.abspath(a.before)))}/"
+              f"{os.path.basename(a.before)}" if a.before else "network's points")
+    third = f"projected (radius {a.radius})" if not a.before else "now: " + os.path.basename(a.model)
+    titles = ["input", second, third,
               "ground truth" + (" (visible surface)" if a.complete_surface == "visible" else "")
               + (f", {a.truth_points} pts" if a.truth_points else "")
               + (", near half" if a.near_half else "")]
@@ -104,8 +114,10 @@ def main():
                      read_pcd(os.path.join(a.data, f"{a.split}/{truth_folder}/{mesh}.pcd")))
             if a.truth_points and a.truth_points < len(truth):
                 truth = random.Random(row).sample(truth, a.truth_points)
-            clouds = [partial, complete(a.model, partial, box_cloud, 0, tmp),
-                      complete(a.model, partial, box_cloud, a.radius, tmp), truth]
+            second_cloud = (complete(a.before, partial, box_cloud, a.radius, tmp) if a.before
+                            else complete(a.model, partial, box_cloud, 0, tmp))
+            clouds = [partial, second_cloud, complete(a.model, partial, box_cloud, a.radius, tmp),
+                      truth]
             if a.near_half:
                 side = 1 if sum(p[2] for p in partial) > 0 else -1
                 clouds = [[p for p in c if p[2] * side > 0] for c in clouds]
