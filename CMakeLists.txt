@@ -70,6 +70,7 @@ add_library(lidar_completion_core
   src/core/parallel.cpp
   src/core/parse_number.cpp
   src/core/point_cloud.cpp
+  src/core/point_support.cpp
   src/core/reference_bank.cpp
   src/core/sampling.cpp
   src/core/segmentation.cpp

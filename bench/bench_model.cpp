@@ -14,6 +14,7 @@
 
 #include "lidar_completion/core/io.h"
 #include "lidar_completion/core/metrics.h"
+#include "lidar_completion/core/point_support.h"
 #include "lidar_completion/core/reference_bank.h"
 #include "lidar_completion/model/completer.h"
 #include "lidar_completion/model/networks.h"
@@ -399,6 +400,12 @@ void BM_ObjectMetrics(benchmark::State& state) {
       benchmark::DoNotOptimize(bank.within(indexed, 0.01));
       benchmark::DoNotOptimize(lc::chamferL1(*previous_indexed[k], indexed));
     }
+    if (part == 5) {  // the node's point_support (the cost only: a default box's mirror plane is
+                      // y = 0, not the canonical frame's z = 0)
+      const lc::PointSupport support =
+          lc::pointSupport(completions[k], inputs[k], lc::OrientedBox());
+      benchmark::DoNotOptimize(support.mirror_m.data());
+    }
     ms.push_back(
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
   }
@@ -409,7 +416,7 @@ void BM_ObjectMetrics(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_ObjectMetrics)->DenseRange(0, 4)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ObjectMetrics)->DenseRange(0, 5)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ShippedCompleter)
     ->Arg(0)
     ->Arg(50)

@@ -100,6 +100,29 @@ TEST(CloudConversion, RoundTripKeepsPointsToFloatPrecisionAndTheIntensity) {
   EXPECT_EQ(flagged.fields[3].name, "measured");
 }
 
+TEST(CloudConversion, ExtraFieldsFollowXyzInOrderAndAMisfitIsLeftOut) {
+  const PointCloud cloud = someCloud(5);
+  const std::vector<float> a = {1, 2, 3, 4, 5}, b = {0.5f, 0.25f, 0.125f, 0, -1}, wrong = {7};
+  const sensor_msgs::PointCloud2 msg =
+      toMessage(cloud, std_msgs::Header(), {{"measured", a}, {"odd", wrong}, {"seen", b}});
+  ASSERT_EQ(msg.fields.size(), 5u);
+  EXPECT_EQ(msg.fields[3].name, "measured");
+  EXPECT_EQ(msg.fields[4].name, "seen");
+  EXPECT_EQ(msg.fields[4].offset, 16u);
+  ASSERT_EQ(msg.point_step, 20u);
+  ASSERT_EQ(msg.data.size(), 5u * 20u);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    float v[5];
+    std::memcpy(v, msg.data.data() + i * 20, sizeof v);
+    EXPECT_EQ(v[0], static_cast<float>(cloud[i].x()));
+    EXPECT_EQ(v[3], a[i]);
+    EXPECT_EQ(v[4], b[i]);
+  }
+  PointCloud back;
+  ASSERT_TRUE(fromMessage(msg, back, nullptr).ok());
+  EXPECT_EQ(back.size(), cloud.size());
+}
+
 TEST(CloudConversion, OrganisedFloat64FieldsAtAnyOffsetAreRead) {
   const PointCloud cloud = someCloud(24);
   const sensor_msgs::PointCloud2 msg = paddedFloat64Cloud(cloud, 4);

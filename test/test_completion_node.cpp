@@ -15,6 +15,7 @@
 #include <xmlrpcpp/XmlRpcClient.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <functional>
@@ -546,6 +547,39 @@ void expectMeasuredPointsKept(Reconfigure& reconfigure, Send& sendAndWait, std::
   EXPECT_NEAR(x_last, x_input_last + 0.81f, 1e-4) << "velo_link -> base_link adds 0.81 m in x";
 }
 
+/// point_support switched on (with keep_measured_points): every point carries seen_distance and
+/// mirror_distance after `measured`; the measured points are 0 m from the scan, the network's
+/// points are not all on it, and no distance is negative or non-finite.
+template <typename Reconfigure, typename Send>
+void expectPointSupport(Reconfigure& reconfigure, Send& sendAndWait, std::mutex& m,
+                        const sensor_msgs::PointCloud2& last_completed) {
+  reconfigure({}, {{"keep_measured_points", true}, {"point_support", true}});
+  const sensor_msgs::PointCloud2 input = validCloud();
+  const Quality q = sendAndWait(input);
+  ASSERT_EQ(q.status, Quality::STATUS_OK) << q.status_text;
+  ros::WallDuration(0.5).sleep();
+  std::lock_guard<std::mutex> l(m);
+  ASSERT_EQ(last_completed.width, 2048u + input.width);
+  ASSERT_EQ(last_completed.fields.size(), 6u);
+  EXPECT_EQ(last_completed.fields[3].name, "measured");
+  EXPECT_EQ(last_completed.fields[4].name, "seen_distance");
+  EXPECT_EQ(last_completed.fields[5].name, "mirror_distance");
+  ASSERT_EQ(last_completed.point_step, 24u);
+  double network_seen = 0;
+  float max_measured_seen = 0;
+  for (std::uint32_t i = 0; i < last_completed.width; ++i) {
+    float v[6];
+    std::memcpy(v, last_completed.data.data() + i * 24, sizeof v);
+    ASSERT_TRUE(std::isfinite(v[4]) && v[4] >= 0 && std::isfinite(v[5]) && v[5] >= 0) << i;
+    if (v[3] == 1.0f)
+      max_measured_seen = std::max(max_measured_seen, v[4]);
+    else
+      network_seen += v[4];
+  }
+  EXPECT_LT(max_measured_seen, 1e-3f) << "a measured point is on the scan";
+  EXPECT_GT(network_seen / 2048, 0.01) << "the network's points are not all on the scan";
+}
+
 TEST(Completion, BadInputGivesAnErrorDiagnosticAndTheNodeGoesOn) {
   if (mode() != "bad_input")
     GTEST_SKIP();
@@ -704,7 +738,8 @@ TEST(Completion, BadInputGivesAnErrorDiagnosticAndTheNodeGoesOn) {
     EXPECT_EQ(completed_clouds, completed_before + 1) << "before " << completed_before;
   }
   expectMeasuredPointsKept(reconfigure, sendAndWait, m, last_completed);
-  reconfigure({}, {{"keep_measured_points", false}});
+  expectPointSupport(reconfigure, sendAndWait, m, last_completed);
+  reconfigure({}, {{"keep_measured_points", false}, {"point_support", false}});
   expectProjectionReconfigured(reconfigure, sendAndWait, m, last_completed);
   expectMessageBudgetReported(nh, m, received, skipped_class);
   spinner.stop();

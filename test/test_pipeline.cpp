@@ -7,6 +7,7 @@
 
 #include "lidar_completion/core/metrics.h"
 #include "lidar_completion/core/parallel.h"
+#include "lidar_completion/core/point_support.h"
 #include "lidar_completion/model/completer.h"
 #include "lidar_completion/model/network_io.h"
 #include "lidar_completion/model/pipeline.h"
@@ -94,6 +95,17 @@ TEST(Pipeline, CompletesInTheSensorFrameAndMeasuresQuality) {
   EXPECT_EQ(mask.back(), 1.0f);
   const std::vector<float> none = first.measuredMask();
   EXPECT_EQ(std::count(none.begin(), none.end(), 1.0f), 0) << "kept points are off by default";
+  EXPECT_TRUE(first.seen_distance.empty() && first.mirror_distance.empty()) << "off by default";
+  // Point support: per published point (kept ones too), metres to the scan and to its mirror.
+  keeping.setPointSupport(true);
+  const ObjectResult supported = keeping.process(points, box, -1);
+  ASSERT_TRUE(supported.completedOk()) << supported.message;
+  const PointSupport expected = pointSupport(supported.completed, points, box);
+  EXPECT_EQ(supported.seen_distance, expected.seen_m);
+  EXPECT_EQ(supported.mirror_distance, expected.mirror_m);
+  EXPECT_EQ(supported.seen_distance.size(), 2048u + points.size());
+  EXPECT_EQ(supported.seen_distance.back(), 0.0f) << "a kept point is on the scan";
+  EXPECT_TRUE(keeping.process({}, box, 1).seen_distance.empty()) << "a failure carries none";
   // Without a box, one is fitted.
   const ObjectResult fitted = pipeline.process(points, std::nullopt, -1);
   EXPECT_TRUE(fitted.completedOk());

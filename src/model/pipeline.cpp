@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "lidar_completion/core/point_support.h"
+
 namespace lidar_completion {
 
 void PipelineConfig::validate() const {
@@ -96,6 +98,10 @@ void CompletionPipeline::setMmdRefresh(MmdRefresh refresh) {
 
 void CompletionPipeline::setKeepMeasuredPoints(bool keep) {
   config_.keep_measured_points = keep;
+}
+
+void CompletionPipeline::setPointSupport(bool on) {
+  config_.point_support = on;
 }
 
 std::vector<float> ObjectResult::measuredMask() const {
@@ -192,6 +198,8 @@ void CompletionPipeline::fail(Prepared* p, ObjectStatus status, const std::strin
   p->r.status = status;
   p->r.message = message;
   p->r.completed.clear();
+  p->r.seen_distance.clear();
+  p->r.mirror_distance.clear();
   p->r.latency_ms = millisecondsSince(p->start);
 }
 
@@ -215,6 +223,11 @@ void CompletionPipeline::finish(Prepared* p, const PointCloud& points, const Poi
   if (config_.keep_measured_points) {
     r.completed.insert(r.completed.end(), points.begin(), points.end());
     r.points_measured = points.size();
+  }
+  if (config_.point_support) {
+    PointSupport support = pointSupport(r.completed, points, r.box);
+    r.seen_distance = std::move(support.seen_m);
+    r.mirror_distance = std::move(support.mirror_m);
   }
   const bool low = r.fidelity > config_.max_fidelity || r.mmd_gate == MmdGate::exceeded;
   r.status = low ? ObjectStatus::low_quality : ObjectStatus::ok;

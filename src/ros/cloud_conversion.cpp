@@ -122,13 +122,26 @@ CloudConversion fromMessage(const sensor_msgs::PointCloud2& msg, PointCloud& poi
 
 sensor_msgs::PointCloud2 toMessage(const PointCloud& points, const std_msgs::Header& header,
                                    const std::vector<float>* intensity, const char* field) {
+  if (!intensity)
+    return toMessage(points, header, std::vector<ExtraField>{});
+  return toMessage(points, header, std::vector<ExtraField>{{field, *intensity}});
+}
+
+sensor_msgs::PointCloud2 toMessage(const PointCloud& points, const std_msgs::Header& header,
+                                   const std::vector<ExtraField>& extra) {
+  std::vector<const ExtraField*> fields;
+  for (const auto& f : extra) {
+    if (f.values.size() == points.size())
+      fields.push_back(&f);
+  }
   sensor_msgs::PointCloud2 msg;
   msg.header = header;
   msg.height = 1;
   msg.width = static_cast<std::uint32_t>(points.size());
-  const bool with_intensity = intensity && intensity->size() == points.size();
-  const char* names[4] = {"x", "y", "z", field};
-  for (std::uint32_t i = 0; i < (with_intensity ? 4u : 3u); ++i) {
+  std::vector<std::string> names = {"x", "y", "z"};
+  for (const ExtraField* f : fields)
+    names.push_back(f->name);
+  for (std::uint32_t i = 0; i < names.size(); ++i) {
     sensor_msgs::PointField f;
     f.name = names[i];
     f.offset = 4 * i;
@@ -136,15 +149,19 @@ sensor_msgs::PointCloud2 toMessage(const PointCloud& points, const std_msgs::Hea
     f.count = 1;
     msg.fields.push_back(f);
   }
-  msg.point_step = with_intensity ? 16 : 12;
+  msg.point_step = static_cast<std::uint32_t>(4 * names.size());
   msg.row_step = msg.point_step * msg.width;
   msg.is_bigendian = false;
   msg.is_dense = true;
   msg.data.resize(msg.row_step);
+  std::vector<float> record(names.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
-    float v[4] = {static_cast<float>(points[i].x()), static_cast<float>(points[i].y()),
-                  static_cast<float>(points[i].z()), with_intensity ? (*intensity)[i] : 0.0f};
-    std::memcpy(msg.data.data() + i * msg.point_step, v, msg.point_step);
+    record[0] = static_cast<float>(points[i].x());
+    record[1] = static_cast<float>(points[i].y());
+    record[2] = static_cast<float>(points[i].z());
+    for (std::size_t k = 0; k < fields.size(); ++k)
+      record[3 + k] = fields[k]->values[i];
+    std::memcpy(msg.data.data() + i * msg.point_step, record.data(), msg.point_step);
   }
   return msg;
 }

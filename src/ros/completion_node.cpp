@@ -167,6 +167,7 @@ CompletionNodeConfig CompletionNodeConfig::fromParameters(const ros::NodeHandle&
   c.max_mmd_age = readParam(pnh, "max_mmd_age", c.max_mmd_age);
   c.pipeline.keep_measured_points =
       readParam(pnh, "keep_measured_points", c.pipeline.keep_measured_points);
+  c.pipeline.point_support = readParam(pnh, "point_support", c.pipeline.point_support);
   c.classes = readParam(pnh, "classes", c.classes);
   c.pipeline.fit_vehicle_boxes = readParam(pnh, "fit_vehicle_boxes", c.pipeline.fit_vehicle_boxes);
   c.surface_projection.radius =
@@ -298,6 +299,7 @@ void CompletionNode::reconfigure(lidar_completion::CompletionConfig& update, uin
   next.max_mmd = update.max_mmd;
   next.compute_mmd = update.compute_mmd;
   next.keep_measured_points = update.keep_measured_points;
+  next.point_support = update.point_support;
   try {
     next.mmd_refresh = parseMmdRefresh(update.mmd_refresh);
     next.validate();
@@ -310,6 +312,7 @@ void CompletionNode::reconfigure(lidar_completion::CompletionConfig& update, uin
     update.compute_mmd = gate_.compute_mmd;
     update.withhold_low_quality = withhold_low_quality_;
     update.keep_measured_points = gate_.keep_measured_points;
+    update.point_support = gate_.point_support;
     update.mmd_refresh = mmdRefreshName(gate_.mmd_refresh);
     update.mmd_budget_ms = mmd_budget_ms_;
     update.surface_projection_radius = projection_.radius;
@@ -323,12 +326,13 @@ void CompletionNode::reconfigure(lidar_completion::CompletionConfig& update, uin
   mmd_budget_ms_ = update.mmd_budget_ms;
   ROS_INFO(
       "completion: quality gate max_fidelity %g, max_mmd %g, compute_mmd %s, mmd_refresh %s, "
-      "mmd_budget_ms %g, withhold_low_quality %s, keep_measured_points %s, "
+      "mmd_budget_ms %g, withhold_low_quality %s, keep_measured_points %s, point_support %s, "
       "surface_projection_radius %g, surface_projection_mirror %s",
       next.max_fidelity, next.max_mmd, next.compute_mmd ? "true" : "false",
       mmdRefreshName(next.mmd_refresh), update.mmd_budget_ms,
       update.withhold_low_quality ? "true" : "false", next.keep_measured_points ? "true" : "false",
-      next_projection.radius, next_projection.mirror ? "true" : "false");
+      next.point_support ? "true" : "false", next_projection.radius,
+      next_projection.mirror ? "true" : "false");
 }
 
 void CompletionNode::enqueue(Job job) {
@@ -378,6 +382,7 @@ CompletionNode::Settings CompletionNode::applySettings() {
   std::lock_guard<std::mutex> lock(gate_mutex_);
   pipeline_->setQualityGate(gate_.max_fidelity, gate_.max_mmd, gate_.compute_mmd);
   pipeline_->setKeepMeasuredPoints(gate_.keep_measured_points);
+  pipeline_->setPointSupport(gate_.point_support);
   pipeline_->setMmdRefresh(gate_.mmd_refresh);
   pipeline_->setSurfaceProjection(projection_);  // validated when reconfigured
   return {gate_, withhold_low_quality_, mmd_budget_ms_};
@@ -488,12 +493,13 @@ lidar_completion::CompletedObject CompletionNode::completedObject(
   }
   lidar_completion::CompletedObject object;
   object.header = header;
-  if (keep_measured) {
-    const std::vector<float> measured = r.measuredMask();
-    object.cloud = toMessage(completed, header, &measured, "measured");
-  } else {
-    object.cloud = toMessage(completed, header);
-  }
+  // Distances do not depend on the frame, so the support computed in the sensor frame holds.
+  std::vector<ExtraField> fields;
+  if (keep_measured)
+    fields.push_back({"measured", r.measuredMask()});
+  fields.push_back({"seen_distance", r.seen_distance});  // empty without point_support: left out
+  fields.push_back({"mirror_distance", r.mirror_distance});
+  object.cloud = toMessage(completed, header, fields);
   boxToMessage(box, object.box_pose, object.box_size);
   object.object_class = in.object_class;
   object.track_id = in.track_id;

@@ -54,6 +54,10 @@ struct PipelineConfig {
   /// for users who grasp on what was seen; Fidelity, MMD and Consistency stay on the network's
   /// output alone.
   bool keep_measured_points = false;
+  /// Per point of `completed`, its distance in metres to the nearest measured point and to the
+  /// nearest measured point mirrored in the box's plane of symmetry (core/point_support.h): what
+  /// a planner needs to grasp only on observed surface. About 1 ms per object; off by default.
+  bool point_support = false;
   std::size_t track_memory = 256;  ///< tracks remembered for Consistency (oldest forgotten)
   /// The box fitted to an object given without one: its whole-vehicle box (core/vehicle_box.h)
   /// with the sensor at the origin of the points' frame (a LiDAR driver's frame), or with false
@@ -95,6 +99,8 @@ struct ObjectResult {
   double metrics_ms = 0;    ///< Fidelity, MMD and Consistency
   /// 1 for a measured point of `completed`, 0 for a network point (the `measured` field).
   std::vector<float> measuredMask() const;
+  /// With point_support: one entry per point of `completed`, metres (PointSupport); else empty.
+  std::vector<float> seen_distance, mirror_distance;
   bool completedOk() const {
     return status == ObjectStatus::ok || status == ObjectStatus::low_quality;
   }
@@ -139,6 +145,8 @@ class CompletionPipeline {
   void setMmdRefresh(MmdRefresh refresh);
   /// Not while a process() call runs (PipelineConfig::keep_measured_points).
   void setKeepMeasuredPoints(bool keep);
+  /// Not while a process() call runs (PipelineConfig::point_support).
+  void setPointSupport(bool on);
   /// Not while a process() call runs (Completer::setSurfaceProjection: validated, throws
   /// std::invalid_argument).
   void setSurfaceProjection(const SurfaceProjectionConfig& config) {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "lidar_completion/core/canonical_frame.h"
+#include "lidar_completion/core/io.h"
 #include "lidar_completion/core/point_cloud.h"
 
 namespace lidar_completion {
@@ -50,6 +51,11 @@ CloudConversion fromMessage(const sensor_msgs::PointCloud2& msg, PointCloud& poi
 sensor_msgs::PointCloud2 toMessage(const PointCloud& points, const std_msgs::Header& header,
                                    const std::vector<float>* intensity = nullptr,
                                    const char* field = "intensity");
+
+/// x y z, then each extra field (core/io.h) in order, all FLOAT32, point_step 12 + 4 per field; a
+/// field whose values do not number the points is left out.
+sensor_msgs::PointCloud2 toMessage(const PointCloud& points, const std_msgs::Header& header,
+                                   const std::vector<ExtraField>& extra);
 
 /// Yaw of a quaternion about z (the box heading); NaN for a non-finite quaternion.
 double yawOf(const geometry_msgs::Quaternion& q);
