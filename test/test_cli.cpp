@@ -200,6 +200,15 @@ TEST(Cli, CompleteOneObjectAndAFolder) {
   std::getline(kept, line);
   std::getline(kept, line);
   EXPECT_EQ(line, "FIELDS x y z measured");
+  // Point support beside them: two more fields, in metres.
+  r = run("complete --model " + kModel + " --in " + kCar6 + " --out " + out.string() +
+          " --threads 1 --keep-measured --point-support");
+  ASSERT_EQ(r.code, 0) << stderrText();
+  std::ifstream supported(out);
+  for (int k = 0; k < 3; ++k)
+    std::getline(supported, line);
+  EXPECT_EQ(line, "FIELDS x y z measured seen_distance mirror_distance");
+  EXPECT_EQ(lidar_completion::loadPointCloud(out.string()).size(), 2048u + 10031u);
   // Folder form on a PCN KITTI layout made from a simulated drive.
   const fs::path raw = fs::temp_directory_path() / "lc_cli_complete_raw";
   const fs::path cars = fs::temp_directory_path() / "lc_cli_complete_cars";

@@ -90,6 +90,46 @@ TEST(PointCloudIo, ExtraFieldIsWrittenBesideXyz) {
   EXPECT_THROW(savePointCloud((dir / "m.pcd").string(), c, false, &short_field), PointCloudIoError);
 }
 
+// Several extra fields (the node's point support beside `measured`): in order, each read back by
+// PCL by name; repeated or coordinate names are refused.
+TEST(PointCloudIo, SeveralExtraFieldsAreWrittenInOrder) {
+  std::mt19937 rng(testSeed(6));
+  const PointCloud c = randomCloud(rng, 20, 3.0);
+  std::vector<ExtraField> fields{{"measured", std::vector<float>(20, 1.0f)},
+                                 {"seen_distance", std::vector<float>(20)},
+                                 {"mirror_distance", std::vector<float>(20)}};
+  for (std::size_t i = 0; i < 20; ++i) {
+    fields[1].values[i] = 0.01f * static_cast<float>(i);
+    fields[2].values[i] = -2.0f * static_cast<float>(i);
+  }
+  const fs::path dir = tempDir();
+  for (const bool ascii : {false, true}) {
+    SCOPED_TRACE(ascii ? "ascii" : "binary");
+    const std::string pcd = (dir / (ascii ? "s_a.pcd" : "s_b.pcd")).string();
+    savePointCloud(pcd, c, fields, ascii);
+    pcl::PCLPointCloud2 blob;
+    ASSERT_EQ(pcl::io::loadPCDFile(pcd, blob), 0);
+    ASSERT_EQ(blob.fields.size(), 6u);
+    ASSERT_EQ(blob.point_step, 24u);
+    for (std::size_t f = 0; f < 3; ++f) {
+      EXPECT_EQ(blob.fields[3 + f].name, fields[f].name);
+      for (std::size_t i = 0; i < 20; ++i) {
+        float v;
+        std::memcpy(&v, blob.data.data() + 24 * i + 12 + 4 * f, 4);
+        EXPECT_EQ(v, fields[f].values[i]) << fields[f].name << " " << i;
+      }
+    }
+    const std::string ply = (dir / (ascii ? "s_a.ply" : "s_b.ply")).string();
+    savePointCloud(ply, c, fields, ascii);
+    for (const std::string& path : {pcd, ply})
+      EXPECT_EQ(loadPointCloud(path).size(), c.size()) << path;
+  }
+  std::vector<ExtraField> twice{fields[0], fields[0]};
+  EXPECT_THROW(savePointCloud((dir / "t.pcd").string(), c, twice), PointCloudIoError);
+  std::vector<ExtraField> coordinate{{"z", fields[0].values}};
+  EXPECT_THROW(savePointCloud((dir / "t.pcd").string(), c, coordinate), PointCloudIoError);
+}
+
 void writeText(const fs::path& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
 }

@@ -641,36 +641,43 @@ PointCloud loadPointCloud(const std::string& path) {
 
 namespace {
 
-void checkExtraField(const std::string& path, const PointCloud& cloud, const ExtraField* extra) {
-  if (!extra)
-    return;
+void checkExtraField(const std::string& path, const PointCloud& cloud, const ExtraField& extra) {
   const bool name_ok =
-      !extra->name.empty() && std::all_of(extra->name.begin(), extra->name.end(), [](char c) {
+      !extra.name.empty() && std::all_of(extra.name.begin(), extra.name.end(), [](char c) {
         return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
       });
   if (!name_ok)
-    throw PointCloudIoError(path + ": bad field name '" + extra->name + "'");
-  if (extra->values.size() != cloud.size()) {
-    throw PointCloudIoError(path + ": field " + extra->name + " has " +
-                            std::to_string(extra->values.size()) + " values for " +
+    throw PointCloudIoError(path + ": bad field name '" + extra.name + "'");
+  if (extra.name == "x" || extra.name == "y" || extra.name == "z")
+    throw PointCloudIoError(path + ": field name '" + extra.name + "' is a coordinate");
+  if (extra.values.size() != cloud.size()) {
+    throw PointCloudIoError(path + ": field " + extra.name + " has " +
+                            std::to_string(extra.values.size()) + " values for " +
                             std::to_string(cloud.size()) + " points");
   }
 }
 
 void writeHeader(std::ostream& out, const std::string& ext, std::size_t n, bool ascii,
-                 const ExtraField* extra) {
+                 const std::vector<ExtraField>& extra) {
+  std::string names, sizes, types, counts, properties;
+  for (const auto& f : extra) {
+    names += " " + f.name;
+    sizes += " 4";
+    types += " F";
+    counts += " 1";
+    properties += "property float " + f.name + "\n";
+  }
   if (ext == ".pcd") {
     out << "# .PCD v0.7 - Point Cloud Data file format (lidar_completion)\nVERSION 0.7\n"
-        << "FIELDS x y z" << (extra ? " " + extra->name : "") << "\nSIZE 4 4 4"
-        << (extra ? " 4" : "") << "\nTYPE F F F" << (extra ? " F" : "") << "\nCOUNT 1 1 1"
-        << (extra ? " 1" : "") << "\nWIDTH " << n << "\nHEIGHT 1\n"
+        << "FIELDS x y z" << names << "\nSIZE 4 4 4" << sizes << "\nTYPE F F F" << types
+        << "\nCOUNT 1 1 1" << counts << "\nWIDTH " << n << "\nHEIGHT 1\n"
         << "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << n << "\nDATA " << (ascii ? "ascii" : "binary")
         << "\n";
   } else {
     out << "ply\nformat " << (ascii ? "ascii" : "binary_little_endian") << " 1.0\n"
         << "comment lidar_completion\nelement vertex " << n << "\n"
         << "property float x\nproperty float y\nproperty float z\n"
-        << (extra ? "property float " + extra->name + "\n" : "") << "end_header\n";
+        << properties << "end_header\n";
   }
 }
 
@@ -678,25 +685,37 @@ void writeHeader(std::ostream& out, const std::string& ext, std::size_t n, bool 
 
 void savePointCloud(const std::string& path, const PointCloud& cloud, bool ascii,
                     const ExtraField* extra) {
+  savePointCloud(path, cloud, extra ? std::vector<ExtraField>{*extra} : std::vector<ExtraField>{},
+                 ascii);
+}
+
+void savePointCloud(const std::string& path, const PointCloud& cloud,
+                    const std::vector<ExtraField>& extra, bool ascii) {
   if (cloud.empty())
     throw PointCloudIoError(path + ": refusing to write an empty cloud");
   const std::string ext = lowerExtension(path);
   if (ext != ".pcd" && ext != ".ply") {
     throw PointCloudIoError(path + ": unknown extension '" + ext + "' (expected .pcd or .ply)");
   }
-  checkExtraField(path, cloud, extra);
+  for (std::size_t k = 0; k < extra.size(); ++k) {
+    checkExtraField(path, cloud, extra[k]);
+    for (std::size_t j = 0; j < k; ++j) {
+      if (extra[j].name == extra[k].name)
+        throw PointCloudIoError(path + ": field " + extra[k].name + " given twice");
+    }
+  }
   std::ofstream out(path, std::ios::binary);
   if (!out)
     throw PointCloudIoError(path + ": cannot open for writing");
   writeHeader(out, ext, cloud.size(), ascii, extra);
-  const std::size_t stride = extra ? 4 : 3;
+  const std::size_t stride = 3 + extra.size();
   std::vector<float> data;
   data.reserve(stride * cloud.size());
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     for (int c = 0; c < 3; ++c)
       data.push_back(static_cast<float>(cloud[i][c]));
-    if (extra)
-      data.push_back(extra->values[i]);
+    for (const auto& f : extra)
+      data.push_back(f.values[i]);
   }
   if (ascii) {
     out.precision(9);

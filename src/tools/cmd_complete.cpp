@@ -23,6 +23,7 @@ struct CompleteOptions {
   double box_yaw = 0;
   bool canonical = false;
   bool keep_measured = false;
+  bool point_support = false;
   bool smallest_box = false;
   int threads = 2;
   SurfaceProjectionConfig surface_projection;
@@ -71,16 +72,19 @@ nlohmann::json resultJson(const ObjectResult& r) {
 }
 
 /// Writes the completion in the input's frame, or in the canonical frame of its box; with kept
-/// measured points, a `measured` field (1 measured, 0 network) says which point is which.
+/// measured points, a `measured` field (1 measured, 0 network) says which point is which; with
+/// point support, seen_distance and mirror_distance (metres, whatever the frame written).
 void writeCompletion(const std::string& path, const ObjectResult& r, const CompleteOptions& o) {
   const PointCloud cloud =
       o.canonical ? CanonicalFrame::fromBox(r.box).toCanonical(r.completed) : r.completed;
-  if (!o.keep_measured) {
-    savePointCloud(path, cloud);
-    return;
+  std::vector<ExtraField> fields;
+  if (o.keep_measured)
+    fields.push_back({"measured", r.measuredMask()});
+  if (o.point_support) {
+    fields.push_back({"seen_distance", r.seen_distance});
+    fields.push_back({"mirror_distance", r.mirror_distance});
   }
-  const ExtraField measured{"measured", r.measuredMask()};
-  savePointCloud(path, cloud, false, &measured);
+  savePointCloud(path, cloud, fields);
 }
 
 CompletionPipeline makePipeline(const CompleteOptions& o) {
@@ -97,6 +101,7 @@ CompletionPipeline makePipeline(const CompleteOptions& o) {
   PipelineConfig pc;
   pc.max_points = 10'000'000;  // a user's file may be a dense scan: subsampled by the model
   pc.keep_measured_points = o.keep_measured;
+  pc.point_support = o.point_support;
   pc.fit_vehicle_boxes = !o.smallest_box;
   return CompletionPipeline(Completer::load(cc), bank, pc);
 }
@@ -181,6 +186,9 @@ Command addCompleteCommand(CLI::App& app) {
   cmd->add_flag("--keep-measured", o->keep_measured,
                 "Append the measured points to the completion, marked by a `measured` field (1 "
                 "measured, 0 network); Fidelity and MMD stay on the network's points");
+  cmd->add_flag("--point-support", o->point_support,
+                "Fields seen_distance and mirror_distance per point: metres to the nearest "
+                "measured point and to the nearest one mirrored in the box's plane of symmetry");
   cmd->add_option("--threads", o->threads, "Threads (default 2)")->check(CLI::Range(1, 64));
   addSurfaceProjectionOptions(cmd, o->surface_projection);
   return [o]() {

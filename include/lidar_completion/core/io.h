@@ -34,6 +34,10 @@ struct ExtraField {
 /// `extra` when given; its size must match the cloud's).
 void savePointCloud(const std::string& path, const PointCloud& cloud, bool ascii = false,
                     const ExtraField* extra = nullptr);
+/// The same with any number of extra fields, written in order after x y z; names must be
+/// distinct and not x, y or z (PointCloudIoError otherwise).
+void savePointCloud(const std::string& path, const PointCloud& cloud,
+                    const std::vector<ExtraField>& extra, bool ascii = false);
 
 /// Removes points at exactly (0, 0, 0): the zero padding of PCN-style loaders.
 PointCloud dropZeroPadding(const PointCloud& cloud);
