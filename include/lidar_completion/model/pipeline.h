@@ -56,7 +56,8 @@ struct PipelineConfig {
   bool keep_measured_points = false;
   /// Per point of `completed`, its distance in metres to the nearest measured point and to the
   /// nearest measured point mirrored in the box's plane of symmetry (core/point_support.h): what
-  /// a planner needs to grasp only on observed surface. About 1 ms per object; off by default.
+  /// a planner needs to grasp only on observed surface. 1.2 ms per object on the test views
+  /// (p99 3.9 ms, docs/BENCHMARKS.md); off by default.
   bool point_support = false;
   std::size_t track_memory = 256;  ///< tracks remembered for Consistency (oldest forgotten)
   /// The box fitted to an object given without one: its whole-vehicle box (core/vehicle_box.h)
