@@ -479,8 +479,7 @@ void CompletionNode::completeRunnable(const std::vector<Input>& inputs,
 
 lidar_completion::CompletedObject CompletionNode::completedObject(
     const Input& in, const ObjectResult& r, const lidar_completion::CompletionQuality& quality,
-    const std_msgs::Header& header, const std::optional<Eigen::Isometry3d>& to_target,
-    bool keep_measured) const {
+    const std_msgs::Header& header, const std::optional<Eigen::Isometry3d>& to_target) const {
   PointCloud completed = r.completed;
   OrientedBox box = r.box;
   if (to_target) {
@@ -493,12 +492,14 @@ lidar_completion::CompletedObject CompletionNode::completedObject(
   }
   lidar_completion::CompletedObject object;
   object.header = header;
-  // Distances do not depend on the frame, so the support computed in the sensor frame holds.
   std::vector<ExtraField> fields;
-  if (keep_measured)
+  if (r.points_measured > 0)
     fields.push_back({"measured", r.measuredMask()});
-  fields.push_back({"seen_distance", r.seen_distance});  // empty without point_support: left out
-  fields.push_back({"mirror_distance", r.mirror_distance});
+  if (!r.seen_distance.empty()) {
+    // Distances do not depend on the frame: the support computed in the sensor frame holds.
+    fields.push_back({"seen_distance", r.seen_distance});
+    fields.push_back({"mirror_distance", r.mirror_distance});
+  }
   object.cloud = toMessage(completed, header, fields);
   boxToMessage(box, object.box_pose, object.box_size);
   object.object_class = in.object_class;
@@ -580,8 +581,8 @@ void CompletionNode::fillOutputs(const Job& job, const std::vector<Input>& input
     tally->exceeded += r.mmd_gate == MmdGate::exceeded;
     tally->stale += track_values && (r.mmd_age_s < 0 || r.mmd_age_s > config_.max_mmd_age);
     tally->latencies.push_back(q.latency_ms);
-    lidar_completion::CompletedObject object = completedObject(
-        inputs[k], r, q, out_objects->header, to_target, settings.gate.keep_measured_points);
+    lidar_completion::CompletedObject object =
+        completedObject(inputs[k], r, q, out_objects->header, to_target);
     if (!(settings.withhold_low_quality && r.status == ObjectStatus::low_quality))
       completed_pub_.publish(boost::make_shared<sensor_msgs::PointCloud2>(object.cloud));
     out_objects->objects.push_back(std::move(object));

@@ -119,11 +119,11 @@ class CompletionNode {
   /// The runnable slots through the pipeline, parallel_objects at a time.
   void completeRunnable(const std::vector<Input>& inputs, const std::vector<std::size_t>& runnable,
                         double stamp_s, std::vector<Slot>* slots);
-  /// One completed object's message (the cloud in the output frame, the box, the quality).
+  /// One completed object's message (the cloud in the output frame with the fields `r` carries:
+  /// `measured` for kept measured points, the point support; the box, the quality).
   lidar_completion::CompletedObject completedObject(
       const Input& in, const ObjectResult& r, const lidar_completion::CompletionQuality& quality,
-      const std_msgs::Header& header, const std::optional<Eigen::Isometry3d>& to_target,
-      bool keep_measured) const;
+      const std_msgs::Header& header, const std::optional<Eigen::Isometry3d>& to_target) const;
   /// What one message adds to the statistics of /diagnostics.
   struct Tally {
     std::size_t ok = 0, within = 0, exceeded = 0, stale = 0, skipped_class = 0;
