@@ -76,6 +76,7 @@ add_library(lidar_completion_core
   src/core/segmentation.cpp
   src/core/sha256.cpp
   src/core/surface_projection.cpp
+  src/core/track_accumulator.cpp
   src/core/vehicle_box.cpp)
 target_include_directories(lidar_completion_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
@@ -197,7 +198,8 @@ add_executable(lidar_completion_cli
   src/tools/cmd_train.cpp
   src/tools/cmd_eval.cpp
   src/tools/cmd_complete.cpp
-  src/tools/cmd_segment_eval.cpp)
+  src/tools/cmd_segment_eval.cpp
+  src/tools/cmd_track_eval.cpp)
 target_compile_definitions(lidar_completion_cli PRIVATE LC_PACKAGE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(lidar_completion_cli PROPERTIES OUTPUT_NAME lidar_completion
   RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})

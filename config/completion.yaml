@@ -1,6 +1,7 @@
 # Completion node (lidar_completion/CompletionNodelet, completion_node). Every key is validated at
 # start: a bad value makes the node refuse to start with the reason. max_fidelity, max_mmd,
-# compute_mmd, mmd_refresh, mmd_budget_ms, keep_measured_points, point_support and withhold_low_quality can also
+# compute_mmd, mmd_refresh, mmd_budget_ms, keep_measured_points, point_support, track_accumulation,
+# track_accumulation_window_s and withhold_low_quality can also
 # be changed while it runs (dynamic_reconfigure, cfg/Completion.cfg; both gate values in [1e-6, 1]).
 model_path: ""              # NAME.pt or NAME.ts with NAME.yaml beside it (launch files set the shipped model)
 bank_dir: ""                # folder of complete reference clouds for MMD; "" = no MMD
@@ -20,6 +21,10 @@ mmd_refresh: budget         # every: the exact MMD of every completion (~6-9 ms 
 mmd_budget_ms: 25.0         # (0-1000) mmd_refresh budget: wall time per input message for exact values (stops early when the next message waits)
 max_mmd_age: 2.0            # (0-3600 s) /diagnostics counts published objects whose MMD value is older than this, or missing, as stale
 point_support: false        # true: every published point carries FLOAT32 fields seen_distance and mirror_distance, metres to the nearest measured point and to the nearest measured point mirrored in the box's plane of symmetry (after `measured` when both are on): grasp or plan only where the scan supports the completion; 1.2 ms per object (p99 3.9 ms, docs/BENCHMARKS.md)
+track_accumulation: true    # true (session 30, by its rule: validation drives CD-L1 -2.26, F1 +0.081): a tracked object (track_id >= 0, with its box: the track crop input) is completed from its track's recent sweeps, held in its box frame, instead of this sweep's points alone; Fidelity, the surface projection, keep_measured_points and point_support then read them too (docs/RESULTS.md, "What a track has seen")
+track_accumulation_window_s: 3.0   # (> 0 s of input stamps) older sweeps' points are dropped; a stamp earlier than the track's latest (a bag looped) starts it afresh
+track_accumulation_voxel_size: 0.05 # (> 0 m) earlier sweeps' points are kept one per cube of this side (the newest); this sweep's points are all kept
+track_accumulation_max_points: 4096 # (>= 1) earlier sweeps' points kept per track at most, the oldest dropped first; the network reads at most the model's max_input_points of the total (uniformly subsampled)
 keep_measured_points: false # true: the published cloud is the completion, then the object's measured points, with a FLOAT32 field `measured` (1 measured, 0 network); Fidelity/MMD stay on the completion's points
 surface_projection_radius: 0.05 # (0-1, canonical frame: car length 1) the network's points with >= 5 measured points within this radius are projected onto the measured surface (a Gaussian-weighted local plane): test CD-L1 -0.4, F1 +0.03 (docs/RESULTS.md, "Projecting onto the measured surface"), ~1 ms more per object; the 10 Hz replay with ~18 cars a sweep kept every sweep with it in four of five runs on 2 cores, one run lost 2 of 100 (docs/BENCHMARKS.md). 0 = the network's own points, the setting that buys the most time back
 surface_projection_mirror: true # the scan mirrored in the box's plane of symmetry counts as measured too (cars are left-right symmetric); false when boxes are fitted to one-sided clusters and may sit off the car's centre

@@ -23,6 +23,8 @@ float64 consistency   # CD-L1 to the previous completion of the same track
 uint32 points_in
 uint32 points_out       # the network's points
 uint32 points_measured  # measured points appended after them (keep_measured_points), else 0
+uint32 points_accumulated  # track_accumulation: points of the track's earlier sweeps completed with points_in, else 0
+uint32 sweeps_accumulated  # the sweeps those points came from, this one included (1 without track_accumulation)
 float64 latency_ms    # wall time from message arrival to publication (queue wait included)
 float64 inference_ms  # of which the network
 float64 metrics_ms    # of which Fidelity, MMD and Consistency

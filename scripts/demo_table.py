@@ -20,12 +20,12 @@ def main(path, max_rows=60):
     if not rows:
         print("no completion diagnostics in", path)
         return 1
-    print(f"{'frame':>5} {'track':>6} {'points in':>9} {'Fidelity x1e3':>14} {'MMD gate':>9} {'MMD x1e3':>9} {'age s':>6} {'Consist. x1e3':>13} {'latency ms':>10}  status")
+    print(f"{'frame':>5} {'track':>6} {'points in':>9} {'+track':>6} {'Fidelity x1e3':>14} {'MMD gate':>9} {'MMD x1e3':>9} {'age s':>6} {'Consist. x1e3':>13} {'latency ms':>10}  status")
     for frame, track, q in rows[:max_rows]:
         def f(v):
             return f"{1e3 * v:.3f}" if v >= 0 else "-"
         age = f"{q.mmd_age:.1f}" if q.mmd_age >= 0 else "-"
-        print(f"{frame:>5} {track:>6} {q.points_in:>9} {f(q.fidelity):>14} {GATE.get(q.mmd_gate, '?'):>9} {f(q.mmd):>9} {age:>6} {f(q.consistency):>13} {q.latency_ms:>10.1f}  {STATUS.get(q.status, q.status)}")
+        print(f"{frame:>5} {track:>6} {q.points_in:>9} {q.points_accumulated:>6} {f(q.fidelity):>14} {GATE.get(q.mmd_gate, '?'):>9} {f(q.mmd):>9} {age:>6} {f(q.consistency):>13} {q.latency_ms:>10.1f}  {STATUS.get(q.status, q.status)}")
     if len(rows) > max_rows:
         print(f"... {len(rows) - max_rows} more objects")
     ok = [q for _, _, q in rows if q.status in (0, 1)]
@@ -33,6 +33,12 @@ def main(path, max_rows=60):
     print(f"\nsummary: {len(stamps)} sweeps, {len(rows)} objects, {len(ok)} completed "
           f"({sum(q.status == 1 for q in ok)} flagged low quality), {len(rows) - len(ok)} not completed")
     if ok:
+        tracked = [q for q in ok if q.sweeps_accumulated > 1]
+        if tracked:
+            print(f"  track accumulation: {len(tracked)} of {len(ok)} completed objects with earlier "
+                  f"sweeps' points (median {statistics.median(q.points_accumulated for q in tracked):.0f} "
+                  f"points added to a median {statistics.median(q.points_in for q in tracked):.0f}, "
+                  f"from {statistics.median(q.sweeps_accumulated for q in tracked):.0f} sweeps)")
         print(f"  Fidelity x1e3 median {1e3 * statistics.median(q.fidelity for q in ok):.3f}")
         gated = [q for q in ok if q.mmd_gate in (1, 2)]
         valued = [q for q in ok if q.mmd >= 0]

@@ -25,6 +25,7 @@ lc_add_gtest(test_metrics test_metrics.cpp)
 lc_add_gtest(test_reference_bank test_reference_bank.cpp)
 lc_add_gtest(test_surface_projection test_surface_projection.cpp)
 lc_add_gtest(test_point_support test_point_support.cpp)
+lc_add_gtest(test_track_accumulator test_track_accumulator.cpp)
 lc_add_gtest(test_io test_io.cpp)
 target_include_directories(test_io SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(test_io PRIVATE ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES})
@@ -116,6 +117,9 @@ add_test(NAME test_nearest_training_car
 add_test(NAME test_box_cost
   COMMAND ${CMAKE_COMMAND} -E env LIDAR_COMPLETION_CLI=$<TARGET_FILE:lidar_completion_cli>
           /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_box_cost.py)
+
+# What a track's accumulated sweeps give (scripts/track_gain.py), on hand-made records.
+add_test(NAME test_track_gain COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_track_gain.py)
 
 # The evaluation sets of the shipping rules (scripts/eval_sets), on a one-view-per-mesh set.
 add_test(NAME test_eval_sets

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "lidar_completion/core/io.h"
 #include "lidar_completion/losses/registry.h"
@@ -259,6 +260,10 @@ TEST(Cli, BadFilesAndOptionsExitTwoWithAMessage) {
       {"meshes --source nowhere", "valid: flightgear, torcs, opencity"},
       {"dataset --out /tmp/lc_cli_ds --views-per-mesh 0 --source opencity", "views_per_mesh"},
       {"simulate-drive --out /tmp/lc_cli.bag --source opencity --frames 0", "frames"},
+      {"track-eval --model " + kModel + " --source opencity --voxel 0", "voxel_size"},
+      {"track-eval --model " + kModel + " --source opencity --window -1", "window_s"},
+      {"track-eval --model " + kModel + " --source opencity --max-accumulated 0", "max_points"},
+      {"track-eval --model /nonexistent.yaml --source opencity --frames 1", "/nonexistent"},
       {"kitti2bag --drive /nonexistent_drive --out /tmp/lc_cli.bag", "no such drive folder"},
       {"kitti-cars --drive /tmp --out /tmp/lc_cli_cars", "velodyne_points"},
       {"kitti-cars --drive /tmp --out /tmp/lc_cli_cars --ground-clearance -0.1",
@@ -314,6 +319,43 @@ TEST(Cli, DatasetAndSimulateDriveOnTheSmallMeshPackage) {
   EXPECT_EQ(nlohmann::json::parse(d.out)["frames"], 3);
   EXPECT_GT(fs::file_size(bag), 100000u);
   fs::remove(bag);
+}
+
+// track-eval on a short drive past the small package's cars: every tracked car completed from
+// its sweep and from its track's sweeps, equal on a track's first sweep, with more points later.
+TEST(Cli, TrackEvalCompletesEachTrackBothWays) {
+  const fs::path records = fs::temp_directory_path() / "lc_cli_tracks.csv";
+  const ToolRun r = run("track-eval --model " + kModel +
+                        " --source opencity --split train --split val --split test --frames 4 "
+                        "--records " +
+                        records.string());
+  ASSERT_EQ(r.code, 0) << stderrText();
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_GT(j["all"]["completions"].get<int>(), 0);
+  EXPECT_EQ(j["by_track_sweeps"][0]["cd_l1_x1e3_single"],
+            j["by_track_sweeps"][0]["cd_l1_x1e3_accumulated"]);
+  std::ifstream in(records);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line.rfind("frame,track_id,mesh,distance,track_sweeps,points,points_accumulated", 0),
+            0u)
+      << line;
+  std::size_t rows = 0, later_with_more = 0;
+  while (std::getline(in, line)) {
+    ++rows;
+    std::stringstream fields(line);
+    std::vector<std::string> f;
+    for (std::string v; std::getline(fields, v, ',');)
+      f.push_back(v);
+    ASSERT_EQ(f.size(), 14u) << line;
+    if (std::stoi(f[4]) == 1)
+      EXPECT_EQ(f[6], "0") << "a track's first sweep has nothing accumulated: " << line;
+    else
+      later_with_more += std::stoi(f[6]) > 0;
+  }
+  EXPECT_EQ(rows, j["all"]["completions"].get<std::size_t>());
+  EXPECT_GT(later_with_more, 0u);
+  fs::remove(records);
 }
 
 TEST(Cli, DistillWritesRankingYamlAndPlot) {

@@ -580,6 +580,55 @@ void expectPointSupport(Reconfigure& reconfigure, Send& sendAndWait, std::mutex&
   EXPECT_GT(network_seen / 2048, 0.01) << "the network's points are not all on the scan";
 }
 
+bool completedOk(const Quality& q) {
+  return q.status == Quality::STATUS_OK || q.status == Quality::STATUS_LOW_QUALITY;
+}
+
+/// track_accumulation switched on: a track's second sweep is completed with its first sweep's
+/// points (in the box frame), a stamp earlier than the track's latest starts it afresh, and
+/// switched off again each sweep stands alone.
+template <typename Reconfigure>
+void expectTrackAccumulation(ros::NodeHandle& nh, Reconfigure& reconfigure, std::mutex& m,
+                             const std::vector<Quality>& received) {
+  ros::Publisher pub = nh.advertise<lidar_completion::SegmentedObjectArray>("/objects", 10);
+  ASSERT_TRUE(waitForSubscriber(pub, 10)) << "the node does not subscribe to /objects";
+  reconfigure({{"track_accumulation_window_s", 3.0}}, {{"track_accumulation", true}});
+  const ros::Time start = ros::Time::now();
+  auto sweep = [&](const sensor_msgs::PointCloud2& cloud, double seconds) -> Quality {
+    lidar_completion::SegmentedObjectArray message;
+    message.header.frame_id = "velo_link";
+    message.header.stamp = start + ros::Duration(seconds);
+    lidar_completion::SegmentedObject o = carObject(message.header, 300);
+    o.cloud = cloud;
+    o.cloud.header = message.header;
+    message.objects.push_back(o);
+    const std::size_t before = countReceived(m, received);
+    pub.publish(message);
+    if (!waitForDiagnostics(m, received, before + 1)) {
+      ADD_FAILURE() << "no diagnostic within 20 s";
+      return Quality{};
+    }
+    std::lock_guard<std::mutex> l(m);
+    return received[before];
+  };
+  Quality q = sweep(validCloud(300), 0.0);
+  ASSERT_TRUE(completedOk(q)) << q.status_text;
+  EXPECT_EQ(q.points_accumulated, 0u);
+  EXPECT_EQ(q.sweeps_accumulated, 1u);
+  q = sweep(sideAndFront(600), 0.1);
+  ASSERT_TRUE(completedOk(q)) << q.status_text;
+  EXPECT_EQ(q.points_in, 600u);
+  EXPECT_GT(q.points_accumulated, 250u) << "the first sweep's points, one per 5 cm voxel";
+  EXPECT_LE(q.points_accumulated, 300u);
+  EXPECT_EQ(q.sweeps_accumulated, 2u);
+  q = sweep(validCloud(300), -5.0);  // the clock went back: a bag replayed from its start
+  EXPECT_EQ(q.points_accumulated, 0u);
+  reconfigure({}, {{"track_accumulation", false}});
+  q = sweep(sideAndFront(600), -4.9);
+  EXPECT_EQ(q.points_accumulated, 0u);
+  EXPECT_EQ(q.sweeps_accumulated, 1u);
+}
+
 TEST(Completion, BadInputGivesAnErrorDiagnosticAndTheNodeGoesOn) {
   if (mode() != "bad_input")
     GTEST_SKIP();
@@ -742,6 +791,7 @@ TEST(Completion, BadInputGivesAnErrorDiagnosticAndTheNodeGoesOn) {
   reconfigure({}, {{"keep_measured_points", false}, {"point_support", false}});
   expectProjectionReconfigured(reconfigure, sendAndWait, m, last_completed);
   expectMessageBudgetReported(nh, m, received, skipped_class);
+  expectTrackAccumulation(nh, reconfigure, m, received);
   spinner.stop();
 }
 

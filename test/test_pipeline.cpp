@@ -161,6 +161,56 @@ PointCloud sideOfBox(std::mt19937& rng, const OrientedBox& box) {
   return points;
 }
 
+// Track accumulation: a tracked object is completed from what its track has seen, in its box
+// frame, exactly as if the accumulated points had come in one message; untracked, boxless and
+// bad objects are not accumulated, and the memory survives an unchanged config.
+TEST(Pipeline, TrackAccumulationCompletesWhatTheTrackHasSeen) {
+  std::mt19937 rng(test::testSeed(21));
+  PipelineConfig config;
+  config.track_accumulation.enabled = true;
+  config.keep_measured_points = true;
+  CompletionPipeline accumulating(randomOnlineModel("acc"), nullptr, config);
+  CompletionPipeline plain(randomOnlineModel("acc"), nullptr, PipelineConfig{});
+  TrackAccumulator expected(config.track_accumulation);
+  OrientedBox before = carBox(), after = carBox();
+  after.center += Eigen::Vector3d(1.2, 0.3, 0);
+  after.yaw = 0.2;
+  const PointCloud front = sideOfBox(rng, before), rear = sideOfBox(rng, after);
+  const ObjectResult first = accumulating.process(front, before, 3, 1.0);
+  ASSERT_TRUE(first.completedOk()) << first.message;
+  EXPECT_EQ(first.points_accumulated, 0u);
+  EXPECT_EQ(first.sweeps_accumulated, 1u);
+  expected.accumulate(3, front, before, 1.0);
+  const PointCloud seen = expected.accumulate(3, rear, after, 1.1).points;
+  ASSERT_GT(seen.size(), rear.size());
+  const ObjectResult second = accumulating.process(rear, after, 3, 1.1);
+  ASSERT_TRUE(second.completedOk()) << second.message;
+  EXPECT_EQ(second.points_in, rear.size());
+  EXPECT_EQ(second.points_accumulated, seen.size() - rear.size());
+  EXPECT_EQ(second.sweeps_accumulated, 2u);
+  EXPECT_EQ(second.points_measured, seen.size()) << "kept points are what was completed";
+  const ObjectResult reference = plain.process(seen, after, -1, 1.1);
+  ASSERT_TRUE(reference.completedOk()) << reference.message;
+  ASSERT_EQ(reference.points_out, second.points_out);
+  for (std::size_t i = 0; i < reference.points_out; ++i)
+    ASSERT_TRUE(second.completed[i].isApprox(reference.completed[i], 1e-9)) << i;
+  EXPECT_NEAR(second.fidelity, reference.fidelity, 1e-12);
+  // Not accumulated: untracked, without a box, or a bad sweep (which leaves the memory as it was).
+  EXPECT_EQ(accumulating.process(rear, after, -1, 1.2).points_accumulated, 0u);
+  EXPECT_EQ(accumulating.process(rear, std::nullopt, 3, 1.2).points_accumulated, 0u);
+  PointCloud nan = rear;
+  nan[0].x() = std::nan("");
+  EXPECT_EQ(accumulating.process(nan, after, 3, 1.2).status, ObjectStatus::non_finite);
+  accumulating.setTrackAccumulation(config.track_accumulation);  // unchanged: memories kept
+  EXPECT_EQ(accumulating.process(front, before, 3, 1.3).sweeps_accumulated, 2u);
+  TrackAccumulationConfig shorter = config.track_accumulation;
+  shorter.window_s = 1.0;
+  accumulating.setTrackAccumulation(shorter);  // changed: every track starts afresh
+  EXPECT_EQ(accumulating.process(rear, after, 3, 1.4).points_accumulated, 0u);
+  shorter.voxel_size = -1;
+  EXPECT_THROW(accumulating.setTrackAccumulation(shorter), std::invalid_argument);
+}
+
 // The MMD gate for every object; exact values per mmd_refresh: every (in process), budget (per
 // track in refreshMmd, published with their age on the track's next object), off.
 TEST(Pipeline, AnObjectWithoutABoxGetsItsWholeVehicleBox) {

@@ -25,6 +25,11 @@ Eigen::Vector3d OrientedBox::toBox(const Eigen::Vector3d& p) const {
   return {c * d.x() + s * d.y(), -s * d.x() + c * d.y(), d.z()};
 }
 
+Eigen::Vector3d OrientedBox::fromBox(const Eigen::Vector3d& q) const {
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  return center + Eigen::Vector3d(c * q.x() - s * q.y(), s * q.x() + c * q.y(), q.z());
+}
+
 bool OrientedBox::usable() const {
   return length > 0 && width > 0 && height > 0 && center.allFinite() && std::isfinite(yaw);
 }

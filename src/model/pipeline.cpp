@@ -19,6 +19,7 @@ void PipelineConfig::validate() const {
     throw std::invalid_argument("max_fidelity and max_mmd must be > 0");
   if (track_memory < 1)
     throw std::invalid_argument("track_memory must be >= 1");
+  track_accumulation.validate();
   vehicle_box.validate();
 }
 
@@ -81,6 +82,7 @@ CompletionPipeline::CompletionPipeline(std::unique_ptr<Completer> completer,
   if (!completer_)
     throw std::invalid_argument("CompletionPipeline: no completer");
   config_.validate();
+  setTrackAccumulation(config_.track_accumulation);
 }
 
 void CompletionPipeline::setQualityGate(double max_fidelity, double max_mmd, bool compute_mmd) {
@@ -102,6 +104,18 @@ void CompletionPipeline::setKeepMeasuredPoints(bool keep) {
 
 void CompletionPipeline::setPointSupport(bool on) {
   config_.point_support = on;
+}
+
+void CompletionPipeline::setTrackAccumulation(const TrackAccumulationConfig& config) {
+  config.validate();
+  const TrackAccumulationConfig& now = config_.track_accumulation;
+  const bool same = config.enabled == now.enabled && config.window_s == now.window_s &&
+                    config.voxel_size == now.voxel_size && config.max_points == now.max_points &&
+                    config.max_tracks == now.max_tracks;
+  if (same && (accumulator_ != nullptr) == config.enabled)
+    return;
+  config_.track_accumulation = config;
+  accumulator_ = config.enabled ? std::make_unique<TrackAccumulator>(config) : nullptr;
 }
 
 std::vector<float> ObjectResult::measuredMask() const {
@@ -163,7 +177,8 @@ double millisecondsSince(std::chrono::steady_clock::time_point start) {
 }  // namespace
 
 CompletionPipeline::Prepared CompletionPipeline::prepare(const PointCloud& points,
-                                                         const std::optional<OrientedBox>& box) {
+                                                         const std::optional<OrientedBox>& box,
+                                                         std::int64_t track_id, double stamp_s) {
   Prepared p;
   p.start = std::chrono::steady_clock::now();
   p.r.points_in = points.size();
@@ -184,9 +199,17 @@ CompletionPipeline::Prepared CompletionPipeline::prepare(const PointCloud& point
     fail(&p, ObjectStatus::bad_box, e.what());
     return p;
   }
+  // Only a given box: a fitted one's heading is ambiguous by 180 degrees from sweep to sweep.
+  if (accumulator_ && box && track_id >= 0) {
+    TrackAccumulator::Result seen = accumulator_->accumulate(track_id, points, p.r.box, stamp_s);
+    p.accumulated = std::move(seen.points);
+    p.use_accumulated = true;
+    p.r.points_accumulated = p.accumulated.size() - points.size();
+    p.r.sweeps_accumulated = seen.sweeps;
+  }
   try {
     p.frame = CanonicalFrame::fromBox(p.r.box);
-    p.canonical = p.frame.toCanonical(points);
+    p.canonical = p.frame.toCanonical(p.input(points));
   } catch (const std::exception& e) {
     fail(&p, ObjectStatus::inference_error, e.what());
   }
@@ -203,9 +226,11 @@ void CompletionPipeline::fail(Prepared* p, ObjectStatus status, const std::strin
   p->r.latency_ms = millisecondsSince(p->start);
 }
 
-void CompletionPipeline::finish(Prepared* p, const PointCloud& points, const PointCloud& completion,
-                                std::int64_t track_id, double stamp_s) {
+void CompletionPipeline::finish(Prepared* p, const PointCloud& object_points,
+                                const PointCloud& completion, std::int64_t track_id,
+                                double stamp_s) {
   ObjectResult& r = p->r;
+  const PointCloud& points = p->input(object_points);
   // A non-finite completion (an absurd box scale, say) is never published as ok.
   for (const auto& q : completion) {
     if (!q.allFinite())
@@ -240,7 +265,7 @@ void CompletionPipeline::finish(Prepared* p, const PointCloud& points, const Poi
 ObjectResult CompletionPipeline::process(const PointCloud& points,
                                          const std::optional<OrientedBox>& box,
                                          std::int64_t track_id, double stamp_s) {
-  Prepared p = prepare(points, box);
+  Prepared p = prepare(points, box, track_id, stamp_s);
   if (p.failed)
     return p.r;
   PointCloud completion;

@@ -41,6 +41,7 @@ lidar_completion::CompletionQuality failure(std::uint8_t code, const std::string
   q.fidelity = q.mmd = q.mmd_age = q.consistency = -1;
   q.mmd_gate = lidar_completion::CompletionQuality::MMD_NOT_CHECKED;
   q.points_in = static_cast<std::uint32_t>(points_in);
+  q.sweeps_accumulated = 1;
   return q;
 }
 
@@ -81,6 +82,8 @@ lidar_completion::CompletionQuality qualityOf(const ObjectResult& r, const ros::
   q.points_in = static_cast<std::uint32_t>(r.points_in);
   q.points_out = static_cast<std::uint32_t>(r.points_out);
   q.points_measured = static_cast<std::uint32_t>(r.points_measured);
+  q.points_accumulated = static_cast<std::uint32_t>(r.points_accumulated);
+  q.sweeps_accumulated = static_cast<std::uint32_t>(r.sweeps_accumulated);
   q.latency_ms = (ros::WallTime::now() - arrival).toSec() * 1e3;
   q.inference_ms = r.inference_ms;
   q.metrics_ms = r.metrics_ms;
@@ -130,6 +133,28 @@ void CompletionNodeConfig::validate() const {
   }
 }
 
+namespace {
+
+/// ~track_accumulation and its ~track_accumulation_* settings, validated with the node's names.
+void readTrackAccumulation(const ros::NodeHandle& pnh, TrackAccumulationConfig& a) {
+  a.enabled = readParam(pnh, "track_accumulation", a.enabled);
+  a.window_s = readParam(pnh, "track_accumulation_window_s", a.window_s);
+  a.voxel_size = readParam(pnh, "track_accumulation_voxel_size", a.voxel_size);
+  const int max_points =
+      readParam(pnh, "track_accumulation_max_points", static_cast<int>(a.max_points));
+  if (max_points < 1)
+    throw std::invalid_argument("~track_accumulation_max_points must be >= 1, got " +
+                                std::to_string(max_points));
+  a.max_points = static_cast<std::size_t>(max_points);
+  try {
+    a.validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("~track_accumulation_") + e.what());
+  }
+}
+
+}  // namespace
+
 CompletionNodeConfig CompletionNodeConfig::fromParameters(const ros::NodeHandle& pnh) {
   CompletionNodeConfig c;
   c.model_path = readParam<std::string>(pnh, "model_path", "");
@@ -168,6 +193,7 @@ CompletionNodeConfig CompletionNodeConfig::fromParameters(const ros::NodeHandle&
   c.pipeline.keep_measured_points =
       readParam(pnh, "keep_measured_points", c.pipeline.keep_measured_points);
   c.pipeline.point_support = readParam(pnh, "point_support", c.pipeline.point_support);
+  readTrackAccumulation(pnh, c.pipeline.track_accumulation);
   c.classes = readParam(pnh, "classes", c.classes);
   c.pipeline.fit_vehicle_boxes = readParam(pnh, "fit_vehicle_boxes", c.pipeline.fit_vehicle_boxes);
   c.surface_projection.radius =
@@ -300,6 +326,8 @@ void CompletionNode::reconfigure(lidar_completion::CompletionConfig& update, uin
   next.compute_mmd = update.compute_mmd;
   next.keep_measured_points = update.keep_measured_points;
   next.point_support = update.point_support;
+  next.track_accumulation.enabled = update.track_accumulation;
+  next.track_accumulation.window_s = update.track_accumulation_window_s;
   try {
     next.mmd_refresh = parseMmdRefresh(update.mmd_refresh);
     next.validate();
@@ -313,6 +341,8 @@ void CompletionNode::reconfigure(lidar_completion::CompletionConfig& update, uin
     update.withhold_low_quality = withhold_low_quality_;
     update.keep_measured_points = gate_.keep_measured_points;
     update.point_support = gate_.point_support;
+    update.track_accumulation = gate_.track_accumulation.enabled;
+    update.track_accumulation_window_s = gate_.track_accumulation.window_s;
     update.mmd_refresh = mmdRefreshName(gate_.mmd_refresh);
     update.mmd_budget_ms = mmd_budget_ms_;
     update.surface_projection_radius = projection_.radius;
@@ -327,11 +357,13 @@ void CompletionNode::reconfigure(lidar_completion::CompletionConfig& update, uin
   ROS_INFO(
       "completion: quality gate max_fidelity %g, max_mmd %g, compute_mmd %s, mmd_refresh %s, "
       "mmd_budget_ms %g, withhold_low_quality %s, keep_measured_points %s, point_support %s, "
-      "surface_projection_radius %g, surface_projection_mirror %s",
+      "track_accumulation %s (window %g s), surface_projection_radius %g, "
+      "surface_projection_mirror %s",
       next.max_fidelity, next.max_mmd, next.compute_mmd ? "true" : "false",
       mmdRefreshName(next.mmd_refresh), update.mmd_budget_ms,
       update.withhold_low_quality ? "true" : "false", next.keep_measured_points ? "true" : "false",
-      next.point_support ? "true" : "false", next_projection.radius,
+      next.point_support ? "true" : "false", next.track_accumulation.enabled ? "true" : "false",
+      next.track_accumulation.window_s, next_projection.radius,
       next_projection.mirror ? "true" : "false");
 }
 
@@ -383,6 +415,7 @@ CompletionNode::Settings CompletionNode::applySettings() {
   pipeline_->setQualityGate(gate_.max_fidelity, gate_.max_mmd, gate_.compute_mmd);
   pipeline_->setKeepMeasuredPoints(gate_.keep_measured_points);
   pipeline_->setPointSupport(gate_.point_support);
+  pipeline_->setTrackAccumulation(gate_.track_accumulation);  // keeps the memories if unchanged
   pipeline_->setMmdRefresh(gate_.mmd_refresh);
   pipeline_->setSurfaceProjection(projection_);  // validated when reconfigured
   return {gate_, withhold_low_quality_, mmd_budget_ms_};

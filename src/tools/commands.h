@@ -53,5 +53,6 @@ Command addTrainCommand(CLI::App& app);
 Command addEvalCommand(CLI::App& app);
 Command addCompleteCommand(CLI::App& app);
 Command addSegmentEvalCommand(CLI::App& app);
+Command addTrackEvalCommand(CLI::App& app);
 
 }  // namespace lidar_completion::tools

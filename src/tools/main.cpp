@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   commands["eval"] = tools::addEvalCommand(app);
   commands["complete"] = tools::addCompleteCommand(app);
   commands["segment-eval"] = tools::addSegmentEvalCommand(app);
+  commands["track-eval"] = tools::addTrackEvalCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

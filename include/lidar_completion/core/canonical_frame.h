@@ -28,6 +28,8 @@ struct OrientedBox {
   bool contains(const Eigen::Vector3d& p, double margin = 0.0) const;
   /// p in the box's own axes (origin at the centre).
   Eigen::Vector3d toBox(const Eigen::Vector3d& p) const;
+  /// The inverse of toBox: q given in the box's own axes, in the frame the box is given in.
+  Eigen::Vector3d fromBox(const Eigen::Vector3d& q) const;
   /// Recovers an upright box from its corners (throws InvalidInput on a degenerate box).
   static OrientedBox fromCorners(const BoxCorners& corners);
 };

@@ -17,6 +17,7 @@
 
 #include "lidar_completion/core/canonical_frame.h"
 #include "lidar_completion/core/metrics.h"
+#include "lidar_completion/core/track_accumulator.h"
 #include "lidar_completion/core/vehicle_box.h"
 #include "lidar_completion/model/completer.h"
 
@@ -60,6 +61,11 @@ struct PipelineConfig {
   /// (p99 3.9 ms, docs/BENCHMARKS.md); off by default.
   bool point_support = false;
   std::size_t track_memory = 256;  ///< tracks remembered for Consistency (oldest forgotten)
+  /// Complete a tracked object (track_id >= 0, box given) from its track's recent sweeps in its
+  /// box frame instead of this sweep's points alone (core/track_accumulator.h); off by default.
+  /// Fidelity, the surface projection, keep_measured_points and point_support then all read the
+  /// accumulated points.
+  TrackAccumulationConfig track_accumulation;
   /// The box fitted to an object given without one: its whole-vehicle box (core/vehicle_box.h)
   /// with the sensor at the origin of the points' frame (a LiDAR driver's frame), or with false
   /// the smallest box around the points (before session 19; on the simulated drives it made
@@ -95,6 +101,9 @@ struct ObjectResult {
   double mmd_age_s = -1;
   double consistency = -1;  ///< CD-L1 to the previous completion of the track; -1 without one
   std::size_t points_in = 0, points_out = 0, points_measured = 0;
+  /// With track_accumulation: points of the track's earlier sweeps completed with this sweep's
+  /// points_in, and the sweeps they came from (this one included); else 0 and 1.
+  std::size_t points_accumulated = 0, sweeps_accumulated = 1;
   double latency_ms = 0;    ///< all of process()
   double inference_ms = 0;  ///< the network alone
   double metrics_ms = 0;    ///< Fidelity, MMD and Consistency
@@ -148,6 +157,10 @@ class CompletionPipeline {
   void setKeepMeasuredPoints(bool keep);
   /// Not while a process() call runs (PipelineConfig::point_support).
   void setPointSupport(bool on);
+  /// Not while a process() call runs (PipelineConfig::track_accumulation: validated, throws
+  /// std::invalid_argument). A changed config starts every track's memory afresh; the same one
+  /// keeps them.
+  void setTrackAccumulation(const TrackAccumulationConfig& config);
   /// Not while a process() call runs (Completer::setSurfaceProjection: validated, throws
   /// std::invalid_argument).
   void setSurfaceProjection(const SurfaceProjectionConfig& config) {
@@ -158,6 +171,7 @@ class CompletionPipeline {
   std::unique_ptr<Completer> completer_;
   std::shared_ptr<const ReferenceBank> bank_;
   PipelineConfig config_;
+  std::unique_ptr<TrackAccumulator> accumulator_;  ///< with track_accumulation.enabled
   /// What the pipeline remembers of a track: its latest completion (for Consistency and exact
   /// MMD values) and its latest exact MMD value.
   struct Track {
@@ -179,11 +193,19 @@ class CompletionPipeline {
     ObjectResult r;
     CanonicalFrame frame;
     PointCloud canonical;
+    PointCloud accumulated;  ///< with track accumulation: what the track has seen
+    bool use_accumulated = false;
+    /// The points completed: the object's own or, accumulated, what its track has seen.
+    const PointCloud& input(const PointCloud& points) const {
+      return use_accumulated ? accumulated : points;
+    }
     std::chrono::steady_clock::time_point start;
     bool failed = false;
   };
-  /// The points checked, the box given or fitted, the points in its canonical frame; or failed.
-  Prepared prepare(const PointCloud& points, const std::optional<OrientedBox>& box);
+  /// The points checked, the box given or fitted, the track's points accumulated (when on), the
+  /// input in the box's canonical frame; or failed.
+  Prepared prepare(const PointCloud& points, const std::optional<OrientedBox>& box,
+                   std::int64_t track_id, double stamp_s);
   /// The completion checked, measured and mapped to the sensor frame: r's final state.
   void finish(Prepared* p, const PointCloud& points, const PointCloud& completion,
               std::int64_t track_id, double stamp_s);

@@ -1,0 +1,79 @@
+#pragma once
+/// What a track has seen over its recent sweeps: a car the robot passes is seen from its front,
+/// its side and its back within a few seconds, and its track box puts every sweep's points in the
+/// car's own frame. Completing those points instead of the last sweep's alone gives the network
+/// evidence on more of the car (docs/RESULTS.md, "What a track has seen").
+///
+/// The memory lives in each track's box frame (OrientedBox::toBox: metres, origin at the box
+/// centre, x along its length), so it follows a moving car as far as its boxes do; a box that
+/// jumps (a tracker's error) misplaces the older points by the jump.
+#include <cstdint>
+#include <map>
+#include <mutex>
+#include <tuple>
+
+#include "lidar_completion/core/canonical_frame.h"
+#include "lidar_completion/core/point_cloud.h"
+
+namespace lidar_completion {
+
+struct TrackAccumulationConfig {
+  /// Off: every object is completed from its own sweep's points (the behaviour before session 30).
+  bool enabled = false;
+  /// Metres: earlier sweeps' points are kept one per cube of this side (the newest), so that a
+  /// parked car seen for many sweeps is not many copies of its near side.
+  double voxel_size = 0.05;
+  /// Seconds of input stamps: older points are dropped (a car seen long ago may have moved
+  /// relative to its box, and a stale box is what a tracker hands over after an occlusion).
+  double window_s = 3.0;
+  /// Per track, earlier sweeps' points kept at most (the oldest dropped first). The network
+  /// reads max_input_points of the result (Completer::complete subsamples).
+  std::size_t max_points = 4096;
+  /// Tracks remembered at most (the least recently seen forgotten).
+  std::size_t max_tracks = 256;
+  /// Throws std::invalid_argument ("<key> must be ..., got <value>") on a bad value.
+  void validate() const;
+};
+
+/// Thread-safe (one lock around each call: a call costs well under a millisecond beside the
+/// network's ~8); calls for one track must come in stamp order.
+class TrackAccumulator {
+ public:
+  explicit TrackAccumulator(TrackAccumulationConfig config);
+
+  struct Result {
+    /// The sweep's points, in their order, then the remembered points of earlier sweeps that lie
+    /// in no voxel this sweep occupies, in the frame of `points` under `box`.
+    PointCloud points;
+    std::size_t sweeps = 1;  ///< sweeps that gave `points` a point, this one included
+  };
+  /// Adds one sweep's points of `track_id` (any frame in which `box` is given; finite, as the
+  /// caller has checked) and returns what the track has seen. A stamp earlier than the track's
+  /// latest (a bag looped, a clock reset) starts the track afresh. `box` must be usable().
+  Result accumulate(std::int64_t track_id, const PointCloud& points, const OrientedBox& box,
+                    double stamp_s);
+  /// Forgets every track.
+  void clear();
+  std::size_t trackCount() const;
+  const TrackAccumulationConfig& config() const { return config_; }
+
+ private:
+  using Voxel = std::tuple<std::int64_t, std::int64_t, std::int64_t>;
+  struct Memory {
+    std::uint64_t last_use = 0;
+    double latest_stamp_s = 0;
+    std::map<double, int> sweeps;  ///< stamps of the sweeps with points kept, and their counts
+    std::map<Voxel, std::pair<Eigen::Vector3d, double>> voxels;  ///< box frame point and stamp
+  };
+  Voxel voxelOf(const Eigen::Vector3d& box_point) const;
+  /// Drops points older than the window, then the oldest while more than max_points are kept.
+  void trim(Memory& memory, double stamp_s) const;
+  Memory& memoryOf(std::int64_t track_id, double stamp_s);
+
+  TrackAccumulationConfig config_;
+  mutable std::mutex mutex_;  ///< guards tracks_ and counter_
+  std::map<std::int64_t, Memory> tracks_;
+  std::uint64_t counter_ = 0;
+};
+
+}  // namespace lidar_completion

@@ -1,0 +1,137 @@
+#include "lidar_completion/core/track_accumulator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <set>
+#include <stdexcept>
+#include <string>
+
+namespace lidar_completion {
+
+void TrackAccumulationConfig::validate() const {
+  auto positive = [](double v, const char* key) {
+    if (!(std::isfinite(v) && v > 0))
+      throw std::invalid_argument(std::string(key) + " must be finite and > 0, got " +
+                                  std::to_string(v));
+  };
+  positive(voxel_size, "voxel_size");
+  positive(window_s, "window_s");
+  if (max_points < 1)
+    throw std::invalid_argument("max_points must be >= 1, got 0");
+  if (max_tracks < 1)
+    throw std::invalid_argument("max_tracks must be >= 1, got 0");
+}
+
+TrackAccumulator::TrackAccumulator(TrackAccumulationConfig config) : config_(config) {
+  config_.validate();
+}
+
+TrackAccumulator::Voxel TrackAccumulator::voxelOf(const Eigen::Vector3d& q) const {
+  // Clamped so that a point far outside any car cannot overflow the cast.
+  auto cell = [this](double v) {
+    return static_cast<std::int64_t>(std::floor(std::clamp(v / config_.voxel_size, -1e15, 1e15)));
+  };
+  return {cell(q.x()), cell(q.y()), cell(q.z())};
+}
+
+TrackAccumulator::Memory& TrackAccumulator::memoryOf(std::int64_t track_id, double stamp_s) {
+  auto it = tracks_.find(track_id);
+  if (it == tracks_.end()) {
+    if (tracks_.size() >= config_.max_tracks) {
+      auto oldest = std::min_element(tracks_.begin(), tracks_.end(), [](auto& a, auto& b) {
+        return a.second.last_use < b.second.last_use;
+      });
+      tracks_.erase(oldest);
+    }
+    it = tracks_.emplace(track_id, Memory{}).first;
+  } else if (stamp_s < it->second.latest_stamp_s) {
+    it->second = Memory{};  // time went back: what was remembered is not this track's past
+  }
+  it->second.last_use = ++counter_;
+  return it->second;
+}
+
+void TrackAccumulator::trim(Memory& m, double stamp_s) const {
+  const double oldest_kept = stamp_s - config_.window_s;
+  std::size_t excess = 0;
+  double cut = -std::numeric_limits<double>::infinity();  // sweeps before it go whole
+  std::size_t kept = m.voxels.size();
+  for (const auto& [stamp, count] : m.sweeps) {
+    if (stamp >= oldest_kept && kept <= config_.max_points)
+      break;
+    if (stamp >= oldest_kept && kept - static_cast<std::size_t>(count) < config_.max_points) {
+      excess = kept - config_.max_points;  // part of this sweep goes
+      cut = stamp;
+      break;
+    }
+    kept -= static_cast<std::size_t>(count);
+    cut = std::nextafter(stamp, std::numeric_limits<double>::infinity());
+  }
+  for (auto it = m.voxels.begin(); it != m.voxels.end();) {
+    const double stamp = it->second.second;
+    bool drop = stamp < cut;
+    if (!drop && stamp == cut && excess > 0) {
+      drop = true;
+      --excess;
+    }
+    if (!drop) {
+      ++it;
+      continue;
+    }
+    if (--m.sweeps[stamp] == 0)
+      m.sweeps.erase(stamp);
+    it = m.voxels.erase(it);
+  }
+}
+
+TrackAccumulator::Result TrackAccumulator::accumulate(std::int64_t track_id,
+                                                      const PointCloud& points,
+                                                      const OrientedBox& box, double stamp_s) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  Memory& m = memoryOf(track_id, stamp_s);
+  trim(m, stamp_s);
+  std::vector<std::pair<Voxel, Eigen::Vector3d>> in_box;
+  in_box.reserve(points.size());
+  std::set<Voxel> occupied;
+  for (const auto& p : points) {
+    const Eigen::Vector3d q = box.toBox(p);
+    in_box.emplace_back(voxelOf(q), q);
+    occupied.insert(in_box.back().first);
+  }
+  Result r;
+  r.points = points;
+  std::set<double> contributing{stamp_s};
+  for (const auto& [voxel, entry] : m.voxels) {
+    if (occupied.count(voxel))
+      continue;
+    r.points.push_back(box.fromBox(entry.first));
+    contributing.insert(entry.second);
+  }
+  r.sweeps = contributing.size();
+  for (const auto& [voxel, q] : in_box) {
+    auto [it, inserted] = m.voxels.try_emplace(voxel, q, stamp_s);
+    if (!inserted) {
+      const double old = it->second.second;
+      if (--m.sweeps[old] == 0)
+        m.sweeps.erase(old);
+      it->second = {q, stamp_s};
+    }
+    ++m.sweeps[stamp_s];
+  }
+  m.latest_stamp_s = stamp_s;
+  trim(m, stamp_s);
+  return r;
+}
+
+void TrackAccumulator::clear() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  tracks_.clear();
+}
+
+std::size_t TrackAccumulator::trackCount() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return tracks_.size();
+}
+
+}  // namespace lidar_completion

@@ -1,0 +1,265 @@
+// lidar_completion track-eval: what completing a track's accumulated sweeps gives over each
+// sweep alone, on a simulated drive with the cars' true boxes and tracks (the track crop path).
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <random>
+
+#include "commands.h"
+#include "json_output.h"
+#include "library_options.h"
+#include "lidar_completion/core/latency_summary.h"
+#include "lidar_completion/model/pipeline.h"
+#include "lidar_completion/sim/drive.h"
+#include "true_cars.h"
+
+namespace lidar_completion::tools {
+namespace {
+
+/// One tracked car in one sweep, completed both ways and scored against the true car.
+struct TrackRecord {
+  std::size_t frame = 0;
+  std::int64_t track_id = -1;
+  std::string mesh;
+  double distance = 0;           ///< box centre, xy from the sensor (m)
+  std::size_t track_sweeps = 0;  ///< sweeps of the track completed so far, this one included
+  std::size_t points = 0, points_accumulated = 0, sweeps_accumulated = 1;
+  ChamferMetrics single, accumulated;
+  double ms_single = 0, ms_accumulated = 0;  ///< the pipeline's wall time per object
+};
+
+std::unique_ptr<CompletionPipeline> makePipeline(const CompleterConfig& completer,
+                                                 const TrackAccumulationConfig& accumulation) {
+  PipelineConfig config;
+  config.compute_mmd = false;
+  config.track_accumulation = accumulation;
+  try {
+    return std::make_unique<CompletionPipeline>(Completer::load(completer), nullptr, config);
+  } catch (const std::invalid_argument& e) {
+    throw UserError(e.what());
+  }
+}
+
+void writeRecords(const std::string& path, const std::vector<TrackRecord>& records) {
+  std::ofstream out(path);
+  if (!out)
+    throw UserError("cannot write " + path);
+  out << "frame,track_id,mesh,distance,track_sweeps,points,points_accumulated,sweeps_accumulated,"
+         "cd_l1_single,cd_l1_accumulated,f1_single,f1_accumulated,ms_single,ms_accumulated\n";
+  for (const auto& r : records) {
+    out << r.frame << ',' << r.track_id << ',' << r.mesh << ',' << r.distance << ','
+        << r.track_sweeps << ',' << r.points << ',' << r.points_accumulated << ','
+        << r.sweeps_accumulated << ',' << r.single.cd_l1 * 1e3 << ',' << r.accumulated.cd_l1 * 1e3
+        << ',' << r.single.f_score << ',' << r.accumulated.f_score << ',' << r.ms_single << ','
+        << r.ms_accumulated << '\n';
+  }
+  if (!out)
+    throw UserError("could not finish writing " + path);
+}
+
+/// Means over the records whose track_sweeps lie in [low, high].
+nlohmann::json ageSummary(const std::vector<TrackRecord>& records, std::size_t low,
+                          std::size_t high) {
+  std::vector<double> single, accumulated, f1_single, f1_accumulated, points, added, ms_single,
+      ms_accumulated;
+  for (const auto& r : records) {
+    if (r.track_sweeps < low || r.track_sweeps > high)
+      continue;
+    single.push_back(r.single.cd_l1 * 1e3);
+    accumulated.push_back(r.accumulated.cd_l1 * 1e3);
+    f1_single.push_back(r.single.f_score);
+    f1_accumulated.push_back(r.accumulated.f_score);
+    points.push_back(static_cast<double>(r.points));
+    added.push_back(static_cast<double>(r.points_accumulated));
+    ms_single.push_back(r.ms_single);
+    ms_accumulated.push_back(r.ms_accumulated);
+  }
+  if (single.empty())
+    return {{"track_sweeps", {low, high}}, {"completions", 0}};
+  return {{"track_sweeps", {low, high}},
+          {"completions", single.size()},
+          {"median_points", summarize(points).p50},
+          {"median_points_accumulated", summarize(added).p50},
+          {"cd_l1_x1e3_single", summarize(single).mean},
+          {"cd_l1_x1e3_accumulated", summarize(accumulated).mean},
+          {"f1_single", summarize(f1_single).mean},
+          {"f1_accumulated", summarize(f1_accumulated).mean},
+          {"ms_p50_single", summarize(ms_single).p50},
+          {"ms_p50_accumulated", summarize(ms_accumulated).p50},
+          {"ms_p99_single", summarize(ms_single).p99},
+          {"ms_p99_accumulated", summarize(ms_accumulated).p99}};
+}
+
+/// A tracker's jitter: each sweep's box moved along and across itself and turned, independently
+/// (normal, standard deviations in metres and degrees), the pessimistic case of an unsmoothed
+/// tracker.
+struct BoxJitter {
+  double center_m = 0, yaw_deg = 0;
+  std::uint64_t seed = 1;
+  void validate() const {
+    if (!(std::isfinite(center_m) && center_m >= 0) || !(std::isfinite(yaw_deg) && yaw_deg >= 0))
+      throw UserError("--box-jitter-center and --box-jitter-yaw must be finite and >= 0");
+  }
+};
+
+OrientedBox jittered(const OrientedBox& box, const BoxJitter& jitter, std::mt19937_64& rng) {
+  if (jitter.center_m == 0 && jitter.yaw_deg == 0)
+    return box;
+  std::normal_distribution<double> unit(0.0, 1.0);
+  OrientedBox out = box;
+  out.center =
+      box.fromBox(Eigen::Vector3d(jitter.center_m * unit(rng), jitter.center_m * unit(rng), 0.0));
+  out.yaw += jitter.yaw_deg * M_PI / 180.0 * unit(rng);
+  return out;
+}
+
+/// Every tracked car of frames [first, first + count) with points inside its box (the track
+/// crop's defaults), completed from the sweep alone and from its track's accumulated sweeps,
+/// both from the same (jittered) box; scored in the true box.
+std::vector<TrackRecord> completeTracks(const DriveSimulator& drive, std::size_t first,
+                                        std::size_t count, CompletionPipeline& single,
+                                        CompletionPipeline& accumulating, TrueClouds& clouds,
+                                        const BoxCrop& crop, const BoxJitter& jitter) {
+  std::mt19937_64 rng(jitter.seed);
+  std::vector<TrackRecord> records;
+  std::map<std::int64_t, std::size_t> sweeps_seen;
+  for (std::size_t k = first; k < first + count; ++k) {
+    const DriveFrame frame = drive.frame(k);
+    for (const SceneObject& car : frame.objects) {
+      const PointCloud points = cropToBox(frame.sweep.points, car.box, crop);
+      if (points.empty())
+        continue;
+      const OrientedBox box = jittered(car.box, jitter, rng);
+      const ObjectResult a = single.process(points, box, car.track_id, frame.stamp);
+      const ObjectResult b = accumulating.process(points, box, car.track_id, frame.stamp);
+      if (!a.completedOk() || !b.completedOk())
+        throw std::runtime_error("frame " + std::to_string(k) + ", track " +
+                                 std::to_string(car.track_id) + ": " + a.message + " / " +
+                                 b.message);
+      TrackRecord r;
+      r.frame = k;
+      r.track_id = car.track_id;
+      r.mesh = car.mesh->entry.id;
+      r.distance = car.box.center.head<2>().norm();
+      r.track_sweeps = ++sweeps_seen[car.track_id];
+      r.points = points.size();
+      r.points_accumulated = b.points_accumulated;
+      r.sweeps_accumulated = b.sweeps_accumulated;
+      r.ms_single = a.latency_ms;
+      r.ms_accumulated = b.latency_ms;
+      const TrueCar truth(car, clouds);
+      r.single = truth.score(a.completed);
+      r.accumulated = truth.score(b.completed);
+      records.push_back(r);
+    }
+    std::cerr << "\rtrack-eval: sweep " << k + 1 - first << "/" << count << std::flush;
+  }
+  std::cerr << "\n";
+  return records;
+}
+
+}  // namespace
+
+Command addTrackEvalCommand(CLI::App& app) {
+  struct Options : LibraryOptions {
+    DriveConfig drive;
+    std::size_t first = 0;
+    std::string model;
+    std::string records;
+    std::string complete_surface = "visible";
+    SurfaceProjectionConfig surface_projection;
+    TrackAccumulationConfig accumulation;
+    BoxCrop crop{0.0, 0.05};  // config/segmentation.yaml's
+    BoxJitter jitter;
+    std::string calibration =
+        std::string(LC_PACKAGE_DIR) + "/config/sensors/hdl64e_s2.1_calibration.json";
+  };
+  auto opt = std::make_shared<Options>();
+  opt->splits = {"test"};
+  opt->drive.frames = 50;
+  opt->drive.seed = 3;
+  opt->accumulation.enabled = true;
+  CLI::App* cmd = app.add_subcommand(
+      "track-eval",
+      "Completes every tracked car of a simulated drive from its true box twice, from the sweep's "
+      "points alone and from its track's accumulated sweeps (the node's track_accumulation), and "
+      "scores both against the true car (CD-L1 x1e3, F1@1%); prints JSON");
+  addLibraryOptions(cmd, *opt);
+  cmd->add_option("--model", opt->model, "Model manifest (.yaml) or weights")->required();
+  cmd->add_option("--frames", opt->drive.frames, "Sweeps (default 50: 5 s at 10 Hz)");
+  cmd->add_option("--first", opt->first, "First sweep (default 0)");
+  cmd->add_option("--seed", opt->drive.seed, "Drive seed (default 3)");
+  cmd->add_flag("--clutter", opt->drive.clutter, "Add pedestrians, hedges, walls and buildings");
+  cmd->add_option("--window", opt->accumulation.window_s,
+                  "Accumulation: seconds of sweeps kept (default 3)");
+  cmd->add_option("--voxel", opt->accumulation.voxel_size,
+                  "Accumulation: earlier sweeps' points kept one per cube of this side, m "
+                  "(default 0.05)");
+  cmd->add_option("--max-accumulated", opt->accumulation.max_points,
+                  "Accumulation: earlier sweeps' points kept per track at most (default 4096)");
+  cmd->add_option("--ground-clearance", opt->crop.ground_clearance,
+                  "Points this far above a box's bottom face or lower are dropped, m (default "
+                  "0.05, the track crop's)");
+  cmd->add_option("--box-jitter-center", opt->jitter.center_m,
+                  "Each sweep's box given to the pipeline moved along and across by this "
+                  "standard deviation, m (default 0: the true box; the crop stays the true box's)");
+  cmd->add_option("--box-jitter-yaw", opt->jitter.yaw_deg,
+                  "... and turned by this standard deviation, degrees (default 0)");
+  cmd->add_option("--complete-surface", opt->complete_surface,
+                  "Score against the true car's visible surface (visible, default) or every "
+                  "triangle (mesh)")
+      ->check(CLI::IsMember({"mesh", "visible"}));
+  cmd->add_option("--records", opt->records, "Also write every completion's scores to this CSV");
+  addSurfaceProjectionOptions(cmd, opt->surface_projection);
+  cmd->add_option("--threads", opt->drive.lidar.num_threads, "Ray-casting threads (default 1)");
+  cmd->add_option("--calibration", opt->calibration,
+                  "LiDAR calibration JSON (default: HDL-64E S2.1)");
+  return [opt]() {
+    opt->drive.frames += opt->first;
+    opt->jitter.seed = opt->drive.seed;
+    const std::vector<LaserCalibration> lasers =
+        validateAndLoadLasers(opt->drive, opt->calibration);
+    try {
+      opt->accumulation.validate();
+      opt->crop.validate();
+      opt->jitter.validate();
+    } catch (const std::invalid_argument& e) {
+      throw UserError(e.what());
+    }
+    const MeshLibrary library = loadLibrary(*opt);
+    std::vector<const LibraryMesh*> meshes;
+    for (const auto& m : library.meshes())
+      meshes.push_back(&m);
+    CompleterConfig cc;
+    cc.model_path = opt->model;
+    cc.surface_projection = opt->surface_projection;
+    const auto single = makePipeline(cc, TrackAccumulationConfig{});
+    const auto accumulating = makePipeline(cc, opt->accumulation);
+    const DriveSimulator drive(meshes, lasers, opt->drive);
+    TrueClouds clouds(parseCompleteSurface(opt->complete_surface, "--complete-surface"));
+    const std::vector<TrackRecord> records =
+        completeTracks(drive, opt->first, opt->drive.frames - opt->first, *single, *accumulating,
+                       clouds, opt->crop, opt->jitter);
+    if (!opt->records.empty())
+      writeRecords(opt->records, records);
+    nlohmann::json ages = nlohmann::json::array();
+    for (auto [low, high] :
+         {std::pair<std::size_t, std::size_t>{1, 1}, {2, 5}, {6, 10}, {11, 20}, {21, 1000000}})
+      ages.push_back(ageSummary(records, low, high));
+    printJson({{"frames", opt->drive.frames - opt->first},
+               {"seed", opt->drive.seed},
+               {"meshes", meshes.size()},
+               {"complete_surface", opt->complete_surface},
+               {"window_s", opt->accumulation.window_s},
+               {"voxel_size", opt->accumulation.voxel_size},
+               {"max_accumulated", opt->accumulation.max_points},
+               {"box_jitter_center_m", opt->jitter.center_m},
+               {"box_jitter_yaw_deg", opt->jitter.yaw_deg},
+               {"all", ageSummary(records, 1, 1000000)},
+               {"by_track_sweeps", ages}});
+    return kOk;
+  };
+}
+
+}  // namespace lidar_completion::tools

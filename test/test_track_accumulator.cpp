@@ -1,0 +1,194 @@
+#include "lidar_completion/core/track_accumulator.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace lc = lidar_completion;
+
+namespace {
+
+lc::OrientedBox carBox(double x, double y, double yaw) {
+  lc::OrientedBox box;
+  box.center = Eigen::Vector3d(x, y, 0.75);
+  box.length = 4.5;
+  box.width = 1.8;
+  box.height = 1.5;
+  box.yaw = yaw;
+  return box;
+}
+
+/// n points of the car's body in its box frame, on its front half (x > 0) or its rear half.
+lc::PointCloud bodyPoints(std::size_t n, bool front, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> along(front ? 0.1 : -2.2, front ? 2.2 : -0.1);
+  std::uniform_real_distribution<double> across(-0.9, 0.9), up(-0.7, 0.7);
+  lc::PointCloud cloud(n);
+  for (auto& p : cloud)
+    p = Eigen::Vector3d(along(rng), across(rng), up(rng));
+  return cloud;
+}
+
+lc::PointCloud inSensorFrame(const lc::PointCloud& box_points, const lc::OrientedBox& box) {
+  lc::PointCloud out;
+  for (const auto& q : box_points)
+    out.push_back(box.fromBox(q));
+  return out;
+}
+
+lc::TrackAccumulationConfig enabled() {
+  lc::TrackAccumulationConfig config;
+  config.enabled = true;
+  return config;
+}
+
+}  // namespace
+
+TEST(OrientedBox, FromBoxInvertsToBox) {
+  const lc::OrientedBox box = carBox(12.0, -3.0, 0.7);
+  const Eigen::Vector3d p(10.3, -2.1, 1.4);
+  EXPECT_LT((box.fromBox(box.toBox(p)) - p).norm(), 1e-12);
+  EXPECT_LT((box.fromBox(Eigen::Vector3d::Zero()) - box.center).norm(), 1e-12);
+}
+
+TEST(TrackAccumulator, FirstSweepIsTheInputUnchanged) {
+  lc::TrackAccumulator accumulator(enabled());
+  const lc::OrientedBox box = carBox(8.0, 2.0, 0.3);
+  const lc::PointCloud sweep = inSensorFrame(bodyPoints(300, true, 1), box);
+  const auto r = accumulator.accumulate(5, sweep, box, 100.0);
+  EXPECT_EQ(r.sweeps, 1u);
+  EXPECT_EQ(r.points, sweep);
+  EXPECT_EQ(accumulator.trackCount(), 1u);
+}
+
+TEST(TrackAccumulator, FollowsAMovingTurningCar) {
+  lc::TrackAccumulator accumulator(enabled());
+  const lc::PointCloud front = bodyPoints(200, true, 2), rear = bodyPoints(200, false, 3);
+  const lc::OrientedBox before = carBox(8.0, 2.0, 0.3), after = carBox(9.5, 2.6, 0.45);
+  accumulator.accumulate(7, inSensorFrame(front, before), before, 10.0);
+  const lc::PointCloud sweep = inSensorFrame(rear, after);
+  const auto r = accumulator.accumulate(7, sweep, after, 10.1);
+  EXPECT_EQ(r.sweeps, 2u);
+  ASSERT_GT(r.points.size(), sweep.size());
+  for (std::size_t i = 0; i < sweep.size(); ++i)
+    EXPECT_EQ(r.points[i], sweep[i]);
+  // The earlier front points, thinned to one per voxel, where the car now is.
+  EXPECT_LE(r.points.size(), sweep.size() + front.size());
+  for (std::size_t i = sweep.size(); i < r.points.size(); ++i) {
+    const Eigen::Vector3d q = after.toBox(r.points[i]);
+    double nearest = 1e9;
+    for (const auto& f : front)
+      nearest = std::min(nearest, (f - q).norm());
+    EXPECT_LT(nearest, 1e-9);
+  }
+}
+
+TEST(TrackAccumulator, ASideSeenAgainIsNotDoubled) {
+  lc::TrackAccumulator accumulator(enabled());
+  const lc::OrientedBox box = carBox(8.0, 2.0, 0.3);
+  const lc::PointCloud sweep = inSensorFrame(bodyPoints(400, true, 4), box);
+  for (int k = 0; k < 5; ++k)
+    accumulator.accumulate(1, sweep, box, 1.0 + 0.1 * k);
+  const auto r = accumulator.accumulate(1, sweep, box, 1.5);
+  EXPECT_EQ(r.points.size(), sweep.size());
+  EXPECT_EQ(r.sweeps, 1u);  // every remembered voxel was overwritten by the newest sweep
+}
+
+TEST(TrackAccumulator, ForgetsPointsOlderThanTheWindow) {
+  lc::TrackAccumulationConfig config = enabled();
+  config.window_s = 1.0;
+  lc::TrackAccumulator accumulator(config);
+  const lc::OrientedBox box = carBox(8.0, 2.0, 0.3);
+  const lc::PointCloud front = inSensorFrame(bodyPoints(100, true, 5), box);
+  const lc::PointCloud rear = inSensorFrame(bodyPoints(100, false, 6), box);
+  accumulator.accumulate(1, front, box, 0.0);
+  EXPECT_GT(accumulator.accumulate(1, rear, box, 0.9).points.size(), rear.size());
+  const auto late = accumulator.accumulate(1, rear, box, 1.5);  // the front is 1.5 s old
+  EXPECT_EQ(late.points.size(), rear.size());
+}
+
+TEST(TrackAccumulator, KeepsAtMostMaxPointsTheNewestFirst) {
+  lc::TrackAccumulationConfig config = enabled();
+  config.max_points = 150;
+  config.voxel_size = 0.01;
+  lc::TrackAccumulator accumulator(config);
+  const lc::OrientedBox box = carBox(8.0, 2.0, 0.3);
+  const lc::PointCloud old_side = inSensorFrame(bodyPoints(100, true, 7), box);
+  const lc::PointCloud new_side = inSensorFrame(bodyPoints(100, false, 8), box);
+  accumulator.accumulate(1, old_side, box, 0.0);
+  accumulator.accumulate(1, new_side, box, 0.1);
+  lc::PointCloud probe{box.center + Eigen::Vector3d(0, 0, 5)};  // a voxel no side occupies
+  const auto r = accumulator.accumulate(1, probe, box, 0.2);
+  ASSERT_EQ(r.points.size(), 1u + 150u);
+  std::size_t rear = 0;
+  for (std::size_t i = 1; i < r.points.size(); ++i)
+    rear += box.toBox(r.points[i]).x() < 0;
+  EXPECT_EQ(rear, 100u);  // all of the newer sweep, 50 of the older one
+  EXPECT_EQ(r.sweeps, 3u);
+}
+
+TEST(TrackAccumulator, StartsAfreshWhenTimeGoesBack) {
+  lc::TrackAccumulator accumulator(enabled());
+  const lc::OrientedBox box = carBox(8.0, 2.0, 0.3);
+  const lc::PointCloud front = inSensorFrame(bodyPoints(100, true, 9), box);
+  const lc::PointCloud rear = inSensorFrame(bodyPoints(100, false, 10), box);
+  accumulator.accumulate(1, front, box, 50.0);
+  const auto r = accumulator.accumulate(1, rear, box, 10.0);  // a bag replayed from its start
+  EXPECT_EQ(r.points, rear);
+  EXPECT_EQ(r.sweeps, 1u);
+}
+
+TEST(TrackAccumulator, TracksAreSeparateAndBounded) {
+  lc::TrackAccumulationConfig config = enabled();
+  config.max_tracks = 2;
+  lc::TrackAccumulator accumulator(config);
+  const lc::OrientedBox box = carBox(8.0, 2.0, 0.3);
+  const lc::PointCloud front = inSensorFrame(bodyPoints(100, true, 11), box);
+  const lc::PointCloud rear = inSensorFrame(bodyPoints(100, false, 12), box);
+  accumulator.accumulate(1, front, box, 0.0);
+  accumulator.accumulate(2, front, box, 0.0);
+  EXPECT_EQ(accumulator.accumulate(3, rear, box, 0.1).points, rear);  // 1 is forgotten
+  EXPECT_EQ(accumulator.trackCount(), 2u);
+  EXPECT_EQ(accumulator.accumulate(1, rear, box, 0.2).points, rear);
+  EXPECT_GT(accumulator.accumulate(3, front, box, 0.3).points.size(), front.size());
+  accumulator.clear();
+  EXPECT_EQ(accumulator.trackCount(), 0u);
+}
+
+TEST(TrackAccumulator, FarPointsDoNotOverflowTheirVoxel) {
+  lc::TrackAccumulator accumulator(enabled());
+  const lc::OrientedBox box = carBox(8.0, 2.0, 0.3);
+  const lc::PointCloud far{Eigen::Vector3d(1e300, -1e300, 0), Eigen::Vector3d(1, 1, 1)};
+  accumulator.accumulate(1, far, box, 0.0);
+  const auto r = accumulator.accumulate(1, {Eigen::Vector3d(2, 2, 2)}, box, 0.1);
+  EXPECT_EQ(r.points.size(), 3u);
+}
+
+TEST(TrackAccumulationConfig, RejectsBadValuesNamingTheKey) {
+  auto expectError = [](lc::TrackAccumulationConfig config, const std::string& key) {
+    try {
+      config.validate();
+      FAIL() << "accepted a bad " << key;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  };
+  lc::TrackAccumulationConfig c;
+  EXPECT_NO_THROW(c.validate());
+  c.voxel_size = 0;
+  expectError(c, "voxel_size");
+  c = {};
+  c.voxel_size = std::nan("");
+  expectError(c, "voxel_size");
+  c = {};
+  c.window_s = -1;
+  expectError(c, "window_s");
+  c = {};
+  c.max_points = 0;
+  expectError(c, "max_points");
+  c = {};
+  c.max_tracks = 0;
+  expectError(c, "max_tracks");
+  EXPECT_THROW(lc::TrackAccumulator{c}, std::invalid_argument);
+}

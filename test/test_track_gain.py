@@ -1,0 +1,69 @@
+#!/usr/bin/env python3
+"""scripts/track_gain.py on hand-made track-eval records: the paired differences by track age,
+the interval over whole tracks, and the errors for a missing or foreign file."""
+import csv
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SCRIPT = os.path.join(HERE, "..", "scripts", "track_gain.py")
+HEADER = ["frame", "track_id", "mesh", "distance", "track_sweeps", "points",
+          "points_accumulated", "sweeps_accumulated", "cd_l1_single", "cd_l1_accumulated",
+          "f1_single", "f1_accumulated", "ms_single", "ms_accumulated"]
+
+
+def write_records(path, tracks=8, sweeps=12):
+    """Each track: its first sweep equal both ways, later sweeps 1.0 (+ a track's own offset)
+    lower CD-L1 and 0.05 higher F1 accumulated."""
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(HEADER)
+        for t in range(tracks):
+            for k in range(1, sweeps + 1):
+                gain = 0 if k == 1 else 1.0 + 0.1 * (t % 3)
+                w.writerow([k, t, "m", 10, k, 50, 0 if k == 1 else 40 * k, min(k, 5),
+                            16 + 0.1 * t, 16 + 0.1 * t - gain, 0.3, 0.3 + (0 if k == 1 else 0.05),
+                            3, 5])
+
+
+def track_gain(*args):
+    return subprocess.run([sys.executable, SCRIPT, *args], capture_output=True, text=True)
+
+
+class TrackGain(unittest.TestCase):
+    def test_paired_lines_by_track_age(self):
+        with tempfile.TemporaryDirectory() as d:
+            a, b = os.path.join(d, "a.csv"), os.path.join(d, "b.csv")
+            write_records(a)
+            write_records(b, tracks=4)
+            out = track_gain(a, b, "--boot", "300")
+            self.assertEqual(out.returncode, 0, out.stderr)
+            lines = {l.split("|")[1].strip(): l.split("|") for l in out.stdout.splitlines()
+                     if l.startswith("| CD-L1") or l.startswith("| F1")}
+            first = lines["CD-L1 x1e3, 1"]
+            self.assertEqual(first[2].strip(), "12")  # 12 tracks, one first sweep each
+            self.assertEqual(first[9].strip(), "no")
+            later = lines["CD-L1 x1e3, 6-10"]
+            self.assertEqual(later[3].strip(), "12", "the files' tracks are kept apart")
+            self.assertLess(float(later[6]), -0.99)
+            self.assertEqual(later[9].strip(), "yes")
+            self.assertAlmostEqual(float(lines["F1@1%, 11-20"][6]), 0.05, places=4)
+
+    def test_missing_or_foreign_files_are_named(self):
+        out = track_gain("/nonexistent_records.csv")
+        self.assertNotEqual(out.returncode, 0)
+        self.assertIn("/nonexistent_records.csv", out.stderr)
+        with tempfile.TemporaryDirectory() as d:
+            other = os.path.join(d, "other.csv")
+            with open(other, "w") as f:
+                f.write("frame,truth\n1,car\n")
+            out = track_gain(other)
+            self.assertNotEqual(out.returncode, 0)
+            self.assertIn("track-eval", out.stderr)
+
+
+if __name__ == "__main__":
+    unittest.main()
