@@ -15,6 +15,8 @@
   <arg name="surface_projection_radius" default="0.05"/>
   <!-- scans with more points are thinned to this many for the projection (0: all) -->
   <arg name="surface_projection_max_points" default="4096"/>
+  <!-- true: a tracked object is completed from its track's recent sweeps in its box frame (docs/RESULTS.md, "What a track has seen"; needs steady track boxes) -->
+  <arg name="track_accumulation" default="true"/>
   <arg name="manager" default="lidar_completion_manager"/>
   <arg name="start_manager" default="true"/>
 
@@ -33,6 +35,7 @@
     <param name="mmd_refresh" value="$(arg mmd_refresh)"/>
     <param name="surface_projection_radius" value="$(arg surface_projection_radius)"/>
     <param name="surface_projection_max_points" value="$(arg surface_projection_max_points)"/>
+    <param name="track_accumulation" value="$(arg track_accumulation)"/>
     <remap from="objects" to="$(arg input)"/>
     <remap from="points" to="$(arg points)"/>
   </node>

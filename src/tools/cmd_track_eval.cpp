@@ -1,6 +1,7 @@
 // lidar_completion track-eval: what completing a track's accumulated sweeps gives over each
 // sweep alone, on a simulated drive with the cars' true boxes and tracks (the track crop path).
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -9,6 +10,7 @@
 #include "commands.h"
 #include "json_output.h"
 #include "library_options.h"
+#include "lidar_completion/core/io.h"
 #include "lidar_completion/core/latency_summary.h"
 #include "lidar_completion/model/pipeline.h"
 #include "lidar_completion/sim/drive.h"
@@ -33,6 +35,7 @@ std::unique_ptr<CompletionPipeline> makePipeline(const CompleterConfig& complete
                                                  const TrackAccumulationConfig& accumulation) {
   PipelineConfig config;
   config.compute_mmd = false;
+  config.keep_measured_points = true;  // what was completed, after the network's points
   config.track_accumulation = accumulation;
   try {
     return std::make_unique<CompletionPipeline>(Completer::load(completer), nullptr, config);
@@ -114,13 +117,42 @@ OrientedBox jittered(const OrientedBox& box, const BoxJitter& jitter, std::mt199
   return out;
 }
 
+/// The network's points of a result (keep_measured_points appends what was completed after them).
+PointCloud networkPoints(const ObjectResult& r) {
+  return PointCloud(r.completed.begin(), r.completed.begin() + r.points_out);
+}
+
+PointCloud measuredPoints(const ObjectResult& r) {
+  return PointCloud(r.completed.begin() + r.points_out, r.completed.end());
+}
+
+/// For pictures: a track's clouds at one age, in its true box's canonical frame:
+/// DIR/<track>_<age>_{sweep,accumulated,single,completed}.pcd and DIR/<mesh>_truth.pcd.
+struct TrackDump {
+  std::string dir;
+  std::size_t age = 0;  ///< 0: nothing is written
+  void write(const TrackRecord& record, const TrueCar& truth, const ObjectResult& single,
+             const ObjectResult& accumulated) const {
+    if (dir.empty() || record.track_sweeps != age)
+      return;
+    const std::string stem =
+        dir + "/" + std::to_string(record.track_id) + "_" + std::to_string(age) + "_";
+    savePointCloud(stem + "sweep.pcd", truth.frame.toCanonical(measuredPoints(single)));
+    savePointCloud(stem + "accumulated.pcd", truth.frame.toCanonical(measuredPoints(accumulated)));
+    savePointCloud(stem + "single.pcd", truth.frame.toCanonical(networkPoints(single)));
+    savePointCloud(stem + "completed.pcd", truth.frame.toCanonical(networkPoints(accumulated)));
+    savePointCloud(dir + "/" + record.mesh + "_truth.pcd", truth.canonical);
+  }
+};
+
 /// Every tracked car of frames [first, first + count) with points inside its box (the track
 /// crop's defaults), completed from the sweep alone and from its track's accumulated sweeps,
 /// both from the same (jittered) box; scored in the true box.
 std::vector<TrackRecord> completeTracks(const DriveSimulator& drive, std::size_t first,
                                         std::size_t count, CompletionPipeline& single,
                                         CompletionPipeline& accumulating, TrueClouds& clouds,
-                                        const BoxCrop& crop, const BoxJitter& jitter) {
+                                        const BoxCrop& crop, const BoxJitter& jitter,
+                                        const TrackDump& dump) {
   std::mt19937_64 rng(jitter.seed);
   std::vector<TrackRecord> records;
   std::map<std::int64_t, std::size_t> sweeps_seen;
@@ -149,8 +181,9 @@ std::vector<TrackRecord> completeTracks(const DriveSimulator& drive, std::size_t
       r.ms_single = a.latency_ms;
       r.ms_accumulated = b.latency_ms;
       const TrueCar truth(car, clouds);
-      r.single = truth.score(a.completed);
-      r.accumulated = truth.score(b.completed);
+      r.single = truth.score(networkPoints(a));
+      r.accumulated = truth.score(networkPoints(b));
+      dump.write(r, truth, a, b);
       records.push_back(r);
     }
     std::cerr << "\rtrack-eval: sweep " << k + 1 - first << "/" << count << std::flush;
@@ -172,6 +205,7 @@ Command addTrackEvalCommand(CLI::App& app) {
     TrackAccumulationConfig accumulation;
     BoxCrop crop{0.0, 0.05};  // config/segmentation.yaml's
     BoxJitter jitter;
+    TrackDump dump;
     std::string calibration =
         std::string(LC_PACKAGE_DIR) + "/config/sensors/hdl64e_s2.1_calibration.json";
   };
@@ -211,6 +245,11 @@ Command addTrackEvalCommand(CLI::App& app) {
                   "triangle (mesh)")
       ->check(CLI::IsMember({"mesh", "visible"}));
   cmd->add_option("--records", opt->records, "Also write every completion's scores to this CSV");
+  cmd->add_option("--dump", opt->dump.dir,
+                  "With --dump-age: write each track's clouds at that age to this folder (PCD, "
+                  "the true box's canonical frame: the sweep, the accumulated points, both "
+                  "completions, the truth)");
+  cmd->add_option("--dump-age", opt->dump.age, "Track age (sweeps) --dump writes (default 0)");
   addSurfaceProjectionOptions(cmd, opt->surface_projection);
   cmd->add_option("--threads", opt->drive.lidar.num_threads, "Ray-casting threads (default 1)");
   cmd->add_option("--calibration", opt->calibration,
@@ -218,6 +257,14 @@ Command addTrackEvalCommand(CLI::App& app) {
   return [opt]() {
     opt->drive.frames += opt->first;
     opt->jitter.seed = opt->drive.seed;
+    if (!opt->dump.dir.empty()) {
+      if (opt->dump.age == 0)
+        throw UserError("--dump needs --dump-age (the track age whose clouds are written)");
+      std::error_code error;
+      std::filesystem::create_directories(opt->dump.dir, error);
+      if (error)
+        throw UserError("cannot create --dump folder " + opt->dump.dir + ": " + error.message());
+    }
     const std::vector<LaserCalibration> lasers =
         validateAndLoadLasers(opt->drive, opt->calibration);
     try {
@@ -240,7 +287,7 @@ Command addTrackEvalCommand(CLI::App& app) {
     TrueClouds clouds(parseCompleteSurface(opt->complete_surface, "--complete-surface"));
     const std::vector<TrackRecord> records =
         completeTracks(drive, opt->first, opt->drive.frames - opt->first, *single, *accumulating,
-                       clouds, opt->crop, opt->jitter);
+                       clouds, opt->crop, opt->jitter, opt->dump);
     if (!opt->records.empty())
       writeRecords(opt->records, records);
     nlohmann::json ages = nlohmann::json::array();
