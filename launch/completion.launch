@@ -17,6 +17,9 @@
   <arg name="surface_projection_max_points" default="4096"/>
   <!-- true: a tracked object is completed from its track's recent sweeps in its box frame (docs/RESULTS.md, "What a track has seen"; needs steady track boxes) -->
   <arg name="track_accumulation" default="true"/>
+  <!-- earlier sweeps' points kept one per cube of this side (m), and at most this many per track -->
+  <arg name="track_accumulation_voxel_size" default="0.05"/>
+  <arg name="track_accumulation_max_points" default="4096"/>
   <arg name="manager" default="lidar_completion_manager"/>
   <arg name="start_manager" default="true"/>
 
@@ -35,7 +38,9 @@
     <param name="mmd_refresh" value="$(arg mmd_refresh)"/>
     <param name="surface_projection_radius" value="$(arg surface_projection_radius)"/>
     <param name="surface_projection_max_points" value="$(arg surface_projection_max_points)"/>
-    <param name="track_accumulation" value="$(arg track_accumulation)"/>
+    <param name="track_accumulation" type="bool" value="$(arg track_accumulation)"/>
+    <param name="track_accumulation_voxel_size" type="double" value="$(arg track_accumulation_voxel_size)"/>
+    <param name="track_accumulation_max_points" type="int" value="$(arg track_accumulation_max_points)"/>
     <remap from="objects" to="$(arg input)"/>
     <remap from="points" to="$(arg points)"/>
   </node>

@@ -23,6 +23,8 @@
   <arg name="surface_projection_max_points" default="4096"/>
   <!-- a tracked car completed from its track's recent sweeps (tracklet boxes are steady) -->
   <arg name="track_accumulation" default="true"/>
+  <arg name="track_accumulation_voxel_size" default="0.05"/>
+  <arg name="track_accumulation_max_points" default="4096"/>
   <!-- true: everything stops when the bag ends (headless replay); rostests set false. -->
   <arg name="stop_at_end" default="true"/>
   <!-- true: the bag plays in a loop (soak tests); the clock jumps back at each restart. -->
@@ -51,6 +53,8 @@
     <arg name="surface_projection_radius" value="$(arg surface_projection_radius)"/>
     <arg name="surface_projection_max_points" value="$(arg surface_projection_max_points)"/>
     <arg name="track_accumulation" value="$(arg track_accumulation)"/>
+    <arg name="track_accumulation_voxel_size" value="$(arg track_accumulation_voxel_size)"/>
+    <arg name="track_accumulation_max_points" value="$(arg track_accumulation_max_points)"/>
     <arg name="start_manager" value="false"/>
   </include>
   <node if="$(eval record != '')" pkg="rosbag" type="record" name="record"

@@ -156,6 +156,21 @@ TEST(TrackAccumulator, TracksAreSeparateAndBounded) {
   EXPECT_EQ(accumulator.trackCount(), 0u);
 }
 
+TEST(TrackAccumulator, TracksNotSeenWithinTheWindowAreForgotten) {
+  lc::TrackAccumulationConfig config = enabled();
+  config.window_s = 1.0;
+  lc::TrackAccumulator accumulator(config);
+  const lc::OrientedBox box = carBox(8.0, 2.0, 0.3);
+  const lc::PointCloud front = inSensorFrame(bodyPoints(50, true, 13), box);
+  accumulator.accumulate(1, front, box, 0.0);
+  accumulator.accumulate(2, front, box, 0.5);
+  EXPECT_EQ(accumulator.trackCount(), 2u);
+  accumulator.accumulate(3, front, box, 1.2);  // track 1 is 1.2 s old, track 2 0.7 s
+  EXPECT_EQ(accumulator.trackCount(), 2u);
+  accumulator.accumulate(3, front, box, 2.0);
+  EXPECT_EQ(accumulator.trackCount(), 1u);
+}
+
 TEST(TrackAccumulator, FarPointsDoNotOverflowTheirVoxel) {
   lc::TrackAccumulator accumulator(enabled());
   const lc::OrientedBox box = carBox(8.0, 2.0, 0.3);

@@ -36,6 +36,14 @@ TrackAccumulator::Voxel TrackAccumulator::voxelOf(const Eigen::Vector3d& q) cons
 }
 
 TrackAccumulator::Memory& TrackAccumulator::memoryOf(std::int64_t track_id, double stamp_s) {
+  // Tracks not seen within the window hold nothing the next sweep would use: forgotten, so that
+  // the memory is bounded by the tracks in view, not by every track since the start.
+  for (auto stale = tracks_.begin(); stale != tracks_.end();) {
+    if (stale->first != track_id && stale->second.latest_stamp_s < stamp_s - config_.window_s)
+      stale = tracks_.erase(stale);
+    else
+      ++stale;
+  }
   auto it = tracks_.find(track_id);
   if (it == tracks_.end()) {
     if (tracks_.size() >= config_.max_tracks) {

@@ -29,7 +29,8 @@ struct TrackAccumulationConfig {
   /// Per track, earlier sweeps' points kept at most (the oldest dropped first). The network
   /// reads max_input_points of the result (Completer::complete subsamples).
   std::size_t max_points = 4096;
-  /// Tracks remembered at most (the least recently seen forgotten).
+  /// Tracks remembered at most (the least recently seen forgotten; a track not seen within the
+  /// window is forgotten anyway). At 4,096 points a full track holds ~0.35 MB.
   std::size_t max_tracks = 256;
   /// Throws std::invalid_argument ("<key> must be ..., got <value>") on a bad value.
   void validate() const;
