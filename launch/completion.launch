@@ -18,8 +18,8 @@
   <!-- true: a tracked object is completed from its track's recent sweeps in its box frame (docs/RESULTS.md, "What a track has seen"; needs steady track boxes) -->
   <arg name="track_accumulation" default="true"/>
   <!-- earlier sweeps' points kept one per cube of this side (m), and at most this many per track -->
-  <arg name="track_accumulation_voxel_size" default="0.05"/>
-  <arg name="track_accumulation_max_points" default="4096"/>
+  <arg name="track_accumulation_voxel_size" default="0.15"/>
+  <arg name="track_accumulation_max_points" default="256"/>
   <arg name="manager" default="lidar_completion_manager"/>
   <arg name="start_manager" default="true"/>
 

@@ -23,8 +23,8 @@
   <arg name="surface_projection_max_points" default="4096"/>
   <!-- a tracked car completed from its track's recent sweeps (tracklet boxes are steady) -->
   <arg name="track_accumulation" default="true"/>
-  <arg name="track_accumulation_voxel_size" default="0.05"/>
-  <arg name="track_accumulation_max_points" default="4096"/>
+  <arg name="track_accumulation_voxel_size" default="0.15"/>
+  <arg name="track_accumulation_max_points" default="256"/>
   <!-- true: everything stops when the bag ends (headless replay); rostests set false. -->
   <arg name="stop_at_end" default="true"/>
   <!-- true: the bag plays in a loop (soak tests); the clock jumps back at each restart. -->

@@ -618,8 +618,8 @@ void expectTrackAccumulation(ros::NodeHandle& nh, Reconfigure& reconfigure, std:
   q = sweep(sideAndFront(600), 0.1);
   ASSERT_TRUE(completedOk(q)) << q.status_text;
   EXPECT_EQ(q.points_in, 600u);
-  EXPECT_GT(q.points_accumulated, 250u) << "the first sweep's points, one per 5 cm voxel";
-  EXPECT_LE(q.points_accumulated, 300u);
+  EXPECT_GT(q.points_accumulated, 100u) << "the first sweep's points, one per 15 cm voxel";
+  EXPECT_LE(q.points_accumulated, 256u) << "track_accumulation_max_points";
   EXPECT_EQ(q.sweeps_accumulated, 2u);
   q = sweep(validCloud(300), -5.0);  // the clock went back: a bag replayed from its start
   EXPECT_EQ(q.points_accumulated, 0u);

@@ -229,9 +229,10 @@ Command addTrackEvalCommand(CLI::App& app) {
                   "Accumulation: seconds of sweeps kept (default 3)");
   cmd->add_option("--voxel", opt->accumulation.voxel_size,
                   "Accumulation: earlier sweeps' points kept one per cube of this side, m "
-                  "(default 0.05)");
+                  "(default 0.15, the node's)");
   cmd->add_option("--max-accumulated", opt->accumulation.max_points,
-                  "Accumulation: earlier sweeps' points kept per track at most (default 4096)");
+                  "Accumulation: earlier sweeps' points kept per track at most (default 256, the "
+                  "node's)");
   cmd->add_option("--ground-clearance", opt->crop.ground_clearance,
                   "Points this far above a box's bottom face or lower are dropped, m (default "
                   "0.05, the track crop's)");

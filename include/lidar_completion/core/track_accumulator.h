@@ -21,16 +21,19 @@ struct TrackAccumulationConfig {
   /// Off: every object is completed from its own sweep's points (the behaviour before session 30).
   bool enabled = false;
   /// Metres: earlier sweeps' points are kept one per cube of this side (the newest), so that a
-  /// parked car seen for many sweeps is not many copies of its near side.
-  double voxel_size = 0.05;
+  /// parked car seen for many sweeps is not many copies of its near side. 0.15 m and 256 points
+  /// keep every sweep of the 10 Hz replay on 2 cores; 0.05 m and 4,096 gain a quarter more
+  /// (validation drives: CD-L1 -2.26 against -1.83) at 2.9x the inference time
+  /// (docs/RESULTS.md, "What a track has seen").
+  double voxel_size = 0.15;
   /// Seconds of input stamps: older points are dropped (a car seen long ago may have moved
   /// relative to its box, and a stale box is what a tracker hands over after an occlusion).
   double window_s = 3.0;
   /// Per track, earlier sweeps' points kept at most (the oldest dropped first). The network
   /// reads max_input_points of the result (Completer::complete subsamples).
-  std::size_t max_points = 4096;
+  std::size_t max_points = 256;
   /// Tracks remembered at most (the least recently seen forgotten; a track not seen within the
-  /// window is forgotten anyway). At 4,096 points a full track holds ~0.35 MB.
+  /// window is forgotten anyway). A full track holds ~90 bytes per point (0.35 MB at 4,096).
   std::size_t max_tracks = 256;
   /// Throws std::invalid_argument ("<key> must be ..., got <value>") on a bad value.
   void validate() const;
