@@ -171,6 +171,70 @@ TEST(TrackAccumulator, TracksNotSeenWithinTheWindowAreForgotten) {
   EXPECT_EQ(accumulator.trackCount(), 1u);
 }
 
+/// n points on a car's near flank (y = 0.9) and front (x = 2.2) in its box frame: an L, which
+/// fixes a planar move both along and across.
+lc::PointCloud flankAndFront(std::size_t n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> along(-2.2, 2.2), across(-0.9, 0.9), up(-0.7, 0.7);
+  lc::PointCloud cloud(n);
+  for (std::size_t i = 0; i < n; ++i)
+    cloud[i] = i % 3 == 0 ? Eigen::Vector3d(2.2, across(rng), up(rng))
+                          : Eigen::Vector3d(along(rng), 0.9, up(rng));
+  return cloud;
+}
+
+/// Mean distance from the points of `r` after the sweep's to the nearest point of `truth`.
+double earlierPointsError(const lc::PointCloud& r, std::size_t sweep, const lc::PointCloud& truth) {
+  double total = 0;
+  for (std::size_t i = sweep; i < r.size(); ++i) {
+    double nearest = 1e9;
+    for (const auto& t : truth)
+      nearest = std::min(nearest, (r[i] - t).norm());
+    total += nearest;
+  }
+  return total / static_cast<double>(r.size() - sweep);
+}
+
+TEST(TrackAccumulator, RegistrationUndoesABoxThatJittered) {
+  const lc::OrientedBox truth = carBox(8.0, 2.0, 0.3);
+  lc::OrientedBox jittered = truth;
+  jittered.center += Eigen::Vector3d(0.08, -0.06, 0.0);
+  jittered.yaw += 2.0 * M_PI / 180.0;
+  const lc::PointCloud first = inSensorFrame(flankAndFront(600, 14), truth);
+  const lc::PointCloud second = inSensorFrame(flankAndFront(600, 15), truth);
+  double error[2];
+  for (bool registering : {false, true}) {
+    lc::TrackAccumulationConfig config = enabled();
+    config.register_sweeps = registering;
+    config.voxel_size = 0.08;  // finer than the second sweep's spacing: earlier points survive
+    config.max_points = 1000;
+    lc::TrackAccumulator accumulator(config);
+    accumulator.accumulate(1, first, truth, 0.0);
+    const auto r = accumulator.accumulate(1, second, jittered, 0.1);
+    ASSERT_GT(r.points.size(), second.size() + 50);
+    error[registering] = earlierPointsError(r.points, second.size(), first);
+  }
+  EXPECT_GT(error[0], 0.05) << "unregistered, the first sweep lands where the jittered box puts it";
+  EXPECT_LT(error[1], 0.25 * error[0]) << "registered " << error[1] << " against " << error[0];
+}
+
+TEST(TrackAccumulator, RegistrationLeavesSteadyBoxesAlone) {
+  const lc::OrientedBox box = carBox(8.0, 2.0, 0.3);
+  const lc::PointCloud first = inSensorFrame(flankAndFront(600, 16), box);
+  const lc::PointCloud second = inSensorFrame(flankAndFront(600, 17), box);
+  lc::TrackAccumulationConfig config = enabled();
+  config.register_sweeps = true;
+  lc::TrackAccumulator accumulator(config);
+  accumulator.accumulate(1, first, box, 0.0);
+  const auto r = accumulator.accumulate(1, second, box, 0.1);
+  EXPECT_LT(earlierPointsError(r.points, second.size(), first), 0.02);
+  // Too few points to pair up (a far car): nothing is moved.
+  lc::TrackAccumulator sparse(config);
+  sparse.accumulate(2, lc::PointCloud(first.begin(), first.begin() + 5), box, 0.0);
+  const auto s = sparse.accumulate(2, lc::PointCloud(second.begin(), second.begin() + 5), box, 0.1);
+  EXPECT_LT(earlierPointsError(s.points, 5, first), 1e-9);
+}
+
 TEST(TrackAccumulator, FarPointsDoNotOverflowTheirVoxel) {
   lc::TrackAccumulator accumulator(enabled());
   const lc::OrientedBox box = carBox(8.0, 2.0, 0.3);
