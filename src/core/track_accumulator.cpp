@@ -3,12 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <optional>
 #include <set>
 #include <stdexcept>
 #include <string>
-
-#include "lidar_completion/core/nearest_neighbor.h"
 
 namespace lidar_completion {
 
@@ -96,107 +93,6 @@ void TrackAccumulator::trim(Memory& m, double stamp_s) const {
   }
 }
 
-namespace {
-
-/// A move in the box's ground plane: p -> R(yaw) p + (x, y), z unchanged.
-struct PlanarMove {
-  double x = 0, y = 0, yaw = 0;
-  Eigen::Vector3d apply(const Eigen::Vector3d& p) const {
-    const double c = std::cos(yaw), s = std::sin(yaw);
-    return {c * p.x() - s * p.y() + x, s * p.x() + c * p.y() + y, p.z()};
-  }
-  Eigen::Vector3d invert(const Eigen::Vector3d& q) const {
-    const double c = std::cos(yaw), s = std::sin(yaw), dx = q.x() - x, dy = q.y() - y;
-    return {c * dx + s * dy, -s * dx + c * dy, q.z()};
-  }
-};
-
-/// The planar move of `from` that best fits `to` (pairs by index; least squares, 2-D Procrustes).
-PlanarMove fitPlanar(const std::vector<Eigen::Vector3d>& from,
-                     const std::vector<Eigen::Vector3d>& to) {
-  Eigen::Vector2d a = Eigen::Vector2d::Zero(), b = Eigen::Vector2d::Zero();
-  for (std::size_t i = 0; i < from.size(); ++i) {
-    a += from[i].head<2>();
-    b += to[i].head<2>();
-  }
-  a /= static_cast<double>(from.size());
-  b /= static_cast<double>(from.size());
-  double dot = 0, cross = 0;
-  for (std::size_t i = 0; i < from.size(); ++i) {
-    const Eigen::Vector2d p = from[i].head<2>() - a, q = to[i].head<2>() - b;
-    dot += p.dot(q);
-    cross += p.x() * q.y() - p.y() * q.x();
-  }
-  PlanarMove m;
-  m.yaw = std::atan2(cross, dot);
-  const double c = std::cos(m.yaw), s = std::sin(m.yaw);
-  m.x = b.x() - (c * a.x() - s * a.y());
-  m.y = b.y() - (s * a.x() + c * a.y());
-  return m;
-}
-
-/// ICP of `memory` onto `sweep` (both in the box frame); nullopt when too few points pair up or
-/// the move is implausibly large for a jittering box.
-std::optional<PlanarMove> alignMemory(const PointCloud& memory,
-                                      const std::vector<Eigen::Vector3d>& sweep, double max_pair) {
-  constexpr std::size_t kMinPairs = 10;
-  if (memory.size() < kMinPairs || sweep.size() < kMinPairs)
-    return std::nullopt;
-  const KdTree<double> tree(view(memory));
-  PlanarMove move;
-  std::vector<Eigen::Vector3d> from, to;
-  for (int iteration = 0; iteration < 15; ++iteration) {
-    from.clear();
-    to.clear();
-    for (const auto& s : sweep) {
-      const Eigen::Vector3d q = move.invert(s);  // the sweep point in the memory's frame
-      std::int64_t index = 0;
-      double squared = 0;
-      tree.nearest(q.data(), &index, &squared);
-      if (squared <= max_pair * max_pair) {
-        from.push_back(memory[static_cast<std::size_t>(index)]);
-        to.push_back(s);
-      }
-    }
-    if (from.size() < kMinPairs)
-      return std::nullopt;
-    const PlanarMove next = fitPlanar(from, to);
-    const bool settled = std::abs(next.x - move.x) < 1e-4 && std::abs(next.y - move.y) < 1e-4 &&
-                         std::abs(next.yaw - move.yaw) < 1e-5;
-    move = next;
-    if (settled)
-      break;
-  }
-  if (std::hypot(move.x, move.y) > 0.5 || std::abs(move.yaw) > 10.0 * M_PI / 180.0)
-    return std::nullopt;
-  return move;
-}
-
-}  // namespace
-
-void TrackAccumulator::registerMemory(Memory& m, const std::vector<Eigen::Vector3d>& sweep) const {
-  PointCloud memory;
-  memory.reserve(m.voxels.size());
-  for (const auto& [voxel, entry] : m.voxels)
-    memory.push_back(entry.first);
-  const auto move = alignMemory(memory, sweep, 2 * config_.voxel_size);
-  if (!move)
-    return;
-  decltype(m.voxels) moved;
-  for (const auto& [voxel, entry] : m.voxels) {
-    const Eigen::Vector3d q = move->apply(entry.first);
-    auto [it, inserted] = moved.try_emplace(voxelOf(q), q, entry.second);
-    if (!inserted) {  // two points now share a voxel: the newer stays
-      const double dropped = std::min(it->second.second, entry.second);
-      if (entry.second > it->second.second)
-        it->second = {q, entry.second};
-      if (--m.sweeps[dropped] == 0)
-        m.sweeps.erase(dropped);
-    }
-  }
-  m.voxels = std::move(moved);
-}
-
 TrackAccumulator::Result TrackAccumulator::accumulate(std::int64_t track_id,
                                                       const PointCloud& points,
                                                       const OrientedBox& box, double stamp_s) {
@@ -210,15 +106,6 @@ TrackAccumulator::Result TrackAccumulator::accumulate(std::int64_t track_id,
     const Eigen::Vector3d q = box.toBox(p);
     in_box.emplace_back(voxelOf(q), q);
     occupied.insert(in_box.back().first);
-  }
-  if (config_.register_sweeps) {
-    // At most ~512 of a dense sweep's points pair up: enough for three parameters, and a close
-    // car's 20,000 would cost more than the network.
-    const std::size_t stride = std::max<std::size_t>(1, in_box.size() / 512);
-    std::vector<Eigen::Vector3d> sweep;
-    for (std::size_t i = 0; i < in_box.size(); i += stride)
-      sweep.push_back(in_box[i].second);
-    registerMemory(m, sweep);
   }
   Result r;
   r.points = points;

@@ -111,8 +111,7 @@ void CompletionPipeline::setTrackAccumulation(const TrackAccumulationConfig& con
   const TrackAccumulationConfig& now = config_.track_accumulation;
   const bool same = config.enabled == now.enabled && config.window_s == now.window_s &&
                     config.voxel_size == now.voxel_size && config.max_points == now.max_points &&
-                    config.max_tracks == now.max_tracks &&
-                    config.register_sweeps == now.register_sweeps;
+                    config.max_tracks == now.max_tracks;
   if (same && (accumulator_ != nullptr) == config.enabled)
     return;
   config_.track_accumulation = config;

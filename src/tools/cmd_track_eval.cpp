@@ -233,8 +233,6 @@ Command addTrackEvalCommand(CLI::App& app) {
   cmd->add_option("--max-accumulated", opt->accumulation.max_points,
                   "Accumulation: earlier sweeps' points kept per track at most (default 256, the "
                   "node's)");
-  cmd->add_flag("--register", opt->accumulation.register_sweeps,
-                "Accumulation: move the remembered points onto each sweep first (planar ICP)");
   cmd->add_option("--ground-clearance", opt->crop.ground_clearance,
                   "Points this far above a box's bottom face or lower are dropped, m (default "
                   "0.05, the track crop's)");
@@ -304,7 +302,6 @@ Command addTrackEvalCommand(CLI::App& app) {
                {"window_s", opt->accumulation.window_s},
                {"voxel_size", opt->accumulation.voxel_size},
                {"max_accumulated", opt->accumulation.max_points},
-               {"register", opt->accumulation.register_sweeps},
                {"box_jitter_center_m", opt->jitter.center_m},
                {"box_jitter_yaw_deg", opt->jitter.yaw_deg},
                {"all", ageSummary(records, 1, 1000000)},

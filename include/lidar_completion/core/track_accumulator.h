@@ -32,11 +32,6 @@ struct TrackAccumulationConfig {
   /// Per track, earlier sweeps' points kept at most (the oldest dropped first). The network
   /// reads max_input_points of the result (Completer::complete subsamples).
   std::size_t max_points = 256;
-  /// Before each sweep is merged, the remembered points are moved (in the box's ground plane:
-  /// x, y and a turn about the vertical) onto this sweep's points where both cover the car
-  /// (point-to-point ICP, pairs within 2 voxel sizes; applied when at least 10 pairs agree and
-  /// the move is within 0.5 m and 10 degrees): for track boxes that jitter from sweep to sweep.
-  bool register_sweeps = false;
   /// Tracks remembered at most (the least recently seen forgotten; a track not seen within the
   /// window is forgotten anyway). A full track holds ~90 bytes per point (0.35 MB at 4,096).
   std::size_t max_tracks = 256;
@@ -78,8 +73,6 @@ class TrackAccumulator {
   /// Drops points older than the window, then the oldest while more than max_points are kept.
   void trim(Memory& memory, double stamp_s) const;
   Memory& memoryOf(std::int64_t track_id, double stamp_s);
-  /// register_sweeps: moves the memory onto the sweep's box frame points, re-keying its voxels.
-  void registerMemory(Memory& memory, const std::vector<Eigen::Vector3d>& sweep) const;
 
   TrackAccumulationConfig config_;
   mutable std::mutex mutex_;  ///< guards tracks_ and counter_
