@@ -59,7 +59,6 @@ class TrackAccumulator {
   /// Forgets every track.
   void clear();
   std::size_t trackCount() const;
-  const TrackAccumulationConfig& config() const { return config_; }
 
  private:
   using Voxel = std::tuple<std::int64_t, std::int64_t, std::int64_t>;
