@@ -435,6 +435,29 @@ TEST(Trainer, BoxNoiseMovesTheTrainingViewsAndOnlyThem) {
   fs::remove_all(b);
 }
 
+// Merged views change the inputs (and so the losses) and nothing else: a run without them is the
+// run of earlier versions, and two runs with them are the same run.
+TEST(Trainer, MergedViewsChangeTheInputsDeterministically) {
+  const fs::path a = freshRunDir("lc_train_single_");
+  const fs::path b = freshRunDir("lc_train_merged_");
+  const fs::path c = freshRunDir("lc_train_merged_again_");
+  TrainConfig single = smallConfig(a.string());
+  single.steps = 3;
+  TrainConfig merged = single;
+  merged.out_dir = b.string();
+  merged.merge_views_probability = 1.0;
+  merged.merge_views_max = 4;
+  TrainConfig again = merged;
+  again.out_dir = c.string();
+  train(single, false);
+  train(merged, false);
+  train(again, false);
+  EXPECT_NE(losses(a / "log.csv").front(), losses(b / "log.csv").front());
+  EXPECT_EQ(losses(b / "log.csv"), losses(c / "log.csv"));
+  for (const auto& dir : {a, b, c})
+    fs::remove_all(dir);
+}
+
 // bfloat16 products train the same network: each step's loss within 5% of float32's over a
 // short run, and the saved model is float32 (its manifest and weights load as any other).
 TEST(Trainer, BFloat16ProductsTrainLikeFloat32) {
@@ -671,6 +694,8 @@ TEST(Trainer, NanStopsWithAClearMessageAndBadConfigsAreRejected) {
   expectConfigError("box_noise_along: -0.1\n", "box_noise_along must be in [0, 0.5");
   expectConfigError("box_noise_yaw_deg: 90\n", "box_noise_yaw_deg must be in [0, 45");
   expectConfigError("box_flip_probability: 1.5\n", "box_flip_probability must be in [0, 1");
+  expectConfigError("merge_views_probability: -0.1\n", "merge_views_probability must be in [0, 1");
+  expectConfigError("merge_views_max: 1\n", "merge_views_max must be in [2, 16], got 1");
   expectConfigError("box_proportion_noise: 0.9\n", "box_proportion_noise must be in [0, 0.5");
   expectConfigError("box_noise_log_scale: .nan\n", "box_noise_log_scale");
   expectConfigError("complete_surface: hull\n",

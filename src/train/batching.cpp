@@ -148,8 +148,11 @@ TrainingData loadTrainingData(const TrainConfig& config) {
       data.boxes.push_back(train_set.boxProportions(i));
     const auto [it, inserted] =
         mesh_index.emplace(train_set.samples()[i].mesh_id, data.completes.size());
-    if (inserted)
+    if (inserted) {
       data.completes.push_back(train_set.complete(i));
+      data.views_of.emplace_back();
+    }
+    data.views_of[it->second].push_back(data.partials.size() - 1);
     data.complete_of.push_back(it->second);
   }
   // Validation views spread evenly over the set (it is ordered by mesh), so every validation

@@ -55,6 +55,7 @@ struct TrainingData {
   std::vector<BoxProportions> boxes;     ///< per training view: its box's (box_input only)
   std::vector<std::size_t> complete_of;  ///< per training view: its entry of `completes`
   std::vector<PointCloud> completes;     ///< per training mesh
+  std::vector<std::vector<std::size_t>> views_of;  ///< per entry of `completes`: its views
   std::vector<PointCloud> val_partials, val_completes;
   std::vector<BoxProportions> val_boxes;  ///< box_input only
   /// The source meshes trained on and the training views of each (variants included).

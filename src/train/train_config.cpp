@@ -55,6 +55,9 @@ void TrainConfig::validate() const {
   sigma(box_noise_yaw_deg, 45, "box_noise_yaw_deg");
   sigma(box_flip_probability, 1, "box_flip_probability");
   sigma(box_proportion_noise, 0.5, "box_proportion_noise");
+  sigma(merge_views_probability, 1, "merge_views_probability");
+  if (merge_views_max < 2 || merge_views_max > 16)
+    fail("merge_views_max must be in [2, 16], got " + std::to_string(merge_views_max));
   // The same names as sim's parseCompleteSurface, checked here without the sim library (the
   // fuzz target of the training YAML builds this file alone).
   if (complete_surface != "mesh" && complete_surface != "visible")
@@ -131,6 +134,8 @@ const std::map<std::string, KeyReader>& trainKeys() {
       {"box_noise_yaw_deg", field(&TrainConfig::box_noise_yaw_deg)},
       {"box_flip_probability", field(&TrainConfig::box_flip_probability)},
       {"box_proportion_noise", field(&TrainConfig::box_proportion_noise)},
+      {"merge_views_probability", field(&TrainConfig::merge_views_probability)},
+      {"merge_views_max", field(&TrainConfig::merge_views_max)},
       {"complete_surface", field(&TrainConfig::complete_surface)},
       {"gt_points", field(&TrainConfig::gt_points)},
       {"coarse_gt_points", field(&TrainConfig::coarse_gt_points)},

@@ -125,6 +125,10 @@ class TrainingRun {
     return net_->forward(batch.padded, batch.lengths, batch.box);
   }
   Batch batchFor(long long step);
+  /// TrainConfig::merge_views_*: some of the batch's inputs merged with other views of their
+  /// mesh, into `merged` (reserved: bp points into it).
+  void mergeViews(long long step, const std::vector<std::size_t>& chosen,
+                  std::vector<const PointCloud*>& bp, std::vector<PointCloud>& merged) const;
 
   const TrainConfig& config_;
   const TrainingData& data_;
@@ -137,14 +141,40 @@ class TrainingRun {
   WeightAverage average_;  ///< empty unless TrainConfig::averagesWeights
 };
 
+void TrainingRun::mergeViews(long long step, const std::vector<std::size_t>& chosen,
+                             std::vector<const PointCloud*>& bp,
+                             std::vector<PointCloud>& merged) const {
+  // A stream of its own, as the box noise's: the other draws stay those of a run without it.
+  std::mt19937_64 rng(config_.seed * 1000039ull + static_cast<std::uint64_t>(step));
+  std::uniform_real_distribution<double> coin(0.0, 1.0);
+  merged.reserve(bp.size());
+  for (std::size_t b = 0; b < bp.size(); ++b) {
+    const std::vector<std::size_t>& views = data_.views_of[data_.complete_of[chosen[b]]];
+    if (coin(rng) >= config_.merge_views_probability || views.size() < 2)
+      continue;
+    const int others = std::uniform_int_distribution<int>(1, config_.merge_views_max - 1)(rng);
+    PointCloud cloud = *bp[b];
+    std::uniform_int_distribution<std::size_t> pick(0, views.size() - 1);
+    for (int o = 0; o < others; ++o) {
+      std::size_t v = views[pick(rng)];
+      while (v == chosen[b])  // another view, not the input again (the mesh has two or more)
+        v = views[pick(rng)];
+      cloud.insert(cloud.end(), data_.partials[v].begin(), data_.partials[v].end());
+    }
+    bp[b] = &merged.emplace_back(std::move(cloud));
+  }
+}
+
 Batch TrainingRun::batchFor(long long step) {
   // The batch depends only on (seed, step): a resumed run sees the same batches.
   std::mt19937_64 rng(config_.seed * 1000003ull + static_cast<std::uint64_t>(step));
   std::vector<const PointCloud*> bp, bc;
   std::vector<BoxProportions> boxes;
+  std::vector<std::size_t> chosen;
   for (int b = 0; b < config_.batch_size; ++b) {
     const std::size_t k =
         std::uniform_int_distribution<std::size_t>(0, data_.partials.size() - 1)(rng);
+    chosen.push_back(k);
     bp.push_back(&data_.partials[k]);
     bc.push_back(&data_.completes[data_.complete_of[k]]);
     if (config_.network.box_input)
@@ -159,6 +189,9 @@ Batch TrainingRun::batchFor(long long step) {
       box.height *= std::exp(normal(box_rng));
     }
   }
+  std::vector<PointCloud> merged_partials;
+  if (config_.merge_views_probability > 0)
+    mergeViews(step, chosen, bp, merged_partials);
   // Box noise from a stream of its own: without it the batches are those of earlier versions.
   std::vector<PointCloud> moved_partials, moved_completes;
   if (config_.boxNoise()) {

@@ -69,6 +69,12 @@ struct TrainConfig {
   /// Probability of the heading turned by 180 degrees: a cluster's box does not know front from
   /// back.
   double box_flip_probability = 0.0;
+  /// Merged views, what the node's track accumulation completes (docs/RESULTS.md, "What a track
+  /// has seen"): with this probability a training input is its view merged with 1 to
+  /// merge_views_max - 1 other views of the same mesh or variant (all in its canonical frame),
+  /// then cut to max_input_points as any input. 0 = off (the default: single views).
+  double merge_views_probability = 0.0;
+  int merge_views_max = 3;  ///< views merged at most, in [2, 16]
   bool boxNoise() const {
     return box_noise_along > 0 || box_noise_across > 0 || box_noise_log_scale > 0 ||
            box_noise_yaw_deg > 0 || box_flip_probability > 0;
