@@ -269,9 +269,7 @@ DatasetSummary buildDataset(const MeshLibrary& library, const std::vector<LaserC
 
   const LidarSimulator simulator(lasers, config.lidar);
   const std::vector<LibraryMesh> variants = makeVariants(library, config);
-  std::vector<const LibraryMesh*> meshes;
-  for (const auto& m : library.meshes())
-    meshes.push_back(&m);
+  std::vector<const LibraryMesh*> meshes = library.all();
   for (const auto& v : variants)
     meshes.push_back(&v);
   const std::size_t variant_views =

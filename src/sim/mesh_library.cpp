@@ -353,6 +353,13 @@ MeshLibrary MeshLibrary::load(const MeshLibraryConfig& config, std::ostream* log
   return library;
 }
 
+std::vector<const LibraryMesh*> MeshLibrary::all() const {
+  std::vector<const LibraryMesh*> out;
+  for (const auto& m : meshes_)
+    out.push_back(&m);
+  return out;
+}
+
 std::vector<const LibraryMesh*> MeshLibrary::split(const std::string& name) const {
   std::vector<const LibraryMesh*> out;
   for (const auto& m : meshes_) {

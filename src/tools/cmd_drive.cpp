@@ -39,9 +39,7 @@ Command addSimulateDriveCommand(CLI::App& app) {
     const std::vector<LaserCalibration> lasers =
         validateAndLoadLasers(opt->drive, opt->calibration);
     const MeshLibrary library = loadLibrary(*opt);
-    std::vector<const LibraryMesh*> meshes;
-    for (const auto& m : library.meshes())
-      meshes.push_back(&m);
+    const std::vector<const LibraryMesh*> meshes = library.all();
     if (opt->out.empty() && opt->kitti_raw.empty())
       throw UserError("give --out X.bag and/or --kitti-raw DIR");
     const DriveSimulator drive(meshes, lasers, opt->drive);

@@ -249,9 +249,7 @@ Command addSegmentEvalCommand(CLI::App& app) {
       throw UserError(e.what());
     }
     const MeshLibrary library = loadLibrary(*opt);
-    std::vector<const LibraryMesh*> meshes;
-    for (const auto& m : library.meshes())
-      meshes.push_back(&m);
+    const std::vector<const LibraryMesh*> meshes = library.all();
     std::unique_ptr<Completer> completer;
     if (!opt->model.empty()) {
       CompleterConfig cc;

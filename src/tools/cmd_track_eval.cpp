@@ -276,9 +276,7 @@ Command addTrackEvalCommand(CLI::App& app) {
       throw UserError(e.what());
     }
     const MeshLibrary library = loadLibrary(*opt);
-    std::vector<const LibraryMesh*> meshes;
-    for (const auto& m : library.meshes())
-      meshes.push_back(&m);
+    const std::vector<const LibraryMesh*> meshes = library.all();
     CompleterConfig cc;
     cc.model_path = opt->model;
     cc.surface_projection = opt->surface_projection;

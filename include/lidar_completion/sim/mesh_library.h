@@ -84,6 +84,8 @@ class MeshLibrary {
 
   const std::vector<LibraryMesh>& meshes() const { return meshes_; }
   std::vector<const LibraryMesh*> split(const std::string& name) const;
+  /// Every mesh, by pointer (what DriveSimulator and the data sets take).
+  std::vector<const LibraryMesh*> all() const;
   /// Entries dropped as exact geometry duplicates: "id (duplicate of other_id)".
   const std::vector<std::string>& duplicates() const { return duplicates_; }
   /// JSON array: per mesh id, class, split, package, licence, file, length/width/height, hash.
