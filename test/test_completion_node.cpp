@@ -405,6 +405,10 @@ TEST(Completion, ParametersOfTheWrongTypeOrOutOfRangeAreRefusedByName) {
                                 {"surface_projection_max_points", XmlRpc::XmlRpcValue(3)},
                                 {"surface_projection_max_points", XmlRpc::XmlRpcValue("many")},
                                 {"fit_vehicle_boxes", XmlRpc::XmlRpcValue("yes")},
+                                {"track_accumulation", XmlRpc::XmlRpcValue("yes")},
+                                {"track_accumulation_window_s", XmlRpc::XmlRpcValue(0.0)},
+                                {"track_accumulation_voxel_size", XmlRpc::XmlRpcValue(-0.1)},
+                                {"track_accumulation_max_points", XmlRpc::XmlRpcValue(0)},
                                 {"classes", XmlRpc::XmlRpcValue("Car")}};
   for (std::size_t k = 0; k < cases.size(); ++k) {
     const Case& c = cases[k];

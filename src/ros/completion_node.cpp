@@ -140,12 +140,7 @@ void readTrackAccumulation(const ros::NodeHandle& pnh, TrackAccumulationConfig& 
   a.enabled = readParam(pnh, "track_accumulation", a.enabled);
   a.window_s = readParam(pnh, "track_accumulation_window_s", a.window_s);
   a.voxel_size = readParam(pnh, "track_accumulation_voxel_size", a.voxel_size);
-  const int max_points =
-      readParam(pnh, "track_accumulation_max_points", static_cast<int>(a.max_points));
-  if (max_points < 1)
-    throw std::invalid_argument("~track_accumulation_max_points must be >= 1, got " +
-                                std::to_string(max_points));
-  a.max_points = static_cast<std::size_t>(max_points);
+  a.max_points = readCount(pnh, "track_accumulation_max_points", a.max_points, 1);
   try {
     a.validate();
   } catch (const std::invalid_argument& e) {
@@ -166,19 +161,9 @@ CompletionNodeConfig CompletionNodeConfig::fromParameters(const ros::NodeHandle&
   c.tf_timeout = readParam(pnh, "tf_timeout", c.tf_timeout);
   c.withhold_low_quality = readParam(pnh, "withhold_low_quality", c.withhold_low_quality);
   c.max_objects_per_message = readParam(pnh, "max_objects_per_message", c.max_objects_per_message);
-  const int message_points =
-      readParam(pnh, "max_points_per_message", static_cast<int>(c.max_points_per_message));
-  if (message_points < 1)
-    throw std::invalid_argument("~max_points_per_message must be >= 1");
-  c.max_points_per_message = static_cast<std::size_t>(message_points);
-  const int min_points = readParam(pnh, "min_points", static_cast<int>(c.pipeline.min_points));
-  const int max_points = readParam(pnh, "max_points", static_cast<int>(c.pipeline.max_points));
-  if (min_points < 1)
-    throw std::invalid_argument("~min_points must be >= 1");
-  if (max_points < 1)
-    throw std::invalid_argument("~max_points must be >= 1");
-  c.pipeline.min_points = static_cast<std::size_t>(min_points);
-  c.pipeline.max_points = static_cast<std::size_t>(max_points);
+  c.max_points_per_message = readCount(pnh, "max_points_per_message", c.max_points_per_message, 1);
+  c.pipeline.min_points = readCount(pnh, "min_points", c.pipeline.min_points, 1);
+  c.pipeline.max_points = readCount(pnh, "max_points", c.pipeline.max_points, 1);
   c.pipeline.max_fidelity = readParam(pnh, "max_fidelity", c.pipeline.max_fidelity);
   c.pipeline.max_mmd = readParam(pnh, "max_mmd", c.pipeline.max_mmd);
   c.pipeline.compute_mmd = readParam(pnh, "compute_mmd", c.pipeline.compute_mmd);

@@ -2,6 +2,7 @@
 #include <ros/node_handle.h>
 #include <xmlrpcpp/XmlRpcValue.h>
 
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -46,6 +47,18 @@ T readParam(const ros::NodeHandle& pnh, const std::string& name, const T& fallba
                                 " (check its type in the YAML or launch file)");
   }
   return value;
+}
+
+/// A count (points, objects) read as an int, ROS having no unsigned type: `fallback` when unset;
+/// below `min` throws std::invalid_argument "~<name> must be >= <min>, got <value>".
+inline std::size_t readCount(const ros::NodeHandle& pnh, const std::string& name,
+                             std::size_t fallback, int min) {
+  const int value = readParam(pnh, name, static_cast<int>(fallback));
+  if (value < min) {
+    throw std::invalid_argument("~" + name + " must be >= " + std::to_string(min) + ", got " +
+                                std::to_string(value));
+  }
+  return static_cast<std::size_t>(value);
 }
 
 }  // namespace lidar_completion
