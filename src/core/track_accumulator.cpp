@@ -23,6 +23,11 @@ void TrackAccumulationConfig::validate() const {
     throw std::invalid_argument("max_tracks must be >= 1, got 0");
 }
 
+bool TrackAccumulationConfig::operator==(const TrackAccumulationConfig& o) const {
+  return enabled == o.enabled && voxel_size == o.voxel_size && window_s == o.window_s &&
+         max_points == o.max_points && max_tracks == o.max_tracks;
+}
+
 TrackAccumulator::TrackAccumulator(TrackAccumulationConfig config) : config_(config) {
   config_.validate();
 }

@@ -108,11 +108,7 @@ void CompletionPipeline::setPointSupport(bool on) {
 
 void CompletionPipeline::setTrackAccumulation(const TrackAccumulationConfig& config) {
   config.validate();
-  const TrackAccumulationConfig& now = config_.track_accumulation;
-  const bool same = config.enabled == now.enabled && config.window_s == now.window_s &&
-                    config.voxel_size == now.voxel_size && config.max_points == now.max_points &&
-                    config.max_tracks == now.max_tracks;
-  if (same && (accumulator_ != nullptr) == config.enabled)
+  if (config == config_.track_accumulation && (accumulator_ != nullptr) == config.enabled)
     return;
   config_.track_accumulation = config;
   accumulator_ = config.enabled ? std::make_unique<TrackAccumulator>(config) : nullptr;

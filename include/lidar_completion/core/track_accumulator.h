@@ -37,6 +37,8 @@ struct TrackAccumulationConfig {
   std::size_t max_tracks = 256;
   /// Throws std::invalid_argument ("<key> must be ..., got <value>") on a bad value.
   void validate() const;
+  /// Every field equal (the pipeline keeps its memories under an unchanged config).
+  bool operator==(const TrackAccumulationConfig& other) const;
 };
 
 /// Thread-safe (one lock around each call: a call costs well under a millisecond beside the
