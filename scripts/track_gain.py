@@ -8,7 +8,14 @@ mean difference B - A, and its 95% interval with whole tracks resampled (a track
 are not independent of each other: the same car, sweeps 0.1 s apart); called when the interval
 excludes 0. Also the Wilcoxon p-value over completions (scripts/paired_stats.py), for reference.
 
+With --base and --new it compares two models instead: the records of two models on one drive
+are the same completions row for row (the cars, boxes and sweeps do not depend on the model).
+A = the base model, B = the new one (the mean of several --new models, one per training seed),
+both read from the `--column` columns (accumulated or single).
+
 Usage: scripts/track_gain.py RECORDS.csv [MORE.csv ...] [--boot 2000]
+       scripts/track_gain.py --base S_d1.csv,S_d2.csv --new M1_d1.csv,M1_d2.csv
+                             [--new M2_d1.csv,M2_d2.csv] [--column accumulated|single]
 """
 import argparse
 import csv
@@ -47,6 +54,33 @@ def read_records(paths):
     return rows
 
 
+KEY = ("frame", "track_id", "mesh", "track_sweeps", "points")
+
+
+def model_rows(base_paths, new_groups, column):
+    """Rows pairing the base model (as `single`) with the mean of the new ones (as `accumulated`)."""
+    base = read_records(base_paths)
+    news = []
+    for group in new_groups:
+        if len(group) != len(base_paths):
+            sys.exit(f"track_gain.py: --new {','.join(group)} names {len(group)} drives, --base "
+                     f"{len(base_paths)}: give each model's records of the same drives in order")
+        news.append(read_records(group))
+    rows = []
+    for i, b in enumerate(base):
+        row = {"track": b["track"], "track_sweeps": b["track_sweeps"]}
+        for new in news:
+            if len(new) != len(base) or any(new[i][k] != b[k] for k in KEY):
+                sys.exit(f"track_gain.py: the records are not the same completions (row {i + 2} of "
+                         f"the base): compare records of the same drives, seeds and settings")
+        for metric, _ in METRICS:
+            row[f"{metric}_single"] = b[f"{metric}_{column}"]
+            row[f"{metric}_accumulated"] = str(
+                sum(float(n[i][f"{metric}_{column}"]) for n in news) / len(news))
+        rows.append(row)
+    return rows
+
+
 def track_bootstrap(rows, metric, boot, seed=1):
     """95% interval of the mean B - A over completions, whole tracks resampled."""
     by_track = {}
@@ -80,11 +114,25 @@ def line(label, rows, metric, boot):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("records", nargs="+")
+    parser.add_argument("records", nargs="*")
     parser.add_argument("--boot", type=int, default=2000)
+    parser.add_argument("--base", help="the base model's records, one per drive, comma-separated")
+    parser.add_argument("--new", action="append", default=[],
+                        help="a new model's records of the same drives (repeat: one per seed)")
+    parser.add_argument("--column", choices=["accumulated", "single"], default="accumulated")
     args = parser.parse_args()
-    rows = read_records(args.records)
-    print("A = the sweep alone, B = the track's accumulated sweeps; interval: tracks resampled\n")
+    if args.base or args.new:
+        if not args.base or not args.new or args.records:
+            parser.error("--base and --new go together, without plain records")
+        rows = model_rows(args.base.split(","), [g.split(",") for g in args.new], args.column)
+        print(f"A = {args.base}, B = the mean of {len(args.new)} model(s) "
+              f"({'; '.join(args.new)}); completions: {args.column}; interval: tracks resampled\n")
+    elif args.records:
+        rows = read_records(args.records)
+        print("A = the sweep alone, B = the track's accumulated sweeps; interval: tracks "
+              "resampled\n")
+    else:
+        parser.error("give track-eval records, or --base and --new")
     print("| metric, track sweeps | completions | tracks | A | B | B - A | 95% CI | "
           "Wilcoxon p | called |")
     print("|---|---|---|---|---|---|---|---|---|")

@@ -29,6 +29,18 @@ def write_records(path, tracks=8, sweeps=12):
                             3, 5])
 
 
+def shift_records(src, dst, delta):
+    """A copy of `src` whose accumulated CD-L1 is `delta` off: another model on the same drive."""
+    with open(src, newline="") as f:
+        rows = list(csv.DictReader(f))
+    with open(dst, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=HEADER)
+        w.writeheader()
+        for r in rows:
+            r["cd_l1_accumulated"] = str(float(r["cd_l1_accumulated"]) + delta)
+            w.writerow(r)
+
+
 def track_gain(*args):
     return subprocess.run([sys.executable, SCRIPT, *args], capture_output=True, text=True)
 
@@ -51,6 +63,32 @@ class TrackGain(unittest.TestCase):
             self.assertLess(float(later[6]), -0.99)
             self.assertEqual(later[9].strip(), "yes")
             self.assertAlmostEqual(float(lines["F1@1%, 11-20"][6]), 0.05, places=4)
+
+    def test_two_models_on_the_same_drives(self):
+        """--base/--new pair two models' records row for row: B is the mean of the new models'
+        accumulated (or single) columns, and records of other completions are refused."""
+        with tempfile.TemporaryDirectory() as d:
+            base, new1, new2 = (os.path.join(d, n + ".csv") for n in ("base", "n1", "n2"))
+            write_records(base)
+            shift_records(base, new1, -0.5)
+            shift_records(base, new2, -1.5)
+            out = track_gain("--base", base, "--new", new1, "--new", new2, "--boot", "300")
+            self.assertEqual(out.returncode, 0, out.stderr)
+            row = [l.split("|") for l in out.stdout.splitlines() if l.startswith("| CD-L1 x1e3, all")]
+            self.assertAlmostEqual(float(row[0][6]), -1.0, places=3)  # the mean of -0.5 and -1.5
+            self.assertEqual(row[0][9].strip(), "yes")
+            single = track_gain("--base", base, "--new", new1, "--column", "single", "--boot", "50")
+            row = [l.split("|") for l in single.stdout.splitlines()
+                   if l.startswith("| CD-L1 x1e3, all")]
+            self.assertAlmostEqual(float(row[0][6]), 0.0, places=6)  # only accumulated moved
+            other = os.path.join(d, "other.csv")
+            write_records(other, tracks=4)
+            out = track_gain("--base", base, "--new", other)
+            self.assertNotEqual(out.returncode, 0)
+            self.assertIn("not the same completions", out.stderr)
+            out = track_gain("--base", base + "," + base, "--new", new1)
+            self.assertNotEqual(out.returncode, 0)
+            self.assertIn("same drives", out.stderr)
 
     def test_missing_or_foreign_files_are_named(self):
         out = track_gain("/nonexistent_records.csv")

@@ -296,6 +296,50 @@ TEST(Trainer, WeightDecayShrinksTheWeights) {
   fs::remove_all(b);
 }
 
+// A fine-tune starts from the given model's weights, not from its own seed's random ones, and its
+// manifest says where it started; a model of another network is refused, naming the key.
+TEST(Trainer, AFineTuneStartsFromTheGivenModel) {
+  const fs::path a = freshRunDir("lc_train_base_");
+  const fs::path b = freshRunDir("lc_train_tuned_");
+  TrainConfig base = smallConfig(a.string());
+  base.steps = 4;
+  const TrainResult first = train(base, false);
+  TrainConfig tuned = base;
+  tuned.out_dir = b.string();
+  tuned.seed = 7;  // other random weights than the base run's
+  tuned.steps = 1;
+  tuned.learning_rate = tuned.min_learning_rate = 1e-30;  // a step that moves nothing
+  tuned.init_model = first.model_path;
+  const TrainResult second = train(tuned, false);
+  ModelManifest ma, mb;
+  const auto pa = loadNetwork(first.model_path, ma)->named_parameters();
+  const auto pb = loadNetwork(second.model_path, mb)->named_parameters();
+  ASSERT_EQ(pa.size(), pb.size());
+  for (const auto& p : pa)
+    EXPECT_TRUE(torch::allclose(p.value(), pb[p.key()], 1e-6, 1e-7)) << p.key();
+  EXPECT_EQ(mb.init_model, first.model_path);
+  EXPECT_EQ(mb.steps, 1);
+  EXPECT_TRUE(ma.init_model.empty());
+  tuned.out_dir = freshRunDir("lc_train_tuned_bad_").string();
+  tuned.network.coarse_points = 16;
+  try {
+    train(tuned, false);
+    ADD_FAILURE() << "a model of another network was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("coarse_points"), std::string::npos) << e.what();
+  }
+  tuned.network = base.network;
+  tuned.init_model = (a / "no_such_model.pt").string();
+  try {
+    train(tuned, false);
+    ADD_FAILURE() << "a missing model was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("init_model"), std::string::npos) << e.what();
+  }
+  for (const auto& dir : {a, b, fs::path(tuned.out_dir)})
+    fs::remove_all(dir);
+}
+
 TEST(WeightAverage, IsTheMeanOfItsSnapshotsAndSwapsBack) {
   torch::Tensor w = torch::full({2, 3}, 1.0f);
   torch::Tensor b = torch::full({3}, -2.0f);

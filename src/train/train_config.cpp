@@ -106,6 +106,7 @@ const std::map<std::string, KeyReader>& trainKeys() {
   static const std::map<std::string, KeyReader> keys{
       {"dataset", field(&TrainConfig::dataset)},
       {"out_dir", field(&TrainConfig::out_dir)},
+      {"init_model", field(&TrainConfig::init_model)},
       {"source_meshes", field(&TrainConfig::source_meshes)},
       {"source_mesh_seed", field(&TrainConfig::source_mesh_seed)},
       {"loss", [](TrainConfig& c, const YAML::Node& v) { c.loss = lossSpecFromYaml(v); }},

@@ -112,6 +112,8 @@ class TrainingRun {
       average_.swapInto(net_->parameters());
   }
   long long averagedSnapshots() const { return config_.averagesWeights() ? average_.count() : 0; }
+  /// TrainConfig::init_model: that model's weights in place of the random ones.
+  void initFromModel(const std::string& model_path);
   void writeHistogram(const fs::path& path);
   CompletionNet& net() { return net_; }
   /// Data parallel: this run is one rank of `dp` (null: a single process).
@@ -140,6 +142,48 @@ class TrainingRun {
   DataParallel* dp_ = nullptr;
   WeightAverage average_;  ///< empty unless TrainConfig::averagesWeights
 };
+
+/// The network's keys as "key: value" lines, in the manifest's order.
+std::vector<std::string> networkLines(const NetworkConfig& network) {
+  YAML::Emitter y;
+  y << YAML::BeginMap;
+  network.toYaml(y);
+  y << YAML::EndMap;
+  std::vector<std::string> lines;
+  std::istringstream in(y.c_str());
+  for (std::string line; std::getline(in, line);)
+    lines.push_back(line);
+  return lines;
+}
+
+void TrainingRun::initFromModel(const std::string& model_path) {
+  const std::string what = "train: init_model " + model_path + ": ";
+  ModelManifest manifest;
+  CompletionNet source = [&] {
+    try {
+      return loadNetwork(model_path, manifest);
+    } catch (const ModelError& e) {
+      throw std::invalid_argument(what + e.what());
+    }
+  }();
+  const std::vector<std::string> wanted = networkLines(config_.network);
+  const std::vector<std::string> found = networkLines(manifest.network);
+  for (std::size_t i = 0; i < std::max(wanted.size(), found.size()); ++i) {
+    const std::string w = i < wanted.size() ? wanted[i] : "(none)";
+    const std::string f = i < found.size() ? found[i] : "(none)";
+    if (w != f) {
+      throw std::invalid_argument(what + "its network is not the config's (the model has '" + f +
+                                  "', the config '" + w + "'): set `network` to the model's");
+    }
+  }
+  torch::NoGradGuard no_grad;
+  const auto from_parameters = source->named_parameters();
+  for (auto& p : net_->named_parameters())
+    p.value().copy_(from_parameters[p.key()]);
+  const auto from_buffers = source->named_buffers();
+  for (auto& b : net_->named_buffers())
+    b.value().copy_(from_buffers[b.key()]);
+}
 
 void TrainingRun::mergeViews(long long step, const std::vector<std::size_t>& chosen,
                              std::vector<const PointCloud*>& bp,
@@ -365,11 +409,14 @@ std::unique_ptr<DataParallel> joinDataParallel(const TrainConfig& config,
   return std::make_unique<DataParallel>(distributed);
 }
 
-/// The step to start from: the checkpoint's with `resume`, else 0; across ranks, every rank must
-/// have resumed from rank 0's step, and a fresh start takes rank 0's initial weights.
-long long startingStep(TrainingRun& run, const fs::path& checkpoint, bool resume,
-                       DataParallel* dp) {
+/// The step to start from: the checkpoint's with `resume`, else 0 (with init_model's weights
+/// where one is given); across ranks, every rank must have resumed from rank 0's step, and a
+/// fresh start takes rank 0's initial weights.
+long long startingStep(TrainingRun& run, const fs::path& checkpoint, bool resume, DataParallel* dp,
+                       const std::string& init_model) {
   const long long step = resume && fs::exists(checkpoint) ? run.loadCheckpoint(checkpoint) : 0;
+  if (step == 0 && !init_model.empty())
+    run.initFromModel(init_model);
   if (!dp)
     return step;
   const long long lead = dp->broadcastValue(step);
@@ -457,6 +504,7 @@ void saveModel(const TrainConfig& config, const TrainProgress& p, TrainResult& r
   manifest.loss_name = config.loss.name;
   manifest.loss_params = makeLoss(config.loss)->parameters();
   manifest.dataset = config.dataset;
+  manifest.init_model = config.init_model;
   manifest.steps = config.steps;
   manifest.seed = static_cast<long long>(config.seed);
   manifest.batch_size = config.batch_size;
@@ -512,7 +560,7 @@ TrainResult train(const TrainConfig& requested, bool resume,
   TrainingRun run(config, data);
   run.setDataParallel(dp.get());
   const fs::path checkpoint = out / "checkpoint.pt";
-  const long long start_step = startingStep(run, checkpoint, resume, dp.get());
+  const long long start_step = startingStep(run, checkpoint, resume, dp.get(), config.init_model);
   const LogHistory history =
       lead && start_step > 0 ? trimLogTo(out / "log.csv", start_step) : LogHistory{};
   std::ofstream log = openLog(out, start_step, lead);

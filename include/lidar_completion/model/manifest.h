@@ -107,8 +107,10 @@ struct ModelManifest {
   std::string loss_name;
   std::map<std::string, std::string> loss_params;
   std::string dataset, split = "train";
-  long long steps = 0;
+  long long steps = 0;  ///< this run's steps (a fine-tune's: past its init_model)
   long long seed = 0;
+  /// The model it was fine-tuned from (TrainConfig::init_model); empty: random initial weights.
+  std::string init_model;
   long long batch_size = 0;  ///< the global batch (all ranks together); 0 = not recorded
   int world_size = 1;        ///< ranks that trained it (data parallel)
   /// The products' type in training (float32 or bfloat16; the weights are float32 either way);

@@ -21,6 +21,11 @@ struct TrainConfig {
   int source_meshes = 0;
   std::uint64_t source_mesh_seed = 1;
   std::string out_dir;  ///< model.pt/.yaml, checkpoint.pt, log.csv, histogram.csv, curves.png
+  /// Fine-tuning: a fresh run starts from this model's weights (NAME.pt with its manifest, for
+  /// example models/online_landau.pt) instead of random ones; its manifest's network must be
+  /// `network`. A resumed run takes its checkpoint's weights as always. Adam's state starts
+  /// afresh; `steps` counts this run's steps only. Empty: random weights (the default).
+  std::string init_model;
   NetworkConfig network = NetworkConfig::online();
   LossSpec loss;  ///< default: landau, mean
   /// pcn: coarse + alpha(step) * fine, PCN's alpha schedule scaled to `steps` (0.01, 0.1, 0.5, 1 at

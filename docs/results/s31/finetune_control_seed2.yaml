@@ -1,0 +1,27 @@
+# Session 31: the shipped model fine-tuned for 4,000 steps at 1e-4 with 39 snapshots averaged
+# (the shipped recipe's last phase) on its own training set; arm 'control', seed 2.
+# Rule: docs/results/s31/merged_views_rule.md. Run: docs/results/s31/chain.sh.
+dataset: data/cars_splice_ufo
+out_dir: runs/s31/finetune_control_seed2
+init_model: models/online_landau.pt
+network: {architecture: seeded, coarse_points: 384, input_seeds: 64, grid_size: 2, grid_scale: 0.015,
+          mirror_encoder: true}
+loss: {name: landau}
+composition: pcn
+batch_size: 16
+steps: 4000
+learning_rate: 1.0e-4
+lr_decay: 1.0
+lr_decay_every: 4000
+complete_surface: visible
+gt_points: 4096
+merge_views_probability: 0  # the control: single views, as the shipped model's training
+val_every: 500
+val_samples: 128
+checkpoint_every: 250
+average_from_step: 1
+average_every: 100
+average_learning_rate: 1.0e-4
+seed: 2
+num_threads: 1
+training_matmul_dtype: float32
