@@ -10,8 +10,8 @@ excludes 0. Also the Wilcoxon p-value over completions (scripts/paired_stats.py)
 
 With --base and --new it compares two models instead: the records of two models on one drive
 are the same completions row for row (the cars, boxes and sweeps do not depend on the model).
-A = the base model, B = the new one (the mean of several --new models, one per training seed),
-both read from the `--column` columns (accumulated or single).
+A = the base model, B = the new one (each the mean of several models where --base or --new is
+repeated, one per training seed), both read from the `--column` columns (accumulated or single).
 
 Usage: scripts/track_gain.py RECORDS.csv [MORE.csv ...] [--boot 2000]
        scripts/track_gain.py --base S_d1.csv,S_d2.csv --new M1_d1.csv,M1_d2.csv
@@ -57,26 +57,30 @@ def read_records(paths):
 KEY = ("frame", "track_id", "mesh", "track_sweeps", "points")
 
 
-def model_rows(base_paths, new_groups, column):
-    """Rows pairing the base model (as `single`) with the mean of the new ones (as `accumulated`)."""
-    base = read_records(base_paths)
-    news = []
-    for group in new_groups:
-        if len(group) != len(base_paths):
-            sys.exit(f"track_gain.py: --new {','.join(group)} names {len(group)} drives, --base "
-                     f"{len(base_paths)}: give each model's records of the same drives in order")
-        news.append(read_records(group))
-    rows = []
-    for i, b in enumerate(base):
-        row = {"track": b["track"], "track_sweeps": b["track_sweeps"]}
-        for new in news:
-            if len(new) != len(base) or any(new[i][k] != b[k] for k in KEY):
+def model_rows(base_groups, new_groups, column):
+    """Rows pairing the mean of the base models (as `single`) with the mean of the new ones (as
+    `accumulated`); each group is one model's records, one file per drive in the same order."""
+    models = []
+    for flag, group in [("--base", g) for g in base_groups] + [("--new", g) for g in new_groups]:
+        if len(group) != len(base_groups[0]):
+            sys.exit(f"track_gain.py: {flag} {','.join(group)} names {len(group)} drives, the first "
+                     f"--base {len(base_groups[0])}: give each model's records of the same drives "
+                     f"in order")
+        models.append(read_records(group))
+    first = models[0]
+    for model in models[1:]:
+        for i, r in enumerate(first):
+            if len(model) != len(first) or any(model[i][k] != r[k] for k in KEY):
                 sys.exit(f"track_gain.py: the records are not the same completions (row {i + 2} of "
-                         f"the base): compare records of the same drives, seeds and settings")
+                         f"the first base): compare records of the same drives, seeds and settings")
+    bases, news = models[:len(base_groups)], models[len(base_groups):]
+    mean = lambda ms, i, key: str(sum(float(m[i][key]) for m in ms) / len(ms))
+    rows = []
+    for i, r in enumerate(first):
+        row = {"track": r["track"], "track_sweeps": r["track_sweeps"]}
         for metric, _ in METRICS:
-            row[f"{metric}_single"] = b[f"{metric}_{column}"]
-            row[f"{metric}_accumulated"] = str(
-                sum(float(n[i][f"{metric}_{column}"]) for n in news) / len(news))
+            row[f"{metric}_single"] = mean(bases, i, f"{metric}_{column}")
+            row[f"{metric}_accumulated"] = mean(news, i, f"{metric}_{column}")
         rows.append(row)
     return rows
 
@@ -116,7 +120,9 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("records", nargs="*")
     parser.add_argument("--boot", type=int, default=2000)
-    parser.add_argument("--base", help="the base model's records, one per drive, comma-separated")
+    parser.add_argument("--base", action="append", default=[],
+                        help="the base model's records, one per drive, comma-separated (repeat: "
+                             "one per seed)")
     parser.add_argument("--new", action="append", default=[],
                         help="a new model's records of the same drives (repeat: one per seed)")
     parser.add_argument("--column", choices=["accumulated", "single"], default="accumulated")
@@ -124,8 +130,10 @@ def main():
     if args.base or args.new:
         if not args.base or not args.new or args.records:
             parser.error("--base and --new go together, without plain records")
-        rows = model_rows(args.base.split(","), [g.split(",") for g in args.new], args.column)
-        print(f"A = {args.base}, B = the mean of {len(args.new)} model(s) "
+        rows = model_rows([g.split(",") for g in args.base], [g.split(",") for g in args.new],
+                          args.column)
+        print(f"A = the mean of {len(args.base)} model(s) ({'; '.join(args.base)}), "
+              f"B = the mean of {len(args.new)} model(s) "
               f"({'; '.join(args.new)}); completions: {args.column}; interval: tracks resampled\n")
     elif args.records:
         rows = read_records(args.records)

@@ -205,5 +205,52 @@ TEST(TrackAccumulationConfig, RejectsBadValuesNamingTheKey) {
   c = {};
   c.max_tracks = 0;
   expectError(c, "max_tracks");
+  c = {};
+  c.max_size_change = 0;
+  expectError(c, "max_size_change");
+  c = {};
+  c.max_heading_change_deg = std::nan("");
+  expectError(c, "max_heading_change_deg");
+  c = {};
+  c.max_speed_mps = -5;
+  expectError(c, "max_speed_mps");
+  c = {};
+  c.max_tracks = 0;
   EXPECT_THROW(lc::TrackAccumulator{c}, std::invalid_argument);
+}
+
+// A track id that now names another car (a tracker's identity switch, a reused id) starts the
+// track afresh: another size, a heading turned end for end, a centre that jumped. A car that
+// drives and turns as cars do keeps its memory.
+TEST(TrackAccumulator, AnotherCarUnderTheSameIdStartsAfresh) {
+  const lc::OrientedBox first = carBox(10.0, 4.0, 0.2);
+  const lc::PointCloud front = inSensorFrame(bodyPoints(200, true, 1), first);
+  auto secondSweep = [&](const lc::OrientedBox& box) {
+    lc::TrackAccumulator accumulator(enabled());
+    accumulator.accumulate(3, front, first, 10.0);
+    return accumulator.accumulate(3, inSensorFrame(bodyPoints(150, false, 2), box), box, 10.1);
+  };
+  lc::OrientedBox driven = carBox(11.2, 4.1, 0.25);  // 12 m/s, 3 degrees: the same car
+  driven.length = 4.6;
+  EXPECT_EQ(secondSweep(driven).sweeps, 2u);
+  lc::OrientedBox bus = first;
+  bus.length = 11.0;
+  lc::OrientedBox flipped = first;
+  flipped.yaw += M_PI;
+  lc::OrientedBox jumped = first;
+  jumped.center.x() += 9.5;  // beyond 1 m + 70 m/s x 0.1 s
+  for (const auto& other : {bus, flipped, jumped}) {
+    const auto r = secondSweep(other);
+    EXPECT_EQ(r.sweeps, 1u);
+    EXPECT_EQ(r.points.size(), 150u) << "the other car's points only";
+  }
+  lc::OrientedBox wrapped = first;  // a heading across +-pi is not a turn
+  wrapped.yaw = first.yaw + 2 * M_PI - 0.01;
+  EXPECT_EQ(secondSweep(wrapped).sweeps, 2u);
+  lc::TrackAccumulator accumulator(enabled());  // after a 2 s gap the car may be 20 m on
+  accumulator.accumulate(3, front, first, 10.0);
+  const lc::OrientedBox later = carBox(30.0, 4.0, 0.2);
+  EXPECT_EQ(accumulator.accumulate(3, inSensorFrame(bodyPoints(150, false, 2), later), later, 12.0)
+                .sweeps,
+            2u);
 }

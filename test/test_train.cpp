@@ -320,6 +320,23 @@ TEST(Trainer, AFineTuneStartsFromTheGivenModel) {
   EXPECT_EQ(mb.init_model, first.model_path);
   EXPECT_EQ(mb.steps, 1);
   EXPECT_TRUE(ma.init_model.empty());
+  // Interrupted and resumed, a fine-tune is the uninterrupted one: it resumes from its
+  // checkpoint's weights, not from init_model's again.
+  const fs::path c = freshRunDir("lc_train_tuned_whole_");
+  const fs::path d = freshRunDir("lc_train_tuned_part_");
+  TrainConfig whole = base;
+  whole.out_dir = c.string();
+  whole.seed = 7;
+  whole.steps = 6;
+  whole.init_model = first.model_path;
+  TrainConfig part = whole;
+  part.out_dir = d.string();
+  part.stop_after = 3;
+  train(whole, false);
+  train(part, false);
+  part.stop_after = 0;
+  train(part, true);
+  EXPECT_EQ(losses(c / "log.csv"), losses(d / "log.csv"));
   tuned.out_dir = freshRunDir("lc_train_tuned_bad_").string();
   tuned.network.coarse_points = 16;
   try {
@@ -336,7 +353,7 @@ TEST(Trainer, AFineTuneStartsFromTheGivenModel) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("init_model"), std::string::npos) << e.what();
   }
-  for (const auto& dir : {a, b, fs::path(tuned.out_dir)})
+  for (const auto& dir : {a, b, c, d, fs::path(tuned.out_dir)})
     fs::remove_all(dir);
 }
 

@@ -21,11 +21,16 @@ void TrackAccumulationConfig::validate() const {
     throw std::invalid_argument("max_points must be >= 1, got 0");
   if (max_tracks < 1)
     throw std::invalid_argument("max_tracks must be >= 1, got 0");
+  positive(max_size_change, "max_size_change");
+  positive(max_heading_change_deg, "max_heading_change_deg");
+  positive(max_speed_mps, "max_speed_mps");
 }
 
 bool TrackAccumulationConfig::operator==(const TrackAccumulationConfig& o) const {
   return enabled == o.enabled && voxel_size == o.voxel_size && window_s == o.window_s &&
-         max_points == o.max_points && max_tracks == o.max_tracks;
+         max_points == o.max_points && max_tracks == o.max_tracks &&
+         max_size_change == o.max_size_change &&
+         max_heading_change_deg == o.max_heading_change_deg && max_speed_mps == o.max_speed_mps;
 }
 
 TrackAccumulator::TrackAccumulator(TrackAccumulationConfig config) : config_(config) {
@@ -63,6 +68,23 @@ TrackAccumulator::Memory& TrackAccumulator::memoryOf(std::int64_t track_id, doub
   }
   it->second.last_use = ++counter_;
   return it->second;
+}
+
+bool TrackAccumulator::sameCar(const Memory& m, const OrientedBox& box, double stamp_s) const {
+  if (m.sweeps.empty())
+    return true;  // nothing remembered to mistake
+  const OrientedBox& last = m.latest_box;
+  auto sizeChanged = [this](double before, double now) {
+    return std::abs(now - before) > config_.max_size_change * before;
+  };
+  if (sizeChanged(last.length, box.length) || sizeChanged(last.width, box.width) ||
+      sizeChanged(last.height, box.height))
+    return false;
+  const double turn = std::abs(std::remainder(box.yaw - last.yaw, 2 * M_PI));
+  if (turn > config_.max_heading_change_deg * M_PI / 180)
+    return false;
+  const double seconds = stamp_s - m.latest_stamp_s;
+  return (box.center - last.center).norm() <= 1.0 + config_.max_speed_mps * seconds;
 }
 
 void TrackAccumulator::trim(Memory& m, double stamp_s) const {
@@ -103,6 +125,11 @@ TrackAccumulator::Result TrackAccumulator::accumulate(std::int64_t track_id,
                                                       const OrientedBox& box, double stamp_s) {
   std::lock_guard<std::mutex> lock(mutex_);
   Memory& m = memoryOf(track_id, stamp_s);
+  if (!sameCar(m, box, stamp_s)) {
+    const std::uint64_t use = m.last_use;
+    m = Memory{};  // another car under this id: what was remembered is not its past
+    m.last_use = use;
+  }
   trim(m, stamp_s);
   std::vector<std::pair<Voxel, Eigen::Vector3d>> in_box;
   in_box.reserve(points.size());
@@ -133,6 +160,7 @@ TrackAccumulator::Result TrackAccumulator::accumulate(std::int64_t track_id,
     ++m.sweeps[stamp_s];
   }
   m.latest_stamp_s = stamp_s;
+  m.latest_box = box;
   trim(m, stamp_s);
   return r;
 }

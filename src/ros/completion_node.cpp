@@ -141,6 +141,10 @@ void readTrackAccumulation(const ros::NodeHandle& pnh, TrackAccumulationConfig& 
   a.window_s = readParam(pnh, "track_accumulation_window_s", a.window_s);
   a.voxel_size = readParam(pnh, "track_accumulation_voxel_size", a.voxel_size);
   a.max_points = readCount(pnh, "track_accumulation_max_points", a.max_points, 1);
+  a.max_size_change = readParam(pnh, "track_accumulation_max_size_change", a.max_size_change);
+  a.max_heading_change_deg =
+      readParam(pnh, "track_accumulation_max_heading_change_deg", a.max_heading_change_deg);
+  a.max_speed_mps = readParam(pnh, "track_accumulation_max_speed_mps", a.max_speed_mps);
   try {
     a.validate();
   } catch (const std::invalid_argument& e) {

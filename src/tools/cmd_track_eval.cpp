@@ -96,24 +96,33 @@ nlohmann::json ageSummary(const std::vector<TrackRecord>& records, std::size_t l
 
 /// A tracker's jitter: each sweep's box moved along and across itself and turned, independently
 /// (normal, standard deviations in metres and degrees), the pessimistic case of an unsmoothed
-/// tracker.
+/// tracker; and, with flip_probability, its heading turned end for end (a tracker that loses
+/// front and back: the accumulator's identity check restarts the track then).
 struct BoxJitter {
   double center_m = 0, yaw_deg = 0;
+  double flip_probability = 0;
   std::uint64_t seed = 1;
   void validate() const {
     if (!(std::isfinite(center_m) && center_m >= 0) || !(std::isfinite(yaw_deg) && yaw_deg >= 0))
       throw UserError("--box-jitter-center and --box-jitter-yaw must be finite and >= 0");
+    if (!(flip_probability >= 0 && flip_probability <= 1))
+      throw UserError("--box-flip-probability must be in [0, 1], got " +
+                      std::to_string(flip_probability));
   }
 };
 
 OrientedBox jittered(const OrientedBox& box, const BoxJitter& jitter, std::mt19937_64& rng) {
-  if (jitter.center_m == 0 && jitter.yaw_deg == 0)
-    return box;
-  std::normal_distribution<double> unit(0.0, 1.0);
   OrientedBox out = box;
-  out.center =
-      box.fromBox(Eigen::Vector3d(jitter.center_m * unit(rng), jitter.center_m * unit(rng), 0.0));
-  out.yaw += jitter.yaw_deg * M_PI / 180.0 * unit(rng);
+  if (jitter.center_m > 0 || jitter.yaw_deg > 0) {
+    std::normal_distribution<double> unit(0.0, 1.0);
+    out.center =
+        box.fromBox(Eigen::Vector3d(jitter.center_m * unit(rng), jitter.center_m * unit(rng), 0.0));
+    out.yaw += jitter.yaw_deg * M_PI / 180.0 * unit(rng);
+  }
+  // A draw of its own only when asked for, so that the jitter's draws stay those without it.
+  if (jitter.flip_probability > 0 &&
+      std::uniform_real_distribution<double>(0.0, 1.0)(rng) < jitter.flip_probability)
+    out.yaw += M_PI;
   return out;
 }
 
@@ -241,6 +250,12 @@ Command addTrackEvalCommand(CLI::App& app) {
                   "standard deviation, m (default 0: the true box; the crop stays the true box's)");
   cmd->add_option("--box-jitter-yaw", opt->jitter.yaw_deg,
                   "... and turned by this standard deviation, degrees (default 0)");
+  cmd->add_option("--box-flip-probability", opt->jitter.flip_probability,
+                  "... and its heading turned end for end with this probability per sweep "
+                  "(default 0)");
+  cmd->add_option("--max-heading-change", opt->accumulation.max_heading_change_deg,
+                  "Accumulation's identity check: degrees a track's box may turn between sweeps "
+                  "(default 45, the node's; 180 switches the heading check off)");
   cmd->add_option("--complete-surface", opt->complete_surface,
                   "Score against the true car's visible surface (visible, default) or every "
                   "triangle (mesh)")
@@ -302,6 +317,8 @@ Command addTrackEvalCommand(CLI::App& app) {
                {"max_accumulated", opt->accumulation.max_points},
                {"box_jitter_center_m", opt->jitter.center_m},
                {"box_jitter_yaw_deg", opt->jitter.yaw_deg},
+               {"box_flip_probability", opt->jitter.flip_probability},
+               {"max_heading_change_deg", opt->accumulation.max_heading_change_deg},
                {"all", ageSummary(records, 1, 1000000)},
                {"by_track_sweeps", ages}});
     return kOk;

@@ -6,7 +6,10 @@
 ///
 /// The memory lives in each track's box frame (OrientedBox::toBox: metres, origin at the box
 /// centre, x along its length), so it follows a moving car as far as its boxes do; a box that
-/// jumps (a tracker's error) misplaces the older points by the jump.
+/// jumps (a tracker's error) misplaces the older points by the jump. A box that cannot be the
+/// same car's a sweep later (another size, a heading turned too far, a centre moved too fast: a
+/// tracker's identity switch or a reused track id) starts the track afresh, so one car's points
+/// are never completed as another's.
 #include <cstdint>
 #include <map>
 #include <mutex>
@@ -35,6 +38,17 @@ struct TrackAccumulationConfig {
   /// Tracks remembered at most (the least recently seen forgotten; a track not seen within the
   /// window is forgotten anyway). A full track holds ~90 bytes per point (0.35 MB at 4,096).
   std::size_t max_tracks = 256;
+  /// The identity check between a track's consecutive boxes (a failed one starts it afresh).
+  /// Relative change of the box's length, width or height at most (0.25: a 4.5 m box between
+  /// 3.6 and 5.6 m; tracklets keep one size, a tracker's boxes vary a few percent).
+  double max_size_change = 0.25;
+  /// Degrees the heading may turn between two boxes of a track at most, either way (a heading
+  /// flipped end for end would mirror the memory; a car turns about 3 degrees per 0.1 s).
+  double max_heading_change_deg = 45;
+  /// Metres per second the box centre may move at most, plus 1 m, in the frame the boxes are
+  /// given in (a sensor frame adds the ego's speed: two cars passing at 125 km/h each close at
+  /// 70 m/s, 8 m a sweep at 10 Hz).
+  double max_speed_mps = 70;
   /// Throws std::invalid_argument ("<key> must be ..., got <value>") on a bad value.
   void validate() const;
   /// Every field equal (the pipeline keeps its memories under an unchanged config).
@@ -69,7 +83,10 @@ class TrackAccumulator {
     double latest_stamp_s = 0;
     std::map<double, int> sweeps;  ///< stamps of the sweeps with points kept, and their counts
     std::map<Voxel, std::pair<Eigen::Vector3d, double>> voxels;  ///< box frame point and stamp
+    OrientedBox latest_box;  ///< of the latest sweep (when `sweeps` is not empty)
   };
+  /// Whether `box` at `stamp_s` can be the car of `memory`'s latest box (the identity check).
+  bool sameCar(const Memory& memory, const OrientedBox& box, double stamp_s) const;
   Voxel voxelOf(const Eigen::Vector3d& box_point) const;
   /// Drops points older than the window, then the oldest while more than max_points are kept.
   void trim(Memory& memory, double stamp_s) const;
