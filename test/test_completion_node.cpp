@@ -593,8 +593,8 @@ bool completedOk(const Quality& q) {
 }
 
 /// track_accumulation switched on: a track's second sweep is completed with its first sweep's
-/// points (in the box frame), a stamp earlier than the track's latest starts it afresh, and
-/// switched off again each sweep stands alone.
+/// points (in the box frame), a heading flipped end for end or a stamp earlier than the track's
+/// latest starts it afresh, and switched off again each sweep stands alone.
 template <typename Reconfigure>
 void expectTrackAccumulation(ros::NodeHandle& nh, Reconfigure& reconfigure, std::mutex& m,
                              const std::vector<Quality>& received) {
@@ -602,11 +602,16 @@ void expectTrackAccumulation(ros::NodeHandle& nh, Reconfigure& reconfigure, std:
   ASSERT_TRUE(waitForSubscriber(pub, 10)) << "the node does not subscribe to /objects";
   reconfigure({{"track_accumulation_window_s", 3.0}}, {{"track_accumulation", true}});
   const ros::Time start = ros::Time::now();
-  auto sweep = [&](const sensor_msgs::PointCloud2& cloud, double seconds) -> Quality {
+  auto sweep = [&](const sensor_msgs::PointCloud2& cloud, double seconds,
+                   bool flipped = false) -> Quality {
     lidar_completion::SegmentedObjectArray message;
     message.header.frame_id = "velo_link";
     message.header.stamp = start + ros::Duration(seconds);
     lidar_completion::SegmentedObject o = carObject(message.header, 300);
+    if (flipped) {  // the heading turned end for end: the identity check restarts the track
+      o.box_pose.orientation.w = 0;
+      o.box_pose.orientation.z = 1;
+    }
     o.cloud = cloud;
     o.cloud.header = message.header;
     message.objects.push_back(o);
@@ -629,6 +634,9 @@ void expectTrackAccumulation(ros::NodeHandle& nh, Reconfigure& reconfigure, std:
   EXPECT_GT(q.points_accumulated, 100u) << "the first sweep's points, one per 15 cm voxel";
   EXPECT_LE(q.points_accumulated, 256u) << "track_accumulation_max_points";
   EXPECT_EQ(q.sweeps_accumulated, 2u);
+  q = sweep(sideAndFront(600), 0.2, true);
+  ASSERT_TRUE(completedOk(q)) << q.status_text;
+  EXPECT_EQ(q.points_accumulated, 0u) << "another car under the track's id";
   q = sweep(validCloud(300), -5.0);  // the clock went back: a bag replayed from its start
   EXPECT_EQ(q.points_accumulated, 0u);
   reconfigure({}, {{"track_accumulation", false}});

@@ -188,6 +188,7 @@ TEST(Pipeline, TrackAccumulationCompletesWhatTheTrackHasSeen) {
   EXPECT_EQ(second.points_in, rear.size());
   EXPECT_EQ(second.points_accumulated, seen.size() - rear.size());
   EXPECT_EQ(second.sweeps_accumulated, 2u);
+  EXPECT_FALSE(second.track_restarted);
   EXPECT_EQ(second.points_measured, seen.size()) << "kept points are what was completed";
   const ObjectResult reference = plain.process(seen, after, -1, 1.1);
   ASSERT_TRUE(reference.completedOk()) << reference.message;
@@ -207,6 +208,11 @@ TEST(Pipeline, TrackAccumulationCompletesWhatTheTrackHasSeen) {
   shorter.window_s = 1.0;
   accumulating.setTrackAccumulation(shorter);  // changed: every track starts afresh
   EXPECT_EQ(accumulating.process(rear, after, 3, 1.4).points_accumulated, 0u);
+  OrientedBox flipped = after;  // another car under the same id: the memory is dropped
+  flipped.yaw += M_PI;
+  const ObjectResult other = accumulating.process(rear, flipped, 3, 1.5);
+  EXPECT_TRUE(other.track_restarted);
+  EXPECT_EQ(other.points_accumulated, 0u);
   shorter.voxel_size = -1;
   EXPECT_THROW(accumulating.setTrackAccumulation(shorter), std::invalid_argument);
 }

@@ -233,6 +233,7 @@ TEST(TrackAccumulator, AnotherCarUnderTheSameIdStartsAfresh) {
   lc::OrientedBox driven = carBox(11.2, 4.1, 0.25);  // 12 m/s, 3 degrees: the same car
   driven.length = 4.6;
   EXPECT_EQ(secondSweep(driven).sweeps, 2u);
+  EXPECT_FALSE(secondSweep(driven).restarted);
   lc::OrientedBox bus = first;
   bus.length = 11.0;
   lc::OrientedBox flipped = first;
@@ -242,6 +243,7 @@ TEST(TrackAccumulator, AnotherCarUnderTheSameIdStartsAfresh) {
   for (const auto& other : {bus, flipped, jumped}) {
     const auto r = secondSweep(other);
     EXPECT_EQ(r.sweeps, 1u);
+    EXPECT_TRUE(r.restarted);
     EXPECT_EQ(r.points.size(), 150u) << "the other car's points only";
   }
   lc::OrientedBox wrapped = first;  // a heading across +-pi is not a turn

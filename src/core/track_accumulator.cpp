@@ -125,10 +125,12 @@ TrackAccumulator::Result TrackAccumulator::accumulate(std::int64_t track_id,
                                                       const OrientedBox& box, double stamp_s) {
   std::lock_guard<std::mutex> lock(mutex_);
   Memory& m = memoryOf(track_id, stamp_s);
+  Result r;
   if (!sameCar(m, box, stamp_s)) {
     const std::uint64_t use = m.last_use;
     m = Memory{};  // another car under this id: what was remembered is not its past
     m.last_use = use;
+    r.restarted = true;
   }
   trim(m, stamp_s);
   std::vector<std::pair<Voxel, Eigen::Vector3d>> in_box;
@@ -139,7 +141,6 @@ TrackAccumulator::Result TrackAccumulator::accumulate(std::int64_t track_id,
     in_box.emplace_back(voxelOf(q), q);
     occupied.insert(in_box.back().first);
   }
-  Result r;
   r.points = points;
   std::set<double> contributing{stamp_s};
   for (const auto& [voxel, entry] : m.voxels) {

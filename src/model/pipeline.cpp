@@ -202,6 +202,7 @@ CompletionPipeline::Prepared CompletionPipeline::prepare(const PointCloud& point
     p.use_accumulated = true;
     p.r.points_accumulated = p.accumulated.size() - points.size();
     p.r.sweeps_accumulated = seen.sweeps;
+    p.r.track_restarted = seen.restarted;
   }
   try {
     p.frame = CanonicalFrame::fromBox(p.r.box);

@@ -594,6 +594,13 @@ void CompletionNode::fillOutputs(const Job& job, const std::vector<Input>& input
     const ObjectResult& r = slots[k].result;
     const lidar_completion::CompletionQuality q = qualityOf(r, job.arrival);
     diagnostics->objects.push_back(q);
+    if (r.track_restarted) {
+      ++tally->track_restarts;
+      ROS_INFO_THROTTLE(10,
+                        "completion: track %lld restarted its accumulation: its box is not the "
+                        "previous car's (size, heading or a jump; ~track_accumulation_max_*)",
+                        static_cast<long long>(inputs[k].track_id));
+    }
     if (!r.completedOk()) {
       ++tally->errors[statusName(r.status)];
       continue;
@@ -616,6 +623,7 @@ void CompletionNode::record(const Tally& tally) {
   ++messages_;
   objects_ok_ += tally.ok;
   skipped_class_ += tally.skipped_class;
+  track_restarts_ += tally.track_restarts;
   gate_within_ += tally.within;
   gate_exceeded_ += tally.exceeded;
   mmd_stale_ += tally.stale;
@@ -679,6 +687,7 @@ void CompletionNode::produceDiagnostics(diagnostic_updater::DiagnosticStatusWrap
   status.add("dropped inputs", dropped_ + dropped_unseen_);
   status.add("dropped objects (in inputs the node dropped)", dropped_objects_);
   status.add("dropped inputs unseen (roscpp's subscriber queue)", dropped_unseen_);
+  status.add("track accumulation restarts (identity check)", track_restarts_);
   status.add("latency p50 ms", latency.p50);
   status.add("latency p99 ms", latency.p99);
   status.add("mmd gate within", gate_within_);

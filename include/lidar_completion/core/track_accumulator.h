@@ -66,6 +66,9 @@ class TrackAccumulator {
     /// in no voxel this sweep occupies, in the frame of `points` under `box`.
     PointCloud points;
     std::size_t sweeps = 1;  ///< sweeps that gave `points` a point, this one included
+    /// The identity check failed: `box` could not be the track's previous car's, and what the
+    /// track had remembered was dropped (a tracker's identity switch, a flipped heading).
+    bool restarted = false;
   };
   /// Adds one sweep's points of `track_id` (any frame in which `box` is given; finite, as the
   /// caller has checked) and returns what the track has seen. A stamp earlier than the track's

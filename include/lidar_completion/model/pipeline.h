@@ -104,6 +104,9 @@ struct ObjectResult {
   /// With track_accumulation: points of the track's earlier sweeps completed with this sweep's
   /// points_in, and the sweeps they came from (this one included); else 0 and 1.
   std::size_t points_accumulated = 0, sweeps_accumulated = 1;
+  /// With track_accumulation: the track's box could not be its previous car's (the identity
+  /// check, TrackAccumulationConfig::max_*), so its memory was dropped before this sweep.
+  bool track_restarted = false;
   double latency_ms = 0;    ///< all of process()
   double inference_ms = 0;  ///< the network alone
   double metrics_ms = 0;    ///< Fidelity, MMD and Consistency
