@@ -413,6 +413,8 @@ TEST(Completion, ParametersOfTheWrongTypeOrOutOfRangeAreRefusedByName) {
       {"track_accumulation_max_size_change", XmlRpc::XmlRpcValue(0.0)},
       {"track_accumulation_max_heading_change_deg", XmlRpc::XmlRpcValue(-1.0)},
       {"track_accumulation_max_speed_mps", XmlRpc::XmlRpcValue("fast")},
+      {"track_accumulation_max_box_jitter_m", XmlRpc::XmlRpcValue(-0.1)},
+      {"track_accumulation_max_box_jitter_deg", XmlRpc::XmlRpcValue("some")},
       {"classes", XmlRpc::XmlRpcValue("Car")}};
   for (std::size_t k = 0; k < cases.size(); ++k) {
     const Case& c = cases[k];

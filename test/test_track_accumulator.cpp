@@ -215,6 +215,12 @@ TEST(TrackAccumulationConfig, RejectsBadValuesNamingTheKey) {
   c.max_speed_mps = -5;
   expectError(c, "max_speed_mps");
   c = {};
+  c.max_box_jitter_m = -0.1;
+  expectError(c, "max_box_jitter_m");
+  c = {};
+  c.max_box_jitter_deg = std::nan("");
+  expectError(c, "max_box_jitter_deg");
+  c = {};
   c.max_tracks = 0;
   EXPECT_THROW(lc::TrackAccumulator{c}, std::invalid_argument);
 }
@@ -255,4 +261,55 @@ TEST(TrackAccumulator, AnotherCarUnderTheSameIdStartsAfresh) {
   EXPECT_EQ(accumulator.accumulate(3, inSensorFrame(bodyPoints(150, false, 2), later), later, 12.0)
                 .sweeps,
             2u);
+}
+
+// The jitter gate: a car that drives and turns smoothly keeps accumulating; boxes that jump
+// about from sweep to sweep (centre or heading) hold the memory back until they steady again,
+// and with both bounds 0 the gate is off.
+TEST(TrackAccumulator, JitteryBoxesHoldTheMemoryBackUntilTheySteady) {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  auto drive = [&](lc::TrackAccumulator& accumulator, int from, int to, double centre_sigma,
+                   double yaw_sigma_deg) {
+    std::vector<lc::TrackAccumulator::Result> results;
+    for (int k = from; k < to; ++k) {
+      const double t = 0.1 * k;  // 8 m/s along x, turning at 5 degrees per second
+      lc::OrientedBox box = carBox(5.0 + 8.0 * t, 2.0 + 0.3 * t * t, 0.087 * t);
+      box.center.x() += centre_sigma * noise(rng);
+      box.center.y() += centre_sigma * noise(rng);
+      box.yaw += yaw_sigma_deg * M_PI / 180 * noise(rng);
+      results.push_back(
+          accumulator.accumulate(4, inSensorFrame(bodyPoints(60, k % 2 == 0, k), box), box, t));
+    }
+    return results;
+  };
+  auto gated = [](const std::vector<lc::TrackAccumulator::Result>& results, std::size_t from) {
+    std::size_t n = 0;
+    for (std::size_t k = from; k < results.size(); ++k)
+      n += results[k].jitter_gated;
+    return n;
+  };
+  lc::TrackAccumulator smooth(enabled());
+  const auto steady = drive(smooth, 0, 30, 0.0, 0.0);
+  EXPECT_EQ(gated(steady, 0), 0u);
+  EXPECT_GT(steady.back().sweeps, 3u);
+  lc::TrackAccumulator shaky(enabled());
+  const auto moved = drive(shaky, 0, 20, 0.2, 0.0);
+  EXPECT_EQ(gated(moved, 0), gated(moved, 5)) << "too few boxes to judge before the 6th";
+  EXPECT_GE(gated(moved, 8), 11u);
+  for (std::size_t k = 8; k < moved.size(); ++k) {
+    if (moved[k].jitter_gated) {
+      EXPECT_EQ(moved[k].sweeps, 1u);
+      EXPECT_EQ(moved[k].points.size(), 60u) << "this sweep's points alone";
+    }
+  }
+  const auto settled = drive(shaky, 20, 35, 0.0, 0.0);
+  EXPECT_FALSE(settled.back().jitter_gated) << "12 steady boxes later";
+  EXPECT_GT(settled.back().sweeps, 3u) << "what was remembered meanwhile is used again";
+  lc::TrackAccumulator turning(enabled());
+  EXPECT_GE(gated(drive(turning, 0, 20, 0.0, 5.0), 8), 11u) << "heading jitter";
+  lc::TrackAccumulationConfig off = enabled();
+  off.max_box_jitter_m = off.max_box_jitter_deg = 0;
+  lc::TrackAccumulator ungated(off);
+  EXPECT_EQ(gated(drive(ungated, 0, 20, 0.2, 5.0), 0), 0u);
 }

@@ -24,13 +24,21 @@ void TrackAccumulationConfig::validate() const {
   positive(max_size_change, "max_size_change");
   positive(max_heading_change_deg, "max_heading_change_deg");
   positive(max_speed_mps, "max_speed_mps");
+  auto nonNegative = [](double v, const char* key) {
+    if (!(std::isfinite(v) && v >= 0))
+      throw std::invalid_argument(std::string(key) + " must be finite and >= 0 (0: off), got " +
+                                  std::to_string(v));
+  };
+  nonNegative(max_box_jitter_m, "max_box_jitter_m");
+  nonNegative(max_box_jitter_deg, "max_box_jitter_deg");
 }
 
 bool TrackAccumulationConfig::operator==(const TrackAccumulationConfig& o) const {
   return enabled == o.enabled && voxel_size == o.voxel_size && window_s == o.window_s &&
          max_points == o.max_points && max_tracks == o.max_tracks &&
          max_size_change == o.max_size_change &&
-         max_heading_change_deg == o.max_heading_change_deg && max_speed_mps == o.max_speed_mps;
+         max_heading_change_deg == o.max_heading_change_deg && max_speed_mps == o.max_speed_mps &&
+         max_box_jitter_m == o.max_box_jitter_m && max_box_jitter_deg == o.max_box_jitter_deg;
 }
 
 TrackAccumulator::TrackAccumulator(TrackAccumulationConfig config) : config_(config) {
@@ -87,6 +95,32 @@ bool TrackAccumulator::sameCar(const Memory& m, const OrientedBox& box, double s
   return (box.center - last.center).norm() <= 1.0 + config_.max_speed_mps * seconds;
 }
 
+bool TrackAccumulator::jittery(const Memory& m) const {
+  // Each box against the straight line through the two before it: smooth motion leaves
+  // ~a dt^2 (millimetres at 10 Hz), independent noise of deviation s leaves s sqrt(1 + (1 + r)^2
+  // + r^2) per axis, r the ratio of the two time steps.
+  constexpr std::size_t kMinResiduals = 4;  // fewer: too noisy an estimate to hold back on
+  if (m.boxes.size() < kMinResiduals + 2)
+    return false;
+  double centre = 0, heading = 0;
+  for (std::size_t k = 2; k < m.boxes.size(); ++k) {
+    const BoxSample &a = m.boxes[k - 2], &b = m.boxes[k - 1], &c = m.boxes[k];
+    const double r = (c.stamp_s - b.stamp_s) / std::max(b.stamp_s - a.stamp_s, 1e-6);
+    const double gain = 1 + (1 + r) * (1 + r) + r * r;
+    const Eigen::Vector3d predicted = b.center + r * (b.center - a.center);
+    centre += (c.center - predicted).head<2>().squaredNorm() / (2 * gain);
+    const double turn_ab = std::remainder(b.yaw - a.yaw, 2 * M_PI);
+    const double turn_bc = std::remainder(c.yaw - b.yaw, 2 * M_PI);
+    heading += std::pow(turn_bc - r * turn_ab, 2) / gain;
+  }
+  const double n = static_cast<double>(m.boxes.size() - 2);
+  const bool centre_jitters =
+      config_.max_box_jitter_m > 0 && std::sqrt(centre / n) > config_.max_box_jitter_m;
+  const bool heading_jitters = config_.max_box_jitter_deg > 0 &&
+                               std::sqrt(heading / n) > config_.max_box_jitter_deg * M_PI / 180;
+  return centre_jitters || heading_jitters;
+}
+
 void TrackAccumulator::trim(Memory& m, double stamp_s) const {
   const double oldest_kept = stamp_s - config_.window_s;
   std::size_t excess = 0;
@@ -132,6 +166,10 @@ TrackAccumulator::Result TrackAccumulator::accumulate(std::int64_t track_id,
     m.last_use = use;
     r.restarted = true;
   }
+  m.boxes.push_back({stamp_s, box.center, box.yaw});
+  while (m.boxes.size() > 12 || m.boxes.front().stamp_s < stamp_s - config_.window_s)
+    m.boxes.pop_front();
+  r.jitter_gated = jittery(m);
   trim(m, stamp_s);
   std::vector<std::pair<Voxel, Eigen::Vector3d>> in_box;
   in_box.reserve(points.size());
@@ -144,7 +182,7 @@ TrackAccumulator::Result TrackAccumulator::accumulate(std::int64_t track_id,
   r.points = points;
   std::set<double> contributing{stamp_s};
   for (const auto& [voxel, entry] : m.voxels) {
-    if (occupied.count(voxel))
+    if (r.jitter_gated || occupied.count(voxel))
       continue;
     r.points.push_back(box.fromBox(entry.first));
     contributing.insert(entry.second);

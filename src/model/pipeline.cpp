@@ -203,6 +203,7 @@ CompletionPipeline::Prepared CompletionPipeline::prepare(const PointCloud& point
     p.r.points_accumulated = p.accumulated.size() - points.size();
     p.r.sweeps_accumulated = seen.sweeps;
     p.r.track_restarted = seen.restarted;
+    p.r.track_jitter_gated = seen.jitter_gated;
   }
   try {
     p.frame = CanonicalFrame::fromBox(p.r.box);

@@ -145,6 +145,9 @@ void readTrackAccumulation(const ros::NodeHandle& pnh, TrackAccumulationConfig& 
   a.max_heading_change_deg =
       readParam(pnh, "track_accumulation_max_heading_change_deg", a.max_heading_change_deg);
   a.max_speed_mps = readParam(pnh, "track_accumulation_max_speed_mps", a.max_speed_mps);
+  a.max_box_jitter_m = readParam(pnh, "track_accumulation_max_box_jitter_m", a.max_box_jitter_m);
+  a.max_box_jitter_deg =
+      readParam(pnh, "track_accumulation_max_box_jitter_deg", a.max_box_jitter_deg);
   try {
     a.validate();
   } catch (const std::invalid_argument& e) {
@@ -601,6 +604,7 @@ void CompletionNode::fillOutputs(const Job& job, const std::vector<Input>& input
                         "previous car's (size, heading or a jump; ~track_accumulation_max_*)",
                         static_cast<long long>(inputs[k].track_id));
     }
+    tally->track_jitter_gated += r.track_jitter_gated;
     if (!r.completedOk()) {
       ++tally->errors[statusName(r.status)];
       continue;
@@ -624,6 +628,7 @@ void CompletionNode::record(const Tally& tally) {
   objects_ok_ += tally.ok;
   skipped_class_ += tally.skipped_class;
   track_restarts_ += tally.track_restarts;
+  track_jitter_gated_ += tally.track_jitter_gated;
   gate_within_ += tally.within;
   gate_exceeded_ += tally.exceeded;
   mmd_stale_ += tally.stale;
@@ -688,6 +693,7 @@ void CompletionNode::produceDiagnostics(diagnostic_updater::DiagnosticStatusWrap
   status.add("dropped objects (in inputs the node dropped)", dropped_objects_);
   status.add("dropped inputs unseen (roscpp's subscriber queue)", dropped_unseen_);
   status.add("track accumulation restarts (identity check)", track_restarts_);
+  status.add("track accumulation held back (box jitter)", track_jitter_gated_);
   status.add("latency p50 ms", latency.p50);
   status.add("latency p99 ms", latency.p99);
   status.add("mmd gate within", gate_within_);

@@ -256,6 +256,12 @@ Command addTrackEvalCommand(CLI::App& app) {
   cmd->add_option("--max-heading-change", opt->accumulation.max_heading_change_deg,
                   "Accumulation's identity check: degrees a track's box may turn between sweeps "
                   "(default 45, the node's; 180 switches the heading check off)");
+  cmd->add_option("--max-box-jitter", opt->accumulation.max_box_jitter_m,
+                  "Accumulation's jitter gate: box centre jitter (m, per horizontal axis) above "
+                  "which a track is completed from its sweep alone (default 0.07, the node's; 0: "
+                  "off)");
+  cmd->add_option("--max-box-jitter-deg", opt->accumulation.max_box_jitter_deg,
+                  "... and heading jitter, degrees (default 1.5; 0: off)");
   cmd->add_option("--complete-surface", opt->complete_surface,
                   "Score against the true car's visible surface (visible, default) or every "
                   "triangle (mesh)")
@@ -319,6 +325,8 @@ Command addTrackEvalCommand(CLI::App& app) {
                {"box_jitter_yaw_deg", opt->jitter.yaw_deg},
                {"box_flip_probability", opt->jitter.flip_probability},
                {"max_heading_change_deg", opt->accumulation.max_heading_change_deg},
+               {"max_box_jitter_m", opt->accumulation.max_box_jitter_m},
+               {"max_box_jitter_deg", opt->accumulation.max_box_jitter_deg},
                {"all", ageSummary(records, 1, 1000000)},
                {"by_track_sweeps", ages}});
     return kOk;

@@ -26,3 +26,26 @@ done
 scripts/track_gain.py --base $I/flip01_nocheck.csv,$I/flip01_nocheck_5.csv --new $I/flip01.csv,$I/flip01_5.csv > $I/flip_check_gain.md
 scripts/track_gain.py $I/flip01.csv $I/flip01_5.csv > $I/flip_with_check.md
 scripts/track_gain.py $I/flip01_nocheck.csv $I/flip01_nocheck_5.csv > $I/flip_without_check.md
+# The jitter gate on validation drive 2 and test drive 3, with it (the default) and without it
+# (--max-box-jitter 0 --max-box-jitter-deg 0); validation 2 at 5 cm / 1 degree without it is
+# session 30's docs/results/s30/register/r_j0.05_1.csv (copied; the 10 cm / 2 degrees rerun
+# without the gate was the same bit for bit as session 30's r_j0.1_2.csv).
+J=$R/jitter
+OFF="--max-box-jitter 0 --max-box-jitter-deg 0"
+run() { local name=$1; shift; $T track-eval --model $M --frames 50 "$@" --records $J/$name.csv > $J/$name.json; }
+run val2_j0_0_gate --source all --split val --seed 2
+run val2_j0.05_1_gate --source all --split val --seed 2 --box-jitter-center 0.05 --box-jitter-yaw 1
+for j in "0.1 2" "0.25 5"; do
+  set -- $j
+  run val2_j$1_$2_gate --source all --split val --seed 2 --box-jitter-center $1 --box-jitter-yaw $2
+  run val2_j$1_$2_nogate --source all --split val --seed 2 --box-jitter-center $1 --box-jitter-yaw $2 $OFF
+done
+for j in "0.05 1" "0.1 2"; do
+  set -- $j
+  run test3_j$1_$2_gate --split test --seed 3 --box-jitter-center $1 --box-jitter-yaw $2
+  run test3_j$1_$2_nogate --split test --seed 3 --box-jitter-center $1 --box-jitter-yaw $2 $OFF
+done
+for n in val2_j0.05_1 val2_j0.1_2 val2_j0.25_5 test3_j0.05_1 test3_j0.1_2; do
+  { scripts/track_gain.py $J/${n}_nogate.csv; scripts/track_gain.py $J/${n}_gate.csv
+    scripts/track_gain.py --base $J/${n}_nogate.csv --new $J/${n}_gate.csv; } > $J/$n.md
+done

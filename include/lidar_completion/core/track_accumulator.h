@@ -11,6 +11,7 @@
 /// tracker's identity switch or a reused track id) starts the track afresh, so one car's points
 /// are never completed as another's.
 #include <cstdint>
+#include <deque>
 #include <map>
 #include <mutex>
 #include <tuple>
@@ -49,6 +50,15 @@ struct TrackAccumulationConfig {
   /// given in (a sensor frame adds the ego's speed: two cars passing at 125 km/h each close at
   /// 70 m/s, 8 m a sweep at 10 Hz).
   double max_speed_mps = 70;
+  /// The jitter gate: a track whose boxes jitter more than this from sweep to sweep is completed
+  /// from its sweep alone (still remembered, so that it accumulates again once its boxes
+  /// steady). The jitter is estimated from the last 10 boxes' deviations from the straight line
+  /// through the two before each (robust to the smooth motion of a car or the ego): the box
+  /// centre's standard deviation per horizontal axis, metres, and the heading's, degrees. Session
+  /// 30 measured accumulation still helping at 5 cm and 1 degree and hurting at 10 cm and 2.
+  /// 0 turns either test off.
+  double max_box_jitter_m = 0.07;
+  double max_box_jitter_deg = 1.5;
   /// Throws std::invalid_argument ("<key> must be ..., got <value>") on a bad value.
   void validate() const;
   /// Every field equal (the pipeline keeps its memories under an unchanged config).
@@ -69,6 +79,8 @@ class TrackAccumulator {
     /// The identity check failed: `box` could not be the track's previous car's, and what the
     /// track had remembered was dropped (a tracker's identity switch, a flipped heading).
     bool restarted = false;
+    /// The jitter gate held the memory back: `points` is this sweep's alone.
+    bool jitter_gated = false;
   };
   /// Adds one sweep's points of `track_id` (any frame in which `box` is given; finite, as the
   /// caller has checked) and returns what the track has seen. A stamp earlier than the track's
@@ -81,13 +93,21 @@ class TrackAccumulator {
 
  private:
   using Voxel = std::tuple<std::int64_t, std::int64_t, std::int64_t>;
+  struct BoxSample {
+    double stamp_s;
+    Eigen::Vector3d center;
+    double yaw;
+  };
   struct Memory {
     std::uint64_t last_use = 0;
     double latest_stamp_s = 0;
     std::map<double, int> sweeps;  ///< stamps of the sweeps with points kept, and their counts
     std::map<Voxel, std::pair<Eigen::Vector3d, double>> voxels;  ///< box frame point and stamp
-    OrientedBox latest_box;  ///< of the latest sweep (when `sweeps` is not empty)
+    OrientedBox latest_box;       ///< of the latest sweep (when `sweeps` is not empty)
+    std::deque<BoxSample> boxes;  ///< the latest boxes, for the jitter gate (at most 12)
   };
+  /// Whether the track's latest boxes jitter beyond max_box_jitter_m or _deg (the jitter gate).
+  bool jittery(const Memory& memory) const;
   /// Whether `box` at `stamp_s` can be the car of `memory`'s latest box (the identity check).
   bool sameCar(const Memory& memory, const OrientedBox& box, double stamp_s) const;
   Voxel voxelOf(const Eigen::Vector3d& box_point) const;

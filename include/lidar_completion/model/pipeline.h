@@ -107,6 +107,9 @@ struct ObjectResult {
   /// With track_accumulation: the track's box could not be its previous car's (the identity
   /// check, TrackAccumulationConfig::max_*), so its memory was dropped before this sweep.
   bool track_restarted = false;
+  /// With track_accumulation: the track's boxes jitter beyond the gate's bounds
+  /// (TrackAccumulationConfig::max_box_jitter_*), so this sweep was completed alone.
+  bool track_jitter_gated = false;
   double latency_ms = 0;    ///< all of process()
   double inference_ms = 0;  ///< the network alone
   double metrics_ms = 0;    ///< Fidelity, MMD and Consistency
