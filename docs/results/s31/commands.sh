@@ -49,3 +49,9 @@ for n in val2_j0.05_1 val2_j0.1_2 val2_j0.25_5 test3_j0.05_1 test3_j0.1_2; do
   { scripts/track_gain.py $J/${n}_nogate.csv; scripts/track_gain.py $J/${n}_gate.csv
     scripts/track_gain.py --base $J/${n}_nogate.csv --new $J/${n}_gate.csv; } > $J/$n.md
 done
+# The identity check on test drive 3 (10% of the boxes flipped), read after the validation drives.
+I=$R/identity
+$T track-eval --model $M --split test --frames 50 --seed 3 --box-flip-probability 0.1 --records $I/test3_flip01.csv > $I/test3_flip01.json
+$T track-eval --model $M --split test --frames 50 --seed 3 --box-flip-probability 0.1 --max-heading-change 180 --records $I/test3_flip01_nocheck.csv > $I/test3_flip01_nocheck.json
+{ scripts/track_gain.py $I/test3_flip01_nocheck.csv; scripts/track_gain.py $I/test3_flip01.csv
+  scripts/track_gain.py --base $I/test3_flip01_nocheck.csv --new $I/test3_flip01.csv; } > $I/test3_flip.md
