@@ -158,10 +158,9 @@ std::vector<std::string> networkLines(const NetworkConfig& network) {
 
 void TrainingRun::initFromModel(const std::string& model_path) {
   const std::string what = "train: init_model " + model_path + ": ";
-  ModelManifest manifest;
-  CompletionNet source = [&] {
+  const ModelManifest manifest = [&] {
     try {
-      return loadNetwork(model_path, manifest);
+      return readCheckedManifest(model_path);
     } catch (const ModelError& e) {
       throw std::invalid_argument(what + e.what());
     }
@@ -176,13 +175,15 @@ void TrainingRun::initFromModel(const std::string& model_path) {
                                   "', the config '" + w + "'): set `network` to the model's");
     }
   }
-  torch::NoGradGuard no_grad;
-  const auto from_parameters = source->named_parameters();
-  for (auto& p : net_->named_parameters())
-    p.value().copy_(from_parameters[p.key()]);
-  const auto from_buffers = source->named_buffers();
-  for (auto& b : net_->named_buffers())
-    b.value().copy_(from_buffers[b.key()]);
+  // Into this run's network, as a checkpoint's weights are (the optimiser keeps its tensors).
+  try {
+    torch::serialize::InputArchive archive;
+    archive.load_from(model_path);
+    net_->load(archive);
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(what +
+                                "the weights do not fit its manifest's network: " + e.what());
+  }
 }
 
 void TrainingRun::mergeViews(long long step, const std::vector<std::size_t>& chosen,
