@@ -61,6 +61,7 @@ catkin_package(
 
 # --- core: geometry, nearest neighbours, metrics, I/O (no ROS, no torch) --------------------
 add_library(lidar_completion_core
+  src/core/box_tracker.cpp
   src/core/canonical_frame.cpp
   src/core/folder_lock.cpp
   src/core/gnuplot.cpp

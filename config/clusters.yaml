@@ -30,3 +30,19 @@ vehicle_box:
   heading_band: 0.5          # the heading is fitted to the lowest half of the cluster's height (the body; cabins are inset)
   heading_min_distance: 0.1  # the L-shape closeness criterion's d0 (m): a far car's returns scatter about its outline
 max_points: 500000           # sweeps with more points are rejected as malformed
+# Track ids for the Cars (core/box_tracker.h), so that the completion node reports Consistency
+# and refreshes MMD per track (docs/RESULTS.md, "The cluster path's tracker").
+tracking:
+  enabled: true
+  boxes: true                # publish the tracker's smoothed box (validation drives: CD-L1 -0.26, called); false: the sweep's own
+  frame: ""                  # a frame fixed in the world (odom) to track in, through TF; "": the cloud's frame
+  tf_timeout: 0.1            # seconds to wait for that transform; a sweep without one is published untracked
+  max_distance: 2.0          # m (xy): a box joins the track whose predicted centre is this close
+  max_coast_s: 0.5           # a track unseen this long is forgotten (a car seen again gets a new id)
+  position_gain: 0.5         # alpha-beta filter on the centre: share of the offset taken (1: none smoothed)
+  velocity_gain: 0.2         # ... and into the velocity
+  heading_gain: 0.5          # share of the heading residual (modulo 180 degrees) taken
+  size_gain: 0.3             # share of the extents' difference taken
+  max_heading_residual_deg: 30  # a box turned farther than this (modulo 180) updates the centre only
+  heading_misses: 3          # ... unless this many in a row: then the track takes its heading and extents (its own were wrong)
+  max_tracks: 256

@@ -20,6 +20,10 @@
   <!-- earlier sweeps' points kept one per cube of this side (m), and at most this many per track -->
   <arg name="track_accumulation_voxel_size" default="0.15"/>
   <arg name="track_accumulation_max_points" default="256"/>
+  <!-- a frame fixed in the world (odom, world) in which parked tracks are remembered; "": by their boxes -->
+  <arg name="track_accumulation_fixed_frame" default=""/>
+  <!-- true: only parked tracks are completed from their memory (boxes that change from sweep to sweep: the cluster tracker's) -->
+  <arg name="track_accumulation_parked_only" default="false"/>
   <arg name="manager" default="lidar_completion_manager"/>
   <arg name="start_manager" default="true"/>
 
@@ -41,6 +45,8 @@
     <param name="track_accumulation" type="bool" value="$(arg track_accumulation)"/>
     <param name="track_accumulation_voxel_size" type="double" value="$(arg track_accumulation_voxel_size)"/>
     <param name="track_accumulation_max_points" type="int" value="$(arg track_accumulation_max_points)"/>
+    <param name="track_accumulation_fixed_frame" type="str" value="$(arg track_accumulation_fixed_frame)"/>
+    <param name="track_accumulation_parked_only" type="bool" value="$(arg track_accumulation_parked_only)"/>
     <remap from="objects" to="$(arg input)"/>
     <remap from="points" to="$(arg points)"/>
   </node>

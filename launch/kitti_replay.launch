@@ -23,6 +23,10 @@
   <arg name="surface_projection_max_points" default="4096"/>
   <!-- a tracked car completed from its track's recent sweeps (tracklet boxes are steady) -->
   <arg name="track_accumulation" default="true"/>
+  <!-- clusters: the cluster tracker tracks in this frame (the bag's `world`, as a robot's odom) and
+       only parked cars are accumulated, remembered there (its boxes change too much to carry a
+       memory in the box frame; docs/RESULTS.md, "The cluster path's tracker"); tracks: "" -->
+  <arg name="fixed_frame" default="$(eval 'world' if arg('segmentation') == 'clusters' else '')"/>
   <arg name="track_accumulation_voxel_size" default="0.15"/>
   <arg name="track_accumulation_max_points" default="256"/>
   <!-- true: everything stops when the bag ends (headless replay); rostests set false. -->
@@ -41,6 +45,7 @@
     <arg name="min_points" value="$(arg min_points)"/>
     <arg name="ground_clearance" value="$(arg ground_clearance)"/>
     <arg name="objects" value="/kitti/objects_segmented"/>
+    <arg name="tracking_frame" value="$(arg fixed_frame)"/>
   </include>
   <include file="$(find lidar_completion)/launch/completion.launch">
     <arg name="input" value="/kitti/objects_segmented"/>
@@ -55,6 +60,8 @@
     <arg name="track_accumulation" value="$(arg track_accumulation)"/>
     <arg name="track_accumulation_voxel_size" value="$(arg track_accumulation_voxel_size)"/>
     <arg name="track_accumulation_max_points" value="$(arg track_accumulation_max_points)"/>
+    <arg name="track_accumulation_fixed_frame" value="$(arg fixed_frame)"/>
+    <arg name="track_accumulation_parked_only" value="$(eval arg('segmentation') == 'clusters')"/>
     <arg name="start_manager" value="false"/>
   </include>
   <node if="$(eval record != '')" pkg="rosbag" type="record" name="record"

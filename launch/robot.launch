@@ -1,6 +1,7 @@
 <!-- Example for a live robot stack: a LiDAR driver publishing sensor_msgs/PointCloud2 on `points`,
-     the cluster segmenter (no tracks on a live stack) and completion into the robot's frame, in one
-     nodelet manager (zero-copy between the nodelets). Replace the driver with yours. -->
+     the cluster segmenter with its box tracker (track ids and smoothed boxes for the Cars) and
+     completion into the robot's frame, in one nodelet manager (zero-copy between the nodelets).
+     Replace the driver with yours. -->
 <launch>
   <arg name="points" default="/velodyne_points"/>
   <arg name="target_frame" default="base_link"/>
@@ -8,6 +9,10 @@
   <arg name="model" default="$(find lidar_completion)/models/online_landau_clusters.pt"/>
   <arg name="bank" default=""/>
   <arg name="manager" default="perception_manager"/>
+  <!-- a frame fixed in the world (e.g. odom, through TF): the cluster tracker tracks in it and
+       parked cars are completed from their recent sweeps remembered in it (docs/RESULTS.md, "The
+       cluster path's tracker"); empty: tracking in the sensor's frame, no accumulation -->
+  <arg name="fixed_frame" default=""/>
 
   <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen">
     <env name="OMP_WAIT_POLICY" value="PASSIVE"/>
@@ -19,12 +24,18 @@
     <arg name="objects" value="/perception/objects"/>
     <arg name="manager" value="$(arg manager)"/>
     <arg name="start_manager" value="false"/>
+    <arg name="tracking_frame" value="$(arg fixed_frame)"/>
   </include>
   <include file="$(find lidar_completion)/launch/completion.launch">
     <arg name="input" value="/perception/objects"/>
     <arg name="model" value="$(arg model)"/>
     <arg name="bank" value="$(arg bank)"/>
     <arg name="target_frame" value="$(arg target_frame)"/>
+    <!-- the cluster tracker's boxes change too much to carry a memory in the box frame (+0.91
+         CD-L1 on the validation drives); parked cars in a fixed frame gain (docs/RESULTS.md) -->
+    <arg name="track_accumulation" value="$(eval fixed_frame != '')"/>
+    <arg name="track_accumulation_fixed_frame" value="$(arg fixed_frame)"/>
+    <arg name="track_accumulation_parked_only" value="true"/>
     <arg name="manager" value="$(arg manager)"/>
     <arg name="start_manager" value="false"/>
   </include>

@@ -15,6 +15,8 @@
   <!-- tracks mode: metres above each box's bottom face below which points (the road) are dropped;
        empty = config/segmentation.yaml's (0.05); 0 = PCN's protocol, every point in the box -->
   <arg name="ground_clearance" default=""/>
+  <!-- clusters mode: a frame fixed in the world (e.g. odom) for the box tracker; empty = the cloud's -->
+  <arg name="tracking_frame" default=""/>
 
   <node if="$(arg start_manager)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen">
     <!-- Spinning OpenMP threads stall 2-thread libtorch on small machines (the completion nodelet may share this manager). -->
@@ -36,5 +38,6 @@
     <remap from="points" to="$(arg points)"/>
     <remap from="objects" to="$(arg objects)"/>
     <rosparam command="load" file="$(find lidar_completion)/config/clusters.yaml"/>
+    <param if="$(eval tracking_frame != '')" name="tracking/frame" value="$(arg tracking_frame)"/>
   </node>
 </launch>

@@ -13,7 +13,11 @@ are the same completions row for row (the cars, boxes and sweeps do not depend o
 A = the base model, B = the new one (each the mean of several models where --base or --new is
 repeated, one per training seed), both read from the `--column` columns (accumulated or single).
 
-Usage: scripts/track_gain.py RECORDS.csv [MORE.csv ...] [--boot 2000]
+With --pair A,B it pairs two other completions of the same records: the cluster path's records
+(track-eval --boxes clusters) also hold `tracked_box`, the sweep alone from the box tracker's box
+(`single` is from the segmenter's own box there).
+
+Usage: scripts/track_gain.py RECORDS.csv [MORE.csv ...] [--boot 2000] [--pair single,tracked_box]
        scripts/track_gain.py --base S_d1.csv,S_d2.csv --new M1_d1.csv,M1_d2.csv
                              [--new M2_d1.csv,M2_d2.csv] [--column accumulated|single]
 """
@@ -55,6 +59,22 @@ def read_records(paths):
 
 
 KEY = ("frame", "track_id", "mesh", "track_sweeps", "points")
+
+
+def pair_rows(rows, a, b):
+    """Rows whose `single` and `accumulated` columns are the records' `a` and `b` completions."""
+    for column in (a, b):
+        if f"cd_l1_{column}" not in rows[0] or any(r[f"cd_l1_{column}"] == "" for r in rows):
+            sys.exit(f"track_gain.py: --pair {a},{b}: the records have no {column} completions "
+                     f"(tracked_box: track-eval --boxes clusters)")
+    out = []
+    for r in rows:
+        row = {"track": r["track"], "track_sweeps": r["track_sweeps"]}
+        for metric, _ in METRICS:
+            row[f"{metric}_single"] = r[f"{metric}_{a}"]
+            row[f"{metric}_accumulated"] = r[f"{metric}_{b}"]
+        out.append(row)
+    return out
 
 
 def model_rows(base_groups, new_groups, column):
@@ -126,6 +146,9 @@ def main():
     parser.add_argument("--new", action="append", default=[],
                         help="a new model's records of the same drives (repeat: one per seed)")
     parser.add_argument("--column", choices=["accumulated", "single"], default="accumulated")
+    parser.add_argument("--pair", default="single,accumulated",
+                        help="with plain records: the completions A,B to pair (single, "
+                             "accumulated, tracked_box; default single,accumulated)")
     args = parser.parse_args()
     if args.base or args.new:
         if not args.base or not args.new or args.records:
@@ -137,8 +160,14 @@ def main():
               f"({'; '.join(args.new)}); completions: {args.column}; interval: tracks resampled\n")
     elif args.records:
         rows = read_records(args.records)
-        print("A = the sweep alone, B = the track's accumulated sweeps; interval: tracks "
-              "resampled\n")
+        a, _, b = args.pair.partition(",")
+        names = {"single": "the sweep alone", "accumulated": "the track's accumulated sweeps",
+                 "tracked_box": "the sweep alone from the tracker's box"}
+        if a not in names or b not in names or a == b:
+            parser.error(f"--pair takes two of {', '.join(names)}, got {args.pair}")
+        if (a, b) != ("single", "accumulated"):
+            rows = pair_rows(rows, a, b)
+        print(f"A = {names[a]}, B = {names[b]}; interval: tracks resampled\n")
     else:
         parser.error("give track-eval records, or --base and --new")
     print("| metric, track sweeps | completions | tracks | A | B | B - A | 95% CI | "

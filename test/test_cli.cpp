@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 
 #include <yaml-cpp/yaml.h>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -268,6 +269,15 @@ TEST(Cli, BadFilesAndOptionsExitTwoWithAMessage) {
       {"track-eval --model " + kModel + " --source opencity --box-flip-probability 2",
        "--box-flip-probability must be in [0, 1]"},
       {"track-eval --model /nonexistent.yaml --source opencity --frames 1", "/nonexistent"},
+      {"track-eval --model " + kModel +
+           " --source opencity --boxes clusters --box-jitter-center 0.1",
+       "--boxes clusters takes the segmenter's boxes"},
+      {"track-eval --model " + kModel +
+           " --source opencity --boxes clusters "
+           "--tracker-position-gain 0",
+       "position_gain"},
+      {"track-eval --model " + kModel + " --source opencity --max-parked-speed -1",
+       "max_parked_speed_mps"},
       {"kitti2bag --drive /nonexistent_drive --out /tmp/lc_cli.bag", "no such drive folder"},
       {"kitti-cars --drive /tmp --out /tmp/lc_cli_cars", "velodyne_points"},
       {"kitti-cars --drive /tmp --out /tmp/lc_cli_cars --ground-clearance -0.1",
@@ -351,7 +361,8 @@ TEST(Cli, TrackEvalCompletesEachTrackBothWays) {
     std::vector<std::string> f;
     for (std::string v; std::getline(fields, v, ',');)
       f.push_back(v);
-    ASSERT_EQ(f.size(), 14u) << line;
+    ASSERT_EQ(std::count(line.begin(), line.end(), ','), 16) << line;
+    EXPECT_EQ(f[14], "-1") << "the true boxes' path has no tracker id: " << line;
     if (std::stoi(f[4]) == 1)
       EXPECT_EQ(f[6], "0") << "a track's first sweep has nothing accumulated: " << line;
     else
@@ -359,6 +370,40 @@ TEST(Cli, TrackEvalCompletesEachTrackBothWays) {
   }
   EXPECT_EQ(rows, j["all"]["completions"].get<std::size_t>());
   EXPECT_GT(later_with_more, 0u);
+  fs::remove(records);
+}
+
+// The cluster path: the segmenter's vehicles tracked in the drive's world frame, parked tracks
+// accumulated there; every record has a tracker id and the sweep alone from the tracker's box.
+TEST(Cli, TrackEvalFollowsTheClusterPath) {
+  const fs::path records = fs::temp_directory_path() / "lc_cli_cluster_tracks.csv";
+  const ToolRun r = run("track-eval --model " + kModel +
+                        " --source opencity --split train --split val --split test --frames 6 "
+                        "--boxes clusters --clutter --tracking-world-frame --fixed-frame "
+                        "--parked-only --records " +
+                        records.string());
+  ASSERT_EQ(r.code, 0) << stderrText();
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["boxes"], "clusters");
+  ASSERT_GT(j["all"]["completions"].get<int>(), 0);
+  EXPECT_TRUE(j["all"].contains("cd_l1_x1e3_tracked_box_single"));
+  std::ifstream in(records);
+  std::string line;
+  std::getline(in, line);
+  std::size_t rows = 0, accumulated = 0;
+  while (std::getline(in, line)) {
+    ++rows;
+    std::stringstream fields(line);
+    std::vector<std::string> f;
+    for (std::string v; std::getline(fields, v, ',');)
+      f.push_back(v);
+    ASSERT_EQ(f.size(), 17u) << line;
+    EXPECT_GE(std::stoi(f[14]), 0) << line;
+    EXPECT_GT(std::stod(f[15]), 0) << line;
+    accumulated += std::stoi(f[6]) > 0;
+  }
+  EXPECT_EQ(rows, j["all"]["completions"].get<std::size_t>());
+  EXPECT_GT(accumulated, 0u) << "no parked car was accumulated";
   fs::remove(records);
 }
 

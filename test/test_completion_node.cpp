@@ -338,13 +338,20 @@ TEST(Completion, ClustersTheCompletedCarsSitOnTheTrackedCars) {
   // first 10 sweeps alone give 0.78-0.80; before, it segmented every third sweep of the loop);
   // what the boxes change on the reviewed library's cars is measured in docs/DATA.md.
   const Eigen::Vector3d velo_in_base(0.81, -0.32, 0.80);
-  std::size_t near = 0, on_a_car = 0, box_on_a_car = 0, completed = 0;
+  std::size_t near = 0, on_a_car = 0, box_on_a_car = 0, completed = 0, with_consistency = 0,
+              accumulated = 0, tracked = 0;
   for (const auto& [t, out] : outputs) {
     if (!tracks.count(t))
       continue;
     for (const auto& o : out->objects) {
       ++completed;
-      EXPECT_EQ(o.track_id, -1);
+      // The segmenter's box tracker gives ids (not to a sweep it gets just after the looped bag's
+      // clock jumped back: TF is cleared then), so a car seen again has a Consistency, and a
+      // parked car (in the bag's world frame: kitti_replay.launch's fixed_frame) is completed
+      // from its recent sweeps.
+      tracked += o.track_id >= 0;
+      with_consistency += o.quality.consistency >= 0;
+      accumulated += o.quality.sweeps_accumulated > 1;
       EXPECT_EQ(o.object_class, "Car");
       EXPECT_EQ(o.cloud.width, 2048u);
       PointCloud points;
@@ -364,6 +371,13 @@ TEST(Completion, ClustersTheCompletedCarsSitOnTheTrackedCars) {
     }
   }
   ASSERT_GT(near, 20u);
+  EXPECT_GT(tracked, completed * 4 / 5) << "cluster objects without track ids";
+  EXPECT_GT(with_consistency, completed / 2) << "cluster tracks without Consistency";
+  EXPECT_GT(accumulated, completed / 4) << "parked cars not completed from their sweeps";
+  std::printf(
+      "clusters: %zu of %zu completions tracked, %zu with a Consistency, %zu "
+      "accumulated\n",
+      tracked, completed, with_consistency, accumulated);
   const double share = static_cast<double>(on_a_car) / static_cast<double>(near);
   const double box_share = static_cast<double>(box_on_a_car) / static_cast<double>(near);
   std::printf(
@@ -415,6 +429,9 @@ TEST(Completion, ParametersOfTheWrongTypeOrOutOfRangeAreRefusedByName) {
       {"track_accumulation_max_speed_mps", XmlRpc::XmlRpcValue("fast")},
       {"track_accumulation_max_box_jitter_m", XmlRpc::XmlRpcValue(-0.1)},
       {"track_accumulation_max_box_jitter_deg", XmlRpc::XmlRpcValue("some")},
+      {"track_accumulation_max_parked_speed_mps", XmlRpc::XmlRpcValue(-1.0)},
+      {"track_accumulation_fixed_frame", XmlRpc::XmlRpcValue(5)},
+      {"track_accumulation_parked_only", XmlRpc::XmlRpcValue("sometimes")},
       {"classes", XmlRpc::XmlRpcValue("Car")}};
   for (std::size_t k = 0; k < cases.size(); ++k) {
     const Case& c = cases[k];

@@ -7,6 +7,7 @@
 
 #include <map>
 #include <mutex>
+#include <set>
 
 #include "lidar_completion/ros/cloud_conversion.h"
 #include "lidar_completion/ros/segmenters.h"
@@ -19,7 +20,32 @@ struct Recorder {
   std::map<double, lidar_completion::TrackedObjectArrayConstPtr> tracks;
   std::map<double, lidar_completion::SegmentedObjectArrayConstPtr> cropped, clusters;
   std::map<double, std::string> cloud_frames;
+  /// The cluster nodes' outputs in arrival order (the bag loops: stamps go back at each pass).
+  std::map<std::string, std::vector<lidar_completion::SegmentedObjectArrayConstPtr>> arrivals;
 };
+
+/// Of the near Cars (< 20 m) of each cluster output, the share whose track id was also in the
+/// node's previous output (consecutive arrivals moving forward in time by at most 0.5 s).
+double keptIdShare(const std::vector<lidar_completion::SegmentedObjectArrayConstPtr>& outputs,
+                   std::size_t* counted) {
+  std::size_t kept = 0;
+  *counted = 0;
+  for (std::size_t k = 1; k < outputs.size(); ++k) {
+    const double dt = (outputs[k]->header.stamp - outputs[k - 1]->header.stamp).toSec();
+    if (dt <= 0 || dt > 0.5)
+      continue;
+    std::set<std::int64_t> before;
+    for (const auto& o : outputs[k - 1]->objects)
+      before.insert(o.track_id);
+    for (const auto& o : outputs[k]->objects) {
+      if (o.object_class != "Car" || std::hypot(o.box_pose.position.x, o.box_pose.position.y) > 20)
+        continue;
+      ++*counted;
+      kept += before.count(o.track_id);
+    }
+  }
+  return *counted ? static_cast<double>(kept) / static_cast<double>(*counted) : 0.0;
+}
 
 TEST(Segmenters, TrackCropAndClustersOnAReplayedDrive) {
   ros::NodeHandle nh, pnh("~");
@@ -41,7 +67,16 @@ TEST(Segmenters, TrackCropAndClustersOnAReplayedDrive) {
       "/clusters/objects", 50, [&](const auto& m) {
         std::lock_guard<std::mutex> l(r.mutex);
         r.clusters[stamp(m->header)] = m;
+        r.arrivals["clusters"].push_back(m);
       });
+  std::vector<ros::Subscriber> tracked_subs;
+  for (const std::string node : {"clusters_world", "clusters_no_tf"}) {
+    tracked_subs.push_back(nh.subscribe<lidar_completion::SegmentedObjectArray>(
+        "/" + node + "/objects", 50, [&r, node](const auto& m) {
+          std::lock_guard<std::mutex> l(r.mutex);
+          r.arrivals[node].push_back(m);
+        }));
+  }
   ros::Subscriber s4 =
       nh.subscribe<sensor_msgs::PointCloud2>("/kitti/velo/pointcloud", 50, [&](const auto& m) {
         std::lock_guard<std::mutex> l(r.mutex);
@@ -118,11 +153,30 @@ TEST(Segmenters, TrackCropAndClustersOnAReplayedDrive) {
   EXPECT_GT(recall, 0.7);
   for (const auto& [t, clusters] : r.clusters) {
     for (const auto& c : clusters->objects) {
-      EXPECT_EQ(c.track_id, -1);
+      // The box tracker (config/clusters.yaml: tracking/enabled) gives the Cars ids.
+      EXPECT_EQ(c.track_id >= 0, c.object_class == "Car") << c.object_class << " " << c.track_id;
       EXPECT_TRUE(c.object_class == "Car" || c.object_class == "Unknown") << c.object_class;
       EXPECT_GT(c.cloud.width, 0u);
     }
   }
+  // A near car keeps its id from sweep to sweep, tracked in the sensor frame or in the world's.
+  for (const std::string node : {"clusters", "clusters_world"}) {
+    std::size_t counted = 0;
+    const double share = keptIdShare(r.arrivals[node], &counted);
+    std::printf("%s: %.2f of %zu near cars kept their id\n", node.c_str(), share, counted);
+    EXPECT_GT(counted, 10u) << node;
+    EXPECT_GT(share, 0.6) << node;
+  }
+  // Without the transform every sweep is still published, untracked.
+  ASSERT_GE(r.arrivals["clusters_no_tf"].size(), 3u) << "the node without TF published nothing";
+  std::size_t untracked = 0;
+  for (const auto& m : r.arrivals["clusters_no_tf"]) {
+    for (const auto& c : m->objects) {
+      EXPECT_EQ(c.track_id, -1);
+      ++untracked;
+    }
+  }
+  EXPECT_GT(untracked, 0u);
 }
 
 TEST(Segmenters, BadVehicleBoxParametersAreRefusedByName) {
@@ -143,6 +197,15 @@ TEST(Segmenters, BadVehicleBoxParametersAreRefusedByName) {
             std::string::npos);
   EXPECT_NE(refusal("vehicle_boxes", std::string("yes")).find("~vehicle_boxes"), std::string::npos);
   EXPECT_EQ(refusal("vehicle_boxes", false), "accepted");
+  EXPECT_NE(refusal("tracking/max_distance", -1.0).find("~tracking/max_distance"),
+            std::string::npos);
+  EXPECT_NE(refusal("tracking/position_gain", 0.0).find("~tracking/position_gain"),
+            std::string::npos);
+  EXPECT_NE(refusal("tracking/enabled", std::string("yes")).find("~tracking/enabled"),
+            std::string::npos);
+  EXPECT_NE(refusal("tracking/tf_timeout", -1.0).find("~tracking/tf_timeout"), std::string::npos);
+  EXPECT_NE(refusal("tracking/max_tracks", 0).find("~tracking/max_tracks"), std::string::npos);
+  EXPECT_EQ(refusal("tracking/enabled", false), "accepted");
 }
 
 }  // namespace

@@ -221,6 +221,9 @@ TEST(TrackAccumulationConfig, RejectsBadValuesNamingTheKey) {
   c.max_box_jitter_deg = std::nan("");
   expectError(c, "max_box_jitter_deg");
   c = {};
+  c.max_parked_speed_mps = -1;
+  expectError(c, "max_parked_speed_mps");
+  c = {};
   c.max_tracks = 0;
   EXPECT_THROW(lc::TrackAccumulator{c}, std::invalid_argument);
 }
@@ -312,4 +315,77 @@ TEST(TrackAccumulator, JitteryBoxesHoldTheMemoryBackUntilTheySteady) {
   off.max_box_jitter_m = off.max_box_jitter_deg = 0;
   lc::TrackAccumulator ungated(off);
   EXPECT_EQ(gated(drive(ungated, 0, 20, 0.2, 5.0), 0), 0u);
+}
+
+// A parked car seen by a moving sensor, its boxes off by a different 0.1-0.14 m each sweep (as
+// the cluster tracker's): in the fixed frame its earlier points come back where they were
+// measured, whatever the boxes did; registered by the boxes they would be carried along.
+TEST(TrackAccumulator, ParkedTracksAreRememberedInTheFixedFrame) {
+  const lc::OrientedBox car_world = carBox(30.0, 5.0, 0.2);
+  const Eigen::Vector3d offsets[] = {{0.1, 0, 0}, {-0.1, 0, 0}, {0, 0.1, 0}, {0.1, 0.1, 0}};
+  lc::TrackAccumulator fixed(enabled()), by_boxes(enabled());
+  std::vector<Eigen::Vector3d> measured_world;
+  for (int k = 0; k < 4; ++k) {
+    const Eigen::Vector3d sensor(0.8 * k, 0, 1.73);  // 8 m/s along x, 10 Hz
+    Eigen::Isometry3d to_fixed = Eigen::Isometry3d::Identity();
+    to_fixed.translation() = sensor;
+    lc::OrientedBox car = car_world;  // in the sensor frame
+    car.center -= sensor;
+    lc::OrientedBox given = car;
+    given.center += offsets[k];
+    const lc::PointCloud sweep = inSensorFrame(bodyPoints(40, k % 2 == 0, 10 + k), car);
+    const auto f = fixed.accumulate(3, sweep, given, 0.1 * k, &to_fixed);
+    const auto b = by_boxes.accumulate(3, sweep, given, 0.1 * k);
+    EXPECT_EQ(f.parked, k >= 2) << "sweep " << k;  // 3 boxes make a speed
+    EXPECT_FALSE(b.parked);
+    if (k == 3) {
+      ASSERT_GT(f.points.size(), sweep.size());
+      double worst_fixed = 0, mean_boxes = 0;
+      for (std::size_t i = sweep.size(); i < f.points.size(); ++i) {
+        double nearest = 1e9;
+        for (const auto& w : measured_world)
+          nearest = std::min(nearest, (f.points[i] + sensor - w).norm());
+        worst_fixed = std::max(worst_fixed, nearest);
+      }
+      for (std::size_t i = sweep.size(); i < b.points.size(); ++i) {
+        double nearest = 1e9;
+        for (const auto& w : measured_world)
+          nearest = std::min(nearest, (b.points[i] + sensor - w).norm());
+        mean_boxes += nearest / static_cast<double>(b.points.size() - sweep.size());
+      }
+      EXPECT_LT(worst_fixed, 1e-9);  // exactly where they were measured
+      EXPECT_GT(mean_boxes, 0.04);   // moved by the boxes' changes
+    }
+    if (f.parked || k < 2)
+      for (const auto& p : sweep)
+        measured_world.push_back(p + sensor);
+  }
+}
+
+// A car driving in the fixed frame is registered by its boxes; a sweep without the fixed frame
+// (a transform missing) starts a parked track's memory afresh rather than mixing frames.
+TEST(TrackAccumulator, MovingTracksAndMissingTransformsUseTheBoxes) {
+  lc::TrackAccumulator accumulator(enabled());
+  for (int k = 0; k < 5; ++k) {
+    Eigen::Isometry3d to_fixed = Eigen::Isometry3d::Identity();
+    const lc::OrientedBox box = carBox(10.0 + 1.0 * k, 2.0, 0.0);  // 10 m/s in the fixed frame
+    const auto r = accumulator.accumulate(8, inSensorFrame(bodyPoints(30, true, 20 + k), box), box,
+                                          0.1 * k, &to_fixed);
+    EXPECT_FALSE(r.parked);
+  }
+  lc::TrackAccumulator parked(enabled());
+  const lc::OrientedBox box = carBox(10.0, 2.0, 0.0);
+  const Eigen::Isometry3d identity = Eigen::Isometry3d::Identity();
+  lc::TrackAccumulator::Result r;
+  for (int k = 0; k < 4; ++k)
+    r = parked.accumulate(9, inSensorFrame(bodyPoints(30, k % 2 == 0, 30 + k), box), box, 0.1 * k,
+                          &identity);
+  EXPECT_TRUE(r.parked);
+  EXPECT_GT(r.points.size(), 30u);
+  const lc::PointCloud sweep = inSensorFrame(bodyPoints(30, true, 40), box);
+  r = parked.accumulate(9, sweep, box, 0.4);  // no transform this sweep
+  EXPECT_FALSE(r.parked);
+  EXPECT_EQ(r.points.size(), sweep.size());
+  r = parked.accumulate(9, inSensorFrame(bodyPoints(30, false, 41), box), box, 0.5);
+  EXPECT_GT(r.points.size(), 30u);  // remembered by its boxes from here on
 }

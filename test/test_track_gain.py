@@ -90,6 +90,35 @@ class TrackGain(unittest.TestCase):
             self.assertNotEqual(out.returncode, 0)
             self.assertIn("same drives", out.stderr)
 
+    def test_pair_picks_the_cluster_paths_columns(self):
+        """--pair A,B pairs two completions of one record file: the cluster path's tracked_box
+        (here 0.3 below single) against single or accumulated; a file without it is refused."""
+        with tempfile.TemporaryDirectory() as d:
+            plain, clusters = os.path.join(d, "plain.csv"), os.path.join(d, "clusters.csv")
+            write_records(plain)
+            with open(plain, newline="") as f:
+                rows = list(csv.DictReader(f))
+            with open(clusters, "w", newline="") as f:
+                w = csv.DictWriter(f, fieldnames=HEADER + ["tracker_id", "cd_l1_tracked_box",
+                                                           "f1_tracked_box"])
+                w.writeheader()
+                for r in rows:
+                    r.update(tracker_id=r["track_id"], f1_tracked_box=r["f1_single"],
+                             cd_l1_tracked_box=str(float(r["cd_l1_single"]) - 0.3))
+                    w.writerow(r)
+            out = track_gain(clusters, "--pair", "single,tracked_box", "--boot", "200")
+            self.assertEqual(out.returncode, 0, out.stderr)
+            self.assertIn("the sweep alone from the tracker's box", out.stdout)
+            row = [l.split("|") for l in out.stdout.splitlines() if l.startswith("| CD-L1 x1e3, all")]
+            self.assertAlmostEqual(float(row[0][6]), -0.3, places=6)
+            self.assertEqual(row[0][9].strip(), "yes")
+            out = track_gain(plain, "--pair", "single,tracked_box")
+            self.assertNotEqual(out.returncode, 0)
+            self.assertIn("no tracked_box completions", out.stderr)
+            out = track_gain(plain, "--pair", "single,nothing")
+            self.assertNotEqual(out.returncode, 0)
+            self.assertIn("--pair takes two of", out.stderr)
+
     def test_missing_or_foreign_files_are_named(self):
         out = track_gain("/nonexistent_records.csv")
         self.assertNotEqual(out.returncode, 0)

@@ -31,6 +31,7 @@ void TrackAccumulationConfig::validate() const {
   };
   nonNegative(max_box_jitter_m, "max_box_jitter_m");
   nonNegative(max_box_jitter_deg, "max_box_jitter_deg");
+  nonNegative(max_parked_speed_mps, "max_parked_speed_mps");
 }
 
 bool TrackAccumulationConfig::operator==(const TrackAccumulationConfig& o) const {
@@ -38,7 +39,8 @@ bool TrackAccumulationConfig::operator==(const TrackAccumulationConfig& o) const
          max_points == o.max_points && max_tracks == o.max_tracks &&
          max_size_change == o.max_size_change &&
          max_heading_change_deg == o.max_heading_change_deg && max_speed_mps == o.max_speed_mps &&
-         max_box_jitter_m == o.max_box_jitter_m && max_box_jitter_deg == o.max_box_jitter_deg;
+         max_box_jitter_m == o.max_box_jitter_m && max_box_jitter_deg == o.max_box_jitter_deg &&
+         max_parked_speed_mps == o.max_parked_speed_mps && parked_only == o.parked_only;
 }
 
 TrackAccumulator::TrackAccumulator(TrackAccumulationConfig config) : config_(config) {
@@ -121,6 +123,31 @@ bool TrackAccumulator::jittery(const Memory& m) const {
   return centre_jitters || heading_jitters;
 }
 
+void TrackAccumulator::rememberBox(Memory& m, const OrientedBox& box, double stamp_s,
+                                   const Eigen::Isometry3d* to_fixed) const {
+  std::optional<Eigen::Vector3d> fixed_center;
+  if (to_fixed)
+    fixed_center = *to_fixed * box.center;
+  m.boxes.push_back({stamp_s, box.center, box.yaw, fixed_center});
+  while (m.boxes.size() > 12 || m.boxes.front().stamp_s < stamp_s - config_.window_s)
+    m.boxes.pop_front();
+}
+
+bool TrackAccumulator::parked(const Memory& m) const {
+  constexpr std::size_t kMinBoxes = 3;
+  if (config_.max_parked_speed_mps <= 0 || m.boxes.size() < kMinBoxes)
+    return false;
+  for (const auto& b : m.boxes)
+    if (!b.fixed_center)
+      return false;
+  const BoxSample &first = m.boxes.front(), &last = m.boxes.back();
+  const double seconds = last.stamp_s - first.stamp_s;
+  if (seconds <= 0)
+    return false;
+  const double moved = (*last.fixed_center - *first.fixed_center).head<2>().norm();
+  return moved < config_.max_parked_speed_mps * seconds;
+}
+
 void TrackAccumulator::trim(Memory& m, double stamp_s) const {
   const double oldest_kept = stamp_s - config_.window_s;
   std::size_t excess = 0;
@@ -156,7 +183,8 @@ void TrackAccumulator::trim(Memory& m, double stamp_s) const {
 
 TrackAccumulator::Result TrackAccumulator::accumulate(std::int64_t track_id,
                                                       const PointCloud& points,
-                                                      const OrientedBox& box, double stamp_s) {
+                                                      const OrientedBox& box, double stamp_s,
+                                                      const Eigen::Isometry3d* to_fixed) {
   std::lock_guard<std::mutex> lock(mutex_);
   Memory& m = memoryOf(track_id, stamp_s);
   Result r;
@@ -166,29 +194,42 @@ TrackAccumulator::Result TrackAccumulator::accumulate(std::int64_t track_id,
     m.last_use = use;
     r.restarted = true;
   }
-  m.boxes.push_back({stamp_s, box.center, box.yaw});
-  while (m.boxes.size() > 12 || m.boxes.front().stamp_s < stamp_s - config_.window_s)
-    m.boxes.pop_front();
-  r.jitter_gated = jittery(m);
+  rememberBox(m, box, stamp_s, to_fixed);
+  r.parked = to_fixed && parked(m);
+  if (r.parked != m.in_fixed_frame) {  // remembered in the other frame: of no use now
+    m.voxels.clear();
+    m.sweeps.clear();
+    m.in_fixed_frame = r.parked;
+  }
+  r.jitter_gated = !r.parked && jittery(m);
   trim(m, stamp_s);
-  std::vector<std::pair<Voxel, Eigen::Vector3d>> in_box;
-  in_box.reserve(points.size());
+  // A parked track's memory lives in the fixed frame, a moving one's in its box frame.
+  const Eigen::Isometry3d from_fixed = r.parked ? to_fixed->inverse() : Eigen::Isometry3d();
+  auto toMemory = [&](const Eigen::Vector3d& p) -> Eigen::Vector3d {
+    return r.parked ? Eigen::Vector3d(*to_fixed * p) : box.toBox(p);
+  };
+  auto fromMemory = [&](const Eigen::Vector3d& q) -> Eigen::Vector3d {
+    return r.parked ? Eigen::Vector3d(from_fixed * q) : box.fromBox(q);
+  };
+  std::vector<std::pair<Voxel, Eigen::Vector3d>> in_memory;
+  in_memory.reserve(points.size());
   std::set<Voxel> occupied;
   for (const auto& p : points) {
-    const Eigen::Vector3d q = box.toBox(p);
-    in_box.emplace_back(voxelOf(q), q);
-    occupied.insert(in_box.back().first);
+    const Eigen::Vector3d q = toMemory(p);
+    in_memory.emplace_back(voxelOf(q), q);
+    occupied.insert(in_memory.back().first);
   }
   r.points = points;
   std::set<double> contributing{stamp_s};
+  const bool held_back = r.jitter_gated || (config_.parked_only && !r.parked);
   for (const auto& [voxel, entry] : m.voxels) {
-    if (r.jitter_gated || occupied.count(voxel))
+    if (held_back || occupied.count(voxel))
       continue;
-    r.points.push_back(box.fromBox(entry.first));
+    r.points.push_back(fromMemory(entry.first));
     contributing.insert(entry.second);
   }
   r.sweeps = contributing.size();
-  for (const auto& [voxel, q] : in_box) {
+  for (const auto& [voxel, q] : in_memory) {
     auto [it, inserted] = m.voxels.try_emplace(voxel, q, stamp_s);
     if (!inserted) {
       const double old = it->second.second;

@@ -172,9 +172,9 @@ double millisecondsSince(std::chrono::steady_clock::time_point start) {
 
 }  // namespace
 
-CompletionPipeline::Prepared CompletionPipeline::prepare(const PointCloud& points,
-                                                         const std::optional<OrientedBox>& box,
-                                                         std::int64_t track_id, double stamp_s) {
+CompletionPipeline::Prepared CompletionPipeline::prepare(
+    const PointCloud& points, const std::optional<OrientedBox>& box,
+    const std::optional<Eigen::Isometry3d>& to_fixed, std::int64_t track_id, double stamp_s) {
   Prepared p;
   p.start = std::chrono::steady_clock::now();
   p.r.points_in = points.size();
@@ -197,13 +197,15 @@ CompletionPipeline::Prepared CompletionPipeline::prepare(const PointCloud& point
   }
   // Only a given box: a fitted one's heading is ambiguous by 180 degrees from sweep to sweep.
   if (accumulator_ && box && track_id >= 0) {
-    TrackAccumulator::Result seen = accumulator_->accumulate(track_id, points, p.r.box, stamp_s);
+    TrackAccumulator::Result seen = accumulator_->accumulate(track_id, points, p.r.box, stamp_s,
+                                                             to_fixed ? &*to_fixed : nullptr);
     p.accumulated = std::move(seen.points);
     p.use_accumulated = true;
     p.r.points_accumulated = p.accumulated.size() - points.size();
     p.r.sweeps_accumulated = seen.sweeps;
     p.r.track_restarted = seen.restarted;
     p.r.track_jitter_gated = seen.jitter_gated;
+    p.r.track_parked = seen.parked;
   }
   try {
     p.frame = CanonicalFrame::fromBox(p.r.box);
@@ -262,8 +264,9 @@ void CompletionPipeline::finish(Prepared* p, const PointCloud& object_points,
 
 ObjectResult CompletionPipeline::process(const PointCloud& points,
                                          const std::optional<OrientedBox>& box,
-                                         std::int64_t track_id, double stamp_s) {
-  Prepared p = prepare(points, box, track_id, stamp_s);
+                                         std::int64_t track_id, double stamp_s,
+                                         const std::optional<Eigen::Isometry3d>& to_fixed) {
+  Prepared p = prepare(points, box, to_fixed, track_id, stamp_s);
   if (p.failed)
     return p.r;
   PointCloud completion;

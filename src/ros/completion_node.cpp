@@ -148,6 +148,9 @@ void readTrackAccumulation(const ros::NodeHandle& pnh, TrackAccumulationConfig& 
   a.max_box_jitter_m = readParam(pnh, "track_accumulation_max_box_jitter_m", a.max_box_jitter_m);
   a.max_box_jitter_deg =
       readParam(pnh, "track_accumulation_max_box_jitter_deg", a.max_box_jitter_deg);
+  a.max_parked_speed_mps =
+      readParam(pnh, "track_accumulation_max_parked_speed_mps", a.max_parked_speed_mps);
+  a.parked_only = readParam(pnh, "track_accumulation_parked_only", a.parked_only);
   try {
     a.validate();
   } catch (const std::invalid_argument& e) {
@@ -165,6 +168,8 @@ CompletionNodeConfig CompletionNodeConfig::fromParameters(const ros::NodeHandle&
   c.queue_size = readParam(pnh, "queue_size", c.queue_size);
   c.parallel_objects = readParam(pnh, "parallel_objects", c.parallel_objects);
   c.target_frame = readParam<std::string>(pnh, "target_frame", "");
+  c.track_accumulation_fixed_frame =
+      readParam<std::string>(pnh, "track_accumulation_fixed_frame", "");
   c.tf_timeout = readParam(pnh, "tf_timeout", c.tf_timeout);
   c.withhold_low_quality = readParam(pnh, "withhold_low_quality", c.withhold_low_quality);
   c.max_objects_per_message = readParam(pnh, "max_objects_per_message", c.max_objects_per_message);
@@ -209,7 +214,7 @@ CompletionNode::CompletionNode(ros::NodeHandle nh, ros::NodeHandle pnh)
     : config_(CompletionNodeConfig::fromParameters(pnh)) {
   // TF first: the static transforms arrive while the bank and the model load (a bag's /tf_static
   // or a static broadcaster's message is sent once; latched, but only to connected listeners).
-  if (!config_.target_frame.empty()) {
+  if (!config_.target_frame.empty() || !config_.track_accumulation_fixed_frame.empty()) {
     tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
     tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh);
   }
@@ -430,6 +435,28 @@ std::optional<Eigen::Isometry3d> CompletionNode::lookupTarget(const std_msgs::He
   }
 }
 
+std::optional<Eigen::Isometry3d> CompletionNode::lookupFixed(const std_msgs::Header& header) {
+  const std::string& fixed = config_.track_accumulation_fixed_frame;
+  if (fixed.empty())
+    return std::nullopt;
+  if (fixed == header.frame_id)
+    return Eigen::Isometry3d::Identity();
+  try {
+    const Eigen::Isometry3d t = tf2::transformToEigen(tf_buffer_->lookupTransform(
+        fixed, header.frame_id, header.stamp, ros::Duration(config_.tf_timeout)));
+    if (t.matrix().allFinite())
+      return t;
+    ROS_WARN_THROTTLE(5, "track accumulation: the transform %s -> %s is not finite",
+                      header.frame_id.c_str(), fixed.c_str());
+  } catch (const std::exception& e) {
+    ROS_WARN_THROTTLE(5,
+                      "track accumulation: no transform %s -> %s (%s): tracks registered by "
+                      "their boxes",
+                      header.frame_id.c_str(), fixed.c_str(), e.what());
+  }
+  return std::nullopt;
+}
+
 std::vector<std::size_t> CompletionNode::admit(const std::vector<Input>& inputs,
                                                const std::string& tf_error,
                                                const std_msgs::Header& header,
@@ -480,11 +507,12 @@ std::vector<std::size_t> CompletionNode::admit(const std::vector<Input>& inputs,
 
 void CompletionNode::completeRunnable(const std::vector<Input>& inputs,
                                       const std::vector<std::size_t>& runnable, double stamp_s,
+                                      const std::optional<Eigen::Isometry3d>& to_fixed,
                                       std::vector<Slot>* slots) {
   auto complete = [&](std::size_t r) {
     const std::size_t k = runnable[r];
-    (*slots)[k].result =
-        pipeline_->process((*slots)[k].points, inputs[k].box, inputs[k].track_id, stamp_s);
+    (*slots)[k].result = pipeline_->process((*slots)[k].points, inputs[k].box, inputs[k].track_id,
+                                            stamp_s, to_fixed);
   };
   // A track seen twice in one message is done in order, so that its Consistency does not depend
   // on thread timing.
@@ -557,7 +585,7 @@ void CompletionNode::processJob(const Job& job) {
   const std::optional<Eigen::Isometry3d> to_target = lookupTarget(header, &tf_error);
   std::vector<Slot> slots(inputs.size());
   const std::vector<std::size_t> runnable = admit(inputs, tf_error, header, &slots, &tally.errors);
-  completeRunnable(inputs, runnable, header.stamp.toSec(), &slots);
+  completeRunnable(inputs, runnable, header.stamp.toSec(), lookupFixed(header), &slots);
   auto out_objects = boost::make_shared<lidar_completion::CompletedObjectArray>();
   auto diagnostics = boost::make_shared<lidar_completion::CompletionDiagnostics>();
   out_objects->header = diagnostics->header = header;

@@ -1,6 +1,8 @@
 #include "lidar_completion/ros/segmenters.h"
 #include "lidar_completion/ros/parameters.h"
 
+#include <tf2_eigen/tf2_eigen.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -26,6 +28,16 @@ lidar_completion::SegmentedObject makeObject(const sensor_msgs::PointCloud2& clo
   object.object_class = object_class;
   object.track_id = track_id;
   return object;
+}
+
+/// `box` moved by `transform` (a frame change between two z-up frames: the box stays upright,
+/// its heading turned by the transform's yaw).
+OrientedBox transformed(const OrientedBox& box, const Eigen::Isometry3d& transform) {
+  OrientedBox out = box;
+  out.center = transform * box.center;
+  const Eigen::Matrix3d r = transform.rotation();
+  out.yaw = box.yaw + std::atan2(r(1, 0), r(0, 0));
+  return out;
 }
 
 }  // namespace
@@ -138,8 +150,87 @@ ClusterSegmenter::ClusterSegmenter(ros::NodeHandle nh, ros::NodeHandle pnh) {
     throw std::invalid_argument("~max_points must be >= 1");
   limits_.max_points = static_cast<std::size_t>(max_points);
   c.validate();
+  readTracking(pnh);
+  if (tracker_ && !tracking_frame_.empty()) {
+    tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
+    tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh);
+  }
   publisher_ = nh.advertise<lidar_completion::SegmentedObjectArray>("objects", 5);
   subscriber_ = nh.subscribe("points", 1, &ClusterSegmenter::onCloud, this);
+}
+
+void ClusterSegmenter::readTracking(const ros::NodeHandle& pnh) {
+  const bool tracking = readParam(pnh, "tracking/enabled", true);
+  tracked_boxes_ = readParam(pnh, "tracking/boxes", tracked_boxes_);
+  tracking_frame_ = readParam(pnh, "tracking/frame", std::string());
+  tf_timeout_ = readParam(pnh, "tracking/tf_timeout", tf_timeout_);
+  if (!(std::isfinite(tf_timeout_) && tf_timeout_ >= 0))
+    throw std::invalid_argument("~tracking/tf_timeout must be finite and >= 0, got " +
+                                std::to_string(tf_timeout_));
+  BoxTrackerConfig t;
+  t.max_distance = readParam(pnh, "tracking/max_distance", t.max_distance);
+  t.max_coast_s = readParam(pnh, "tracking/max_coast_s", t.max_coast_s);
+  t.position_gain = readParam(pnh, "tracking/position_gain", t.position_gain);
+  t.velocity_gain = readParam(pnh, "tracking/velocity_gain", t.velocity_gain);
+  t.heading_gain = readParam(pnh, "tracking/heading_gain", t.heading_gain);
+  t.size_gain = readParam(pnh, "tracking/size_gain", t.size_gain);
+  t.max_heading_residual_deg =
+      readParam(pnh, "tracking/max_heading_residual_deg", t.max_heading_residual_deg);
+  t.max_tracks = readCount(pnh, "tracking/max_tracks", t.max_tracks, 1);
+  t.heading_misses = readCount(pnh, "tracking/heading_misses", t.heading_misses, 1);
+  try {
+    t.validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("~tracking/") + e.what());
+  }
+  if (tracking)
+    tracker_ = std::make_unique<BoxTracker>(t);
+}
+
+std::optional<Eigen::Isometry3d> ClusterSegmenter::trackingTransform(
+    const std_msgs::Header& header) {
+  if (tracking_frame_.empty() || tracking_frame_ == header.frame_id)
+    return Eigen::Isometry3d::Identity();
+  try {
+    const Eigen::Isometry3d t = tf2::transformToEigen(tf_buffer_->lookupTransform(
+        tracking_frame_, header.frame_id, header.stamp, ros::Duration(tf_timeout_)));
+    if (t.matrix().allFinite())
+      return t;
+    ROS_WARN_THROTTLE(5,
+                      "cluster segmenter: the transform %s -> %s is not finite: publishing "
+                      "the sweep untracked",
+                      header.frame_id.c_str(), tracking_frame_.c_str());
+  } catch (const std::exception& e) {
+    ROS_WARN_THROTTLE(5,
+                      "cluster segmenter: no transform %s -> %s (%s): publishing the sweep "
+                      "untracked",
+                      header.frame_id.c_str(), tracking_frame_.c_str(), e.what());
+  }
+  return std::nullopt;
+}
+
+void ClusterSegmenter::track(const std::vector<const Segment*>& segments,
+                             const std_msgs::Header& header,
+                             lidar_completion::SegmentedObjectArray& out) {
+  const std::optional<Eigen::Isometry3d> to_tracking = trackingTransform(header);
+  if (!to_tracking)
+    return;
+  std::vector<std::size_t> cars;
+  std::vector<OrientedBox> boxes;
+  for (std::size_t k = 0; k < segments.size(); ++k) {
+    if (!segments[k]->vehicle)
+      continue;
+    cars.push_back(k);
+    boxes.push_back(transformed(segments[k]->box, *to_tracking));
+  }
+  const std::vector<TrackedBox> tracked = tracker_->update(boxes, header.stamp.toSec());
+  const Eigen::Isometry3d to_cloud = to_tracking->inverse();
+  for (std::size_t c = 0; c < cars.size(); ++c) {
+    lidar_completion::SegmentedObject& object = out.objects[cars[c]];
+    object.track_id = tracked[c].track_id;
+    if (tracked_boxes_ && tracked[c].track_id >= 0)
+      boxToMessage(transformed(tracked[c].box, to_cloud), object.box_pose, object.box_size);
+  }
 }
 
 void ClusterSegmenter::onCloud(const sensor_msgs::PointCloud2ConstPtr& cloud) {
@@ -155,10 +246,14 @@ void ClusterSegmenter::onCloud(const sensor_msgs::PointCloud2ConstPtr& cloud) {
     const ClusterSegmentation result = segmentByClusters(points, config_);
     auto out = boost::make_shared<lidar_completion::SegmentedObjectArray>();
     out->header = cloud->header;
+    std::vector<const Segment*> segments;
     for (const auto& s : result.segments) {
       out->objects.push_back(
           makeObject(*cloud, points, intensity, s, s.vehicle ? "Car" : "Unknown", -1));
+      segments.push_back(&s);
     }
+    if (tracker_)
+      track(segments, cloud->header, *out);
     publisher_.publish(out);
   } catch (const std::exception& e) {
     ROS_ERROR_THROTTLE(5, "cluster segmenter: %s", e.what());

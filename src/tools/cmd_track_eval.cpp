@@ -1,5 +1,6 @@
 // lidar_completion track-eval: what completing a track's accumulated sweeps gives over each
-// sweep alone, on a simulated drive with the cars' true boxes and tracks (the track crop path).
+// sweep alone, on a simulated drive with the cars' true boxes and tracks (the track crop path),
+// or with the cluster segmenter's boxes and the box tracker's ids (the cluster path).
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -10,10 +11,12 @@
 #include "commands.h"
 #include "json_output.h"
 #include "library_options.h"
+#include "lidar_completion/core/box_tracker.h"
 #include "lidar_completion/core/io.h"
 #include "lidar_completion/core/latency_summary.h"
 #include "lidar_completion/model/pipeline.h"
 #include "lidar_completion/sim/drive.h"
+#include "lidar_completion/sim/segmenter_evaluation.h"
 #include "true_cars.h"
 
 namespace lidar_completion::tools {
@@ -29,6 +32,10 @@ struct TrackRecord {
   std::size_t points = 0, points_accumulated = 0, sweeps_accumulated = 1;
   ChamferMetrics single, accumulated;
   double ms_single = 0, ms_accumulated = 0;  ///< the pipeline's wall time per object
+  /// The cluster path only (else -1 and unscored): the box tracker's id, and the sweep alone
+  /// completed from the tracker's box (`single` is from the segmenter's own box).
+  std::int64_t tracker_id = -1;
+  ChamferMetrics tracked_box;
 };
 
 std::unique_ptr<CompletionPipeline> makePipeline(const CompleterConfig& completer,
@@ -49,13 +56,19 @@ void writeRecords(const std::string& path, const std::vector<TrackRecord>& recor
   if (!out)
     throw UserError("cannot write " + path);
   out << "frame,track_id,mesh,distance,track_sweeps,points,points_accumulated,sweeps_accumulated,"
-         "cd_l1_single,cd_l1_accumulated,f1_single,f1_accumulated,ms_single,ms_accumulated\n";
+         "cd_l1_single,cd_l1_accumulated,f1_single,f1_accumulated,ms_single,ms_accumulated,"
+         "tracker_id,cd_l1_tracked_box,f1_tracked_box\n";
   for (const auto& r : records) {
     out << r.frame << ',' << r.track_id << ',' << r.mesh << ',' << r.distance << ','
         << r.track_sweeps << ',' << r.points << ',' << r.points_accumulated << ','
         << r.sweeps_accumulated << ',' << r.single.cd_l1 * 1e3 << ',' << r.accumulated.cd_l1 * 1e3
         << ',' << r.single.f_score << ',' << r.accumulated.f_score << ',' << r.ms_single << ','
-        << r.ms_accumulated << '\n';
+        << r.ms_accumulated << ',' << r.tracker_id << ',';
+    if (r.tracker_id >= 0)
+      out << r.tracked_box.cd_l1 * 1e3 << ',' << r.tracked_box.f_score;
+    else
+      out << ',';
+    out << '\n';
   }
   if (!out)
     throw UserError("could not finish writing " + path);
@@ -65,7 +78,7 @@ void writeRecords(const std::string& path, const std::vector<TrackRecord>& recor
 nlohmann::json ageSummary(const std::vector<TrackRecord>& records, std::size_t low,
                           std::size_t high) {
   std::vector<double> single, accumulated, f1_single, f1_accumulated, points, added, ms_single,
-      ms_accumulated;
+      ms_accumulated, tracked, f1_tracked;
   for (const auto& r : records) {
     if (r.track_sweeps < low || r.track_sweeps > high)
       continue;
@@ -77,21 +90,30 @@ nlohmann::json ageSummary(const std::vector<TrackRecord>& records, std::size_t l
     added.push_back(static_cast<double>(r.points_accumulated));
     ms_single.push_back(r.ms_single);
     ms_accumulated.push_back(r.ms_accumulated);
+    if (r.tracker_id >= 0) {
+      tracked.push_back(r.tracked_box.cd_l1 * 1e3);
+      f1_tracked.push_back(r.tracked_box.f_score);
+    }
   }
   if (single.empty())
     return {{"track_sweeps", {low, high}}, {"completions", 0}};
-  return {{"track_sweeps", {low, high}},
-          {"completions", single.size()},
-          {"median_points", summarize(points).p50},
-          {"median_points_accumulated", summarize(added).p50},
-          {"cd_l1_x1e3_single", summarize(single).mean},
-          {"cd_l1_x1e3_accumulated", summarize(accumulated).mean},
-          {"f1_single", summarize(f1_single).mean},
-          {"f1_accumulated", summarize(f1_accumulated).mean},
-          {"ms_p50_single", summarize(ms_single).p50},
-          {"ms_p50_accumulated", summarize(ms_accumulated).p50},
-          {"ms_p99_single", summarize(ms_single).p99},
-          {"ms_p99_accumulated", summarize(ms_accumulated).p99}};
+  nlohmann::json summary = {{"track_sweeps", {low, high}},
+                            {"completions", single.size()},
+                            {"median_points", summarize(points).p50},
+                            {"median_points_accumulated", summarize(added).p50},
+                            {"cd_l1_x1e3_single", summarize(single).mean},
+                            {"cd_l1_x1e3_accumulated", summarize(accumulated).mean},
+                            {"f1_single", summarize(f1_single).mean},
+                            {"f1_accumulated", summarize(f1_accumulated).mean},
+                            {"ms_p50_single", summarize(ms_single).p50},
+                            {"ms_p50_accumulated", summarize(ms_accumulated).p50},
+                            {"ms_p99_single", summarize(ms_single).p99},
+                            {"ms_p99_accumulated", summarize(ms_accumulated).p99}};
+  if (!tracked.empty()) {  // the cluster path: the sweep alone from the tracker's box
+    summary["cd_l1_x1e3_tracked_box_single"] = summarize(tracked).mean;
+    summary["f1_tracked_box_single"] = summarize(f1_tracked).mean;
+  }
+  return summary;
 }
 
 /// A tracker's jitter: each sweep's box moved along and across itself and turned, independently
@@ -154,6 +176,14 @@ struct TrackDump {
   }
 };
 
+/// The sensor (velo_link) in the drive's world frame at `frame`: the transform a robot's TF gives
+/// from the sensor into odom (the drive's ego does not turn).
+Eigen::Isometry3d sensorInWorld(const DriveSimulator& drive, const DriveFrame& frame) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.translation() = frame.ego_position + drive.config().velo_in_imu;
+  return t;
+}
+
 /// Every tracked car of frames [first, first + count) with points inside its box (the track
 /// crop's defaults), completed from the sweep alone and from its track's accumulated sweeps,
 /// both from the same (jittered) box; scored in the true box.
@@ -161,7 +191,7 @@ std::vector<TrackRecord> completeTracks(const DriveSimulator& drive, std::size_t
                                         std::size_t count, CompletionPipeline& single,
                                         CompletionPipeline& accumulating, TrueClouds& clouds,
                                         const BoxCrop& crop, const BoxJitter& jitter,
-                                        const TrackDump& dump) {
+                                        const TrackDump& dump, bool fixed_frame) {
   std::mt19937_64 rng(jitter.seed);
   std::vector<TrackRecord> records;
   std::map<std::int64_t, std::size_t> sweeps_seen;
@@ -173,7 +203,10 @@ std::vector<TrackRecord> completeTracks(const DriveSimulator& drive, std::size_t
         continue;
       const OrientedBox box = jittered(car.box, jitter, rng);
       const ObjectResult a = single.process(points, box, car.track_id, frame.stamp);
-      const ObjectResult b = accumulating.process(points, box, car.track_id, frame.stamp);
+      const std::optional<Eigen::Isometry3d> to_fixed =
+          fixed_frame ? std::optional<Eigen::Isometry3d>(sensorInWorld(drive, frame))
+                      : std::nullopt;
+      const ObjectResult b = accumulating.process(points, box, car.track_id, frame.stamp, to_fixed);
       if (!a.completedOk() || !b.completedOk())
         throw std::runtime_error("frame " + std::to_string(k) + ", track " +
                                  std::to_string(car.track_id) + ": " + a.message + " / " +
@@ -201,6 +234,109 @@ std::vector<TrackRecord> completeTracks(const DriveSimulator& drive, std::size_t
   return records;
 }
 
+/// The cluster path's settings: the segmenter (config/clusters.yaml's defaults), the tracker
+/// (its defaults) and how a segment is matched to its true car for scoring.
+struct ClusterPath {
+  bool enabled = false;
+  /// Track in the drive's world frame (a robot's odom: the segmenter's ~tracking_frame), else
+  /// in the sensor's.
+  bool world_frame = false;
+  ClusterSegmenterConfig segmenter;
+  BoxTrackerConfig tracker;
+  SegmenterEvaluationConfig matching;
+};
+
+PointCloud segmentPoints(const DriveFrame& frame, const Segment& segment) {
+  PointCloud points;
+  for (auto i : segment.indices)
+    points.push_back(frame.sweep.points[static_cast<std::size_t>(i)]);
+  return points;
+}
+
+ObjectResult processOrThrow(CompletionPipeline& pipeline, const PointCloud& points,
+                            const OrientedBox& box, std::int64_t track_id, const DriveFrame& frame,
+                            const std::optional<Eigen::Isometry3d>& to_fixed = std::nullopt) {
+  ObjectResult r = pipeline.process(points, box, track_id, frame.stamp, to_fixed);
+  if (!r.completedOk())
+    throw std::runtime_error("frame " + std::to_string(frame.index) + ", tracker id " +
+                             std::to_string(track_id) + ": " + r.message);
+  return r;
+}
+
+/// The cluster path (launch/robot.launch with the segmenter's tracker): every vehicle segment
+/// of frames [first, first + count) goes through the box tracker and the accumulating pipeline
+/// as the nodes would pass it; each car's segment (the first segment of a true car,
+/// segmenter_evaluation.h) is also completed from its sweep alone, from the segmenter's box
+/// (the path without a tracker) and from the tracker's box, and all three are scored against
+/// the true car. track_id is the true car's, so that whole cars are resampled.
+std::vector<TrackRecord> completeClusterTracks(const DriveSimulator& drive, std::size_t first,
+                                               std::size_t count, CompletionPipeline& single,
+                                               CompletionPipeline& accumulating, TrueClouds& clouds,
+                                               const ClusterPath& path, bool fixed_frame) {
+  BoxTracker tracker(path.tracker);
+  std::vector<TrackRecord> records;
+  std::map<std::int64_t, std::size_t> sweeps_seen;  // per tracker id
+  auto visit = [&](const DriveFrame& frame, const ClusterSegmentation& segmentation,
+                   const std::vector<SegmentRecord>& added) {
+    std::map<int, int> car_of_segment;
+    for (const SegmentRecord& record : added)
+      if (record.truth == "car")
+        car_of_segment[record.segment] = record.car;
+    std::vector<int> vehicles;
+    std::vector<OrientedBox> boxes;
+    for (std::size_t s = 0; s < segmentation.segments.size(); ++s) {
+      if (!segmentation.segments[s].vehicle)
+        continue;
+      vehicles.push_back(static_cast<int>(s));
+      boxes.push_back(segmentation.segments[s].box);
+    }
+    const Eigen::Isometry3d to_world = sensorInWorld(drive, frame);
+    const Eigen::Vector3d offset =
+        path.world_frame ? Eigen::Vector3d(to_world.translation()) : Eigen::Vector3d::Zero();
+    const std::optional<Eigen::Isometry3d> to_fixed =
+        fixed_frame ? std::optional<Eigen::Isometry3d>(to_world) : std::nullopt;
+    for (auto& box : boxes)
+      box.center += offset;
+    std::vector<TrackedBox> tracked = tracker.update(boxes, frame.stamp);
+    for (auto& t : tracked)
+      t.box.center -= offset;
+    for (std::size_t v = 0; v < vehicles.size(); ++v) {
+      const Segment& segment = segmentation.segments[static_cast<std::size_t>(vehicles[v])];
+      const PointCloud points = segmentPoints(frame, segment);
+      const TrackedBox& t = tracked[v];
+      const ObjectResult b =
+          processOrThrow(accumulating, points, t.box, t.track_id, frame, to_fixed);
+      const auto car_index = car_of_segment.find(vehicles[v]);
+      if (car_index == car_of_segment.end())
+        continue;
+      const ObjectResult a = processOrThrow(single, points, segment.box, -1, frame);
+      const ObjectResult s = processOrThrow(single, points, t.box, -1, frame);
+      const SceneObject& car = frame.objects[static_cast<std::size_t>(car_index->second)];
+      TrackRecord r;
+      r.frame = frame.index;
+      r.track_id = car.track_id;
+      r.tracker_id = t.track_id;
+      r.mesh = car.mesh->entry.id;
+      r.distance = car.box.center.head<2>().norm();
+      r.track_sweeps = ++sweeps_seen[t.track_id];
+      r.points = points.size();
+      r.points_accumulated = b.points_accumulated;
+      r.sweeps_accumulated = b.sweeps_accumulated;
+      r.ms_single = a.latency_ms;
+      r.ms_accumulated = b.latency_ms;
+      const TrueCar truth(car, clouds);
+      r.single = truth.score(networkPoints(a));
+      r.accumulated = truth.score(networkPoints(b));
+      r.tracked_box = truth.score(networkPoints(s));
+      records.push_back(r);
+    }
+    std::cerr << "\rtrack-eval: sweep " << frame.index + 1 - first << "/" << count << std::flush;
+  };
+  evaluateClusterSegmenter(drive, first, count, path.segmenter, path.matching, visit);
+  std::cerr << "\n";
+  return records;
+}
+
 }  // namespace
 
 Command addTrackEvalCommand(CLI::App& app) {
@@ -215,6 +351,9 @@ Command addTrackEvalCommand(CLI::App& app) {
     BoxCrop crop{0.0, 0.05};  // config/segmentation.yaml's
     BoxJitter jitter;
     TrackDump dump;
+    std::string boxes = "true";
+    ClusterPath clusters;
+    bool fixed_frame = false;
     std::string calibration =
         std::string(LC_PACKAGE_DIR) + "/config/sensors/hdl64e_s2.1_calibration.json";
   };
@@ -272,11 +411,44 @@ Command addTrackEvalCommand(CLI::App& app) {
                   "the true box's canonical frame: the sweep, the accumulated points, both "
                   "completions, the truth)");
   cmd->add_option("--dump-age", opt->dump.age, "Track age (sweeps) --dump writes (default 0)");
+  cmd->add_option("--boxes", opt->boxes,
+                  "The cars' true boxes and tracks (true, default: the track crop path) or the "
+                  "cluster segmenter's vehicle boxes with the box tracker's ids and boxes "
+                  "(clusters: the cluster path; use --clutter and its model)")
+      ->check(CLI::IsMember({"true", "clusters"}));
+  BoxTrackerConfig& tc = opt->clusters.tracker;
+  cmd->add_flag("--fixed-frame", opt->fixed_frame,
+                "Accumulation: give the pipeline the drive's world frame as the fixed frame (the "
+                "node's track_accumulation_fixed_frame: parked tracks remembered there)");
+  cmd->add_option("--max-parked-speed", opt->accumulation.max_parked_speed_mps,
+                  "Accumulation with --fixed-frame: a track slower than this is parked, m/s "
+                  "(default 1, the node's; 0: never)");
+  cmd->add_flag("--parked-only", opt->accumulation.parked_only,
+                "Accumulation: only parked tracks use their memory (needs --fixed-frame)");
+  cmd->add_flag(
+      "--tracking-world-frame", opt->clusters.world_frame,
+      "Clusters: track in the drive's world frame (a robot's odom) instead of the sensor's");
+  cmd->add_option("--tracker-max-distance", tc.max_distance,
+                  "Clusters: the tracker's association gate, m (default 2)");
+  cmd->add_option("--tracker-position-gain", tc.position_gain,
+                  "Clusters: the tracker's centre gain in (0, 1] (default 0.5; 1: no smoothing)");
+  cmd->add_option("--tracker-velocity-gain", tc.velocity_gain,
+                  "Clusters: the tracker's velocity gain in [0, 1] (default 0.2)");
+  cmd->add_option("--tracker-heading-gain", tc.heading_gain,
+                  "Clusters: the tracker's heading gain in (0, 1] (default 0.5)");
+  cmd->add_option("--tracker-size-gain", tc.size_gain,
+                  "Clusters: the tracker's extent gain in (0, 1] (default 0.3)");
   addSurfaceProjectionOptions(cmd, opt->surface_projection);
   cmd->add_option("--threads", opt->drive.lidar.num_threads, "Ray-casting threads (default 1)");
   cmd->add_option("--calibration", opt->calibration,
                   "LiDAR calibration JSON (default: HDL-64E S2.1)");
   return [opt]() {
+    opt->clusters.enabled = opt->boxes == "clusters";
+    if (opt->clusters.enabled && (opt->jitter.center_m > 0 || opt->jitter.yaw_deg > 0 ||
+                                  opt->jitter.flip_probability > 0 || !opt->dump.dir.empty()))
+      throw UserError(
+          "--boxes clusters takes the segmenter's boxes: --box-jitter-*, "
+          "--box-flip-probability and --dump apply to --boxes true only");
     opt->drive.frames += opt->first;
     opt->jitter.seed = opt->drive.seed;
     if (!opt->dump.dir.empty()) {
@@ -293,6 +465,7 @@ Command addTrackEvalCommand(CLI::App& app) {
       opt->accumulation.validate();
       opt->crop.validate();
       opt->jitter.validate();
+      opt->clusters.tracker.validate();
     } catch (const std::invalid_argument& e) {
       throw UserError(e.what());
     }
@@ -305,9 +478,13 @@ Command addTrackEvalCommand(CLI::App& app) {
     const auto accumulating = makePipeline(cc, opt->accumulation);
     const DriveSimulator drive(meshes, lasers, opt->drive);
     TrueClouds clouds(parseCompleteSurface(opt->complete_surface, "--complete-surface"));
+    const std::size_t count = opt->drive.frames - opt->first;
     const std::vector<TrackRecord> records =
-        completeTracks(drive, opt->first, opt->drive.frames - opt->first, *single, *accumulating,
-                       clouds, opt->crop, opt->jitter, opt->dump);
+        opt->clusters.enabled
+            ? completeClusterTracks(drive, opt->first, count, *single, *accumulating, clouds,
+                                    opt->clusters, opt->fixed_frame)
+            : completeTracks(drive, opt->first, count, *single, *accumulating, clouds, opt->crop,
+                             opt->jitter, opt->dump, opt->fixed_frame);
     if (!opt->records.empty())
       writeRecords(opt->records, records);
     nlohmann::json ages = nlohmann::json::array();
@@ -318,6 +495,10 @@ Command addTrackEvalCommand(CLI::App& app) {
                {"seed", opt->drive.seed},
                {"meshes", meshes.size()},
                {"complete_surface", opt->complete_surface},
+               {"boxes", opt->boxes},
+               {"fixed_frame", opt->fixed_frame},
+               {"tracking_world_frame", opt->clusters.world_frame},
+               {"clutter", opt->drive.clutter},
                {"window_s", opt->accumulation.window_s},
                {"voxel_size", opt->accumulation.voxel_size},
                {"max_accumulated", opt->accumulation.max_points},

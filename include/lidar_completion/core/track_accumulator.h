@@ -14,7 +14,10 @@
 #include <deque>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <tuple>
+
+#include <Eigen/Geometry>
 
 #include "lidar_completion/core/canonical_frame.h"
 #include "lidar_completion/core/point_cloud.h"
@@ -59,6 +62,18 @@ struct TrackAccumulationConfig {
   /// 0 turns either test off.
   double max_box_jitter_m = 0.07;
   double max_box_jitter_deg = 1.5;
+  /// Metres per second. Given a frame fixed in the world (accumulate's `to_fixed`, e.g. odom), a
+  /// track whose box centre moved slower than this over its remembered boxes (at least 3) is
+  /// parked: its points are remembered where they were measured in that frame instead of in its
+  /// box frame, so that a box that changes from sweep to sweep (the cluster segmenter's) does not
+  /// carry them along, and the jitter gate does not hold it back. A track that starts or stops
+  /// moving starts its memory afresh. 0: never parked.
+  double max_parked_speed_mps = 1.0;
+  /// Only parked tracks are completed from their memory; the others from their sweep alone. For
+  /// boxes that change from sweep to sweep (the cluster tracker's), which misplace a memory held
+  /// in the box frame (docs/RESULTS.md, "The cluster path's tracker"). Without a fixed frame no
+  /// track is parked.
+  bool parked_only = false;
   /// Throws std::invalid_argument ("<key> must be ..., got <value>") on a bad value.
   void validate() const;
   /// Every field equal (the pipeline keeps its memories under an unchanged config).
@@ -81,12 +96,16 @@ class TrackAccumulator {
     bool restarted = false;
     /// The jitter gate held the memory back: `points` is this sweep's alone.
     bool jitter_gated = false;
+    /// The track is parked in the fixed frame: the memory is registered there.
+    bool parked = false;
   };
   /// Adds one sweep's points of `track_id` (any frame in which `box` is given; finite, as the
   /// caller has checked) and returns what the track has seen. A stamp earlier than the track's
   /// latest (a bag looped, a clock reset) starts the track afresh. `box` must be usable().
+  /// `to_fixed`, when given, maps the frame of `points` into a frame fixed in the world at this
+  /// sweep (see max_parked_speed_mps); without it every track is registered by its boxes.
   Result accumulate(std::int64_t track_id, const PointCloud& points, const OrientedBox& box,
-                    double stamp_s);
+                    double stamp_s, const Eigen::Isometry3d* to_fixed = nullptr);
   /// Forgets every track.
   void clear();
   std::size_t trackCount() const;
@@ -97,6 +116,7 @@ class TrackAccumulator {
     double stamp_s;
     Eigen::Vector3d center;
     double yaw;
+    std::optional<Eigen::Vector3d> fixed_center;  ///< in the fixed frame, when one was given
   };
   struct Memory {
     std::uint64_t last_use = 0;
@@ -105,7 +125,14 @@ class TrackAccumulator {
     std::map<Voxel, std::pair<Eigen::Vector3d, double>> voxels;  ///< box frame point and stamp
     OrientedBox latest_box;       ///< of the latest sweep (when `sweeps` is not empty)
     std::deque<BoxSample> boxes;  ///< the latest boxes, for the jitter gate (at most 12)
+    bool in_fixed_frame = false;  ///< `voxels` hold fixed-frame points (a parked track)
   };
+  /// Whether the track's remembered boxes (all with a fixed-frame centre) moved slower than
+  /// max_parked_speed_mps.
+  bool parked(const Memory& memory) const;
+  /// Appends the sweep's box to the memory's latest boxes (the last 12 within the window).
+  void rememberBox(Memory& memory, const OrientedBox& box, double stamp_s,
+                   const Eigen::Isometry3d* to_fixed) const;
   /// Whether the track's latest boxes jitter beyond max_box_jitter_m or _deg (the jitter gate).
   bool jittery(const Memory& memory) const;
   /// Whether `box` at `stamp_s` can be the car of `memory`'s latest box (the identity check).

@@ -110,6 +110,9 @@ struct ObjectResult {
   /// With track_accumulation: the track's boxes jitter beyond the gate's bounds
   /// (TrackAccumulationConfig::max_box_jitter_*), so this sweep was completed alone.
   bool track_jitter_gated = false;
+  /// With track_accumulation and a fixed frame: the track is parked, its memory registered in
+  /// the fixed frame (TrackAccumulationConfig::max_parked_speed_mps).
+  bool track_parked = false;
   double latency_ms = 0;    ///< all of process()
   double inference_ms = 0;  ///< the network alone
   double metrics_ms = 0;    ///< Fidelity, MMD and Consistency
@@ -133,8 +136,11 @@ class CompletionPipeline {
   /// result's status says what was wrong. Thread-safe: objects of different tracks may be
   /// processed at the same time (the completer and the bank allow concurrent calls); two calls
   /// for one track at once would race for its previous completion.
+  /// `to_fixed`: the points' frame in a frame fixed in the world at this sweep (odom), for
+  /// track accumulation's parked tracks (TrackAccumulationConfig::max_parked_speed_mps).
   ObjectResult process(const PointCloud& points, const std::optional<OrientedBox>& box,
-                       std::int64_t track_id, double stamp_s = 0);
+                       std::int64_t track_id, double stamp_s = 0,
+                       const std::optional<Eigen::Isometry3d>& to_fixed = std::nullopt);
 
   struct MmdRefreshReport {
     std::size_t refreshed = 0;  ///< exact values computed
@@ -211,7 +217,8 @@ class CompletionPipeline {
   /// The points checked, the box given or fitted, the track's points accumulated (when on), the
   /// input in the box's canonical frame; or failed.
   Prepared prepare(const PointCloud& points, const std::optional<OrientedBox>& box,
-                   std::int64_t track_id, double stamp_s);
+                   const std::optional<Eigen::Isometry3d>& to_fixed, std::int64_t track_id,
+                   double stamp_s);
   /// The completion checked, measured and mapped to the sensor frame: r's final state.
   void finish(Prepared* p, const PointCloud& points, const PointCloud& completion,
               std::int64_t track_id, double stamp_s);

@@ -46,10 +46,13 @@ struct CompletionNodeConfig {
   std::string model_path;  ///< required
   std::string bank_dir;    ///< MMD bank folder; "" = MMD not computed
   int num_threads = 2;  ///< threads for one message (libtorch: num_threads / parallel_objects each)
-  int parallel_objects = 2;           ///< objects of one message completed at the same time
-  int queue_size = 2;                 ///< input messages waiting for the worker (newest wins)
-  std::string target_frame;           ///< "" = publish in the input frame
-  double tf_timeout = 0.1;            ///< seconds to wait for a transform
+  int parallel_objects = 2;  ///< objects of one message completed at the same time
+  int queue_size = 2;        ///< input messages waiting for the worker (newest wins)
+  std::string target_frame;  ///< "" = publish in the input frame
+  double tf_timeout = 0.1;   ///< seconds to wait for a transform
+  /// A frame fixed in the world (odom) in which track accumulation remembers parked tracks
+  /// (TrackAccumulationConfig::max_parked_speed_mps); "" = every track registered by its boxes.
+  std::string track_accumulation_fixed_frame;
   bool withhold_low_quality = false;  ///< do not publish flagged objects on `completed`
   /// Per input message: objects beyond either budget are reported (too_many_points, "message
   /// limit"), not completed, so one message cannot take unbounded memory or time.
@@ -111,6 +114,9 @@ class CompletionNode {
   Settings applySettings();
   /// The transform into target_frame for a message's header (nullopt: none needed, or error set).
   std::optional<Eigen::Isometry3d> lookupTarget(const std_msgs::Header& header, std::string* error);
+  /// The input frame in track_accumulation_fixed_frame (nullopt: none set, or no transform, which
+  /// is logged: the message's tracks are then registered by their boxes).
+  std::optional<Eigen::Isometry3d> lookupFixed(const std_msgs::Header& header);
   /// Converts and checks each input (the message's budgets, the cloud, the transform) into slots;
   /// returns the indices of the runnable ones. `errors` counts the refusals by kind.
   std::vector<std::size_t> admit(const std::vector<Input>& inputs, const std::string& tf_error,
@@ -118,7 +124,8 @@ class CompletionNode {
                                  std::map<std::string, std::size_t>* errors);
   /// The runnable slots through the pipeline, parallel_objects at a time.
   void completeRunnable(const std::vector<Input>& inputs, const std::vector<std::size_t>& runnable,
-                        double stamp_s, std::vector<Slot>* slots);
+                        double stamp_s, const std::optional<Eigen::Isometry3d>& to_fixed,
+                        std::vector<Slot>* slots);
   /// One completed object's message (the cloud in the output frame with the fields `r` carries:
   /// `measured` for kept measured points, the point support; the box, the quality).
   lidar_completion::CompletedObject completedObject(

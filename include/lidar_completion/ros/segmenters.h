@@ -11,9 +11,15 @@
 ///   ~queue_size (5).
 /// ClusterSegmenter: subscribes `points`; RANSAC ground removal, Euclidean clustering (clusters
 ///   too large for a vehicle split again), oriented box fit; every vehicle-sized cluster is
-///   published (track_id -1), class "Car" when its vehicle score reaches ~min_vehicle_score
-///   (0.5), else "Unknown" (the completion node completes ~classes, default [Car]). Parameters:
+///   published, class "Car" when its vehicle score reaches ~min_vehicle_score (0.5), else
+///   "Unknown" (track_id -1; the completion node completes ~classes, default [Car]). Parameters:
 ///   the fields of ClusterSegmenterConfig under the same names, ~max_points (500000).
+///   With ~tracking/enabled (true) the Cars go through a BoxTracker (core/box_tracker.h; its
+///   fields as ~tracking/<field>): track ids across sweeps and, with ~tracking/boxes (true), the
+///   tracker's smoothed box instead of the sweep's own. It tracks in ~tracking/frame (a frame
+///   fixed in the world such as odom, through TF within ~tracking/tf_timeout seconds, 0.1;
+///   empty, the default: the cloud's frame). A sweep whose transform is missing is published
+///   untracked (ids -1, its own boxes).
 
 #include <lidar_completion/SegmentedObjectArray.h>
 #include <lidar_completion/TrackedObjectArray.h>
@@ -21,9 +27,14 @@
 #include <message_filters/time_synchronizer.h>
 #include <ros/ros.h>
 #include <sensor_msgs/PointCloud2.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
 
+#include <Eigen/Geometry>
 #include <memory>
+#include <optional>
 
+#include "lidar_completion/core/box_tracker.h"
 #include "lidar_completion/core/segmentation.h"
 #include "lidar_completion/ros/cloud_conversion.h"
 
@@ -57,8 +68,21 @@ class ClusterSegmenter {
 
  private:
   void onCloud(const sensor_msgs::PointCloud2ConstPtr& cloud);
+  void readTracking(const ros::NodeHandle& pnh);
+  /// The cloud frame in ~tracking/frame at the cloud's stamp (identity without one); nullopt
+  /// after logging when TF has none.
+  std::optional<Eigen::Isometry3d> trackingTransform(const std_msgs::Header& header);
+  /// The Cars' track ids and (with ~tracking/boxes) boxes from the tracker, in `out`'s order.
+  void track(const std::vector<const Segment*>& segments, const std_msgs::Header& header,
+             lidar_completion::SegmentedObjectArray& out);
 
   ClusterSegmenterConfig config_;
+  std::unique_ptr<BoxTracker> tracker_;  ///< null: ~tracking/enabled false
+  bool tracked_boxes_ = true;
+  std::string tracking_frame_;
+  double tf_timeout_ = 0.1;
+  std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
+  std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   CloudLimits limits_;
   ros::Publisher publisher_;
   ros::Subscriber subscriber_;
