@@ -23,10 +23,11 @@
   <arg name="surface_projection_max_points" default="4096"/>
   <!-- a tracked car completed from its track's recent sweeps (tracklet boxes are steady) -->
   <arg name="track_accumulation" default="true"/>
-  <!-- clusters: the cluster tracker tracks in this frame (the bag's `world`, as a robot's odom) and
-       only parked cars are accumulated, remembered there (its boxes change too much to carry a
-       memory in the box frame; docs/RESULTS.md, "The cluster path's tracker"); tracks: "" -->
-  <arg name="fixed_frame" default="$(eval 'world' if arg('segmentation') == 'clusters' else '')"/>
+  <!-- a frame fixed in the world (the bag's `world`, as a robot's odom; "": none) in which parked
+       cars are remembered where they were measured: tracks whose boxes jitter gain (-0.79 CD-L1
+       at 10 cm / 2 degrees, level on exact boxes); clusters: the tracker tracks in it too and only
+       parked cars are accumulated (docs/RESULTS.md, "The cluster path's tracker") -->
+  <arg name="fixed_frame" default="world"/>
   <arg name="track_accumulation_voxel_size" default="0.15"/>
   <arg name="track_accumulation_max_points" default="256"/>
   <!-- true: everything stops when the bag ends (headless replay); rostests set false. -->

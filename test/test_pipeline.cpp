@@ -217,6 +217,32 @@ TEST(Pipeline, TrackAccumulationCompletesWhatTheTrackHasSeen) {
   EXPECT_THROW(accumulating.setTrackAccumulation(shorter), std::invalid_argument);
 }
 
+// A fixed frame reaches the accumulator: a parked track is reported parked from its third sweep
+// and, with parked_only, a track not parked is completed from its sweep alone.
+TEST(Pipeline, TrackAccumulationInAFixedFrame) {
+  std::mt19937 rng(test::testSeed(22));
+  PipelineConfig config;
+  config.track_accumulation.enabled = true;
+  config.track_accumulation.parked_only = true;
+  CompletionPipeline pipeline(randomOnlineModel("fixed"), nullptr, config);
+  const OrientedBox box = carBox();
+  Eigen::Isometry3d to_fixed = Eigen::Isometry3d::Identity();
+  for (int k = 0; k < 4; ++k) {
+    to_fixed.translation() = Eigen::Vector3d(0.5 * k, 0, 0);  // the sensor drives on
+    OrientedBox moved = box;  // the parked car, seen from the moving sensor
+    moved.center -= to_fixed.translation();
+    const ObjectResult r = pipeline.process(sideOfBox(rng, moved), moved, 4, 0.1 * k, to_fixed);
+    ASSERT_TRUE(r.completedOk()) << r.message;
+    EXPECT_EQ(r.track_parked, k >= 2) << "sweep " << k;
+    // parked_only holds the memory back until the track is parked, and its memory then starts
+    // afresh in the fixed frame (the box-frame one is not moved by a box it does not trust).
+    EXPECT_EQ(r.points_accumulated > 0, k >= 3) << "sweep " << k;
+  }
+  const ObjectResult no_frame = pipeline.process(sideOfBox(rng, box), box, 4, 0.5);
+  EXPECT_FALSE(no_frame.track_parked);
+  EXPECT_EQ(no_frame.points_accumulated, 0u);
+}
+
 // The MMD gate for every object; exact values per mmd_refresh: every (in process), budget (per
 // track in refreshMmd, published with their age on the track's next object), off.
 TEST(Pipeline, AnObjectWithoutABoxGetsItsWholeVehicleBox) {

@@ -317,12 +317,13 @@ TEST(TrackAccumulator, JitteryBoxesHoldTheMemoryBackUntilTheySteady) {
   EXPECT_EQ(gated(drive(ungated, 0, 20, 0.2, 5.0), 0), 0u);
 }
 
-// A parked car seen by a moving sensor, its boxes off by a different 0.1-0.14 m each sweep (as
-// the cluster tracker's): in the fixed frame its earlier points come back where they were
-// measured, whatever the boxes did; registered by the boxes they would be carried along.
+// A parked car seen by a moving sensor, its boxes exact until it is found parked (its third
+// sweep, when the earlier points move into the fixed frame) and then off by 0.14 m: in the fixed
+// frame its earlier points come back where they were measured, whatever the box did; registered
+// by the boxes they would be carried along.
 TEST(TrackAccumulator, ParkedTracksAreRememberedInTheFixedFrame) {
   const lc::OrientedBox car_world = carBox(30.0, 5.0, 0.2);
-  const Eigen::Vector3d offsets[] = {{0.1, 0, 0}, {-0.1, 0, 0}, {0, 0.1, 0}, {0.1, 0.1, 0}};
+  const Eigen::Vector3d offsets[] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}, {0.1, 0.1, 0}};
   lc::TrackAccumulator fixed(enabled()), by_boxes(enabled());
   std::vector<Eigen::Vector3d> measured_world;
   for (int k = 0; k < 4; ++k) {
@@ -356,9 +357,8 @@ TEST(TrackAccumulator, ParkedTracksAreRememberedInTheFixedFrame) {
       EXPECT_LT(worst_fixed, 1e-9);  // exactly where they were measured
       EXPECT_GT(mean_boxes, 0.04);   // moved by the boxes' changes
     }
-    if (f.parked || k < 2)
-      for (const auto& p : sweep)
-        measured_world.push_back(p + sensor);
+    for (const auto& p : sweep)
+      measured_world.push_back(p + sensor);
   }
 }
 

@@ -123,6 +123,28 @@ bool TrackAccumulator::jittery(const Memory& m) const {
   return centre_jitters || heading_jitters;
 }
 
+void TrackAccumulator::reregister(Memory& m, const OrientedBox& box,
+                                  const Eigen::Isometry3d& to_fixed, bool into_fixed) const {
+  const Eigen::Isometry3d from_fixed = to_fixed.inverse();
+  std::map<Voxel, std::pair<Eigen::Vector3d, double>> moved;
+  for (const auto& [voxel, entry] : m.voxels) {
+    const Eigen::Vector3d q = into_fixed ? Eigen::Vector3d(to_fixed * box.fromBox(entry.first))
+                                         : box.toBox(from_fixed * entry.first);
+    auto [it, inserted] = moved.try_emplace(voxelOf(q), q, entry.second);
+    if (inserted)
+      continue;
+    double dropped = entry.second;  // two points in one cube: the newer stays
+    if (entry.second > it->second.second) {
+      dropped = it->second.second;
+      it->second = {q, entry.second};
+    }
+    if (--m.sweeps[dropped] == 0)
+      m.sweeps.erase(dropped);
+  }
+  m.voxels = std::move(moved);
+  m.in_fixed_frame = into_fixed;
+}
+
 void TrackAccumulator::rememberBox(Memory& m, const OrientedBox& box, double stamp_s,
                                    const Eigen::Isometry3d* to_fixed) const {
   std::optional<Eigen::Vector3d> fixed_center;
@@ -196,10 +218,15 @@ TrackAccumulator::Result TrackAccumulator::accumulate(std::int64_t track_id,
   }
   rememberBox(m, box, stamp_s, to_fixed);
   r.parked = to_fixed && parked(m);
-  if (r.parked != m.in_fixed_frame) {  // remembered in the other frame: of no use now
-    m.voxels.clear();
-    m.sweeps.clear();
-    m.in_fixed_frame = r.parked;
+  if (r.parked != m.in_fixed_frame) {  // remembered in the other frame
+    // parked_only: the boxes are not trusted to register a memory, so none is moved by one.
+    if (to_fixed && !config_.parked_only) {
+      reregister(m, box, *to_fixed, r.parked);
+    } else {  // not moved: starts afresh in the frame it is now in
+      m.voxels.clear();
+      m.sweeps.clear();
+      m.in_fixed_frame = r.parked;
+    }
   }
   r.jitter_gated = !r.parked && jittery(m);
   trim(m, stamp_s);

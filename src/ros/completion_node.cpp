@@ -633,6 +633,7 @@ void CompletionNode::fillOutputs(const Job& job, const std::vector<Input>& input
                         static_cast<long long>(inputs[k].track_id));
     }
     tally->track_jitter_gated += r.track_jitter_gated;
+    tally->track_parked += r.track_parked;
     if (!r.completedOk()) {
       ++tally->errors[statusName(r.status)];
       continue;
@@ -657,6 +658,7 @@ void CompletionNode::record(const Tally& tally) {
   skipped_class_ += tally.skipped_class;
   track_restarts_ += tally.track_restarts;
   track_jitter_gated_ += tally.track_jitter_gated;
+  track_parked_ += tally.track_parked;
   gate_within_ += tally.within;
   gate_exceeded_ += tally.exceeded;
   mmd_stale_ += tally.stale;
@@ -722,6 +724,7 @@ void CompletionNode::produceDiagnostics(diagnostic_updater::DiagnosticStatusWrap
   status.add("dropped inputs unseen (roscpp's subscriber queue)", dropped_unseen_);
   status.add("track accumulation restarts (identity check)", track_restarts_);
   status.add("track accumulation held back (box jitter)", track_jitter_gated_);
+  status.add("track accumulation parked (fixed frame)", track_parked_);
   status.add("latency p50 ms", latency.p50);
   status.add("latency p99 ms", latency.p99);
   status.add("mmd gate within", gate_within_);

@@ -238,7 +238,7 @@ std::vector<TrackRecord> completeTracks(const DriveSimulator& drive, std::size_t
 /// (its defaults) and how a segment is matched to its true car for scoring.
 struct ClusterPath {
   bool enabled = false;
-  /// Track in the drive's world frame (a robot's odom: the segmenter's ~tracking_frame), else
+  /// Track in the drive's world frame (a robot's odom: the segmenter's ~tracking/frame), else
   /// in the sensor's.
   bool world_frame = false;
   ClusterSegmenterConfig segmenter;
@@ -263,6 +263,49 @@ ObjectResult processOrThrow(CompletionPipeline& pipeline, const PointCloud& poin
   return r;
 }
 
+/// The frame's vehicle segments (their indices) and the tracker's boxes for them, in the sensor
+/// frame; tracked `offset` away (the sensor's position in the world, or zero: the sensor frame).
+std::pair<std::vector<int>, std::vector<TrackedBox>> trackVehicles(
+    BoxTracker& tracker, const ClusterSegmentation& segmentation, double stamp_s,
+    const Eigen::Vector3d& offset) {
+  std::vector<int> vehicles;
+  std::vector<OrientedBox> boxes;
+  for (std::size_t s = 0; s < segmentation.segments.size(); ++s) {
+    if (!segmentation.segments[s].vehicle)
+      continue;
+    vehicles.push_back(static_cast<int>(s));
+    boxes.push_back(segmentation.segments[s].box);
+    boxes.back().center += offset;
+  }
+  std::vector<TrackedBox> tracked = tracker.update(boxes, stamp_s);
+  for (auto& t : tracked)
+    t.box.center -= offset;
+  return {vehicles, tracked};
+}
+
+/// One car segment's record: `a` from the segmenter's box, `s` from the tracker's, `b` the
+/// accumulating pipeline's, all scored against the true car.
+TrackRecord clusterRecord(const DriveFrame& frame, const SceneObject& car, const TrackedBox& t,
+                          std::size_t points, const ObjectResult& a, const ObjectResult& s,
+                          const ObjectResult& b, TrueClouds& clouds) {
+  TrackRecord r;
+  r.frame = frame.index;
+  r.track_id = car.track_id;
+  r.tracker_id = t.track_id;
+  r.mesh = car.mesh->entry.id;
+  r.distance = car.box.center.head<2>().norm();
+  r.points = points;
+  r.points_accumulated = b.points_accumulated;
+  r.sweeps_accumulated = b.sweeps_accumulated;
+  r.ms_single = a.latency_ms;
+  r.ms_accumulated = b.latency_ms;
+  const TrueCar truth(car, clouds);
+  r.single = truth.score(networkPoints(a));
+  r.accumulated = truth.score(networkPoints(b));
+  r.tracked_box = truth.score(networkPoints(s));
+  return r;
+}
+
 /// The cluster path (launch/robot.launch with the segmenter's tracker): every vehicle segment
 /// of frames [first, first + count) goes through the box tracker and the accumulating pipeline
 /// as the nodes would pass it; each car's segment (the first segment of a true car,
@@ -282,24 +325,12 @@ std::vector<TrackRecord> completeClusterTracks(const DriveSimulator& drive, std:
     for (const SegmentRecord& record : added)
       if (record.truth == "car")
         car_of_segment[record.segment] = record.car;
-    std::vector<int> vehicles;
-    std::vector<OrientedBox> boxes;
-    for (std::size_t s = 0; s < segmentation.segments.size(); ++s) {
-      if (!segmentation.segments[s].vehicle)
-        continue;
-      vehicles.push_back(static_cast<int>(s));
-      boxes.push_back(segmentation.segments[s].box);
-    }
     const Eigen::Isometry3d to_world = sensorInWorld(drive, frame);
-    const Eigen::Vector3d offset =
-        path.world_frame ? Eigen::Vector3d(to_world.translation()) : Eigen::Vector3d::Zero();
     const std::optional<Eigen::Isometry3d> to_fixed =
         fixed_frame ? std::optional<Eigen::Isometry3d>(to_world) : std::nullopt;
-    for (auto& box : boxes)
-      box.center += offset;
-    std::vector<TrackedBox> tracked = tracker.update(boxes, frame.stamp);
-    for (auto& t : tracked)
-      t.box.center -= offset;
+    const auto [vehicles, tracked] = trackVehicles(
+        tracker, segmentation, frame.stamp,
+        path.world_frame ? Eigen::Vector3d(to_world.translation()) : Eigen::Vector3d::Zero());
     for (std::size_t v = 0; v < vehicles.size(); ++v) {
       const Segment& segment = segmentation.segments[static_cast<std::size_t>(vehicles[v])];
       const PointCloud points = segmentPoints(frame, segment);
@@ -312,23 +343,8 @@ std::vector<TrackRecord> completeClusterTracks(const DriveSimulator& drive, std:
       const ObjectResult a = processOrThrow(single, points, segment.box, -1, frame);
       const ObjectResult s = processOrThrow(single, points, t.box, -1, frame);
       const SceneObject& car = frame.objects[static_cast<std::size_t>(car_index->second)];
-      TrackRecord r;
-      r.frame = frame.index;
-      r.track_id = car.track_id;
-      r.tracker_id = t.track_id;
-      r.mesh = car.mesh->entry.id;
-      r.distance = car.box.center.head<2>().norm();
-      r.track_sweeps = ++sweeps_seen[t.track_id];
-      r.points = points.size();
-      r.points_accumulated = b.points_accumulated;
-      r.sweeps_accumulated = b.sweeps_accumulated;
-      r.ms_single = a.latency_ms;
-      r.ms_accumulated = b.latency_ms;
-      const TrueCar truth(car, clouds);
-      r.single = truth.score(networkPoints(a));
-      r.accumulated = truth.score(networkPoints(b));
-      r.tracked_box = truth.score(networkPoints(s));
-      records.push_back(r);
+      records.push_back(clusterRecord(frame, car, t, points.size(), a, s, b, clouds));
+      records.back().track_sweeps = ++sweeps_seen[t.track_id];
     }
     std::cerr << "\rtrack-eval: sweep " << frame.index + 1 - first << "/" << count << std::flush;
   };

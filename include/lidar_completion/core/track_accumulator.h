@@ -66,13 +66,14 @@ struct TrackAccumulationConfig {
   /// track whose box centre moved slower than this over its remembered boxes (at least 3) is
   /// parked: its points are remembered where they were measured in that frame instead of in its
   /// box frame, so that a box that changes from sweep to sweep (the cluster segmenter's) does not
-  /// carry them along, and the jitter gate does not hold it back. A track that starts or stops
-  /// moving starts its memory afresh. 0: never parked.
+  /// carry them along, and the jitter gate does not hold it back. A track that parks or drives
+  /// off has its memory moved into the other frame through that sweep's box (with parked_only
+  /// it starts afresh instead). 0: never parked.
   double max_parked_speed_mps = 1.0;
-  /// Only parked tracks are completed from their memory; the others from their sweep alone. For
-  /// boxes that change from sweep to sweep (the cluster tracker's), which misplace a memory held
-  /// in the box frame (docs/RESULTS.md, "The cluster path's tracker"). Without a fixed frame no
-  /// track is parked.
+  /// Only parked tracks are completed from their memory; the others from their sweep alone, and
+  /// a track that parks starts its fixed-frame memory afresh. For boxes that change from sweep
+  /// to sweep (the cluster tracker's), which misplace a memory held in the box frame
+  /// (docs/RESULTS.md, "The cluster path's tracker"). Without a fixed frame no track is parked.
   bool parked_only = false;
   /// Throws std::invalid_argument ("<key> must be ..., got <value>") on a bad value.
   void validate() const;
@@ -130,6 +131,10 @@ class TrackAccumulator {
   /// Whether the track's remembered boxes (all with a fixed-frame centre) moved slower than
   /// max_parked_speed_mps.
   bool parked(const Memory& memory) const;
+  /// Moves the memory into the fixed frame (`into_fixed`) or into the box frame, through this
+  /// sweep's box and transform, so that a track that parks or drives off keeps what it saw.
+  void reregister(Memory& memory, const OrientedBox& box, const Eigen::Isometry3d& to_fixed,
+                  bool into_fixed) const;
   /// Appends the sweep's box to the memory's latest boxes (the last 12 within the window).
   void rememberBox(Memory& memory, const OrientedBox& box, double stamp_s,
                    const Eigen::Isometry3d* to_fixed) const;
