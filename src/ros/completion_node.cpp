@@ -441,6 +441,11 @@ std::optional<Eigen::Isometry3d> CompletionNode::lookupFixed(const std_msgs::Hea
     return std::nullopt;
   if (fixed == header.frame_id)
     return Eigen::Isometry3d::Identity();
+  if (!tf_buffer_->_frameExists(fixed)) {  // never published: no use waiting tf_timeout for it
+    ROS_WARN_THROTTLE(5, "track accumulation: TF has no frame %s: tracks registered by their boxes",
+                      fixed.c_str());
+    return std::nullopt;
+  }
   try {
     const Eigen::Isometry3d t = tf2::transformToEigen(tf_buffer_->lookupTransform(
         fixed, header.frame_id, header.stamp, ros::Duration(config_.tf_timeout)));

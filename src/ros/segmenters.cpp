@@ -191,6 +191,11 @@ std::optional<Eigen::Isometry3d> ClusterSegmenter::trackingTransform(
     const std_msgs::Header& header) {
   if (tracking_frame_.empty() || tracking_frame_ == header.frame_id)
     return Eigen::Isometry3d::Identity();
+  if (!tf_buffer_->_frameExists(tracking_frame_)) {  // never published: no use waiting for it
+    ROS_WARN_THROTTLE(5, "cluster segmenter: TF has no frame %s: publishing the sweep untracked",
+                      tracking_frame_.c_str());
+    return std::nullopt;
+  }
   try {
     const Eigen::Isometry3d t = tf2::transformToEigen(tf_buffer_->lookupTransform(
         tracking_frame_, header.frame_id, header.stamp, ros::Duration(tf_timeout_)));
