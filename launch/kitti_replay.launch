@@ -28,6 +28,8 @@
        at 10 cm / 2 degrees, level on exact boxes); clusters: the tracker tracks in it too and only
        parked cars are accumulated (docs/RESULTS.md, "The cluster path's tracker") -->
   <arg name="fixed_frame" default="world"/>
+  <!-- clusters: false leaves the segmenter's objects untracked (track_id -1) -->
+  <arg name="cluster_tracking" default="true"/>
   <arg name="track_accumulation_voxel_size" default="0.15"/>
   <arg name="track_accumulation_max_points" default="256"/>
   <!-- true: everything stops when the bag ends (headless replay); rostests set false. -->
@@ -47,6 +49,7 @@
     <arg name="ground_clearance" value="$(arg ground_clearance)"/>
     <arg name="objects" value="/kitti/objects_segmented"/>
     <arg name="tracking_frame" value="$(arg fixed_frame)"/>
+    <arg name="tracking" value="$(arg cluster_tracking)"/>
   </include>
   <include file="$(find lidar_completion)/launch/completion.launch">
     <arg name="input" value="/kitti/objects_segmented"/>

@@ -17,6 +17,8 @@
   <arg name="ground_clearance" default=""/>
   <!-- clusters mode: a frame fixed in the world (e.g. odom) for the box tracker; empty = the cloud's -->
   <arg name="tracking_frame" default=""/>
+  <!-- clusters mode: false publishes every object untracked (track_id -1), as before session 32 -->
+  <arg name="tracking" default="true"/>
 
   <node if="$(arg start_manager)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen">
     <!-- Spinning OpenMP threads stall 2-thread libtorch on small machines (the completion nodelet may share this manager). -->
@@ -39,5 +41,6 @@
     <remap from="objects" to="$(arg objects)"/>
     <rosparam command="load" file="$(find lidar_completion)/config/clusters.yaml"/>
     <param if="$(eval tracking_frame != '')" name="tracking/frame" value="$(arg tracking_frame)"/>
+    <param name="tracking/enabled" type="bool" value="$(arg tracking)"/>
   </node>
 </launch>
