@@ -353,6 +353,38 @@ std::vector<TrackRecord> completeClusterTracks(const DriveSimulator& drive, std:
   return records;
 }
 
+/// The cluster path's and the fixed frame's options (`--boxes`, `--fixed-frame`, the tracker's).
+void addClusterPathOptions(CLI::App* cmd, std::string& boxes, bool& fixed_frame,
+                           TrackAccumulationConfig& accumulation, ClusterPath& clusters) {
+  cmd->add_option("--boxes", boxes,
+                  "The cars' true boxes and tracks (true, default: the track crop path) or the "
+                  "cluster segmenter's vehicle boxes with the box tracker's ids and boxes "
+                  "(clusters: the cluster path; use --clutter and its model)")
+      ->check(CLI::IsMember({"true", "clusters"}));
+  BoxTrackerConfig& tc = clusters.tracker;
+  cmd->add_flag("--fixed-frame", fixed_frame,
+                "Accumulation: give the pipeline the drive's world frame as the fixed frame (the "
+                "node's track_accumulation_fixed_frame: parked tracks remembered there)");
+  cmd->add_option("--max-parked-speed", accumulation.max_parked_speed_mps,
+                  "Accumulation with --fixed-frame: a track slower than this is parked, m/s "
+                  "(default 1, the node's; 0: never)");
+  cmd->add_flag("--parked-only", accumulation.parked_only,
+                "Accumulation: only parked tracks use their memory (needs --fixed-frame)");
+  cmd->add_flag(
+      "--tracking-world-frame", clusters.world_frame,
+      "Clusters: track in the drive's world frame (a robot's odom) instead of the sensor's");
+  cmd->add_option("--tracker-max-distance", tc.max_distance,
+                  "Clusters: the tracker's association gate, m (default 2)");
+  cmd->add_option("--tracker-position-gain", tc.position_gain,
+                  "Clusters: the tracker's centre gain in (0, 1] (default 0.5; 1: no smoothing)");
+  cmd->add_option("--tracker-velocity-gain", tc.velocity_gain,
+                  "Clusters: the tracker's velocity gain in [0, 1] (default 0.2)");
+  cmd->add_option("--tracker-heading-gain", tc.heading_gain,
+                  "Clusters: the tracker's heading gain in (0, 1] (default 0.5)");
+  cmd->add_option("--tracker-size-gain", tc.size_gain,
+                  "Clusters: the tracker's extent gain in (0, 1] (default 0.3)");
+}
+
 }  // namespace
 
 Command addTrackEvalCommand(CLI::App& app) {
@@ -427,33 +459,7 @@ Command addTrackEvalCommand(CLI::App& app) {
                   "the true box's canonical frame: the sweep, the accumulated points, both "
                   "completions, the truth)");
   cmd->add_option("--dump-age", opt->dump.age, "Track age (sweeps) --dump writes (default 0)");
-  cmd->add_option("--boxes", opt->boxes,
-                  "The cars' true boxes and tracks (true, default: the track crop path) or the "
-                  "cluster segmenter's vehicle boxes with the box tracker's ids and boxes "
-                  "(clusters: the cluster path; use --clutter and its model)")
-      ->check(CLI::IsMember({"true", "clusters"}));
-  BoxTrackerConfig& tc = opt->clusters.tracker;
-  cmd->add_flag("--fixed-frame", opt->fixed_frame,
-                "Accumulation: give the pipeline the drive's world frame as the fixed frame (the "
-                "node's track_accumulation_fixed_frame: parked tracks remembered there)");
-  cmd->add_option("--max-parked-speed", opt->accumulation.max_parked_speed_mps,
-                  "Accumulation with --fixed-frame: a track slower than this is parked, m/s "
-                  "(default 1, the node's; 0: never)");
-  cmd->add_flag("--parked-only", opt->accumulation.parked_only,
-                "Accumulation: only parked tracks use their memory (needs --fixed-frame)");
-  cmd->add_flag(
-      "--tracking-world-frame", opt->clusters.world_frame,
-      "Clusters: track in the drive's world frame (a robot's odom) instead of the sensor's");
-  cmd->add_option("--tracker-max-distance", tc.max_distance,
-                  "Clusters: the tracker's association gate, m (default 2)");
-  cmd->add_option("--tracker-position-gain", tc.position_gain,
-                  "Clusters: the tracker's centre gain in (0, 1] (default 0.5; 1: no smoothing)");
-  cmd->add_option("--tracker-velocity-gain", tc.velocity_gain,
-                  "Clusters: the tracker's velocity gain in [0, 1] (default 0.2)");
-  cmd->add_option("--tracker-heading-gain", tc.heading_gain,
-                  "Clusters: the tracker's heading gain in (0, 1] (default 0.5)");
-  cmd->add_option("--tracker-size-gain", tc.size_gain,
-                  "Clusters: the tracker's extent gain in (0, 1] (default 0.3)");
+  addClusterPathOptions(cmd, opt->boxes, opt->fixed_frame, opt->accumulation, opt->clusters);
   addSurfaceProjectionOptions(cmd, opt->surface_projection);
   cmd->add_option("--threads", opt->drive.lidar.num_threads, "Ray-casting threads (default 1)");
   cmd->add_option("--calibration", opt->calibration,
