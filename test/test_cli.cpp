@@ -335,6 +335,15 @@ TEST(Cli, DatasetAndSimulateDriveOnTheSmallMeshPackage) {
   fs::remove(bag);
 }
 
+/// A CSV line's fields (a trailing empty field is not returned).
+std::vector<std::string> csvFields(const std::string& line) {
+  std::stringstream fields(line);
+  std::vector<std::string> f;
+  for (std::string v; std::getline(fields, v, ',');)
+    f.push_back(v);
+  return f;
+}
+
 // track-eval on a short drive past the small package's cars: every tracked car completed from
 // its sweep and from its track's sweeps, equal on a track's first sweep, with more points later.
 TEST(Cli, TrackEvalCompletesEachTrackBothWays) {
@@ -357,10 +366,7 @@ TEST(Cli, TrackEvalCompletesEachTrackBothWays) {
   std::size_t rows = 0, later_with_more = 0;
   while (std::getline(in, line)) {
     ++rows;
-    std::stringstream fields(line);
-    std::vector<std::string> f;
-    for (std::string v; std::getline(fields, v, ',');)
-      f.push_back(v);
+    const std::vector<std::string> f = csvFields(line);
     ASSERT_EQ(std::count(line.begin(), line.end(), ','), 16) << line;
     EXPECT_EQ(f[14], "-1") << "the true boxes' path has no tracker id: " << line;
     if (std::stoi(f[4]) == 1)
@@ -393,10 +399,7 @@ TEST(Cli, TrackEvalFollowsTheClusterPath) {
   std::size_t rows = 0, accumulated = 0;
   while (std::getline(in, line)) {
     ++rows;
-    std::stringstream fields(line);
-    std::vector<std::string> f;
-    for (std::string v; std::getline(fields, v, ',');)
-      f.push_back(v);
+    const std::vector<std::string> f = csvFields(line);
     ASSERT_EQ(f.size(), 17u) << line;
     EXPECT_GE(std::stoi(f[14]), 0) << line;
     EXPECT_GT(std::stod(f[15]), 0) << line;

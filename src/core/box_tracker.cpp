@@ -54,7 +54,7 @@ BoxTracker::BoxTracker(BoxTrackerConfig config) : config_(config) {
 
 void BoxTracker::clear() {
   tracks_.clear();
-  started_ = false;
+  last_stamp_s_.reset();
 }
 
 void BoxTracker::forgetStale(double stamp_s) {
@@ -152,9 +152,8 @@ OrientedBox BoxTracker::boxOf(const Track& track) {
 
 std::vector<TrackedBox> BoxTracker::update(const std::vector<OrientedBox>& detections,
                                            double stamp_s) {
-  if (started_ && stamp_s < last_stamp_s_)
+  if (last_stamp_s_ && stamp_s < *last_stamp_s_)
     tracks_.clear();  // time went back: no track's prediction means anything now
-  started_ = true;
   last_stamp_s_ = stamp_s;
   forgetStale(stamp_s);
   std::vector<TrackedBox> out(detections.size());

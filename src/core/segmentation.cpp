@@ -11,6 +11,14 @@
 
 namespace lidar_completion {
 
+PointCloud segmentPoints(const PointCloud& sweep, const Segment& segment) {
+  PointCloud points;
+  points.reserve(segment.indices.size());
+  for (auto i : segment.indices)
+    points.push_back(sweep[static_cast<std::size_t>(i)]);
+  return points;
+}
+
 std::vector<Segment> segmentByBoxes(const PointCloud& sweep, const std::vector<OrientedBox>& boxes,
                                     const BoxCrop& crop) {
   crop.validate();

@@ -1,7 +1,5 @@
 #include "lidar_completion/ros/completion_node.h"
 
-#include <tf2_eigen/tf2_eigen.h>
-
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <optional>
@@ -9,6 +7,7 @@
 
 #include "lidar_completion/core/latency_summary.h"
 #include "lidar_completion/ros/parameters.h"
+#include "lidar_completion/ros/tf_lookup.h"
 
 namespace lidar_completion {
 namespace {
@@ -422,17 +421,8 @@ std::optional<Eigen::Isometry3d> CompletionNode::lookupTarget(const std_msgs::He
                                                               std::string* error) {
   if (config_.target_frame.empty() || config_.target_frame == header.frame_id)
     return std::nullopt;
-  try {
-    const auto t = tf_buffer_->lookupTransform(config_.target_frame, header.frame_id, header.stamp,
-                                               ros::Duration(config_.tf_timeout));
-    const Eigen::Isometry3d iso = tf2::transformToEigen(t);
-    if (!iso.matrix().allFinite())
-      throw std::runtime_error("the transform is not finite");
-    return iso;
-  } catch (const std::exception& e) {
-    *error = e.what();
-    return std::nullopt;
-  }
+  return lookupIsometry(*tf_buffer_, config_.target_frame, header.frame_id, header.stamp,
+                        config_.tf_timeout, false, error);
 }
 
 std::optional<Eigen::Isometry3d> CompletionNode::lookupFixed(const std_msgs::Header& header) {
@@ -441,25 +431,15 @@ std::optional<Eigen::Isometry3d> CompletionNode::lookupFixed(const std_msgs::Hea
     return std::nullopt;
   if (fixed == header.frame_id)
     return Eigen::Isometry3d::Identity();
-  if (!tf_buffer_->_frameExists(fixed)) {  // never published: no use waiting tf_timeout for it
-    ROS_WARN_THROTTLE(5, "track accumulation: TF has no frame %s: tracks registered by their boxes",
-                      fixed.c_str());
-    return std::nullopt;
-  }
-  try {
-    const Eigen::Isometry3d t = tf2::transformToEigen(tf_buffer_->lookupTransform(
-        fixed, header.frame_id, header.stamp, ros::Duration(config_.tf_timeout)));
-    if (t.matrix().allFinite())
-      return t;
-    ROS_WARN_THROTTLE(5, "track accumulation: the transform %s -> %s is not finite",
-                      header.frame_id.c_str(), fixed.c_str());
-  } catch (const std::exception& e) {
+  std::string error;
+  const auto t = lookupIsometry(*tf_buffer_, fixed, header.frame_id, header.stamp,
+                                config_.tf_timeout, true, &error);
+  if (!t)
     ROS_WARN_THROTTLE(5,
                       "track accumulation: no transform %s -> %s (%s): tracks registered by "
                       "their boxes",
-                      header.frame_id.c_str(), fixed.c_str(), e.what());
-  }
-  return std::nullopt;
+                      header.frame_id.c_str(), fixed.c_str(), error.c_str());
+  return t;
 }
 
 std::vector<std::size_t> CompletionNode::admit(const std::vector<Input>& inputs,

@@ -1,7 +1,6 @@
 #include "lidar_completion/ros/segmenters.h"
 #include "lidar_completion/ros/parameters.h"
-
-#include <tf2_eigen/tf2_eigen.h>
+#include "lidar_completion/ros/tf_lookup.h"
 
 #include <algorithm>
 #include <cmath>
@@ -191,27 +190,15 @@ std::optional<Eigen::Isometry3d> ClusterSegmenter::trackingTransform(
     const std_msgs::Header& header) {
   if (tracking_frame_.empty() || tracking_frame_ == header.frame_id)
     return Eigen::Isometry3d::Identity();
-  if (!tf_buffer_->_frameExists(tracking_frame_)) {  // never published: no use waiting for it
-    ROS_WARN_THROTTLE(5, "cluster segmenter: TF has no frame %s: publishing the sweep untracked",
-                      tracking_frame_.c_str());
-    return std::nullopt;
-  }
-  try {
-    const Eigen::Isometry3d t = tf2::transformToEigen(tf_buffer_->lookupTransform(
-        tracking_frame_, header.frame_id, header.stamp, ros::Duration(tf_timeout_)));
-    if (t.matrix().allFinite())
-      return t;
-    ROS_WARN_THROTTLE(5,
-                      "cluster segmenter: the transform %s -> %s is not finite: publishing "
-                      "the sweep untracked",
-                      header.frame_id.c_str(), tracking_frame_.c_str());
-  } catch (const std::exception& e) {
+  std::string error;
+  const auto t = lookupIsometry(*tf_buffer_, tracking_frame_, header.frame_id, header.stamp,
+                                tf_timeout_, true, &error);
+  if (!t)
     ROS_WARN_THROTTLE(5,
                       "cluster segmenter: no transform %s -> %s (%s): publishing the sweep "
                       "untracked",
-                      header.frame_id.c_str(), tracking_frame_.c_str(), e.what());
-  }
-  return std::nullopt;
+                      header.frame_id.c_str(), tracking_frame_.c_str(), error.c_str());
+  return t;
 }
 
 void ClusterSegmenter::track(const std::vector<const Segment*>& segments,

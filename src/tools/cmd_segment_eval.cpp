@@ -50,9 +50,7 @@ void measureCarBoxes(const DriveFrame& frame, const ClusterSegmentation& segment
     CarBoxRecord box_record;
     box_record.error = boxError(segment.box, car.box);
     if (completer) {
-      PointCloud points;
-      for (auto i : segment.indices)
-        points.push_back(frame.sweep.points[static_cast<std::size_t>(i)]);
+      const PointCloud points = segmentPoints(frame.sweep.points, segment);
       const TrueCar truth(car, clouds);
       const ChamferMetrics fitted = truth.score(completeInBox(*completer, points, segment.box));
       const ChamferMetrics given = truth.score(completeInBox(*completer, points, car.box));

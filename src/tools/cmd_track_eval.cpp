@@ -237,7 +237,6 @@ std::vector<TrackRecord> completeTracks(const DriveSimulator& drive, std::size_t
 /// The cluster path's settings: the segmenter (config/clusters.yaml's defaults), the tracker
 /// (its defaults) and how a segment is matched to its true car for scoring.
 struct ClusterPath {
-  bool enabled = false;
   /// Track in the drive's world frame (a robot's odom: the segmenter's ~tracking/frame), else
   /// in the sensor's.
   bool world_frame = false;
@@ -245,13 +244,6 @@ struct ClusterPath {
   BoxTrackerConfig tracker;
   SegmenterEvaluationConfig matching;
 };
-
-PointCloud segmentPoints(const DriveFrame& frame, const Segment& segment) {
-  PointCloud points;
-  for (auto i : segment.indices)
-    points.push_back(frame.sweep.points[static_cast<std::size_t>(i)]);
-  return points;
-}
 
 ObjectResult processOrThrow(CompletionPipeline& pipeline, const PointCloud& points,
                             const OrientedBox& box, std::int64_t track_id, const DriveFrame& frame,
@@ -333,7 +325,7 @@ std::vector<TrackRecord> completeClusterTracks(const DriveSimulator& drive, std:
         path.world_frame ? Eigen::Vector3d(to_world.translation()) : Eigen::Vector3d::Zero());
     for (std::size_t v = 0; v < vehicles.size(); ++v) {
       const Segment& segment = segmentation.segments[static_cast<std::size_t>(vehicles[v])];
-      const PointCloud points = segmentPoints(frame, segment);
+      const PointCloud points = segmentPoints(frame.sweep.points, segment);
       const TrackedBox& t = tracked[v];
       const ObjectResult b =
           processOrThrow(accumulating, points, t.box, t.track_id, frame, to_fixed);
@@ -465,9 +457,9 @@ Command addTrackEvalCommand(CLI::App& app) {
   cmd->add_option("--calibration", opt->calibration,
                   "LiDAR calibration JSON (default: HDL-64E S2.1)");
   return [opt]() {
-    opt->clusters.enabled = opt->boxes == "clusters";
-    if (opt->clusters.enabled && (opt->jitter.center_m > 0 || opt->jitter.yaw_deg > 0 ||
-                                  opt->jitter.flip_probability > 0 || !opt->dump.dir.empty()))
+    const bool cluster_path = opt->boxes == "clusters";
+    if (cluster_path && (opt->jitter.center_m > 0 || opt->jitter.yaw_deg > 0 ||
+                         opt->jitter.flip_probability > 0 || !opt->dump.dir.empty()))
       throw UserError(
           "--boxes clusters takes the segmenter's boxes: --box-jitter-*, "
           "--box-flip-probability and --dump apply to --boxes true only");
@@ -502,11 +494,10 @@ Command addTrackEvalCommand(CLI::App& app) {
     TrueClouds clouds(parseCompleteSurface(opt->complete_surface, "--complete-surface"));
     const std::size_t count = opt->drive.frames - opt->first;
     const std::vector<TrackRecord> records =
-        opt->clusters.enabled
-            ? completeClusterTracks(drive, opt->first, count, *single, *accumulating, clouds,
-                                    opt->clusters, opt->fixed_frame)
-            : completeTracks(drive, opt->first, count, *single, *accumulating, clouds, opt->crop,
-                             opt->jitter, opt->dump, opt->fixed_frame);
+        cluster_path ? completeClusterTracks(drive, opt->first, count, *single, *accumulating,
+                                             clouds, opt->clusters, opt->fixed_frame)
+                     : completeTracks(drive, opt->first, count, *single, *accumulating, clouds,
+                                      opt->crop, opt->jitter, opt->dump, opt->fixed_frame);
     if (!opt->records.empty())
       writeRecords(opt->records, records);
     nlohmann::json ages = nlohmann::json::array();

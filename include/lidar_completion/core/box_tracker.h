@@ -10,6 +10,7 @@
 /// cluster's box cannot tell front from back, so a detection's heading is read modulo 180
 /// degrees against its track's: the track keeps the heading it started with, end for end.
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "lidar_completion/core/canonical_frame.h"
@@ -87,8 +88,7 @@ class BoxTracker {
   BoxTrackerConfig config_;
   std::vector<Track> tracks_;
   std::int64_t next_id_ = 0;
-  double last_stamp_s_ = 0;
-  bool started_ = false;
+  std::optional<double> last_stamp_s_;  ///< of the latest update() since clear()
 };
 
 }  // namespace lidar_completion

@@ -65,6 +65,9 @@ struct Segment {
   bool vehicle = true;
 };
 
+/// The sweep points of `segment` (its indices into `sweep`), in order.
+PointCloud segmentPoints(const PointCloud& sweep, const Segment& segment);
+
 /// For each box, the sweep points it keeps under `crop` (canonical_frame.h).
 std::vector<Segment> segmentByBoxes(const PointCloud& sweep, const std::vector<OrientedBox>& boxes,
                                     const BoxCrop& crop = {});
