@@ -73,11 +73,22 @@ sources:
     up: +z
     front: +length
     opt_in: true
+  # Trigger Rally's three rally cars (session 33): each `.vehicle` file (XML) names an OBJ body
+  # without wheels, its scale to metres and the wheels' positions and radius; the loader builds
+  # the car from it (sim/mesh.h). 616-694 body triangles, 3.5-3.75 m long. Inside the package's
+  # data.zip. The kitcar, super500 and wrc liveries of a car share one geometry. Opt-in.
+  triggerrally:
+    package: trigger-rally-data
+    licence: GPL-2+
+    root: usr/share/games/trigger-rally
+    archive: data.zip
+    up: +z
+    front: +length
+    opt_in: true
 
 # Excluded after review: flightgear buses, trucks, fire engines, ambulances and airport vehicles
 # longer than 6.6 m (not cars); torcs car1-ow1 (open-wheel racer) and buggy (dune buggy);
-# trigger-rally-data (three rally bodies stored without wheels, in inconsistent units: a scan of
-# them would not look like a car); opencity fire and truck (not cars); sweethome3d-furniture's
+# opencity fire and truck (not cars); sweethome3d-furniture's
 # buses, trucks, fork lift, scooters and toy car, its Peugeot 308 CC (a convertible with the roof
 # down: an open cabin no parked KITTI car shows), Concept Sedan 01 v2 (01 v1 with other wheels)
 # and Concept Sedan 02 Sport (02 with another bumper); ufoai-data's military vehicles (hummer,
@@ -162,3 +173,6 @@ meshes:
   - {id: ufo_policecar, source: ufoai, file: models/objects/cars/policecar/policecar.md2, class: car, split: train, length_m: 4.3}
   - {id: ufo_van1, source: ufoai, file: models/objects/cars/van/van1.md2, parts: [models/objects/cars/van/van1t.md2], class: van, split: train, length_m: 4.7}
   - {id: ufo_4x4, source: ufoai, file: models/objects/cars/4x4/4x4.md2, parts: [models/objects/cars/4x4/4x4_t.md2], class: suv, split: train, length_m: 4.3, front: -length}
+  - {id: tr_cordo, source: triggerrally, file: vehicles/cordo_kitcar/cordo_kitcar.vehicle, class: car, split: train}
+  - {id: tr_evo, source: triggerrally, file: vehicles/evo_kitcar/evo_kitcar.vehicle, class: car, split: train}
+  - {id: tr_fox, source: triggerrally, file: vehicles/fox_kitcar/fox_kitcar.vehicle, class: car, split: train}

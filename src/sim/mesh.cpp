@@ -10,10 +10,14 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <optional>
 #include <random>
+#include <regex>
+#include <sstream>
 
 #include "lidar_completion/core/hashing.h"
 #include "lidar_completion/core/io.h"
+#include "lidar_completion/core/parse_number.h"
 
 namespace lidar_completion {
 
@@ -124,14 +128,7 @@ TriangleMesh readMd2(const std::string& path) {
   return mesh;
 }
 
-}  // namespace
-
-TriangleMesh loadMesh(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw MeshError(path + ": no such mesh file");
-  if (lowerExtension(path) == ".md2")
-    return readMd2(path);
+TriangleMesh readWithAssimp(const std::string& path) {
   Assimp::Importer importer;
   const aiScene* scene =
       importer.ReadFile(path, aiProcess_Triangulate | aiProcess_PreTransformVertices |
@@ -157,6 +154,108 @@ TriangleMesh loadMesh(const std::string& path) {
   if (mesh.triangles.empty())
     throw MeshError(path + ": the file holds no triangles");
   return mesh;
+}
+
+/// The value of `name="..."` in an XML start tag's text; nullopt when absent.
+std::optional<std::string> xmlAttribute(const std::string& tag, const std::string& name) {
+  const std::regex pattern("\\b" + name + "\\s*=\\s*\"([^\"]*)\"");
+  std::smatch match;
+  if (!std::regex_search(tag, match, pattern))
+    return std::nullopt;
+  return match[1].str();
+}
+
+/// The start tags `<element ...>` of `xml` (comments removed first), in file order.
+std::vector<std::string> xmlStartTags(const std::string& xml, const std::string& element) {
+  const std::string text = std::regex_replace(xml, std::regex("<!--[\\s\\S]*?-->"), "");
+  std::vector<std::string> tags;
+  const std::regex pattern("<" + element + "\\b[^>]*>");
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), pattern);
+       it != std::sregex_iterator(); ++it)
+    tags.push_back(it->str());
+  return tags;
+}
+
+/// Trigger Rally's vehicle description (.vehicle, XML): the body model of each `<part>`
+/// scaled by its `scale`, and `genparams`' wheel model placed at every `<wheel pos>` of that
+/// part, scaled to the wheel's `radius` (the physics radius, the model's half height). Read
+/// here because the body files hold no wheels; the frame is the part's (x right, y forward,
+/// z up, metres).
+TriangleMesh readTriggerRallyVehicle(const std::string& path) {
+  std::ifstream in(path);
+  const std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto fail = [&](const std::string& why) {
+    return MeshError(path + ": bad Trigger Rally vehicle file (" + why + ")");
+  };
+  auto number = [&](const std::string& tag, const std::string& name) {
+    const auto value = xmlAttribute(tag, name);
+    const auto v = value ? parseWholeNumber(*value) : std::nullopt;
+    if (!v || !std::isfinite(*v))
+      throw fail(tag.substr(0, tag.find_first_of(" \t\n>")) + "> needs a number " + name +
+                 ", got '" + value.value_or("") + "'");
+    return *v;
+  };
+  auto position = [&](const std::string& tag) {
+    const std::string text = xmlAttribute(tag, "pos").value_or("");
+    std::vector<double> values;
+    std::stringstream fields(text);
+    for (std::string field; std::getline(fields, field, ',');) {
+      const auto v = parseWholeNumber(std::regex_replace(field, std::regex("^\\s+|\\s+$"), ""));
+      values.push_back(v && std::isfinite(*v) ? *v : std::nan(""));
+    }
+    if (values.size() != 3 || !Eigen::Vector3d(values.data()).allFinite())
+      throw fail("a wheel's pos must be three numbers, got '" + text + "'");
+    return Eigen::Vector3d(values.data());
+  };
+  const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+  const auto genparams = xmlStartTags(xml, "genparams");
+  const auto wheel_model =
+      genparams.empty() ? std::nullopt : xmlAttribute(genparams[0], "wheelmodel");
+  if (!wheel_model)
+    throw fail("no <genparams wheelmodel>");
+  const TriangleMesh wheel = loadMesh((folder / *wheel_model).string());
+  const Eigen::Vector3d wheel_extent = wheel.bounds().extent();
+  const double wheel_half_height = 0.5 * std::max(wheel_extent.y(), wheel_extent.z());
+  const Eigen::Vector3d wheel_center = wheel.bounds().center();
+  TriangleMesh vehicle;
+  const std::regex part_pattern("<part\\b[^>]*>[\\s\\S]*?</part>");
+  for (auto it = std::sregex_iterator(xml.begin(), xml.end(), part_pattern);
+       it != std::sregex_iterator(); ++it) {
+    const std::string part = it->str();
+    const std::string part_tag = part.substr(0, part.find('>') + 1);
+    const auto model = xmlAttribute(part_tag, "model");
+    if (!model)
+      continue;
+    const double scale = number(part_tag, "scale");
+    vehicle.append(
+        loadMesh((folder / *model).string()).transformed(Eigen::Affine3d(Eigen::Scaling(scale))));
+    for (const std::string& tag : xmlStartTags(part, "wheel")) {
+      const double radius = number(tag, "radius");
+      if (!(radius > 0) || !(wheel_half_height > 0))
+        throw fail("a wheel needs a radius > 0 and a wheel model with a height");
+      const Eigen::Affine3d place = Eigen::Translation3d(position(tag)) *
+                                    Eigen::Scaling(radius / wheel_half_height) *
+                                    Eigen::Translation3d(-wheel_center);
+      vehicle.append(wheel.transformed(place));
+    }
+  }
+  if (vehicle.triangles.empty())
+    throw fail("no <part> names a model");
+  return vehicle;
+}
+
+}  // namespace
+
+TriangleMesh loadMesh(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw MeshError(path + ": no such mesh file");
+  const std::string extension = lowerExtension(path);
+  if (extension == ".md2")
+    return readMd2(path);
+  if (extension == ".vehicle")
+    return readTriggerRallyVehicle(path);
+  return readWithAssimp(path);
 }
 
 PointCloud sampleSurface(const TriangleMesh& mesh, std::size_t count, std::uint64_t seed) {
