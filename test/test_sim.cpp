@@ -554,6 +554,69 @@ TEST(MeshLibraryTest, Md2FilesLoadTheirFirstFrameAndBadOnesNameTheFile) {
   fs::remove_all(dir);
 }
 
+/// A Trigger Rally vehicle file naming `body` and `wheel` (paths beside it), with `wheels`
+/// (each "x, y, z") of radius `radius` inside a part of scale `scale`.
+std::string vehicleXml(const std::string& scale, const std::vector<std::string>& wheels,
+                       const std::string& radius = "0.3") {
+  std::string xml =
+      "<?xml version=\"1.0\" ?>\n<vehicle name=\"t\" type=\"car\">\n"
+      "<!-- <part model=\"commented.obj\" scale=\"1\"></part> -->\n"
+      "<genparams mass=\"870.0\" wheelmodel=\"wheel.obj\" wheelscale=\"0.033\" />\n"
+      "<part name=\"body\" pos=\"0.0, 0.2, 0.1\" model=\"body.obj\" scale=\"" +
+      scale + "\">\n";
+  for (const auto& w : wheels)
+    xml += "  <wheel drive=\"1.0\" pos=\"" + w + "\" radius=\"" + radius + "\" />\n";
+  return xml + "  <clip type=\"body\" pos=\"1.0, 1.5, 1.0\" />\n</part>\n</vehicle>\n";
+}
+
+TEST(MeshLibraryTest, TriggerRallyVehiclesPlaceTheirWheelsAndBadOnesNameTheFile) {
+  const fs::path dir = fs::temp_directory_path() / "lc_trigger_vehicle";
+  fs::create_directories(dir);
+  // A body of 160 x 360 x 100 units at scale 0.01, and a wheel model 30 wide with a radius of
+  // 30 units (axle along x) that the file's radius 0.3 makes 0.3 m.
+  writeObj(boxMesh({-80, -200, -20}, {80, 160, 80}), dir / "body.obj");
+  writeObj(boxMesh({-15, -30, -30}, {15, 30, 30}), dir / "wheel.obj");
+  auto write = [&](const std::string& name, const std::string& xml) {
+    std::ofstream(dir / name) << xml;
+    return (dir / name).string();
+  };
+  const std::vector<std::string> four = {"0.63, 0.87, -0.17", "-0.63, 0.87, -0.17",
+                                         "0.63, -1.27, -0.17", "-0.63, -1.27, -0.17"};
+  const TriangleMesh car = loadMesh(write("car.vehicle", vehicleXml("0.01", four)));
+  EXPECT_EQ(car.triangles.size(), 12u * 5);  // the body and four wheels, not the commented part
+  const AxisAlignedBox bounds = car.bounds();
+  EXPECT_NEAR(bounds.min.x(), -0.8, 1e-5);         // the body's side
+  EXPECT_NEAR(bounds.max.y(), 1.6, 1e-5);          // the body's front
+  EXPECT_NEAR(bounds.min.y(), -2.0, 1e-5);         // the body's back
+  EXPECT_NEAR(bounds.min.z(), -0.17 - 0.3, 1e-5);  // the wheels' bottom: centre - radius
+  EXPECT_NEAR(bounds.max.z(), 0.8, 1e-5);          // the body's top
+  // Each wheel is the model at 0.01 (0.3 m of radius over its 30 units): the area adds up.
+  const double body_area = boxMesh({-80, -200, -20}, {80, 160, 80}).area();
+  const double wheel_area = boxMesh({-15, -30, -30}, {15, 30, 30}).area();
+  EXPECT_NEAR(car.area(), 1e-4 * (body_area + 4 * wheel_area), 1e-6);
+  auto error = [&](const std::string& name, const std::string& xml) {
+    try {
+      loadMesh(write(name, xml));
+    } catch (const MeshError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(error("scale.vehicle", vehicleXml("big", four)).find("scale.vehicle: bad Trigger"),
+            std::string::npos);
+  EXPECT_NE(error("pos.vehicle", vehicleXml("0.01", {"0.6, 0.8"})).find("three numbers"),
+            std::string::npos);
+  EXPECT_NE(error("radius.vehicle", vehicleXml("0.01", four, "-1")).find("radius > 0"),
+            std::string::npos);
+  EXPECT_NE(error("nowheel.vehicle", "<vehicle><part model=\"body.obj\" scale=\"1\"></part>")
+                .find("no <genparams wheelmodel>"),
+            std::string::npos);
+  fs::remove(dir / "wheel.obj");
+  EXPECT_NE(error("missing.vehicle", vehicleXml("0.01", four)).find("wheel.obj: no such mesh"),
+            std::string::npos);
+  fs::remove_all(dir);
+}
+
 TEST(Scene, PointsPerCarFallWithDistanceLikeKitti) {
   const MeshLibrary library = opencity();
   const auto lasers =

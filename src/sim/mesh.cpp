@@ -165,9 +165,8 @@ std::optional<std::string> xmlAttribute(const std::string& tag, const std::strin
   return match[1].str();
 }
 
-/// The start tags `<element ...>` of `xml` (comments removed first), in file order.
-std::vector<std::string> xmlStartTags(const std::string& xml, const std::string& element) {
-  const std::string text = std::regex_replace(xml, std::regex("<!--[\\s\\S]*?-->"), "");
+/// The start tags `<element ...>` of `text`, in order.
+std::vector<std::string> xmlStartTags(const std::string& text, const std::string& element) {
   std::vector<std::string> tags;
   const std::regex pattern("<" + element + "\\b[^>]*>");
   for (auto it = std::sregex_iterator(text.begin(), text.end(), pattern);
@@ -183,7 +182,9 @@ std::vector<std::string> xmlStartTags(const std::string& xml, const std::string&
 /// z up, metres).
 TriangleMesh readTriggerRallyVehicle(const std::string& path) {
   std::ifstream in(path);
-  const std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string xml = std::regex_replace(
+      std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()),
+      std::regex("<!--[\\s\\S]*?-->"), "");  // comments hold commented-out parts
   auto fail = [&](const std::string& why) {
     return MeshError(path + ": bad Trigger Rally vehicle file (" + why + ")");
   };
