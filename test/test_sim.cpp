@@ -608,8 +608,12 @@ TEST(MeshLibraryTest, TriggerRallyVehiclesPlaceTheirWheelsAndBadOnesNameTheFile)
             std::string::npos);
   EXPECT_NE(error("radius.vehicle", vehicleXml("0.01", four, "-1")).find("radius > 0"),
             std::string::npos);
-  EXPECT_NE(error("nowheel.vehicle", "<vehicle><part model=\"body.obj\" scale=\"1\"></part>")
-                .find("no <genparams wheelmodel>"),
+  EXPECT_NE(
+      error("nowheel.vehicle", "<vehicle><part model=\"body.obj\" scale=\"1\"></part></vehicle>")
+          .find("no <genparams wheelmodel>"),
+      std::string::npos);
+  const std::string good = vehicleXml("0.01", four);
+  EXPECT_NE(error("cut.vehicle", good.substr(0, good.size() / 2)).find("not XML"),
             std::string::npos);
   fs::remove(dir / "wheel.obj");
   EXPECT_NE(error("missing.vehicle", vehicleXml("0.01", four)).find("wheel.obj: no such mesh"),

@@ -12,8 +12,9 @@
 #include <iterator>
 #include <optional>
 #include <random>
-#include <regex>
 #include <sstream>
+
+#include <tinyxml2.h>
 
 #include "lidar_completion/core/hashing.h"
 #include "lidar_completion/core/io.h"
@@ -156,52 +157,39 @@ TriangleMesh readWithAssimp(const std::string& path) {
   return mesh;
 }
 
-/// The value of `name="..."` in an XML start tag's text; nullopt when absent.
-std::optional<std::string> xmlAttribute(const std::string& tag, const std::string& name) {
-  const std::regex pattern("\\b" + name + "\\s*=\\s*\"([^\"]*)\"");
-  std::smatch match;
-  if (!std::regex_search(tag, match, pattern))
-    return std::nullopt;
-  return match[1].str();
-}
-
-/// The start tags `<element ...>` of `text`, in order.
-std::vector<std::string> xmlStartTags(const std::string& text, const std::string& element) {
-  std::vector<std::string> tags;
-  const std::regex pattern("<" + element + "\\b[^>]*>");
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), pattern);
-       it != std::sregex_iterator(); ++it)
-    tags.push_back(it->str());
-  return tags;
-}
-
 /// Trigger Rally's vehicle description (.vehicle, XML): the body model of each `<part>`
 /// scaled by its `scale`, and `genparams`' wheel model placed at every `<wheel pos>` of that
 /// part, scaled to the wheel's `radius` (the physics radius, the model's half height). Read
 /// here because the body files hold no wheels; the frame is the part's (x right, y forward,
 /// z up, metres).
 TriangleMesh readTriggerRallyVehicle(const std::string& path) {
-  std::ifstream in(path);
-  const std::string xml = std::regex_replace(
-      std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()),
-      std::regex("<!--[\\s\\S]*?-->"), "");  // comments hold commented-out parts
   auto fail = [&](const std::string& why) {
     return MeshError(path + ": bad Trigger Rally vehicle file (" + why + ")");
   };
-  auto number = [&](const std::string& tag, const std::string& name) {
-    const auto value = xmlAttribute(tag, name);
-    const auto v = value ? parseWholeNumber(*value) : std::nullopt;
+  tinyxml2::XMLDocument doc;
+  if (doc.LoadFile(path.c_str()) != tinyxml2::XML_SUCCESS)
+    throw fail(std::string("not XML: ") + doc.ErrorStr());
+  const tinyxml2::XMLElement* vehicle = doc.FirstChildElement("vehicle");
+  if (!vehicle)
+    throw fail("no <vehicle>");
+  auto number = [&](const tinyxml2::XMLElement* e, const char* name) {
+    const char* text = e->Attribute(name);
+    const auto v = text ? parseWholeNumber(text) : std::nullopt;
     if (!v || !std::isfinite(*v))
-      throw fail(tag.substr(0, tag.find_first_of(" \t\n>")) + "> needs a number " + name +
-                 ", got '" + value.value_or("") + "'");
+      throw fail("<" + std::string(e->Name()) + "> needs a number " + name + ", got '" +
+                 (text ? text : "") + "'");
     return *v;
   };
-  auto position = [&](const std::string& tag) {
-    const std::string text = xmlAttribute(tag, "pos").value_or("");
+  auto position = [&](const tinyxml2::XMLElement* e) {
+    const std::string text = e->Attribute("pos") ? e->Attribute("pos") : "";
     std::vector<double> values;
     std::stringstream fields(text);
     for (std::string field; std::getline(fields, field, ',');) {
-      const auto v = parseWholeNumber(std::regex_replace(field, std::regex("^\\s+|\\s+$"), ""));
+      const std::size_t begin = field.find_first_not_of(" \t\n"),
+                        end = field.find_last_not_of(" \t\n");
+      const auto v = begin == std::string::npos
+                         ? std::nullopt
+                         : parseWholeNumber(field.substr(begin, end - begin + 1));
       values.push_back(v && std::isfinite(*v) ? *v : std::nan(""));
     }
     if (values.size() != 3 || !Eigen::Vector3d(values.data()).allFinite())
@@ -209,40 +197,34 @@ TriangleMesh readTriggerRallyVehicle(const std::string& path) {
     return Eigen::Vector3d(values.data());
   };
   const std::filesystem::path folder = std::filesystem::path(path).parent_path();
-  const auto genparams = xmlStartTags(xml, "genparams");
-  const auto wheel_model =
-      genparams.empty() ? std::nullopt : xmlAttribute(genparams[0], "wheelmodel");
-  if (!wheel_model)
+  const tinyxml2::XMLElement* genparams = vehicle->FirstChildElement("genparams");
+  if (!genparams || !genparams->Attribute("wheelmodel"))
     throw fail("no <genparams wheelmodel>");
-  const TriangleMesh wheel = loadMesh((folder / *wheel_model).string());
-  const Eigen::Vector3d wheel_extent = wheel.bounds().extent();
-  const double wheel_half_height = 0.5 * std::max(wheel_extent.y(), wheel_extent.z());
-  const Eigen::Vector3d wheel_center = wheel.bounds().center();
-  TriangleMesh vehicle;
-  const std::regex part_pattern("<part\\b[^>]*>[\\s\\S]*?</part>");
-  for (auto it = std::sregex_iterator(xml.begin(), xml.end(), part_pattern);
-       it != std::sregex_iterator(); ++it) {
-    const std::string part = it->str();
-    const std::string part_tag = part.substr(0, part.find('>') + 1);
-    const auto model = xmlAttribute(part_tag, "model");
-    if (!model)
+  const TriangleMesh wheel = loadMesh((folder / genparams->Attribute("wheelmodel")).string());
+  const AxisAlignedBox wheel_bounds = wheel.bounds();
+  const double wheel_half_height =
+      0.5 * std::max(wheel_bounds.extent().y(), wheel_bounds.extent().z());
+  TriangleMesh car;
+  for (auto* part = vehicle->FirstChildElement("part"); part;
+       part = part->NextSiblingElement("part")) {
+    if (!part->Attribute("model"))
       continue;
-    const double scale = number(part_tag, "scale");
-    vehicle.append(
-        loadMesh((folder / *model).string()).transformed(Eigen::Affine3d(Eigen::Scaling(scale))));
-    for (const std::string& tag : xmlStartTags(part, "wheel")) {
-      const double radius = number(tag, "radius");
+    const double scale = number(part, "scale");
+    car.append(loadMesh((folder / part->Attribute("model")).string())
+                   .transformed(Eigen::Affine3d(Eigen::Scaling(scale))));
+    for (auto* w = part->FirstChildElement("wheel"); w; w = w->NextSiblingElement("wheel")) {
+      const double radius = number(w, "radius");
       if (!(radius > 0) || !(wheel_half_height > 0))
         throw fail("a wheel needs a radius > 0 and a wheel model with a height");
-      const Eigen::Affine3d place = Eigen::Translation3d(position(tag)) *
+      const Eigen::Affine3d place = Eigen::Translation3d(position(w)) *
                                     Eigen::Scaling(radius / wheel_half_height) *
-                                    Eigen::Translation3d(-wheel_center);
-      vehicle.append(wheel.transformed(place));
+                                    Eigen::Translation3d(-wheel_bounds.center());
+      car.append(wheel.transformed(place));
     }
   }
-  if (vehicle.triangles.empty())
+  if (car.triangles.empty())
     throw fail("no <part> names a model");
-  return vehicle;
+  return car;
 }
 
 }  // namespace
