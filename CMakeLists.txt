@@ -127,6 +127,7 @@ add_library(lidar_completion_sim
   src/sim/lidar.cpp
   src/sim/mesh.cpp
   src/sim/mesh_library.cpp
+  src/sim/odometry.cpp
   src/sim/scene.cpp
   src/sim/segmenter_evaluation.cpp
   src/sim/visible_surface.cpp)

@@ -278,6 +278,10 @@ TEST(Cli, BadFilesAndOptionsExitTwoWithAMessage) {
        "position_gain"},
       {"track-eval --model " + kModel + " --source opencity --max-parked-speed -1",
        "max_parked_speed_mps"},
+      {"track-eval --model " + kModel + " --source opencity --odometry-scale-error 0.02",
+       "give --fixed-frame"},
+      {"track-eval --model " + kModel + " --source opencity --fixed-frame --odometry-yaw-drift 20",
+       "yaw_drift_deg_s"},
       {"kitti2bag --drive /nonexistent_drive --out /tmp/lc_cli.bag", "no such drive folder"},
       {"kitti-cars --drive /tmp --out /tmp/lc_cli_cars", "velodyne_points"},
       {"kitti-cars --drive /tmp --out /tmp/lc_cli_cars --ground-clearance -0.1",
@@ -407,6 +411,31 @@ TEST(Cli, TrackEvalFollowsTheClusterPath) {
   }
   EXPECT_EQ(rows, j["all"]["completions"].get<std::size_t>());
   EXPECT_GT(accumulated, 0u) << "no parked car was accumulated";
+  fs::remove(records);
+}
+
+// The same path with the world frame replaced by a drifting wheel odometry's (2% of distance,
+// half a degree per second): it runs, says so, and still remembers parked cars in it.
+TEST(Cli, TrackEvalTakesADriftingOdometry) {
+  const fs::path records = fs::temp_directory_path() / "lc_cli_odometry_tracks.csv";
+  const ToolRun r = run("track-eval --model " + kModel +
+                        " --source opencity --split train --split val --split test --frames 6 "
+                        "--boxes clusters --clutter --tracking-world-frame --fixed-frame "
+                        "--parked-only --odometry-scale-error 0.02 --odometry-yaw-drift 0.5 "
+                        "--records " +
+                        records.string());
+  ASSERT_EQ(r.code, 0) << stderrText();
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["odometry_scale_error"].get<double>(), 0.02);
+  EXPECT_EQ(j["odometry_yaw_drift_deg_s"].get<double>(), 0.5);
+  ASSERT_GT(j["all"]["completions"].get<int>(), 0);
+  std::ifstream in(records);
+  std::string line;
+  std::getline(in, line);
+  std::size_t accumulated = 0;
+  while (std::getline(in, line))
+    accumulated += std::stoi(csvFields(line)[6]) > 0;
+  EXPECT_GT(accumulated, 0u) << "no parked car was accumulated in the drifting frame";
   fs::remove(records);
 }
 

@@ -646,7 +646,7 @@ TEST_P(ShippedModels, LoadAndCompleteTheRealScanIntoACarSizedCloud) {
   const auto completer = Completer::load({model, 2, true, {}});
   EXPECT_EQ(completer->manifest().loss_name, "landau");
   EXPECT_EQ(completer->manifest().network.architecture, "seeded");
-  EXPECT_GE(completer->manifest().steps, 20000);
+  EXPECT_GE(completer->manifest().lineageSteps(), 20000);  // a fine-tune's with its init model's
   // The PCN demo car: a real KITTI car already in the canonical frame (not redistributable, so
   // only where ../shared/data/real is beside the repository).
   const std::string path = test::realScan("pcn_demo_car.pcd");

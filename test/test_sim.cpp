@@ -23,6 +23,7 @@
 #include "lidar_completion/core/nearest_neighbor.h"
 #include "lidar_completion/core/segmentation.h"
 #include "lidar_completion/sim/dataset.h"
+#include "lidar_completion/sim/odometry.h"
 #include "lidar_completion/sim/visible_surface.h"
 #include "test_util.h"
 
@@ -1085,6 +1086,47 @@ TEST(Dataset, AugmentedSetKeepsSplitsBySourceMeshAndResumes) {
   EXPECT_EQ(index.at("settings").at("augmentation").at("splice_probability"), 1.0);
   fs::remove_all(dir);
   fs::remove_all(plain);
+}
+
+TEST(DriftingOdometry, ScalesEachStepAndDriftsItsHeading) {
+  auto pose = [](double x, double y, double yaw_deg) {
+    Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
+    p.translation() = Eigen::Vector3d(x, y, 1.73);
+    p.linear() = Eigen::AngleAxisd(yaw_deg * M_PI / 180, Eigen::Vector3d::UnitZ()).matrix();
+    return p;
+  };
+  // Exact: every pose as given, turns included.
+  DriftingOdometry exact({});
+  for (int k = 0; k < 5; ++k) {
+    const Eigen::Isometry3d p = pose(3.0 * k, 0.5 * k, 10.0 * k);
+    EXPECT_TRUE(exact.update(p, 0.1 * k).isApprox(p, 1e-12)) << k;
+  }
+  // Straight along +x at 8 m/s with 2% scale error and 1 degree/s of drift: the first pose is
+  // exact, the steps 2% longer and turned by the heading error so far.
+  OdometryErrorConfig config;
+  config.scale_error = 0.02;
+  config.yaw_drift_deg_s = 1.0;
+  DriftingOdometry odometry(config);
+  EXPECT_TRUE(odometry.update(pose(5, 0, 0), 0).isApprox(pose(5, 0, 0), 1e-12));
+  Eigen::Vector3d expected(5, 0, 1.73);
+  double heading = 0;
+  Eigen::Isometry3d last;
+  for (int k = 1; k <= 10; ++k) {
+    expected += 0.8 * 1.02 * Eigen::Vector3d(std::cos(heading), std::sin(heading), 0);
+    heading += 0.1 * M_PI / 180;
+    last = odometry.update(pose(5 + 0.8 * k, 0, 0), 0.1 * k);
+    EXPECT_LT((last.translation() - expected).norm(), 1e-9) << k;
+  }
+  EXPECT_NEAR(Eigen::AngleAxisd(last.linear()).angle(), 1.0 * M_PI / 180, 1e-9);
+  EXPECT_NEAR(last.translation().x(), 5 + 8.16, 1e-3);  // 8 m reported as 8.16
+  // A stamp going back (a bag looped) starts it exactly again.
+  EXPECT_TRUE(odometry.update(pose(1, 2, 3), 0.05).isApprox(pose(1, 2, 3), 1e-12));
+  for (auto [scale, yaw] : {std::pair{0.5, 0.0}, {-0.6, 0.0}, {0.0, 11.0}, {std::nan(""), 0.0}}) {
+    OdometryErrorConfig bad;
+    bad.scale_error = scale;
+    bad.yaw_drift_deg_s = yaw;
+    EXPECT_THROW(DriftingOdometry{bad}, std::invalid_argument) << scale << " " << yaw;
+  }
 }
 
 }  // namespace

@@ -319,6 +319,9 @@ TEST(Trainer, AFineTuneStartsFromTheGivenModel) {
     EXPECT_TRUE(torch::allclose(p.value(), pb[p.key()], 1e-6, 1e-7)) << p.key();
   EXPECT_EQ(mb.init_model, first.model_path);
   EXPECT_EQ(mb.steps, 1);
+  EXPECT_EQ(mb.init_steps, 4);  // the base run's: the weights trained 5 steps in all
+  EXPECT_EQ(mb.lineageSteps(), 5);
+  EXPECT_EQ(ma.init_steps, 0);
   EXPECT_TRUE(ma.init_model.empty());
   // Interrupted and resumed, a fine-tune is the uninterrupted one: it resumes from its
   // checkpoint's weights, not from init_model's again.

@@ -30,6 +30,14 @@ Eigen::Vector3d OrientedBox::fromBox(const Eigen::Vector3d& q) const {
   return center + Eigen::Vector3d(c * q.x() - s * q.y(), s * q.x() + c * q.y(), q.z());
 }
 
+OrientedBox OrientedBox::transformed(const Eigen::Isometry3d& transform) const {
+  OrientedBox out = *this;
+  out.center = transform * center;
+  const Eigen::Matrix3d r = transform.rotation();
+  out.yaw = yaw + std::atan2(r(1, 0), r(0, 0));
+  return out;
+}
+
 bool OrientedBox::usable() const {
   return length > 0 && width > 0 && height > 0 && center.allFinite() && std::isfinite(yaw);
 }

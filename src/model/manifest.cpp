@@ -286,6 +286,8 @@ ModelManifest ModelManifest::load(const std::string& path) {
         m.steps = t["steps"].as<long long>();
       if (t["init_model"])
         m.init_model = t["init_model"].as<std::string>();
+      if (t["init_steps"])
+        m.init_steps = t["init_steps"].as<long long>();
       if (t["seed"])
         m.seed = t["seed"].as<long long>();
       if (t["batch_size"])
@@ -337,8 +339,10 @@ void ModelManifest::save(const std::string& path) const {
   y << YAML::Key << "dataset" << YAML::Value << dataset;
   y << YAML::Key << "split" << YAML::Value << split;
   y << YAML::Key << "steps" << YAML::Value << steps;
-  if (!init_model.empty())
+  if (!init_model.empty()) {
     y << YAML::Key << "init_model" << YAML::Value << init_model;
+    y << YAML::Key << "init_steps" << YAML::Value << init_steps;
+  }
   y << YAML::Key << "seed" << YAML::Value << seed;
   if (batch_size > 0) {
     y << YAML::Key << "batch_size" << YAML::Value << batch_size;

@@ -29,16 +29,6 @@ lidar_completion::SegmentedObject makeObject(const sensor_msgs::PointCloud2& clo
   return object;
 }
 
-/// `box` moved by `transform` (a frame change between two z-up frames: the box stays upright,
-/// its heading turned by the transform's yaw).
-OrientedBox transformed(const OrientedBox& box, const Eigen::Isometry3d& transform) {
-  OrientedBox out = box;
-  out.center = transform * box.center;
-  const Eigen::Matrix3d r = transform.rotation();
-  out.yaw = box.yaw + std::atan2(r(1, 0), r(0, 0));
-  return out;
-}
-
 }  // namespace
 
 TrackCropSegmenter::TrackCropSegmenter(ros::NodeHandle nh, ros::NodeHandle pnh) {
@@ -213,7 +203,7 @@ void ClusterSegmenter::track(const std::vector<const Segment*>& segments,
     if (!segments[k]->vehicle)
       continue;
     cars.push_back(k);
-    boxes.push_back(transformed(segments[k]->box, *to_tracking));
+    boxes.push_back(segments[k]->box.transformed(*to_tracking));
   }
   const std::vector<TrackedBox> tracked = tracker_->update(boxes, header.stamp.toSec());
   const Eigen::Isometry3d to_cloud = to_tracking->inverse();
@@ -221,7 +211,7 @@ void ClusterSegmenter::track(const std::vector<const Segment*>& segments,
     lidar_completion::SegmentedObject& object = out.objects[cars[c]];
     object.track_id = tracked[c].track_id;
     if (tracked_boxes_ && tracked[c].track_id >= 0)
-      boxToMessage(transformed(tracked[c].box, to_cloud), object.box_pose, object.box_size);
+      boxToMessage(tracked[c].box.transformed(to_cloud), object.box_pose, object.box_size);
   }
 }
 

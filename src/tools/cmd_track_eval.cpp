@@ -16,6 +16,7 @@
 #include "lidar_completion/core/latency_summary.h"
 #include "lidar_completion/model/pipeline.h"
 #include "lidar_completion/sim/drive.h"
+#include "lidar_completion/sim/odometry.h"
 #include "lidar_completion/sim/segmenter_evaluation.h"
 #include "true_cars.h"
 
@@ -184,6 +185,13 @@ Eigen::Isometry3d sensorInWorld(const DriveSimulator& drive, const DriveFrame& f
   return t;
 }
 
+/// The frame fixed in the world of the fixed-frame paths (tracking in it, parked tracks
+/// remembered in it): the drive's world as a wheel odometry would estimate it (exact by default).
+struct FixedFrame {
+  bool accumulate = false;  ///< --fixed-frame: the accumulating pipeline is given it
+  OdometryErrorConfig odometry;
+};
+
 /// Every tracked car of frames [first, first + count) with points inside its box (the track
 /// crop's defaults), completed from the sweep alone and from its track's accumulated sweeps,
 /// both from the same (jittered) box; scored in the true box.
@@ -191,21 +199,22 @@ std::vector<TrackRecord> completeTracks(const DriveSimulator& drive, std::size_t
                                         std::size_t count, CompletionPipeline& single,
                                         CompletionPipeline& accumulating, TrueClouds& clouds,
                                         const BoxCrop& crop, const BoxJitter& jitter,
-                                        const TrackDump& dump, bool fixed_frame) {
+                                        const TrackDump& dump, const FixedFrame& fixed) {
   std::mt19937_64 rng(jitter.seed);
   std::vector<TrackRecord> records;
   std::map<std::int64_t, std::size_t> sweeps_seen;
+  DriftingOdometry odometry(fixed.odometry);
   for (std::size_t k = first; k < first + count; ++k) {
     const DriveFrame frame = drive.frame(k);
+    const Eigen::Isometry3d to_odom = odometry.update(sensorInWorld(drive, frame), frame.stamp);
+    const std::optional<Eigen::Isometry3d> to_fixed =
+        fixed.accumulate ? std::optional<Eigen::Isometry3d>(to_odom) : std::nullopt;
     for (const SceneObject& car : frame.objects) {
       const PointCloud points = cropToBox(frame.sweep.points, car.box, crop);
       if (points.empty())
         continue;
       const OrientedBox box = jittered(car.box, jitter, rng);
       const ObjectResult a = single.process(points, box, car.track_id, frame.stamp);
-      const std::optional<Eigen::Isometry3d> to_fixed =
-          fixed_frame ? std::optional<Eigen::Isometry3d>(sensorInWorld(drive, frame))
-                      : std::nullopt;
       const ObjectResult b = accumulating.process(points, box, car.track_id, frame.stamp, to_fixed);
       if (!a.completedOk() || !b.completedOk())
         throw std::runtime_error("frame " + std::to_string(k) + ", track " +
@@ -256,22 +265,22 @@ ObjectResult processOrThrow(CompletionPipeline& pipeline, const PointCloud& poin
 }
 
 /// The frame's vehicle segments (their indices) and the tracker's boxes for them, in the sensor
-/// frame; tracked `offset` away (the sensor's position in the world, or zero: the sensor frame).
+/// frame; tracked in the frame `to_tracking` maps the sensor's into (odom, or the identity).
 std::pair<std::vector<int>, std::vector<TrackedBox>> trackVehicles(
     BoxTracker& tracker, const ClusterSegmentation& segmentation, double stamp_s,
-    const Eigen::Vector3d& offset) {
+    const Eigen::Isometry3d& to_tracking) {
   std::vector<int> vehicles;
   std::vector<OrientedBox> boxes;
   for (std::size_t s = 0; s < segmentation.segments.size(); ++s) {
     if (!segmentation.segments[s].vehicle)
       continue;
     vehicles.push_back(static_cast<int>(s));
-    boxes.push_back(segmentation.segments[s].box);
-    boxes.back().center += offset;
+    boxes.push_back(segmentation.segments[s].box.transformed(to_tracking));
   }
   std::vector<TrackedBox> tracked = tracker.update(boxes, stamp_s);
+  const Eigen::Isometry3d to_sensor = to_tracking.inverse();
   for (auto& t : tracked)
-    t.box.center -= offset;
+    t.box = t.box.transformed(to_sensor);
   return {vehicles, tracked};
 }
 
@@ -307,8 +316,9 @@ TrackRecord clusterRecord(const DriveFrame& frame, const SceneObject& car, const
 std::vector<TrackRecord> completeClusterTracks(const DriveSimulator& drive, std::size_t first,
                                                std::size_t count, CompletionPipeline& single,
                                                CompletionPipeline& accumulating, TrueClouds& clouds,
-                                               const ClusterPath& path, bool fixed_frame) {
+                                               const ClusterPath& path, const FixedFrame& fixed) {
   BoxTracker tracker(path.tracker);
+  DriftingOdometry odometry(fixed.odometry);
   std::vector<TrackRecord> records;
   std::map<std::int64_t, std::size_t> sweeps_seen;  // per tracker id
   auto visit = [&](const DriveFrame& frame, const ClusterSegmentation& segmentation,
@@ -317,12 +327,12 @@ std::vector<TrackRecord> completeClusterTracks(const DriveSimulator& drive, std:
     for (const SegmentRecord& record : added)
       if (record.truth == "car")
         car_of_segment[record.segment] = record.car;
-    const Eigen::Isometry3d to_world = sensorInWorld(drive, frame);
+    const Eigen::Isometry3d to_odom = odometry.update(sensorInWorld(drive, frame), frame.stamp);
     const std::optional<Eigen::Isometry3d> to_fixed =
-        fixed_frame ? std::optional<Eigen::Isometry3d>(to_world) : std::nullopt;
-    const auto [vehicles, tracked] = trackVehicles(
-        tracker, segmentation, frame.stamp,
-        path.world_frame ? Eigen::Vector3d(to_world.translation()) : Eigen::Vector3d::Zero());
+        fixed.accumulate ? std::optional<Eigen::Isometry3d>(to_odom) : std::nullopt;
+    const auto [vehicles, tracked] =
+        trackVehicles(tracker, segmentation, frame.stamp,
+                      path.world_frame ? to_odom : Eigen::Isometry3d::Identity());
     for (std::size_t v = 0; v < vehicles.size(); ++v) {
       const Segment& segment = segmentation.segments[static_cast<std::size_t>(vehicles[v])];
       const PointCloud points = segmentPoints(frame.sweep.points, segment);
@@ -346,7 +356,7 @@ std::vector<TrackRecord> completeClusterTracks(const DriveSimulator& drive, std:
 }
 
 /// The cluster path's and the fixed frame's options (`--boxes`, `--fixed-frame`, the tracker's).
-void addClusterPathOptions(CLI::App* cmd, std::string& boxes, bool& fixed_frame,
+void addClusterPathOptions(CLI::App* cmd, std::string& boxes, FixedFrame& fixed,
                            TrackAccumulationConfig& accumulation, ClusterPath& clusters) {
   cmd->add_option("--boxes", boxes,
                   "The cars' true boxes and tracks (true, default: the track crop path) or the "
@@ -354,9 +364,14 @@ void addClusterPathOptions(CLI::App* cmd, std::string& boxes, bool& fixed_frame,
                   "(clusters: the cluster path; use --clutter and its model)")
       ->check(CLI::IsMember({"true", "clusters"}));
   BoxTrackerConfig& tc = clusters.tracker;
-  cmd->add_flag("--fixed-frame", fixed_frame,
+  cmd->add_flag("--fixed-frame", fixed.accumulate,
                 "Accumulation: give the pipeline the drive's world frame as the fixed frame (the "
                 "node's track_accumulation_fixed_frame: parked tracks remembered there)");
+  cmd->add_option("--odometry-scale-error", fixed.odometry.scale_error,
+                  "With --fixed-frame or --tracking-world-frame: the world frame as a wheel "
+                  "odometry estimates it, each step's distance off by this share (default 0)");
+  cmd->add_option("--odometry-yaw-drift", fixed.odometry.yaw_drift_deg_s,
+                  "... and its heading drifting at this rate, degrees per second (default 0)");
   cmd->add_option("--max-parked-speed", accumulation.max_parked_speed_mps,
                   "Accumulation with --fixed-frame: a track slower than this is parked, m/s "
                   "(default 1, the node's; 0: never)");
@@ -393,7 +408,7 @@ Command addTrackEvalCommand(CLI::App& app) {
     TrackDump dump;
     std::string boxes = "true";
     ClusterPath clusters;
-    bool fixed_frame = false;
+    FixedFrame fixed;
     std::string calibration =
         std::string(LC_PACKAGE_DIR) + "/config/sensors/hdl64e_s2.1_calibration.json";
   };
@@ -451,7 +466,7 @@ Command addTrackEvalCommand(CLI::App& app) {
                   "the true box's canonical frame: the sweep, the accumulated points, both "
                   "completions, the truth)");
   cmd->add_option("--dump-age", opt->dump.age, "Track age (sweeps) --dump writes (default 0)");
-  addClusterPathOptions(cmd, opt->boxes, opt->fixed_frame, opt->accumulation, opt->clusters);
+  addClusterPathOptions(cmd, opt->boxes, opt->fixed, opt->accumulation, opt->clusters);
   addSurfaceProjectionOptions(cmd, opt->surface_projection);
   cmd->add_option("--threads", opt->drive.lidar.num_threads, "Ray-casting threads (default 1)");
   cmd->add_option("--calibration", opt->calibration,
@@ -463,6 +478,11 @@ Command addTrackEvalCommand(CLI::App& app) {
       throw UserError(
           "--boxes clusters takes the segmenter's boxes: --box-jitter-*, "
           "--box-flip-probability and --dump apply to --boxes true only");
+    if (!opt->fixed.odometry.exact() && !opt->fixed.accumulate &&
+        !(cluster_path && opt->clusters.world_frame))
+      throw UserError(
+          "--odometry-* perturb the world frame: give --fixed-frame, or --boxes clusters with "
+          "--tracking-world-frame");
     opt->drive.frames += opt->first;
     opt->jitter.seed = opt->drive.seed;
     if (!opt->dump.dir.empty()) {
@@ -480,6 +500,7 @@ Command addTrackEvalCommand(CLI::App& app) {
       opt->crop.validate();
       opt->jitter.validate();
       opt->clusters.tracker.validate();
+      opt->fixed.odometry.validate();
     } catch (const std::invalid_argument& e) {
       throw UserError(e.what());
     }
@@ -495,9 +516,9 @@ Command addTrackEvalCommand(CLI::App& app) {
     const std::size_t count = opt->drive.frames - opt->first;
     const std::vector<TrackRecord> records =
         cluster_path ? completeClusterTracks(drive, opt->first, count, *single, *accumulating,
-                                             clouds, opt->clusters, opt->fixed_frame)
+                                             clouds, opt->clusters, opt->fixed)
                      : completeTracks(drive, opt->first, count, *single, *accumulating, clouds,
-                                      opt->crop, opt->jitter, opt->dump, opt->fixed_frame);
+                                      opt->crop, opt->jitter, opt->dump, opt->fixed);
     if (!opt->records.empty())
       writeRecords(opt->records, records);
     nlohmann::json ages = nlohmann::json::array();
@@ -509,7 +530,9 @@ Command addTrackEvalCommand(CLI::App& app) {
                {"meshes", meshes.size()},
                {"complete_surface", opt->complete_surface},
                {"boxes", opt->boxes},
-               {"fixed_frame", opt->fixed_frame},
+               {"fixed_frame", opt->fixed.accumulate},
+               {"odometry_scale_error", opt->fixed.odometry.scale_error},
+               {"odometry_yaw_drift_deg_s", opt->fixed.odometry.yaw_drift_deg_s},
                {"tracking_world_frame", opt->clusters.world_frame},
                {"clutter", opt->drive.clutter},
                {"window_s", opt->accumulation.window_s},

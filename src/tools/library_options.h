@@ -25,7 +25,8 @@ inline void addLibraryOptions(CLI::App* cmd, LibraryOptions& o) {
   cmd->add_option(
       "--source", o.sources,
       "Only these mesh sources (flightgear, torcs, opencity, and the opt-in sh3d_scopia, "
-      "sh3d_katorlegaz, sh3d_blendswap, ufoai, triggerrally; 'all' for every one; repeatable; default: "
+      "sh3d_katorlegaz, sh3d_blendswap, ufoai, triggerrally; 'all' for every one; repeatable; "
+      "default: "
       "every source not opt-in)");
   cmd->add_option("--split", o.splits, "Only these splits (train, val, test; repeatable)");
   cmd->add_flag("--no-download", o.no_download, "Fail instead of downloading missing packages");

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <functional>
 #include <iomanip>
+#include <iostream>
 #include <map>
 #include <optional>
 #include <random>
@@ -496,6 +497,23 @@ std::ofstream openLog(const fs::path& out, long long start_step, bool lead) {
   return log;
 }
 
+/// The steps behind a fine-tune's initial weights (ModelManifest::init_steps), read from
+/// init_model's manifest as the run ends; 0 without one, or when it is gone by then (a model
+/// shipped over it), with a note.
+long long initLineageSteps(const std::string& init_model) {
+  if (init_model.empty())
+    return 0;
+  try {
+    const ModelManifest init = readCheckedManifest(init_model);
+    return init.lineageSteps();
+  } catch (const ModelError& e) {
+    std::cerr << "train: init_model " << init_model
+              << " cannot be read now; its steps are not recorded (init_steps 0): " << e.what()
+              << "\n";
+    return 0;
+  }
+}
+
 void saveModel(const TrainConfig& config, const TrainProgress& p, TrainResult& result,
                TrainingRun& run, int world_size) {
   const fs::path out(config.out_dir);
@@ -506,6 +524,7 @@ void saveModel(const TrainConfig& config, const TrainProgress& p, TrainResult& r
   manifest.loss_params = makeLoss(config.loss)->parameters();
   manifest.dataset = config.dataset;
   manifest.init_model = config.init_model;
+  manifest.init_steps = initLineageSteps(config.init_model);
   manifest.steps = config.steps;
   manifest.seed = static_cast<long long>(config.seed);
   manifest.batch_size = config.batch_size;

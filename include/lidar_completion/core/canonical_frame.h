@@ -3,6 +3,7 @@
 /// the network sees every car centred on its box, length along +x, up along +y, length = 1.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <array>
 
 #include "lidar_completion/core/point_cloud.h"
@@ -30,6 +31,9 @@ struct OrientedBox {
   Eigen::Vector3d toBox(const Eigen::Vector3d& p) const;
   /// The inverse of toBox: q given in the box's own axes, in the frame the box is given in.
   Eigen::Vector3d fromBox(const Eigen::Vector3d& q) const;
+  /// The box in another z-up frame, `transform` mapping this frame into it: the box stays
+  /// upright and its heading turns by the transform's yaw (a tilt of the transform is ignored).
+  OrientedBox transformed(const Eigen::Isometry3d& transform) const;
   /// Recovers an upright box from its corners (throws InvalidInput on a degenerate box).
   static OrientedBox fromCorners(const BoxCorners& corners);
 };

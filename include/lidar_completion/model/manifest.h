@@ -111,6 +111,10 @@ struct ModelManifest {
   long long seed = 0;
   /// The model it was fine-tuned from (TrainConfig::init_model); empty: random initial weights.
   std::string init_model;
+  /// The steps of init_model's whole lineage (its steps and its own init_steps), so that a
+  /// fine-tune's manifest still says how long its weights trained; 0 without init_model.
+  long long init_steps = 0;
+  long long lineageSteps() const { return steps + init_steps; }
   long long batch_size = 0;  ///< the global batch (all ranks together); 0 = not recorded
   int world_size = 1;        ///< ranks that trained it (data parallel)
   /// The products' type in training (float32 or bfloat16; the weights are float32 either way);
