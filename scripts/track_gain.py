@@ -77,9 +77,10 @@ def pair_rows(rows, a, b):
     return out
 
 
-def model_rows(base_groups, new_groups, column):
+def model_rows(base_groups, new_groups, column, key=KEY):
     """Rows pairing the mean of the base models (as `single`) with the mean of the new ones (as
-    `accumulated`); each group is one model's records, one file per drive in the same order."""
+    `accumulated`); each group is one model's records, one file per drive in the same order.
+    `key`: the columns that must agree row for row (the track ages are the first base's)."""
     models = []
     for flag, group in [("--base", g) for g in base_groups] + [("--new", g) for g in new_groups]:
         if len(group) != len(base_groups[0]):
@@ -90,7 +91,7 @@ def model_rows(base_groups, new_groups, column):
     first = models[0]
     for model in models[1:]:
         for i, r in enumerate(first):
-            if len(model) != len(first) or any(model[i][k] != r[k] for k in KEY):
+            if len(model) != len(first) or any(model[i][k] != r[k] for k in key):
                 sys.exit(f"track_gain.py: the records are not the same completions (row {i + 2} of "
                          f"the first base): compare records of the same drives, seeds and settings")
     bases, news = models[:len(base_groups)], models[len(base_groups):]
@@ -146,6 +147,10 @@ def main():
     parser.add_argument("--new", action="append", default=[],
                         help="a new model's records of the same drives (repeat: one per seed)")
     parser.add_argument("--column", choices=["accumulated", "single"], default="accumulated")
+    parser.add_argument("--ages-may-differ", action="store_true",
+                        help="with --base/--new: pair rows whose track ages differ (another "
+                             "tracker or tracking frame on the same drives); the bands are the "
+                             "first base's ages")
     parser.add_argument("--pair", default="single,accumulated",
                         help="with plain records: the completions A,B to pair (single, "
                              "accumulated, tracked_box; default single,accumulated)")
@@ -153,8 +158,9 @@ def main():
     if args.base or args.new:
         if not args.base or not args.new or args.records:
             parser.error("--base and --new go together, without plain records")
+        key = tuple(k for k in KEY if k != "track_sweeps") if args.ages_may_differ else KEY
         rows = model_rows([g.split(",") for g in args.base], [g.split(",") for g in args.new],
-                          args.column)
+                          args.column, key)
         print(f"A = the mean of {len(args.base)} model(s) ({'; '.join(args.base)}), "
               f"B = the mean of {len(args.new)} model(s) "
               f"({'; '.join(args.new)}); completions: {args.column}; interval: tracks resampled\n")

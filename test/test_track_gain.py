@@ -90,6 +90,31 @@ class TrackGain(unittest.TestCase):
             self.assertNotEqual(out.returncode, 0)
             self.assertIn("same drives", out.stderr)
 
+    def test_ages_may_differ_pairs_another_trackers_records(self):
+        """Another tracker on the same drive gives the same completions other track ages: refused
+        by default, paired with --ages-may-differ (the bands then the base's ages)."""
+        with tempfile.TemporaryDirectory() as d:
+            base, other = os.path.join(d, "base.csv"), os.path.join(d, "other.csv")
+            write_records(base)
+            with open(base, newline="") as f:
+                rows = list(csv.DictReader(f))
+            with open(other, "w", newline="") as f:
+                w = csv.DictWriter(f, fieldnames=HEADER)
+                w.writeheader()
+                for r in rows:
+                    r["track_sweeps"] = str(int(r["track_sweeps"]) + 1)  # a younger track
+                    r["cd_l1_accumulated"] = str(float(r["cd_l1_accumulated"]) + 0.25)
+                    w.writerow(r)
+            out = track_gain("--base", base, "--new", other, "--boot", "50")
+            self.assertNotEqual(out.returncode, 0)
+            self.assertIn("not the same completions", out.stderr)
+            out = track_gain("--base", base, "--new", other, "--ages-may-differ", "--boot", "50")
+            self.assertEqual(out.returncode, 0, out.stderr)
+            lines = {l.split("|")[1].strip(): l.split("|") for l in out.stdout.splitlines()
+                     if l.startswith("| CD-L1")}
+            self.assertAlmostEqual(float(lines["CD-L1 x1e3, all"][6]), 0.25, places=6)
+            self.assertEqual(lines["CD-L1 x1e3, 1"][2].strip(), "8")  # the base's first sweeps
+
     def test_pair_picks_the_cluster_paths_columns(self):
         """--pair A,B pairs two completions of one record file: the cluster path's tracked_box
         (here 0.3 below single) against single or accumulated; a file without it is refused."""
