@@ -22,22 +22,24 @@ network:
   output_points: 2048
 frame: pcn_canonical
 weights_file: online_landau.pt
-weights_sha256: b8da35eb2fcb201d16206543ca0d610723c8650010e56c66c55c72990a7bbea9
+weights_sha256: 99a1edfae2712618615261fbd0ecca7fda379874e2b345207ac45b9aafac40ad
 libtorch_version: 1.13.0
 training:
   loss:
     name: landau
     params:
       offset: mode
-  dataset: data/cars_splice_ufo
+  dataset: data/cars_splice_ufo_tr
   split: train
-  steps: 24000
-  seed: 2
+  steps: 4000
+  init_model: models/online_landau.pt as shipped before (weights sha256 b8da35eb2fcb201d)
+  init_steps: 24000
+  seed: 1
   batch_size: 16
   world_size: 1
   matmul_dtype: float32
 metrics:
-  averaged_snapshots: 40
-  seconds_per_step: 0.24639008400000001
-  val_cd_l1_x1e3_best: 15.024932294812951
-  val_cd_l1_x1e3_final: 15.024932294812951
+  averaged_snapshots: 39
+  seconds_per_step: 0.24033934900000001
+  val_cd_l1_x1e3_best: 14.959705472333127
+  val_cd_l1_x1e3_final: 14.959705472333127
