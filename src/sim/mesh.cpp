@@ -157,6 +157,25 @@ TriangleMesh readWithAssimp(const std::string& path) {
   return mesh;
 }
 
+/// "x, y, z" (Trigger Rally's positions): three finite numbers, else nullopt.
+std::optional<Eigen::Vector3d> parseTriple(const std::string& text) {
+  std::vector<double> values;
+  std::stringstream fields(text);
+  for (std::string field; std::getline(fields, field, ',');) {
+    const std::size_t begin = field.find_first_not_of(" \t\n"),
+                      end = field.find_last_not_of(" \t\n");
+    const auto v = begin == std::string::npos
+                       ? std::nullopt
+                       : parseWholeNumber(field.substr(begin, end - begin + 1));
+    if (!v || !std::isfinite(*v))
+      return std::nullopt;
+    values.push_back(*v);
+  }
+  if (values.size() != 3)
+    return std::nullopt;
+  return Eigen::Vector3d(values[0], values[1], values[2]);
+}
+
 /// Trigger Rally's vehicle description (.vehicle, XML): the body model of each `<part>`
 /// scaled by its `scale`, and `genparams`' wheel model placed at every `<wheel pos>` of that
 /// part, scaled to the wheel's `radius` (the physics radius, the model's half height). Read
@@ -182,19 +201,10 @@ TriangleMesh readTriggerRallyVehicle(const std::string& path) {
   };
   auto position = [&](const tinyxml2::XMLElement* e) {
     const std::string text = e->Attribute("pos") ? e->Attribute("pos") : "";
-    std::vector<double> values;
-    std::stringstream fields(text);
-    for (std::string field; std::getline(fields, field, ',');) {
-      const std::size_t begin = field.find_first_not_of(" \t\n"),
-                        end = field.find_last_not_of(" \t\n");
-      const auto v = begin == std::string::npos
-                         ? std::nullopt
-                         : parseWholeNumber(field.substr(begin, end - begin + 1));
-      values.push_back(v && std::isfinite(*v) ? *v : std::nan(""));
-    }
-    if (values.size() != 3 || !Eigen::Vector3d(values.data()).allFinite())
+    const std::optional<Eigen::Vector3d> p = parseTriple(text);
+    if (!p)
       throw fail("a wheel's pos must be three numbers, got '" + text + "'");
-    return Eigen::Vector3d(values.data());
+    return *p;
   };
   const std::filesystem::path folder = std::filesystem::path(path).parent_path();
   const tinyxml2::XMLElement* genparams = vehicle->FirstChildElement("genparams");

@@ -1,6 +1,7 @@
 #pragma once
-/// Triangle meshes: loading (assimp: AC3D .ac/.acc, OBJ, PLY, STL, glTF, ...; Quake II MD2 read
-/// here), transforms and area-weighted surface sampling.
+/// Triangle meshes: loading (assimp: AC3D .ac/.acc, OBJ, PLY, STL, glTF, ...; Quake II MD2 and
+/// Trigger Rally's .vehicle files, a body with its wheels placed, read here), transforms and
+/// area-weighted surface sampling.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
