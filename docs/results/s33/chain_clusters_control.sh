@@ -6,6 +6,12 @@ cd "$(dirname "$0")/../../.."
 export OPENBLAS_THREAD_TIMEOUT=12 OMP_WAIT_POLICY=PASSIVE
 B=build/devel/lib/lidar_completion/lidar_completion
 R=docs/results/s33
+# The control starts from session 22's weights, as K did (models/ now holds K1).
+mkdir -p runs/s33/clusters_s22
+for f in pt yaml; do
+  [ -f runs/s33/clusters_s22/online_landau_clusters.$f ] || git show \
+    c791db2:models/online_landau_clusters.$f > runs/s33/clusters_s22/online_landau_clusters.$f
+done
 [ -f data/cars_splice/index.json ] || $B dataset --out data/cars_splice --views-per-mesh 64 \
   --variants-per-mesh 31 --views-per-variant 16 --seed 1 --threads 2 --aug-splice 0.5 \
   > runs/s33/dataset_splice.log 2>&1 || exit 1

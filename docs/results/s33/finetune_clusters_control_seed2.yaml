@@ -3,7 +3,7 @@
 # on the 33 source meshes it was trained on (data/cars_splice), seed 2. Run: chain_clusters_control.sh.
 dataset: data/cars_splice
 out_dir: runs/s33/finetune_clusters_control_seed2
-init_model: models/online_landau_clusters.pt
+init_model: runs/s33/clusters_s22/online_landau_clusters.pt  # session 22's weights (git show c791db2:models/online_landau_clusters.pt)
 network: {architecture: seeded, coarse_points: 384, input_seeds: 64, grid_size: 2, grid_scale: 0.015}
 loss: {name: landau}
 composition: pcn
