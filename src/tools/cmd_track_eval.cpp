@@ -368,8 +368,9 @@ void addClusterPathOptions(CLI::App* cmd, std::string& boxes, FixedFrame& fixed,
                 "Accumulation: give the pipeline the drive's world frame as the fixed frame (the "
                 "node's track_accumulation_fixed_frame: parked tracks remembered there)");
   cmd->add_option("--odometry-scale-error", fixed.odometry.scale_error,
-                  "With --fixed-frame or --tracking-world-frame: the world frame as a wheel "
-                  "odometry estimates it, each step's distance off by this share (default 0)");
+                  "With --fixed-frame (or --boxes clusters --tracking-world-frame): the world "
+                  "frame as a wheel odometry estimates it, each step's distance off by this "
+                  "share (default 0)");
   cmd->add_option("--odometry-yaw-drift", fixed.odometry.yaw_drift_deg_s,
                   "... and its heading drifting at this rate, degrees per second (default 0)");
   cmd->add_option("--max-parked-speed", accumulation.max_parked_speed_mps,
