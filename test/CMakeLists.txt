@@ -122,6 +122,9 @@ add_test(NAME test_box_cost
 # What a track's accumulated sweeps give (scripts/track_gain.py), on hand-made records.
 add_test(NAME test_track_gain COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_track_gain.py)
 
+# Shipping a run (scripts/ship_model) into a scratch package root: a fine-tune's lineage kept.
+add_test(NAME test_ship_model COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_ship_model.py)
+
 # The evaluation sets of the shipping rules (scripts/eval_sets), on a one-view-per-mesh set.
 add_test(NAME test_eval_sets
   COMMAND ${CMAKE_COMMAND} -E env LIDAR_COMPLETION_CLI=$<TARGET_FILE:lidar_completion_cli>
