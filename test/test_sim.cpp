@@ -523,14 +523,29 @@ std::string md2Bytes(const TriangleMesh& mesh, float scale, const Eigen::Vector3
   return out;
 }
 
+/// `bytes` written to dir/name; its path.
+std::string writeFile(const fs::path& dir, const std::string& name, const std::string& bytes) {
+  std::ofstream(dir / name, std::ios::binary) << bytes;
+  return (dir / name).string();
+}
+
+/// What loadMesh says of `path` ("no error" when it loads).
+std::string meshError(const std::string& path) {
+  try {
+    loadMesh(path);
+  } catch (const MeshError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
 TEST(MeshLibraryTest, Md2FilesLoadTheirFirstFrameAndBadOnesNameTheFile) {
   const fs::path dir = fs::temp_directory_path() / "lc_md2";
   fs::create_directories(dir);
   const TriangleMesh box = boxMesh({-40, -20, 0}, {40, 20, 30});
   const std::string good = md2Bytes(box, 0.5f, {-40, -20, 0});
   auto write = [&](const std::string& name, const std::string& bytes) {
-    std::ofstream(dir / name, std::ios::binary) << bytes;
-    return (dir / name).string();
+    return writeFile(dir, name, bytes);
   };
   const TriangleMesh loaded = loadMesh(write("box.MD2", good));
   ASSERT_EQ(loaded.triangles, box.triangles);
@@ -538,12 +553,7 @@ TEST(MeshLibraryTest, Md2FilesLoadTheirFirstFrameAndBadOnesNameTheFile) {
   for (std::size_t i = 0; i < box.vertices.size(); ++i)
     EXPECT_LT((loaded.vertices[i] - box.vertices[i]).norm(), 1e-5) << i;
   auto error = [&](const std::string& name, const std::string& bytes) {
-    try {
-      loadMesh(write(name, bytes));
-    } catch (const MeshError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
+    return meshError(write(name, bytes));
   };
   EXPECT_NE(error("cut.md2", good.substr(0, good.size() - 3)).find("cut.md2: bad MD2 file"),
             std::string::npos);
@@ -578,8 +588,7 @@ TEST(MeshLibraryTest, TriggerRallyVehiclesPlaceTheirWheelsAndBadOnesNameTheFile)
   writeObj(boxMesh({-80, -200, -20}, {80, 160, 80}), dir / "body.obj");
   writeObj(boxMesh({-15, -30, -30}, {15, 30, 30}), dir / "wheel.obj");
   auto write = [&](const std::string& name, const std::string& xml) {
-    std::ofstream(dir / name) << xml;
-    return (dir / name).string();
+    return writeFile(dir, name, xml);
   };
   const std::vector<std::string> four = {"0.63, 0.87, -0.17", "-0.63, 0.87, -0.17",
                                          "0.63, -1.27, -0.17", "-0.63, -1.27, -0.17"};
@@ -596,12 +605,7 @@ TEST(MeshLibraryTest, TriggerRallyVehiclesPlaceTheirWheelsAndBadOnesNameTheFile)
   const double wheel_area = boxMesh({-15, -30, -30}, {15, 30, 30}).area();
   EXPECT_NEAR(car.area(), 1e-4 * (body_area + 4 * wheel_area), 1e-6);
   auto error = [&](const std::string& name, const std::string& xml) {
-    try {
-      loadMesh(write(name, xml));
-    } catch (const MeshError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
+    return meshError(write(name, xml));
   };
   EXPECT_NE(error("scale.vehicle", vehicleXml("big", four)).find("scale.vehicle: bad Trigger"),
             std::string::npos);

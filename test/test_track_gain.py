@@ -29,16 +29,24 @@ def write_records(path, tracks=8, sweeps=12):
                             3, 5])
 
 
-def shift_records(src, dst, delta):
-    """A copy of `src` whose accumulated CD-L1 is `delta` off: another model on the same drive."""
+def rewrite_records(src, dst, change, extra_columns=()):
+    """A copy of `src` with `change(row)` applied to every row (it edits the row in place), and
+    `extra_columns` added to the header."""
     with open(src, newline="") as f:
         rows = list(csv.DictReader(f))
     with open(dst, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=HEADER)
+        w = csv.DictWriter(f, fieldnames=HEADER + list(extra_columns))
         w.writeheader()
         for r in rows:
-            r["cd_l1_accumulated"] = str(float(r["cd_l1_accumulated"]) + delta)
+            change(r)
             w.writerow(r)
+
+
+def shift_records(src, dst, delta):
+    """A copy of `src` whose accumulated CD-L1 is `delta` off: another model on the same drive."""
+    def shift(r):
+        r["cd_l1_accumulated"] = str(float(r["cd_l1_accumulated"]) + delta)
+    rewrite_records(src, dst, shift)
 
 
 def track_gain(*args):
@@ -96,15 +104,11 @@ class TrackGain(unittest.TestCase):
         with tempfile.TemporaryDirectory() as d:
             base, other = os.path.join(d, "base.csv"), os.path.join(d, "other.csv")
             write_records(base)
-            with open(base, newline="") as f:
-                rows = list(csv.DictReader(f))
-            with open(other, "w", newline="") as f:
-                w = csv.DictWriter(f, fieldnames=HEADER)
-                w.writeheader()
-                for r in rows:
-                    r["track_sweeps"] = str(int(r["track_sweeps"]) + 1)  # a younger track
-                    r["cd_l1_accumulated"] = str(float(r["cd_l1_accumulated"]) + 0.25)
-                    w.writerow(r)
+
+            def younger_and_worse(r):
+                r["track_sweeps"] = str(int(r["track_sweeps"]) + 1)  # a younger track
+                r["cd_l1_accumulated"] = str(float(r["cd_l1_accumulated"]) + 0.25)
+            rewrite_records(base, other, younger_and_worse)
             out = track_gain("--base", base, "--new", other, "--boot", "50")
             self.assertNotEqual(out.returncode, 0)
             self.assertIn("not the same completions", out.stderr)
@@ -121,16 +125,12 @@ class TrackGain(unittest.TestCase):
         with tempfile.TemporaryDirectory() as d:
             plain, clusters = os.path.join(d, "plain.csv"), os.path.join(d, "clusters.csv")
             write_records(plain)
-            with open(plain, newline="") as f:
-                rows = list(csv.DictReader(f))
-            with open(clusters, "w", newline="") as f:
-                w = csv.DictWriter(f, fieldnames=HEADER + ["tracker_id", "cd_l1_tracked_box",
-                                                           "f1_tracked_box"])
-                w.writeheader()
-                for r in rows:
-                    r.update(tracker_id=r["track_id"], f1_tracked_box=r["f1_single"],
-                             cd_l1_tracked_box=str(float(r["cd_l1_single"]) - 0.3))
-                    w.writerow(r)
+
+            def tracked(r):
+                r.update(tracker_id=r["track_id"], f1_tracked_box=r["f1_single"],
+                         cd_l1_tracked_box=str(float(r["cd_l1_single"]) - 0.3))
+            rewrite_records(plain, clusters, tracked,
+                            ["tracker_id", "cd_l1_tracked_box", "f1_tracked_box"])
             out = track_gain(clusters, "--pair", "single,tracked_box", "--boot", "200")
             self.assertEqual(out.returncode, 0, out.stderr)
             self.assertIn("the sweep alone from the tracker's box", out.stdout)

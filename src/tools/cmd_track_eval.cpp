@@ -185,6 +185,25 @@ Eigen::Isometry3d sensorInWorld(const DriveSimulator& drive, const DriveFrame& f
   return t;
 }
 
+/// The fields both paths' records share: the true car, the segment's points, the sweep alone
+/// (`a`) and the accumulating pipeline (`b`) with their wall times, both scored against `truth`.
+TrackRecord scoredRecord(std::size_t frame, const SceneObject& car, std::size_t points,
+                         const ObjectResult& a, const ObjectResult& b, const TrueCar& truth) {
+  TrackRecord r;
+  r.frame = frame;
+  r.track_id = car.track_id;
+  r.mesh = car.mesh->entry.id;
+  r.distance = car.box.center.head<2>().norm();
+  r.points = points;
+  r.points_accumulated = b.points_accumulated;
+  r.sweeps_accumulated = b.sweeps_accumulated;
+  r.ms_single = a.latency_ms;
+  r.ms_accumulated = b.latency_ms;
+  r.single = truth.score(networkPoints(a));
+  r.accumulated = truth.score(networkPoints(b));
+  return r;
+}
+
 /// The frame fixed in the world of the fixed-frame paths (tracking in it, parked tracks
 /// remembered in it): the drive's world as a wheel odometry would estimate it (exact by default).
 struct FixedFrame {
@@ -220,20 +239,9 @@ std::vector<TrackRecord> completeTracks(const DriveSimulator& drive, std::size_t
         throw std::runtime_error("frame " + std::to_string(k) + ", track " +
                                  std::to_string(car.track_id) + ": " + a.message + " / " +
                                  b.message);
-      TrackRecord r;
-      r.frame = k;
-      r.track_id = car.track_id;
-      r.mesh = car.mesh->entry.id;
-      r.distance = car.box.center.head<2>().norm();
-      r.track_sweeps = ++sweeps_seen[car.track_id];
-      r.points = points.size();
-      r.points_accumulated = b.points_accumulated;
-      r.sweeps_accumulated = b.sweeps_accumulated;
-      r.ms_single = a.latency_ms;
-      r.ms_accumulated = b.latency_ms;
       const TrueCar truth(car, clouds);
-      r.single = truth.score(networkPoints(a));
-      r.accumulated = truth.score(networkPoints(b));
+      TrackRecord r = scoredRecord(k, car, points.size(), a, b, truth);
+      r.track_sweeps = ++sweeps_seen[car.track_id];
       dump.write(r, truth, a, b);
       records.push_back(r);
     }
@@ -289,20 +297,9 @@ std::pair<std::vector<int>, std::vector<TrackedBox>> trackVehicles(
 TrackRecord clusterRecord(const DriveFrame& frame, const SceneObject& car, const TrackedBox& t,
                           std::size_t points, const ObjectResult& a, const ObjectResult& s,
                           const ObjectResult& b, TrueClouds& clouds) {
-  TrackRecord r;
-  r.frame = frame.index;
-  r.track_id = car.track_id;
-  r.tracker_id = t.track_id;
-  r.mesh = car.mesh->entry.id;
-  r.distance = car.box.center.head<2>().norm();
-  r.points = points;
-  r.points_accumulated = b.points_accumulated;
-  r.sweeps_accumulated = b.sweeps_accumulated;
-  r.ms_single = a.latency_ms;
-  r.ms_accumulated = b.latency_ms;
   const TrueCar truth(car, clouds);
-  r.single = truth.score(networkPoints(a));
-  r.accumulated = truth.score(networkPoints(b));
+  TrackRecord r = scoredRecord(frame.index, car, points, a, b, truth);
+  r.tracker_id = t.track_id;
   r.tracked_box = truth.score(networkPoints(s));
   return r;
 }
