@@ -195,4 +195,34 @@ OrientedBox fitVehicleBox(const PointCloud& points, const Eigen::Vector2d& senso
   return box;
 }
 
+void BoxRefitConfig::validate() const {
+  if (!(std::isfinite(max_heading_change_deg) && max_heading_change_deg > 0 &&
+        max_heading_change_deg <= 90))
+    throw std::invalid_argument(
+        "parked_box_refit: max_heading_change_deg must be in (0, 90] degrees, got " +
+        std::to_string(max_heading_change_deg));
+  if (!(std::isfinite(max_center_shift_m) && max_center_shift_m > 0))
+    throw std::invalid_argument(
+        "parked_box_refit: max_center_shift_m must be finite and > 0, got " +
+        std::to_string(max_center_shift_m));
+}
+
+std::optional<OrientedBox> refitVehicleBox(const PointCloud& seen, const OrientedBox& given,
+                                           const BoxRefitConfig& refit,
+                                           const VehicleBoxConfig& config) {
+  refit.validate();
+  OrientedBox box = fitVehicleBox(seen, Eigen::Vector2d::Zero(), config);
+  double turn = std::remainder(box.yaw - given.yaw, 2 * M_PI);
+  if (std::fabs(turn) > M_PI / 2) {  // the given box's sense: the track's front stays its front
+    box.yaw = std::remainder(box.yaw + M_PI, 2 * M_PI);
+    turn = std::remainder(box.yaw - given.yaw, 2 * M_PI);
+  }
+  const double shift = (box.center - given.center).head<2>().norm();
+  if (std::fabs(turn) > refit.max_heading_change_deg * kDegree || shift > refit.max_center_shift_m)
+    return std::nullopt;
+  box.center.z() = given.center.z();
+  box.height = given.height;
+  return box;
+}
+
 }  // namespace lidar_completion

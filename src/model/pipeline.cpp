@@ -21,6 +21,7 @@ void PipelineConfig::validate() const {
     throw std::invalid_argument("track_memory must be >= 1");
   track_accumulation.validate();
   vehicle_box.validate();
+  parked_box_refit.validate();
 }
 
 const char* statusName(ObjectStatus status) {
@@ -206,6 +207,8 @@ CompletionPipeline::Prepared CompletionPipeline::prepare(
     p.r.track_restarted = seen.restarted;
     p.r.track_jitter_gated = seen.jitter_gated;
     p.r.track_parked = seen.parked;
+    if (seen.parked && config_.parked_box_refit.enabled)
+      refitParkedBox(&p);
   }
   try {
     p.frame = CanonicalFrame::fromBox(p.r.box);
@@ -214,6 +217,19 @@ CompletionPipeline::Prepared CompletionPipeline::prepare(
     fail(&p, ObjectStatus::inference_error, e.what());
   }
   return p;
+}
+
+void CompletionPipeline::refitParkedBox(Prepared* p) const {
+  try {
+    const std::optional<OrientedBox> refit =
+        refitVehicleBox(p->accumulated, p->r.box, config_.parked_box_refit, config_.vehicle_box);
+    if (refit && refit->usable()) {
+      p->r.box = *refit;
+      p->r.box_refitted = true;
+    }
+  } catch (const std::exception&) {
+    // The given box stands: the accumulated points are the checked input and its memory.
+  }
 }
 
 void CompletionPipeline::fail(Prepared* p, ObjectStatus status, const std::string& message) {

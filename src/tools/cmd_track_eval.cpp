@@ -1,6 +1,7 @@
 // lidar_completion track-eval: what completing a track's accumulated sweeps gives over each
 // sweep alone, on a simulated drive with the cars' true boxes and tracks (the track crop path),
 // or with the cluster segmenter's boxes and the box tracker's ids (the cluster path).
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -37,19 +38,28 @@ struct TrackRecord {
   /// completed from the tracker's box (`single` is from the segmenter's own box).
   std::int64_t tracker_id = -1;
   ChamferMetrics tracked_box;
+  bool parked = false;        ///< the accumulating pipeline's ObjectResult::track_parked
+  bool box_refitted = false;  ///< ... and its ObjectResult::box_refitted
 };
 
 std::unique_ptr<CompletionPipeline> makePipeline(const CompleterConfig& completer,
-                                                 const TrackAccumulationConfig& accumulation) {
+                                                 const TrackAccumulationConfig& accumulation,
+                                                 const BoxRefitConfig& refit = {}) {
   PipelineConfig config;
   config.compute_mmd = false;
   config.keep_measured_points = true;  // what was completed, after the network's points
   config.track_accumulation = accumulation;
+  config.parked_box_refit = refit;
   try {
     return std::make_unique<CompletionPipeline>(Completer::load(completer), nullptr, config);
   } catch (const std::invalid_argument& e) {
     throw UserError(e.what());
   }
+}
+
+std::size_t countIf(const std::vector<TrackRecord>& records, bool TrackRecord::*field) {
+  return static_cast<std::size_t>(std::count_if(records.begin(), records.end(),
+                                                [&](const TrackRecord& r) { return r.*field; }));
 }
 
 void writeRecords(const std::string& path, const std::vector<TrackRecord>& records) {
@@ -58,7 +68,7 @@ void writeRecords(const std::string& path, const std::vector<TrackRecord>& recor
     throw UserError("cannot write " + path);
   out << "frame,track_id,mesh,distance,track_sweeps,points,points_accumulated,sweeps_accumulated,"
          "cd_l1_single,cd_l1_accumulated,f1_single,f1_accumulated,ms_single,ms_accumulated,"
-         "tracker_id,cd_l1_tracked_box,f1_tracked_box\n";
+         "tracker_id,cd_l1_tracked_box,f1_tracked_box,parked,box_refitted\n";
   for (const auto& r : records) {
     out << r.frame << ',' << r.track_id << ',' << r.mesh << ',' << r.distance << ','
         << r.track_sweeps << ',' << r.points << ',' << r.points_accumulated << ','
@@ -69,7 +79,7 @@ void writeRecords(const std::string& path, const std::vector<TrackRecord>& recor
       out << r.tracked_box.cd_l1 * 1e3 << ',' << r.tracked_box.f_score;
     else
       out << ',';
-    out << '\n';
+    out << ',' << r.parked << ',' << r.box_refitted << '\n';
   }
   if (!out)
     throw UserError("could not finish writing " + path);
@@ -201,6 +211,8 @@ TrackRecord scoredRecord(std::size_t frame, const SceneObject& car, std::size_t 
   r.ms_accumulated = b.latency_ms;
   r.single = truth.score(networkPoints(a));
   r.accumulated = truth.score(networkPoints(b));
+  r.parked = b.track_parked;
+  r.box_refitted = b.box_refitted;
   return r;
 }
 
@@ -354,7 +366,8 @@ std::vector<TrackRecord> completeClusterTracks(const DriveSimulator& drive, std:
 
 /// The cluster path's and the fixed frame's options (`--boxes`, `--fixed-frame`, the tracker's).
 void addClusterPathOptions(CLI::App* cmd, std::string& boxes, FixedFrame& fixed,
-                           TrackAccumulationConfig& accumulation, ClusterPath& clusters) {
+                           TrackAccumulationConfig& accumulation, BoxRefitConfig& refit,
+                           ClusterPath& clusters) {
   cmd->add_option("--boxes", boxes,
                   "The cars' true boxes and tracks (true, default: the track crop path) or the "
                   "cluster segmenter's vehicle boxes with the box tracker's ids and boxes "
@@ -375,6 +388,13 @@ void addClusterPathOptions(CLI::App* cmd, std::string& boxes, FixedFrame& fixed,
                   "(default 1, the node's; 0: never)");
   cmd->add_flag("--parked-only", accumulation.parked_only,
                 "Accumulation: only parked tracks use their memory (needs --fixed-frame)");
+  cmd->add_flag("--refit-parked-box", refit.enabled,
+                "Accumulation with --fixed-frame: a parked track's box refitted to what it has "
+                "seen (the node's parked_box_refit)");
+  cmd->add_option("--refit-max-heading-change", refit.max_heading_change_deg,
+                  "... used only within this many degrees of the given box (default 20)");
+  cmd->add_option("--refit-max-center-shift", refit.max_center_shift_m,
+                  "... and this many metres of its centre (default 1.5)");
   cmd->add_flag(
       "--tracking-world-frame", clusters.world_frame,
       "Clusters: track in the drive's world frame (a robot's odom) instead of the sensor's");
@@ -407,6 +427,7 @@ Command addTrackEvalCommand(CLI::App& app) {
     std::string boxes = "true";
     ClusterPath clusters;
     FixedFrame fixed;
+    BoxRefitConfig refit;
     std::string calibration =
         std::string(LC_PACKAGE_DIR) + "/config/sensors/hdl64e_s2.1_calibration.json";
   };
@@ -464,7 +485,7 @@ Command addTrackEvalCommand(CLI::App& app) {
                   "the true box's canonical frame: the sweep, the accumulated points, both "
                   "completions, the truth)");
   cmd->add_option("--dump-age", opt->dump.age, "Track age (sweeps) --dump writes (default 0)");
-  addClusterPathOptions(cmd, opt->boxes, opt->fixed, opt->accumulation, opt->clusters);
+  addClusterPathOptions(cmd, opt->boxes, opt->fixed, opt->accumulation, opt->refit, opt->clusters);
   addSurfaceProjectionOptions(cmd, opt->surface_projection);
   cmd->add_option("--threads", opt->drive.lidar.num_threads, "Ray-casting threads (default 1)");
   cmd->add_option("--calibration", opt->calibration,
@@ -481,6 +502,8 @@ Command addTrackEvalCommand(CLI::App& app) {
       throw UserError(
           "--odometry-* perturb the world frame: give --fixed-frame, or --boxes clusters with "
           "--tracking-world-frame");
+    if (opt->refit.enabled && !opt->fixed.accumulate)
+      throw UserError("--refit-parked-box refits parked tracks' boxes: give --fixed-frame");
     opt->drive.frames += opt->first;
     opt->jitter.seed = opt->drive.seed;
     if (!opt->dump.dir.empty()) {
@@ -499,6 +522,7 @@ Command addTrackEvalCommand(CLI::App& app) {
       opt->jitter.validate();
       opt->clusters.tracker.validate();
       opt->fixed.odometry.validate();
+      opt->refit.validate();
     } catch (const std::invalid_argument& e) {
       throw UserError(e.what());
     }
@@ -508,7 +532,7 @@ Command addTrackEvalCommand(CLI::App& app) {
     cc.model_path = opt->model;
     cc.surface_projection = opt->surface_projection;
     const auto single = makePipeline(cc, TrackAccumulationConfig{});
-    const auto accumulating = makePipeline(cc, opt->accumulation);
+    const auto accumulating = makePipeline(cc, opt->accumulation, opt->refit);
     const DriveSimulator drive(meshes, lasers, opt->drive);
     TrueClouds clouds(parseCompleteSurface(opt->complete_surface, "--complete-surface"));
     const std::size_t count = opt->drive.frames - opt->first;
@@ -542,6 +566,11 @@ Command addTrackEvalCommand(CLI::App& app) {
                {"max_heading_change_deg", opt->accumulation.max_heading_change_deg},
                {"max_box_jitter_m", opt->accumulation.max_box_jitter_m},
                {"max_box_jitter_deg", opt->accumulation.max_box_jitter_deg},
+               {"parked_box_refit", opt->refit.enabled},
+               {"refit_max_heading_change_deg", opt->refit.max_heading_change_deg},
+               {"refit_max_center_shift_m", opt->refit.max_center_shift_m},
+               {"parked", countIf(records, &TrackRecord::parked)},
+               {"boxes_refitted", countIf(records, &TrackRecord::box_refitted)},
                {"all", ageSummary(records, 1, 1000000)},
                {"by_track_sweeps", ages}});
     return kOk;

@@ -8,6 +8,8 @@
 /// with the line of sight in mind, and grows extents shorter than a car's away from the sensor,
 /// into the side it cannot see.
 
+#include <optional>
+
 #include <Eigen/Core>
 
 #include "lidar_completion/core/canonical_frame.h"
@@ -72,5 +74,31 @@ double lShapeYaw(const PointCloud& points, double min_distance);
 /// Throws InvalidInput on an empty or non-finite cloud and std::invalid_argument on a bad config.
 OrientedBox fitVehicleBox(const PointCloud& points, const Eigen::Vector2d& sensor,
                           const VehicleBoxConfig& config = {});
+
+/// When a parked track's box is refitted to what the track has seen (PipelineConfig::
+/// parked_box_refit): a cluster box is fitted to one sweep's points, so a car seen end-on gets
+/// the prior length however much of it earlier sweeps saw, while a parked track's memory, held
+/// where it was measured in a frame fixed in the world, shows the car from every side it was
+/// seen from (docs/RESULTS.md, "Parked boxes refitted to what the track has seen").
+struct BoxRefitConfig {
+  bool enabled = false;
+  /// The refit is used only if its heading lies within this of the given box's (modulo 180
+  /// degrees: the given box's sense is kept) and its centre within max_center_shift_m (xy) of
+  /// the given one's; otherwise the given box stands (a memory of a neighbour merged in, a fit
+  /// whose length ran across the car).
+  double max_heading_change_deg = 20;
+  double max_center_shift_m = 1.5;
+  /// Throws std::invalid_argument ("parked_box_refit: <key> must be ..., got <value>").
+  void validate() const;
+};
+
+/// `seen` (a track's accumulated points, the sensor at the origin of their frame) refitted by
+/// fitVehicleBox, turned end for end when that brings its heading nearer `given`'s, with
+/// `given`'s height and vertical centre (the segmenter's grounded ones); nullopt when it
+/// disagrees with `given` beyond `refit`'s bounds. Throws InvalidInput on an empty or
+/// non-finite cloud and std::invalid_argument on a bad config.
+std::optional<OrientedBox> refitVehicleBox(const PointCloud& seen, const OrientedBox& given,
+                                           const BoxRefitConfig& refit,
+                                           const VehicleBoxConfig& config = {});
 
 }  // namespace lidar_completion

@@ -72,6 +72,11 @@ struct PipelineConfig {
   /// CD-L1 about twice as high, docs/DATA.md).
   bool fit_vehicle_boxes = true;
   VehicleBoxConfig vehicle_box;
+  /// With track accumulation in a fixed frame: a parked track's given box is refitted to what
+  /// it has seen (refitVehicleBox with vehicle_box, the sensor at the origin of the points'
+  /// frame), for cluster boxes fitted to one sweep; off by default (a tracklet's box is better
+  /// than any fit).
+  BoxRefitConfig parked_box_refit;
   void validate() const;
 };
 
@@ -113,6 +118,8 @@ struct ObjectResult {
   /// With track_accumulation and a fixed frame: the track is parked, its memory registered in
   /// the fixed frame (TrackAccumulationConfig::max_parked_speed_mps).
   bool track_parked = false;
+  /// With parked_box_refit: `box` is the given box refitted to what the parked track has seen.
+  bool box_refitted = false;
   double latency_ms = 0;    ///< all of process()
   double inference_ms = 0;  ///< the network alone
   double metrics_ms = 0;    ///< Fidelity, MMD and Consistency
@@ -223,6 +230,9 @@ class CompletionPipeline {
   void finish(Prepared* p, const PointCloud& points, const PointCloud& completion,
               std::int64_t track_id, double stamp_s);
   static void fail(Prepared* p, ObjectStatus status, const std::string& message);
+  /// PipelineConfig::parked_box_refit: p's box refitted to its accumulated points when the fit
+  /// agrees with it (else unchanged).
+  void refitParkedBox(Prepared* p) const;
   /// What is wrong with an object's points before any work, if anything.
   std::optional<std::pair<ObjectStatus, std::string>> inputProblem(const PointCloud& points) const;
   /// Fidelity, the MMD gate and value, Consistency (and the track remembered) into r.
