@@ -24,6 +24,8 @@
   <arg name="track_accumulation_fixed_frame" default=""/>
   <!-- true: only parked tracks are completed from their memory (boxes that change from sweep to sweep: the cluster tracker's) -->
   <arg name="track_accumulation_parked_only" default="false"/>
+  <!-- true: a parked track's box is refitted to what the track has seen (boxes fitted to one sweep's cluster) -->
+  <arg name="parked_box_refit" default="false"/>
   <arg name="manager" default="lidar_completion_manager"/>
   <arg name="start_manager" default="true"/>
 
@@ -47,6 +49,7 @@
     <param name="track_accumulation_max_points" type="int" value="$(arg track_accumulation_max_points)"/>
     <param name="track_accumulation_fixed_frame" type="str" value="$(arg track_accumulation_fixed_frame)"/>
     <param name="track_accumulation_parked_only" type="bool" value="$(arg track_accumulation_parked_only)"/>
+    <param name="parked_box_refit" type="bool" value="$(arg parked_box_refit)"/>
     <remap from="objects" to="$(arg input)"/>
     <remap from="points" to="$(arg points)"/>
   </node>

@@ -31,7 +31,11 @@
   <!-- clusters: false leaves the segmenter's objects untracked (track_id -1) -->
   <arg name="cluster_tracking" default="true"/>
   <arg name="track_accumulation_voxel_size" default="0.15"/>
-  <arg name="track_accumulation_max_points" default="256"/>
+  <!-- clusters: 2,048, so that a parked car's memory holds both its ends (docs/RESULTS.md,
+       "A parked car's memory holds the whole car") -->
+  <arg name="track_accumulation_max_points" default="$(eval 2048 if arg('segmentation') == 'clusters' else 256)"/>
+  <!-- true: a parked car's box refitted to what its track has seen (cluster boxes, docs/RESULTS.md) -->
+  <arg name="parked_box_refit" default="false"/>
   <!-- true: everything stops when the bag ends (headless replay); rostests set false. -->
   <arg name="stop_at_end" default="true"/>
   <!-- true: the bag plays in a loop (soak tests); the clock jumps back at each restart. -->
@@ -66,6 +70,7 @@
     <arg name="track_accumulation_max_points" value="$(arg track_accumulation_max_points)"/>
     <arg name="track_accumulation_fixed_frame" value="$(arg fixed_frame)"/>
     <arg name="track_accumulation_parked_only" value="$(eval arg('segmentation') == 'clusters')"/>
+    <arg name="parked_box_refit" value="$(arg parked_box_refit)"/>
     <arg name="start_manager" value="false"/>
   </include>
   <node if="$(eval record != '')" pkg="rosbag" type="record" name="record"

@@ -36,6 +36,9 @@
     <arg name="track_accumulation" value="$(eval fixed_frame != '')"/>
     <arg name="track_accumulation_fixed_frame" value="$(arg fixed_frame)"/>
     <arg name="track_accumulation_parked_only" value="true"/>
+    <!-- a parked car's memory holding both its ends: -0.61 CD-L1 on the test drives against
+         256 points, every sweep kept (docs/RESULTS.md, "A parked car's memory holds the whole car") -->
+    <arg name="track_accumulation_max_points" value="2048"/>
     <arg name="manager" value="$(arg manager)"/>
     <arg name="start_manager" value="false"/>
   </include>

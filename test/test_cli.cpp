@@ -371,8 +371,10 @@ TEST(Cli, TrackEvalCompletesEachTrackBothWays) {
   while (std::getline(in, line)) {
     ++rows;
     const std::vector<std::string> f = csvFields(line);
-    ASSERT_EQ(std::count(line.begin(), line.end(), ','), 16) << line;
+    ASSERT_EQ(std::count(line.begin(), line.end(), ','), 23) << line;
     EXPECT_EQ(f[14], "-1") << "the true boxes' path has no tracker id: " << line;
+    for (std::size_t k = 19; k < 24; ++k)  // box_*: the pipeline was given the true box
+      EXPECT_EQ(std::stod(f[k]), 0.0) << "column " << k << ": " << line;
     if (std::stoi(f[4]) == 1)
       EXPECT_EQ(f[6], "0") << "a track's first sweep has nothing accumulated: " << line;
     else
@@ -384,14 +386,21 @@ TEST(Cli, TrackEvalCompletesEachTrackBothWays) {
 }
 
 // The cluster path: the segmenter's vehicles tracked in the drive's world frame, parked tracks
-// accumulated there; every record has a tracker id and the sweep alone from the tracker's box.
+// accumulated there and their boxes refitted; every record has a tracker id, the sweep alone
+// from the tracker's box, and its box error against the true car. The refit needs the frame.
 TEST(Cli, TrackEvalFollowsTheClusterPath) {
   const fs::path records = fs::temp_directory_path() / "lc_cli_cluster_tracks.csv";
-  const ToolRun r = run("track-eval --model " + kModel +
-                        " --source opencity --split train --split val --split test --frames 6 "
-                        "--boxes clusters --clutter --tracking-world-frame --fixed-frame "
-                        "--parked-only --records " +
-                        records.string());
+  const std::string cluster_path = "track-eval --model " + kModel +
+                                   " --source opencity --split train --split val --split test "
+                                   "--frames 6 --boxes clusters --clutter --parked-only "
+                                   "--refit-parked-box ";
+  const ToolRun no_frame = run(cluster_path);
+  EXPECT_EQ(no_frame.code, 2);
+  EXPECT_NE(stderrText().find("--refit-parked-box refits parked tracks' boxes: give --fixed-frame"),
+            std::string::npos)
+      << stderrText();
+  const ToolRun r =
+      run(cluster_path + "--tracking-world-frame --fixed-frame --records " + records.string());
   ASSERT_EQ(r.code, 0) << stderrText();
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["boxes"], "clusters");
@@ -400,17 +409,24 @@ TEST(Cli, TrackEvalFollowsTheClusterPath) {
   std::ifstream in(records);
   std::string line;
   std::getline(in, line);
-  std::size_t rows = 0, accumulated = 0;
+  std::size_t rows = 0, accumulated = 0, refitted = 0, box_off = 0;
   while (std::getline(in, line)) {
     ++rows;
     const std::vector<std::string> f = csvFields(line);
-    ASSERT_EQ(f.size(), 17u) << line;
+    ASSERT_EQ(f.size(), 24u) << line;
     EXPECT_GE(std::stoi(f[14]), 0) << line;
     EXPECT_GT(std::stod(f[15]), 0) << line;
     accumulated += std::stoi(f[6]) > 0;
+    if (f[18] == "1")
+      EXPECT_EQ(f[17], "1") << "only parked tracks are refitted: " << line;
+    refitted += f[18] == "1";
+    box_off += std::stod(f[19]) + std::stod(f[20]) > 0;  // a cluster box is never exact
   }
   EXPECT_EQ(rows, j["all"]["completions"].get<std::size_t>());
   EXPECT_GT(accumulated, 0u) << "no parked car was accumulated";
+  EXPECT_GT(refitted, 0u) << "no parked box was refitted";
+  EXPECT_EQ(j["boxes_refitted"].get<std::size_t>(), refitted);
+  EXPECT_EQ(box_off, rows);
   fs::remove(records);
 }
 

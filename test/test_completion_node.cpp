@@ -432,6 +432,9 @@ TEST(Completion, ParametersOfTheWrongTypeOrOutOfRangeAreRefusedByName) {
       {"track_accumulation_max_parked_speed_mps", XmlRpc::XmlRpcValue(-1.0)},
       {"track_accumulation_fixed_frame", XmlRpc::XmlRpcValue(5)},
       {"track_accumulation_parked_only", XmlRpc::XmlRpcValue("sometimes")},
+      {"parked_box_refit", XmlRpc::XmlRpcValue("yes")},
+      {"parked_box_refit_max_heading_change_deg", XmlRpc::XmlRpcValue(120.0)},
+      {"parked_box_refit_max_center_shift_m", XmlRpc::XmlRpcValue(0.0)},
       {"classes", XmlRpc::XmlRpcValue("Car")}};
   for (std::size_t k = 0; k < cases.size(); ++k) {
     const Case& c = cases[k];

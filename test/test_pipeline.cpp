@@ -243,6 +243,50 @@ TEST(Pipeline, TrackAccumulationInAFixedFrame) {
   EXPECT_EQ(no_frame.points_accumulated, 0u);
 }
 
+// parked_box_refit: a parked track's box is refitted to its accumulated points (here a flank
+// seen whole: the length as seen, the width grown to the prior), a track not parked keeps the
+// given box, and so does every track with the refit off.
+TEST(Pipeline, AParkedTracksBoxIsRefittedToWhatItHasSeen) {
+  std::mt19937 rng(test::testSeed(23));
+  PipelineConfig config;
+  config.track_accumulation.enabled = true;
+  config.track_accumulation.parked_only = true;
+  config.parked_box_refit.enabled = true;
+  CompletionPipeline pipeline(randomOnlineModel("refit"), nullptr, config);
+  config.parked_box_refit.enabled = false;
+  CompletionPipeline given_boxes(randomOnlineModel("refit"), nullptr, config);
+  const OrientedBox box = carBox();
+  const VehicleBoxConfig prior;
+  Eigen::Isometry3d to_fixed = Eigen::Isometry3d::Identity();
+  for (int k = 0; k < 4; ++k) {
+    to_fixed.translation() = Eigen::Vector3d(0.5 * k, 0, 0);
+    OrientedBox moved = box;
+    moved.center -= to_fixed.translation();
+    PointCloud points;  // the flank facing the sensor (at the origin), its whole length
+    std::uniform_real_distribution<double> u(-0.5, 0.5);
+    for (int i = 0; i < 300; ++i) {
+      points.emplace_back(moved.center.x() + moved.length * u(rng),
+                          moved.center.y() - moved.width / 2, moved.center.z() + u(rng));
+    }
+    const ObjectResult r = pipeline.process(points, moved, 4, 0.1 * k, to_fixed);
+    ASSERT_TRUE(r.completedOk()) << r.message;
+    EXPECT_EQ(r.box_refitted, k >= 2) << "sweep " << k;
+    if (k >= 2) {
+      EXPECT_NEAR(r.box.width, prior.prior_width, 1e-9);
+      EXPECT_GT(r.box.length, box.length - 0.1);
+      EXPECT_NEAR(r.box.height, box.height, 1e-12);
+    } else {
+      EXPECT_NEAR(r.box.width, box.width, 1e-12);
+    }
+    const ObjectResult g = given_boxes.process(points, moved, 4, 0.1 * k, to_fixed);
+    EXPECT_FALSE(g.box_refitted);
+    EXPECT_NEAR(g.box.width, box.width, 1e-12);
+  }
+  PipelineConfig bad;
+  bad.parked_box_refit.max_center_shift_m = 0;
+  EXPECT_NE(test::validationError(bad).find("max_center_shift_m must be"), std::string::npos);
+}
+
 // The MMD gate for every object; exact values per mmd_refresh: every (in process), budget (per
 // track in refreshMmd, published with their age on the track's next object), off.
 TEST(Pipeline, AnObjectWithoutABoxGetsItsWholeVehicleBox) {

@@ -120,6 +120,49 @@ TEST(VehicleBox, AShortStretchOfFlankIsGrownAboutItsMiddle) {
   EXPECT_NEAR(box.center.y(), 5 + config.prior_width / 2, 1e-6);
 }
 
+TEST(VehicleBox, AParkedCarsBoxIsRefittedToEverySideItsTrackSaw) {
+  // A car parked along x, 6 m to the left, 3.8 x 1.8 m. This sweep sees its near end (the
+  // tracker's box grows it to the prior length); earlier sweeps saw its flank.
+  PointCloud seen;
+  addWall(seen, {10, 5.1}, {13.8, 5.1});  // the flank, from the memory
+  addWall(seen, {10, 5.1}, {10, 6.9});    // the end, this sweep
+  OrientedBox tracked;
+  tracked.center = Eigen::Vector3d(12.2, 6.0, 0.75);
+  tracked.yaw = M_PI + 0.05;  // the tracker's sense: the car's front towards -x
+  tracked.length = 4.4;
+  tracked.width = 1.95;
+  tracked.height = 1.5;
+  const BoxRefitConfig refit;
+  const VehicleBoxConfig config;
+  const std::optional<OrientedBox> box = refitVehicleBox(seen, tracked, refit, config);
+  ASSERT_TRUE(box.has_value());
+  EXPECT_NEAR(std::remainder(box->yaw - M_PI, 2 * M_PI), 0, 0.01);  // the tracker's sense kept
+  EXPECT_NEAR(box->length, 3.8 + config.seen_length_margin, 0.05);
+  EXPECT_NEAR(box->width, 1.8 + config.seen_width_margin, 0.05);
+  EXPECT_NEAR(box->center.x(), 11.9, 0.05);
+  EXPECT_NEAR(box->center.z(), 0.75, 1e-12);  // the tracker's grounded height and centre
+  EXPECT_NEAR(box->height, 1.5, 1e-12);
+  // A fit too far from the tracker's box is not used: turned beyond the bound, or moved.
+  OrientedBox turned = tracked;
+  turned.yaw += 25 * M_PI / 180;
+  EXPECT_FALSE(refitVehicleBox(seen, turned, refit, config).has_value());
+  BoxRefitConfig wide;
+  wide.max_heading_change_deg = 30;
+  EXPECT_TRUE(refitVehicleBox(seen, turned, wide, config).has_value());
+  OrientedBox moved = tracked;
+  moved.center.x() = 10.0;
+  EXPECT_FALSE(refitVehicleBox(seen, moved, refit, config).has_value());
+  // Bad bounds and input are refused by name.
+  BoxRefitConfig bad;
+  bad.max_heading_change_deg = 95;
+  EXPECT_NE(test::validationError(bad).find("max_heading_change_deg must be in (0, 90]"),
+            std::string::npos);
+  bad = {};
+  bad.max_center_shift_m = std::nan("");
+  EXPECT_NE(test::validationError(bad).find("max_center_shift_m"), std::string::npos);
+  EXPECT_THROW(refitVehicleBox({}, tracked, refit), std::invalid_argument);
+}
+
 // heading_band: the heading from the body's lower band only. Returns above the body that line
 // up along other directions (here a dense corner of the cabin, turned by 45 degrees) pull the
 // fit over every point; the band leaves them out. Fewer than 10 points in the band: all.

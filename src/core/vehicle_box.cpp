@@ -198,13 +198,11 @@ OrientedBox fitVehicleBox(const PointCloud& points, const Eigen::Vector2d& senso
 void BoxRefitConfig::validate() const {
   if (!(std::isfinite(max_heading_change_deg) && max_heading_change_deg > 0 &&
         max_heading_change_deg <= 90))
-    throw std::invalid_argument(
-        "parked_box_refit: max_heading_change_deg must be in (0, 90] degrees, got " +
-        std::to_string(max_heading_change_deg));
+    throw std::invalid_argument("max_heading_change_deg must be in (0, 90] degrees, got " +
+                                std::to_string(max_heading_change_deg));
   if (!(std::isfinite(max_center_shift_m) && max_center_shift_m > 0))
-    throw std::invalid_argument(
-        "parked_box_refit: max_center_shift_m must be finite and > 0, got " +
-        std::to_string(max_center_shift_m));
+    throw std::invalid_argument("max_center_shift_m must be finite and > 0, got " +
+                                std::to_string(max_center_shift_m));
 }
 
 std::optional<OrientedBox> refitVehicleBox(const PointCloud& seen, const OrientedBox& given,

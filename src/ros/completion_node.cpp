@@ -157,6 +157,20 @@ void readTrackAccumulation(const ros::NodeHandle& pnh, TrackAccumulationConfig& 
   }
 }
 
+/// ~parked_box_refit and its bounds, validated with the node's names.
+void readParkedBoxRefit(const ros::NodeHandle& pnh, BoxRefitConfig& refit) {
+  refit.enabled = readParam(pnh, "parked_box_refit", refit.enabled);
+  refit.max_heading_change_deg =
+      readParam(pnh, "parked_box_refit_max_heading_change_deg", refit.max_heading_change_deg);
+  refit.max_center_shift_m =
+      readParam(pnh, "parked_box_refit_max_center_shift_m", refit.max_center_shift_m);
+  try {
+    refit.validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("~parked_box_refit_") + e.what());
+  }
+}
+
 }  // namespace
 
 CompletionNodeConfig CompletionNodeConfig::fromParameters(const ros::NodeHandle& pnh) {
@@ -190,6 +204,7 @@ CompletionNodeConfig CompletionNodeConfig::fromParameters(const ros::NodeHandle&
       readParam(pnh, "keep_measured_points", c.pipeline.keep_measured_points);
   c.pipeline.point_support = readParam(pnh, "point_support", c.pipeline.point_support);
   readTrackAccumulation(pnh, c.pipeline.track_accumulation);
+  readParkedBoxRefit(pnh, c.pipeline.parked_box_refit);
   c.classes = readParam(pnh, "classes", c.classes);
   c.pipeline.fit_vehicle_boxes = readParam(pnh, "fit_vehicle_boxes", c.pipeline.fit_vehicle_boxes);
   c.surface_projection.radius =
@@ -619,6 +634,7 @@ void CompletionNode::fillOutputs(const Job& job, const std::vector<Input>& input
     }
     tally->track_jitter_gated += r.track_jitter_gated;
     tally->track_parked += r.track_parked;
+    tally->boxes_refitted += r.box_refitted;
     if (!r.completedOk()) {
       ++tally->errors[statusName(r.status)];
       continue;
@@ -644,6 +660,7 @@ void CompletionNode::record(const Tally& tally) {
   track_restarts_ += tally.track_restarts;
   track_jitter_gated_ += tally.track_jitter_gated;
   track_parked_ += tally.track_parked;
+  boxes_refitted_ += tally.boxes_refitted;
   gate_within_ += tally.within;
   gate_exceeded_ += tally.exceeded;
   mmd_stale_ += tally.stale;
@@ -710,6 +727,7 @@ void CompletionNode::produceDiagnostics(diagnostic_updater::DiagnosticStatusWrap
   status.add("track accumulation restarts (identity check)", track_restarts_);
   status.add("track accumulation held back (box jitter)", track_jitter_gated_);
   status.add("track accumulation parked (fixed frame)", track_parked_);
+  status.add("parked boxes refitted (~parked_box_refit)", boxes_refitted_);
   status.add("latency p50 ms", latency.p50);
   status.add("latency p99 ms", latency.p99);
   status.add("mmd gate within", gate_within_);

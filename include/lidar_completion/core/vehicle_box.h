@@ -88,7 +88,7 @@ struct BoxRefitConfig {
   /// whose length ran across the car).
   double max_heading_change_deg = 20;
   double max_center_shift_m = 1.5;
-  /// Throws std::invalid_argument ("parked_box_refit: <key> must be ..., got <value>").
+  /// Throws std::invalid_argument ("<key> must be ..., got <value>").
   void validate() const;
 };
 

@@ -137,6 +137,7 @@ class CompletionNode {
     std::size_t track_restarts = 0;      ///< ObjectResult::track_restarted
     std::size_t track_jitter_gated = 0;  ///< ObjectResult::track_jitter_gated
     std::size_t track_parked = 0;        ///< ObjectResult::track_parked
+    std::size_t boxes_refitted = 0;      ///< ObjectResult::box_refitted
     std::vector<double> latencies;
     std::map<std::string, std::size_t> errors;
   };
@@ -188,7 +189,7 @@ class CompletionNode {
   // Statistics for /diagnostics (under stats_mutex_).
   std::mutex stats_mutex_;
   std::size_t messages_ = 0, objects_ok_ = 0, skipped_class_ = 0, track_restarts_ = 0,
-              track_jitter_gated_ = 0, track_parked_ = 0;
+              track_jitter_gated_ = 0, track_parked_ = 0, boxes_refitted_ = 0;
   // Inputs dropped: by the node's queue (messages and their objects), and by roscpp's subscriber
   // queue before the node saw them (messages, contents unknown).
   std::size_t dropped_ = 0, dropped_objects_ = 0, dropped_unseen_ = 0;
