@@ -31,8 +31,9 @@
   <!-- clusters: false leaves the segmenter's objects untracked (track_id -1) -->
   <arg name="cluster_tracking" default="true"/>
   <arg name="track_accumulation_voxel_size" default="0.15"/>
-  <!-- clusters: 2,048, so that a parked car's memory holds both its ends (docs/RESULTS.md,
-       "A parked car's memory holds the whole car") -->
+  <!-- clusters: 2,048, so that a parked car's memory holds both its ends, in the bag's exact
+       world frame (robot.launch keeps 256 for an odom that drifts; docs/RESULTS.md, "A parked
+       car's memory holds the whole car") -->
   <arg name="track_accumulation_max_points" default="$(eval 2048 if arg('segmentation') == 'clusters' else 256)"/>
   <!-- true: a parked car's box refitted to what its track has seen (cluster boxes, docs/RESULTS.md) -->
   <arg name="parked_box_refit" default="false"/>

@@ -13,6 +13,12 @@
        parked cars are completed from their recent sweeps remembered in it (docs/RESULTS.md, "The
        cluster path's tracker"); empty: tracking in the sensor's frame, no accumulation -->
   <arg name="fixed_frame" default=""/>
+  <!-- parked cars' points remembered per track: 2,048 hold a whole car and gain -0.61 CD-L1 in
+       an exact world frame, but an odom that drifts misplaces more of them: at 1% of distance and
+       0.02 degrees/s they are level with 256, at 3% and 0.2 degrees/s +2.5 CD-L1 worse. 2048
+       only for a frame that hardly drifts over 3 s (a localiser's map frame, LiDAR-inertial
+       odometry); docs/RESULTS.md, "A parked car's memory holds the whole car" -->
+  <arg name="track_accumulation_max_points" default="256"/>
 
   <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen">
     <env name="OMP_WAIT_POLICY" value="PASSIVE"/>
@@ -36,9 +42,7 @@
     <arg name="track_accumulation" value="$(eval fixed_frame != '')"/>
     <arg name="track_accumulation_fixed_frame" value="$(arg fixed_frame)"/>
     <arg name="track_accumulation_parked_only" value="true"/>
-    <!-- a parked car's memory holding both its ends: -0.61 CD-L1 on the test drives against
-         256 points, every sweep kept (docs/RESULTS.md, "A parked car's memory holds the whole car") -->
-    <arg name="track_accumulation_max_points" value="2048"/>
+    <arg name="track_accumulation_max_points" value="$(arg track_accumulation_max_points)"/>
     <arg name="manager" value="$(arg manager)"/>
     <arg name="start_manager" value="false"/>
   </include>

@@ -417,8 +417,9 @@ TEST(Cli, TrackEvalFollowsTheClusterPath) {
     EXPECT_GE(std::stoi(f[14]), 0) << line;
     EXPECT_GT(std::stod(f[15]), 0) << line;
     accumulated += std::stoi(f[6]) > 0;
-    if (f[18] == "1")
+    if (f[18] == "1") {
       EXPECT_EQ(f[17], "1") << "only parked tracks are refitted: " << line;
+    }
     refitted += f[18] == "1";
     box_off += std::stod(f[19]) + std::stod(f[20]) > 0;  // a cluster box is never exact
   }

@@ -37,9 +37,10 @@ struct TrackAccumulationConfig {
   /// relative to its box, and a stale box is what a tracker hands over after an occlusion).
   double window_s = 3.0;
   /// Per track, earlier sweeps' points kept at most (the oldest dropped first). The network
-  /// reads max_input_points of the result (Completer::complete subsamples). The cluster path's
-  /// launch files keep 2,048: at 256 a parked car's memory holds less than one flank and loses
-  /// the end seen first (docs/RESULTS.md, "A parked car's memory holds the whole car").
+  /// reads max_input_points of the result (Completer::complete subsamples). The cluster replay
+  /// keeps 2,048 in its exact world: at 256 a parked car's memory holds less than one flank and
+  /// loses the end seen first; in a drifting odom the larger memory loses (docs/RESULTS.md, "A
+  /// parked car's memory holds the whole car").
   std::size_t max_points = 256;
   /// Tracks remembered at most (the least recently seen forgotten; a track not seen within the
   /// window is forgotten anyway). A full track holds ~90 bytes per point (0.35 MB at 4,096).

@@ -79,7 +79,8 @@ OrientedBox fitVehicleBox(const PointCloud& points, const Eigen::Vector2d& senso
 /// parked_box_refit): a cluster box is fitted to one sweep's points, so a car seen end-on gets
 /// the prior length however much of it earlier sweeps saw, while a parked track's memory, held
 /// where it was measured in a frame fixed in the world, shows the car from every side it was
-/// seen from (docs/RESULTS.md, "Parked boxes refitted to what the track has seen").
+/// seen from. Measured level with the cluster path's 2,048 remembered points on the test drives,
+/// so off everywhere (docs/RESULTS.md, "A parked car's memory holds the whole car").
 struct BoxRefitConfig {
   bool enabled = false;
   /// The refit is used only if its heading lies within this of the given box's (modulo 180
