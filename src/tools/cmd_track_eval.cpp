@@ -40,10 +40,9 @@ struct TrackRecord {
   ChamferMetrics tracked_box;
   bool parked = false;        ///< the accumulating pipeline's ObjectResult::track_parked
   bool box_refitted = false;  ///< ... and its ObjectResult::box_refitted
-  /// The accumulating pipeline's box against the true car's: the centre's offsets along and
-  /// across the true length (m, unsigned), the heading (degrees, modulo 180) and the length and
-  /// width (m, signed: too long is positive).
-  double box_along_m = 0, box_across_m = 0, box_yaw_deg = 0, box_length_m = 0, box_width_m = 0;
+  /// The accumulating pipeline's box against the true car's (written with the centre's offsets
+  /// unsigned).
+  BoxError box_error;
 };
 
 std::unique_ptr<CompletionPipeline> makePipeline(const CompleterConfig& completer,
@@ -84,8 +83,9 @@ void writeRecords(const std::string& path, const std::vector<TrackRecord>& recor
       out << r.tracked_box.cd_l1 * 1e3 << ',' << r.tracked_box.f_score;
     else
       out << ',';
-    out << ',' << r.parked << ',' << r.box_refitted << ',' << r.box_along_m << ',' << r.box_across_m
-        << ',' << r.box_yaw_deg << ',' << r.box_length_m << ',' << r.box_width_m << '\n';
+    const BoxError& e = r.box_error;
+    out << ',' << r.parked << ',' << r.box_refitted << ',' << std::fabs(e.along) << ','
+        << std::fabs(e.across) << ',' << e.yaw_deg << ',' << e.length << ',' << e.width << '\n';
   }
   if (!out)
     throw UserError("could not finish writing " + path);
@@ -219,14 +219,7 @@ TrackRecord scoredRecord(std::size_t frame, const SceneObject& car, std::size_t 
   r.accumulated = truth.score(networkPoints(b));
   r.parked = b.track_parked;
   r.box_refitted = b.box_refitted;
-  const OrientedBox &used = b.box, &exact = car.box;
-  const Eigen::Vector2d offset = (used.center - exact.center).head<2>();
-  const Eigen::Vector2d along(std::cos(exact.yaw), std::sin(exact.yaw));
-  r.box_along_m = std::fabs(offset.dot(along));
-  r.box_across_m = std::fabs(offset.x() * -along.y() + offset.y() * along.x());
-  r.box_yaw_deg = std::fabs(std::remainder(used.yaw - exact.yaw, M_PI)) * 180 / M_PI;
-  r.box_length_m = used.length - exact.length;
-  r.box_width_m = used.width - exact.width;
+  r.box_error = boxError(b.box, car.box);
   return r;
 }
 
