@@ -339,6 +339,35 @@ TEST(Cli, DatasetAndSimulateDriveOnTheSmallMeshPackage) {
   fs::remove(bag);
 }
 
+// kitti2bag on a drive in KITTI's raw layout: world -> base_link from its OXTS packets; a corrupt
+// packet stops it with the file's name and the way round it.
+TEST(Cli, Kitti2BagReadsTheOxtsPoses) {
+  const fs::path raw = fs::temp_directory_path() / "lc_cli_kitti2bag_raw";
+  const fs::path bag = fs::temp_directory_path() / "lc_cli_kitti2bag.bag";
+  fs::remove_all(raw);
+  ASSERT_EQ(run("simulate-drive --kitti-raw " + (raw / "2011_09_26").string() +
+                " --frames 2 --source opencity --split train")
+                .code,
+            0)
+      << stderrText();
+  const fs::path drive = raw / "2011_09_26" / "2011_09_26_drive_0001_sync";
+  ToolRun r = run("kitti2bag --drive " + drive.string() + " --out " + bag.string());
+  ASSERT_EQ(r.code, 0) << stderrText();
+  EXPECT_EQ(nlohmann::json::parse(r.out)["world_to_base_link"], "oxts (2 poses)");
+  std::ofstream(drive / "oxts" / "data" / "0000000001.txt") << "49.011 8.4229\n";
+  r = run("kitti2bag --drive " + drive.string() + " --out " + bag.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(stderrText().find("0000000001.txt:1: an OXTS packet needs 30 numbers"),
+            std::string::npos)
+      << stderrText();
+  EXPECT_NE(stderrText().find("--no-oxts"), std::string::npos) << stderrText();
+  r = run("kitti2bag --drive " + drive.string() + " --out " + bag.string() + " --no-oxts");
+  ASSERT_EQ(r.code, 0) << stderrText();
+  EXPECT_EQ(nlohmann::json::parse(r.out)["world_to_base_link"], "none (--no-oxts)");
+  fs::remove_all(raw);
+  fs::remove(bag);
+}
+
 /// A CSV line's fields (a trailing empty field is not returned).
 std::vector<std::string> csvFields(const std::string& line) {
   std::stringstream fields(line);

@@ -33,6 +33,17 @@ geometry_msgs::TransformStamped transform(const ros::Time& stamp, const std::str
   return tf;
 }
 
+geometry_msgs::TransformStamped transform(const ros::Time& stamp, const std::string& parent,
+                                          const std::string& child, const RigidTransform& pose) {
+  geometry_msgs::TransformStamped tf = transform(stamp, parent, child, pose.translation, 0);
+  const Eigen::Quaterniond q(pose.rotation);
+  tf.transform.rotation.x = q.x();
+  tf.transform.rotation.y = q.y();
+  tf.transform.rotation.z = q.z();
+  tf.transform.rotation.w = q.w();
+  return tf;
+}
+
 /// kitti2bag's cloud layout: x y z intensity, FLOAT32 at 0/4/8/12, point_step 16, is_dense false.
 sensor_msgs::PointCloud2 toCloud(const PointCloud& points, const std::vector<float>& intensity,
                                  const ros::Time& stamp) {
@@ -138,16 +149,14 @@ DriveBagSummary writeKittiBag(const KittiDrive& drive, const std::string& path,
           transform(stamp, "base_link", "imu_link", Eigen::Vector3d::Zero(), 0));
       // The pose of velo_link in imu_link is the inverse of calib_imu_to_velo (p_velo = R p_imu +
       // T).
-      const RigidTransform velo_in_imu = drive.imu_to_velo.inverse();
-      geometry_msgs::TransformStamped velo =
-          transform(stamp, "imu_link", "velo_link", velo_in_imu.translation, 0);
-      const Eigen::Quaterniond q(velo_in_imu.rotation);
-      velo.transform.rotation.x = q.x();
-      velo.transform.rotation.y = q.y();
-      velo.transform.rotation.z = q.z();
-      velo.transform.rotation.w = q.w();
-      statics.transforms.push_back(velo);
+      statics.transforms.push_back(
+          transform(stamp, "imu_link", "velo_link", drive.imu_to_velo.inverse()));
       bag.write("/tf_static", stamp, statics, latchedConnection());
+    }
+    if (!drive.imu_poses.empty()) {
+      tf2_msgs::TFMessage tf;
+      tf.transforms.push_back(transform(stamp, "world", "base_link", drive.imu_poses[f]));
+      bag.write("/tf", stamp, tf);
     }
     const KittiSweep sweep = readKittiVelodyne(drive.velodyne_files[f]);
     sensor_msgs::PointCloud2 cloud = toCloud(sweep.points, sweep.reflectance, stamp);

@@ -1,5 +1,7 @@
 #include "lidar_completion/sim/drive.h"
 
+#include <Eigen/Geometry>
+
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -150,28 +152,68 @@ DriveFrame DriveSimulator::frame(std::size_t k) const {
   return f;
 }
 
+namespace {
+
+/// The ego pose of a simulated frame as an exact OXTS packet: the drive's world (x east, y north)
+/// placed at kDriveOrigin, velocities from the ego speed, an RTK fix's accuracies and modes.
+OxtsPacket simulatedOxts(const DriveConfig& config, const DriveFrame& frame) {
+  // Near Karlsruhe, where KITTI was recorded; the world's ground (z = 0) at 112 m.
+  static const OxtsProjection kDriveOrigin{49.011, 8.4229, 112.0};
+  RigidTransform pose;
+  pose.rotation = Eigen::AngleAxisd(frame.ego_yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  pose.translation = frame.ego_position;
+  OxtsPacket p = oxtsPacket(kDriveOrigin, pose);
+  const double v = config.ego_speed;
+  // vn ve vf vl vu, then accelerations and rates 0, pos/vel accuracy, navstat numsats posmode
+  // velmode orimode.
+  p.rest = {v * std::sin(frame.ego_yaw),
+            v * std::cos(frame.ego_yaw),
+            v,
+            0,
+            0,
+            0,
+            0,
+            0,
+            0,
+            0,
+            0,
+            0,
+            0,
+            0,
+            0,
+            0,
+            0,
+            0.02,
+            0.02,
+            4,
+            10,
+            4,
+            4,
+            0};
+  return p;
+}
+
+}  // namespace
+
 std::string writeKittiRawDrive(const DriveSimulator& drive, const std::string& root,
                                const std::string& name, double tracklet_range) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::path(root) / name;
   fs::create_directories(dir / "velodyne_points" / "data");
+  fs::create_directories(dir / "oxts" / "data");
   std::ofstream stamps(dir / "velodyne_points" / "timestamps.txt");
+  std::ofstream oxts_stamps(dir / "oxts" / "timestamps.txt");
   std::map<int, Tracklet> tracklets;
   for (std::size_t f = 0; f < drive.frameCount(); ++f) {
     const DriveFrame frame = drive.frame(f);
     char file[32];
-    std::snprintf(file, sizeof file, "%010zu.bin", f);
-    writeKittiVelodyne((dir / "velodyne_points" / "data" / file).string(),
+    std::snprintf(file, sizeof file, "%010zu", f);
+    writeKittiVelodyne((dir / "velodyne_points" / "data" / (file + std::string(".bin"))).string(),
                        {frame.sweep.points, frame.sweep.intensity});
-    const auto whole = static_cast<std::time_t>(frame.stamp);
-    std::tm utc{};
-    gmtime_r(&whole, &utc);
-    char line[64];
-    std::snprintf(
-        line, sizeof line, "%04d-%02d-%02d %02d:%02d:%02d.%09ld\n", utc.tm_year + 1900,
-        utc.tm_mon + 1, utc.tm_mday, utc.tm_hour, utc.tm_min, utc.tm_sec,
-        static_cast<long>(std::llround((frame.stamp - static_cast<double>(whole)) * 1e9)));
-    stamps << line;
+    stamps << formatKittiTimestamp(frame.stamp) << '\n';
+    writeKittiOxts((dir / "oxts" / "data" / (file + std::string(".txt"))).string(),
+                   simulatedOxts(drive.config(), frame));
+    oxts_stamps << formatKittiTimestamp(frame.stamp) << '\n';
     for (const auto& o : frame.objects) {
       if (std::hypot(o.box.center.x(), o.box.center.y()) > tracklet_range)
         continue;

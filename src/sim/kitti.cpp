@@ -2,6 +2,8 @@
 
 #include <tinyxml2.h>
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -162,6 +164,114 @@ std::vector<double> readKittiTimestamps(const std::string& path) {
   return stamps;
 }
 
+std::string formatKittiTimestamp(double seconds) {
+  const auto whole = static_cast<std::time_t>(std::floor(seconds));
+  long nanoseconds = std::lround((seconds - static_cast<double>(whole)) * 1e9);
+  std::time_t second = whole;
+  if (nanoseconds >= 1000000000L) {  // rounded up to the next second
+    nanoseconds -= 1000000000L;
+    ++second;
+  }
+  std::tm utc{};
+  gmtime_r(&second, &utc);
+  char line[64];
+  std::snprintf(line, sizeof line, "%04d-%02d-%02d %02d:%02d:%02d.%09ld", utc.tm_year + 1900,
+                utc.tm_mon + 1, utc.tm_mday, utc.tm_hour, utc.tm_min, utc.tm_sec, nanoseconds);
+  return line;
+}
+
+OxtsPacket readKittiOxts(const std::string& path) {
+  std::ifstream in(path);
+  if (!in)
+    fail(path, 0, "cannot open the OXTS packet");
+  std::vector<double> v;
+  std::string line;
+  int line_number = 0;
+  for (int number = 1; std::getline(in, line); ++number) {
+    const std::vector<double> values = numbers(line, path, number);
+    if (values.empty())
+      continue;
+    if (!v.empty())
+      fail(path, number, "one packet per file: a second line of numbers");
+    v = values;
+    line_number = number;
+  }
+  if (v.size() != 30) {
+    fail(path, line_number,
+         "an OXTS packet needs 30 numbers (lat lon alt roll pitch yaw ...), found " +
+             std::to_string(v.size()) + " (truncated file?)");
+  }
+  OxtsPacket p{v[0], v[1], v[2], v[3], v[4], v[5], {}};
+  std::copy(v.begin() + 6, v.end(), p.rest.begin());
+  if (std::abs(p.lat) > 90 || std::abs(p.lon) > 180)
+    fail(path, line_number, "latitude or longitude out of range (degrees expected)");
+  if (std::abs(p.roll) > 2 * M_PI || std::abs(p.pitch) > 2 * M_PI || std::abs(p.yaw) > 2 * M_PI)
+    fail(path, line_number, "roll, pitch or yaw beyond 2 pi (radians expected)");
+  return p;
+}
+
+void writeKittiOxts(const std::string& path, const OxtsPacket& packet) {
+  std::ofstream out(path);
+  out << std::setprecision(15) << packet.lat << ' ' << packet.lon << ' ' << packet.alt << ' '
+      << packet.roll << ' ' << packet.pitch << ' ' << packet.yaw;
+  for (double v : packet.rest)
+    out << ' ' << v;
+  out << '\n';
+  if (!out)
+    fail(path, 0, "write failed");
+}
+
+namespace {
+constexpr double kEarthRadius = 6378137.0;  // metres, the devkit's (WGS84's equatorial radius)
+constexpr double kDegree = M_PI / 180.0;
+}  // namespace
+
+Eigen::Vector3d OxtsProjection::toLocal(double lat, double lon, double alt) const {
+  const double scale = std::cos(lat0 * kDegree) * kEarthRadius;
+  const auto northing = [&](double latitude) {
+    return scale * std::log(std::tan((90.0 + latitude) * kDegree / 2));
+  };
+  return {scale * (lon - lon0) * kDegree, northing(lat) - northing(lat0), alt - alt0};
+}
+
+Eigen::Vector3d OxtsProjection::toGeodetic(const Eigen::Vector3d& local) const {
+  const double scale = std::cos(lat0 * kDegree) * kEarthRadius;
+  const double northing = scale * std::log(std::tan((90.0 + lat0) * kDegree / 2)) + local.y();
+  const double lat = 2 * std::atan(std::exp(northing / scale)) / kDegree - 90.0;
+  return {lat, lon0 + local.x() / scale / kDegree, alt0 + local.z()};
+}
+
+std::vector<RigidTransform> oxtsPoses(const std::vector<OxtsPacket>& packets) {
+  std::vector<RigidTransform> poses;
+  if (packets.empty())
+    return poses;
+  const OxtsProjection projection{packets[0].lat, packets[0].lon, packets[0].alt};
+  for (const OxtsPacket& p : packets) {
+    RigidTransform pose;
+    pose.rotation = (Eigen::AngleAxisd(p.yaw, Eigen::Vector3d::UnitZ()) *
+                     Eigen::AngleAxisd(p.pitch, Eigen::Vector3d::UnitY()) *
+                     Eigen::AngleAxisd(p.roll, Eigen::Vector3d::UnitX()))
+                        .toRotationMatrix();
+    pose.translation = projection.toLocal(p.lat, p.lon, p.alt);
+    poses.push_back(pose);
+  }
+  return poses;
+}
+
+OxtsPacket oxtsPacket(const OxtsProjection& projection, const RigidTransform& pose) {
+  const Eigen::Vector3d geodetic = projection.toGeodetic(pose.translation);
+  const Eigen::Matrix3d& r = pose.rotation;
+  OxtsPacket p;
+  p.lat = geodetic.x();
+  p.lon = geodetic.y();
+  p.alt = geodetic.z();
+  // R = Rz(yaw) Ry(pitch) Rx(roll): r20 = -sin(pitch), r21 = cos(pitch) sin(roll), ...
+  p.pitch = std::asin(std::clamp(-r(2, 0), -1.0, 1.0));
+  p.roll = std::atan2(r(2, 1), r(2, 2));
+  p.yaw = std::atan2(r(1, 0), r(0, 0));
+  return p;
+}
+
 RigidTransform readKittiRigidCalibration(const std::string& path) {
   std::ifstream in(path);
   if (!in)
@@ -296,7 +406,89 @@ void writeKittiTracklets(const std::string& path, const std::vector<Tracklet>& t
     fail(path, 0, "write failed");
 }
 
-KittiDrive KittiDrive::open(const std::string& directory) {
+namespace {
+
+/// Index of the packet nearest in time to each sweep; fails for a sweep with none within
+/// KittiDrive::kMaxOxtsOffset.
+std::vector<std::size_t> nearestPackets(const std::vector<double>& sweeps,
+                                        const std::vector<double>& packets,
+                                        const std::string& path) {
+  if (packets.empty())
+    fail(path, 0, "no OXTS packets");
+  std::vector<std::size_t> out;
+  for (std::size_t k = 0; k < sweeps.size(); ++k) {
+    // The first packet at or after the sweep, or the one before it when that is nearer.
+    std::size_t best = static_cast<std::size_t>(
+        std::lower_bound(packets.begin(), packets.end(), sweeps[k]) - packets.begin());
+    if (best == packets.size() ||
+        (best > 0 && sweeps[k] - packets[best - 1] < packets[best] - sweeps[k]))
+      --best;
+    if (std::abs(packets[best] - sweeps[k]) > KittiDrive::kMaxOxtsOffset) {
+      fail(path, 0,
+           "sweep " + std::to_string(k) + " has no OXTS packet within " +
+               std::to_string(KittiDrive::kMaxOxtsOffset) + " s");
+    }
+    out.push_back(best);
+  }
+  return out;
+}
+
+/// oxts/data/<frame>.txt in frame order: each file's frame number and packet.
+std::vector<std::pair<std::size_t, OxtsPacket>> readPacketFiles(const fs::path& data) {
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(data)) {
+    if (e.path().extension() == ".txt")
+      files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  std::vector<std::pair<std::size_t, OxtsPacket>> packets;
+  for (const auto& f : files) {
+    const std::string stem = f.stem().string();
+    if (stem.empty() || stem.find_first_not_of("0123456789") != std::string::npos)
+      fail(f.string(), 0, "not a frame-numbered packet (<frame>.txt, as 0000000042.txt)");
+    packets.emplace_back(std::stoul(stem), readKittiOxts(f.string()));
+  }
+  return packets;
+}
+
+/// imu_link's pose at each sweep from <drive>/oxts: one packet per sweep (a sync drive), or the
+/// packet nearest in time, its time the line of oxts/timestamps.txt its frame number names.
+std::vector<RigidTransform> readSweepPoses(const fs::path& oxts,
+                                           const std::vector<double>& sweep_stamps) {
+  const auto numbered = readPacketFiles(oxts / "data");
+  std::vector<OxtsPacket> packets;
+  for (const auto& [frame, packet] : numbered)
+    packets.push_back(packet);
+  const std::vector<RigidTransform> poses = oxtsPoses(packets);
+  if (poses.size() == sweep_stamps.size())
+    return poses;
+  const fs::path stamps = oxts / "timestamps.txt";
+  if (!fs::exists(stamps)) {
+    fail((oxts / "data").string(), 0,
+         std::to_string(poses.size()) + " OXTS packets for " + std::to_string(sweep_stamps.size()) +
+             " sweeps and no oxts/timestamps.txt to match them by");
+  }
+  const std::vector<double> lines = readKittiTimestamps(stamps.string());
+  std::vector<double> packet_stamps;
+  for (const auto& [frame, packet] : numbered) {
+    if (frame >= lines.size()) {
+      fail(stamps.string(), 0,
+           "no line for packet " + std::to_string(frame) + " (" + std::to_string(lines.size()) +
+               " lines)");
+    }
+    if (!packet_stamps.empty() && lines[frame] < packet_stamps.back())
+      fail(stamps.string(), static_cast<int>(frame) + 1, "a time before the previous packet's");
+    packet_stamps.push_back(lines[frame]);
+  }
+  std::vector<RigidTransform> out;
+  for (std::size_t i : nearestPackets(sweep_stamps, packet_stamps, stamps.string()))
+    out.push_back(poses[i]);
+  return out;
+}
+
+}  // namespace
+
+KittiDrive KittiDrive::open(const std::string& directory, bool read_oxts) {
   const fs::path dir(directory);
   if (!fs::is_directory(dir))
     fail(directory, 0, "no such drive folder");
@@ -328,6 +520,8 @@ KittiDrive KittiDrive::open(const std::string& directory) {
     drive.imu_to_velo = readKittiRigidCalibration(imu);
     drive.has_imu_to_velo = true;
   }
+  if (read_oxts && fs::is_directory(dir / "oxts" / "data"))
+    drive.imu_poses = readSweepPoses(dir / "oxts", drive.timestamps);
   return drive;
 }
 

@@ -7,11 +7,14 @@
 namespace lidar_completion::tools {
 namespace {
 
-KittiDrive openDrive(const std::string& dir) {
+KittiDrive openDrive(const std::string& dir, bool read_oxts) {
   try {
-    return KittiDrive::open(dir);
+    return KittiDrive::open(dir, read_oxts);
   } catch (const KittiFormatError& e) {
-    throw UserError(e.what());
+    const std::string what = e.what();
+    if (read_oxts && what.find("oxts") != std::string::npos)
+      throw UserError(what + " (--no-oxts converts the drive without world -> base_link)");
+    throw UserError(what);
   }
 }
 
@@ -20,6 +23,7 @@ KittiDrive openDrive(const std::string& dir) {
 Command addKitti2BagCommand(CLI::App& app) {
   struct Options {
     std::string drive, out;
+    bool no_oxts = false;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd =
@@ -28,8 +32,11 @@ Command addKitti2BagCommand(CLI::App& app) {
                          "to a rosbag with tracks and segmented objects");
   cmd->add_option("--drive", opt->drive, "The <date>_drive_<n>_sync folder")->required();
   cmd->add_option("--out", opt->out, "Output bag")->required();
+  cmd->add_flag("--no-oxts", opt->no_oxts,
+                "Do not read oxts/: the bag gets no /tf world -> base_link (a fixed frame for "
+                "tracking and accumulation)");
   return [opt]() {
-    const KittiDrive drive = openDrive(opt->drive);
+    const KittiDrive drive = openDrive(opt->drive, !opt->no_oxts);
     ProgressBar bar("kitti2bag");
     DriveBagSummary s;
     try {
@@ -37,12 +44,16 @@ Command addKitti2BagCommand(CLI::App& app) {
     } catch (const KittiFormatError& e) {
       throw UserError(e.what());
     }
-    printJson({{"out", opt->out},
-               {"frames", s.frames},
-               {"tracklets", drive.tracklets.size()},
-               {"imu_to_velo",
-                drive.has_imu_to_velo ? "calib_imu_to_velo.txt" : "identity (no calibration file)"},
-               {"seconds", s.seconds}});
+    printJson(
+        {{"out", opt->out},
+         {"frames", s.frames},
+         {"tracklets", drive.tracklets.size()},
+         {"imu_to_velo",
+          drive.has_imu_to_velo ? "calib_imu_to_velo.txt" : "identity (no calibration file)"},
+         {"world_to_base_link",
+          drive.imu_poses.empty() ? (opt->no_oxts ? "none (--no-oxts)" : "none (no oxts/data)")
+                                  : "oxts (" + std::to_string(drive.imu_poses.size()) + " poses)"},
+         {"seconds", s.seconds}});
     return kOk;
   };
 }
@@ -67,7 +78,7 @@ Command addKittiCarsCommand(CLI::App& app) {
     } catch (const std::invalid_argument& e) {
       throw UserError(std::string("--ground-clearance: ") + e.what());
     }
-    const KittiDrive drive = openDrive(opt->drive);
+    const KittiDrive drive = openDrive(opt->drive, false);  // the cars need no poses
     if (drive.tracklets.empty())
       throw UserError(opt->drive + ": no tracklet_labels.xml, no cars to export");
     KittiCarExport s;

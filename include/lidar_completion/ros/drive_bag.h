@@ -6,7 +6,8 @@
 ///   /kitti/velo/pointcloud  sensor_msgs/PointCloud2, frame velo_link, fields x y z intensity
 ///                           (FLOAT32 at 0/4/8/12), point_step 16, height 1, is_dense false
 ///   /tf_static              base_link -> imu_link (identity), imu_link -> velo_link
-///   /tf                     world -> base_link, one per sweep
+///   /tf                     world -> base_link, one per sweep (a KITTI drive: from its OXTS
+///                           packets, world east-north-up at the first one; none without oxts/)
 ///   /kitti/tracks           lidar_completion/TrackedObjectArray, boxes in velo_link
 
 #include <functional>
@@ -29,8 +30,8 @@ DriveBagSummary writeDriveBag(const DriveSimulator& drive, const std::string& pa
 
 /// A KITTI raw drive as a bag in the same layout (kitti2bag's, with reflectance as intensity),
 /// plus /kitti/objects (lidar_completion/SegmentedObjectArray): per tracklet covering the frame,
-/// the points inside its box. Without calib_imu_to_velo.txt, imu_link -> velo_link is identity.
-/// No /tf world -> base_link: OXTS poses are not read.
+/// the points inside its box. Without calib_imu_to_velo.txt, imu_link -> velo_link is identity;
+/// /tf world -> base_link comes from drive.imu_poses (none when they are empty).
 DriveBagSummary writeKittiBag(const KittiDrive& drive, const std::string& path,
                               const std::function<void(std::size_t, std::size_t)>& progress = {});
 

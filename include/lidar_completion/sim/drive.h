@@ -81,9 +81,10 @@ class DriveSimulator {
 };
 
 /// Writes the drive in KITTI's raw layout under `root` (a date folder): the drive folder
-/// <root>/<name>/ with velodyne_points/data/*.bin and timestamps.txt, tracklet_labels.xml (every
-/// object within `tracklet_range` metres, truncation IN_IMAGE in front of the sensor, OUT_IMAGE
-/// behind it), and <root>/calib_imu_to_velo.txt. Returns the drive folder.
+/// <root>/<name>/ with velodyne_points/data/*.bin and timestamps.txt, oxts/data/*.txt and
+/// timestamps.txt (the exact ego pose, the world placed near Karlsruhe), tracklet_labels.xml
+/// (every object within `tracklet_range` metres, truncation IN_IMAGE in front of the sensor,
+/// OUT_IMAGE behind it), and <root>/calib_imu_to_velo.txt. Returns the drive folder.
 std::string writeKittiRawDrive(const DriveSimulator& drive, const std::string& root,
                                const std::string& name = "2011_09_26_drive_0001_sync",
                                double tracklet_range = 40.0);

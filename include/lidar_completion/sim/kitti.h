@@ -4,6 +4,7 @@
 /// tracklets/). Parse errors name the file and the line.
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -30,6 +31,8 @@ void writeKittiVelodyne(const std::string& path, const KittiSweep& sweep);
 
 /// timestamps.txt ("2011-09-26 13:02:25.964389445" per line) as seconds since the epoch (UTC).
 std::vector<double> readKittiTimestamps(const std::string& path);
+/// One line of timestamps.txt for `seconds` since the epoch (UTC), without the newline.
+std::string formatKittiTimestamp(double seconds);
 
 /// A rigid transform of a calibration file: p_to = R p_from + T.
 struct RigidTransform {
@@ -64,12 +67,43 @@ constexpr int toInt(KittiTruncation t) {
   return static_cast<int>(t);
 }
 
+/// One OXTS packet of a raw drive (oxts/data/<frame>.txt: 30 numbers on one line, KITTI raw's
+/// dataformat.txt). Only the pose is used; the other 24 values are kept as read.
+struct OxtsPacket {
+  double lat = 0, lon = 0, alt = 0;  ///< WGS84 degrees, degrees, metres
+  /// Radians: roll 0 = level, left side up positive; pitch 0 = level, front down positive; yaw
+  /// 0 = east, counter-clockwise positive.
+  double roll = 0, pitch = 0, yaw = 0;
+  /// vn ve vf vl vu (m/s), ax ay az af al au (m/s^2), wx wy wz wf wl wu (rad/s), pos_accuracy,
+  /// vel_accuracy (m, m/s), navstat, numsats, posmode, velmode, orimode.
+  std::array<double, 24> rest{};
+};
+OxtsPacket readKittiOxts(const std::string& path);
+void writeKittiOxts(const std::string& path, const OxtsPacket& packet);
+
+/// The KITTI devkit's local frame for OXTS positions: a Mercator projection scaled by the cosine
+/// of the origin's latitude, translated so that the origin is at (0, 0, 0). x is east, y north,
+/// z up (metres); over a drive's few kilometres its scale error stays below 1e-3.
+struct OxtsProjection {
+  double lat0 = 0, lon0 = 0, alt0 = 0;  ///< the origin: degrees, degrees, metres
+  Eigen::Vector3d toLocal(double lat, double lon, double alt) const;
+  /// The inverse of toLocal: {lat, lon, alt}.
+  Eigen::Vector3d toGeodetic(const Eigen::Vector3d& local) const;
+};
+/// imu_link's pose (p_world = R p_imu + T) per packet in the projection at the first packet: a
+/// gravity-aligned east-north-up world with its origin at the first packet's position. R is
+/// Rz(yaw) Ry(pitch) Rx(roll), as in the devkit's convertOxtsToPose.
+std::vector<RigidTransform> oxtsPoses(const std::vector<OxtsPacket>& packets);
+/// The packet that oxtsPoses turns into `pose` in `projection` (roll, pitch, yaw from R).
+OxtsPacket oxtsPacket(const OxtsProjection& projection, const RigidTransform& pose);
+
 /// tracklet_labels.xml as the KITTI devkit writes it (boost serialisation XML).
 std::vector<Tracklet> readKittiTracklets(const std::string& path);
 void writeKittiTracklets(const std::string& path, const std::vector<Tracklet>& tracklets);
 
-/// A raw drive folder: <date>_drive_<n>_sync with velodyne_points/ and tracklet_labels.xml; the
-/// calibration files are looked up in the drive folder, then in its parent (the date folder).
+/// A raw drive folder: <date>_drive_<n>_sync with velodyne_points/, tracklet_labels.xml and
+/// oxts/; the calibration files are looked up in the drive folder, then in its parent (the date
+/// folder).
 struct KittiDrive {
   std::string directory;
   std::vector<std::string> velodyne_files;  ///< sorted
@@ -77,9 +111,15 @@ struct KittiDrive {
   std::vector<Tracklet> tracklets;          ///< empty when the drive has no tracklet file
   RigidTransform imu_to_velo;
   bool has_imu_to_velo = false;
+  /// imu_link in the OXTS world (oxtsPoses) at each sweep; empty without oxts/data or when not
+  /// read. A sync drive has one packet per sweep; otherwise each sweep takes the packet nearest in
+  /// time (oxts/timestamps.txt), which must lie within kMaxOxtsOffset of it.
+  std::vector<RigidTransform> imu_poses;
+  static constexpr double kMaxOxtsOffset = 0.05;  ///< seconds
 
-  /// Throws KittiFormatError naming what is missing or malformed.
-  static KittiDrive open(const std::string& directory);
+  /// Throws KittiFormatError naming what is missing or malformed (the OXTS files too, with
+  /// read_oxts).
+  static KittiDrive open(const std::string& directory, bool read_oxts = true);
 };
 
 /// PCN's KITTI car layout.
