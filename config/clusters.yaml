@@ -29,6 +29,10 @@ vehicle_box:
   seen_width_margin: 0.045   # added to a width seen whole, on the side away from the sensor
   heading_band: 0.5          # the heading is fitted to the lowest half of the cluster's height (the body; cabins are inset)
   heading_min_distance: 0.1  # the L-shape closeness criterion's d0 (m): a far car's returns scatter about its outline
+  occlusion_aware_length: false  # a short length grown only where the sweep shows the car may continue unseen (docs/results/s35/occlusion_rule.md)
+  min_whole_length: 2.2      # ... and kept as seen when both its ends show free space past them and at least this much is seen (m)
+  end_probe_distance: 0.5    # each end probed this far past it (m)
+  free_space_margin: 0.25    # a probe is seen past with a return this much farther and nothing standing this much nearer (m)
 max_points: 500000           # sweeps with more points are rejected as malformed
 # Track ids for the Cars (core/box_tracker.h), so that the completion node reports Consistency
 # and refreshes MMD per track (docs/RESULTS.md, "The cluster path's tracker").

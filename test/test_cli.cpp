@@ -282,6 +282,11 @@ TEST(Cli, BadFilesAndOptionsExitTwoWithAMessage) {
        "give --fixed-frame"},
       {"track-eval --model " + kModel + " --source opencity --fixed-frame --odometry-yaw-drift 20",
        "yaw_drift_deg_s"},
+      {"track-eval --model " + kModel +
+           " --source opencity --fixed-frame --odometry-position-jitter -0.1",
+       "position_jitter_m must be finite and within [0, 5], got -0.1"},
+      {"track-eval --model " + kModel + " --source opencity --odometry-yaw-jitter 0.1",
+       "give --fixed-frame"},
       {"kitti2bag --drive /nonexistent_drive --out /tmp/lc_cli.bag", "no such drive folder"},
       {"kitti-cars --drive /tmp --out /tmp/lc_cli_cars", "velodyne_points"},
       {"kitti-cars --drive /tmp --out /tmp/lc_cli_cars --ground-clearance -0.1",
@@ -461,19 +466,22 @@ TEST(Cli, TrackEvalFollowsTheClusterPath) {
 }
 
 // The same path with the world frame replaced by a drifting wheel odometry's (2% of distance,
-// half a degree per second): it runs, says so, and still remembers parked cars in it.
+// half a degree per second, a localiser's jitter on top): it runs, says so, and still remembers
+// parked cars in it.
 TEST(Cli, TrackEvalTakesADriftingOdometry) {
   const fs::path records = fs::temp_directory_path() / "lc_cli_odometry_tracks.csv";
   const ToolRun r = run("track-eval --model " + kModel +
                         " --source opencity --split train --split val --split test --frames 6 "
                         "--boxes clusters --clutter --tracking-world-frame --fixed-frame "
                         "--parked-only --odometry-scale-error 0.02 --odometry-yaw-drift 0.5 "
-                        "--records " +
+                        "--odometry-position-jitter 0.02 --odometry-yaw-jitter 0.1 --records " +
                         records.string());
   ASSERT_EQ(r.code, 0) << stderrText();
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["odometry_scale_error"].get<double>(), 0.02);
   EXPECT_EQ(j["odometry_yaw_drift_deg_s"].get<double>(), 0.5);
+  EXPECT_EQ(j["odometry_position_jitter_m"].get<double>(), 0.02);
+  EXPECT_EQ(j["odometry_yaw_jitter_deg"].get<double>(), 0.1);
   ASSERT_GT(j["all"]["completions"].get<int>(), 0);
   std::ifstream in(records);
   std::string line;

@@ -280,6 +280,39 @@ TEST(ClusterSegmenter, VehicleBoxesAreCloserToTheCarsThanTheSmallestBoxes) {
   EXPECT_LT(whole, 0.8 * tight);
 }
 
+TEST(ClusterSegmenter, OcclusionAwareLengthsChangeOnlyTheShortBoxes) {
+  // The option asks the sweep's free space where a short car may continue: the segments, their
+  // scores and every box seen at least min_seen_length long stay; some short ones change.
+  const DriveSimulator drive = clutteredDrive(6, 3);
+  ClusterSegmenterConfig plain, aware;
+  aware.vehicle_box.occlusion_aware_length = true;
+  std::size_t vehicles = 0, changed = 0;
+  for (std::size_t k = 0; k < drive.frameCount(); ++k) {
+    const PointCloud sweep = drive.frame(k).sweep.points;
+    const ClusterSegmentation a = segmentByClusters(sweep, plain);
+    const ClusterSegmentation b = segmentByClusters(sweep, aware);
+    ASSERT_EQ(a.segments.size(), b.segments.size());
+    for (std::size_t i = 0; i < a.segments.size(); ++i) {
+      const Segment &s = a.segments[i], &t = b.segments[i];
+      ASSERT_EQ(s.indices, t.indices);
+      EXPECT_EQ(s.vehicle_score, t.vehicle_score);
+      EXPECT_NEAR(s.box.width, t.box.width, 1e-12);
+      EXPECT_NEAR(s.box.yaw, t.box.yaw, 1e-12);
+      if (!s.vehicle)
+        continue;
+      ++vehicles;
+      if (std::abs(s.box.length - t.box.length) > 1e-9) {
+        ++changed;
+        EXPECT_NEAR(s.box.length, plain.vehicle_box.prior_length, 1e-9) << "only grown ones";
+        EXPECT_GE(t.box.length, aware.vehicle_box.min_whole_length);
+      }
+    }
+  }
+  EXPECT_GT(vehicles, 20u);
+  EXPECT_GT(changed, 0u);
+  EXPECT_LT(changed, vehicles);
+}
+
 TEST(ClusterSegmenter, BoxErrorsAreMeasuredInTheTrueBoxsAxes) {
   // A car 10 m to the left heading +x; the fit 0.3 m further left, 0.2 m ahead, turned by 180
   // degrees and 2 degrees more, 0.5 m short.

@@ -1133,5 +1133,40 @@ TEST(DriftingOdometry, ScalesEachStepAndDriftsItsHeading) {
   }
 }
 
+TEST(DriftingOdometry, JitterIsIndependentPerPoseAndNotIntegrated) {
+  OdometryErrorConfig config;
+  config.position_jitter_m = 0.02;
+  config.yaw_jitter_deg = 0.1;
+  config.jitter_seed = 7;
+  DriftingOdometry a(config), b(config);
+  double sum_x = 0, sum_xx = 0, sum_yaw2 = 0, max_x = 0;
+  const int n = 4000;
+  for (int k = 0; k < n; ++k) {
+    Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();
+    truth.translation() = Eigen::Vector3d(0.8 * k, 0, 1.73);
+    const Eigen::Isometry3d p = a.update(truth, 0.1 * k);
+    EXPECT_TRUE(p.isApprox(b.update(truth, 0.1 * k), 0)) << "deterministic for the seed";
+    const double dx = p.translation().x() - truth.translation().x();
+    EXPECT_EQ(p.translation().z(), 1.73);
+    sum_x += dx;
+    sum_xx += dx * dx;
+    max_x = std::max(max_x, std::abs(dx));
+    const double yaw = std::atan2(p.linear()(1, 0), p.linear()(0, 0));
+    sum_yaw2 += yaw * yaw;
+  }
+  // Mean near 0, spread the sigma's, and never a random walk's (which would reach ~1.3 m here).
+  EXPECT_NEAR(sum_x / n, 0.0, 0.002);
+  EXPECT_NEAR(std::sqrt(sum_xx / n), 0.02, 0.002);
+  EXPECT_LT(max_x, 0.1);
+  EXPECT_NEAR(std::sqrt(sum_yaw2 / n) * 180 / M_PI, 0.1, 0.01);
+  for (auto [position, yaw] : {std::pair{-0.01, 0.0}, {6.0, 0.0}, {0.0, 11.0}, {0.0, -1.0}}) {
+    OdometryErrorConfig bad;
+    bad.position_jitter_m = position;
+    bad.yaw_jitter_deg = yaw;
+    EXPECT_THROW(DriftingOdometry{bad}, std::invalid_argument) << position << " " << yaw;
+  }
+  EXPECT_FALSE(config.exact());
+}
+
 }  // namespace
 }  // namespace lidar_completion

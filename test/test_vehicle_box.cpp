@@ -20,6 +20,13 @@ void addWall(PointCloud& cloud, const Eigen::Vector2d& a, const Eigen::Vector2d&
   }
 }
 
+/// addWall at 1 cm steps, as densely as a LiDAR samples a near object in azimuth.
+void addScannedWall(PointCloud& cloud, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const int steps = std::max(1, static_cast<int>((b - a).norm() / 0.01));
+  for (int i = 0; i < steps; ++i)
+    addWall(cloud, a + (b - a) * i / steps, a + (b - a) * (i + 1) / steps);
+}
+
 /// Corner k of a length x width rectangle at `centre` turned by `yaw`: 0 = (+l/2, +w/2), then
 /// anticlockwise.
 Eigen::Vector2d corner(const Eigen::Vector2d& centre, double yaw, double length, double width,
@@ -196,6 +203,66 @@ TEST(VehicleBox, TheHeadingBandFitsTheLowerBodyOnly) {
   EXPECT_TRUE(fitVehicleBox(sparse, {0, 0}, band).usable());
 }
 
+/// A sweep of the street around a car's cluster: the road (z = 0) out to 40 m, and a building
+/// front along y = 15.
+PointCloud streetSweep() {
+  PointCloud sweep;
+  for (double x = -40; x <= 40; x += 0.1)
+    for (double y = -10; y <= 14.9; y += 0.5)
+      sweep.emplace_back(x, y, 0);
+  addWall(sweep, {-40, 15}, {40, 15});
+  return sweep;
+}
+
+TEST(VehicleBox, FreeSpaceSaysWhereTheSensorSawThrough) {
+  PointCloud sweep = streetSweep();
+  addScannedWall(sweep, {8, 5}, {10, 5});  // something standing 5 m to the left
+  const FreeSpace free_space(sweep, Eigen::Vector4d(0, 0, 1, 0));
+  EXPECT_TRUE(free_space.seenPast({6, 5}, 0.25));    // in front of the building, nothing before
+  EXPECT_FALSE(free_space.seenPast({11, 6}, 0.25));  // behind the standing thing
+  EXPECT_FALSE(free_space.seenPast({9, 5}, 0.25));   // at it
+  EXPECT_FALSE(free_space.seenPast({9, 16}, 0.25));  // behind the building: nothing returned beyond
+  EXPECT_FALSE(free_space.seenPast({-9, 40}, 0.25));  // no return at all in that direction
+}
+
+TEST(VehicleBox, AShortCarSeenWholeKeepsItsLengthWithTheSweepsFreeSpace) {
+  // A Smart (2.5 m) parked along x 6 m to the left, its right flank seen whole.
+  PointCloud cloud;
+  addWall(cloud, {8, 5.1}, {10.5, 5.1});
+  const Eigen::Vector4d ground(0, 0, 1, 0);
+  PointCloud sweep = streetSweep();
+  sweep.insert(sweep.end(), cloud.begin(), cloud.end());
+  const FreeSpace free_space(sweep, ground);
+  VehicleBoxConfig config;
+  // Without the option, or without a sweep: a length under min_seen_length is a partial view.
+  EXPECT_NEAR(fitVehicleBox(cloud, Eigen::Vector2d::Zero(), config, &free_space).length,
+              config.prior_length, 1e-9);
+  config.occlusion_aware_length = true;
+  EXPECT_NEAR(fitVehicleBox(cloud, Eigen::Vector2d::Zero(), config).length, config.prior_length,
+              1e-9);
+  // Both ends show the road and the building through where a longer car would be: as seen.
+  OrientedBox box = fitVehicleBox(cloud, Eigen::Vector2d::Zero(), config, &free_space);
+  EXPECT_NEAR(box.length, 2.5 + config.seen_length_margin, 0.05);
+  EXPECT_NEAR(box.center.x(), 9.25, 0.05);
+  // Something standing nearer the sensor in the line of sight past the rear end: the car may
+  // continue behind it, so it is grown from its front end, which the sensor saw past.
+  PointCloud occluded = sweep;
+  addScannedWall(occluded, {4.0, 3}, {4.9, 3});
+  const FreeSpace behind_a_pole(occluded, ground);
+  box = fitVehicleBox(cloud, Eigen::Vector2d::Zero(), config, &behind_a_pole);
+  EXPECT_FALSE(behind_a_pole.seenPast({7.5, 5.1}, 0.25));
+  EXPECT_TRUE(behind_a_pole.seenPast({11, 5.1}, 0.25));
+  EXPECT_NEAR(box.length, config.prior_length, 1e-9);
+  EXPECT_NEAR(box.center.x() + box.length / 2, 10.5 + config.seen_length_margin / 2, 0.05);
+  // The car goes on past the cluster's front (points the segmenter did not give it): not whole.
+  PointCloud longer = sweep;
+  addScannedWall(longer, {10.5, 5.1}, {12.5, 5.1});
+  const FreeSpace goes_on(longer, ground);
+  box = fitVehicleBox(cloud, Eigen::Vector2d::Zero(), config, &goes_on);
+  EXPECT_NEAR(box.length, config.prior_length, 1e-9);
+  EXPECT_NEAR(box.center.x() - box.length / 2, 8 - config.seen_length_margin / 2, 0.05);
+}
+
 TEST(VehicleBox, BadConfigAndInputAreRefusedByName) {
   auto message = [](const VehicleBoxConfig& c) { return test::validationError(c); };
   VehicleBoxConfig c;
@@ -214,6 +281,18 @@ TEST(VehicleBox, BadConfigAndInputAreRefusedByName) {
   c = {};
   c.seen_width_margin = 2;
   EXPECT_NE(message(c).find("seen_width_margin"), std::string::npos);
+  c = {};
+  c.occlusion_aware_length = true;
+  c.min_whole_length = c.min_seen_length + 0.1;
+  EXPECT_NE(message(c).find("min_whole_length must be <= min_seen_length"), std::string::npos);
+  c.occlusion_aware_length = false;  // not used then
+  EXPECT_EQ(message(c), "");
+  c = {};
+  c.end_probe_distance = 3;
+  EXPECT_NE(message(c).find("end_probe_distance"), std::string::npos);
+  c = {};
+  c.free_space_margin = 0;
+  EXPECT_NE(message(c).find("free_space_margin"), std::string::npos);
   c = {};
   c.min_end_face_width = -1;
   EXPECT_NE(message(c).find("min_end_face_width"), std::string::npos);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <random>
 #include <stdexcept>
 
@@ -221,8 +222,8 @@ OrientedBox groundedBox(const PointCloud& points, const ClusterSegmentation& res
 
 /// fitVehicleBox from the sensor at the origin, with the grounded box's height and bottom.
 OrientedBox wholeVehicleBox(const PointCloud& points, const OrientedBox& grounded,
-                            const VehicleBoxConfig& config) {
-  OrientedBox box = fitVehicleBox(points, Eigen::Vector2d::Zero(), config);
+                            const VehicleBoxConfig& config, const FreeSpace* free_space) {
+  OrientedBox box = fitVehicleBox(points, Eigen::Vector2d::Zero(), config, free_space);
   box.center.z() = grounded.center.z();
   box.height = grounded.height;
   return box;
@@ -281,9 +282,17 @@ std::vector<std::vector<std::int64_t>> cutAtLowestTop(const PointCloud& kept,
 /// tolerance, and in xy a car's rings fall on one outline, so it splits at a gap without falling
 /// apart into rings as a 3D clustering at that tolerance would far away. One still too long is
 /// cut at the lowest point of its top (cutAtLowestTop), each half clustered again.
-void clusterInto(const PointCloud& kept, const std::vector<std::int64_t>& kept_index,
-                 const std::vector<std::int64_t>& members, double tolerance, int splits_left,
-                 bool flat, const ClusterSegmenterConfig& config, ClusterSegmentation& result) {
+/// What clusterInto needs besides the members: the clustering input and the sweep's free space.
+struct ClusterInput {
+  const PointCloud& kept;
+  const std::vector<std::int64_t>& kept_index;
+  const FreeSpace* free_space;  ///< nullptr: boxes grown without it
+};
+
+void clusterInto(const ClusterInput& input, const std::vector<std::int64_t>& members,
+                 double tolerance, int splits_left, bool flat, const ClusterSegmenterConfig& config,
+                 ClusterSegmentation& result) {
+  const PointCloud& kept = input.kept;
   PointCloud cloud;
   for (auto m : members) {
     cloud.push_back(kept[static_cast<std::size_t>(m)]);
@@ -300,13 +309,13 @@ void clusterInto(const PointCloud& kept, const std::vector<std::int64_t>& kept_i
     }
     const OrientedBox box = groundedBox(points, result);
     if (tooLarge(box, config) && splits_left > 0) {
-      clusterInto(kept, kept_index, ids, 0.6 * tolerance, splits_left - 1, true, config, result);
+      clusterInto(input, ids, 0.6 * tolerance, splits_left - 1, true, config, result);
       continue;
     }
     if (box.length > config.max_length && config.split_levels > 0) {
       const auto halves = cutAtLowestTop(kept, ids, box, heightPlane(result, config), config);
       for (const auto& half : halves)
-        clusterInto(kept, kept_index, half, tolerance, 0, true, config, result);
+        clusterInto(input, half, tolerance, 0, true, config, result);
       if (!halves.empty())
         continue;
     }
@@ -318,9 +327,9 @@ void clusterInto(const PointCloud& kept, const std::vector<std::int64_t>& kept_i
     s.vehicle_score = vehicleScore(s.evidence, config.score);
     s.vehicle = s.vehicle_score >= config.min_vehicle_score;
     if (s.vehicle && config.vehicle_boxes)
-      s.box = wholeVehicleBox(points, box, config.vehicle_box);
+      s.box = wholeVehicleBox(points, box, config.vehicle_box, input.free_space);
     for (auto id : ids)
-      s.indices.push_back(kept_index[static_cast<std::size_t>(id)]);
+      s.indices.push_back(input.kept_index[static_cast<std::size_t>(id)]);
     std::sort(s.indices.begin(), s.indices.end());
     result.segments.push_back(std::move(s));
   }
@@ -362,8 +371,11 @@ ClusterSegmentation segmentByClusters(const PointCloud& sweep,
   std::vector<std::int64_t> all(kept.size());
   for (std::size_t k = 0; k < all.size(); ++k)
     all[k] = static_cast<std::int64_t>(k);
-  clusterInto(kept, kept_index, all, config.cluster_tolerance, config.split_levels, false, config,
-              result);
+  std::optional<FreeSpace> free_space;
+  if (config.vehicle_boxes && config.vehicle_box.occlusion_aware_length)
+    free_space.emplace(sweep, heightPlane(result, config));
+  clusterInto({kept, kept_index, free_space ? &*free_space : nullptr}, all,
+              config.cluster_tolerance, config.split_levels, false, config, result);
   return result;
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -55,6 +56,17 @@ double closeness(const std::vector<Eigen::Vector2d>& xy, double yaw, double min_
 struct Extent {
   double lo, hi, sensor;
   double size() const { return hi - lo; }
+  /// Grows to `prior` from its lo end (`from_lo`) or its hi end, that end moved out by half the
+  /// margin a length seen whole gets.
+  void growFrom(bool from_lo, double prior, double margin) {
+    if (from_lo) {
+      lo -= margin / 2;
+      hi = lo + prior;
+    } else {
+      hi += margin / 2;
+      lo = hi - prior;
+    }
+  }
   /// Grows an extent shorter than min_seen to `prior`, one seen whole by `margin`: away from the
   /// sensor (the hidden side) when `away`, else about its middle.
   void grow(double min_seen, double prior, double margin, bool away) {
@@ -81,6 +93,46 @@ Extent extentAlong(const PointCloud& points, const Eigen::Vector2d& axis,
     e.hi = std::max(e.hi, v);
   }
   return e;
+}
+
+/// Which ends of `length` the car cannot continue past: the sensor saw past a probe beyond each,
+/// on the seen flank's line (the width's side nearer the sensor).
+struct OpenEnds {
+  bool lo = false, hi = false;
+};
+OpenEnds openEnds(const Extent& length, const Extent& width, const Eigen::Vector2d& along,
+                  const Eigen::Vector2d& across, const FreeSpace& free_space,
+                  const VehicleBoxConfig& config) {
+  const double flank = width.sensor <= width.lo   ? width.lo
+                       : width.sensor >= width.hi ? width.hi
+                                                  : (width.lo + width.hi) / 2;
+  auto probe = [&](double u) { return Eigen::Vector2d(along * u + across * flank); };
+  const double d = config.end_probe_distance, margin = config.free_space_margin;
+  return {free_space.seenPast(probe(length.lo - d), margin),
+          free_space.seenPast(probe(length.hi + d), margin)};
+}
+
+/// The length grown by config (fitVehicleBox's rule), asking free_space where it may continue.
+void growLength(Extent& length, const Extent& width, const Eigen::Vector2d& along,
+                const Eigen::Vector2d& across, const VehicleBoxConfig& config,
+                const FreeSpace* free_space) {
+  const bool short_length = length.size() < config.min_seen_length;
+  const double margin = config.seen_length_margin;
+  if (short_length && config.occlusion_aware_length && free_space) {
+    const OpenEnds open = openEnds(length, width, along, across, *free_space, config);
+    if (open.lo && open.hi && length.size() >= config.min_whole_length) {
+      length.grow(0, 0, margin, false);  // seen whole
+      return;
+    }
+    if (open.lo != open.hi) {
+      length.growFrom(open.lo, config.prior_length, margin);
+      return;
+    }
+  }
+  // A short length ends at the sensor's side when the end face is seen (most of the width); a
+  // short stretch of flank may be any part of it, its ends hidden by what stands in front.
+  length.grow(config.min_seen_length, config.prior_length, margin,
+              width.size() >= config.min_end_face_width && short_length);
 }
 
 /// The points in the lowest `band` of the height from z_low to z_high (the cloud's), or all of
@@ -123,6 +175,16 @@ void VehicleBoxConfig::validate() const {
     throw std::invalid_argument("vehicle box: min_seen_length must be <= prior_length");
   if (min_seen_width > prior_width)
     throw std::invalid_argument("vehicle box: min_seen_width must be <= prior_width");
+  positive(min_whole_length, "min_whole_length");
+  if (occlusion_aware_length && min_whole_length > min_seen_length)
+    throw std::invalid_argument("vehicle box: min_whole_length must be <= min_seen_length, got " +
+                                std::to_string(min_whole_length));
+  positive(end_probe_distance, "end_probe_distance");
+  positive(free_space_margin, "free_space_margin");
+  if (end_probe_distance >= 2 || free_space_margin >= 2)
+    throw std::invalid_argument(
+        "vehicle box: end_probe_distance and free_space_margin must be below 2 m, got " +
+        std::to_string(end_probe_distance) + " and " + std::to_string(free_space_margin));
   if (!(heading_min_distance > 0 && heading_min_distance < 1))
     throw std::invalid_argument("vehicle box: heading_min_distance must be in (0, 1), got " +
                                 std::to_string(heading_min_distance));
@@ -156,7 +218,7 @@ double lShapeYaw(const PointCloud& points, double min_distance) {
 }
 
 OrientedBox fitVehicleBox(const PointCloud& points, const Eigen::Vector2d& sensor,
-                          const VehicleBoxConfig& config) {
+                          const VehicleBoxConfig& config, const FreeSpace* free_space) {
   config.validate();
   requireFiniteNonEmpty(view(points), "vehicle box input");
   const auto [low, high] = std::minmax_element(
@@ -179,10 +241,7 @@ OrientedBox fitVehicleBox(const PointCloud& points, const Eigen::Vector2d& senso
     length = extentAlong(points, along, sensor);
     width = extentAlong(points, across, sensor);
   }
-  // A short length ends at the sensor's side when the end face is seen (most of the width); a
-  // short stretch of flank may be any part of it, its ends hidden by what stands in front.
-  length.grow(config.min_seen_length, config.prior_length, config.seen_length_margin,
-              width.size() >= config.min_end_face_width && length.size() < config.min_seen_length);
+  growLength(length, width, along, across, config, free_space);
   width.grow(config.min_seen_width, config.prior_width, config.seen_width_margin, true);
   OrientedBox box;
   const Eigen::Vector2d c =
@@ -193,6 +252,42 @@ OrientedBox fitVehicleBox(const PointCloud& points, const Eigen::Vector2d& senso
   box.width = std::max(width.size(), 1e-3);
   box.height = std::max(high->z() - low->z(), 1e-3);
   return box;
+}
+
+FreeSpace::FreeSpace(const PointCloud& sweep, const Eigen::Vector4d& ground_plane,
+                     const Eigen::Vector2d& sensor)
+    : sensor_(sensor) {
+  constexpr double kLowest = 0.3, kHighest = 2.5;  // what stands: a car's body, a pole, a person
+  const auto bins = static_cast<std::size_t>(std::lround(360.0 / kBinDeg));
+  nearest_standing_.assign(bins, std::numeric_limits<float>::infinity());
+  farthest_.assign(bins, 0.0f);
+  for (const Eigen::Vector3d& p : sweep) {
+    if (!p.allFinite())
+      continue;
+    const Eigen::Vector2d offset = p.head<2>() - sensor_;
+    const auto range = static_cast<float>(offset.norm());
+    if (range < 1e-3f)
+      continue;
+    const std::size_t b = bin(offset);
+    farthest_[b] = std::max(farthest_[b], range);
+    const double height = ground_plane.head<3>().dot(p) + ground_plane[3];
+    if (height >= kLowest && height <= kHighest)
+      nearest_standing_[b] = std::min(nearest_standing_[b], range);
+  }
+}
+
+std::size_t FreeSpace::bin(const Eigen::Vector2d& offset) const {
+  const double degrees = std::atan2(offset.y(), offset.x()) / kDegree + 180.0;  // [0, 360]
+  return std::min(static_cast<std::size_t>(degrees / kBinDeg), farthest_.size() - 1);
+}
+
+bool FreeSpace::seenPast(const Eigen::Vector2d& probe, double margin) const {
+  const Eigen::Vector2d offset = probe - sensor_;
+  const double range = offset.norm();
+  const std::size_t b = bin(offset);
+  // Nothing standing before the probe or at it (a car continuing there would return from its own
+  // range), and a return beyond: the beam went through where the car would be.
+  return farthest_[b] > range + margin && nearest_standing_[b] > range + margin;
 }
 
 void BoxRefitConfig::validate() const {

@@ -134,6 +134,11 @@ ClusterSegmenter::ClusterSegmenter(ros::NodeHandle nh, ros::NodeHandle pnh) {
   v.heading_band = readParam(pnh, "vehicle_box/heading_band", v.heading_band);
   v.heading_min_distance =
       readParam(pnh, "vehicle_box/heading_min_distance", v.heading_min_distance);
+  v.occlusion_aware_length =
+      readParam(pnh, "vehicle_box/occlusion_aware_length", v.occlusion_aware_length);
+  v.min_whole_length = readParam(pnh, "vehicle_box/min_whole_length", v.min_whole_length);
+  v.end_probe_distance = readParam(pnh, "vehicle_box/end_probe_distance", v.end_probe_distance);
+  v.free_space_margin = readParam(pnh, "vehicle_box/free_space_margin", v.free_space_margin);
   const int max_points = readParam(pnh, "max_points", 500000);
   if (max_points < 1)
     throw std::invalid_argument("~max_points must be >= 1");

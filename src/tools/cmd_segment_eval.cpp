@@ -207,6 +207,9 @@ Command addSegmentEvalCommand(CLI::App& app) {
                   "Vehicle boxes: a shorter visible length is grown, m (default 3.6)");
   cmd->add_option("--min-seen-width", vb.min_seen_width,
                   "Vehicle boxes: a narrower visible width is grown, m (default 1.6)");
+  cmd->add_flag("--occlusion-aware-length", vb.occlusion_aware_length,
+                "Vehicle boxes: a short length grown only where the sweep shows the vehicle may "
+                "continue unseen (config/clusters.yaml's vehicle_box/occlusion_aware_length)");
   cmd->add_option("--heading-band", vb.heading_band,
                   "Vehicle boxes: the heading is fitted to the lowest this share of a cluster's "
                   "height (default 0.5; 1: every point)");

@@ -390,6 +390,11 @@ void addClusterPathOptions(CLI::App* cmd, std::string& boxes, FixedFrame& fixed,
                   "share (default 0)");
   cmd->add_option("--odometry-yaw-drift", fixed.odometry.yaw_drift_deg_s,
                   "... and its heading drifting at this rate, degrees per second (default 0)");
+  cmd->add_option("--odometry-position-jitter", fixed.odometry.position_jitter_m,
+                  "... and each pose off by an independent error of this standard deviation east "
+                  "and north, metres: a GNSS/INS localiser's, as KITTI's OXTS (default 0)");
+  cmd->add_option("--odometry-yaw-jitter", fixed.odometry.yaw_jitter_deg,
+                  "... and in heading, degrees (default 0)");
   cmd->add_option("--max-parked-speed", accumulation.max_parked_speed_mps,
                   "Accumulation with --fixed-frame: a track slower than this is parked, m/s "
                   "(default 1, the node's; 0: never)");
@@ -405,6 +410,9 @@ void addClusterPathOptions(CLI::App* cmd, std::string& boxes, FixedFrame& fixed,
   cmd->add_flag(
       "--tracking-world-frame", clusters.world_frame,
       "Clusters: track in the drive's world frame (a robot's odom) instead of the sensor's");
+  cmd->add_flag("--occlusion-aware-length", clusters.segmenter.vehicle_box.occlusion_aware_length,
+                "Clusters: a vehicle's short length grown only where the sweep shows it may "
+                "continue unseen (the segmenter's vehicle_box/occlusion_aware_length)");
   cmd->add_option("--tracker-max-distance", tc.max_distance,
                   "Clusters: the tracker's association gate, m (default 2)");
   cmd->add_option("--tracker-position-gain", tc.position_gain,
@@ -513,6 +521,7 @@ Command addTrackEvalCommand(CLI::App& app) {
       throw UserError("--refit-parked-box refits parked tracks' boxes: give --fixed-frame");
     opt->drive.frames += opt->first;
     opt->jitter.seed = opt->drive.seed;
+    opt->fixed.odometry.jitter_seed = opt->drive.seed;
     if (!opt->dump.dir.empty()) {
       if (opt->dump.age == 0)
         throw UserError("--dump needs --dump-age (the track age whose clouds are written)");
@@ -554,32 +563,36 @@ Command addTrackEvalCommand(CLI::App& app) {
     for (auto [low, high] :
          {std::pair<std::size_t, std::size_t>{1, 1}, {2, 5}, {6, 10}, {11, 20}, {21, 1000000}})
       ages.push_back(ageSummary(records, low, high));
-    printJson({{"frames", opt->drive.frames - opt->first},
-               {"seed", opt->drive.seed},
-               {"meshes", meshes.size()},
-               {"complete_surface", opt->complete_surface},
-               {"boxes", opt->boxes},
-               {"fixed_frame", opt->fixed.accumulate},
-               {"odometry_scale_error", opt->fixed.odometry.scale_error},
-               {"odometry_yaw_drift_deg_s", opt->fixed.odometry.yaw_drift_deg_s},
-               {"tracking_world_frame", opt->clusters.world_frame},
-               {"clutter", opt->drive.clutter},
-               {"window_s", opt->accumulation.window_s},
-               {"voxel_size", opt->accumulation.voxel_size},
-               {"max_accumulated", opt->accumulation.max_points},
-               {"box_jitter_center_m", opt->jitter.center_m},
-               {"box_jitter_yaw_deg", opt->jitter.yaw_deg},
-               {"box_flip_probability", opt->jitter.flip_probability},
-               {"max_heading_change_deg", opt->accumulation.max_heading_change_deg},
-               {"max_box_jitter_m", opt->accumulation.max_box_jitter_m},
-               {"max_box_jitter_deg", opt->accumulation.max_box_jitter_deg},
-               {"parked_box_refit", opt->refit.enabled},
-               {"refit_max_heading_change_deg", opt->refit.max_heading_change_deg},
-               {"refit_max_center_shift_m", opt->refit.max_center_shift_m},
-               {"parked", countIf(records, &TrackRecord::parked)},
-               {"boxes_refitted", countIf(records, &TrackRecord::box_refitted)},
-               {"all", ageSummary(records, 1, 1000000)},
-               {"by_track_sweeps", ages}});
+    printJson(
+        {{"frames", opt->drive.frames - opt->first},
+         {"seed", opt->drive.seed},
+         {"meshes", meshes.size()},
+         {"complete_surface", opt->complete_surface},
+         {"boxes", opt->boxes},
+         {"fixed_frame", opt->fixed.accumulate},
+         {"odometry_scale_error", opt->fixed.odometry.scale_error},
+         {"odometry_yaw_drift_deg_s", opt->fixed.odometry.yaw_drift_deg_s},
+         {"odometry_position_jitter_m", opt->fixed.odometry.position_jitter_m},
+         {"odometry_yaw_jitter_deg", opt->fixed.odometry.yaw_jitter_deg},
+         {"tracking_world_frame", opt->clusters.world_frame},
+         {"occlusion_aware_length", opt->clusters.segmenter.vehicle_box.occlusion_aware_length},
+         {"clutter", opt->drive.clutter},
+         {"window_s", opt->accumulation.window_s},
+         {"voxel_size", opt->accumulation.voxel_size},
+         {"max_accumulated", opt->accumulation.max_points},
+         {"box_jitter_center_m", opt->jitter.center_m},
+         {"box_jitter_yaw_deg", opt->jitter.yaw_deg},
+         {"box_flip_probability", opt->jitter.flip_probability},
+         {"max_heading_change_deg", opt->accumulation.max_heading_change_deg},
+         {"max_box_jitter_m", opt->accumulation.max_box_jitter_m},
+         {"max_box_jitter_deg", opt->accumulation.max_box_jitter_deg},
+         {"parked_box_refit", opt->refit.enabled},
+         {"refit_max_heading_change_deg", opt->refit.max_heading_change_deg},
+         {"refit_max_center_shift_m", opt->refit.max_center_shift_m},
+         {"parked", countIf(records, &TrackRecord::parked)},
+         {"boxes_refitted", countIf(records, &TrackRecord::box_refitted)},
+         {"all", ageSummary(records, 1, 1000000)},
+         {"by_track_sweeps", ages}});
     return kOk;
   };
 }

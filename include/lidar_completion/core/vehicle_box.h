@@ -9,6 +9,7 @@
 /// into the side it cannot see.
 
 #include <optional>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -50,10 +51,40 @@ struct VehicleBoxConfig {
   /// validation meshes: -0.84 CD-L1, headings more than 10 degrees off 10.2% -> 4.7% of the
   /// vehicles (1 and 0.01: the first fit; docs/DATA.md).
   double heading_min_distance = 0.1;
+  /// With a FreeSpace (the cluster segmenter's), a length shorter than min_seen_length is grown
+  /// only where the car may continue unseen: each end is probed end_probe_distance past it on
+  /// the seen flank's line, and is *open* when the sensor saw past the probe (FreeSpace::seenPast
+  /// by free_space_margin). Both ends open and at least min_whole_length seen: the length as seen
+  /// (a car shorter than a partial view's threshold, as a Smart's 2.5 m); one end open: grown
+  /// to the prior from it; neither: as without. docs/results/s35/occlusion_rule.md.
+  bool occlusion_aware_length = false;
+  double min_whole_length = 2.2, end_probe_distance = 0.5, free_space_margin = 0.25;
   /// Throws std::invalid_argument naming the field: all finite and > 0 (the margins >= 0 and
   /// below 1 m), min_seen_length <= prior_length, min_seen_width <= prior_width, heading_band in
-  /// (0, 1], heading_min_distance in (0, 1).
+  /// (0, 1], heading_min_distance in (0, 1), min_whole_length <= min_seen_length,
+  /// end_probe_distance and free_space_margin below 2 m.
   void validate() const;
+};
+
+/// What a sweep shows of the space around its clusters, for the box fit's question "could this
+/// car continue past where it was seen?". Per azimuth bin about the sensor: the nearest return
+/// standing 0.3-2.5 m above the ground (what would hide a car behind it) and the farthest return
+/// of any kind (ground included).
+class FreeSpace {
+ public:
+  static constexpr double kBinDeg = 0.25;
+  /// `sweep` in the sensor's frame with the sensor at `sensor` (xy); `ground_plane` n.p + d = 0
+  /// as (n, d), n up. Non-finite points are skipped.
+  FreeSpace(const PointCloud& sweep, const Eigen::Vector4d& ground_plane,
+            const Eigen::Vector2d& sensor = Eigen::Vector2d::Zero());
+  /// Whether the sensor saw past `probe` (xy, metres): in its bin a return farther than it by
+  /// `margin` and nothing standing nearer than that (before the probe or at it).
+  bool seenPast(const Eigen::Vector2d& probe, double margin) const;
+
+ private:
+  Eigen::Vector2d sensor_;
+  std::vector<float> nearest_standing_, farthest_;
+  std::size_t bin(const Eigen::Vector2d& offset) const;
 };
 
 /// The heading (radians, in [0, pi/2)) of the rectangle whose edges the points lie closest to
@@ -72,8 +103,10 @@ double lShapeYaw(const PointCloud& points, double min_distance);
 /// about the middle of what is seen; both about the middle when the sensor faces that middle.
 /// Height and vertical centre as fitOrientedBox's. The heading stays ambiguous by 180 degrees.
 /// Throws InvalidInput on an empty or non-finite cloud and std::invalid_argument on a bad config.
+/// `free_space`: the sweep the points came from, for occlusion_aware_length (nullptr: none).
 OrientedBox fitVehicleBox(const PointCloud& points, const Eigen::Vector2d& sensor,
-                          const VehicleBoxConfig& config = {});
+                          const VehicleBoxConfig& config = {},
+                          const FreeSpace* free_space = nullptr);
 
 /// When a parked track's box is refitted to what the track has seen (PipelineConfig::
 /// parked_box_refit): a cluster box is fitted to one sweep's points, so a car seen end-on gets
