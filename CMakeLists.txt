@@ -98,6 +98,7 @@ add_library(lidar_completion_losses
   src/losses/losses.cpp
   src/losses/registry.cpp
   src/losses/repulsion.cpp
+  src/losses/low_band.cpp
   src/losses/distillation.cpp)
 target_include_directories(lidar_completion_losses SYSTEM PUBLIC ${TORCH_INCLUDE_DIRS})
 target_link_libraries(lidar_completion_losses PUBLIC lidar_completion_tensor ${TORCH_LIBRARIES}

@@ -1,7 +1,9 @@
 // The lidar_completion tool run as a user runs it, on the real scans (test/data/real, and the PCN
 // demo car from ../shared/data/real where it is beside the repository).
 #include <gtest/gtest.h>
+
 #include <sys/wait.h>
+#include <iterator>
 
 #include <yaml-cpp/yaml.h>
 #include <algorithm>
@@ -358,7 +360,25 @@ TEST(Cli, Kitti2BagReadsTheOxtsPoses) {
   const fs::path drive = raw / "2011_09_26" / "2011_09_26_drive_0001_sync";
   ToolRun r = run("kitti2bag --drive " + drive.string() + " --out " + bag.string());
   ASSERT_EQ(r.code, 0) << stderrText();
-  EXPECT_EQ(nlohmann::json::parse(r.out)["world_to_base_link"], "oxts (2 poses)");
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["world_to_base_link"], "oxts (2 poses)");
+  EXPECT_NEAR(j["oxts_position_accuracy_m"]["median"].get<double>(), 0.02, 1e-12);
+  EXPECT_EQ(stderrText().find("warning"), std::string::npos) << stderrText();
+  // Fixes without RTK (0.5 m): converted, with a warning about parked cars' memories.
+  for (const char* name : {"0000000000.txt", "0000000001.txt"}) {
+    const fs::path packet = drive / "oxts" / "data" / name;
+    std::ifstream in(packet);
+    std::vector<std::string> fields{std::istream_iterator<std::string>(in), {}};
+    ASSERT_EQ(fields.size(), 30u);
+    fields[23] = "0.5";  // pos_accuracy
+    std::ofstream out(packet);
+    for (const auto& f : fields)
+      out << f << ' ';
+  }
+  r = run("kitti2bag --drive " + drive.string() + " --out " + bag.string());
+  ASSERT_EQ(r.code, 0) << stderrText();
+  EXPECT_NE(stderrText().find("median position accuracy is 0.500 m"), std::string::npos)
+      << stderrText();
   std::ofstream(drive / "oxts" / "data" / "0000000001.txt") << "49.011 8.4229\n";
   r = run("kitti2bag --drive " + drive.string() + " --out " + bag.string());
   EXPECT_EQ(r.code, 2);

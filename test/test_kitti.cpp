@@ -5,6 +5,8 @@
 #include <lidar_completion/TrackedObjectArray.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
+#include <sensor_msgs/Imu.h>
+#include <sensor_msgs/NavSatFix.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <tf2_msgs/TFMessage.h>
 
@@ -305,7 +307,7 @@ TEST(Kitti, Kitti2BagWritesTheLayoutTracksAndObjects) {
   const fs::path bag_path = synthetic.root / "drive.bag";
   writeKittiBag(drive, bag_path.string());
   rosbag::Bag bag(bag_path.string(), rosbag::bagmode::Read);
-  std::size_t clouds = 0, object_arrays = 0, objects = 0, world_poses = 0;
+  std::size_t clouds = 0, object_arrays = 0, objects = 0, world_poses = 0, fixes = 0, imus = 0;
   for (const auto& m : rosbag::View(bag)) {
     if (auto cloud = m.instantiate<sensor_msgs::PointCloud2>()) {
       EXPECT_EQ(cloud->header.frame_id, "velo_link");
@@ -329,6 +331,16 @@ TEST(Kitti, Kitti2BagWritesTheLayoutTracksAndObjects) {
       EXPECT_NEAR(tf->transforms[1].transform.translation.x, 0.81,
                   0.01);  // inverse of T = (-0.809, ...)
       EXPECT_NEAR(tf->transforms[1].transform.translation.z, 0.80, 0.02);
+    } else if (auto fix = m.instantiate<sensor_msgs::NavSatFix>()) {
+      EXPECT_EQ(fix->header.frame_id, "imu_link");
+      EXPECT_NEAR(fix->latitude, 49.011, 1e-6);  // the simulated world's origin, driving east
+      EXPECT_GT(fix->longitude, 8.4229 - 1e-9);
+      EXPECT_NEAR(fix->position_covariance[0], 0.02 * 0.02, 1e-12);
+      ++fixes;
+    } else if (auto imu = m.instantiate<sensor_msgs::Imu>()) {
+      EXPECT_EQ(imu->header.frame_id, "imu_link");
+      EXPECT_NEAR(imu->orientation.w, 1.0, 1e-9);  // level, heading east
+      ++imus;
     } else if (auto array = m.instantiate<lidar_completion::SegmentedObjectArray>()) {
       ++object_arrays;
       for (const auto& o : array->objects) {
@@ -344,11 +356,14 @@ TEST(Kitti, Kitti2BagWritesTheLayoutTracksAndObjects) {
   EXPECT_EQ(object_arrays, 4u);
   EXPECT_GT(objects, 0u);
   EXPECT_EQ(world_poses, 4u);
+  EXPECT_EQ(fixes, 4u);
+  EXPECT_EQ(imus, 4u);
   bag.close();
   // Without OXTS poses the bag has no world -> base_link.
   writeKittiBag(KittiDrive::open(synthetic.drive.string(), false), bag_path.string());
   rosbag::Bag plain(bag_path.string(), rosbag::bagmode::Read);
   EXPECT_EQ(rosbag::View(plain, rosbag::TopicQuery("/tf")).size(), 0u);
+  EXPECT_EQ(rosbag::View(plain, rosbag::TopicQuery("/kitti/oxts/imu")).size(), 0u);
   EXPECT_EQ(rosbag::View(plain, rosbag::TopicQuery("/tf_static")).size(), 1u);
 }
 

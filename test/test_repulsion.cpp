@@ -1,11 +1,14 @@
-// The repulsion term (losses/repulsion.h): a hand-computed value, its gradient against finite
-// differences and its direction, spaced points untouched, bad input.
+// Training's added terms: the repulsion term (losses/repulsion.h: a hand-computed value, its
+// gradient against finite differences and its direction, spaced points untouched, bad input) and
+// the low band's precision term (losses/low_band.h: a hand-computed value, only band points
+// pulled, bad input).
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
 #include <limits>
 
 #include "lidar_completion/core/point_cloud.h"
+#include "lidar_completion/losses/low_band.h"
 #include "lidar_completion/losses/repulsion.h"
 
 namespace lidar_completion {
@@ -77,6 +80,30 @@ TEST(Repulsion, BadInputIsAClearError) {
   EXPECT_THROW(repulsionLoss(torch::zeros({1, 2, 3}), 0.0), std::invalid_argument);
   EXPECT_THROW(repulsionLoss(torch::zeros({1, 2, 3}), 2.0), std::invalid_argument);
   EXPECT_THROW(repulsionLoss(torch::zeros({1, 2, 3}), 0.03, 0), std::invalid_argument);
+}
+
+TEST(LowBand, HandComputedValueAndOnlyTheBandsPointsPulled) {
+  // The truth: a floor point (y = 0) and a roof point (y = 1); the band is y <= 0.1.
+  const torch::Tensor gt =
+      torch::tensor({0.0, 0.0, 0.0, 0.0, 1.0, 0.0}, torch::kDouble).reshape({1, 2, 3});
+  // Two predicted points in the band (0.05 and 0.3 from the floor point) and one above it.
+  torch::Tensor pred =
+      torch::tensor({0.05, 0.0, 0.0, 0.0, 0.08, 0.3, 0.0, 0.5, 0.6}, torch::kDouble)
+          .reshape({1, 3, 3})
+          .requires_grad_(true);
+  const torch::Tensor loss = lowBandPrecisionLoss(pred, gt, 0.1);
+  EXPECT_NEAR(loss.item<double>(), (0.05 + std::hypot(0.08, 0.3)) / 2, 1e-9);
+  loss.backward();
+  const torch::Tensor g = pred.grad();
+  EXPECT_GT(g[0][0][0].item<double>(), 0) << "descent moves the first point towards the floor";
+  EXPECT_EQ(g[0][2].abs().sum().item<double>(), 0) << "a point above the band is not pulled";
+  // A batch element with no point in its band adds 0 to the batch mean.
+  const torch::Tensor high = torch::tensor({0.0, 0.9, 0.0}, torch::kDouble).reshape({1, 1, 3});
+  EXPECT_EQ(lowBandPrecisionLoss(high, gt, 0.1).item<double>(), 0.0);
+  EXPECT_THROW(lowBandPrecisionLoss(pred, gt, 0.0), std::invalid_argument);
+  EXPECT_THROW(lowBandPrecisionLoss(pred, gt, 1.5), std::invalid_argument);
+  EXPECT_THROW(lowBandPrecisionLoss(torch::zeros({1, 0, 3}, torch::kDouble), gt, 0.1),
+               InvalidInput);
 }
 
 }  // namespace

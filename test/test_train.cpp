@@ -679,6 +679,29 @@ TEST(Trainer, ABoxInputNetworkLearnsFromEachViewsBox) {
   fs::remove_all(out);
 }
 
+// The low band's precision term (low_band_weight) adds its weighted value on the fine output in
+// the same way: a mean distance in canonical units, in (0, 1] at step 1. The band is the whole
+// height here: an untrained network's points gather about the centre, above the wheels' band.
+TEST(Trainer, TheLowBandTermAddsItsTermToTheTotal) {
+  const fs::path a = test::tempDir("lc_train_noband_"), b = test::tempDir("lc_train_band_");
+  TrainConfig plain = smallConfig(a.string());
+  plain.steps = 1;
+  TrainConfig band = plain;
+  band.out_dir = b.string();
+  band.low_band_weight = 1.0;
+  band.low_band = 1.0;
+  train(plain, false);
+  train(band, false);
+  const double coarse_p = logColumn(a / "log.csv", 2).at(0),
+               coarse_q = logColumn(b / "log.csv", 2).at(0);
+  EXPECT_NEAR(coarse_q, coarse_p, 1e-6 * std::abs(coarse_p)) << "the same batch and network";
+  const double added = logColumn(b / "log.csv", 1).at(0) - logColumn(a / "log.csv", 1).at(0);
+  EXPECT_GT(added, 0.0);
+  EXPECT_LE(added, 1.0);
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
 /// A training config of `dataset`, `out_dir` and `keys` must be refused with `fragment` in the
 /// message.
 // An auxiliary loss (aux_loss, aux_weight) adds its weighted value on the fine output: at step 1
@@ -752,6 +775,8 @@ TEST(Trainer, NanStopsWithAClearMessageAndBadConfigsAreRejected) {
   expectConfigError("repulsion_weight: -0.5\n", "repulsion_weight must be finite and >= 0");
   expectConfigError("repulsion_radius: 0\n", "repulsion_radius must be in (0, 1]");
   expectConfigError("aux_weight: -1\n", "aux_weight must be finite and >= 0");
+  expectConfigError("low_band_weight: -1\n", "low_band_weight must be finite and >= 0");
+  expectConfigError("low_band: 0\n", "low_band must be in (0, 1]");
   expectConfigError("weight_decay: -0.1\n", "weight_decay must be finite, >= 0");
   expectConfigError("weight_decay: .nan\n", "weight_decay must be finite, >= 0");
   expectConfigError("weight_decay: 5000\n", "below 1 / learning_rate");

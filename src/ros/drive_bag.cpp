@@ -6,6 +6,8 @@
 #include <lidar_completion/SegmentedObjectArray.h>
 #include <lidar_completion/TrackedObjectArray.h>
 #include <rosbag/bag.h>
+#include <sensor_msgs/Imu.h>
+#include <sensor_msgs/NavSatFix.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <tf2_msgs/TFMessage.h>
 #include <boost/make_shared.hpp>
@@ -78,6 +80,44 @@ boost::shared_ptr<ros::M_string> latchedConnection() {
   (*header)["latching"] = "1";
   (*header)["callerid"] = "/lidar_completion_bag_writer";
   return header;
+}
+
+/// kitti2bag's /kitti/oxts/gps/fix: the packet's position, its pos_accuracy as the east, north
+/// and up standard deviation (an approximation: OXTS reports one figure for north and east).
+sensor_msgs::NavSatFix gpsFix(const OxtsPacket& p, const ros::Time& stamp) {
+  sensor_msgs::NavSatFix fix;
+  fix.header.stamp = stamp;
+  fix.header.frame_id = "imu_link";
+  fix.status.status = sensor_msgs::NavSatStatus::STATUS_FIX;
+  fix.status.service = sensor_msgs::NavSatStatus::SERVICE_GPS;
+  fix.latitude = p.lat;
+  fix.longitude = p.lon;
+  fix.altitude = p.alt;
+  const double variance = positionAccuracy(p) * positionAccuracy(p);
+  fix.position_covariance = {variance, 0, 0, 0, variance, 0, 0, 0, variance};
+  fix.position_covariance_type = sensor_msgs::NavSatFix::COVARIANCE_TYPE_APPROXIMATED;
+  return fix;
+}
+
+/// kitti2bag's /kitti/oxts/imu: orientation in the OXTS world (east-north-up), rates and
+/// accelerations in imu_link (forward, left, up: wf wl wu, af al au); covariances unknown (0).
+sensor_msgs::Imu imuMessage(const OxtsPacket& p, const RigidTransform& pose,
+                            const ros::Time& stamp) {
+  sensor_msgs::Imu imu;
+  imu.header.stamp = stamp;
+  imu.header.frame_id = "imu_link";
+  const Eigen::Quaterniond q(pose.rotation);
+  imu.orientation.x = q.x();
+  imu.orientation.y = q.y();
+  imu.orientation.z = q.z();
+  imu.orientation.w = q.w();
+  imu.angular_velocity.x = p.rest[14];
+  imu.angular_velocity.y = p.rest[15];
+  imu.angular_velocity.z = p.rest[16];
+  imu.linear_acceleration.x = p.rest[8];
+  imu.linear_acceleration.y = p.rest[9];
+  imu.linear_acceleration.z = p.rest[10];
+  return imu;
 }
 
 void openForWriting(rosbag::Bag& bag, const std::string& path) {
@@ -157,6 +197,10 @@ DriveBagSummary writeKittiBag(const KittiDrive& drive, const std::string& path,
       tf2_msgs::TFMessage tf;
       tf.transforms.push_back(transform(stamp, "world", "base_link", drive.imu_poses[f]));
       bag.write("/tf", stamp, tf);
+    }
+    if (f < drive.oxts.size() && f < drive.imu_poses.size()) {
+      bag.write("/kitti/oxts/gps/fix", stamp, gpsFix(drive.oxts[f], stamp));
+      bag.write("/kitti/oxts/imu", stamp, imuMessage(drive.oxts[f], drive.imu_poses[f], stamp));
     }
     const KittiSweep sweep = readKittiVelodyne(drive.velodyne_files[f]);
     sensor_msgs::PointCloud2 cloud = toCloud(sweep.points, sweep.reflectance, stamp);

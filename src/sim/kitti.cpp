@@ -451,21 +451,21 @@ std::vector<std::pair<std::size_t, OxtsPacket>> readPacketFiles(const fs::path& 
   return packets;
 }
 
-/// imu_link's pose at each sweep from <drive>/oxts: one packet per sweep (a sync drive), or the
+/// The OXTS packet of each sweep from <drive>/oxts: one packet per sweep (a sync drive), or the
 /// packet nearest in time, its time the line of oxts/timestamps.txt its frame number names.
-std::vector<RigidTransform> readSweepPoses(const fs::path& oxts,
-                                           const std::vector<double>& sweep_stamps) {
+std::vector<OxtsPacket> readSweepPackets(const fs::path& oxts,
+                                         const std::vector<double>& sweep_stamps) {
   const auto numbered = readPacketFiles(oxts / "data");
   std::vector<OxtsPacket> packets;
   for (const auto& [frame, packet] : numbered)
     packets.push_back(packet);
-  const std::vector<RigidTransform> poses = oxtsPoses(packets);
-  if (poses.size() == sweep_stamps.size())
-    return poses;
+  if (packets.size() == sweep_stamps.size())
+    return packets;
   const fs::path stamps = oxts / "timestamps.txt";
   if (!fs::exists(stamps)) {
     fail((oxts / "data").string(), 0,
-         std::to_string(poses.size()) + " OXTS packets for " + std::to_string(sweep_stamps.size()) +
+         std::to_string(packets.size()) + " OXTS packets for " +
+             std::to_string(sweep_stamps.size()) +
              " sweeps and no oxts/timestamps.txt to match them by");
   }
   const std::vector<double> lines = readKittiTimestamps(stamps.string());
@@ -480,9 +480,9 @@ std::vector<RigidTransform> readSweepPoses(const fs::path& oxts,
       fail(stamps.string(), static_cast<int>(frame) + 1, "a time before the previous packet's");
     packet_stamps.push_back(lines[frame]);
   }
-  std::vector<RigidTransform> out;
+  std::vector<OxtsPacket> out;
   for (std::size_t i : nearestPackets(sweep_stamps, packet_stamps, stamps.string()))
-    out.push_back(poses[i]);
+    out.push_back(packets[i]);
   return out;
 }
 
@@ -520,8 +520,10 @@ KittiDrive KittiDrive::open(const std::string& directory, bool read_oxts) {
     drive.imu_to_velo = readKittiRigidCalibration(imu);
     drive.has_imu_to_velo = true;
   }
-  if (read_oxts && fs::is_directory(dir / "oxts" / "data"))
-    drive.imu_poses = readSweepPoses(dir / "oxts", drive.timestamps);
+  if (read_oxts && fs::is_directory(dir / "oxts" / "data")) {
+    drive.oxts = readSweepPackets(dir / "oxts", drive.timestamps);
+    drive.imu_poses = oxtsPoses(drive.oxts);
+  }
   return drive;
 }
 

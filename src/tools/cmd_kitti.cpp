@@ -1,4 +1,7 @@
 // lidar_completion kitti2bag / kitti-cars: real KITTI raw drives to a bag, and to PCN's car layout.
+#include <algorithm>
+#include <cstdio>
+
 #include "commands.h"
 #include "json_output.h"
 #include "lidar_completion/ros/drive_bag.h"
@@ -16,6 +19,30 @@ KittiDrive openDrive(const std::string& dir, bool read_oxts) {
       throw UserError(what + " (--no-oxts converts the drive without world -> base_link)");
     throw UserError(what);
   }
+}
+
+/// The OXTS fixes' position accuracy over the drive ({median, max}, metres; null without OXTS),
+/// and a warning when a typical fix is too coarse for parked cars' memories (session 35: white
+/// jitter of 10 cm makes track accumulation worse than each sweep alone; 2 cm costs 0.4-0.7
+/// CD-L1).
+nlohmann::json oxtsAccuracy(const KittiDrive& drive) {
+  if (drive.oxts.empty())
+    return nullptr;
+  std::vector<double> accuracy;
+  for (const OxtsPacket& p : drive.oxts)
+    accuracy.push_back(positionAccuracy(p));
+  std::sort(accuracy.begin(), accuracy.end());
+  const double median = accuracy[accuracy.size() / 2];
+  constexpr double kCoarse = 0.05;  // metres
+  if (median > kCoarse) {
+    std::fprintf(stderr,
+                 "kitti2bag: warning: the OXTS fixes' median position accuracy is %.3f m (above "
+                 "%.2f m: no RTK fix?); world -> base_link may jitter enough to blur parked cars "
+                 "remembered in it: replay with track_accumulation_max_points:=256 or "
+                 "fixed_frame:='' (docs/RESULTS.md, session 35)\n",
+                 median, kCoarse);
+  }
+  return {{"median", median}, {"max", accuracy.back()}};
 }
 
 }  // namespace
@@ -53,6 +80,7 @@ Command addKitti2BagCommand(CLI::App& app) {
          {"world_to_base_link",
           drive.imu_poses.empty() ? (opt->no_oxts ? "none (--no-oxts)" : "none (no oxts/data)")
                                   : "oxts (" + std::to_string(drive.imu_poses.size()) + " poses)"},
+         {"oxts_position_accuracy_m", oxtsAccuracy(drive)},
          {"seconds", s.seconds}});
     return kOk;
   };

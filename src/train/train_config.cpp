@@ -84,6 +84,10 @@ void TrainConfig::validate() const {
     fail("repulsion_radius must be in (0, 1], got " + std::to_string(repulsion_radius));
   if (!(aux_weight >= 0) || !std::isfinite(aux_weight))
     fail("aux_weight must be finite and >= 0, got " + std::to_string(aux_weight));
+  if (!(low_band_weight >= 0) || !std::isfinite(low_band_weight))
+    fail("low_band_weight must be finite and >= 0, got " + std::to_string(low_band_weight));
+  if (!(low_band > 0 && low_band <= 1))
+    fail("low_band must be in (0, 1], got " + std::to_string(low_band));
   try {
     makeLoss(aux_loss);
   } catch (const std::exception& e) {
@@ -119,6 +123,8 @@ const std::map<std::string, KeyReader>& trainKeys() {
       {"repulsion_radius", field(&TrainConfig::repulsion_radius)},
       {"aux_loss", [](TrainConfig& c, const YAML::Node& v) { c.aux_loss = lossSpecFromYaml(v); }},
       {"aux_weight", field(&TrainConfig::aux_weight)},
+      {"low_band_weight", field(&TrainConfig::low_band_weight)},
+      {"low_band", field(&TrainConfig::low_band)},
       {"batch_size", field(&TrainConfig::batch_size)},
       {"steps", field(&TrainConfig::steps)},
       {"learning_rate", field(&TrainConfig::learning_rate)},

@@ -27,6 +27,7 @@
 #include "lidar_completion/core/parse_number.h"
 #include "lidar_completion/core/sampling.h"
 #include "lidar_completion/losses/distillation.h"
+#include "lidar_completion/losses/low_band.h"
 #include "lidar_completion/losses/repulsion.h"
 #include "lidar_completion/model/completer.h"
 #include "lidar_completion/model/network_io.h"
@@ -297,6 +298,9 @@ StepTimes TrainingRun::step(long long step, TrainProgress& p) {
     total = total + config_.repulsion_weight * repulsionLoss(output.fine, config_.repulsion_radius);
   if (aux_loss_)
     total = total + config_.aux_weight * (*aux_loss_)(output.fine, batch.gt, chamfer_);
+  if (config_.low_band_weight > 0)
+    total = total + config_.low_band_weight *
+                        lowBandPrecisionLoss(output.fine, batch.gt, config_.low_band, chamfer_);
   total = config_.loss_scale * total;
   const double value = total.item<double>();
   if (!std::isfinite(value)) {

@@ -9,6 +9,8 @@
 ///   /tf                     world -> base_link, one per sweep (a KITTI drive: from its OXTS
 ///                           packets, world east-north-up at the first one; none without oxts/)
 ///   /kitti/tracks           lidar_completion/TrackedObjectArray, boxes in velo_link
+///   /kitti/oxts/gps/fix     sensor_msgs/NavSatFix, frame imu_link (KITTI drives with oxts/)
+///   /kitti/oxts/imu         sensor_msgs/Imu, frame imu_link (KITTI drives with oxts/)
 
 #include <functional>
 #include <string>

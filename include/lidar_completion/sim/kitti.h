@@ -90,6 +90,10 @@ struct OxtsProjection {
   /// The inverse of toLocal: {lat, lon, alt}.
   Eigen::Vector3d toGeodetic(const Eigen::Vector3d& local) const;
 };
+/// pos_accuracy of a packet (metres, north and east; KITTI's dataformat.txt): a GNSS/INS fix's.
+inline double positionAccuracy(const OxtsPacket& p) {
+  return p.rest[17];
+}
 /// imu_link's pose (p_world = R p_imu + T) per packet in the projection at the first packet: a
 /// gravity-aligned east-north-up world with its origin at the first packet's position. R is
 /// Rz(yaw) Ry(pitch) Rx(roll), as in the devkit's convertOxtsToPose.
@@ -115,6 +119,7 @@ struct KittiDrive {
   /// read. A sync drive has one packet per sweep; otherwise each sweep takes the packet nearest in
   /// time (oxts/timestamps.txt), which must lie within kMaxOxtsOffset of it.
   std::vector<RigidTransform> imu_poses;
+  std::vector<OxtsPacket> oxts;  ///< the packet each pose comes from, one per sweep (or none)
   static constexpr double kMaxOxtsOffset = 0.05;  ///< seconds
 
   /// Throws KittiFormatError naming what is missing or malformed (the OXTS files too, with

@@ -44,6 +44,11 @@ struct TrainConfig {
   /// the total; aux_weight 0 = off (the default: every shipped model trained without it).
   LossSpec aux_loss{"dcd", {}, Reduction::mean};
   double aux_weight = 0.0;
+  /// Weight of the low band's precision term on the fine output (losses/low_band.h: the wheels'
+  /// band, `low_band` of the canonical height above the truth's lowest point), added to the
+  /// total; 0 = off (the default: every shipped model trained without it).
+  double low_band_weight = 0.0;
+  double low_band = 0.1;
   int batch_size = 16;
   long long steps = 2000;
   double learning_rate = 1e-3;

@@ -1,0 +1,54 @@
+#!/usr/bin/env python3
+"""Session 35's rule for candidate W (docs/results/s35/wheels/rule.md): two evaluations' rows
+(objects.csv of `lidar_completion eval`, the same views), paired by view, B - A: CD-L1, F1 and
+precision over every view; low-band precision, precision, low_kept and kept over the dense views
+(the input covers at least 15% of the truth's low band). Bootstrap over views, as
+scripts/paired_stats.py does.
+
+Usage: wheels_paired.py A.csv B.csv [--dense 0.15]"""
+import argparse
+import csv
+import os
+import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "..", "..", "scripts"))
+from paired_stats import bootstrap_ci, wilcoxon_signed_rank  # noqa: E402
+
+
+def rows(path):
+    with open(path, newline="") as f:
+        return {(r["set"], r["name"]): r for r in csv.DictReader(f)}
+
+
+def table(a, b, keys, metrics, label):
+    for metric in metrics:
+        pairs = [(float(a[k][metric]), float(b[k][metric])) for k in keys
+                 if a[k].get(metric) and b[k].get(metric)]
+        diffs = [y - x for x, y in pairs]
+        lo, hi = bootstrap_ci(diffs)
+        _, p = wilcoxon_signed_rank(diffs)
+        n = len(pairs)
+        print(f"| {label} | {metric} | {n} | {sum(x for x, _ in pairs) / n:.4f} | "
+              f"{sum(y for _, y in pairs) / n:.4f} | {sum(diffs) / n:+.4f} | [{lo:+.4f}, {hi:+.4f}] | "
+              f"{p:.2g} | {'yes' if not lo <= 0 <= hi else 'no'} |")
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("a")
+    ap.add_argument("b")
+    ap.add_argument("--dense", type=float, default=0.15)
+    args = ap.parse_args()
+    a, b = rows(args.a), rows(args.b)
+    keys = sorted(k for k in a if k in b)
+    dense = [k for k in keys if a[k].get("low_recall_input") and float(a[k]["low_recall_input"]) >= args.dense]
+    print(f"\nA = {args.a}, B = {args.b}; B - A paired by view\n")
+    print("| views | metric | n | A | B | B - A | 95% CI | Wilcoxon p | called |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    table(a, b, keys, ["cd_l1_x1e3", "f1", "precision"], "all")
+    table(a, b, dense, ["low_precision", "precision", "low_kept", "kept", "cd_l1_x1e3"],
+          f"dense (low_recall_input >= {args.dense})")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,23 @@
+#pragma once
+/// A training term for the wheels: completions draw a smooth low side where the truth has rims
+/// and wheel-arch gaps, so the share of their points near the truth is lower in the truth's low
+/// band than elsewhere (docs/RESULTS.md, "Measuring the wheels": 0.69 against 0.81 on dense
+/// views). This is the precision half of CD-L1 restricted to the predicted points in that band
+/// (core/metrics.h lowBandTop: canonical y at most the truth's lowest + `band`).
+
+#include <ATen/core/Tensor.h>
+
+#include "lidar_completion/losses/chamfer_torch.h"
+
+namespace lidar_completion {
+
+/// pred: [B, N, 3], gt: [B, M, 3] in the canonical frame (y up), float32 or float64, CPU,
+/// finite. Returns a scalar of pred's dtype: the mean over the batch of each element's mean
+/// distance (not squared) from its predicted points with y <= min(gt y) + band to their nearest
+/// gt point; an element with no predicted point in the band adds 0. Differentiable in pred
+/// (which points are in the band is not). Throws InvalidInput on bad tensors (nearestPairs) and
+/// std::invalid_argument on a band outside (0, 1].
+at::Tensor lowBandPrecisionLoss(const at::Tensor& pred, const at::Tensor& gt, double band,
+                                const ChamferOptions& options = {});
+
+}  // namespace lidar_completion
