@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
-#include <iterator>
 
 #include <yaml-cpp/yaml.h>
 #include <algorithm>
@@ -12,11 +11,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "lidar_completion/core/io.h"
 #include "lidar_completion/losses/registry.h"
+#include "lidar_completion/sim/kitti.h"
 #include "test_util.h"
 
 namespace {
@@ -370,7 +371,7 @@ TEST(Cli, Kitti2BagReadsTheOxtsPoses) {
     std::ifstream in(packet);
     std::vector<std::string> fields{std::istream_iterator<std::string>(in), {}};
     ASSERT_EQ(fields.size(), 30u);
-    fields[23] = "0.5";  // pos_accuracy
+    fields[6 + lidar_completion::kPosAccuracy] = "0.5";
     std::ofstream out(packet);
     for (const auto& f : fields)
       out << f << ' ';

@@ -159,7 +159,7 @@ TEST(Kitti, BadOxtsFilesNameTheFile) {
   for (int k = 0; k < 24; ++k)
     packet += " 0";
   writeText(dir / "lat.txt", packet + "\n");
-  expectKittiError([&] { readKittiOxts((dir / "lat.txt").string()); }, "latitude");
+  expectKittiError([&] { readKittiOxts((dir / "lat.txt").string()); }, "lat.txt:1: latitude");
   writeText(dir / "two.txt", "1 2 3\n4 5 6\n");
   expectKittiError([&] { readKittiOxts((dir / "two.txt").string()); }, "two.txt:2: one packet");
   expectKittiError([&] { readKittiOxts((dir / "none.txt").string()); }, "none.txt: cannot open");

@@ -111,12 +111,12 @@ sensor_msgs::Imu imuMessage(const OxtsPacket& p, const RigidTransform& pose,
   imu.orientation.y = q.y();
   imu.orientation.z = q.z();
   imu.orientation.w = q.w();
-  imu.angular_velocity.x = p.rest[14];
-  imu.angular_velocity.y = p.rest[15];
-  imu.angular_velocity.z = p.rest[16];
-  imu.linear_acceleration.x = p.rest[8];
-  imu.linear_acceleration.y = p.rest[9];
-  imu.linear_acceleration.z = p.rest[10];
+  imu.angular_velocity.x = p.rest[kWf];
+  imu.angular_velocity.y = p.rest[kWl];
+  imu.angular_velocity.z = p.rest[kWu];
+  imu.linear_acceleration.x = p.rest[kAf];
+  imu.linear_acceleration.y = p.rest[kAl];
+  imu.linear_acceleration.z = p.rest[kAu];
   return imu;
 }
 

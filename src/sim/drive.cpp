@@ -164,32 +164,14 @@ OxtsPacket simulatedOxts(const DriveConfig& config, const DriveFrame& frame) {
   pose.translation = frame.ego_position;
   OxtsPacket p = oxtsPacket(kDriveOrigin, pose);
   const double v = config.ego_speed;
-  // vn ve vf vl vu, then accelerations and rates 0, pos/vel accuracy, navstat numsats posmode
-  // velmode orimode.
-  p.rest = {v * std::sin(frame.ego_yaw),
-            v * std::cos(frame.ego_yaw),
-            v,
-            0,
-            0,
-            0,
-            0,
-            0,
-            0,
-            0,
-            0,
-            0,
-            0,
-            0,
-            0,
-            0,
-            0,
-            0.02,
-            0.02,
-            4,
-            10,
-            4,
-            4,
-            0};
+  p.rest.fill(0);  // no acceleration, no turning
+  p.rest[kVn] = v * std::sin(frame.ego_yaw);
+  p.rest[kVe] = v * std::cos(frame.ego_yaw);
+  p.rest[kVf] = v;
+  p.rest[kPosAccuracy] = p.rest[kVelAccuracy] = 0.02;  // an RTK fix's
+  p.rest[kNavstat] = 4;
+  p.rest[kNumsats] = 10;
+  p.rest[kPosmode] = p.rest[kVelmode] = 4;
   return p;
 }
 

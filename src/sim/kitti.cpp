@@ -203,8 +203,9 @@ OxtsPacket readKittiOxts(const std::string& path) {
   }
   OxtsPacket p{v[0], v[1], v[2], v[3], v[4], v[5], {}};
   std::copy(v.begin() + 6, v.end(), p.rest.begin());
-  if (std::abs(p.lat) > 90 || std::abs(p.lon) > 180)
-    fail(path, line_number, "latitude or longitude out of range (degrees expected)");
+  if (std::abs(p.lat) > 85 || std::abs(p.lon) > 180)  // 85: where the projection still holds
+    fail(path, line_number,
+         "latitude beyond 85 or longitude beyond 180 degrees (degrees expected)");
   if (std::abs(p.roll) > 2 * M_PI || std::abs(p.pitch) > 2 * M_PI || std::abs(p.yaw) > 2 * M_PI)
     fail(path, line_number, "roll, pitch or yaw beyond 2 pi (radians expected)");
   return p;
@@ -444,7 +445,8 @@ std::vector<std::pair<std::size_t, OxtsPacket>> readPacketFiles(const fs::path& 
   std::vector<std::pair<std::size_t, OxtsPacket>> packets;
   for (const auto& f : files) {
     const std::string stem = f.stem().string();
-    if (stem.empty() || stem.find_first_not_of("0123456789") != std::string::npos)
+    if (stem.empty() || stem.size() > 18 ||
+        stem.find_first_not_of("0123456789") != std::string::npos)
       fail(f.string(), 0, "not a frame-numbered packet (<frame>.txt, as 0000000042.txt)");
     packets.emplace_back(std::stoul(stem), readKittiOxts(f.string()));
   }

@@ -74,9 +74,37 @@ struct OxtsPacket {
   /// Radians: roll 0 = level, left side up positive; pitch 0 = level, front down positive; yaw
   /// 0 = east, counter-clockwise positive.
   double roll = 0, pitch = 0, yaw = 0;
-  /// vn ve vf vl vu (m/s), ax ay az af al au (m/s^2), wx wy wz wf wl wu (rad/s), pos_accuracy,
-  /// vel_accuracy (m, m/s), navstat, numsats, posmode, velmode, orimode.
+  /// Indexed by OxtsField: velocities (m/s), accelerations (m/s^2), angular rates (rad/s),
+  /// accuracies (m, m/s) and the fix's modes.
   std::array<double, 24> rest{};
+};
+/// The index in OxtsPacket::rest of each field after yaw, in the file's order (north, east,
+/// forward, left, up; x, y, z are the vehicle's axes in the devkit's dataformat.txt).
+enum OxtsField : std::size_t {
+  kVn,
+  kVe,
+  kVf,
+  kVl,
+  kVu,
+  kAx,
+  kAy,
+  kAz,
+  kAf,
+  kAl,
+  kAu,
+  kWx,
+  kWy,
+  kWz,
+  kWf,
+  kWl,
+  kWu,
+  kPosAccuracy,
+  kVelAccuracy,
+  kNavstat,
+  kNumsats,
+  kPosmode,
+  kVelmode,
+  kOrimode
 };
 OxtsPacket readKittiOxts(const std::string& path);
 void writeKittiOxts(const std::string& path, const OxtsPacket& packet);
@@ -92,7 +120,7 @@ struct OxtsProjection {
 };
 /// pos_accuracy of a packet (metres, north and east; KITTI's dataformat.txt): a GNSS/INS fix's.
 inline double positionAccuracy(const OxtsPacket& p) {
-  return p.rest[17];
+  return p.rest[kPosAccuracy];
 }
 /// imu_link's pose (p_world = R p_imu + T) per packet in the projection at the first packet: a
 /// gravity-aligned east-north-up world with its origin at the first packet's position. R is
