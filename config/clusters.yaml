@@ -32,7 +32,7 @@ vehicle_box:
   occlusion_aware_length: false  # a short length grown only where the sweep shows the car may continue unseen (docs/results/s35/occlusion_rule.md)
   min_whole_length: 2.2      # ... and kept as seen when both its ends show free space past them and at least this much is seen (m)
   end_probe_distance: 0.5    # each end probed this far past it (m)
-  free_space_margin: 0.25    # a probe is seen past with a return this much farther and nothing standing this much nearer (m)
+  free_space_margin: 0.25    # a probe is seen past with a return this much farther and nothing standing nearer than that (m)
 max_points: 500000           # sweeps with more points are rejected as malformed
 # Track ids for the Cars (core/box_tracker.h), so that the completion node reports Consistency
 # and refreshes MMD per track (docs/RESULTS.md, "The cluster path's tracker").
