@@ -23,7 +23,8 @@
   <arg name="surface_projection_max_points" default="4096"/>
   <!-- a tracked car completed from its track's recent sweeps (tracklet boxes are steady) -->
   <arg name="track_accumulation" default="true"/>
-  <!-- a frame fixed in the world (the bag's `world`, as a robot's odom; "": none) in which parked
+  <!-- a frame fixed in the world (the bag's `world`: simulate-drive's exact one, kitti2bag's from
+       the drive's OXTS packets; as a robot's odom; "": none) in which parked
        cars are remembered where they were measured: tracks whose boxes jitter gain (-0.79 CD-L1
        at 10 cm / 2 degrees, level on exact boxes); clusters: the tracker tracks in it too and only
        parked cars are accumulated (docs/RESULTS.md, "The cluster path's tracker") -->
