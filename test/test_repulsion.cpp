@@ -106,5 +106,21 @@ TEST(LowBand, HandComputedValueAndOnlyTheBandsPointsPulled) {
                InvalidInput);
 }
 
+TEST(LowBand, TheTwoSidedTermAlsoAsksForTheBandToBeDrawn) {
+  const torch::Tensor gt =
+      torch::tensor({0.0, 0.0, 0.0, 0.0, 1.0, 0.0}, torch::kDouble).reshape({1, 2, 3});
+  // No predicted point in the band: the precision half is 0, the truth's floor point is 0.5 from
+  // the nearest predicted point.
+  torch::Tensor pred =
+      torch::tensor({0.0, 0.5, 0.0, 0.0, 1.0, 0.0}, torch::kDouble).reshape({1, 2, 3});
+  pred.requires_grad_(true);
+  EXPECT_EQ(lowBandPrecisionLoss(pred, gt, 0.1).item<double>(), 0.0);
+  const torch::Tensor loss = lowBandChamferLoss(pred, gt, 0.1);
+  EXPECT_NEAR(loss.item<double>(), 0.5 / 2, 1e-9);
+  loss.backward();
+  EXPECT_GT(pred.grad()[0][0][1].item<double>(), 0) << "descent moves the point down to the floor";
+  EXPECT_THROW(lowBandChamferLoss(pred, gt, 2.0), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace lidar_completion

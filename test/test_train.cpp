@@ -777,6 +777,7 @@ TEST(Trainer, NanStopsWithAClearMessageAndBadConfigsAreRejected) {
   expectConfigError("aux_weight: -1\n", "aux_weight must be finite and >= 0");
   expectConfigError("low_band_weight: -1\n", "low_band_weight must be finite and >= 0");
   expectConfigError("low_band: 0\n", "low_band must be in (0, 1]");
+  expectConfigError("low_band_two_sided: maybe\n", "low_band_two_sided");
   expectConfigError("weight_decay: -0.1\n", "weight_decay must be finite, >= 0");
   expectConfigError("weight_decay: .nan\n", "weight_decay must be finite, >= 0");
   expectConfigError("weight_decay: 5000\n", "below 1 / learning_rate");

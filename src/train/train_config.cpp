@@ -125,6 +125,7 @@ const std::map<std::string, KeyReader>& trainKeys() {
       {"aux_weight", field(&TrainConfig::aux_weight)},
       {"low_band_weight", field(&TrainConfig::low_band_weight)},
       {"low_band", field(&TrainConfig::low_band)},
+      {"low_band_two_sided", field(&TrainConfig::low_band_two_sided)},
       {"batch_size", field(&TrainConfig::batch_size)},
       {"steps", field(&TrainConfig::steps)},
       {"learning_rate", field(&TrainConfig::learning_rate)},

@@ -298,9 +298,11 @@ StepTimes TrainingRun::step(long long step, TrainProgress& p) {
     total = total + config_.repulsion_weight * repulsionLoss(output.fine, config_.repulsion_radius);
   if (aux_loss_)
     total = total + config_.aux_weight * (*aux_loss_)(output.fine, batch.gt, chamfer_);
-  if (config_.low_band_weight > 0)
-    total = total + config_.low_band_weight *
-                        lowBandPrecisionLoss(output.fine, batch.gt, config_.low_band, chamfer_);
+  if (config_.low_band_weight > 0) {
+    const auto term = config_.low_band_two_sided ? lowBandChamferLoss : lowBandPrecisionLoss;
+    total =
+        total + config_.low_band_weight * term(output.fine, batch.gt, config_.low_band, chamfer_);
+  }
   total = config_.loss_scale * total;
   const double value = total.item<double>();
   if (!std::isfinite(value)) {

@@ -20,4 +20,11 @@ namespace lidar_completion {
 at::Tensor lowBandPrecisionLoss(const at::Tensor& pred, const at::Tensor& gt, double band,
                                 const ChamferOptions& options = {});
 
+/// Both halves of CD-L1 in the band: (the precision term above + the mean distance from the
+/// truth's points in the band to their nearest predicted point) / 2, per element, then the
+/// batch mean. The second half asks for the band to be drawn where the truth has it, so the
+/// first cannot be lowered by drawing less there (session 35: the precision term alone did).
+at::Tensor lowBandChamferLoss(const at::Tensor& pred, const at::Tensor& gt, double band,
+                              const ChamferOptions& options = {});
+
 }  // namespace lidar_completion

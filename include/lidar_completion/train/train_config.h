@@ -49,6 +49,8 @@ struct TrainConfig {
   /// total; 0 = off (the default: every shipped model trained without it).
   double low_band_weight = 0.0;
   double low_band = 0.1;
+  /// Both halves of CD-L1 in the band (lowBandChamferLoss) instead of its precision half alone.
+  bool low_band_two_sided = false;
   int batch_size = 16;
   long long steps = 2000;
   double learning_rate = 1e-3;
