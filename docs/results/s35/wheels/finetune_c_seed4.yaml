@@ -1,5 +1,5 @@
 # Session 35, seed 4 of rule_w3_confirm.md; control C of docs/results/s35/wheels/rule.md: session 33's shipped recipe again from the
-# shipped model (4,000 steps at 1e-4, weights averaged, single views), seed 3.
+# shipped model (4,000 steps at 1e-4, weights averaged, single views).
 dataset: data/cars_splice_ufo_tr
 out_dir: runs/s35/wheels_c_seed4
 init_model: models/online_landau.pt
