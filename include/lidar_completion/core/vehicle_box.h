@@ -56,13 +56,14 @@ struct VehicleBoxConfig {
   /// the seen flank's line, and is *open* when the sensor saw past the probe (FreeSpace::seenPast
   /// by free_space_margin). Both ends open and at least min_whole_length seen: the length as seen
   /// (a car shorter than a partial view's threshold, as a Smart's 2.5 m); one end open: grown
-  /// to the prior from it; neither: as without. docs/results/s35/occlusion_rule.md.
+  /// to the prior from it; neither: as without. Off: level on the validation drives by its rule
+  /// (the Smart gains what other cars lose; docs/results/s35/occlusion_rule.md).
   bool occlusion_aware_length = false;
   double min_whole_length = 2.2, end_probe_distance = 0.5, free_space_margin = 0.25;
   /// Throws std::invalid_argument naming the field: all finite and > 0 (the margins >= 0 and
   /// below 1 m), min_seen_length <= prior_length, min_seen_width <= prior_width, heading_band in
-  /// (0, 1], heading_min_distance in (0, 1), min_whole_length <= min_seen_length,
-  /// end_probe_distance and free_space_margin below 2 m.
+  /// (0, 1], heading_min_distance in (0, 1), end_probe_distance and free_space_margin below 2 m,
+  /// and with occlusion_aware_length min_whole_length <= min_seen_length.
   void validate() const;
 };
 
