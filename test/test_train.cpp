@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <set>
 #include <sstream>
 
@@ -679,58 +680,60 @@ TEST(Trainer, ABoxInputNetworkLearnsFromEachViewsBox) {
   fs::remove_all(out);
 }
 
-// The low band's precision term (low_band_weight) adds its weighted value on the fine output in
-// the same way: a mean distance in canonical units, in (0, 1] at step 1. The band is the whole
-// height here: an untrained network's points gather about the centre, above the wheels' band.
-TEST(Trainer, TheLowBandTermAddsItsTermToTheTotal) {
-  const fs::path a = test::tempDir("lc_train_noband_"), b = test::tempDir("lc_train_band_");
+/// Step 1's log row (step, total, coarse and fine terms) of a one-step run of smallConfig and of
+/// the same run changed by `change`: the same seed, so the same batch and initial network.
+std::pair<std::vector<double>, std::vector<double>> firstStepBeside(
+    const std::string& name, const std::function<void(TrainConfig&)>& change) {
+  const fs::path a = test::tempDir("lc_train_no" + name + "_"),
+                 b = test::tempDir("lc_train_" + name + "_");
   TrainConfig plain = smallConfig(a.string());
   plain.steps = 1;
-  TrainConfig band = plain;
-  band.out_dir = b.string();
-  band.low_band_weight = 1.0;
-  band.low_band = 1.0;
+  TrainConfig changed = plain;
+  changed.out_dir = b.string();
+  change(changed);
   train(plain, false);
-  train(band, false);
-  const double coarse_p = logColumn(a / "log.csv", 2).at(0),
-               coarse_q = logColumn(b / "log.csv", 2).at(0);
-  EXPECT_NEAR(coarse_q, coarse_p, 1e-6 * std::abs(coarse_p)) << "the same batch and network";
-  const double added = logColumn(b / "log.csv", 1).at(0) - logColumn(a / "log.csv", 1).at(0);
-  EXPECT_GT(added, 0.0);
-  EXPECT_LE(added, 1.0);
-  fs::remove_all(a);
-  fs::remove_all(b);
-}
-
-/// A training config of `dataset`, `out_dir` and `keys` must be refused with `fragment` in the
-/// message.
-// An auxiliary loss (aux_loss, aux_weight) adds its weighted value on the fine output: at step 1
-// (same seed, so the same batch and the same initial network) the totals differ by exactly
-// that, DCD's mean in (0, 1], while the coarse and fine terms are the same.
-TEST(Trainer, AnAuxiliaryLossAddsItsTermToTheTotal) {
-  const fs::path a = test::tempDir("lc_train_noaux_"), b = test::tempDir("lc_train_aux_");
-  TrainConfig plain = smallConfig(a.string());
-  plain.steps = 1;
-  TrainConfig aux = plain;
-  aux.out_dir = b.string();
-  aux.aux_loss.name = "dcd";
-  aux.aux_weight = 1.0;
-  train(plain, false);
-  train(aux, false);
-  // Step 1's total, coarse and fine terms of each run.
+  train(changed, false);
   std::vector<double> p, q;
   for (int column : {0, 1, 2, 3}) {
     p.push_back(logColumn(a / "log.csv", column).at(0));
     q.push_back(logColumn(b / "log.csv", column).at(0));
   }
+  fs::remove_all(a);
+  fs::remove_all(b);
+  return {p, q};
+}
+
+// The low band's precision term (low_band_weight) adds its weighted value on the fine output in
+// the same way as an auxiliary loss (below): a mean distance in canonical units, in (0, 1] at
+// step 1. The band is the whole height here: an untrained network's points gather about the
+// centre, above the wheels' band.
+TEST(Trainer, TheLowBandTermAddsItsTermToTheTotal) {
+  const auto [p, q] = firstStepBeside("band", [](TrainConfig& c) {
+    c.low_band_weight = 1.0;
+    c.low_band = 1.0;
+  });
+  EXPECT_NEAR(q[2], p[2], 1e-6 * std::abs(p[2])) << "the same batch and network";
+  const double added = q[1] - p[1];
+  EXPECT_GT(added, 0.0);
+  EXPECT_LE(added, 1.0);
+}
+
+// An auxiliary loss (aux_loss, aux_weight) adds its weighted value on the fine output: at step 1
+// (same seed, so the same batch and the same initial network) the totals differ by exactly
+// that, DCD's mean in (0, 1], while the coarse and fine terms are the same.
+TEST(Trainer, AnAuxiliaryLossAddsItsTermToTheTotal) {
+  const auto [p, q] = firstStepBeside("aux", [](TrainConfig& c) {
+    c.aux_loss.name = "dcd";
+    c.aux_weight = 1.0;
+  });
   EXPECT_NEAR(q[2], p[2], 1e-6 * std::abs(p[2])) << "coarse term";
   EXPECT_NEAR(q[3], p[3], 1e-6 * std::abs(p[3])) << "fine term";
   EXPECT_GT(q[1] - p[1], 0.0) << "the DCD term";
   EXPECT_LE(q[1] - p[1], 1.0 + 1e-6);
-  fs::remove_all(a);
-  fs::remove_all(b);
 }
 
+/// A training config of `dataset`, `out_dir` and `keys` must be refused with `fragment` in the
+/// message.
 void expectConfigError(const std::string& keys, const std::string& fragment) {
   const fs::path yaml = fs::temp_directory_path() / "lc_train_bad.yaml";
   std::ofstream(yaml) << "dataset: x\nout_dir: y\n" << keys;
