@@ -439,11 +439,13 @@ TEST(ModelFiles, SaveLoadRoundTripGivesIdenticalOutputs) {
   ModelManifest manifest;
   manifest.loss_name = "landau";
   manifest.loss_params = {{"offset", "mode"}};
+  manifest.loss_terms = {{"low_band", "weight 0.5, band 0.1, two-sided"}};
   manifest.metrics = {{"val_cd_l1_x1e3", 12.5}};
   const std::string path = (dir / "m.pt").string();
   saveNetwork(net, manifest, path);
   const auto completer = Completer::load({path, 1, true, {}});
   EXPECT_EQ(completer->manifest().loss_name, "landau");
+  EXPECT_EQ(completer->manifest().loss_terms, manifest.loss_terms);
   EXPECT_EQ(completer->manifest().network.outputPoints(), 2048);
   std::mt19937 rng(test::testSeed(4));
   const PointCloud input = test::randomCloud(rng, 300, 0.4);

@@ -680,10 +680,16 @@ TEST(Trainer, ABoxInputNetworkLearnsFromEachViewsBox) {
   fs::remove_all(out);
 }
 
-/// Step 1's log row (step, total, coarse and fine terms) of a one-step run of smallConfig and of
-/// the same run changed by `change`: the same seed, so the same batch and initial network.
-std::pair<std::vector<double>, std::vector<double>> firstStepBeside(
-    const std::string& name, const std::function<void(TrainConfig&)>& change) {
+/// Step 1's log rows (step, total, coarse and fine terms) and the manifests' added loss terms of
+/// a one-step run of smallConfig and of the same run changed by `change`: the same seed, so the
+/// same batch and initial network.
+struct FirstSteps {
+  std::vector<double> plain, changed;
+  std::map<std::string, std::string> plain_terms, changed_terms;
+};
+
+FirstSteps firstStepBeside(const std::string& name,
+                           const std::function<void(TrainConfig&)>& change) {
   const fs::path a = test::tempDir("lc_train_no" + name + "_"),
                  b = test::tempDir("lc_train_" + name + "_");
   TrainConfig plain = smallConfig(a.string());
@@ -693,39 +699,52 @@ std::pair<std::vector<double>, std::vector<double>> firstStepBeside(
   change(changed);
   train(plain, false);
   train(changed, false);
-  std::vector<double> p, q;
+  FirstSteps steps;
   for (int column : {0, 1, 2, 3}) {
-    p.push_back(logColumn(a / "log.csv", column).at(0));
-    q.push_back(logColumn(b / "log.csv", column).at(0));
+    steps.plain.push_back(logColumn(a / "log.csv", column).at(0));
+    steps.changed.push_back(logColumn(b / "log.csv", column).at(0));
   }
+  steps.plain_terms = ModelManifest::load((a / "model.yaml").string()).loss_terms;
+  steps.changed_terms = ModelManifest::load((b / "model.yaml").string()).loss_terms;
   fs::remove_all(a);
   fs::remove_all(b);
-  return {p, q};
+  return steps;
 }
 
 // The low band's precision term (low_band_weight) adds its weighted value on the fine output in
 // the same way as an auxiliary loss (below): a mean distance in canonical units, in (0, 1] at
 // step 1. The band is the whole height here: an untrained network's points gather about the
-// centre, above the wheels' band.
+// centre, above the wheels' band. The manifest records the term (and none without it).
 TEST(Trainer, TheLowBandTermAddsItsTermToTheTotal) {
-  const auto [p, q] = firstStepBeside("band", [](TrainConfig& c) {
+  const FirstSteps s = firstStepBeside("band", [](TrainConfig& c) {
     c.low_band_weight = 1.0;
     c.low_band = 1.0;
   });
+  const auto &p = s.plain, &q = s.changed;
   EXPECT_NEAR(q[2], p[2], 1e-6 * std::abs(p[2])) << "the same batch and network";
   const double added = q[1] - p[1];
   EXPECT_GT(added, 0.0);
   EXPECT_LE(added, 1.0);
+  EXPECT_TRUE(s.plain_terms.empty());
+  EXPECT_EQ(s.changed_terms,
+            (std::map<std::string, std::string>{{"low_band", "weight 1, band 1, precision half"}}));
+  const FirstSteps both = firstStepBeside("band2", [](TrainConfig& c) {
+    c.low_band_weight = 0.5;
+    c.low_band_two_sided = true;
+  });
+  EXPECT_EQ(both.changed_terms.at("low_band"), "weight 0.5, band 0.1, two-sided");
 }
 
 // An auxiliary loss (aux_loss, aux_weight) adds its weighted value on the fine output: at step 1
 // (same seed, so the same batch and the same initial network) the totals differ by exactly
 // that, DCD's mean in (0, 1], while the coarse and fine terms are the same.
 TEST(Trainer, AnAuxiliaryLossAddsItsTermToTheTotal) {
-  const auto [p, q] = firstStepBeside("aux", [](TrainConfig& c) {
+  const FirstSteps s = firstStepBeside("aux", [](TrainConfig& c) {
     c.aux_loss.name = "dcd";
     c.aux_weight = 1.0;
   });
+  const auto &p = s.plain, &q = s.changed;
+  EXPECT_EQ(s.changed_terms, (std::map<std::string, std::string>{{"aux", "dcd, weight 1"}}));
   EXPECT_NEAR(q[2], p[2], 1e-6 * std::abs(p[2])) << "coarse term";
   EXPECT_NEAR(q[3], p[3], 1e-6 * std::abs(p[3])) << "fine term";
   EXPECT_GT(q[1] - p[1], 0.0) << "the DCD term";

@@ -278,6 +278,10 @@ ModelManifest ModelManifest::load(const std::string& path) {
         for (const auto& kv : t["loss"]["params"])
           m.loss_params[kv.first.as<std::string>()] = kv.second.as<std::string>();
       }
+      if (t["loss"] && t["loss"]["terms"]) {
+        for (const auto& kv : t["loss"]["terms"])
+          m.loss_terms[kv.first.as<std::string>()] = kv.second.as<std::string>();
+      }
       if (t["dataset"])
         m.dataset = t["dataset"].as<std::string>();
       if (t["split"])
@@ -335,7 +339,14 @@ void ModelManifest::save(const std::string& path) const {
   y << YAML::Key << "params" << YAML::Value << YAML::BeginMap;
   for (const auto& [k, v] : loss_params)
     y << YAML::Key << k << YAML::Value << v;
-  y << YAML::EndMap << YAML::EndMap;
+  y << YAML::EndMap;
+  if (!loss_terms.empty()) {
+    y << YAML::Key << "terms" << YAML::Value << YAML::BeginMap;
+    for (const auto& [k, v] : loss_terms)
+      y << YAML::Key << k << YAML::Value << v;
+    y << YAML::EndMap;
+  }
+  y << YAML::EndMap;
   y << YAML::Key << "dataset" << YAML::Value << dataset;
   y << YAML::Key << "split" << YAML::Value << split;
   y << YAML::Key << "steps" << YAML::Value << steps;

@@ -520,6 +520,26 @@ long long initLineageSteps(const std::string& init_model) {
   }
 }
 
+/// The terms TrainConfig adds to the loss, as the manifest records them (ModelManifest::
+/// loss_terms), so that a model's manifest says what it was trained with beyond its loss.
+std::map<std::string, std::string> addedLossTerms(const TrainConfig& config) {
+  std::map<std::string, std::string> terms;
+  const auto text = [](const auto&... parts) {
+    std::ostringstream out;
+    (out << ... << parts);
+    return out.str();
+  };
+  if (config.repulsion_weight > 0)
+    terms["repulsion"] =
+        text("weight ", config.repulsion_weight, ", radius ", config.repulsion_radius);
+  if (config.aux_weight > 0)
+    terms["aux"] = text(config.aux_loss.name, ", weight ", config.aux_weight);
+  if (config.low_band_weight > 0)
+    terms["low_band"] = text("weight ", config.low_band_weight, ", band ", config.low_band,
+                             config.low_band_two_sided ? ", two-sided" : ", precision half");
+  return terms;
+}
+
 void saveModel(const TrainConfig& config, const TrainProgress& p, TrainResult& result,
                TrainingRun& run, int world_size) {
   const fs::path out(config.out_dir);
@@ -528,6 +548,7 @@ void saveModel(const TrainConfig& config, const TrainProgress& p, TrainResult& r
   ModelManifest manifest;
   manifest.loss_name = config.loss.name;
   manifest.loss_params = makeLoss(config.loss)->parameters();
+  manifest.loss_terms = addedLossTerms(config);
   manifest.dataset = config.dataset;
   manifest.init_model = config.init_model;
   manifest.init_steps = initLineageSteps(config.init_model);

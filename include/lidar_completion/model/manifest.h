@@ -106,6 +106,10 @@ struct ModelManifest {
   // How it was trained.
   std::string loss_name;
   std::map<std::string, std::string> loss_params;
+  /// Terms added to the loss in training (TrainConfig's repulsion, aux and low-band terms), by
+  /// name, each with its settings as text (e.g. low_band: "weight 0.5, band 0.1, two-sided");
+  /// empty: none (every model before session 36, and any trained without them).
+  std::map<std::string, std::string> loss_terms;
   std::string dataset, split = "train";
   long long steps = 0;  ///< this run's steps (a fine-tune's: past its init_model)
   long long seed = 0;
