@@ -1,9 +1,9 @@
-# Session 33: session 31's control fine-tune (the shipped model, 4,000 steps at 1e-4, 39 snapshots
-# averaged, single views) on the set with trigger-rally-data's three cars; seed 1.
-# Rule: docs/results/s33/trigger_rule.md. Run: docs/results/s33/chain_tr.sh.
+# Session 36, candidate P of docs/results/s36/band_from_parent/rule.md: session 33's shipped recipe
+# (models/online_landau.train.yaml) from the weights it started from, with W3's band term; seed 1.
+# The parent: git show bbf6fd8:models/online_landau.{pt,yaml} > runs/s36/parent/ (run.sh does it).
 dataset: data/cars_splice_ufo_tr
-out_dir: runs/s33/finetune_tr_seed1
-init_model: models/online_landau.pt
+out_dir: runs/s36/band_p_seed1
+init_model: runs/s36/parent/online_landau.pt
 network: {architecture: seeded, coarse_points: 384, input_seeds: 64, grid_size: 2, grid_scale: 0.015,
           mirror_encoder: true}
 loss: {name: landau}
@@ -25,3 +25,5 @@ average_learning_rate: 1.0e-4
 seed: 1
 num_threads: 1
 training_matmul_dtype: float32
+low_band_weight: 0.5  # W3's term: both halves of CD-L1 in the low band (losses/low_band.h)
+low_band_two_sided: true

@@ -22,17 +22,19 @@ network:
   output_points: 2048
 frame: pcn_canonical
 weights_file: online_landau.pt
-weights_sha256: 99a1edfae2712618615261fbd0ecca7fda379874e2b345207ac45b9aafac40ad
+weights_sha256: 8030783159d4b36f2f5a8a43e8b4bbf80a6c8b73d7fa162ad253093878a16d74
 libtorch_version: 1.13.0
 training:
   loss:
     name: landau
     params:
       offset: mode
+    terms:
+      low_band: weight 0.5, band 0.1, two-sided
   dataset: data/cars_splice_ufo_tr
   split: train
   steps: 4000
-  init_model: models/online_landau.pt as shipped before (weights sha256 b8da35eb2fcb201d)
+  init_model: models/online_landau.pt as shipped in bbf6fd8 (weights sha256 b8da35eb2fcb201d)
   init_steps: 24000
   seed: 1
   batch_size: 16
@@ -40,6 +42,6 @@ training:
   matmul_dtype: float32
 metrics:
   averaged_snapshots: 39
-  seconds_per_step: 0.24033934900000001
-  val_cd_l1_x1e3_best: 14.959705472333127
-  val_cd_l1_x1e3_final: 14.959705472333127
+  seconds_per_step: 0.26125494900000001
+  val_cd_l1_x1e3_best: 14.825587135512453
+  val_cd_l1_x1e3_final: 14.825587135512453
