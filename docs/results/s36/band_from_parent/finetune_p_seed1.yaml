@@ -1,5 +1,5 @@
 # Session 36, candidate P of docs/results/s36/band_from_parent/rule.md: session 33's shipped recipe
-# (models/online_landau.train.yaml) from the weights it started from, with W3's band term; seed 1.
+# (git show a9b5517:models/online_landau.train.yaml) from the weights it started from, with W3's band term; seed 1.
 # The parent: git show bbf6fd8:models/online_landau.{pt,yaml} > runs/s36/parent/ (run.sh does it).
 dataset: data/cars_splice_ufo_tr
 out_dir: runs/s36/band_p_seed1
