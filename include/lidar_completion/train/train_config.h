@@ -44,9 +44,10 @@ struct TrainConfig {
   /// the total; aux_weight 0 = off (the default: every shipped model trained without it).
   LossSpec aux_loss{"dcd", {}, Reduction::mean};
   double aux_weight = 0.0;
-  /// Weight of the low band's precision term on the fine output (losses/low_band.h: the wheels'
-  /// band, `low_band` of the canonical height above the truth's lowest point), added to the
-  /// total; 0 = off (the default; the shipped online_landau.pt used 0.5, two-sided, session 36).
+  /// Weight of the low band's term on the fine output (losses/low_band.h: the wheels' band,
+  /// `low_band` of the canonical height above the truth's lowest point; its precision half, or
+  /// both halves with low_band_two_sided), added to the total; 0 = off (the default; the shipped
+  /// online_landau.pt used 0.5, two-sided, session 36).
   double low_band_weight = 0.0;
   double low_band = 0.1;
   /// Both halves of CD-L1 in the band (lowBandChamferLoss) instead of its precision half alone.
