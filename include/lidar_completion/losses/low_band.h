@@ -2,8 +2,9 @@
 /// A training term for the wheels: completions draw a smooth low side where the truth has rims
 /// and wheel-arch gaps, so the share of their points near the truth is lower in the truth's low
 /// band than elsewhere (docs/RESULTS.md, "Measuring the wheels": 0.69 against 0.81 on dense
-/// views). This is the precision half of CD-L1 restricted to the predicted points in that band
-/// (core/metrics.h lowBandTop: canonical y at most the truth's lowest + `band`).
+/// views). lowBandPrecisionLoss is the precision half of CD-L1 restricted to the predicted points
+/// in that band (core/metrics.h lowBandTop: canonical y at most the truth's lowest + `band`);
+/// lowBandChamferLoss adds the truth's band points' half.
 
 #include <ATen/core/Tensor.h>
 

@@ -3,9 +3,10 @@
 (objects.csv of `lidar_completion eval`, the same views), paired by view, B - A: CD-L1, F1 and
 precision over every view; low-band precision, precision, low_kept and kept over the dense views
 (the input covers at least 15% of the truth's low band). Bootstrap over views, as
-scripts/paired_stats.py does.
+scripts/paired_stats.py does. A and B may each be several files joined by commas, one per
+training seed: they are pooled as one sample, the k-th file of A paired with the k-th of B.
 
-Usage: wheels_paired.py A.csv B.csv [--dense 0.15]"""
+Usage: wheels_paired.py A.csv[,A2.csv...] B.csv[,B2.csv...] [--dense 0.15]"""
 import argparse
 import csv
 import os
@@ -15,9 +16,17 @@ sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "..", "..
 from paired_stats import bootstrap_ci, wilcoxon_signed_rank  # noqa: E402
 
 
-def rows(path):
-    with open(path, newline="") as f:
-        return {(r["set"], r["name"]): r for r in csv.DictReader(f)}
+def rows(paths):
+    """The rows of comma-joined files by (set, name); with several files each name gets "#k"
+    (k = 1, 2, ...: the file's place), so that two seeds' views stay apart."""
+    files = paths.split(",")
+    out = {}
+    for k, path in enumerate(files, 1):
+        suffix = f"#{k}" if len(files) > 1 else ""
+        with open(path, newline="") as f:
+            for r in csv.DictReader(f):
+                out[(r["set"], r["name"] + suffix)] = r
+    return out
 
 
 def table(a, b, keys, metrics, label):
@@ -39,6 +48,8 @@ def main():
     ap.add_argument("b")
     ap.add_argument("--dense", type=float, default=0.15)
     args = ap.parse_args()
+    if args.a.count(",") != args.b.count(","):
+        sys.exit("wheels_paired.py: A and B must list as many files (one per seed)")
     a, b = rows(args.a), rows(args.b)
     keys = sorted(k for k in a if k in b)
     dense = [k for k in keys if a[k].get("low_recall_input") and float(a[k]["low_recall_input"]) >= args.dense]

@@ -3,52 +3,20 @@
 # evaluates P's test views first, then the guard's table). The controls: session 33's rows when
 # reproduction.txt says the rerun is bit-identical, else the reruns' own rows.
 cd "$(dirname "$0")/../../../.."
-export OPENBLAS_THREAD_TIMEOUT=12 OMP_WAIT_POLICY=PASSIVE
-B=build/devel/lib/lidar_completion/lidar_completion
 D=docs/results/s36/band_from_parent
-R=$D/rows
+source docs/results/s36/band_lib.sh
 set=${1:-val}
 prefix=val14_visible_raw
 [ "$set" = test ] && prefix=alltest_visible
-if grep -q bit-identical $D/reproduction.txt; then
-  for s in 1 2; do cp docs/results/s33/rows/${prefix}_t$s.csv $R/${prefix}_control_seed$s.csv; done
-elif [ "$set" = val ]; then
-  for s in 1 2; do cp $R/${prefix}_c_seed$s.csv $R/${prefix}_control_seed$s.csv; done
+control=docs/results/s33/rows/${prefix}_t1.csv,docs/results/s33/rows/${prefix}_t2.csv
+arms="p_seed1 p_seed2"
+if ! grep -q bit-identical $D/reproduction.txt; then
+  control=$R/${prefix}_c_seed1.csv,$R/${prefix}_c_seed2.csv
+  arms="$arms c_seed1 c_seed2"
 fi
-test_rows() {  # all 576 test views, visible surface, projected (as the node publishes)
-  [ -f eval/s36/alltest_visible_$1/objects.csv ] ||
-    $B eval --threads 1 --model runs/s36/band_$1/model.pt --data data/cars \
-      --complete-surface visible --out eval/s36/alltest_visible_$1 > /dev/null || return 1
-  cp eval/s36/alltest_visible_$1/objects.csv $R/alltest_visible_$1.csv
-}
 if [ "$set" = test ]; then
-  arms="p_seed1 p_seed2"
-  grep -q bit-identical $D/reproduction.txt || arms="$arms c_seed1 c_seed2"
   for a in $arms; do test_rows $a & done
   wait
-  grep -q bit-identical $D/reproduction.txt ||
-    for s in 1 2; do cp $R/${prefix}_c_seed$s.csv $R/${prefix}_control_seed$s.csv; done
 fi
-# Two seeds as one paired sample: each seed's view names get the seed appended.
-python3 - "$R" "$prefix" <<'PY'
-import csv, sys
-R, prefix = sys.argv[1], sys.argv[2]
-for arm in ("p", "control"):
-    rows = []
-    for seed in ("1", "2"):
-        for r in csv.DictReader(open(f"{R}/{prefix}_{arm}_seed{seed}.csv")):
-            r["name"] = r["name"] + "#" + seed
-            rows.append(r)
-    with open(f"{R}/{prefix}_{arm}_2seeds.csv", "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
-        w.writeheader()
-        w.writerows(rows)
-PY
-{
-  echo "# rule.md on the $set views: P against its control, both seeds pooled; then each seed"
-  python3 docs/results/s35/wheels/wheels_paired.py $R/${prefix}_control_2seeds.csv $R/${prefix}_p_2seeds.csv
-  for s in 1 2; do
-    python3 docs/results/s35/wheels/wheels_paired.py $R/${prefix}_control_seed$s.csv $R/${prefix}_p_seed$s.csv
-  done
-} > $D/decision_$set.md
-cat $D/decision_$set.md
+seed_tables "rule.md on the $set views: P against its control, both seeds pooled; then each seed" \
+  $D/decision_$set.md $control $R/${prefix}_p_seed1.csv,$R/${prefix}_p_seed2.csv

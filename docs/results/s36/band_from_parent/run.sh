@@ -2,22 +2,13 @@
 # Session 36: candidate P of rule.md (both seeds) and seed 1's control rerun, one thread each,
 # then the validation rows; resumable: rerun it. The rule's tables: decide.sh.
 cd "$(dirname "$0")/../../../.."
-export OPENBLAS_THREAD_TIMEOUT=12 OMP_WAIT_POLICY=PASSIVE THREADS=1 EVAL_ROOT=eval/s36
-B=build/devel/lib/lidar_completion/lidar_completion
 D=docs/results/s36/band_from_parent
-mkdir -p runs/s36/parent eval/s36
-for ext in pt yaml; do
-  [ -f runs/s36/parent/online_landau.$ext ] ||
-    git show bbf6fd8:models/online_landau.$ext > runs/s36/parent/online_landau.$ext || exit 1
-done
-train() { $B train --config $D/finetune_$1.yaml --resume >> runs/s36/band_$1.log 2>&1; }
-val_rows() {
-  [ -f eval/s36/val14_visible_raw_$1/objects.csv ] ||
-    scripts/eval_sets runs/s36/band_$1/model.pt $1 val || return 1
-  cp eval/s36/val14_visible_raw_$1/objects.csv $D/rows/val14_visible_raw_$1.csv
-}
+source docs/results/s36/band_lib.sh
+fetch_parent bbf6fd8 online_landau runs/s36/parent || exit 1
 train p_seed1 & train c_seed1 & wait
-if cmp -s runs/s36/band_c_seed1/model.pt models/online_landau.pt; then
+# Session 33's shipped model (a9b5517's models/online_landau.pt), which seed 1's control reruns.
+shipped33=99a1edfae2712618615261fbd0ecca7fda379874e2b345207ac45b9aafac40ad
+if [ "$(sha256sum < runs/s36/band_c_seed1/model.pt | cut -c1-64)" = $shipped33 ]; then
   echo "control seed 1 rerun: bit-identical to the shipped model" | tee $D/reproduction.txt
   train p_seed2 & val_rows p_seed1 & wait
   val_rows p_seed2

@@ -1,0 +1,46 @@
+# Session 36: what the band candidates' scripts (band_*/run.sh and decide.sh) share. Source it
+# from the repository root after setting D to the candidate's folder.
+export OPENBLAS_THREAD_TIMEOUT=12 OMP_WAIT_POLICY=PASSIVE THREADS=1 EVAL_ROOT=eval/s36
+B=build/devel/lib/lidar_completion/lidar_completion
+R=$D/rows
+mkdir -p $R eval/s36
+
+# fetch_parent COMMIT NAME DIR: models/NAME.{pt,yaml} as of COMMIT into DIR (once).
+fetch_parent() {
+  mkdir -p "$3"
+  for ext in pt yaml; do
+    [ -f "$3/$2.$ext" ] || git show "$1:models/$2.$ext" > "$3/$2.$ext" || return 1
+  done
+}
+
+# train ARM: $D/finetune_ARM.yaml, resumable, logged to runs/s36/band_ARM.log.
+train() { $B train --config $D/finetune_$1.yaml --resume >> runs/s36/band_$1.log 2>&1; }
+
+# val_rows ARM [MODEL]: the 14 validation meshes' rows (scripts/eval_sets val) into $R.
+val_rows() {
+  [ -f eval/s36/val14_visible_raw_$1/objects.csv ] ||
+    scripts/eval_sets "${2:-runs/s36/band_$1/model.pt}" $1 val > /dev/null || return 1
+  cp eval/s36/val14_visible_raw_$1/objects.csv $R/val14_visible_raw_$1.csv
+}
+
+# test_rows ARM: all 576 test views, visible surface, projected (as the node publishes), into $R.
+test_rows() {
+  [ -f eval/s36/alltest_visible_$1/objects.csv ] ||
+    $B eval --threads 1 --model runs/s36/band_$1/model.pt --data data/cars \
+      --complete-surface visible --out eval/s36/alltest_visible_$1 > /dev/null 2>&1 || return 1
+  cp eval/s36/alltest_visible_$1/objects.csv $R/alltest_visible_$1.csv
+}
+
+# seed_tables TITLE OUT A1,A2 B1,B2: wheels_paired.py's table of both seeds pooled, then each
+# seed's, written to OUT and shown.
+seed_tables() {
+  local a b
+  {
+    echo "# $1"
+    python3 docs/results/s35/wheels/wheels_paired.py "$3" "$4"
+    paste -d' ' <(tr , '\n' <<< "$3") <(tr , '\n' <<< "$4") | while read -r a b; do
+      python3 docs/results/s35/wheels/wheels_paired.py "$a" "$b"
+    done
+  } > "$2"
+  cat "$2"
+}
