@@ -1,7 +1,7 @@
 // Training's added terms: the repulsion term (losses/repulsion.h: a hand-computed value, its
 // gradient against finite differences and its direction, spaced points untouched, bad input) and
-// the low band's precision term (losses/low_band.h: a hand-computed value, only band points
-// pulled, bad input).
+// the low band's terms (losses/low_band.h: hand-computed values, only band points pulled, the
+// miss term's hits left alone, bad input).
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
@@ -120,6 +120,30 @@ TEST(LowBand, TheTwoSidedTermAlsoAsksForTheBandToBeDrawn) {
   loss.backward();
   EXPECT_GT(pred.grad()[0][0][1].item<double>(), 0) << "descent moves the point down to the floor";
   EXPECT_THROW(lowBandChamferLoss(pred, gt, 2.0), std::invalid_argument);
+}
+
+TEST(LowBand, TheMissTermPullsOnlyPointsBeyondItsMargin) {
+  const torch::Tensor gt =
+      torch::tensor({0.0, 0.0, 0.0, 0.0, 1.0, 0.0}, torch::kDouble).reshape({1, 2, 3});
+  // In the band: a hit 0.01 from the floor point and a miss 0.3 from it; above it: a far point.
+  torch::Tensor pred = torch::tensor({0.01, 0.0, 0.0, 0.0, 0.0, 0.3, 0.0, 0.5, 0.6}, torch::kDouble)
+                           .reshape({1, 3, 3})
+                           .requires_grad_(true);
+  const torch::Tensor loss = lowBandMissLoss(pred, gt, 0.1, 0.02);
+  EXPECT_NEAR(loss.item<double>(), (0.0 + (0.3 - 0.02)) / 2, 1e-9);
+  loss.backward();
+  const torch::Tensor g = pred.grad();
+  EXPECT_EQ(g[0][0].abs().sum().item<double>(), 0) << "a hit within the margin is not pulled";
+  EXPECT_GT(g[0][1][2].item<double>(), 0) << "descent moves the miss towards the floor";
+  EXPECT_EQ(g[0][2].abs().sum().item<double>(), 0) << "a point above the band is not pulled";
+  // Margin 0 is the precision half itself.
+  EXPECT_NEAR(lowBandMissLoss(pred, gt, 0.1, 0.0).item<double>(),
+              lowBandPrecisionLoss(pred, gt, 0.1).item<double>(), 1e-12);
+  EXPECT_THROW(lowBandMissLoss(pred, gt, 0.1, -0.01), std::invalid_argument);
+  EXPECT_THROW(lowBandMissLoss(pred, gt, 0.1, 1.0), std::invalid_argument);
+  EXPECT_THROW(lowBandMissLoss(pred, gt, 0.0, 0.02), std::invalid_argument);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(lowBandMissLoss(pred, gt, 0.1, nan), std::invalid_argument);
 }
 
 }  // namespace

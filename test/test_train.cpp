@@ -735,6 +735,24 @@ TEST(Trainer, TheLowBandTermAddsItsTermToTheTotal) {
   EXPECT_EQ(both.changed_terms.at("low_band"), "weight 0.5, band 0.1, two-sided");
 }
 
+// The band's miss term (low_band_miss_weight) is added the same way: a non-negative excess over
+// the margin, at most the precision half's mean distance (here with margin 0 it is that mean),
+// and it is named in the manifest with its margin.
+TEST(Trainer, TheLowBandMissTermAddsItsTermToTheTotal) {
+  const FirstSteps s = firstStepBeside("miss", [](TrainConfig& c) {
+    c.low_band_miss_weight = 1.0;
+    c.low_band_miss_margin = 0.0;
+    c.low_band = 1.0;
+  });
+  const auto &p = s.plain, &q = s.changed;
+  EXPECT_NEAR(q[2], p[2], 1e-6 * std::abs(p[2])) << "the same batch and network";
+  const double added = q[1] - p[1];
+  EXPECT_GT(added, 0.0);
+  EXPECT_LE(added, 1.0);
+  EXPECT_EQ(s.changed_terms,
+            (std::map<std::string, std::string>{{"low_band_miss", "weight 1, band 1, margin 0"}}));
+}
+
 // An auxiliary loss (aux_loss, aux_weight) adds its weighted value on the fine output: at step 1
 // (same seed, so the same batch and the same initial network) the totals differ by exactly
 // that, DCD's mean in (0, 1], while the coarse and fine terms are the same.
@@ -800,6 +818,9 @@ TEST(Trainer, NanStopsWithAClearMessageAndBadConfigsAreRejected) {
   expectConfigError("low_band_weight: -1\n", "low_band_weight must be finite and >= 0");
   expectConfigError("low_band: 0\n", "low_band must be in (0, 1]");
   expectConfigError("low_band_two_sided: maybe\n", "low_band_two_sided");
+  expectConfigError("low_band_miss_weight: -0.5\n", "low_band_miss_weight must be finite and >= 0");
+  expectConfigError("low_band_miss_margin: 1\n", "low_band_miss_margin must be in [0, 1)");
+  expectConfigError("low_band_miss_margin: .nan\n", "low_band_miss_margin must be in [0, 1)");
   expectConfigError("weight_decay: -0.1\n", "weight_decay must be finite, >= 0");
   expectConfigError("weight_decay: .nan\n", "weight_decay must be finite, >= 0");
   expectConfigError("weight_decay: 5000\n", "below 1 / learning_rate");

@@ -55,4 +55,17 @@ at::Tensor lowBandChamferLoss(const at::Tensor& pred, const at::Tensor& gt, doub
   return ((precision + coverage) / 2).mean();
 }
 
+at::Tensor lowBandMissLoss(const at::Tensor& pred, const at::Tensor& gt, double band, double margin,
+                           const ChamferOptions& options) {
+  checkBand(band);
+  if (!(margin >= 0 && margin < 1))
+    throw std::invalid_argument("low band miss margin must be in [0, 1), got " +
+                                std::to_string(margin));
+  ChamferOptions one_sided = options;
+  one_sided.both_directions = false;
+  const NearestPairs pairs = nearestPairs(pred, gt, one_sided);
+  const torch::Tensor excess = (pairs.pred_to_gt_squared.sqrt() - margin).clamp_min(0);
+  return bandMean(excess, pred, bandTop(gt, band), pairs.pred_mask).mean();
+}
+
 }  // namespace lidar_completion

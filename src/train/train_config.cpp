@@ -88,6 +88,11 @@ void TrainConfig::validate() const {
     fail("low_band_weight must be finite and >= 0, got " + std::to_string(low_band_weight));
   if (!(low_band > 0 && low_band <= 1))
     fail("low_band must be in (0, 1], got " + std::to_string(low_band));
+  if (!(low_band_miss_weight >= 0) || !std::isfinite(low_band_miss_weight))
+    fail("low_band_miss_weight must be finite and >= 0, got " +
+         std::to_string(low_band_miss_weight));
+  if (!(low_band_miss_margin >= 0 && low_band_miss_margin < 1))
+    fail("low_band_miss_margin must be in [0, 1), got " + std::to_string(low_band_miss_margin));
   try {
     makeLoss(aux_loss);
   } catch (const std::exception& e) {
@@ -126,6 +131,8 @@ const std::map<std::string, KeyReader>& trainKeys() {
       {"low_band_weight", field(&TrainConfig::low_band_weight)},
       {"low_band", field(&TrainConfig::low_band)},
       {"low_band_two_sided", field(&TrainConfig::low_band_two_sided)},
+      {"low_band_miss_weight", field(&TrainConfig::low_band_miss_weight)},
+      {"low_band_miss_margin", field(&TrainConfig::low_band_miss_margin)},
       {"batch_size", field(&TrainConfig::batch_size)},
       {"steps", field(&TrainConfig::steps)},
       {"learning_rate", field(&TrainConfig::learning_rate)},

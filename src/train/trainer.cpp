@@ -303,6 +303,11 @@ StepTimes TrainingRun::step(long long step, TrainProgress& p) {
     total =
         total + config_.low_band_weight * term(output.fine, batch.gt, config_.low_band, chamfer_);
   }
+  if (config_.low_band_miss_weight > 0) {
+    total = total +
+            config_.low_band_miss_weight * lowBandMissLoss(output.fine, batch.gt, config_.low_band,
+                                                           config_.low_band_miss_margin, chamfer_);
+  }
   total = config_.loss_scale * total;
   const double value = total.item<double>();
   if (!std::isfinite(value)) {
@@ -537,6 +542,9 @@ std::map<std::string, std::string> addedLossTerms(const TrainConfig& config) {
   if (config.low_band_weight > 0)
     terms["low_band"] = text("weight ", config.low_band_weight, ", band ", config.low_band,
                              config.low_band_two_sided ? ", two-sided" : ", precision half");
+  if (config.low_band_miss_weight > 0)
+    terms["low_band_miss"] = text("weight ", config.low_band_miss_weight, ", band ",
+                                  config.low_band, ", margin ", config.low_band_miss_margin);
   return terms;
 }
 

@@ -1,9 +1,11 @@
 # Session 36: what the band candidates' scripts (band_*/run.sh and decide.sh) share. Source it
-# from the repository root after setting D to the candidate's folder.
-export OPENBLAS_THREAD_TIMEOUT=12 OMP_WAIT_POLICY=PASSIVE THREADS=1 EVAL_ROOT=eval/s36
+# from the repository root after setting D to the candidate's folder (and S to the session's
+# runs/ and eval/ folder name when it is not s36: session 37 reuses it).
+S=${S:-s36}
+export OPENBLAS_THREAD_TIMEOUT=12 OMP_WAIT_POLICY=PASSIVE THREADS=1 EVAL_ROOT=eval/$S
 B=build/devel/lib/lidar_completion/lidar_completion
 R=$D/rows
-mkdir -p $R eval/s36
+mkdir -p $R eval/$S
 
 # fetch_parent COMMIT NAME DIR: models/NAME.{pt,yaml} as of COMMIT into DIR (once).
 fetch_parent() {
@@ -13,22 +15,22 @@ fetch_parent() {
   done
 }
 
-# train ARM: $D/finetune_ARM.yaml, resumable, logged to runs/s36/band_ARM.log.
-train() { $B train --config $D/finetune_$1.yaml --resume >> runs/s36/band_$1.log 2>&1; }
+# train ARM: $D/finetune_ARM.yaml, resumable, logged to runs/$S/band_ARM.log.
+train() { $B train --config $D/finetune_$1.yaml --resume >> runs/$S/band_$1.log 2>&1; }
 
 # val_rows ARM [MODEL]: the 14 validation meshes' rows (scripts/eval_sets val) into $R.
 val_rows() {
-  [ -f eval/s36/val14_visible_raw_$1/objects.csv ] ||
-    scripts/eval_sets "${2:-runs/s36/band_$1/model.pt}" $1 val > /dev/null || return 1
-  cp eval/s36/val14_visible_raw_$1/objects.csv $R/val14_visible_raw_$1.csv
+  [ -f eval/$S/val14_visible_raw_$1/objects.csv ] ||
+    scripts/eval_sets "${2:-runs/$S/band_$1/model.pt}" $1 val > /dev/null || return 1
+  cp eval/$S/val14_visible_raw_$1/objects.csv $R/val14_visible_raw_$1.csv
 }
 
 # test_rows ARM: all 576 test views, visible surface, projected (as the node publishes), into $R.
 test_rows() {
-  [ -f eval/s36/alltest_visible_$1/objects.csv ] ||
-    $B eval --threads 1 --model runs/s36/band_$1/model.pt --data data/cars \
-      --complete-surface visible --out eval/s36/alltest_visible_$1 > /dev/null 2>&1 || return 1
-  cp eval/s36/alltest_visible_$1/objects.csv $R/alltest_visible_$1.csv
+  [ -f eval/$S/alltest_visible_$1/objects.csv ] ||
+    $B eval --threads 1 --model runs/$S/band_$1/model.pt --data data/cars \
+      --complete-surface visible --out eval/$S/alltest_visible_$1 > /dev/null 2>&1 || return 1
+  cp eval/$S/alltest_visible_$1/objects.csv $R/alltest_visible_$1.csv
 }
 
 # seed_tables TITLE OUT A1,A2 B1,B2: wheels_paired.py's table of both seeds pooled, then each

@@ -4,7 +4,8 @@
 /// band than elsewhere (docs/RESULTS.md, "Measuring the wheels": 0.69 against 0.81 on dense
 /// views). lowBandPrecisionLoss is the precision half of CD-L1 restricted to the predicted points
 /// in that band (core/metrics.h lowBandTop: canonical y at most the truth's lowest + `band`);
-/// lowBandChamferLoss adds the truth's band points' half.
+/// lowBandChamferLoss adds the truth's band points' half; lowBandMissLoss pulls only the band's
+/// clear misses (points farther than a margin from the truth), leaving its hits alone.
 
 #include <ATen/core/Tensor.h>
 
@@ -27,5 +28,16 @@ at::Tensor lowBandPrecisionLoss(const at::Tensor& pred, const at::Tensor& gt, do
 /// first cannot be lowered by drawing less there (session 35: the precision term alone did).
 at::Tensor lowBandChamferLoss(const at::Tensor& pred, const at::Tensor& gt, double band,
                               const ChamferOptions& options = {});
+
+/// The band's misses only: per element the mean over its predicted band points of
+/// max(0, d - margin), d the distance to the nearest gt point, then the batch mean. The L1
+/// precision half pulls every band point towards its nearest gt point with the same force, hits
+/// included (session 35: alone it cost +2.04 CD-L1); here a point within `margin` of the truth
+/// feels nothing. Training samples 4,096 of the 16,384 truth points, and a point on the surface
+/// lies a median 0.009 (95th percentile 0.019) from the nearest of them, so a margin of 0.02
+/// leaves the surface's points alone. Throws std::invalid_argument on a band outside (0, 1] or a
+/// margin outside [0, 1); InvalidInput on bad tensors.
+at::Tensor lowBandMissLoss(const at::Tensor& pred, const at::Tensor& gt, double band, double margin,
+                           const ChamferOptions& options = {});
 
 }  // namespace lidar_completion

@@ -52,6 +52,11 @@ struct TrainConfig {
   double low_band = 0.1;
   /// Both halves of CD-L1 in the band (lowBandChamferLoss) instead of its precision half alone.
   bool low_band_two_sided = false;
+  /// Weight of the band's miss term (lowBandMissLoss: only the band's points farther than
+  /// `low_band_miss_margin` from the truth are pulled, in canonical units), added beside
+  /// low_band_weight's term in the same band; 0 = off (the default).
+  double low_band_miss_weight = 0.0;
+  double low_band_miss_margin = 0.02;
   int batch_size = 16;
   long long steps = 2000;
   double learning_rate = 1e-3;
