@@ -1,11 +1,14 @@
 // Experiment probe (session 24; docs/results/s24/test_time_fit_rule.md): how much would fitting the
 // global feature at test time gain? oracle: the global feature fitted to the whole truth (an upper
 // bound of what the decoder can represent); partial: fitted to the input and its mirror image only
-// (what a test time can do).
+// (what a test time can do). Session 37 adds the wheels' band (core/metrics.h lowBandTop): the
+// precision of the output's band points, with and without the fit, and --min-low-input to keep
+// only the views whose input covers that share of the truth's band (the evaluator's dense views).
 #include <torch/torch.h>
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <limits>
 
 #include "lidar_completion/core/metrics.h"
 #include "lidar_completion/core/sampling.h"
@@ -71,14 +74,23 @@ torch::Tensor fitGlobalFeature(lc::CompletionNet& net, const lc::Encoding& enc,
 
 struct Scores {
   lc::ChamferMetrics raw, projected;
+  double low_precision = 0;  ///< of the projected output's points in the truth's band
 };
+
+/// The evaluator's low_precision: the share of `output`'s points in the truth's low band within
+/// 0.01 of the truth; NaN when it has none there.
+double bandPrecision(const lc::PointCloud& output, const lc::PointCloud& truth) {
+  const lc::PointCloud band = lc::pointsBelow(output, lc::lowBandTop(truth));
+  return band.empty() ? std::numeric_limits<double>::quiet_NaN() : lc::coverage(truth, band);
+}
 
 Scores score(const torch::Tensor& fine, const lc::PointCloud& partial,
              const lc::PointCloud& truth) {
   lc::SurfaceProjectionConfig projection;  // the node's default radius, 0.05
   const lc::PointCloud cloud = lc::tensorToCloud(fine);
-  return {lc::chamferMetrics(cloud, truth),
-          lc::chamferMetrics(lc::projectOntoMeasuredSurface(cloud, partial, projection), truth)};
+  const lc::PointCloud projected = lc::projectOntoMeasuredSurface(cloud, partial, projection);
+  return {lc::chamferMetrics(cloud, truth), lc::chamferMetrics(projected, truth),
+          bandPrecision(projected, truth)};
 }
 
 }  // namespace
@@ -87,6 +99,7 @@ int main(int argc, char** argv) {
   CLI::App app{"test-time fit of the global feature: a probe"};
   std::string model, data, split = "val", csv;
   int limit = 64, stride = 1;
+  double min_low_input = 0;
   FitOptions o;
   app.add_option("--model", model)->required();
   app.add_option("--data", data)->required();
@@ -99,6 +112,7 @@ int main(int argc, char** argv) {
   app.add_option("--lambda", o.anchor)->check(CLI::NonNegativeNumber);
   app.add_option("--reverse-weight", o.reverse_weight)->check(CLI::NonNegativeNumber);
   app.add_option("--csv", csv);
+  app.add_option("--min-low-input", min_low_input)->check(CLI::Range(0.0, 1.0));
   CLI11_PARSE(app, argc, argv);
   torch::manual_seed(1);
   at::set_num_threads(1);
@@ -114,15 +128,25 @@ int main(int argc, char** argv) {
     return 1;
   }
   if (out)
-    std::fprintf(out, "i,mesh,points,base_cd,base_proj_cd,fit_cd,fit_proj_cd,base_f1,fit_f1\n");
+    std::fprintf(out,
+                 "i,mesh,points,base_cd,base_proj_cd,fit_cd,fit_proj_cd,base_f1,fit_f1,"
+                 "low_recall_input,base_precision,fit_precision,base_low_precision,"
+                 "fit_low_precision\n");
   double sum_base = 0, sum_fit = 0, sum_base_p = 0, sum_fit_p = 0;
   int n = 0;
   for (std::size_t i = 0; i < reader.samples().size() && n < limit; i += stride, ++n) {
     const lc::PointCloud partial = reader.partial(i), truth = reader.complete(i);
+    const double low_input = lc::coverage(partial, lc::pointsBelow(truth, lc::lowBandTop(truth)));
+    if (low_input < min_low_input) {
+      --n;  // not counted against the limit
+      continue;
+    }
     const torch::Tensor input =
         lc::cloudToTensor(lc::fixedSubset(partial, 2048), true).squeeze(0);  // [N, 3]
     const torch::Tensor lengths = torch::tensor({input.size(0)}, torch::kLong);
-    lc::Encoding enc = net->encodePacked(input, lengths);
+    // The network's own encoding (encodeAndDecode's): a mirror encoder reads the mirror image too.
+    lc::Encoding enc = manifest.network.mirror_encoder ? net->encodeWithMirror(input, lengths)
+                                                       : net->encodePacked(input, lengths);
     enc = {enc.global.detach(), enc.point_features.detach()};
     const Scores base = score(net->decodePacked(enc, input, lengths).fine.detach(), partial, truth);
     const Scores fit = score(
@@ -132,10 +156,12 @@ int main(int argc, char** argv) {
     sum_base_p += base.projected.cd_l1;
     sum_fit_p += fit.projected.cd_l1;
     if (out)
-      std::fprintf(out, "%zu,%s,%zu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n", i,
+      std::fprintf(out, "%zu,%s,%zu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n", i,
                    reader.samples()[i].mesh_id.c_str(), partial.size(), base.raw.cd_l1 * 1e3,
                    base.projected.cd_l1 * 1e3, fit.raw.cd_l1 * 1e3, fit.projected.cd_l1 * 1e3,
-                   base.projected.f_score, fit.projected.f_score);
+                   base.projected.f_score, fit.projected.f_score, low_input,
+                   base.projected.precision, fit.projected.precision, base.low_precision,
+                   fit.low_precision);
   }
   if (out)
     std::fclose(out);
