@@ -37,6 +37,9 @@ def table(a, b, keys, metrics, label):
         lo, hi = bootstrap_ci(diffs)
         _, p = wilcoxon_signed_rank(diffs)
         n = len(pairs)
+        if n == 0:
+            print(f"| {label} | {metric} | 0 | - | - | - | - | - | - |")
+            continue
         print(f"| {label} | {metric} | {n} | {sum(x for x, _ in pairs) / n:.4f} | "
               f"{sum(y for _, y in pairs) / n:.4f} | {sum(diffs) / n:+.4f} | [{lo:+.4f}, {hi:+.4f}] | "
               f"{p:.2g} | {'yes' if not lo <= 0 <= hi else 'no'} |")
@@ -52,7 +55,12 @@ def main():
         sys.exit("wheels_paired.py: A and B must list as many files (one per seed)")
     a, b = rows(args.a), rows(args.b)
     keys = sorted(k for k in a if k in b)
-    dense = [k for k in keys if a[k].get("low_recall_input") and float(a[k]["low_recall_input"]) >= args.dense]
+    # What the input covers is the view's, not the model's: from A's row, or B's where A's rows
+    # predate the column (session 25's).
+    def low_input(k):
+        return a[k].get("low_recall_input") or b[k].get("low_recall_input")
+
+    dense = [k for k in keys if low_input(k) and float(low_input(k)) >= args.dense]
     print(f"\nA = {args.a}, B = {args.b}; B - A paired by view\n")
     print("| views | metric | n | A | B | B - A | 95% CI | Wilcoxon p | called |")
     print("|---|---|---|---|---|---|---|---|---|")
