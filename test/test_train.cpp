@@ -735,9 +735,8 @@ TEST(Trainer, TheLowBandTermAddsItsTermToTheTotal) {
   EXPECT_EQ(both.changed_terms.at("low_band"), "weight 0.5, band 0.1, two-sided");
 }
 
-// The band's miss term (low_band_miss_weight) is added the same way: a non-negative excess over
-// the margin, at most the precision half's mean distance (here with margin 0 it is that mean),
-// and it is named in the manifest with its margin.
+// The band's miss term (low_band_miss_weight) is added the same way: with margin 0 it is the
+// precision half's mean distance, in (0, 1] at step 1; the manifest names it with its margin.
 TEST(Trainer, TheLowBandMissTermAddsItsTermToTheTotal) {
   const FirstSteps s = firstStepBeside("miss", [](TrainConfig& c) {
     c.low_band_miss_weight = 1.0;

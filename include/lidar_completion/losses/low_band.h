@@ -35,8 +35,9 @@ at::Tensor lowBandChamferLoss(const at::Tensor& pred, const at::Tensor& gt, doub
 /// included (session 35: alone it cost +2.04 CD-L1); here a point within `margin` of the truth
 /// feels nothing. Training samples 4,096 of the 16,384 truth points, and a point on the surface
 /// lies a median 0.009 (95th percentile 0.019) from the nearest of them, so a margin of 0.02
-/// leaves the surface's points alone. Throws std::invalid_argument on a band outside (0, 1] or a
-/// margin outside [0, 1); InvalidInput on bad tensors.
+/// leaves the surface's points alone (session 37: weight 0.5 beside the two-sided term bought +0.02
+/// band precision for +0.27 validation CD-L1; not shipped). Throws std::invalid_argument on a band
+/// outside (0, 1] or a margin outside [0, 1); InvalidInput on bad tensors.
 at::Tensor lowBandMissLoss(const at::Tensor& pred, const at::Tensor& gt, double band, double margin,
                            const ChamferOptions& options = {});
 

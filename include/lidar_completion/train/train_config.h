@@ -54,7 +54,8 @@ struct TrainConfig {
   bool low_band_two_sided = false;
   /// Weight of the band's miss term (lowBandMissLoss: only the band's points farther than
   /// `low_band_miss_margin` from the truth are pulled, in canonical units), added beside
-  /// low_band_weight's term in the same band; 0 = off (the default).
+  /// low_band_weight's term in the same band; 0 = off (the default; session 37's 0.5 was not
+  /// shipped: docs/RESULTS.md, "The band's misses alone").
   double low_band_miss_weight = 0.0;
   double low_band_miss_margin = 0.02;
   int batch_size = 16;
