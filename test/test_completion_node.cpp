@@ -54,14 +54,19 @@ void waitFor(std::mutex& m, double seconds, const std::function<bool()>& done) {
   }
 }
 
-/// The node projects onto the measured surface by default: each published completion of one
-/// sweep is what a CompletionPipeline with the node's default settings makes of the same input
-/// (the network is deterministic at one thread, as each of the node's objects runs), and differs
-/// from the network's own points. `offset`: target frame minus sensor frame (a translation here).
-void expectTheDefaultSurfaceProjection(const std::string& model,
-                                       const lidar_completion::SegmentedObjectArray& in,
-                                       const lidar_completion::CompletedObjectArray& out,
-                                       const Eigen::Vector3d& offset) {
+/// The node projects onto the measured surface by default: each published completion is what a
+/// CompletionPipeline with the node's default settings makes of the same input (the network is
+/// deterministic at one thread, as each of the node's objects runs), and differs from the
+/// network's own points. `offset`: target frame minus sensor frame (a translation here). Only
+/// objects completed from their sweep alone are compared, over every sweep the test saw with its
+/// input (the pipeline here has no track memory, and on a loaded machine the first output the
+/// test receives may not be the node's first: a track seen before is completed with its earlier
+/// sweeps, track_accumulation).
+void expectTheDefaultSurfaceProjection(
+    const std::string& model,
+    const std::map<double, lidar_completion::SegmentedObjectArrayConstPtr>& inputs,
+    const std::map<double, lidar_completion::CompletedObjectArrayConstPtr>& outputs,
+    const Eigen::Vector3d& offset) {
   const CompletionNodeConfig defaults;
   ASSERT_TRUE(defaults.surface_projection.enabled());
   CompleterConfig projected_config;
@@ -72,28 +77,39 @@ void expectTheDefaultSurfaceProjection(const std::string& model,
   CompletionPipeline projected(Completer::load(projected_config), nullptr, defaults.pipeline);
   CompletionPipeline raw(Completer::load(raw_config), nullptr, defaults.pipeline);
   std::size_t compared = 0, moved = 0, points = 0;
-  for (const auto& o : out.objects) {
-    const auto input = std::find_if(in.objects.begin(), in.objects.end(),
-                                    [&](const auto& i) { return i.track_id == o.track_id; });
-    ASSERT_NE(input, in.objects.end());
-    PointCloud measured, published;
-    ASSERT_TRUE(fromMessage(input->cloud, measured, nullptr).ok());
-    ASSERT_TRUE(fromMessage(o.cloud, published, nullptr).ok());
-    const OrientedBox box = boxFromMessage(input->box_pose, input->box_size);
-    const ObjectResult mine = projected.process(measured, box, -1, 0.0);
-    const ObjectResult network = raw.process(measured, box, -1, 0.0);
-    ASSERT_EQ(mine.completed.size(), published.size());
-    double worst = 0;
-    for (std::size_t k = 0; k < published.size(); ++k) {
-      worst = std::max(worst, (mine.completed[k] + offset - published[k]).norm());
-      moved += (network.completed[k] - mine.completed[k]).norm() > 1e-3;  // metres
+  for (const auto& [stamp, out_ptr] : outputs) {
+    if (!inputs.count(stamp))
+      continue;
+    const lidar_completion::SegmentedObjectArray& in = *inputs.at(stamp);
+    const lidar_completion::CompletedObjectArray& out = *out_ptr;
+    for (const auto& o : out.objects) {
+      if (o.quality.sweeps_accumulated > 1)
+        continue;
+      const auto input = std::find_if(in.objects.begin(), in.objects.end(),
+                                      [&](const auto& i) { return i.track_id == o.track_id; });
+      ASSERT_NE(input, in.objects.end());
+      PointCloud measured, published;
+      ASSERT_TRUE(fromMessage(input->cloud, measured, nullptr).ok());
+      ASSERT_TRUE(fromMessage(o.cloud, published, nullptr).ok());
+      const OrientedBox box = boxFromMessage(input->box_pose, input->box_size);
+      const ObjectResult mine = projected.process(measured, box, -1, 0.0);
+      const ObjectResult network = raw.process(measured, box, -1, 0.0);
+      ASSERT_EQ(mine.completed.size(), published.size());
+      double worst = 0;
+      for (std::size_t k = 0; k < published.size(); ++k) {
+        worst = std::max(worst, (mine.completed[k] + offset - published[k]).norm());
+        moved += (network.completed[k] - mine.completed[k]).norm() > 1e-3;  // metres
+      }
+      EXPECT_LT(worst, 1e-3) << "track " << o.track_id << ": not the default projection's output";
+      points += published.size();
+      ++compared;
     }
-    EXPECT_LT(worst, 1e-3) << "track " << o.track_id << ": not the default projection's output";
-    points += published.size();
-    ++compared;
   }
   EXPECT_GT(compared, 0u);
-  EXPECT_GT(moved * 10, points) << "the projection moved under 10% of the points by 1 mm";
+  // Objects completed from their sweep alone are often new, sparse and far ones, with little
+  // surface to project onto: 5% of their points move on this bag (session 37), more on the
+  // first sweep alone. A node that does not project moves none.
+  EXPECT_GT(moved * 50, points) << "the projection moved under 2% of the points by 1 mm";
   std::cout << "default surface projection: " << compared << " objects match, " << moved << " of "
             << points << " points moved by more than 1 mm from the network's" << std::endl;
 }
@@ -220,12 +236,7 @@ TEST(Completion, ReplayEveryObjectInGivesOneCompletionOut) {
   std::string model;
   pnh.param<std::string>("model", model, "");
   ASSERT_FALSE(model.empty()) << "the test needs ~model, the node's model";
-  for (const auto& [t, out] : outputs) {  // the first sweep with completions and its input
-    if (inputs.count(t) && !out->objects.empty()) {
-      expectTheDefaultSurfaceProjection(model, *inputs[t], *out, {0.81, -0.32, 0.80});
-      break;
-    }
-  }
+  expectTheDefaultSurfaceProjection(model, inputs, outputs, {0.81, -0.32, 0.80});
   EXPECT_GT(completed, static_cast<std::size_t>(frames));
   EXPECT_GT(with_consistency, completed / 2) << "Consistency is computed for tracks seen before";
   EXPECT_GT(settled, 0u) << "no track was seen for 1.5 s: the age check did not run";
@@ -330,7 +341,11 @@ TEST(Completion, ClustersTheCompletedCarsSitOnTheTrackedCars) {
   waitFor(m, 110, [&] { return static_cast<int>(outputs.size()) >= frames; });
   spinner.stop();
   std::lock_guard<std::mutex> l(m);
-  ASSERT_GE(static_cast<int>(outputs.size()), frames) << "completions of cluster objects missing";
+  // The segmenter keeps the newest sweep only, so on a loaded machine a sweep may be missed in
+  // every loop of the bag (session 37: 29 of 30 with two trainings beside the tests); 9 in 10
+  // still say it keeps up, and the shares below are over the sweeps that came.
+  ASSERT_GE(static_cast<int>(outputs.size()) * 10, frames * 9)
+      << "completions of cluster objects missing";
   // Each completed car's centroid and box centre (base_link = velo_link + (0.81, -0.32, 0.80))
   // against the tracked cars of its sweep: near cars must sit on one. On this bag (opencity's
   // four toy cars, mostly seen whole within 20 m) 0.90 of them do and 0.89 of their boxes over
