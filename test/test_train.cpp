@@ -711,6 +711,14 @@ FirstSteps firstStepBeside(const std::string& name,
   return steps;
 }
 
+// What a term added at step 1 adds to the total (log column 1), the same batch and network
+// (column 2, the coarse term, unchanged).
+double addedAtStepOne(const FirstSteps& s) {
+  EXPECT_NEAR(s.changed[2], s.plain[2], 1e-6 * std::abs(s.plain[2]))
+      << "the same batch and network";
+  return s.changed[1] - s.plain[1];
+}
+
 // The low band's precision term (low_band_weight) adds its weighted value on the fine output in
 // the same way as an auxiliary loss (below): a mean distance in canonical units, in (0, 1] at
 // step 1. The band is the whole height here: an untrained network's points gather about the
@@ -720,9 +728,7 @@ TEST(Trainer, TheLowBandTermAddsItsTermToTheTotal) {
     c.low_band_weight = 1.0;
     c.low_band = 1.0;
   });
-  const auto &p = s.plain, &q = s.changed;
-  EXPECT_NEAR(q[2], p[2], 1e-6 * std::abs(p[2])) << "the same batch and network";
-  const double added = q[1] - p[1];
+  const double added = addedAtStepOne(s);
   EXPECT_GT(added, 0.0);
   EXPECT_LE(added, 1.0);
   EXPECT_TRUE(s.plain_terms.empty());
@@ -743,9 +749,7 @@ TEST(Trainer, TheLowBandMissTermAddsItsTermToTheTotal) {
     c.low_band_miss_margin = 0.0;
     c.low_band = 1.0;
   });
-  const auto &p = s.plain, &q = s.changed;
-  EXPECT_NEAR(q[2], p[2], 1e-6 * std::abs(p[2])) << "the same batch and network";
-  const double added = q[1] - p[1];
+  const double added = addedAtStepOne(s);
   EXPECT_GT(added, 0.0);
   EXPECT_LE(added, 1.0);
   EXPECT_EQ(s.changed_terms,

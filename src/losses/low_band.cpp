@@ -35,11 +35,7 @@ torch::Tensor bandTop(const at::Tensor& gt, double band) {
 
 at::Tensor lowBandPrecisionLoss(const at::Tensor& pred, const at::Tensor& gt, double band,
                                 const ChamferOptions& options) {
-  checkBand(band);
-  ChamferOptions one_sided = options;
-  one_sided.both_directions = false;
-  const NearestPairs pairs = nearestPairs(pred, gt, one_sided);
-  return bandMean(pairs.pred_to_gt_squared.sqrt(), pred, bandTop(gt, band), pairs.pred_mask).mean();
+  return lowBandMissLoss(pred, gt, band, 0.0, options);  // every band point's distance counts
 }
 
 at::Tensor lowBandChamferLoss(const at::Tensor& pred, const at::Tensor& gt, double band,

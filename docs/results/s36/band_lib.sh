@@ -25,10 +25,11 @@ val_rows() {
   cp eval/$S/val14_visible_raw_$1/objects.csv $R/val14_visible_raw_$1.csv
 }
 
-# test_rows ARM: all 576 test views, visible surface, projected (as the node publishes), into $R.
+# test_rows ARM [MODEL]: all 576 test views, visible surface, projected (as the node publishes),
+# into $R.
 test_rows() {
   [ -f eval/$S/alltest_visible_$1/objects.csv ] ||
-    $B eval --threads 1 --model runs/$S/band_$1/model.pt --data data/cars \
+    $B eval --threads 1 --model "${2:-runs/$S/band_$1/model.pt}" --data data/cars \
       --complete-surface visible --out eval/$S/alltest_visible_$1 > /dev/null 2>&1 || return 1
   cp eval/$S/alltest_visible_$1/objects.csv $R/alltest_visible_$1.csv
 }
@@ -45,4 +46,18 @@ seed_tables() {
     done
   } > "$2"
   cat "$2"
+}
+
+# against_p X val|test: the tables of a candidate X (arms x_seed1, x_seed2) against P, the shipped
+# model's runs (docs/results/s36/band_from_parent/rows), both seeds pooled, then each seed, into
+# $D/decision_SET.md; with test, X's test rows are made first.
+against_p() {
+  local x=$1 set=${2:-val} prefix=val14_visible_raw P=docs/results/s36/band_from_parent/rows
+  if [ "$set" = test ]; then
+    prefix=alltest_visible
+    test_rows ${x}_seed1 & test_rows ${x}_seed2 & wait
+  fi
+  seed_tables "rule.md on the $set views: ${x^^} against P, both seeds pooled; then each seed" \
+    $D/decision_$set.md $P/${prefix}_p_seed1.csv,$P/${prefix}_p_seed2.csv \
+    $R/${prefix}_${x}_seed1.csv,$R/${prefix}_${x}_seed2.csv
 }

@@ -3,14 +3,6 @@
 # Usage: decide.sh val (criteria 1-3) | decide.sh test (criterion 4: R's test views first).
 cd "$(dirname "$0")/../../../.."
 D=docs/results/s36/band_floor
+S=s36
 source docs/results/s36/band_lib.sh
-P=docs/results/s36/band_from_parent/rows
-set=${1:-val}
-prefix=val14_visible_raw
-[ "$set" = test ] && prefix=alltest_visible
-if [ "$set" = test ]; then
-  test_rows r_seed1 & test_rows r_seed2 & wait
-fi
-seed_tables "rule.md on the $set views: R against P, both seeds pooled; then each seed" \
-  $D/decision_$set.md $P/${prefix}_p_seed1.csv,$P/${prefix}_p_seed2.csv \
-  $R/${prefix}_r_seed1.csv,$R/${prefix}_r_seed2.csv
+against_p r "${1:-val}"

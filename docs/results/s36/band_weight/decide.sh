@@ -3,14 +3,6 @@
 # Usage: decide.sh val (criteria 1-3) | decide.sh test (criterion 4: Q's test views first).
 cd "$(dirname "$0")/../../../.."
 D=docs/results/s36/band_weight
+S=s36
 source docs/results/s36/band_lib.sh
-P=docs/results/s36/band_from_parent/rows
-set=${1:-val}
-prefix=val14_visible_raw
-[ "$set" = test ] && prefix=alltest_visible
-if [ "$set" = test ]; then
-  test_rows q_seed1 & test_rows q_seed2 & wait
-fi
-seed_tables "rule.md on the $set views: Q against P, both seeds pooled; then each seed" \
-  $D/decision_$set.md $P/${prefix}_p_seed1.csv,$P/${prefix}_p_seed2.csv \
-  $R/${prefix}_q_seed1.csv,$R/${prefix}_q_seed2.csv
+against_p q "${1:-val}"
