@@ -77,20 +77,13 @@ struct Scores {
   double low_precision = 0;  ///< of the projected output's points in the truth's band
 };
 
-/// The evaluator's low_precision: the share of `output`'s points in the truth's low band within
-/// 0.01 of the truth; NaN when it has none there.
-double bandPrecision(const lc::PointCloud& output, const lc::PointCloud& truth) {
-  const lc::PointCloud band = lc::pointsBelow(output, lc::lowBandTop(truth));
-  return band.empty() ? std::numeric_limits<double>::quiet_NaN() : lc::coverage(truth, band);
-}
-
 Scores score(const torch::Tensor& fine, const lc::PointCloud& partial,
              const lc::PointCloud& truth) {
   lc::SurfaceProjectionConfig projection;  // the node's default radius, 0.05
   const lc::PointCloud cloud = lc::tensorToCloud(fine);
   const lc::PointCloud projected = lc::projectOntoMeasuredSurface(cloud, partial, projection);
   return {lc::chamferMetrics(cloud, truth), lc::chamferMetrics(projected, truth),
-          bandPrecision(projected, truth)};
+          lc::lowBandPrecision(projected, truth)};
 }
 
 }  // namespace

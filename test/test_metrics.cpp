@@ -95,5 +95,15 @@ TEST(Metrics, TheLowBandIsTheTruthsLowestPointsAndItsCoverageCountsThem) {
   EXPECT_THROW(coverage(gt, low, -1.0), InvalidInput);
 }
 
+TEST(Metrics, TheBandsPrecisionCountsOnlyTheOutputsPointsInTheBand) {
+  const PointCloud gt{{-0.3, 0.02, 0}, {0.3, 0.05, 0}, {0.3, 0.1, 0}, {0, 0.2, 0}, {0, 0.3, 0}};
+  // In the band (y <= 0.12): one point on a wheel, one body side drawn where the wheel is not.
+  // The point above the band is on the truth but not counted.
+  const PointCloud out{{0.3, 0.051, 0}, {0, 0.05, 0}, {0, 0.3, 0}};
+  EXPECT_DOUBLE_EQ(lowBandPrecision(out, gt, 0.01), 0.5);
+  EXPECT_TRUE(std::isnan(lowBandPrecision(PointCloud{{0, 0.3, 0}}, gt)));  // none in the band
+  EXPECT_THROW(lowBandPrecision(out, PointCloud{}), InvalidInput);
+}
+
 }  // namespace
 }  // namespace lidar_completion

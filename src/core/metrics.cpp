@@ -77,6 +77,12 @@ double coverage(const PointCloud& cloud, const PointCloud& gt, double tau,
   return trueShare(coveredPoints(cloud, gt, tau, config));
 }
 
+double lowBandPrecision(const PointCloud& output, const PointCloud& gt, double tau,
+                        const NearestNeighborConfig& config) {
+  const PointCloud band = pointsBelow(output, lowBandTop(gt));
+  return band.empty() ? std::numeric_limits<double>::quiet_NaN() : coverage(gt, band, tau, config);
+}
+
 double trueShare(const std::vector<bool>& mask) {
   if (mask.empty())
     return 0.0;

@@ -245,9 +245,9 @@ void addLowBandMetrics(std::map<std::string, double>& metrics, const PointCloud&
   }
   metrics["low_recall"] = trueShare(band_drawn);
   metrics["low_recall_input"] = trueShare(band_shown);
-  const PointCloud low_out = pointsBelow(out, top);
-  if (!low_out.empty())
-    metrics["low_precision"] = coverage(gt, low_out, tau, nn);
+  const double precision = lowBandPrecision(out, gt, tau, nn);
+  if (std::isfinite(precision))
+    metrics["low_precision"] = precision;
 }
 
 SetMetrics evaluateSplit(EvalContext& ctx) {

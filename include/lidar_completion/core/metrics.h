@@ -46,6 +46,13 @@ std::vector<bool> coveredPoints(const PointCloud& cloud, const PointCloud& gt, d
 double coverage(const PointCloud& cloud, const PointCloud& gt, double tau = 0.01,
                 const NearestNeighborConfig& config = {});
 
+/// The band's precision: the share of `output`'s points at or below the truth's lowBandTop that
+/// lie within `tau` of the truth (a completion that draws the body side over the wheel arches
+/// keeps what it is shown there but loses it). NaN when the output has no point in the band;
+/// throws as lowBandTop on a bad truth.
+double lowBandPrecision(const PointCloud& output, const PointCloud& gt, double tau = 0.01,
+                        const NearestNeighborConfig& config = {});
+
 /// Share of true entries of a mask; 0 for an empty one.
 double trueShare(const std::vector<bool>& mask);
 
