@@ -1,11 +1,11 @@
-# Session 36, candidate P of docs/results/s36/band_from_parent/rule.md: session 33's shipped recipe
-# (git show a9b5517:models/online_landau.train.yaml) from the weights it started from, with W3's band term; seed 1.
-# The parent: git show bbf6fd8:models/online_landau.{pt,yaml} > runs/s36/parent/ (run.sh does it).
+# Session 38, candidate GQ (docs/results/s38/gp_band_weight/rule.md), seed 1: GP's stage 2
+# (docs/results/s37/seeds2048_continued/stage2_seed1.yaml) with the band term at weight 1.0, from
+# the same stage-1 weights; nothing else changed.
 dataset: data/cars_splice_ufo_tr
-out_dir: runs/s36/band_p_seed1
-init_model: runs/s36/parent/online_landau.pt
-network: {architecture: seeded, coarse_points: 384, input_seeds: 64, grid_size: 2, grid_scale: 0.015,
-          mirror_encoder: true}
+out_dir: runs/s38/band_gq_seed1
+init_model: runs/s37/seeds2048_swa_ufo_seed1/model.pt
+network: {architecture: seeded, coarse_points: 1920, coarse_hidden: 256, input_seeds: 64, grid_size: 1,
+          grid_scale: 0.015, mirror_encoder: true}  # G's
 loss: {name: landau}
 composition: pcn
 batch_size: 16
@@ -25,5 +25,5 @@ average_learning_rate: 1.0e-4
 seed: 1
 num_threads: 1
 training_matmul_dtype: float32
-low_band_weight: 0.5  # W3's term: both halves of CD-L1 in the low band (losses/low_band.h)
+low_band_weight: 1.0  # twice P's and GP's 0.5 (session 36's Q on P's network)
 low_band_two_sided: true

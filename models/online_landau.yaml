@@ -6,9 +6,9 @@ network:
   encoder1_out: 64
   encoder2_hidden: 128
   global_features: 256
-  coarse_points: 384
-  coarse_hidden: 512
-  grid_size: 2
+  coarse_points: 1920
+  coarse_hidden: 256
+  grid_size: 1
   fold_hidden: 128
   max_input_points: 2048
   input_seeds: 64
@@ -22,7 +22,7 @@ network:
   output_points: 2048
 frame: pcn_canonical
 weights_file: online_landau.pt
-weights_sha256: 8030783159d4b36f2f5a8a43e8b4bbf80a6c8b73d7fa162ad253093878a16d74
+weights_sha256: 6537ac968d70f32b8c2ed3b7ff1c71ad7e6e3c07edba406776600dc470154b19
 libtorch_version: 1.13.0
 training:
   loss:
@@ -30,11 +30,11 @@ training:
     params:
       offset: mode
     terms:
-      low_band: weight 0.5, band 0.1, two-sided
+      low_band: weight 1, band 0.1, two-sided
   dataset: data/cars_splice_ufo_tr
   split: train
   steps: 4000
-  init_model: models/online_landau.pt as shipped in bbf6fd8 (weights sha256 b8da35eb2fcb201d)
+  init_model: runs/s37/seeds2048_swa_ufo_seed1/model.pt (GP's stage 1, docs/results/s37/seeds2048_continued/; weights sha256 c22eba3418c5bf38)
   init_steps: 24000
   seed: 1
   batch_size: 16
@@ -42,6 +42,6 @@ training:
   matmul_dtype: float32
 metrics:
   averaged_snapshots: 39
-  seconds_per_step: 0.26125494900000001
-  val_cd_l1_x1e3_best: 14.825587135512453
-  val_cd_l1_x1e3_final: 14.825587135512453
+  seconds_per_step: 0.29590104100000003
+  val_cd_l1_x1e3_best: 14.717584460883884
+  val_cd_l1_x1e3_final: 14.717584460883884

@@ -7,6 +7,8 @@
 #include <set>
 #include <sstream>
 
+#include <yaml-cpp/yaml.h>
+
 #include "lidar_completion/core/canonical_frame.h"
 #include "lidar_completion/core/folder_lock.h"
 #include "lidar_completion/core/gnuplot.h"
@@ -854,6 +856,32 @@ TEST(Trainer, NanStopsWithAClearMessageAndBadConfigsAreRejected) {
       EXPECT_NO_THROW(TrainConfig::fromYaml(entry.path().string())) << entry.path();
     }
   }
+}
+
+// A shipped config that fine-tunes a shipped model (init_model: models/...) names that model's
+// network, which training requires (TrainingRun::initFromModel): a new shipped model must not
+// leave its users' fine-tuning recipe unloadable.
+TEST(TrainConfig, ShippedFineTuneConfigsHaveTheirModelsNetwork) {
+  const auto yamlOf = [](const NetworkConfig& network) {
+    YAML::Emitter y;
+    y << YAML::BeginMap;
+    network.toYaml(y);
+    y << YAML::EndMap;
+    return std::string(y.c_str());
+  };
+  int checked = 0;
+  for (const auto& entry : fs::directory_iterator(std::string(LC_SOURCE_DIR) + "/config/train")) {
+    if (entry.path().extension() != ".yaml")
+      continue;
+    const TrainConfig config = TrainConfig::fromYaml(entry.path().string());
+    if (config.init_model.rfind("models/", 0) != 0)
+      continue;
+    const ModelManifest manifest =
+        readCheckedManifest(std::string(LC_SOURCE_DIR) + "/" + config.init_model);
+    EXPECT_EQ(yamlOf(config.network), yamlOf(manifest.network)) << entry.path();
+    ++checked;
+  }
+  EXPECT_GE(checked, 1) << "config/train/finetune_shipped_landau.yaml should be checked";
 }
 
 // eval writes one row per object (metrics not computed stay empty, never 0) and a picture.
