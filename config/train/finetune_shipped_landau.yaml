@@ -2,7 +2,8 @@
 # its manifest has it, the shipped recipe's last phase (a constant 1e-4, weights averaged every
 # 100 steps). Set `dataset` to a folder made by `lidar_completion dataset` (or kitti-cars plus
 # your complete clouds) and `out_dir`; then `lidar_completion train --config THIS`, `--resume`
-# after an interruption. Session 31's fine-tunes (docs/results/s31/) are this recipe.
+# after an interruption. Session 31's fine-tunes (docs/results/s31/) were this recipe on the model
+# of their time (without the band term).
 dataset: data/cars_splice_ufo_tr
 out_dir: runs/finetune_shipped_landau
 init_model: models/online_landau.pt
