@@ -98,7 +98,7 @@ set(LC_TEST_LIBS lidar_completion_model yaml-cpp)
 lc_add_gtest(test_model test_model.cpp)
 lc_add_gtest(test_pipeline test_pipeline.cpp)
 
-set(LC_TEST_LIBS lidar_completion_train yaml-cpp)
+set(LC_TEST_LIBS lidar_completion_train)
 lc_add_gtest(test_train test_train.cpp)
 lc_add_gtest(test_distributed test_distributed.cpp)
 add_dependencies(test_distributed lidar_completion_cli)

@@ -7,8 +7,6 @@
 #include <set>
 #include <sstream>
 
-#include <yaml-cpp/yaml.h>
-
 #include "lidar_completion/core/canonical_frame.h"
 #include "lidar_completion/core/folder_lock.h"
 #include "lidar_completion/core/gnuplot.h"
@@ -862,13 +860,6 @@ TEST(Trainer, NanStopsWithAClearMessageAndBadConfigsAreRejected) {
 // network, which training requires (TrainingRun::initFromModel): a new shipped model must not
 // leave its users' fine-tuning recipe unloadable.
 TEST(TrainConfig, ShippedFineTuneConfigsHaveTheirModelsNetwork) {
-  const auto yamlOf = [](const NetworkConfig& network) {
-    YAML::Emitter y;
-    y << YAML::BeginMap;
-    network.toYaml(y);
-    y << YAML::EndMap;
-    return std::string(y.c_str());
-  };
   int checked = 0;
   for (const auto& entry : fs::directory_iterator(std::string(LC_SOURCE_DIR) + "/config/train")) {
     if (entry.path().extension() != ".yaml")
@@ -878,7 +869,7 @@ TEST(TrainConfig, ShippedFineTuneConfigsHaveTheirModelsNetwork) {
       continue;
     const ModelManifest manifest =
         readCheckedManifest(std::string(LC_SOURCE_DIR) + "/" + config.init_model);
-    EXPECT_EQ(yamlOf(config.network), yamlOf(manifest.network)) << entry.path();
+    EXPECT_EQ(initNetworkMismatch(config.network, manifest.network), "") << entry.path();
     ++checked;
   }
   EXPECT_GE(checked, 1) << "config/train/finetune_shipped_landau.yaml should be checked";

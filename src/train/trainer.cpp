@@ -167,15 +167,10 @@ void TrainingRun::initFromModel(const std::string& model_path) {
       throw std::invalid_argument(what + e.what());
     }
   }();
-  const std::vector<std::string> wanted = networkLines(config_.network);
-  const std::vector<std::string> found = networkLines(manifest.network);
-  for (std::size_t i = 0; i < std::max(wanted.size(), found.size()); ++i) {
-    const std::string w = i < wanted.size() ? wanted[i] : "(none)";
-    const std::string f = i < found.size() ? found[i] : "(none)";
-    if (w != f) {
-      throw std::invalid_argument(what + "its network is not the config's (the model has '" + f +
-                                  "', the config '" + w + "'): set `network` to the model's");
-    }
+  const std::string mismatch = initNetworkMismatch(config_.network, manifest.network);
+  if (!mismatch.empty()) {
+    throw std::invalid_argument(what + "its network is not the config's (" + mismatch +
+                                "): set `network` to the model's");
   }
   // Into this run's network, as a checkpoint's weights are (the optimiser keeps its tensors).
   try {
@@ -590,6 +585,17 @@ TrainConfig withUsableMatmulDtype(TrainConfig config) {
 }
 
 }  // namespace
+
+std::string initNetworkMismatch(const NetworkConfig& wanted, const NetworkConfig& model) {
+  const std::vector<std::string> w = networkLines(wanted), m = networkLines(model);
+  for (std::size_t i = 0; i < std::max(w.size(), m.size()); ++i) {
+    const std::string want = i < w.size() ? w[i] : "(none)";
+    const std::string found = i < m.size() ? m[i] : "(none)";
+    if (want != found)
+      return "the model has '" + found + "', the config '" + want + "'";
+  }
+  return {};
+}
 
 TrainResult train(const TrainConfig& requested, bool resume,
                   const std::function<void(const TrainProgress&)>& progress,

@@ -46,4 +46,9 @@ TrainResult train(const TrainConfig& config, bool resume,
                   const std::function<void(const TrainProgress&)>& progress = {},
                   const DistributedConfig& distributed = {});
 
+/// Why a model of network `model` cannot initialise a run configured with `wanted` (init_model):
+/// "the model has 'LINE', the config 'LINE'" for the first manifest line where they differ;
+/// empty when they are the same network.
+std::string initNetworkMismatch(const NetworkConfig& wanted, const NetworkConfig& model);
+
 }  // namespace lidar_completion
