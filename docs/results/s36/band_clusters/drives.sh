@@ -18,10 +18,13 @@ drives() {
       --records $R/drive_${d}_$name.csv > $R/drive_${d}_$name.json 2> /dev/null
   done
 }
-# gain D1 D2: track_gain.py of CP (both seeds) against its controls on drives D1 and D2.
+# gain D1 D2: track_gain.py of the candidate's arms (ARMS: CP's two seeds unless set) against
+# the controls k1, k2 on drives D1 and D2.
 gain() {
   local arms="" a
   for a in k1 k2; do arms="$arms --base $R/drive_$1_$a.csv,$R/drive_$2_$a.csv"; done
-  for a in cp_seed1 cp_seed2; do arms="$arms --new $R/drive_$1_$a.csv,$R/drive_$2_$a.csv"; done
+  for a in ${ARMS:-cp_seed1 cp_seed2}; do
+    arms="$arms --new $R/drive_$1_$a.csv,$R/drive_$2_$a.csv"
+  done
   python3 scripts/track_gain.py $arms
 }

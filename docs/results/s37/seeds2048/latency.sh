@@ -1,15 +1,6 @@
 #!/bin/bash
-# Session 37: rule.md's criterion 3. bench_model's per-object latency (the Completer with the
-# node's projection, 2 threads, p50 / p99 over 1,000 objects) and the ten-car scan, the shipped
-# network and G seed 1 alternating three times in one sitting. Run it with nothing else running.
+# Session 37: rule.md's criterion 3, the shipped network (then session 36's P seed 1, the run
+# named here) and G seed 1 (../latency_pair.sh).
 cd "$(dirname "$0")/../../../.."
-G=docs/results/s37/seeds2048
-export OMP_WAIT_POLICY=PASSIVE
-for i in 1 2 3; do
-  for m in models/online_landau.pt runs/s37/seeds2048_seed1/model.pt; do
-    echo "== round $i: $m"
-    LC_BENCH_MODEL=$m build/devel/lib/lidar_completion/bench_model \
-      --benchmark_filter='ShippedCompleter/radius_x1e3:50|ShippedTenCarScan/threads:2' 2>&1 |
-      grep '^BM_'
-  done
-done | tee $G/latency.txt
+docs/results/s37/latency_pair.sh runs/s36/band_p_seed1/model.pt runs/s37/seeds2048_seed1/model.pt \
+  docs/results/s37/seeds2048/latency.txt

@@ -4,8 +4,6 @@
 cd "$(dirname "$0")/../../../.."
 D=docs/results/s38/clusters_g
 S=s38
-source docs/results/s36/band_lib.sh
-source docs/results/s36/band_clusters/drives.sh
 source $D/drives.sh
 set=${1:-val}
 drive_pair="2 5"

@@ -1,5 +1,7 @@
-# Session 38: GK's models (run.sh and decide.sh source it after band_lib.sh and session 36's
-# drives.sh, whose drives() and gain() read this model()).
+# Session 38: what GK's run.sh and decide.sh share. Source it from the repository root after
+# setting D and S: band_lib.sh and session 36's drives.sh (drives, gain), with GK's models and arms.
+source docs/results/s36/band_lib.sh
+source docs/results/s36/band_clusters/drives.sh
 model() {
   case $1 in
     k1) echo runs/s38/parent_k1/online_landau_clusters.pt ;;  # shipped (fetch_parent)
@@ -7,10 +9,4 @@ model() {
     *) echo runs/s38/$1/model.pt ;;
   esac
 }
-# gain D1 D2: track_gain.py of GK (both seeds) against its controls on drives D1 and D2.
-gain() {
-  local arms="" a
-  for a in k1 k2; do arms="$arms --base $R/drive_$1_$a.csv,$R/drive_$2_$a.csv"; done
-  for a in gk_seed1 gk_seed2; do arms="$arms --new $R/drive_$1_$a.csv,$R/drive_$2_$a.csv"; done
-  python3 scripts/track_gain.py $arms
-}
+ARMS="gk_seed1 gk_seed2"

@@ -4,8 +4,6 @@
 cd "$(dirname "$0")/../../../.."
 D=docs/results/s38/clusters_g
 S=s38
-source docs/results/s36/band_lib.sh
-source docs/results/s36/band_clusters/drives.sh
 source $D/drives.sh
 fetch_parent 04781be online_landau_clusters runs/s38/parent_k1 || exit 1
 [ -f runs/s33/finetune_clusters_seed2/model.pt ] || { echo "no control K2 (runs/s33)"; exit 1; }
